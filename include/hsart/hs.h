@@ -1,0 +1,198 @@
+/**
+ * @file hs.h
+ * @brief The vision module: hue x saturation binning and the HS descriptor.
+ *
+ * Integer only, no allocation, no global state. The definitions are those of
+ * SPEC sections 1 and 2, reproduced where each function is documented.
+ *
+ * Units and formats
+ * - Pixels are 8-bit per channel (RGB565 is widened to 8 bits first).
+ * - Bin index k = h * sat_bins + s (hue-major), 0 <= k < hue_bins * sat_bins.
+ * - Descriptor elements are unorm16: v stands for v / 65535.
+ */
+#ifndef HSART_HS_H
+#define HSART_HS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hsart/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Largest hue bin count. */
+#define HSART_HS_MAX_HUE_BINS 32u
+/** Largest saturation bin count. */
+#define HSART_HS_MAX_SAT_BINS 16u
+/** Largest number of bins of one patch (HSART_HS_MAX_HUE_BINS * HSART_HS_MAX_SAT_BINS). */
+#define HSART_HS_MAX_BINS 512u
+/** Largest grid columns, and rows. */
+#define HSART_HS_MAX_GRID 16u
+/** Largest image width or height, so that a patch's pixel count fits 32 bits. */
+#define HSART_HS_MAX_IMAGE_SIDE 65535u
+
+/** Pixel formats. Values are part of the ABI. */
+typedef enum hsart_pixel_format {
+    HSART_PIXEL_RGB888 = 0,   /**< 3 bytes: R, G, B */
+    HSART_PIXEL_BGR888 = 1,   /**< 3 bytes: B, G, R (OpenCV's order) */
+    HSART_PIXEL_RGBA8888 = 2, /**< 4 bytes: R, G, B, A (alpha ignored) */
+    HSART_PIXEL_BGRA8888 = 3, /**< 4 bytes: B, G, R, A (alpha ignored) */
+    HSART_PIXEL_RGB565 = 4    /**< 2 bytes, little-endian word, R in bits 15..11, G 10..5, B 4..0 */
+} hsart_pixel_format_t;
+
+/**
+ * An image in caller memory; hsart only reads it.
+ *
+ * Pixel (x, y) starts at byte y * stride + x * hsart_pixel_size(format) of
+ * data. Rows may be padded: stride >= width * hsart_pixel_size(format).
+ * data needs no alignment (RGB565 words are read byte by byte).
+ */
+typedef struct hsart_image {
+    const void *data;            /**< first byte of row 0 */
+    uint32_t width;              /**< pixels, 1..HSART_HS_MAX_IMAGE_SIDE */
+    uint32_t height;             /**< pixels, 1..HSART_HS_MAX_IMAGE_SIDE */
+    size_t stride;               /**< bytes from the start of one row to the next */
+    hsart_pixel_format_t format; /**< layout of one pixel */
+} hsart_image_t;
+
+/** @brief Bytes per pixel of a format: 2, 3 or 4; 0 for an unknown format. */
+size_t hsart_pixel_size(hsart_pixel_format_t format);
+
+/**
+ * @brief Check an image's format, size, stride and pointer.
+ * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_PIXEL_FORMAT,
+ *         HSART_ERR_IMAGE_SIZE, HSART_ERR_STRIDE, or HSART_ERR_SIZE_OVERFLOW
+ *         when the last byte's offset, (height-1)*stride + width*pixel size,
+ *         does not fit in size_t.
+ */
+hsart_status_t hsart_image_validate(const hsart_image_t *image);
+
+/**
+ * @brief Bin of one 8-bit RGB colour (SPEC section 1).
+ *
+ * With V = max(r,g,b), m = min(r,g,b), C = V - m:
+ * - s = 0 if V == 0, else min(NS - 1, floor(NS * C / V));
+ * - h = 0 if C == 0; else num = G - B (+ 6C if negative) when V == R,
+ *   B - R + 2C when V == G, R - G + 4C otherwise, and
+ *   h = min(NH - 1, floor(NH * num / (6C)));
+ * - returns h * NS + s.
+ *
+ * Scaling and overflow: all intermediates are below 2^32 (NS * C <= 4080,
+ * NH * num <= 48928). The two divisions are exact, either by division or
+ * (default) by a proven 32-bit reciprocal from the generated table.
+ *
+ * @param hue_bins 1..HSART_HS_MAX_HUE_BINS; @param sat_bins 1..HSART_HS_MAX_SAT_BINS.
+ *        Not checked here (this is the per-pixel primitive): out-of-range
+ *        counts give an unspecified bin, never undefined behaviour.
+ */
+uint32_t hsart_hs_bin(uint8_t r, uint8_t g, uint8_t b, uint32_t hue_bins, uint32_t sat_bins);
+
+/**
+ * @brief Bin index of every pixel of an image.
+ *
+ * @param image   any format, any stride (see hsart_image_t)
+ * @param hue_bins 1..HSART_HS_MAX_HUE_BINS
+ * @param sat_bins 1..HSART_HS_MAX_SAT_BINS
+ * @param bins    out: width * height bin indices, row-major, no padding
+ * @param bins_len elements available at bins
+ * @return HSART_OK; the statuses of hsart_image_validate; HSART_ERR_HUE_BINS,
+ *         HSART_ERR_SAT_BINS; HSART_ERR_BUFFER_TOO_SMALL. Nothing is written
+ *         on error.
+ */
+hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t hue_bins, uint32_t sat_bins,
+                                 uint16_t *bins, size_t bins_len);
+
+/** Normalization of one patch histogram. Values are part of the ABI. */
+typedef enum hsart_norm {
+    HSART_NORM_SUM = 0, /**< d = round(c * 65535 / n_p): the patch's elements sum to about 65535 */
+    HSART_NORM_MAX = 1  /**< d = round(c * 65535 / max_k c): the largest element is 65535 */
+} hsart_norm_t;
+
+/** hsart_describe_config_t.horizon value: use floor(height / 2). */
+#define HSART_HORIZON_AUTO UINT32_MAX
+
+/**
+ * Descriptor configuration (SPEC section 2). Start from
+ * hsart_describe_config_default() and change what you need.
+ *
+ * The region of interest (the visual-attention window) is
+ * (roi_x, roi_y, roi_width, roi_height) when use_roi is true, otherwise
+ * (0, 0, width, horizon): the rows above the horizon.
+ */
+typedef struct hsart_describe_config {
+    uint32_t hue_bins;  /**< NH, 1..HSART_HS_MAX_HUE_BINS; default 8 */
+    uint32_t sat_bins;  /**< NS, 1..HSART_HS_MAX_SAT_BINS; default 4 */
+    uint32_t grid_cols; /**< gx, 1..HSART_HS_MAX_GRID; default 2 */
+    uint32_t grid_rows; /**< gy, 1..HSART_HS_MAX_GRID; default 2 */
+    uint32_t step;      /**< count every step-th column and row of the ROI, >= 1; default 1 */
+    hsart_norm_t norm;  /**< default HSART_NORM_SUM */
+    bool use_roi;       /**< true: the roi_* fields; false (default): horizon */
+    uint32_t roi_x;     /**< first column, pixels */
+    uint32_t roi_y;     /**< first row, pixels */
+    uint32_t roi_width; /**< columns, >= 1, roi_x + roi_width <= image width */
+    uint32_t roi_height;/**< rows, >= 1, roi_y + roi_height <= image height */
+    uint32_t horizon;   /**< rows above the horizon, 1..height, or HSART_HORIZON_AUTO (default) */
+} hsart_describe_config_t;
+
+/** @brief The default configuration: 8 x 4 bins, 2 x 2 grid, step 1, sum, horizon at H/2. */
+hsart_describe_config_t hsart_describe_config_default(void);
+
+/** Descriptor length for a grid and bin counts, for static arrays (constant arguments only). */
+#define HSART_DESCRIBE_LENGTH(grid_cols, grid_rows, hue_bins, sat_bins) \
+    ((size_t)(grid_cols) * (size_t)(grid_rows) * (size_t)(hue_bins) * (size_t)(sat_bins))
+/** Scratch length (uint32_t elements) of hsart_describe, for static arrays. */
+#define HSART_DESCRIBE_SCRATCH_LENGTH(hue_bins, sat_bins) ((size_t)(hue_bins) * (size_t)(sat_bins))
+
+/**
+ * @brief Descriptor length gx * gy * NH * NS (elements), or 0 when the
+ *        bins or grid are out of range (at most 16*16*512 = 131072, no overflow).
+ */
+size_t hsart_describe_length(const hsart_describe_config_t *config);
+
+/** @brief Scratch length NH * NS (uint32_t elements), or 0 when the bins are out of range. */
+size_t hsart_describe_scratch_length(const hsart_describe_config_t *config);
+
+/**
+ * @brief Check a configuration against an image, before any pixel is read.
+ *
+ * Each bad combination has its own status, tested in this order:
+ * the image (see hsart_image_validate), HSART_ERR_NULL_POINTER (config),
+ * HSART_ERR_HUE_BINS, HSART_ERR_SAT_BINS, HSART_ERR_GRID, HSART_ERR_STEP,
+ * HSART_ERR_NORM, HSART_ERR_ROI or HSART_ERR_HORIZON, HSART_ERR_EMPTY_PATCH.
+ */
+hsart_status_t hsart_describe_validate(const hsart_image_t *image, const hsart_describe_config_t *config);
+
+/**
+ * @brief The HS descriptor of an image (SPEC section 2).
+ *
+ * Patch (i, j) of the gx x gy grid covers columns
+ * [x0 + floor(i*w/gx), x0 + floor((i+1)*w/gx)) and rows
+ * [y0 + floor(j*h/gy), y0 + floor((j+1)*h/gy)) of the ROI (x0, y0, w, h);
+ * pixel (x, y) counts when (x - x0) and (y - y0) are multiples of step.
+ * out[p * NH*NS + k] is the normalized count of bin k in patch p = j*gx + i
+ * (row-major, top-left first).
+ *
+ * Scaling and overflow: counts are uint32 (a patch has fewer than 2^32
+ * pixels since each side is <= 65535); normalization computes
+ * (c * 65535 + floor(n / 2)) / n in 64 bits, rounding half up, where n is
+ * n_p (sum) or the patch's largest count (max). Results are <= 65535.
+ *
+ * @param scratch     caller memory of hsart_describe_scratch_length() uint32_t
+ * @param scratch_len elements at scratch
+ * @param out         out: hsart_describe_length() elements
+ * @param out_len     elements at out
+ * @return HSART_OK; any status of hsart_describe_validate;
+ *         HSART_ERR_NULL_POINTER or HSART_ERR_BUFFER_TOO_SMALL for scratch
+ *         or out. Nothing is written to out on error.
+ */
+hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_config_t *config,
+                              uint32_t *scratch, size_t scratch_len, uint16_t *out, size_t out_len);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HSART_HS_H */

@@ -1,0 +1,21 @@
+/**
+ * @file hsart.h
+ * @brief hsart: visual loop-closure detection for microcontrollers.
+ *
+ * Include this one header for the whole public API:
+ * - status.h: status codes and hsart_status_str();
+ * - hs.h: the vision module (HS binning and the descriptor);
+ * - art.h: the visual memory (Fuzzy ART view cells);
+ * - loop.h: loop-closure detection over the two;
+ * - version.h: library and ABI versions.
+ * options.h lists the compile-time options.
+ */
+#ifndef HSART_HSART_H
+#define HSART_HSART_H
+
+#include "hsart/options.h"
+#include "hsart/status.h"
+#include "hsart/version.h"
+#include "hsart/hs.h"
+
+#endif /* HSART_HSART_H */

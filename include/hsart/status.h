@@ -1,0 +1,66 @@
+/**
+ * @file status.h
+ * @brief Status codes returned by every hsart function that can fail.
+ *
+ * HSART_OK is zero; every error is negative and names one distinct cause, so
+ * that a caller (or the Python shim) can tell exactly what was wrong.
+ * The numeric values are part of the ABI: new codes are only ever appended.
+ */
+#ifndef HSART_STATUS_H
+#define HSART_STATUS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum hsart_status {
+    HSART_OK = 0,
+    /* Arguments common to all modules. */
+    HSART_ERR_NULL_POINTER = -1,     /**< a required pointer is NULL */
+    HSART_ERR_BUFFER_TOO_SMALL = -2, /**< an output or scratch buffer is shorter than required */
+    HSART_ERR_SIZE_OVERFLOW = -3,    /**< a size computation does not fit in size_t / uint32_t */
+    /* Images and the descriptor (hs.h). */
+    HSART_ERR_PIXEL_FORMAT = -10, /**< unknown pixel format */
+    HSART_ERR_IMAGE_SIZE = -11,   /**< width or height is 0 or above HSART_HS_MAX_IMAGE_SIDE */
+    HSART_ERR_STRIDE = -12,       /**< row stride smaller than width * bytes per pixel */
+    HSART_ERR_HUE_BINS = -13,     /**< hue bins 0 or above HSART_HS_MAX_HUE_BINS */
+    HSART_ERR_SAT_BINS = -14,     /**< saturation bins 0 or above HSART_HS_MAX_SAT_BINS */
+    HSART_ERR_GRID = -15,         /**< grid columns or rows 0 or above HSART_HS_MAX_GRID */
+    HSART_ERR_STEP = -16,         /**< pixel step 0 */
+    HSART_ERR_ROI = -17,          /**< region of interest empty or outside the image */
+    HSART_ERR_HORIZON = -18,      /**< horizon row 0 or below the last image row */
+    HSART_ERR_EMPTY_PATCH = -19,  /**< some patch of the grid counts no pixel */
+    HSART_ERR_NORM = -20,         /**< unknown normalization */
+    /* The visual memory (art.h). */
+    HSART_ERR_DIMENSION = -30,         /**< descriptor length 0 or above HSART_ART_MAX_DIM */
+    HSART_ERR_CHOICE = -31,            /**< choice parameter alpha_q is 0 */
+    HSART_ERR_LEARNING_RATE = -32,     /**< learning rate beta_q is 0 */
+    HSART_ERR_MEMORY_FULL = -33,       /**< a new cell is needed but the memory holds capacity cells */
+    HSART_ERR_DESCRIPTOR_LENGTH = -34, /**< descriptor length differs from the memory's dimension */
+    HSART_ERR_NOT_INITIALIZED = -35,   /**< the instance was not set up by its init function */
+    HSART_ERR_CAPACITY = -36,          /**< capacity above HSART_ART_MAX_CAPACITY */
+    /* Loop-closure detection (loop.h). */
+    HSART_ERR_LOOP_CONFIG = -40, /**< a loop-detector parameter is out of its documented range */
+    /* Persistence (reserved for the storage format). */
+    HSART_ERR_BAD_MAGIC = -50,           /**< data does not start with the hsart magic */
+    HSART_ERR_UNSUPPORTED_VERSION = -51, /**< format version not known to this build */
+    HSART_ERR_HEADER_LENGTH = -52,       /**< header length field inconsistent */
+    HSART_ERR_TRUNCATED = -53,           /**< data shorter than its header announces */
+    HSART_ERR_CRC_MISMATCH = -54,        /**< CRC-32 does not match the content */
+    HSART_ERR_CORRUPT = -55              /**< a field is out of its valid range */
+} hsart_status_t;
+
+/**
+ * @brief The name of a status, e.g. "HSART_ERR_STRIDE".
+ *
+ * Always returns a valid NUL-terminated string in read-only memory; unknown
+ * values give "HSART_ERR_UNKNOWN". With HSART_NO_ERRMSG defined (see
+ * options.h) every status gives the empty string and the table is removed.
+ */
+const char *hsart_status_str(int status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HSART_STATUS_H */

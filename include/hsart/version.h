@@ -1,0 +1,36 @@
+/**
+ * @file version.h
+ * @brief Library version and ABI version.
+ */
+#ifndef HSART_VERSION_H
+#define HSART_VERSION_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HSART_VERSION_MAJOR 0
+#define HSART_VERSION_MINOR 1
+#define HSART_VERSION_PATCH 0
+#define HSART_VERSION_STRING "0.1.0"
+
+/**
+ * ABI version: bumped whenever a public struct layout, a function signature
+ * or a status value changes. The Python shim refuses a library whose
+ * hsart_abi_version() differs from the one it was written for.
+ */
+#define HSART_ABI_VERSION 1
+
+/** @brief HSART_ABI_VERSION of the compiled library. */
+uint32_t hsart_abi_version(void);
+
+/** @brief HSART_VERSION_STRING of the compiled library. */
+const char *hsart_version_string(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HSART_VERSION_H */

@@ -1,0 +1,4 @@
+install_headers(
+  'hsart/hsart.h', 'hsart/options.h', 'hsart/status.h', 'hsart/version.h',
+  'hsart/hs.h',
+  subdir : 'hsart')

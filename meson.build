@@ -1,0 +1,48 @@
+project('hsart', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0.0',
+  default_options : [
+    'c_std=c99',
+    'warning_level=3',
+    'werror=true',
+    'buildtype=debugoptimized',
+  ])
+
+cc = meson.get_compiler('c')
+hsart_c_args = cc.get_supported_arguments(
+  '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wconversion',
+  '-Wno-sign-conversion', '-Wcast-qual', '-Wdouble-promotion', '-Wfloat-equal',
+  '-Wvla')
+
+# Compile-time options trade size for speed only (include/hsart/options.h).
+hsart_option_args = []
+if get_option('no_errmsg')
+  hsart_option_args += '-DHSART_NO_ERRMSG'
+endif
+if get_option('no_recip_table')
+  hsart_option_args += '-DHSART_NO_RECIP_TABLE'
+endif
+
+hsart_inc = include_directories('include')
+subdir('include')
+subdir('src')
+
+hsart_dep = declare_dependency(
+  link_with : hsart_static,
+  include_directories : hsart_inc)
+meson.override_dependency('hsart', hsart_dep)
+
+cmocka_dep = dependency('cmocka', required : get_option('tests'))
+if cmocka_dep.found()
+  subdir('tests')
+endif
+
+opencv_dep = dependency('opencv4', required : get_option('opencv'))
+
+summary({
+  'tests' : cmocka_dep.found(),
+  'opencv' : opencv_dep.found(),
+  'no_errmsg' : get_option('no_errmsg'),
+  'no_recip_table' : get_option('no_recip_table'),
+}, section : 'hsart')

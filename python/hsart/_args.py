@@ -1,0 +1,34 @@
+"""Argument checks shared by the shim's modules: they raise TypeError or
+ValueError naming the argument, before any C call."""
+import math
+import numbers
+
+
+def integer(name, value, low=None, high=None):
+    """An int (not bool) in [low, high]."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an int, not {type(value).__name__}")
+    value = int(value)
+    if (low is not None and value < low) or (high is not None and value > high):
+        raise ValueError(f"{name} must be in [{low}, {high if high is not None else 'inf'}], got {value}")
+    return value
+
+
+def fraction(name, value, low_open=False):
+    """A real number in [0, 1] (or (0, 1] with low_open), as the unorm16 q = floor(x*65535 + 0.5)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
+    value = float(value)
+    if math.isnan(value) or value < 0.0 or value > 1.0 or (low_open and value == 0.0):
+        interval = "(0, 1]" if low_open else "[0, 1]"
+        raise ValueError(f"{name} must be in {interval}, got {value}")
+    q = math.floor(value * 65535.0 + 0.5)
+    if low_open and q < 1:
+        raise ValueError(f"{name} = {value} rounds to 0 in unorm16; the smallest is 1/65535")
+    return q
+
+
+def choice(name, value, options):
+    if value not in options:
+        raise ValueError(f"{name} must be one of {sorted(options)}, got {value!r}")
+    return options[value]

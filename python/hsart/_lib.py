@@ -1,0 +1,129 @@
+"""Loading of the hsart shared library and the ctypes declarations of its C API.
+
+This is the only module that touches ctypes' loader. The library is found
+through the environment variable HSART_LIBRARY, else the repository's build/
+folder (build/src/libhsart.so next to python/), else the system loader. At
+load the library's hsart_abi_version() must equal ABI_VERSION, the version of
+include/hsart/version.h this shim was written for.
+"""
+import ctypes
+import ctypes.util
+import os
+import pathlib
+
+ABI_VERSION = 1
+
+_REPO = pathlib.Path(__file__).resolve().parent.parent.parent
+_NAMES = ("libhsart.so", "libhsart.dylib", "hsart.dll")
+
+
+class HsartError(Exception):
+    """A C function returned an error status; .status is the code, .name its C name."""
+
+    def __init__(self, status, name, context=""):
+        self.status = status
+        self.name = name
+        super().__init__(f"{context + ': ' if context else ''}{name} ({status})")
+
+
+class LibraryNotFound(OSError):
+    pass
+
+
+def _candidates():
+    env = os.environ.get("HSART_LIBRARY")
+    if env:
+        yield env
+        return
+    for name in _NAMES:
+        path = _REPO / "build" / "src" / name
+        if path.exists():
+            yield str(path)
+    found = ctypes.util.find_library("hsart")
+    if found:
+        yield found
+
+
+def _load():
+    tried = []
+    for path in _candidates():
+        try:
+            return ctypes.CDLL(path)
+        except OSError as exc:
+            tried.append(f"{path}: {exc}")
+    raise LibraryNotFound(
+        "libhsart not found; set HSART_LIBRARY or build the repository "
+        "(meson setup build && ninja -C build). Tried: " + ("; ".join(tried) or "nothing"))
+
+
+class Image(ctypes.Structure):
+    """hsart_image_t"""
+    _fields_ = [("data", ctypes.c_void_p), ("width", ctypes.c_uint32), ("height", ctypes.c_uint32),
+                ("stride", ctypes.c_size_t), ("format", ctypes.c_int)]
+
+
+class DescribeConfig(ctypes.Structure):
+    """hsart_describe_config_t"""
+    _fields_ = [("hue_bins", ctypes.c_uint32), ("sat_bins", ctypes.c_uint32),
+                ("grid_cols", ctypes.c_uint32), ("grid_rows", ctypes.c_uint32),
+                ("step", ctypes.c_uint32), ("norm", ctypes.c_int), ("use_roi", ctypes.c_bool),
+                ("roi_x", ctypes.c_uint32), ("roi_y", ctypes.c_uint32),
+                ("roi_width", ctypes.c_uint32), ("roi_height", ctypes.c_uint32),
+                ("horizon", ctypes.c_uint32)]
+
+
+_u16p = ctypes.POINTER(ctypes.c_uint16)
+_u32p = ctypes.POINTER(ctypes.c_uint32)
+_c = ctypes
+
+# name: (restype, argtypes) for every exported function the shim uses.
+_SIGNATURES = {
+    "hsart_abi_version": (_c.c_uint32, []),
+    "hsart_version_string": (_c.c_char_p, []),
+    "hsart_status_str": (_c.c_char_p, [_c.c_int]),
+    "hsart_pixel_size": (_c.c_size_t, [_c.c_int]),
+    "hsart_image_validate": (_c.c_int, [_c.POINTER(Image)]),
+    "hsart_hs_bin": (_c.c_uint32, [_c.c_uint8, _c.c_uint8, _c.c_uint8, _c.c_uint32, _c.c_uint32]),
+    "hsart_hs_quantize": (_c.c_int, [_c.POINTER(Image), _c.c_uint32, _c.c_uint32, _u16p, _c.c_size_t]),
+    "hsart_describe_config_default": (DescribeConfig, []),
+    "hsart_describe_length": (_c.c_size_t, [_c.POINTER(DescribeConfig)]),
+    "hsart_describe_scratch_length": (_c.c_size_t, [_c.POINTER(DescribeConfig)]),
+    "hsart_describe_validate": (_c.c_int, [_c.POINTER(Image), _c.POINTER(DescribeConfig)]),
+    "hsart_describe": (_c.c_int, [_c.POINTER(Image), _c.POINTER(DescribeConfig), _u32p, _c.c_size_t,
+                                  _u16p, _c.c_size_t]),
+}
+
+
+def _declare(lib, signatures):
+    for name, (restype, argtypes) in signatures.items():
+        fn = getattr(lib, name)
+        fn.restype = restype
+        fn.argtypes = argtypes
+
+
+lib = _load()
+_declare(lib, _SIGNATURES)
+if lib.hsart_abi_version() != ABI_VERSION:
+    raise ImportError(f"libhsart ABI {lib.hsart_abi_version()} at {lib._name}, "
+                      f"this shim needs ABI {ABI_VERSION}")
+
+
+def declare(signatures):
+    """Declare more functions (used by the modules of later layers)."""
+    _declare(lib, signatures)
+
+
+def status_name(status):
+    return lib.hsart_status_str(status).decode("ascii") or f"status {status}"
+
+
+def check(status, context=""):
+    """Raise HsartError for a negative status; return it otherwise."""
+    if status < 0:
+        raise HsartError(status, status_name(status), context)
+    return status
+
+
+def pointer(array, ctype):
+    """A ctypes pointer to the first element of a numpy array."""
+    return array.ctypes.data_as(ctypes.POINTER(ctype))

@@ -1,0 +1,96 @@
+/*
+ * Private to hsart: the per-pixel HS binning, shared by hs_quantize.c and
+ * hs_describe.c, inlined so that each pixel-format loop is specialised.
+ */
+#ifndef HSART_HS_INTERNAL_H
+#define HSART_HS_INTERNAL_H
+
+#include <stdint.h>
+
+#include "hsart/hs.h"
+
+/* Shifts of the reciprocal table; tools/gen_recip_table.py proves them. */
+#define HSART_RECIP_SAT_SHIFT 20
+#define HSART_RECIP_HUE_SHIFT 27
+
+#ifndef HSART_NO_RECIP_TABLE
+extern const uint32_t hsart_recip_value[256];      /* ceil(2^20 / V), V = 1..255 */
+extern const uint32_t hsart_recip_six_chroma[256]; /* ceil(2^27 / (6 C)), C = 1..255 */
+#endif
+
+/* floor(a / v) for 1 <= v <= 255 and a <= 16 * v. */
+static inline uint32_t hs_div_value(uint32_t a, uint32_t v)
+{
+#ifndef HSART_NO_RECIP_TABLE
+    return (a * hsart_recip_value[v]) >> HSART_RECIP_SAT_SHIFT;
+#else
+    return a / v;
+#endif
+}
+
+/* floor(a / (6 c)) for 1 <= c <= 255 and a <= 32 * (6 c - 1). */
+static inline uint32_t hs_div_six_chroma(uint32_t a, uint32_t c)
+{
+#ifndef HSART_NO_RECIP_TABLE
+    return (a * hsart_recip_six_chroma[c]) >> HSART_RECIP_HUE_SHIFT;
+#else
+    return a / (6u * c);
+#endif
+}
+
+/*
+ * The bin k = h * ns + s of SPEC section 1. Preconditions: r, g, b <= 255,
+ * 1 <= nh <= 32, 1 <= ns <= 16 (then every division above is exact).
+ * Larger counts are clamped to keep table indices and products in range.
+ */
+static inline uint32_t hs_bin(uint32_t r, uint32_t g, uint32_t b, uint32_t nh, uint32_t ns)
+{
+    uint32_t v = r > g ? r : g;
+    uint32_t m = r < g ? r : g;
+    uint32_t c, s, h, num;
+
+    v = v > b ? v : b;
+    m = m < b ? m : b;
+    c = v - m;
+    if (c == 0) {
+        return 0; /* grey or black: h = 0 and s = 0 */
+    }
+    s = hs_div_value(ns * c, v);
+    if (s > ns - 1) {
+        s = ns - 1; /* only when m == 0: floor(NS * C / V) == NS */
+    }
+    if (v == r) {
+        num = g >= b ? g - b : g + 6u * c - b;
+    } else if (v == g) {
+        num = b + 2u * c - r;
+    } else {
+        num = r + 4u * c - g;
+    }
+    /* num < 6C in every branch, so h < nh already: SPEC's min() is a no-op. */
+    h = hs_div_six_chroma(nh * num, c);
+    return h * ns + s;
+}
+
+/* Widen one RGB565 word (little-endian at p) to 8-bit channels. */
+static inline void hs_load_rgb565(const uint8_t *p, uint32_t *r, uint32_t *g, uint32_t *b)
+{
+    uint32_t word = (uint32_t)p[0] | ((uint32_t)p[1] << 8);
+    uint32_t r5 = word >> 11, g6 = (word >> 5) & 0x3Fu, b5 = word & 0x1Fu;
+
+    *r = (r5 << 3) | (r5 >> 2);
+    *g = (g6 << 2) | (g6 >> 4);
+    *b = (b5 << 3) | (b5 >> 2);
+}
+
+/*
+ * Byte offsets of R, G and B inside a pixel of an 8-bit format; the RGB565
+ * entry is unused. Indexed by hsart_pixel_format_t.
+ */
+typedef struct hs_channel_offsets {
+    uint8_t r, g, b, size;
+} hs_channel_offsets_t;
+
+/* Offsets of an 8-bit format; 0 in .size for RGB565 or an unknown format. */
+hs_channel_offsets_t hs_channel_offsets(hsart_pixel_format_t format);
+
+#endif /* HSART_HS_INTERNAL_H */

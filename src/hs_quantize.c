@@ -1,0 +1,52 @@
+/* Per-pixel HS bin maps (SPEC section 1). */
+#include <stdint.h>
+
+#include "hs_internal.h"
+
+uint32_t hsart_hs_bin(uint8_t r, uint8_t g, uint8_t b, uint32_t hue_bins, uint32_t sat_bins)
+{
+    return hs_bin(r, g, b, hue_bins, sat_bins);
+}
+
+hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t hue_bins, uint32_t sat_bins,
+                                 uint16_t *bins, size_t bins_len)
+{
+    hsart_status_t status = hsart_image_validate(image);
+    hs_channel_offsets_t o;
+    uint32_t x, y;
+
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (hue_bins == 0 || hue_bins > HSART_HS_MAX_HUE_BINS) {
+        return HSART_ERR_HUE_BINS;
+    }
+    if (sat_bins == 0 || sat_bins > HSART_HS_MAX_SAT_BINS) {
+        return HSART_ERR_SAT_BINS;
+    }
+    if (bins == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    /* Both sides are <= 65535, so the product fits in size_t (>= 32 bits). */
+    if (bins_len < (size_t)image->width * image->height) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    o = hs_channel_offsets(image->format);
+    for (y = 0; y < image->height; y++) {
+        const uint8_t *row = (const uint8_t *)image->data + (size_t)y * image->stride;
+        uint16_t *out = bins + (size_t)y * image->width;
+        if (image->format == HSART_PIXEL_RGB565) {
+            for (x = 0; x < image->width; x++) {
+                uint32_t r, g, b;
+                hs_load_rgb565(row + 2u * x, &r, &g, &b);
+                out[x] = (uint16_t)hs_bin(r, g, b, hue_bins, sat_bins);
+            }
+        } else {
+            for (x = 0; x < image->width; x++) {
+                const uint8_t *p = row + (size_t)x * o.size;
+                out[x] = (uint16_t)hs_bin(p[o.r], p[o.g], p[o.b], hue_bins, sat_bins);
+            }
+        }
+    }
+    return HSART_OK;
+}

@@ -1,0 +1,23 @@
+# The core: C99, integer only, no allocation. One module per file.
+hsart_sources = files(
+  'status.c',
+  'version.c',
+  'hs_image.c',
+  'hs_recip_table.c',
+  'hs_quantize.c',
+  'hs_describe.c',
+)
+
+# Static library for firmware; shared library (same sources) for the Python shim.
+hsart_static = static_library('hsart', hsart_sources,
+  include_directories : hsart_inc,
+  c_args : hsart_c_args + hsart_option_args,
+  install : true)
+
+if not get_option('python').disabled()
+  hsart_shared = shared_library('hsart', hsart_sources,
+    include_directories : hsart_inc,
+    c_args : hsart_c_args + hsart_option_args,
+    version : meson.project_version(),
+    install : true)
+endif
