@@ -1,1 +1,48 @@
+# One cmocka program per source file, plus an outside client that sees only
+# the public headers. Each program also runs against the variant library
+# built with every compile-time option on (include/hsart/options.h).
+variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE']
+hsart_variant = static_library('hsart_variant', hsart_sources,
+  include_directories : hsart_inc,
+  c_args : hsart_c_args + variant_args)
 
+unit_tests = ['status', 'hs_image', 'hs_quantize', 'hs_describe']
+foreach name : unit_tests
+  foreach variant : [['', hsart_static, []], ['_options', hsart_variant, variant_args]]
+    exe = executable('test_' + name + variant[0], 'test_' + name + '.c',
+      include_directories : hsart_inc,
+      c_args : variant[2],
+      link_with : variant[1],
+      dependencies : cmocka_dep)
+    test(name + variant[0], exe, suite : 'unit', timeout : 300)
+  endforeach
+endforeach
+
+# The outside client is compiled against an install-like include path only.
+outside = executable('test_outside_client', 'test_outside_client.c',
+  include_directories : hsart_inc,
+  link_with : hsart_static)
+test('outside_client', outside, suite : 'client')
+
+# The core must build without any floating-point or vector register
+# (x86-64 -mgeneral-regs-only): a float anywhere is a compile error.
+if host_machine.cpu_family() == 'x86_64' and cc.has_argument('-mgeneral-regs-only')
+  hsart_no_fp = static_library('hsart_general_regs', hsart_sources,
+    include_directories : hsart_inc,
+    c_args : hsart_c_args + ['-mgeneral-regs-only'])
+  outside_no_fp = executable('test_outside_client_general_regs', 'test_outside_client.c',
+    include_directories : hsart_inc,
+    link_with : hsart_no_fp)
+  test('outside_client_general_regs', outside_no_fp, suite : 'client')
+endif
+
+# The reciprocal table in src/ is what the committed generator writes.
+python3 = find_program('python3')
+test('recip_table_current', python3,
+  args : [meson.project_source_root() / 'tools' / 'gen_recip_table.py', '--check'],
+  suite : 'generated')
+
+# The core calls no allocator and includes no stdio.
+test('core_no_malloc', python3,
+  args : [meson.current_source_dir() / 'check_core_sources.py', meson.project_source_root() / 'src'],
+  suite : 'static')

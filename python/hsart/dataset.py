@@ -1,0 +1,152 @@
+"""Datasets in the layout of SPEC section 4: reading frames and ground truth.
+
+    images/        frames in natural file-name order (2 before 10)
+    loops.csv      optional, header query,reference (0-based, query > reference)
+    positions.csv  optional, header frame,x,y (metres) or frame,lat,lon
+    dataset.json   optional: name, source, licence, fps, exclusion_frames, gt_radius_m
+"""
+import csv
+import json
+import math
+import pathlib
+import re
+
+import numpy as np
+
+IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png", ".bmp", ".ppm", ".pgm", ".tif", ".tiff", ".webp"}
+EARTH_RADIUS_M = 6371008.8
+
+
+class DatasetError(ValueError):
+    pass
+
+
+def natural_key(name):
+    """Sort key that orders digit runs by value: frame2 before frame10."""
+    return [(0, int(part), "") if part.isdigit() else (1, 0, part.lower())
+            for part in re.split(r"(\d+)", name) if part]
+
+
+def image_files(root):
+    folder = pathlib.Path(root) / "images"
+    if not folder.is_dir():
+        raise DatasetError(f"{folder} is not a folder: a dataset keeps its frames in images/")
+    files = sorted((p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES),
+                   key=lambda p: natural_key(p.name))
+    if not files:
+        raise DatasetError(f"{folder} holds no image ({', '.join(sorted(IMAGE_SUFFIXES))})")
+    return files
+
+
+def read_meta(root):
+    path = pathlib.Path(root) / "dataset.json"
+    if not path.exists():
+        return {}
+    try:
+        meta = json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise DatasetError(f"{path}: not valid JSON ({exc})") from None
+    if not isinstance(meta, dict):
+        raise DatasetError(f"{path}: must hold a JSON object")
+    return meta
+
+
+def _rows(path, expected):
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = [h.strip() for h in next(reader, [])]
+        if header[:len(expected)] != expected:
+            raise DatasetError(f"{path}: header must be {','.join(expected)}, got {','.join(header)}")
+        for line, row in enumerate(reader, start=2):
+            if not row or not "".join(row).strip():
+                continue
+            if len(row) < len(expected):
+                raise DatasetError(f"{path}:{line}: expected {len(expected)} columns")
+            yield line, row
+
+
+def read_loops(path, frames):
+    """Ground-truth pairs as a boolean matrix gt[query, reference]."""
+    gt = np.zeros((frames, frames), dtype=bool)
+    for line, row in _rows(path, ["query", "reference"]):
+        try:
+            q, r = int(row[0]), int(row[1])
+        except ValueError:
+            raise DatasetError(f"{path}:{line}: frame indices must be integers") from None
+        if not (0 <= r < q < frames):
+            raise DatasetError(f"{path}:{line}: need 0 <= reference < query < {frames}, got {q},{r}")
+        gt[q, r] = True
+    return gt
+
+
+def read_positions(path, frames):
+    """Positions in metres, [frames, 2]; lat/lon are projected equirectangularly."""
+    with open(path, newline="") as f:
+        header = [h.strip() for h in next(csv.reader(f), [])]
+    geographic = header[1:3] == ["lat", "lon"]
+    expected = ["frame", "lat", "lon"] if geographic else ["frame", "x", "y"]
+    pos = np.full((frames, 2), np.nan)
+    for line, row in _rows(path, expected):
+        try:
+            t, a, b = int(row[0]), float(row[1]), float(row[2])
+        except ValueError:
+            raise DatasetError(f"{path}:{line}: frame must be an integer and coordinates numbers") from None
+        if not 0 <= t < frames:
+            raise DatasetError(f"{path}:{line}: frame {t} outside 0..{frames - 1}")
+        pos[t] = (a, b)
+    if np.isnan(pos).any():
+        missing = int(np.isnan(pos[:, 0]).sum())
+        raise DatasetError(f"{path}: {missing} frames have no position")
+    if geographic:
+        lat0 = math.radians(float(np.mean(pos[:, 0])))
+        y = np.radians(pos[:, 0]) * EARTH_RADIUS_M
+        x = np.radians(pos[:, 1]) * EARTH_RADIUS_M * math.cos(lat0)
+        pos = np.stack([x, y], axis=1)
+    return pos
+
+
+def ground_truth_from_positions(pos, exclusion_frames, radius_m):
+    """gt[t, r] iff r < t - exclusion_frames and |pos[t] - pos[r]| <= radius_m (SPEC section 4)."""
+    frames = len(pos)
+    dist = np.linalg.norm(pos[:, None, :] - pos[None, :, :], axis=2)
+    t, r = np.meshgrid(np.arange(frames), np.arange(frames), indexing="ij")
+    return (r < t - exclusion_frames) & (dist <= radius_m)
+
+
+class Dataset:
+    """A dataset folder: frame files, metadata, ground truth and positions (or None)."""
+
+    def __init__(self, root, exclusion_frames=None, gt_radius_m=None):
+        self.root = pathlib.Path(root)
+        if not self.root.is_dir():
+            raise DatasetError(f"dataset folder {self.root} does not exist")
+        self.files = image_files(self.root)
+        self.meta = read_meta(self.root)
+        self.name = str(self.meta.get("name", self.root.name))
+        self.exclusion_frames = int(exclusion_frames if exclusion_frames is not None
+                                    else self.meta.get("exclusion_frames", 0))
+        self.gt_radius_m = float(gt_radius_m if gt_radius_m is not None else self.meta.get("gt_radius_m", 0.0))
+        n = len(self.files)
+        loops = self.root / "loops.csv"
+        positions = self.root / "positions.csv"
+        self.positions = read_positions(positions, n) if positions.exists() else None
+        if loops.exists():
+            self.gt = read_loops(loops, n)
+        elif self.positions is not None:
+            if self.gt_radius_m <= 0:
+                raise DatasetError(f"{self.root}: positions.csv needs gt_radius_m (dataset.json or option)")
+            self.gt = ground_truth_from_positions(self.positions, self.exclusion_frames, self.gt_radius_m)
+        else:
+            raise DatasetError(f"{self.root}: no ground truth (loops.csv or positions.csv)")
+
+    def __len__(self):
+        return len(self.files)
+
+    def frames(self):
+        """Yield RGB uint8 frames in order, read with OpenCV."""
+        import cv2
+        for path in self.files:
+            bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+            if bgr is None:
+                raise DatasetError(f"{path}: OpenCV cannot read this image")
+            yield cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)

@@ -1,0 +1,40 @@
+import os
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+REPO = HERE.parent.parent
+
+
+def datasets_root():
+    env = os.environ.get("HSART_DATASETS")
+    return pathlib.Path(env) if env else REPO.parent / "shared" / "datasets"
+
+
+def dataset_path(name):
+    path = datasets_root() / name
+    if not (path / "images").is_dir():
+        pytest.skip(f"dataset {name} not found at {path} (set HSART_DATASETS)")
+    return path
+
+
+@pytest.fixture(scope="session")
+def rtabmap_frames():
+    """The RGB frames of rtabmap-samples, in order."""
+    cv2 = pytest.importorskip("cv2")
+    path = dataset_path("rtabmap-samples")
+    from hsart.dataset import image_files
+    frames = [cv2.imread(str(f), cv2.IMREAD_COLOR)[:, :, ::-1].copy() for f in image_files(path)]
+    assert frames and all(f is not None for f in frames)
+    return frames
+
+
+@pytest.fixture(scope="session")
+def all_colours():
+    """Every 24-bit colour as three uint8 planes (R, G, B), R slowest."""
+    idx = np.arange(1 << 24, dtype=np.uint32)
+    return ((idx >> 16).astype(np.uint8), ((idx >> 8) & 0xFF).astype(np.uint8), (idx & 0xFF).astype(np.uint8))

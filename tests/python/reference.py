@@ -1,0 +1,90 @@
+"""Independent numpy implementations of SPEC sections 1-3, for the tests.
+
+Written from the SPEC text, in int64, without the C core's tricks (no
+reciprocals, no cached sums), so that agreement means something.
+"""
+import numpy as np
+
+
+def widen_rgb565(words):
+    w = words.astype(np.int64)
+    r5, g6, b5 = w >> 11, (w >> 5) & 0x3F, w & 0x1F
+    return (r5 << 3) | (r5 >> 2), (g6 << 2) | (g6 >> 4), (b5 << 3) | (b5 >> 2)
+
+
+def hs_bins(r, g, b, nh=8, ns=4):
+    r, g, b = (np.asarray(x, dtype=np.int64) for x in (r, g, b))
+    v = np.maximum(np.maximum(r, g), b)
+    m = np.minimum(np.minimum(r, g), b)
+    c = v - m
+    s = np.where(v == 0, 0, np.minimum(ns - 1, (ns * c) // np.maximum(v, 1)))
+    num_r = g - b
+    num_r = np.where(num_r < 0, num_r + 6 * c, num_r)
+    num = np.where(v == r, num_r, np.where(v == g, b - r + 2 * c, r - g + 4 * c))
+    h = np.where(c == 0, 0, np.minimum(nh - 1, (nh * num) // np.maximum(6 * c, 1)))
+    return h * ns + s
+
+
+def on_boundary(r, g, b, nh=8, ns=4):
+    """True where the exact hue or saturation lies on a bin edge."""
+    r, g, b = (np.asarray(x, dtype=np.int64) for x in (r, g, b))
+    v = np.maximum(np.maximum(r, g), b)
+    m = np.minimum(np.minimum(r, g), b)
+    c = v - m
+    num_r = g - b
+    num_r = np.where(num_r < 0, num_r + 6 * c, num_r)
+    num = np.where(v == r, num_r, np.where(v == g, b - r + 2 * c, r - g + 4 * c))
+    sat_edge = (v > 0) & ((ns * c) % np.maximum(v, 1) == 0)
+    hue_edge = (c > 0) & ((nh * num) % np.maximum(6 * c, 1) == 0)
+    return sat_edge | hue_edge
+
+
+def describe(rgb, nh=8, ns=4, grid=(2, 2), roi=None, horizon=None, step=1, norm="sum"):
+    height, width = rgb.shape[:2]
+    if roi is None:
+        roi = (0, 0, width, height // 2 if horizon is None else horizon)
+    x0, y0, w, h = roi
+    gx, gy = grid
+    k = hs_bins(rgb[..., 0], rgb[..., 1], rgb[..., 2], nh, ns)
+    out = []
+    for j in range(gy):
+        for i in range(gx):
+            cols = [x for x in range(x0 + i * w // gx, x0 + (i + 1) * w // gx) if (x - x0) % step == 0]
+            rows = [y for y in range(y0 + j * h // gy, y0 + (j + 1) * h // gy) if (y - y0) % step == 0]
+            counts = np.bincount(k[np.ix_(rows, cols)].ravel(), minlength=nh * ns).astype(np.int64)
+            n = counts.sum() if norm == "sum" else counts.max()
+            out.append((counts * 65535 + n // 2) // n)
+    return np.concatenate(out).astype(np.uint16)
+
+
+class FuzzyArt:
+    """SPEC section 3 in plain integers (one cell at a time, Python ints)."""
+
+    def __init__(self, dim, capacity, rho_q, alpha_q, beta_q):
+        self.dim, self.capacity = dim, capacity
+        self.rho_q, self.alpha_q, self.beta_q = rho_q, alpha_q, beta_q
+        self.weights = np.zeros((0, 2 * dim), dtype=np.int64)
+
+    def present(self, a, learn=True):
+        a = np.asarray(a, dtype=np.int64)
+        inp = np.concatenate([a, 65535 - a])
+        norm_i = self.dim * 65535
+        best, best_s, best_w = -1, 0, 0
+        for j, w in enumerate(self.weights):
+            s = int(np.minimum(inp, w).sum())
+            wj = int(w.sum())
+            if s * 65535 < self.rho_q * norm_i:
+                continue
+            if best < 0 or s * (self.alpha_q + best_w) > best_s * (self.alpha_q + wj):
+                best, best_s, best_w = j, s, wj
+        if best >= 0:
+            if learn:
+                w = self.weights[best]
+                self.weights[best] = (self.beta_q * np.minimum(inp, w) + (65535 - self.beta_q) * w + 32767) // 65535
+            return best, False, best_s
+        if not learn:
+            return -1, False, 0
+        if len(self.weights) >= self.capacity:
+            return None  # memory full
+        self.weights = np.vstack([self.weights, inp[None, :]])
+        return len(self.weights) - 1, True, norm_i

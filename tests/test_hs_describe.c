@@ -1,0 +1,168 @@
+/* hs_describe.c: geometry, normalization and every bad configuration. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "hsart/hs.h"
+
+enum { W = 8, H = 8 };
+static uint8_t pixels[H][W][3];
+static const hsart_image_t image = {pixels, W, H, W * 3, HSART_PIXEL_RGB888};
+
+/* Top-left quadrant red, top-right green, bottom half blue; (1,1) grey. */
+static int setup(void **state)
+{
+    int x, y;
+    (void)state;
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            uint8_t *p = pixels[y][x];
+            p[0] = p[1] = p[2] = 0;
+            if (y >= H / 2) {
+                p[2] = 255;
+            } else if (x < W / 2) {
+                p[0] = 255;
+            } else {
+                p[1] = 255;
+            }
+        }
+    }
+    memset(pixels[1][1], 90, 3);
+    return 0;
+}
+
+static void default_config_histograms(void **state)
+{
+    hsart_describe_config_t cfg = hsart_describe_config_default();
+    uint32_t scratch[32];
+    uint16_t out[128];
+    (void)state;
+    assert_int_equal(hsart_describe_length(&cfg), 128);
+    assert_int_equal(hsart_describe_scratch_length(&cfg), 32);
+    assert_int_equal(hsart_describe(&image, &cfg, scratch, 32, out, 128), HSART_OK);
+    /* Default ROI is rows 0..3; patches are 4 x 2 pixels. Patch 0 (top-left, rows 0-1): 7 red + 1 grey. */
+    assert_int_equal(out[0 * 32 + 3], (7 * 65535 + 4) / 8); /* red: h 0, s 3 */
+    assert_int_equal(out[0 * 32 + 0], (1 * 65535 + 4) / 8); /* grey: bin 0 */
+    assert_int_equal(out[1 * 32 + 2 * 4 + 3], 65535);     /* patch 1: all green */
+    assert_int_equal(out[2 * 32 + 3], 65535);             /* patch 2 (rows 2-3, left): red */
+    assert_int_equal(out[3 * 32 + 2 * 4 + 3], 65535);
+}
+
+static void max_norm_and_step(void **state)
+{
+    hsart_describe_config_t cfg = hsart_describe_config_default();
+    uint32_t scratch[32];
+    uint16_t out[32];
+    (void)state;
+    cfg.grid_cols = 1;
+    cfg.grid_rows = 1;
+    cfg.use_roi = true;
+    cfg.roi_x = 1, cfg.roi_y = 1, cfg.roi_width = 7, cfg.roi_height = 7;
+    cfg.step = 2;
+    /* Counted pixels: x, y in {1, 3, 5, 7}: 16 pixels; grey (1,1); red (3,1),(1,3),(3,3): 3;
+       green (5,1),(7,1),(5,3),(7,3): 4; blue rows 5 and 7: 8. */
+    assert_int_equal(hsart_describe(&image, &cfg, scratch, 32, out, 32), HSART_OK);
+    assert_int_equal(out[0], (65535 + 8) / 16);
+    assert_int_equal(out[3], (3 * 65535 + 8) / 16);
+    assert_int_equal(out[11], (4 * 65535 + 8) / 16);
+    assert_int_equal(out[23], (8 * 65535 + 8) / 16);
+    cfg.norm = HSART_NORM_MAX;
+    assert_int_equal(hsart_describe(&image, &cfg, scratch, 32, out, 32), HSART_OK);
+    assert_int_equal(out[23], 65535);
+    assert_int_equal(out[11], (4 * 65535 + 4) / 8);
+    assert_int_equal(out[3], (3 * 65535 + 4) / 8);
+    assert_int_equal(out[0], (65535 + 4) / 8);
+}
+
+static void horizon(void **state)
+{
+    hsart_describe_config_t cfg = hsart_describe_config_default();
+    uint32_t scratch[32];
+    uint16_t out[128];
+    (void)state;
+    cfg.horizon = 8; /* whole image: bottom patches are blue */
+    assert_int_equal(hsart_describe(&image, &cfg, scratch, 32, out, 128), HSART_OK);
+    assert_int_equal(out[2 * 32 + 5 * 4 + 3], 65535);
+}
+
+static hsart_status_t status_of(const hsart_describe_config_t *cfg)
+{
+    uint32_t scratch[HSART_HS_MAX_BINS];
+    static uint16_t out[HSART_DESCRIBE_LENGTH(HSART_HS_MAX_GRID, HSART_HS_MAX_GRID, 32, 16)];
+    hsart_status_t validated = hsart_describe_validate(&image, cfg);
+    hsart_status_t described = hsart_describe(&image, cfg, scratch, HSART_HS_MAX_BINS, out, sizeof out / 2);
+    assert_int_equal(validated, described);
+    return described;
+}
+
+static void bad_configurations(void **state)
+{
+    const hsart_describe_config_t good = hsart_describe_config_default();
+    hsart_describe_config_t c;
+    (void)state;
+#define WITH(change) (c = good, change, status_of(&c))
+    assert_int_equal(WITH((void)0), HSART_OK);
+    assert_int_equal(WITH(c.hue_bins = 0), HSART_ERR_HUE_BINS);
+    assert_int_equal(WITH(c.hue_bins = 33), HSART_ERR_HUE_BINS);
+    assert_int_equal(WITH(c.sat_bins = 0), HSART_ERR_SAT_BINS);
+    assert_int_equal(WITH(c.sat_bins = 17), HSART_ERR_SAT_BINS);
+    assert_int_equal(WITH(c.grid_cols = 0), HSART_ERR_GRID);
+    assert_int_equal(WITH(c.grid_rows = 17), HSART_ERR_GRID);
+    assert_int_equal(WITH(c.step = 0), HSART_ERR_STEP);
+    assert_int_equal(WITH(c.norm = (hsart_norm_t)2), HSART_ERR_NORM);
+    assert_int_equal(WITH(c.horizon = 0), HSART_ERR_HORIZON);
+    assert_int_equal(WITH(c.horizon = 9), HSART_ERR_HORIZON);
+    assert_int_equal(WITH((c.use_roi = true, c.roi_width = 0, c.roi_height = 2)), HSART_ERR_ROI);
+    assert_int_equal(WITH((c.use_roi = true, c.roi_width = 9, c.roi_height = 2)), HSART_ERR_ROI);
+    assert_int_equal(WITH((c.use_roi = true, c.roi_x = 8, c.roi_width = 1, c.roi_height = 1)), HSART_ERR_ROI);
+    assert_int_equal(WITH((c.use_roi = true, c.roi_x = 4, c.roi_width = 5, c.roi_height = 1)), HSART_ERR_ROI);
+    assert_int_equal(WITH((c.use_roi = true, c.roi_y = UINT32_MAX, c.roi_width = 1, c.roi_height = 2)),
+                     HSART_ERR_ROI);
+    /* 5 columns over the 8-pixel width: cells 1 or 2 wide, some hold no multiple of step 3. */
+    assert_int_equal(WITH((c.grid_cols = 5, c.step = 3)), HSART_ERR_EMPTY_PATCH);
+    assert_int_equal(WITH(c.grid_cols = 9), HSART_ERR_EMPTY_PATCH); /* a 0-pixel column */
+    assert_int_equal(WITH(c.grid_rows = 5), HSART_ERR_EMPTY_PATCH); /* 5 rows over 4 ROI rows */
+    assert_int_equal(WITH(c.step = 5), HSART_ERR_EMPTY_PATCH);
+    assert_int_equal(WITH(c.step = UINT32_MAX), HSART_ERR_EMPTY_PATCH);
+    assert_int_equal(WITH((c.grid_cols = 8, c.grid_rows = 4)), HSART_OK); /* one pixel per patch */
+#undef WITH
+}
+
+static void bad_buffers(void **state)
+{
+    hsart_describe_config_t cfg = hsart_describe_config_default();
+    hsart_image_t img = image;
+    uint32_t scratch[32];
+    uint16_t out[128];
+    (void)state;
+    memset(out, 0xAB, sizeof out);
+    assert_int_equal(hsart_describe(NULL, &cfg, scratch, 32, out, 128), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_describe(&image, NULL, scratch, 32, out, 128), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_describe(&image, &cfg, NULL, 32, out, 128), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_describe(&image, &cfg, scratch, 32, NULL, 128), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_describe(&image, &cfg, scratch, 31, out, 128), HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_describe(&image, &cfg, scratch, 32, out, 127), HSART_ERR_BUFFER_TOO_SMALL);
+    img.stride = W * 3 - 1;
+    assert_int_equal(hsart_describe(&img, &cfg, scratch, 32, out, 128), HSART_ERR_STRIDE);
+    assert_int_equal(out[0], 0xABAB); /* nothing written */
+    cfg.hue_bins = 0;
+    assert_int_equal(hsart_describe_length(&cfg), 0);
+    assert_int_equal(hsart_describe_scratch_length(&cfg), 0);
+    assert_int_equal(hsart_describe_length(NULL), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(default_config_histograms, setup),
+        cmocka_unit_test_setup(max_norm_and_step, setup),
+        cmocka_unit_test_setup(horizon, setup),
+        cmocka_unit_test_setup(bad_configurations, setup),
+        cmocka_unit_test_setup(bad_buffers, setup),
+    };
+    return cmocka_run_group_tests_name("hs_describe", tests, NULL, NULL);
+}

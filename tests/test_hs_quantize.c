@@ -1,0 +1,112 @@
+/* hs_quantize.c and the binning in hs_internal.h. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "hsart/hs.h"
+#include "ref_hs.h"
+
+/* All 2^24 colours, for every bin-count pair that stresses the limits. */
+static void every_colour_matches_division(void **state)
+{
+    static const uint32_t pairs[][2] = {{8, 4}, {32, 16}, {1, 1}, {7, 3}, {32, 1}, {1, 16}, {12, 5}};
+    size_t p;
+    (void)state;
+    for (p = 0; p < sizeof pairs / sizeof pairs[0]; p++) {
+        uint32_t nh = pairs[p][0], ns = pairs[p][1], rgb;
+        for (rgb = 0; rgb < (1u << 24); rgb++) {
+            int r = (int)(rgb >> 16), g = (int)((rgb >> 8) & 0xFF), b = (int)(rgb & 0xFF);
+            uint32_t got = hsart_hs_bin((uint8_t)r, (uint8_t)g, (uint8_t)b, nh, ns);
+            if (got != ref_hs_bin(r, g, b, (int)nh, (int)ns)) {
+                fail_msg("colour %06x with %u x %u bins: %u, expected %u", (unsigned)rgb, (unsigned)nh,
+                         (unsigned)ns, (unsigned)got, (unsigned)ref_hs_bin(r, g, b, (int)nh, (int)ns));
+            }
+        }
+    }
+}
+
+static void known_colours(void **state)
+{
+    (void)state;
+    assert_int_equal(hsart_hs_bin(0, 0, 0, 8, 4), 0);         /* black */
+    assert_int_equal(hsart_hs_bin(200, 200, 200, 8, 4), 0);   /* grey */
+    assert_int_equal(hsart_hs_bin(255, 0, 0, 8, 4), 0 * 4 + 3); /* red: h 0, s 3 (clamped from 4) */
+    assert_int_equal(hsart_hs_bin(0, 255, 0, 8, 4), 2 * 4 + 3); /* green: 120 deg -> floor(8/3) = 2 */
+    assert_int_equal(hsart_hs_bin(0, 0, 255, 8, 4), 5 * 4 + 3); /* blue: 240 deg -> floor(16/3) = 5 */
+    assert_int_equal(hsart_hs_bin(255, 0, 1, 8, 4), 7 * 4 + 3); /* just below 360 deg */
+    assert_int_equal(hsart_hs_bin(100, 75, 75, 8, 4), 0 * 4 + 1); /* s = floor(4 * 25 / 100) = 1 exactly */
+}
+
+/* One image of every format holding the same colours gives the same map. */
+static void formats_agree(void **state)
+{
+    enum { W = 5, H = 3 };
+    uint8_t rgb[H][W][3], bgr[H][W * 3 + 7], rgba[H][W][4], bgra[H][W][4], rgb565[H][W * 2];
+    uint16_t expected[W * H], got[W * H];
+    int x, y;
+    (void)state;
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            /* Colours exactly representable in RGB565 (widening is the identity on them). */
+            uint32_t r5 = (uint32_t)(x * 7 + y * 3) & 31u, g6 = (uint32_t)(x * 13 + y * 29) & 63u,
+                     b5 = (uint32_t)(x * 5 + y * 17) & 31u;
+            uint8_t r = (uint8_t)((r5 << 3) | (r5 >> 2)), g = (uint8_t)((g6 << 2) | (g6 >> 4)),
+                    b = (uint8_t)((b5 << 3) | (b5 >> 2));
+            uint16_t word = (uint16_t)((r5 << 11) | (g6 << 5) | b5);
+            rgb[y][x][0] = r, rgb[y][x][1] = g, rgb[y][x][2] = b;
+            bgr[y][3 * x] = b, bgr[y][3 * x + 1] = g, bgr[y][3 * x + 2] = r;
+            rgba[y][x][0] = r, rgba[y][x][1] = g, rgba[y][x][2] = b, rgba[y][x][3] = 0xEE;
+            bgra[y][x][0] = b, bgra[y][x][1] = g, bgra[y][x][2] = r, bgra[y][x][3] = 0x11;
+            rgb565[y][2 * x] = (uint8_t)(word & 0xFF), rgb565[y][2 * x + 1] = (uint8_t)(word >> 8);
+            expected[y * W + x] = (uint16_t)ref_hs_bin(r, g, b, 8, 4);
+        }
+    }
+    {
+        const hsart_image_t images[] = {
+            {rgb, W, H, sizeof rgb[0], HSART_PIXEL_RGB888},
+            {bgr, W, H, sizeof bgr[0], HSART_PIXEL_BGR888},
+            {rgba, W, H, sizeof rgba[0], HSART_PIXEL_RGBA8888},
+            {bgra, W, H, sizeof bgra[0], HSART_PIXEL_BGRA8888},
+            {rgb565, W, H, sizeof rgb565[0], HSART_PIXEL_RGB565},
+        };
+        size_t i;
+        for (i = 0; i < sizeof images / sizeof images[0]; i++) {
+            memset(got, 0xFF, sizeof got);
+            assert_int_equal(hsart_hs_quantize(&images[i], 8, 4, got, W * H), HSART_OK);
+            assert_memory_equal(got, expected, sizeof got);
+        }
+    }
+}
+
+static void bad_arguments(void **state)
+{
+    uint8_t px[2][6] = {{0}};
+    uint16_t out[4] = {7, 7, 7, 7};
+    hsart_image_t img = {px, 2, 2, 6, HSART_PIXEL_RGB888};
+    (void)state;
+    assert_int_equal(hsart_hs_quantize(NULL, 8, 4, out, 4), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_hs_quantize(&img, 8, 4, NULL, 4), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_hs_quantize(&img, 0, 4, out, 4), HSART_ERR_HUE_BINS);
+    assert_int_equal(hsart_hs_quantize(&img, 33, 4, out, 4), HSART_ERR_HUE_BINS);
+    assert_int_equal(hsart_hs_quantize(&img, 8, 0, out, 4), HSART_ERR_SAT_BINS);
+    assert_int_equal(hsart_hs_quantize(&img, 8, 17, out, 4), HSART_ERR_SAT_BINS);
+    assert_int_equal(hsart_hs_quantize(&img, 8, 4, out, 3), HSART_ERR_BUFFER_TOO_SMALL);
+    img.stride = 5;
+    assert_int_equal(hsart_hs_quantize(&img, 8, 4, out, 4), HSART_ERR_STRIDE);
+    assert_int_equal(out[0], 7); /* nothing written on error */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(known_colours),
+        cmocka_unit_test(formats_agree),
+        cmocka_unit_test(bad_arguments),
+        cmocka_unit_test(every_colour_matches_division),
+    };
+    return cmocka_run_group_tests_name("hs_quantize", tests, NULL, NULL);
+}

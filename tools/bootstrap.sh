@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Install what hsart needs on a Debian machine, then configure and build.
+# Safe to run again: each step is skipped when already done.
+#   tools/bootstrap.sh            # system packages, .venv, build/
+#   HSART_WITH_ARTLIB=1 tools/bootstrap.sh   # also the artlib reference (about 800 MB)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+DEB_PACKAGES=(meson ninja-build pkg-config gcc g++ libcmocka-dev libopencv-dev
+              python3 python3-venv python3-pip python3-numpy python3-opencv python3-matplotlib)
+missing=()
+for p in "${DEB_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "bootstrap: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"
+fi
+
+# Debian's python3 with its numpy and OpenCV 4.6 (PyPI's wheels are OpenCV 5).
+if [ ! -x .venv/bin/python ]; then
+  /usr/bin/python3 -m venv --system-site-packages .venv
+fi
+if ! .venv/bin/python -c "import pytest, hsart" 2>/dev/null; then
+  .venv/bin/pip install -q --disable-pip-version-check "pytest>=7" -e python
+fi
+if [ "${HSART_WITH_ARTLIB:-0}" = 1 ] && ! .venv/bin/python -c "import artlib" 2>/dev/null; then
+  .venv/bin/pip install -q --disable-pip-version-check "artlib==0.1.12"
+fi
+
+if [ ! -f build/build.ninja ]; then
+  meson setup build
+fi
+ninja -C build
