@@ -52,20 +52,19 @@ static inline uint32_t hs_bin(uint32_t r, uint32_t g, uint32_t b, uint32_t nh, u
     v = v > b ? v : b;
     m = m < b ? m : b;
     c = v - m;
+#ifdef HSART_NO_RECIP_TABLE
     if (c == 0) {
         return 0; /* grey or black: h = 0 and s = 0 */
     }
+#endif
+    /* With the table no branch is needed for grey: entry 0 is 0, so c == 0
+       (or v == 0) gives s = 0 and h = 0. */
     s = hs_div_value(ns * c, v);
     if (s > ns - 1) {
         s = ns - 1; /* only when m == 0: floor(NS * C / V) == NS */
     }
-    if (v == r) {
-        num = g >= b ? g - b : g + 6u * c - b;
-    } else if (v == g) {
-        num = b + 2u * c - r;
-    } else {
-        num = r + 4u * c - g;
-    }
+    /* The three hue sectors, selected without branches (they are unpredictable). */
+    num = v == r ? g + (g < b ? 6u * c : 0u) - b : v == g ? b + 2u * c - r : r + 4u * c - g;
     /* num < 6C in every branch, so h < nh already: SPEC's min() is a no-op. */
     h = hs_div_six_chroma(nh * num, c);
     return h * ns + s;
