@@ -6,6 +6,7 @@ hsart_sources = files(
   'hs_recip_table.c',
   'hs_quantize.c',
   'hs_describe.c',
+  'art.c',
 )
 
 # Static library for firmware; shared library (same sources) for the Python shim.

@@ -17,5 +17,6 @@
 #include "hsart/status.h"
 #include "hsart/version.h"
 #include "hsart/hs.h"
+#include "hsart/art.h"
 
 #endif /* HSART_HSART_H */

@@ -4,7 +4,9 @@
     d = hsart.describe(rgb_image)              # uint16 [128]
 """
 from ._lib import ABI_VERSION, HsartError, LibraryNotFound
+from .memory import Result, VisualMemory
 from .vision import Describer, describe, hs_quantize
 
-__all__ = ["ABI_VERSION", "HsartError", "LibraryNotFound", "Describer", "describe", "hs_quantize"]
+__all__ = ["ABI_VERSION", "HsartError", "LibraryNotFound", "Describer", "describe", "hs_quantize", "Result",
+           "VisualMemory"]
 __version__ = "0.1.0"

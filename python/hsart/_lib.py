@@ -72,6 +72,32 @@ class DescribeConfig(ctypes.Structure):
                 ("horizon", ctypes.c_uint32)]
 
 
+class ArtConfig(ctypes.Structure):
+    """hsart_art_config_t"""
+    _fields_ = [("dim", ctypes.c_uint32), ("capacity", ctypes.c_uint32), ("vigilance", ctypes.c_uint16),
+                ("choice", ctypes.c_uint16), ("learning_rate", ctypes.c_uint16)]
+
+
+class Cell(ctypes.Structure):
+    """hsart_cell_t"""
+    _fields_ = [("weight_sum", ctypes.c_uint32), ("activations", ctypes.c_uint32),
+                ("first_frame", ctypes.c_uint32), ("last_frame", ctypes.c_uint32)]
+
+
+class Art(ctypes.Structure):
+    """hsart_art_t"""
+    _fields_ = [("config", ArtConfig), ("weights", ctypes.POINTER(ctypes.c_uint16)),
+                ("cells", ctypes.POINTER(Cell)), ("count", ctypes.c_uint32), ("frames", ctypes.c_uint32),
+                ("initialized", ctypes.c_uint32)]
+
+
+class ArtResult(ctypes.Structure):
+    """hsart_art_result_t"""
+    _fields_ = [("cell", ctypes.c_int32), ("is_new", ctypes.c_bool), ("match", ctypes.c_uint32),
+                ("input_norm", ctypes.c_uint32), ("match_q", ctypes.c_uint16), ("frame", ctypes.c_uint32),
+                ("previous_frame", ctypes.c_uint32), ("first_frame", ctypes.c_uint32)]
+
+
 _u16p = ctypes.POINTER(ctypes.c_uint16)
 _u32p = ctypes.POINTER(ctypes.c_uint32)
 _c = ctypes
@@ -91,6 +117,14 @@ _SIGNATURES = {
     "hsart_describe_validate": (_c.c_int, [_c.POINTER(Image), _c.POINTER(DescribeConfig)]),
     "hsart_describe": (_c.c_int, [_c.POINTER(Image), _c.POINTER(DescribeConfig), _u32p, _c.c_size_t,
                                   _u16p, _c.c_size_t]),
+    "hsart_art_config_default": (ArtConfig, []),
+    "hsart_art_buffer_lengths": (_c.c_int, [_c.POINTER(ArtConfig), _c.POINTER(_c.c_size_t),
+                                            _c.POINTER(_c.c_size_t)]),
+    "hsart_art_init": (_c.c_int, [_c.POINTER(Art), _c.POINTER(ArtConfig), _u16p, _c.c_size_t,
+                                  _c.POINTER(Cell), _c.c_size_t]),
+    "hsart_art_reset": (_c.c_int, [_c.POINTER(Art)]),
+    "hsart_art_present": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult)]),
+    "hsart_art_cell_weights": (_u16p, [_c.POINTER(Art), _c.c_uint32]),
 }
 
 

@@ -1,0 +1,169 @@
+/**
+ * @file art.h
+ * @brief The visual memory: a Fuzzy ART network whose committed output
+ *        neurons are view cells (SPEC section 3).
+ *
+ * Incremental, unsupervised and online: a descriptor that resonates with no
+ * cell commits a new one; a cell that resonates again is a revisited place.
+ * Integer only, no allocation, no global state: the caller owns the instance
+ * and its two buffers, so two memories can run in two threads.
+ *
+ * Formats
+ * - Descriptor elements a_i and weights are unorm16 (v stands for v / 65535).
+ * - The input is complement coded, I = (a, 65535 - a), never stored:
+ *   |I| = dim * 65535 for every input.
+ * - Cell j's weights w_j are 2 * dim elements at weights + j * 2 * dim: the
+ *   first dim pair with a, the next dim with 65535 - a.
+ */
+#ifndef HSART_ART_H
+#define HSART_ART_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hsart/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * Largest descriptor length. A match S_j and a weight sum |w_j| are sums of
+ * 2 * dim unorm16 values, below 2 * 32768 * 65535 < 2^32: they fit uint32_t,
+ * and the choice comparison S_a * (alpha + |w_b|) fits uint64_t.
+ */
+#define HSART_ART_MAX_DIM 32768u
+/** Largest capacity, so that a cell index fits int32_t. */
+#define HSART_ART_MAX_CAPACITY 0x7FFFFFFFu
+/** hsart_art_result_t.cell when no cell resonated. */
+#define HSART_ART_NO_CELL (-1)
+
+/**
+ * Elements (uint16_t) of the weight buffer for static arrays; 0 when dim or
+ * capacity is out of range or the length overflows size_t (a zero-length
+ * array is not valid ISO C). Evaluates its arguments more than once.
+ */
+#define HSART_ART_WEIGHTS_LENGTH(dim, capacity)                                              \
+    (((dim) >= 1u && (dim) <= HSART_ART_MAX_DIM && (capacity) <= HSART_ART_MAX_CAPACITY && \
+      (size_t)(capacity) <= SIZE_MAX / 2u / sizeof(uint16_t) / (size_t)(dim))               \
+         ? 2u * (size_t)(dim) * (size_t)(capacity)                                           \
+         : (size_t)0)
+/** Elements (hsart_cell_t) of the cell buffer: capacity. */
+#define HSART_ART_CELLS_LENGTH(capacity) ((size_t)(capacity))
+
+/** Memory configuration; start from hsart_art_config_default(). */
+typedef struct hsart_art_config {
+    uint32_t dim;           /**< descriptor length M, 1..HSART_ART_MAX_DIM; default 128 */
+    uint32_t capacity;      /**< most cells, 0..HSART_ART_MAX_CAPACITY; default 1024 */
+    uint16_t vigilance;     /**< rho_q, unorm16, any value; default 64224 (0.98) */
+    uint16_t choice;        /**< alpha_q, unorm16, >= 1; default 66 (0.001) */
+    uint16_t learning_rate; /**< beta_q, unorm16, >= 1; default 65535 (1.0, fast learning) */
+} hsart_art_config_t;
+
+/** Per-cell metadata, kept beside the weights. 16 bytes. */
+typedef struct hsart_cell {
+    uint32_t weight_sum;  /**< |w_j|, kept current by learning (saves a sum per cell and frame) */
+    uint32_t activations; /**< presentations the cell won with learning, its commit included */
+    uint32_t first_frame; /**< frame index of its commit */
+    uint32_t last_frame;  /**< frame index of its latest win with learning */
+} hsart_cell_t;
+
+/**
+ * A memory instance. Fields are public for reading (diagnostics, the
+ * Python shim); change them only through the functions below.
+ */
+typedef struct hsart_art {
+    hsart_art_config_t config; /**< as validated by hsart_art_init */
+    uint16_t *weights;         /**< caller buffer, HSART_ART_WEIGHTS_LENGTH(dim, capacity) elements */
+    hsart_cell_t *cells;       /**< caller buffer, capacity elements */
+    uint32_t count;            /**< committed cells, 0..capacity */
+    uint32_t frames;           /**< presentations with learning so far: the next frame's index */
+    uint32_t initialized;      /**< HSART_ART_INITIALIZED once hsart_art_init succeeded */
+} hsart_art_t;
+
+/** hsart_art_t.initialized after a successful init. */
+#define HSART_ART_INITIALIZED 0x48534152u /* "HSAR" */
+
+/** The result of one presentation. */
+typedef struct hsart_art_result {
+    int32_t cell;            /**< winning (or new) cell, or HSART_ART_NO_CELL */
+    bool is_new;             /**< the cell was committed by this presentation */
+    uint32_t match;          /**< S_J = |min(I, w_J)| before learning; |I| for a new cell, 0 for none */
+    uint32_t input_norm;     /**< |I| = dim * 65535, so match / input_norm is in [0, 1] */
+    uint16_t match_q;        /**< floor(match * 65535 / input_norm), unorm16, for ranking */
+    uint32_t frame;          /**< this presentation's frame index */
+    uint32_t previous_frame; /**< the cell's last_frame before this presentation (= frame when new) */
+    uint32_t first_frame;    /**< the cell's first_frame (= frame when new) */
+} hsart_art_result_t;
+
+/** @brief dim 128, capacity 1024, vigilance 0.98, choice 0.001, learning rate 1. */
+hsart_art_config_t hsart_art_config_default(void);
+
+/**
+ * @brief Buffer lengths for a configuration, checked for overflow.
+ * @param weights_len out: uint16_t elements, 2 * dim * capacity
+ * @param cells_len   out: hsart_cell_t elements, capacity
+ * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_DIMENSION,
+ *         HSART_ERR_CAPACITY, or HSART_ERR_SIZE_OVERFLOW when the weights'
+ *         byte count does not fit in size_t.
+ */
+hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t *weights_len,
+                                        size_t *cells_len);
+
+/**
+ * @brief Bind caller buffers and validate the configuration once.
+ *
+ * The memory starts empty. Buffers need the natural alignment of their
+ * element types; they may be NULL only when capacity is 0.
+ *
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_DIMENSION;
+ *         HSART_ERR_CAPACITY; HSART_ERR_CHOICE (alpha_q == 0);
+ *         HSART_ERR_LEARNING_RATE (beta_q == 0); HSART_ERR_SIZE_OVERFLOW;
+ *         HSART_ERR_BUFFER_TOO_SMALL. On error *art is marked uninitialized.
+ */
+hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
+                              size_t weights_len, hsart_cell_t *cells, size_t cells_len);
+
+/** @brief Forget every cell and the frame count; the buffers stay bound. */
+hsart_status_t hsart_art_reset(hsart_art_t *art);
+
+/**
+ * @brief Present one descriptor (SPEC section 3).
+ *
+ * One pass over the committed cells, in index order, no sorting:
+ * S_j = |min(I, w_j)|; j passes vigilance iff S_j * 65535 >= rho_q * |I|
+ * (computed as S_j >= rho_q * dim, the same test); the winner J is the
+ * passing cell with the largest T_j = S_j / (alpha_q + |w_j|), compared
+ * exactly as S_a * (alpha_q + |w_b|) > S_b * (alpha_q + |w_a|) in 64 bits,
+ * ties to the lowest index.
+ *
+ * With learn: the winner learns,
+ * w_J <- floor((beta_q * min(I, w_J) + (65535 - beta_q) * w_J + 32767) / 65535)
+ * (32-bit: at most 65535^2 + 32767 < 2^32), and its metadata and the frame
+ * count advance; with no winner a new cell w = I is committed at index
+ * count. Without learn nothing at all changes (recognise-only).
+ *
+ * Scaling and overflow: S_j and |w_j| are uint32 sums (see
+ * HSART_ART_MAX_DIM); the choice products are uint64.
+ *
+ * @param descriptor length elements, unorm16
+ * @param length     must equal config.dim
+ * @param learn      true to learn (and count the frame), false to recognise only
+ * @param result     out, always written when the status is HSART_OK
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
+ *         HSART_ERR_DESCRIPTOR_LENGTH; HSART_ERR_MEMORY_FULL when a new cell
+ *         is needed and count == capacity (nothing changes);
+ *         HSART_ERR_SIZE_OVERFLOW when the frame count would pass 2^32 - 1.
+ */
+hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn,
+                                 hsart_art_result_t *result);
+
+/** @brief Weights of cell j (2 * dim elements), or NULL when j >= count. */
+const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HSART_ART_H */

@@ -1,0 +1,123 @@
+"""The visual memory: Fuzzy ART view cells (SPEC sections 3 and 6).
+
+The arrays live in numpy (owned here), the arithmetic in the C core.
+"""
+import ctypes
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _args
+from ._lib import Art, ArtResult, Cell, check, lib, pointer
+
+MAX_DIM = 32768
+MAX_CAPACITY = 2**31 - 1
+CELL_DTYPE = np.dtype([("weight_sum", "<u4"), ("activations", "<u4"), ("first_frame", "<u4"),
+                       ("last_frame", "<u4")])
+assert CELL_DTYPE.itemsize == ctypes.sizeof(Cell)
+
+
+@dataclass(frozen=True)
+class Result:
+    """One presentation: cell (-1 for none), is_new, match = S_J / |I| in [0, 1],
+    match_q (its unorm16), frame index, the cell's previous_frame and first_frame."""
+    cell: int
+    is_new: bool
+    match: float
+    match_q: int
+    frame: int
+    previous_frame: int
+    first_frame: int
+
+
+def _readonly(array):
+    view = array.view()
+    view.flags.writeable = False
+    return view
+
+
+class VisualMemory:
+    """A Fuzzy ART memory of at most `capacity` view cells over descriptors of length `dim`.
+
+    vigilance in [0, 1], choice and learning_rate in (0, 1]; each becomes the
+    unorm16 floor(x * 65535 + 0.5) of SPEC section 3.
+    """
+
+    def __init__(self, dim, capacity, vigilance, choice=0.001, learning_rate=1.0):
+        self.dim = _args.integer("dim", dim, 1, MAX_DIM)
+        self.capacity = _args.integer("capacity", capacity, 0, MAX_CAPACITY)
+        self._config = lib.hsart_art_config_default()
+        self._config.dim = self.dim
+        self._config.capacity = self.capacity
+        self._config.vigilance = _args.fraction("vigilance", vigilance)
+        self._config.choice = _args.fraction("choice", choice, low_open=True)
+        self._config.learning_rate = _args.fraction("learning_rate", learning_rate, low_open=True)
+        weights_len, cells_len = ctypes.c_size_t(), ctypes.c_size_t()
+        check(lib.hsart_art_buffer_lengths(ctypes.byref(self._config), ctypes.byref(weights_len),
+                                           ctypes.byref(cells_len)), "VisualMemory")
+        self._weights = np.zeros((self.capacity, 2 * self.dim), dtype=np.uint16)
+        self._cells = np.zeros(self.capacity, dtype=CELL_DTYPE)
+        self._art = Art()
+        check(lib.hsart_art_init(ctypes.byref(self._art), ctypes.byref(self._config),
+                                 pointer(self._weights, ctypes.c_uint16), self._weights.size,
+                                 self._cells.ctypes.data_as(ctypes.POINTER(Cell)), self._cells.size),
+              "VisualMemory")
+        self._result = ArtResult()
+
+    @property
+    def vigilance_q(self):
+        return self._config.vigilance
+
+    @property
+    def choice_q(self):
+        return self._config.choice
+
+    @property
+    def learning_rate_q(self):
+        return self._config.learning_rate
+
+    def __len__(self):
+        return self._art.count
+
+    @property
+    def frames(self):
+        """Presentations with learning so far (the next frame's index)."""
+        return self._art.frames
+
+    @property
+    def weights(self):
+        """Read-only uint16 view [cells, 2 * dim] of the committed weights."""
+        return _readonly(self._weights[: self._art.count])
+
+    @property
+    def cells(self):
+        """Read-only per-cell metadata: weight_sum, activations, first_frame, last_frame."""
+        return _readonly(self._cells[: self._art.count])
+
+    def descriptor_array(self, descriptor):
+        if not isinstance(descriptor, np.ndarray):
+            raise TypeError(f"descriptor must be a numpy array, not {type(descriptor).__name__}")
+        if descriptor.dtype != np.uint16:
+            raise TypeError(f"descriptor must be uint16 (unorm16), not {descriptor.dtype}")
+        if descriptor.shape != (self.dim,):
+            raise ValueError(f"descriptor must have shape ({self.dim},), got {descriptor.shape}")
+        return np.ascontiguousarray(descriptor)
+
+    def present(self, descriptor, learn=True):
+        """Present one descriptor; learn=False recognises only and changes nothing.
+
+        Raises HsartError(HSART_ERR_MEMORY_FULL) when a new cell is needed and
+        the memory holds `capacity` cells; the memory is then unchanged.
+        """
+        if not isinstance(learn, bool):
+            raise TypeError(f"learn must be a bool, not {type(learn).__name__}")
+        a = self.descriptor_array(descriptor)
+        r = self._result
+        check(lib.hsart_art_present(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
+                                    ctypes.byref(r)), "present")
+        return Result(r.cell, bool(r.is_new), r.match / r.input_norm, r.match_q, r.frame, r.previous_frame,
+                      r.first_frame)
+
+    def reset(self):
+        """Forget every cell and the frame count."""
+        check(lib.hsart_art_reset(ctypes.byref(self._art)), "reset")

@@ -1,0 +1,222 @@
+/* Fuzzy ART visual memory over caller-owned buffers (SPEC section 3). */
+#include <stdint.h>
+#include <string.h>
+
+#include "hsart/art.h"
+
+#define UNORM16_ONE 65535u
+
+hsart_art_config_t hsart_art_config_default(void)
+{
+    hsart_art_config_t c;
+    memset(&c, 0, sizeof c);
+    c.dim = 128;
+    c.capacity = 1024;
+    c.vigilance = 64224;   /* floor(0.98 * 65535 + 0.5) */
+    c.choice = 66;         /* floor(0.001 * 65535 + 0.5) */
+    c.learning_rate = UNORM16_ONE;
+    return c;
+}
+
+hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t *weights_len,
+                                        size_t *cells_len)
+{
+    size_t per_cell;
+
+    if (config == NULL || weights_len == NULL || cells_len == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (config->dim == 0 || config->dim > HSART_ART_MAX_DIM) {
+        return HSART_ERR_DIMENSION;
+    }
+    if (config->capacity > HSART_ART_MAX_CAPACITY) {
+        return HSART_ERR_CAPACITY;
+    }
+    per_cell = 2u * (size_t)config->dim; /* <= 65536: no overflow */
+    /* Byte counts in 64 bits (capacity < 2^31, so they fit) against size_t. */
+    if ((uint64_t)config->capacity * per_cell * sizeof(uint16_t) > SIZE_MAX ||
+        (uint64_t)config->capacity * sizeof(hsart_cell_t) > SIZE_MAX) {
+        return HSART_ERR_SIZE_OVERFLOW;
+    }
+    *weights_len = per_cell * config->capacity;
+    *cells_len = config->capacity;
+    return HSART_OK;
+}
+
+hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
+                              size_t weights_len, hsart_cell_t *cells, size_t cells_len)
+{
+    size_t need_weights, need_cells;
+    hsart_status_t status;
+
+    if (art == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    memset(art, 0, sizeof *art);
+    status = hsart_art_buffer_lengths(config, &need_weights, &need_cells);
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (config->choice == 0) {
+        return HSART_ERR_CHOICE;
+    }
+    if (config->learning_rate == 0) {
+        return HSART_ERR_LEARNING_RATE;
+    }
+    if (config->capacity > 0 && (weights == NULL || cells == NULL)) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (weights_len < need_weights || cells_len < need_cells) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    art->config = *config;
+    art->weights = weights;
+    art->cells = cells;
+    art->initialized = HSART_ART_INITIALIZED;
+    return HSART_OK;
+}
+
+hsart_status_t hsart_art_reset(hsart_art_t *art)
+{
+    if (art == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (art->initialized != HSART_ART_INITIALIZED) {
+        return HSART_ERR_NOT_INITIALIZED;
+    }
+    art->count = 0;
+    art->frames = 0;
+    return HSART_OK;
+}
+
+/*
+ * |min(I, w)| with I = (a, 65535 - a): the hot loop, one read of w.
+ * Two plain loops over contiguous arrays so that the compiler vectorizes
+ * them on the host; on a Cortex-M they stay a compare, a select and an add.
+ * Each sum is below 32768 * 65535 < 2^31, the total below 2^32.
+ */
+static uint32_t match_sum(const uint16_t *a, const uint16_t *w, uint32_t dim)
+{
+    uint32_t direct = 0, complement = 0, i;
+    const uint16_t *wc = w + dim;
+    for (i = 0; i < dim; i++) {
+        uint32_t x = a[i], y = w[i];
+        direct += x < y ? x : y;
+    }
+    for (i = 0; i < dim; i++) {
+        uint32_t x = UNORM16_ONE - a[i], y = wc[i];
+        complement += x < y ? x : y;
+    }
+    return direct + complement;
+}
+
+/* Learn: w <- floor((beta * min(I, w) + (65535 - beta) * w + 32767) / 65535); returns the new |w|. */
+static uint32_t learn(const uint16_t *a, uint16_t *w, uint32_t dim, uint32_t beta)
+{
+    uint32_t sum = 0, i;
+    for (i = 0; i < 2u * dim; i++) {
+        uint32_t x = i < dim ? a[i] : UNORM16_ONE - a[i - dim];
+        uint32_t old = w[i];
+        uint32_t lo = x < old ? x : old;
+        /* <= 65535 * 65535 + 32767 < 2^32; the quotient is <= old. */
+        uint32_t updated = (beta * lo + (UNORM16_ONE - beta) * old + 32767u) / UNORM16_ONE;
+        w[i] = (uint16_t)updated;
+        sum += updated;
+    }
+    return sum;
+}
+
+static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
+{
+    const uint32_t dim = art->config.dim;
+    uint16_t *w = art->weights + (size_t)art->count * 2u * dim;
+    hsart_cell_t *cell = &art->cells[art->count];
+    uint32_t i;
+    for (i = 0; i < dim; i++) {
+        w[i] = a[i];
+        w[dim + i] = (uint16_t)(UNORM16_ONE - a[i]);
+    }
+    cell->weight_sum = dim * UNORM16_ONE;
+    cell->activations = 1;
+    cell->first_frame = frame;
+    cell->last_frame = frame;
+    art->count++;
+}
+
+hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
+                                 hsart_art_result_t *result)
+{
+    uint32_t dim, j, threshold, best_s = 0, best_w = 0, alpha;
+    int32_t best = HSART_ART_NO_CELL;
+    const uint16_t *w;
+
+    if (art == NULL || descriptor == NULL || result == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (art->initialized != HSART_ART_INITIALIZED) {
+        return HSART_ERR_NOT_INITIALIZED;
+    }
+    dim = art->config.dim;
+    if (length != dim) {
+        return HSART_ERR_DESCRIPTOR_LENGTH;
+    }
+    if (learn_now && art->frames == UINT32_MAX) {
+        return HSART_ERR_SIZE_OVERFLOW;
+    }
+    /* S * 65535 >= rho * dim * 65535  <=>  S >= rho * dim  (< 2^31). */
+    threshold = (uint32_t)art->config.vigilance * dim;
+    alpha = art->config.choice;
+    for (j = 0, w = art->weights; j < art->count; j++, w += 2u * dim) {
+        const uint32_t s = match_sum(descriptor, w, dim);
+        const uint32_t wj = art->cells[j].weight_sum;
+        if (s < threshold) {
+            continue;
+        }
+        /* T_j > T_best, exactly: both products < 2^32 * 2^32. */
+        if (best < 0 || (uint64_t)s * ((uint64_t)alpha + best_w) > (uint64_t)best_s * ((uint64_t)alpha + wj)) {
+            best = (int32_t)j;
+            best_s = s;
+            best_w = wj;
+        }
+    }
+
+    memset(result, 0, sizeof *result);
+    result->cell = best;
+    result->input_norm = dim * UNORM16_ONE;
+    result->frame = art->frames;
+    if (best >= 0) {
+        hsart_cell_t *cell = &art->cells[best];
+        result->match = best_s;
+        result->previous_frame = cell->last_frame;
+        result->first_frame = cell->first_frame;
+        if (learn_now) {
+            uint16_t *wb = art->weights + (size_t)best * 2u * dim;
+            cell->weight_sum = learn(descriptor, wb, dim, art->config.learning_rate);
+            cell->activations += cell->activations < UINT32_MAX;
+            cell->last_frame = art->frames;
+            art->frames++;
+        }
+    } else if (learn_now) {
+        if (art->count >= art->config.capacity) {
+            return HSART_ERR_MEMORY_FULL; /* result is written, the memory is not */
+        }
+        result->cell = (int32_t)art->count;
+        result->is_new = true;
+        result->match = result->input_norm;
+        result->previous_frame = art->frames;
+        result->first_frame = art->frames;
+        commit(art, descriptor, art->frames);
+        art->frames++;
+    }
+    /* match <= input_norm < 2^32: the product fits 64 bits, the quotient 16. */
+    result->match_q = (uint16_t)(((uint64_t)result->match * UNORM16_ONE) / result->input_norm);
+    return HSART_OK;
+}
+
+const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j)
+{
+    if (art == NULL || art->initialized != HSART_ART_INITIALIZED || j >= art->count) {
+        return NULL;
+    }
+    return art->weights + (size_t)j * 2u * art->config.dim;
+}

@@ -1,0 +1,217 @@
+/* art.c: buffer sizes, init checks, the present rules, full memory, ties. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "hsart/art.h"
+
+enum { DIM = 4, CAP = 3 };
+
+static uint16_t weights[HSART_ART_WEIGHTS_LENGTH(DIM, CAP)];
+static hsart_cell_t cells[HSART_ART_CELLS_LENGTH(CAP)];
+
+static hsart_art_config_t config(uint16_t vigilance)
+{
+    hsart_art_config_t c = hsart_art_config_default();
+    c.dim = DIM;
+    c.capacity = CAP;
+    c.vigilance = vigilance;
+    return c;
+}
+
+static void sizes(void **state)
+{
+    hsart_art_config_t c = hsart_art_config_default();
+    size_t w = 0, n = 0;
+    (void)state;
+    assert_int_equal(HSART_ART_WEIGHTS_LENGTH(128, 1000), 256000);
+    assert_int_equal(HSART_ART_WEIGHTS_LENGTH(0, 10), 0);
+    assert_int_equal(HSART_ART_WEIGHTS_LENGTH(HSART_ART_MAX_DIM + 1, 10), 0);
+    assert_int_equal(HSART_ART_WEIGHTS_LENGTH(128, HSART_ART_MAX_CAPACITY + 1ull), 0);
+    assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_OK);
+    assert_int_equal(w, 2 * 128 * 1024);
+    assert_int_equal(n, 1024);
+    c.dim = 0;
+    assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_ERR_DIMENSION);
+    c.dim = HSART_ART_MAX_DIM + 1;
+    assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_ERR_DIMENSION);
+    c.dim = HSART_ART_MAX_DIM;
+    c.capacity = HSART_ART_MAX_CAPACITY + 1u;
+    assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_ERR_CAPACITY);
+    c.capacity = HSART_ART_MAX_CAPACITY;
+    /* 2^31 cells of 2^16 elements of 2 bytes: 2^48 bytes fit 64-bit size_t only. */
+    assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), sizeof(size_t) >= 8 ? HSART_OK : HSART_ERR_SIZE_OVERFLOW);
+    assert_int_equal(hsart_art_buffer_lengths(NULL, &w, &n), HSART_ERR_NULL_POINTER);
+    assert_int_equal(sizeof(hsart_cell_t), 16);
+}
+
+static void init_checks(void **state)
+{
+    hsart_art_t art;
+    hsart_art_config_t c = config(60000);
+    hsart_art_result_t r;
+    uint16_t a[DIM] = {0};
+    (void)state;
+    assert_int_equal(hsart_art_init(NULL, &c, weights, sizeof weights / 2, cells, CAP), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_art_init(&art, NULL, weights, sizeof weights / 2, cells, CAP), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_art_init(&art, &c, NULL, sizeof weights / 2, cells, CAP), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, NULL, CAP), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2 - 1, cells, CAP),
+                     HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP - 1),
+                     HSART_ERR_BUFFER_TOO_SMALL);
+    /* A failed init leaves the instance unusable, never half set up. */
+    assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_ERR_NOT_INITIALIZED);
+    assert_int_equal(hsart_art_reset(&art), HSART_ERR_NOT_INITIALIZED);
+    c.choice = 0;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_ERR_CHOICE);
+    c.choice = 1;
+    c.learning_rate = 0;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_ERR_LEARNING_RATE);
+    c.learning_rate = 1;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
+    c.capacity = 0; /* no cell: buffers may be NULL */
+    assert_int_equal(hsart_art_init(&art, &c, NULL, 0, NULL, 0), HSART_OK);
+    assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_ERR_MEMORY_FULL);
+    assert_int_equal(hsart_art_present(&art, a, DIM, false, &r), HSART_OK);
+    assert_int_equal(r.cell, HSART_ART_NO_CELL);
+    assert_int_equal(hsart_art_present(&art, a, DIM - 1, false, &r), HSART_ERR_DESCRIPTOR_LENGTH);
+    assert_int_equal(hsart_art_present(&art, NULL, DIM, false, &r), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_art_present(&art, a, DIM, false, NULL), HSART_ERR_NULL_POINTER);
+}
+
+/* A hand-computed sequence: commit, resonate and learn, mismatch, full. */
+static void present_rules(void **state)
+{
+    hsart_art_t art;
+    hsart_art_config_t c = config(0);
+    hsart_art_result_t r;
+    const uint16_t a[DIM] = {60000, 0, 30000, 65535};
+    const uint16_t b[DIM] = {50000, 1000, 30000, 65535};
+    const uint16_t far[DIM] = {0, 65535, 0, 0};
+    (void)state;
+    c.vigilance = 62000; /* threshold 62000 * 4 = 248000 of |I| = 262140 */
+    c.learning_rate = 32768;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
+
+    assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_OK);
+    assert_true(r.is_new);
+    assert_int_equal(r.cell, 0);
+    assert_int_equal(r.match, 4 * 65535);
+    assert_int_equal(r.match_q, 65535);
+    assert_int_equal(weights[0], 60000);
+    assert_int_equal(weights[DIM + 0], 5535);
+    assert_int_equal(cells[0].weight_sum, 4 * 65535);
+
+    /* S = min(a,b) + min(~a,~b) = (50000+0+30000+65535) + (5535+64535+35535+0) = 251140 >= 248000. */
+    assert_int_equal(hsart_art_present(&art, b, DIM, true, &r), HSART_OK);
+    assert_false(r.is_new);
+    assert_int_equal(r.cell, 0);
+    assert_int_equal(r.match, 251140);
+    assert_int_equal(r.match_q, (uint16_t)((251140ull * 65535) / 262140));
+    assert_int_equal(r.previous_frame, 0);
+    assert_int_equal(r.frame, 1);
+    /* w0 = (32768 * 50000 + 32767 * 60000 + 32767) / 65535 = 55000 (exactly 54999.9...+) */
+    assert_int_equal(weights[0], (uint16_t)((32768u * 50000u + 32767u * 60000u + 32767u) / 65535u));
+    assert_int_equal(weights[1], 0);
+    assert_int_equal(cells[0].activations, 2);
+    assert_int_equal(cells[0].last_frame, 1);
+
+    assert_int_equal(hsart_art_present(&art, far, DIM, true, &r), HSART_OK);
+    assert_true(r.is_new);
+    assert_int_equal(r.cell, 1);
+    assert_int_equal(art.frames, 3);
+    assert_int_equal(art.count, 2);
+}
+
+static void full_memory_changes_nothing(void **state)
+{
+    hsart_art_t art;
+    hsart_art_config_t c = config(65535);
+    hsart_art_result_t r;
+    uint16_t a[DIM] = {1, 2, 3, 4}, copy[sizeof weights / 2];
+    hsart_cell_t cells_copy[CAP];
+    uint32_t k;
+    (void)state;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
+    for (k = 0; k < CAP; k++) {
+        a[0] = (uint16_t)(1000 * k);
+        assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_OK);
+        assert_true(r.is_new);
+    }
+    memcpy(copy, weights, sizeof copy);
+    memcpy(cells_copy, cells, sizeof cells_copy);
+    a[0] = 9999;
+    assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_ERR_MEMORY_FULL);
+    assert_memory_equal(copy, weights, sizeof copy);
+    assert_memory_equal(cells_copy, cells, sizeof cells_copy);
+    assert_int_equal(art.count, CAP);
+    assert_int_equal(art.frames, CAP);
+    assert_int_equal(hsart_art_reset(&art), HSART_OK);
+    assert_int_equal(art.count, 0);
+    assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_OK);
+    assert_true(r.is_new);
+}
+
+/* Two cells with the same S and |w|: the lower index wins, whatever the order of equality. */
+static void tie_goes_to_lowest_index(void **state)
+{
+    hsart_art_t art;
+    hsart_art_config_t c = config(65535);
+    hsart_art_result_t r;
+    const uint16_t left[DIM] = {40000, 20000, 0, 0}, right[DIM] = {20000, 40000, 0, 0};
+    const uint16_t middle[DIM] = {30000, 30000, 0, 0};
+    (void)state;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
+    assert_int_equal(hsart_art_present(&art, left, DIM, true, &r), HSART_OK);
+    assert_int_equal(hsart_art_present(&art, right, DIM, true, &r), HSART_OK);
+    assert_int_equal(r.cell, 1);
+    art.config.vigilance = 0; /* everything passes */
+    assert_int_equal(hsart_art_present(&art, middle, DIM, false, &r), HSART_OK);
+    assert_int_equal(r.cell, 0);
+    assert_false(r.is_new);
+    assert_null(hsart_art_cell_weights(&art, 2));
+    assert_ptr_equal(hsart_art_cell_weights(&art, 1), weights + 2 * DIM);
+}
+
+/* The largest dimension: sums near 2^32 must not wrap. */
+static void largest_dimension(void **state)
+{
+    static uint16_t big_weights[HSART_ART_WEIGHTS_LENGTH(HSART_ART_MAX_DIM, 2)];
+    static uint16_t a[HSART_ART_MAX_DIM], b[HSART_ART_MAX_DIM];
+    hsart_cell_t big_cells[2];
+    hsart_art_t art;
+    hsart_art_config_t c = hsart_art_config_default();
+    hsart_art_result_t r;
+    (void)state;
+    c.dim = HSART_ART_MAX_DIM;
+    c.capacity = 2;
+    c.vigilance = 65535;
+    memset(a, 0xFF, sizeof a);
+    assert_int_equal(hsart_art_init(&art, &c, big_weights, sizeof big_weights / 2, big_cells, 2), HSART_OK);
+    assert_int_equal(hsart_art_present(&art, a, HSART_ART_MAX_DIM, true, &r), HSART_OK);
+    assert_int_equal(r.input_norm, HSART_ART_MAX_DIM * 65535u);
+    assert_int_equal(big_cells[0].weight_sum, HSART_ART_MAX_DIM * 65535u);
+    assert_int_equal(hsart_art_present(&art, a, HSART_ART_MAX_DIM, true, &r), HSART_OK);
+    assert_int_equal(r.cell, 0);
+    assert_int_equal(r.match, HSART_ART_MAX_DIM * 65535u);
+    assert_int_equal(hsart_art_present(&art, b, HSART_ART_MAX_DIM, true, &r), HSART_OK);
+    assert_true(r.is_new); /* S = 0 for the complement of everything */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sizes),
+        cmocka_unit_test(init_checks),
+        cmocka_unit_test(present_rules),
+        cmocka_unit_test(full_memory_changes_nothing),
+        cmocka_unit_test(tie_goes_to_lowest_index),
+        cmocka_unit_test(largest_dimension),
+    };
+    return cmocka_run_group_tests_name("art", tests, NULL, NULL);
+}
