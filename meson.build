@@ -6,7 +6,8 @@ project('hsart', 'c',
     'c_std=c99',
     'warning_level=3',
     'werror=true',
-    'buildtype=debugoptimized',
+    'optimization=3',
+    'debug=true',
   ])
 
 cc = meson.get_compiler('c')

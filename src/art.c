@@ -91,23 +91,34 @@ hsart_status_t hsart_art_reset(hsart_art_t *art)
 
 /*
  * |min(I, w)| with I = (a, 65535 - a): the hot loop, one read of w.
- * Two plain loops over contiguous arrays so that the compiler vectorizes
- * them on the host; on a Cortex-M they stay a compare, a select and an add.
- * Each sum is below 32768 * 65535 < 2^31, the total below 2^32.
+ * Blocks of MATCH_LANES independent sums with a constant trip count, so
+ * that compilers vectorize them even at -O2 (GCC's cheap cost model); on a
+ * Cortex-M they stay a compare, a select and an add per element. Each lane
+ * sums at most 2 * 32768 / MATCH_LANES values below 2^16: no overflow.
  */
+#define MATCH_LANES 16u
+
 static uint32_t match_sum(const uint16_t *a, const uint16_t *w, uint32_t dim)
 {
-    uint32_t direct = 0, complement = 0, i;
+    uint32_t lane[MATCH_LANES] = {0};
+    uint32_t total = 0, i, k;
     const uint16_t *wc = w + dim;
-    for (i = 0; i < dim; i++) {
-        uint32_t x = a[i], y = w[i];
-        direct += x < y ? x : y;
+    for (i = 0; i + MATCH_LANES <= dim; i += MATCH_LANES) {
+        for (k = 0; k < MATCH_LANES; k++) {
+            uint16_t x = a[i + k], y = w[i + k];
+            uint16_t xc = (uint16_t)(UNORM16_ONE - x), yc = wc[i + k];
+            lane[k] += (uint32_t)(x < y ? x : y) + (uint32_t)(xc < yc ? xc : yc);
+        }
     }
-    for (i = 0; i < dim; i++) {
-        uint32_t x = UNORM16_ONE - a[i], y = wc[i];
-        complement += x < y ? x : y;
+    for (; i < dim; i++) {
+        uint16_t x = a[i], y = w[i];
+        uint16_t xc = (uint16_t)(UNORM16_ONE - x), yc = wc[i];
+        total += (uint32_t)(x < y ? x : y) + (uint32_t)(xc < yc ? xc : yc);
     }
-    return direct + complement;
+    for (k = 0; k < MATCH_LANES; k++) {
+        total += lane[k];
+    }
+    return total;
 }
 
 /* Learn: w <- floor((beta * min(I, w) + (65535 - beta) * w + 32767) / 65535); returns the new |w|. */

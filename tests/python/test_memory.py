@@ -195,7 +195,6 @@ def test_labels_equal_artlib(dataset_descriptors):
             model = artlib.FuzzyART(rho=rho_q / 65535, alpha=alpha_q / 65535, beta=1.0)
             x = stream.astype(np.float64) / 65535
             coded = np.hstack([x, 1 - x])
-            model.fit_partial_setup = None
             theirs = []
             for row in coded:
                 model.partial_fit(row[None, :], match_tracking="MT+")
