@@ -7,6 +7,7 @@ hsart_sources = files(
   'hs_quantize.c',
   'hs_describe.c',
   'art.c',
+  'loop.c',
 )
 
 # Static library for firmware; shared library (same sources) for the Python shim.

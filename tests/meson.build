@@ -6,7 +6,7 @@ hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
   c_args : hsart_c_args + variant_args)
 
-unit_tests = ['status', 'hs_image', 'hs_quantize', 'hs_describe', 'art']
+unit_tests = ['status', 'hs_image', 'hs_quantize', 'hs_describe', 'art', 'loop']
 foreach name : unit_tests
   foreach variant : [['', hsart_static, []], ['_options', hsart_variant, variant_args]]
     exe = executable('test_' + name + variant[0], 'test_' + name + '.c',

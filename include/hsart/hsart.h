@@ -18,5 +18,6 @@
 #include "hsart/version.h"
 #include "hsart/hs.h"
 #include "hsart/art.h"
+#include "hsart/loop.h"
 
 #endif /* HSART_HSART_H */

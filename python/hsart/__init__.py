@@ -4,9 +4,10 @@
     d = hsart.describe(rgb_image)              # uint16 [128]
 """
 from ._lib import ABI_VERSION, HsartError, LibraryNotFound
+from .loop import Decision, LoopDetector, Pipeline
 from .memory import Result, VisualMemory
 from .vision import Describer, describe, hs_quantize
 
 __all__ = ["ABI_VERSION", "HsartError", "LibraryNotFound", "Describer", "describe", "hs_quantize", "Result",
-           "VisualMemory"]
+           "VisualMemory", "Decision", "LoopDetector", "Pipeline"]
 __version__ = "0.1.0"

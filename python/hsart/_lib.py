@@ -98,6 +98,40 @@ class ArtResult(ctypes.Structure):
                 ("previous_frame", ctypes.c_uint32), ("first_frame", ctypes.c_uint32)]
 
 
+LOOP_MAX_CONSISTENCY = 32
+
+
+class LoopConfig(ctypes.Structure):
+    """hsart_loop_config_t"""
+    _fields_ = [("exclusion_frames", ctypes.c_uint32), ("consistency", ctypes.c_uint32),
+                ("tolerance", ctypes.c_uint32), ("min_match", ctypes.c_uint16)]
+
+
+class LoopCell(ctypes.Structure):
+    """hsart_loop_cell_t"""
+    _fields_ = [("run_first", ctypes.c_uint32), ("run_last", ctypes.c_uint32), ("old_first", ctypes.c_uint32),
+                ("old_last", ctypes.c_uint32)]
+
+
+class LoopCandidate(ctypes.Structure):
+    """hsart_loop_candidate_t"""
+    _fields_ = [("frame", ctypes.c_uint32), ("matched", ctypes.c_uint32), ("score", ctypes.c_uint16)]
+
+
+class Loop(ctypes.Structure):
+    """hsart_loop_t"""
+    _fields_ = [("config", LoopConfig), ("cells", ctypes.POINTER(LoopCell)), ("capacity", ctypes.c_uint32),
+                ("chain", LoopCandidate * LOOP_MAX_CONSISTENCY), ("chain_length", ctypes.c_uint32),
+                ("chain_head", ctypes.c_uint32), ("last_frame", ctypes.c_uint32), ("initialized", ctypes.c_uint32)]
+
+
+class LoopDecision(ctypes.Structure):
+    """hsart_loop_decision_t"""
+    _fields_ = [("frame", ctypes.c_uint32), ("candidate", ctypes.c_bool), ("candidate_frame", ctypes.c_uint32),
+                ("candidate_score", ctypes.c_uint16), ("loop", ctypes.c_bool), ("matched_frame", ctypes.c_uint32),
+                ("score", ctypes.c_uint16)]
+
+
 _u16p = ctypes.POINTER(ctypes.c_uint16)
 _u32p = ctypes.POINTER(ctypes.c_uint32)
 _c = ctypes
@@ -125,6 +159,10 @@ _SIGNATURES = {
     "hsart_art_reset": (_c.c_int, [_c.POINTER(Art)]),
     "hsart_art_present": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult)]),
     "hsart_art_cell_weights": (_u16p, [_c.POINTER(Art), _c.c_uint32]),
+    "hsart_loop_config_default": (LoopConfig, []),
+    "hsart_loop_init": (_c.c_int, [_c.POINTER(Loop), _c.POINTER(LoopConfig), _c.POINTER(LoopCell), _c.c_uint32]),
+    "hsart_loop_reset": (_c.c_int, [_c.POINTER(Loop)]),
+    "hsart_loop_update": (_c.c_int, [_c.POINTER(Loop), _c.POINTER(ArtResult), _c.POINTER(LoopDecision)]),
 }
 
 

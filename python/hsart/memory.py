@@ -109,12 +109,19 @@ class VisualMemory:
         Raises HsartError(HSART_ERR_MEMORY_FULL) when a new cell is needed and
         the memory holds `capacity` cells; the memory is then unchanged.
         """
+        return self._wrap(self.present_raw(descriptor, learn))
+
+    def present_raw(self, descriptor, learn=True):
+        """As present, but returns the C hsart_art_result_t (reused by the next call), for LoopDetector."""
         if not isinstance(learn, bool):
             raise TypeError(f"learn must be a bool, not {type(learn).__name__}")
         a = self.descriptor_array(descriptor)
-        r = self._result
         check(lib.hsart_art_present(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
-                                    ctypes.byref(r)), "present")
+                                    ctypes.byref(self._result)), "present")
+        return self._result
+
+    @staticmethod
+    def _wrap(r):
         return Result(r.cell, bool(r.is_new), r.match / r.input_norm, r.match_q, r.frame, r.previous_frame,
                       r.first_frame)
 

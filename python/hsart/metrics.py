@@ -1,0 +1,50 @@
+"""Precision-recall of loop detections (SPEC section 5).
+
+A detection is (frame t, matched frame, score); at most one per frame. Ranked
+by decreasing score, a detection is a true positive iff gt[t, matched]. Recall
+is over the query frames that have at least one ground-truth pair.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Curve:
+    precision: np.ndarray   # after each ranked detection
+    recall: np.ndarray
+    scores: np.ndarray      # the ranked scores
+    true_positive: np.ndarray
+    recall_at_100_precision: float
+    average_precision: float
+    positive_queries: int
+
+
+def evaluate(detections, gt):
+    """detections: iterable of (t, matched, score); gt: bool [frames, frames]. Ties in score keep frame order."""
+    det = sorted(((float(s), int(t), int(m)) for t, m, s in detections), key=lambda d: (-d[0], d[1]))
+    frames = set()
+    for _, t, _ in det:
+        if t in frames:
+            raise ValueError(f"more than one detection for frame {t}")
+        frames.add(t)
+    positives = int(gt.any(axis=1).sum())
+    tp = np.array([bool(gt[t, m]) if 0 <= m < gt.shape[1] else False for _, t, m in det], dtype=bool)
+    cum_tp = np.cumsum(tp)
+    ranks = np.arange(1, len(det) + 1)
+    precision = cum_tp / ranks if len(det) else np.zeros(0)
+    recall = cum_tp / positives if positives else np.zeros(len(det))
+    # Largest recall with no false positive: the true positives before the first false one.
+    # A threshold cannot split equal scores, so stop before a score shared with the first false positive.
+    r100 = 0.0
+    if positives:
+        first_fp = int(np.argmin(tp)) if not tp.all() else len(tp)
+        cut = first_fp
+        if first_fp < len(tp):
+            fp_score = det[first_fp][0]
+            while cut > 0 and det[cut - 1][0] == fp_score:
+                cut -= 1
+        r100 = float(cum_tp[cut - 1] / positives) if cut > 0 else 0.0
+    previous = np.concatenate([[0.0], recall[:-1]]) if len(det) else np.zeros(0)
+    ap = float(np.sum(precision * (recall - previous))) if len(det) else 0.0
+    return Curve(precision, recall, np.array([d[0] for d in det]), tp, r100, ap, positives)

@@ -1,0 +1,153 @@
+/* Loop-closure decisions from view-cell re-activation, with a temporal-consistency filter. */
+#include <stdint.h>
+#include <string.h>
+
+#include "hsart/loop.h"
+
+#define MAX_TOLERANCE 1000u
+#define MAX_EXCLUSION 0x80000000u
+
+hsart_loop_config_t hsart_loop_config_default(void)
+{
+    hsart_loop_config_t c;
+    memset(&c, 0, sizeof c);
+    c.exclusion_frames = 10;
+    c.consistency = 3;
+    c.tolerance = 2;
+    c.min_match = 0;
+    return c;
+}
+
+hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,
+                               uint32_t capacity)
+{
+    if (loop == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    memset(loop, 0, sizeof *loop);
+    if (config == NULL || (cells == NULL && capacity > 0)) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (config->consistency == 0 || config->consistency > HSART_LOOP_MAX_CONSISTENCY ||
+        config->tolerance > MAX_TOLERANCE || config->exclusion_frames > MAX_EXCLUSION) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
+    if (capacity > HSART_ART_MAX_CAPACITY) {
+        return HSART_ERR_CAPACITY;
+    }
+    loop->config = *config;
+    loop->cells = cells;
+    loop->capacity = capacity;
+    loop->last_frame = HSART_LOOP_NO_FRAME;
+    loop->initialized = HSART_LOOP_INITIALIZED;
+    return HSART_OK;
+}
+
+hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
+{
+    if (loop == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (loop->initialized != HSART_LOOP_INITIALIZED) {
+        return HSART_ERR_NOT_INITIALIZED;
+    }
+    loop->chain_length = 0;
+    loop->chain_head = 0;
+    loop->last_frame = HSART_LOOP_NO_FRAME;
+    return HSART_OK; /* cells are rewritten as each is (re)committed */
+}
+
+/*
+ * Track the cell's runs; return its candidate's matched frame, or
+ * HSART_LOOP_NO_FRAME when this activation does not revisit an older run.
+ */
+static uint32_t track_runs(hsart_loop_cell_t *cell, bool is_new, uint32_t t, uint32_t exclusion)
+{
+    uint32_t offset;
+    if (is_new) {
+        cell->run_first = cell->run_last = t;
+        cell->old_first = cell->old_last = HSART_LOOP_NO_FRAME;
+        return HSART_LOOP_NO_FRAME;
+    }
+    if (t - cell->run_last > exclusion) { /* a new visit: the latest run becomes the old one */
+        cell->old_first = cell->run_first;
+        cell->old_last = cell->run_last;
+        cell->run_first = t;
+    }
+    cell->run_last = t;
+    if (cell->old_last == HSART_LOOP_NO_FRAME) {
+        return HSART_LOOP_NO_FRAME;
+    }
+    /* old_last < run_first - exclusion <= t - exclusion: the match is never too recent. */
+    offset = t - cell->run_first;
+    return offset > cell->old_last - cell->old_first ? cell->old_last : cell->old_first + offset;
+}
+
+/* Do consecutive candidates advance together: |(m_b - m_a) - (t_b - t_a)| <= tolerance? */
+static bool consistent(const hsart_loop_candidate_t *a, const hsart_loop_candidate_t *b, uint32_t tolerance)
+{
+    int64_t drift = ((int64_t)b->matched - a->matched) - ((int64_t)b->frame - a->frame);
+    return drift <= (int64_t)tolerance && drift >= -(int64_t)tolerance;
+}
+
+hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *result,
+                                 hsart_loop_decision_t *decision)
+{
+    const uint32_t t = result ? result->frame : 0;
+    const uint32_t k = loop ? loop->config.consistency : 0;
+    hsart_loop_candidate_t c;
+    uint32_t i, sum = 0;
+
+    if (loop == NULL || result == NULL || decision == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (loop->initialized != HSART_LOOP_INITIALIZED) {
+        return HSART_ERR_NOT_INITIALIZED;
+    }
+    if (loop->last_frame != HSART_LOOP_NO_FRAME && t <= loop->last_frame) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
+    if (result->cell >= 0 && (uint32_t)result->cell >= loop->capacity) {
+        return HSART_ERR_CAPACITY;
+    }
+
+    memset(decision, 0, sizeof *decision);
+    decision->frame = t;
+    decision->candidate_frame = HSART_LOOP_NO_FRAME;
+    decision->matched_frame = HSART_LOOP_NO_FRAME;
+    c.frame = t;
+    c.matched = HSART_LOOP_NO_FRAME;
+    c.score = result->match_q;
+    if (result->cell >= 0) {
+        c.matched = track_runs(&loop->cells[result->cell], result->is_new, t, loop->config.exclusion_frames);
+    }
+    if (c.matched == HSART_LOOP_NO_FRAME || c.score < loop->config.min_match) {
+        loop->chain_length = 0;
+        loop->last_frame = t;
+        return HSART_OK;
+    }
+    decision->candidate = true;
+    decision->candidate_frame = c.matched;
+    decision->candidate_score = c.score;
+
+    /* Extend the chain when the previous frame's candidate leads to this one. */
+    if (loop->chain_length > 0 && loop->chain[loop->chain_head].frame + 1u == t &&
+        consistent(&loop->chain[loop->chain_head], &c, loop->config.tolerance)) {
+        loop->chain_length += loop->chain_length < k;
+    } else {
+        loop->chain_length = 1;
+    }
+    loop->chain_head = (loop->chain_head + 1u) % HSART_LOOP_MAX_CONSISTENCY;
+    loop->chain[loop->chain_head] = c;
+    loop->last_frame = t;
+
+    if (loop->chain_length >= k) {
+        for (i = 0; i < k; i++) {
+            sum += loop->chain[(loop->chain_head + HSART_LOOP_MAX_CONSISTENCY - i) % HSART_LOOP_MAX_CONSISTENCY].score;
+        }
+        decision->loop = true;
+        decision->matched_frame = c.matched;
+        decision->score = (uint16_t)(sum / k); /* k * 65535 < 2^32 */
+    }
+    return HSART_OK;
+}

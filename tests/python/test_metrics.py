@@ -1,0 +1,56 @@
+"""The metric code on hand-made detections with known precision-recall values."""
+import numpy as np
+import pytest
+
+from hsart.metrics import evaluate
+
+
+def gt_of(pairs, frames=10):
+    gt = np.zeros((frames, frames), bool)
+    for q, r in pairs:
+        gt[q, r] = True
+    return gt
+
+
+def test_perfect_detector():
+    gt = gt_of([(5, 0), (6, 1), (7, 2), (7, 3)])
+    c = evaluate([(5, 0, 0.9), (6, 1, 0.8), (7, 3, 0.7)], gt)
+    assert c.positive_queries == 3
+    assert c.recall_at_100_precision == 1.0
+    assert c.average_precision == pytest.approx(1.0)
+
+
+def test_known_curve():
+    gt = gt_of([(4, 0), (5, 1), (6, 2), (7, 3)])
+    # ranked: TP, FP, TP, FP, TP  -> precision 1, 1/2, 2/3, 2/4, 3/5; recall .25, .25, .5, .5, .75
+    dets = [(4, 0, 0.9), (8, 1, 0.8), (5, 1, 0.7), (9, 0, 0.6), (6, 2, 0.5)]
+    c = evaluate(dets, gt)
+    assert c.recall_at_100_precision == 0.25
+    assert c.average_precision == pytest.approx(1 * 0.25 + (2 / 3) * 0.25 + (3 / 5) * 0.25)
+    np.testing.assert_allclose(c.precision, [1, 1 / 2, 2 / 3, 2 / 4, 3 / 5])
+    np.testing.assert_allclose(c.recall, [.25, .25, .5, .5, .75])
+
+
+def test_false_positive_first_gives_zero_recall_at_full_precision():
+    gt = gt_of([(4, 0)])
+    c = evaluate([(5, 1, 0.9), (4, 0, 0.5)], gt)
+    assert c.recall_at_100_precision == 0.0
+    assert c.average_precision == pytest.approx(0.5)
+
+
+def test_tie_with_a_false_positive_cannot_be_split():
+    gt = gt_of([(4, 0), (5, 1)])
+    c = evaluate([(4, 0, 0.9), (5, 1, 0.7), (6, 3, 0.7)], gt)
+    assert c.recall_at_100_precision == 0.5
+
+
+def test_wrong_reference_is_a_false_positive_and_no_detections_is_zero():
+    gt = gt_of([(4, 0)])
+    assert evaluate([(4, 2, 0.9)], gt).recall_at_100_precision == 0.0
+    empty = evaluate([], gt)
+    assert empty.recall_at_100_precision == 0.0 and empty.average_precision == 0.0
+
+
+def test_two_detections_for_one_frame_are_refused():
+    with pytest.raises(ValueError, match="frame 4"):
+        evaluate([(4, 0, 0.9), (4, 1, 0.8)], gt_of([(4, 0)]))
