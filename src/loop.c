@@ -15,6 +15,7 @@ hsart_loop_config_t hsart_loop_config_default(void)
     c.consistency = 3;
     c.tolerance = 2;
     c.min_match = 0;
+    c.max_gap = 1;
     return c;
 }
 
@@ -29,7 +30,8 @@ hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *co
         return HSART_ERR_NULL_POINTER;
     }
     if (config->consistency == 0 || config->consistency > HSART_LOOP_MAX_CONSISTENCY ||
-        config->tolerance > MAX_TOLERANCE || config->exclusion_frames > MAX_EXCLUSION) {
+        config->tolerance > MAX_TOLERANCE || config->exclusion_frames > MAX_EXCLUSION || config->max_gap == 0 ||
+        config->max_gap > MAX_TOLERANCE) {
         return HSART_ERR_LOOP_CONFIG;
     }
     if (capacity > HSART_ART_MAX_CAPACITY) {
@@ -122,16 +124,15 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
         c.matched = track_runs(&loop->cells[result->cell], result->is_new, t, loop->config.exclusion_frames);
     }
     if (c.matched == HSART_LOOP_NO_FRAME || c.score < loop->config.min_match) {
-        loop->chain_length = 0;
-        loop->last_frame = t;
+        loop->last_frame = t; /* the chain may resume within max_gap frames */
         return HSART_OK;
     }
     decision->candidate = true;
     decision->candidate_frame = c.matched;
     decision->candidate_score = c.score;
 
-    /* Extend the chain when the previous frame's candidate leads to this one. */
-    if (loop->chain_length > 0 && loop->chain[loop->chain_head].frame + 1u == t &&
+    /* Extend the chain when a candidate at most max_gap frames back leads to this one. */
+    if (loop->chain_length > 0 && t - loop->chain[loop->chain_head].frame <= loop->config.max_gap &&
         consistent(&loop->chain[loop->chain_head], &c, loop->config.tolerance)) {
         loop->chain_length += loop->chain_length < k;
     } else {

@@ -112,6 +112,40 @@ static void inconsistent_candidates_are_filtered(void **state)
     }
 }
 
+/* With max_gap 3 a chain survives frames without a candidate; with 1 it does not. */
+static void chain_across_a_gap(void **state)
+{
+    uint32_t gap;
+    (void)state;
+    for (gap = 1; gap <= 3; gap += 2) {
+        hsart_loop_t loop;
+        hsart_loop_config_t c = hsart_loop_config_default();
+        hsart_loop_decision_t d;
+        hsart_art_result_t r;
+        uint32_t t;
+        c.consistency = 2;
+        c.tolerance = 0;
+        c.max_gap = gap;
+        assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_OK);
+        for (t = 0; t < 6; t++) { /* cells 0..5, one frame each */
+            r = result(t, (int32_t)t, true, 1);
+            assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
+        }
+        for (t = 6; t < 30; t++) { /* elsewhere: cell 6 */
+            r = result(t, 6, t == 6, 1);
+            assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
+        }
+        r = result(30, 0, false, 1); /* candidate 0 */
+        assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
+        r = result(31, 7, true, 1); /* a new cell: no candidate */
+        assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
+        r = result(32, 2, false, 1); /* candidate 2: two frames on, two frames on */
+        assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
+        assert_true(d.candidate);
+        assert_int_equal(d.loop, gap == 3);
+    }
+}
+
 static void bad_input(void **state)
 {
     hsart_loop_t loop;
@@ -131,6 +165,9 @@ static void bad_input(void **state)
     c.tolerance = 1001;
     assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_ERR_LOOP_CONFIG);
     c.tolerance = 2;
+    c.max_gap = 0;
+    assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_ERR_LOOP_CONFIG);
+    c.max_gap = 1;
     assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_OK);
     assert_int_equal(hsart_loop_update(&loop, NULL, &d), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_loop_update(&loop, &r, NULL), HSART_ERR_NULL_POINTER);
@@ -153,6 +190,7 @@ int main(void)
         cmocka_unit_test(revisit_reports_every_frame),
         cmocka_unit_test(matched_frame_follows_the_old_run),
         cmocka_unit_test(inconsistent_candidates_are_filtered),
+        cmocka_unit_test(chain_across_a_gap),
         cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests_name("loop", tests, NULL, NULL);

@@ -15,9 +15,10 @@
  * single-frame candidate: the paper's re-activation of a view cell.
  *
  * Temporal consistency (against perceptual aliasing): a candidate becomes a
- * loop closure only when the last `consistency` frames all had candidates
- * and their matched frames advance together with the query frames:
- * |(m_t - m_{t-1}) - 1| <= tolerance for each consecutive pair. Every frame
+ * loop closure only when it ends a chain of `consistency` candidates, each
+ * at most max_gap frames after the one before (max_gap 1: consecutive
+ * frames), whose matched frames advance together with the query frames:
+ * |(m_b - m_a) - (t_b - t_a)| <= tolerance for each link. Every frame
  * of a revisit that keeps the chain reports its loop, not only the first.
  * consistency = 1 is the single-frame method.
  */
@@ -46,6 +47,7 @@ typedef struct hsart_loop_config {
     uint32_t consistency;      /**< k, 1..HSART_LOOP_MAX_CONSISTENCY consecutive consistent candidates; default 3 */
     uint32_t tolerance;        /**< frames of slack in |(m_t - m_{t-1}) - 1|, 0..1000; default 2 */
     uint16_t min_match;        /**< unorm16; candidates whose memory match is below are dropped; default 0 */
+    uint32_t max_gap;          /**< 1..1000: the chain continues from a candidate at most max_gap frames back; default 1 (consecutive) */
 } hsart_loop_config_t;
 
 /** Per-cell run bookkeeping, one per memory cell, in caller memory. 16 bytes. */
@@ -96,7 +98,7 @@ hsart_loop_config_t hsart_loop_config_default(void);
  * @param cells    capacity elements, caller memory (NULL only when capacity is 0)
  * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_LOOP_CONFIG
  *         (consistency 0 or above the maximum, tolerance above 1000,
- *         exclusion_frames above 2^31), HSART_ERR_CAPACITY (above
+ *         exclusion_frames above 2^31, max_gap 0 or above 1000), HSART_ERR_CAPACITY (above
  *         HSART_ART_MAX_CAPACITY).
  */
 hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,

@@ -104,7 +104,7 @@ LOOP_MAX_CONSISTENCY = 32
 class LoopConfig(ctypes.Structure):
     """hsart_loop_config_t"""
     _fields_ = [("exclusion_frames", ctypes.c_uint32), ("consistency", ctypes.c_uint32),
-                ("tolerance", ctypes.c_uint32), ("min_match", ctypes.c_uint16)]
+                ("tolerance", ctypes.c_uint32), ("min_match", ctypes.c_uint16), ("max_gap", ctypes.c_uint32)]
 
 
 class LoopCell(ctypes.Structure):

@@ -13,7 +13,7 @@ frames, and on the same frames the baselines:
 Writes DIR/metrics.json (method `temporal` at the top level, every method under
 "methods"), DIR/frames.csv, and plots (precision-recall, detections against the
 ground truth, the trajectory where positions exist). --sweep tries a grid of
-vigilance and consistency and picks the best by recall at 100% precision.
+vigilance, consistency and max_gap and picks the best by recall at 100% precision.
 """
 import argparse
 import csv
@@ -94,7 +94,7 @@ def run_memory(descriptors, shape, cfg):
     """The C memory and loop detector over precomputed descriptors; per-frame decisions and seconds."""
     pipe = Pipeline(shape, capacity=cfg["capacity"], vigilance=cfg["vigilance"], choice=cfg["choice"],
                     learning_rate=cfg["learning_rate"], exclusion_frames=cfg["exclusion_frames"],
-                    consistency=cfg["consistency"], tolerance=cfg["tolerance"])
+                    consistency=cfg["consistency"], tolerance=cfg["tolerance"], max_gap=cfg["max_gap"])
     # A separate-HS descriptor is shorter: give the memory its own length.
     if descriptors.shape[1] != pipe.describer.length:
         from .memory import VisualMemory
@@ -153,22 +153,22 @@ def run_all(ds, joint, separate, shape, cfg, methods):
 
 def sweep(ds, joint, shape, cfg, quiet):
     rows = []
-    grid = [(v, k) for v in (0.97, 0.975, 0.98, 0.985, 0.99, 0.993) for k in (1, 2, 3, 4, 6)]
+    grid = [(v, k, g) for v in (0.97, 0.975, 0.98, 0.985, 0.99, 0.993) for k in (1, 2, 3, 4) for g in (1, 3, 6)]
     progress = Progress("sweeping", len(grid), quiet)
-    for i, (v, k) in enumerate(grid):
-        c = dict(cfg, vigilance=v, consistency=k)
+    for i, (v, k, g) in enumerate(grid):
+        c = dict(cfg, vigilance=v, consistency=k, max_gap=g)
         decisions, _, cells = run_memory(joint, shape, c)
         det = detections_of(decisions, "temporal")
         curve = evaluate(det, ds.gt)
-        rows.append((curve.recall_at_100_precision, curve.average_precision, v, k, cells, len(det)))
+        rows.append((curve.recall_at_100_precision, curve.average_precision, v, k, g, cells, len(det)))
         progress(i + 1)
-    print(f"{'vigilance':>9} {'consistency':>11} {'cells':>6} {'detections':>10} {'R@100P':>7} {'AP':>6}")
-    for r100, ap, v, k, cells, n in rows:
-        print(f"{v:>9.3f} {k:>11d} {cells:>6d} {n:>10d} {r100:>7.3f} {ap:>6.3f}")
+    print(f"{'vigilance':>9} {'consistency':>11} {'max_gap':>7} {'cells':>6} {'detections':>10} {'R@100P':>7} {'AP':>6}")
+    for r100, ap, v, k, g, cells, n in rows:
+        print(f"{v:>9.3f} {k:>11d} {g:>7d} {cells:>6d} {n:>10d} {r100:>7.3f} {ap:>6.3f}")
     best = max(rows, key=lambda r: (r[0], r[1]))
-    print(f"best by recall at 100% precision: vigilance {best[2]}, consistency {best[3]} "
+    print(f"best by recall at 100% precision: vigilance {best[2]}, consistency {best[3]}, max_gap {best[4]} "
           f"(R@100P {best[0]:.3f}, AP {best[1]:.3f})")
-    return dict(cfg, vigilance=best[2], consistency=best[3])
+    return dict(cfg, vigilance=best[2], consistency=best[3], max_gap=best[4])
 
 
 def write_frames_csv(path, decisions):
@@ -253,10 +253,11 @@ def build_parser():
                    help="exclusion window in frames (default: dataset.json exclusion_frames, else 10)")
     g.add_argument("--consistency", type=int, default=2, help="consecutive consistent candidates (default 2)")
     g.add_argument("--tolerance", type=int, default=2, help="frames of slack between matched frames (default 2)")
+    g.add_argument("--max-gap", type=int, default=1, help="frames a chain may skip between candidates (default 1)")
     g.add_argument("--gt-radius", type=float, default=None, help="ground-truth radius in metres (positions only)")
     g = ap.add_argument_group("run")
     g.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS, help="methods to run (default all)")
-    g.add_argument("--sweep", action="store_true", help="sweep vigilance x consistency, then report the best")
+    g.add_argument("--sweep", action="store_true", help="sweep vigilance x consistency x max_gap, then report the best")
     g.add_argument("--no-plots", action="store_true", help="skip the plots")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap
@@ -275,7 +276,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     cfg = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
            "capacity": args.capacity or len(ds), "exclusion_frames": meta_excl, "consistency": args.consistency,
-           "tolerance": args.tolerance}
+           "tolerance": args.tolerance, "max_gap": args.max_gap}
     joint, separate, describe_s, shape = describe_dataset(ds, args)
     if args.sweep:
         cfg = sweep(ds, joint, shape, cfg, args.quiet)

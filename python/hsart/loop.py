@@ -40,16 +40,18 @@ class LoopDetector:
     exclusion_frames: matches must be older than t - exclusion_frames;
     consistency: consecutive consistent candidates needed (1 = single frame);
     tolerance: frames of slack between consecutive matched frames;
-    min_match: candidates with a memory match below it are dropped.
+    min_match: candidates with a memory match below it are dropped;
+    max_gap: a chain continues from a candidate at most max_gap frames back.
     """
 
-    def __init__(self, capacity, exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0):
+    def __init__(self, capacity, exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1):
         self.capacity = _args.integer("capacity", capacity, 0, 2**31 - 1)
         cfg = lib.hsart_loop_config_default()
         cfg.exclusion_frames = _args.integer("exclusion_frames", exclusion_frames, 0, 2**31)
         cfg.consistency = _args.integer("consistency", consistency, 1, LOOP_MAX_CONSISTENCY)
         cfg.tolerance = _args.integer("tolerance", tolerance, 0, 1000)
         cfg.min_match = _args.fraction("min_match", min_match)
+        cfg.max_gap = _args.integer("max_gap", max_gap, 1, 1000)
         self.config = cfg
         self._cells = (LoopCell * max(1, self.capacity))()
         self._loop = Loop()
@@ -71,11 +73,11 @@ class Pipeline:
     """Descriptor, memory and loop detector for frames of one size: what firmware runs per frame."""
 
     def __init__(self, shape, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0,
-                 exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, pixel_format="rgb",
+                 exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1, pixel_format="rgb",
                  **describe_options):
         self.describer = Describer(shape, pixel_format=pixel_format, **describe_options)
         self.memory = VisualMemory(self.describer.length, capacity, vigilance, choice, learning_rate)
-        self.detector = LoopDetector(capacity, exclusion_frames, consistency, tolerance, min_match)
+        self.detector = LoopDetector(capacity, exclusion_frames, consistency, tolerance, min_match, max_gap)
         self._descriptor = np.empty(self.describer.length, np.uint16)
 
     def process(self, img):

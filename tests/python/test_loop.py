@@ -1,0 +1,32 @@
+"""The Python loop detector and pipeline over the C layer."""
+import numpy as np
+import pytest
+
+import hsart
+
+
+def test_pipeline_reports_a_revisit_on_every_frame():
+    rng = np.random.default_rng(2)
+    places = rng.integers(0, 256, (12, 8, 8, 3), dtype=np.uint8)  # 12 distinct little worlds
+    route = list(range(12)) + list(range(12))                    # driven twice
+    pipe = hsart.Pipeline((8, 8), capacity=64, vigilance=0.999, exclusion_frames=5, consistency=3, tolerance=0,
+                          roi=(0, 0, 8, 8))
+    decisions = [pipe.process(places[p]) for p in route]
+    assert [d.is_new for d in decisions[:12]] == [True] * 12
+    assert [d.candidate_frame for d in decisions[12:]] == list(range(12))
+    assert [d.loop for d in decisions[12:]] == [False, False] + [True] * 10
+    assert [d.matched_frame for d in decisions[14:]] == list(range(2, 12))
+    assert all(0 < d.score <= 1 for d in decisions[14:])
+
+
+@pytest.mark.parametrize("kwargs,exc,word", [
+    (dict(consistency=0), ValueError, "consistency"),
+    (dict(consistency=33), ValueError, "consistency"),
+    (dict(tolerance=-1), ValueError, "tolerance"),
+    (dict(max_gap=0), ValueError, "max_gap"),
+    (dict(min_match=2.0), ValueError, "min_match"),
+    (dict(exclusion_frames=1.5), TypeError, "exclusion_frames"),
+])
+def test_bad_detector_parameters(kwargs, exc, word):
+    with pytest.raises(exc, match=word):
+        hsart.LoopDetector(16, **kwargs)
