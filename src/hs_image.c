@@ -3,28 +3,20 @@
 
 #include "hs_internal.h"
 
+/* Indexed by hsart_pixel_format_t: the four 8-bit formats. */
+static const hs_channel_offsets_t offsets_8bit[] = {
+    {0, 1, 2, 3}, /* HSART_PIXEL_RGB888 */
+    {2, 1, 0, 3}, /* HSART_PIXEL_BGR888 */
+    {0, 1, 2, 4}, /* HSART_PIXEL_RGBA8888 */
+    {2, 1, 0, 4}, /* HSART_PIXEL_BGRA8888 */
+};
+
 hs_channel_offsets_t hs_channel_offsets(hsart_pixel_format_t format)
 {
-    hs_channel_offsets_t none = {0, 0, 0, 0};
-    switch (format) {
-    case HSART_PIXEL_RGB888: {
-        hs_channel_offsets_t o = {0, 1, 2, 3};
-        return o;
-    }
-    case HSART_PIXEL_BGR888: {
-        hs_channel_offsets_t o = {2, 1, 0, 3};
-        return o;
-    }
-    case HSART_PIXEL_RGBA8888: {
-        hs_channel_offsets_t o = {0, 1, 2, 4};
-        return o;
-    }
-    case HSART_PIXEL_BGRA8888: {
-        hs_channel_offsets_t o = {2, 1, 0, 4};
-        return o;
-    }
-    case HSART_PIXEL_RGB565:
-        break;
+    const hs_channel_offsets_t none = {0, 0, 0, 0};
+    /* An enum may hold any int: compare as unsigned so negatives are refused too. */
+    if ((unsigned)format < sizeof offsets_8bit / sizeof offsets_8bit[0]) {
+        return offsets_8bit[format];
     }
     return none;
 }

@@ -22,6 +22,18 @@ static hsart_art_result_t result(uint32_t frame, int32_t cell, bool is_new, uint
     return r;
 }
 
+/* Frames first..first+n-1 each commit their own new cell, index = frame. */
+static void commit_one_cell_per_frame(hsart_loop_t *loop, uint32_t first, uint32_t n)
+{
+    hsart_loop_decision_t d;
+    uint32_t t;
+    for (t = first; t < first + n; t++) {
+        hsart_art_result_t r = result(t, (int32_t)t, true, 1);
+        assert_int_equal(hsart_loop_update(loop, &r, &d), HSART_OK);
+        assert_false(d.candidate);
+    }
+}
+
 /* Cells 0..4 commit at frames 0..4 (one frame each), then frames 5..19 are a new cell 5; frames 20.. revisit 0..4. */
 static void revisit_reports_every_frame(void **state)
 {
@@ -96,10 +108,7 @@ static void inconsistent_candidates_are_filtered(void **state)
     c.tolerance = 1;
     c.exclusion_frames = 2;
     assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_OK);
-    for (t = 0; t < 6; t++) { /* cells 0..5 each one frame */
-        r = result(t, (int32_t)t, true, 1);
-        assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
-    }
+    commit_one_cell_per_frame(&loop, 0, 6);
     /* Revisit 5, 0, 4, 1: candidates jump back and forth. */
     {
         const int32_t order[] = {5, 0, 4, 1};
@@ -127,10 +136,7 @@ static void chain_across_a_gap(void **state)
         c.tolerance = 0;
         c.max_gap = gap;
         assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_OK);
-        for (t = 0; t < 6; t++) { /* cells 0..5, one frame each */
-            r = result(t, (int32_t)t, true, 1);
-            assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
-        }
+        commit_one_cell_per_frame(&loop, 0, 6);
         for (t = 6; t < 30; t++) { /* elsewhere: cell 6 */
             r = result(t, 6, t == 6, 1);
             assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_OK);
