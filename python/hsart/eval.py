@@ -25,7 +25,7 @@ import time
 import numpy as np
 
 from .dataset import Dataset, DatasetError
-from .loop import Pipeline
+from .loop import Tracker
 from .metrics import evaluate
 from .vision import Describer, hs_quantize
 
@@ -90,19 +90,15 @@ def describe_dataset(ds, args):
     return np.stack(joint), (np.stack(separate) if separate else None), seconds, describer.shape
 
 
-def run_memory(descriptors, shape, cfg):
-    """The C memory and loop detector over precomputed descriptors; per-frame decisions and seconds."""
-    pipe = Pipeline(shape, capacity=cfg["capacity"], vigilance=cfg["vigilance"], choice=cfg["choice"],
-                    learning_rate=cfg["learning_rate"], exclusion_frames=cfg["exclusion_frames"],
-                    consistency=cfg["consistency"], tolerance=cfg["tolerance"], max_gap=cfg["max_gap"])
-    # A separate-HS descriptor is shorter: give the memory its own length.
-    if descriptors.shape[1] != pipe.describer.length:
-        from .memory import VisualMemory
-        pipe.memory = VisualMemory(descriptors.shape[1], cfg["capacity"], cfg["vigilance"], cfg["choice"],
-                                   cfg["learning_rate"])
+def run_memory(descriptors, cfg):
+    """The C memory and loop detector over precomputed descriptors; per-frame decisions, seconds, cells."""
+    tracker = Tracker(descriptors.shape[1], capacity=cfg["capacity"], vigilance=cfg["vigilance"],
+                      choice=cfg["choice"], learning_rate=cfg["learning_rate"],
+                      exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
+                      tolerance=cfg["tolerance"], max_gap=cfg["max_gap"])
     start = time.perf_counter()
-    decisions = [pipe.process_descriptor(d) for d in descriptors]
-    return decisions, time.perf_counter() - start, len(pipe.memory)
+    decisions = [tracker.process_descriptor(d) for d in descriptors]
+    return decisions, time.perf_counter() - start, len(tracker.memory)
 
 
 def nearest_neighbour(descriptors, exclusion):
@@ -117,7 +113,7 @@ def nearest_neighbour(descriptors, exclusion):
         ref = a[:last]
         match = np.minimum(ref, a[t]).sum(axis=1) + np.minimum(65535 - ref, 65535 - a[t]).sum(axis=1)
         r = int(np.argmax(match))
-        out.append((t, r, match[r] / (2 * dim * 65535 / 2) / 2))
+        out.append((t, r, match[r] / (dim * 65535)))  # |I| = dim * 65535
     return out
 
 
@@ -132,9 +128,9 @@ def summarize(curve, detections):
             "average_precision": round(curve.average_precision, 6), "detections": len(detections)}
 
 
-def run_all(ds, joint, separate, shape, cfg, methods):
-    results, curves, decisions = {}, {}, None
-    decisions, seconds, cells = run_memory(joint, shape, cfg)
+def run_all(ds, joint, separate, cfg, methods):
+    results, curves = {}, {}
+    decisions, seconds, cells = run_memory(joint, cfg)
     for name in ("paper", "temporal"):
         if name in methods:
             det = detections_of(decisions, name)
@@ -143,7 +139,7 @@ def run_all(ds, joint, separate, shape, cfg, methods):
         det = nearest_neighbour(joint, cfg["exclusion_frames"])
         curves["nearest_neighbour"] = (evaluate(det, ds.gt), det)
     if "separate_hs" in methods and separate is not None:
-        sep_decisions, _, _ = run_memory(separate, shape, cfg)
+        sep_decisions, _, _ = run_memory(separate, cfg)
         det = detections_of(sep_decisions, "temporal")
         curves["separate_hs"] = (evaluate(det, ds.gt), det)
     for name, (curve, det) in curves.items():
@@ -151,13 +147,13 @@ def run_all(ds, joint, separate, shape, cfg, methods):
     return results, curves, decisions, seconds, cells
 
 
-def sweep(ds, joint, shape, cfg, quiet):
+def sweep(ds, joint, cfg, quiet):
     rows = []
     grid = [(v, k, g) for v in (0.97, 0.975, 0.98, 0.985, 0.99, 0.993) for k in (1, 2, 3, 4) for g in (1, 3, 6)]
     progress = Progress("sweeping", len(grid), quiet)
     for i, (v, k, g) in enumerate(grid):
         c = dict(cfg, vigilance=v, consistency=k, max_gap=g)
-        decisions, _, cells = run_memory(joint, shape, c)
+        decisions, _, cells = run_memory(joint, c)
         det = detections_of(decisions, "temporal")
         curve = evaluate(det, ds.gt)
         rows.append((curve.recall_at_100_precision, curve.average_precision, v, k, g, cells, len(det)))
@@ -232,6 +228,13 @@ def plot(out, ds, curves, decisions):
     return written
 
 
+def exclusion_of(ds, args):
+    """--exclusion, else the dataset's exclusion_frames, else 10 frames."""
+    if args.exclusion is not None or "exclusion_frames" in ds.meta:
+        return ds.exclusion_frames
+    return 10
+
+
 def build_parser():
     ap = argparse.ArgumentParser(prog="python -m hsart.eval", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -266,21 +269,19 @@ def build_parser():
 def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
-        meta_excl = None
         ds = Dataset(args.dataset, exclusion_frames=args.exclusion, gt_radius_m=args.gt_radius)
-        meta_excl = ds.exclusion_frames if (args.exclusion is not None or "exclusion_frames" in ds.meta) else 10
     except DatasetError as exc:
         print(f"hsart.eval: {exc}", file=sys.stderr)
         return 2
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     cfg = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
-           "capacity": args.capacity or len(ds), "exclusion_frames": meta_excl, "consistency": args.consistency,
+           "capacity": args.capacity or len(ds), "exclusion_frames": exclusion_of(ds, args), "consistency": args.consistency,
            "tolerance": args.tolerance, "max_gap": args.max_gap}
     joint, separate, describe_s, shape = describe_dataset(ds, args)
     if args.sweep:
-        cfg = sweep(ds, joint, shape, cfg, args.quiet)
-    results, curves, decisions, memory_s, cells = run_all(ds, joint, separate, shape, cfg, args.methods)
+        cfg = sweep(ds, joint, cfg, args.quiet)
+    results, curves, decisions, memory_s, cells = run_all(ds, joint, separate, cfg, args.methods)
     ours = results.get("temporal", next(iter(results.values())))
     metrics = {
         "dataset": ds.name, "frames": len(ds), "gt_pairs": int(ds.gt.sum()),

@@ -69,19 +69,13 @@ class LoopDetector:
         check(lib.hsart_loop_reset(ctypes.byref(self._loop)), "reset")
 
 
-class Pipeline:
-    """Descriptor, memory and loop detector for frames of one size: what firmware runs per frame."""
+class Tracker:
+    """The memory and the loop detector over descriptors: the per-frame decision after the descriptor."""
 
-    def __init__(self, shape, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0,
-                 exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1, pixel_format="rgb",
-                 **describe_options):
-        self.describer = Describer(shape, pixel_format=pixel_format, **describe_options)
-        self.memory = VisualMemory(self.describer.length, capacity, vigilance, choice, learning_rate)
+    def __init__(self, dim, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0, exclusion_frames=10,
+                 consistency=3, tolerance=2, min_match=0.0, max_gap=1):
+        self.memory = VisualMemory(dim, capacity, vigilance, choice, learning_rate)
         self.detector = LoopDetector(capacity, exclusion_frames, consistency, tolerance, min_match, max_gap)
-        self._descriptor = np.empty(self.describer.length, np.uint16)
-
-    def process(self, img):
-        return self.process_descriptor(self.describer(img, self._descriptor))
 
     def process_descriptor(self, descriptor):
         r = self.memory.present_raw(descriptor, learn=True)
@@ -89,3 +83,21 @@ class Pipeline:
         return Decision(int(r.frame), int(r.cell), bool(r.is_new), r.match / r.input_norm, bool(d.candidate),
                         _frame(d.candidate_frame), d.candidate_score / 65535, bool(d.loop),
                         _frame(d.matched_frame), d.score / 65535)
+
+
+class Pipeline(Tracker):
+    """Descriptor, memory and loop detector for frames of one size: what firmware runs per frame.
+
+    Memory and detector parameters are Tracker's; the other keywords go to Describer.
+    """
+
+    def __init__(self, shape, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0,
+                 exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1, pixel_format="rgb",
+                 **describe_options):
+        self.describer = Describer(shape, pixel_format=pixel_format, **describe_options)
+        super().__init__(self.describer.length, capacity, vigilance, choice, learning_rate, exclusion_frames,
+                         consistency, tolerance, min_match, max_gap)
+        self._descriptor = np.empty(self.describer.length, np.uint16)
+
+    def process(self, img):
+        return self.process_descriptor(self.describer(img, self._descriptor))
