@@ -23,7 +23,8 @@ fi
 if [ ! -x .venv/bin/python ]; then
   /usr/bin/python3 -m venv --system-site-packages .venv
 fi
-if ! .venv/bin/python -c "import pytest, hsart" 2>/dev/null; then
+# The shim is checked as an installed distribution: importing it needs the library built below.
+if ! .venv/bin/python -c "import pytest" 2>/dev/null || ! .venv/bin/pip show -q hsart >/dev/null 2>&1; then
   .venv/bin/pip install -q --disable-pip-version-check "pytest>=7" -e python
 fi
 if [ "${HSART_WITH_ARTLIB:-0}" = 1 ] && ! .venv/bin/python -c "import artlib" 2>/dev/null; then
