@@ -137,10 +137,16 @@ static uint32_t learn(const uint16_t *a, uint16_t *w, uint32_t dim, uint32_t bet
     return sum;
 }
 
+/* The 2 * dim weights of cell j (j <= capacity, so the offset fits size_t). */
+static uint16_t *weights_of(const hsart_art_t *art, uint32_t j)
+{
+    return art->weights + (size_t)j * 2u * art->config.dim;
+}
+
 static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
 {
     const uint32_t dim = art->config.dim;
-    uint16_t *w = art->weights + (size_t)art->count * 2u * dim;
+    uint16_t *w = weights_of(art, art->count);
     hsart_cell_t *cell = &art->cells[art->count];
     uint32_t i;
     for (i = 0; i < dim; i++) {
@@ -201,8 +207,7 @@ hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, s
         result->previous_frame = cell->last_frame;
         result->first_frame = cell->first_frame;
         if (learn_now) {
-            uint16_t *wb = art->weights + (size_t)best * 2u * dim;
-            cell->weight_sum = learn(descriptor, wb, dim, art->config.learning_rate);
+            cell->weight_sum = learn(descriptor, weights_of(art, (uint32_t)best), dim, art->config.learning_rate);
             cell->activations += cell->activations < UINT32_MAX;
             cell->last_frame = art->frames;
             art->frames++;
@@ -229,5 +234,5 @@ const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j)
     if (art == NULL || art->initialized != HSART_ART_INITIALIZED || j >= art->count) {
         return NULL;
     }
-    return art->weights + (size_t)j * 2u * art->config.dim;
+    return weights_of(art, j);
 }
