@@ -1,4 +1,3 @@
-import os
 import pathlib
 import sys
 
@@ -7,12 +6,7 @@ import pytest
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-REPO = HERE.parent.parent
-
-
-def datasets_root():
-    env = os.environ.get("HSART_DATASETS")
-    return pathlib.Path(env) if env else REPO.parent / "shared" / "datasets"
+from data_paths import datasets_root  # noqa: E402
 
 
 def dataset_path(name):

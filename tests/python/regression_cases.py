@@ -1,8 +1,7 @@
 """The regression cases: default evaluation on the synthetic route and the shared dataset."""
 import json
-import os
-import pathlib
 
+from data_paths import datasets_root
 from hsart import eval as hsart_eval
 from hsart import synth
 
@@ -10,17 +9,12 @@ SYNTH_FRAMES = 700
 CASES = ("synthetic-700", "rtabmap-samples")
 
 
-def _datasets_root():
-    env = os.environ.get("HSART_DATASETS")
-    return pathlib.Path(env) if env else pathlib.Path(__file__).resolve().parents[3] / "shared" / "datasets"
-
-
 def run_case(name, tmp):
     """metrics.json of the default configuration for a case, or None when its dataset is absent."""
     if name.startswith("synthetic"):
         data = synth.write_dataset(tmp / name, frames=SYNTH_FRAMES)
     else:
-        data = _datasets_root() / name
+        data = datasets_root() / name
         if not (data / "images").is_dir():
             return None
     out = tmp / (name + "-out")
