@@ -8,6 +8,8 @@ hsart_sources = files(
   'hs_describe.c',
   'art.c',
   'loop.c',
+  'persist.c',
+  'journal.c',
 )
 
 # Static library for firmware; shared library (same sources) for the Python shim.

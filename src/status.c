@@ -42,6 +42,9 @@ const char *hsart_status_str(int status)
         HSART_NAME(HSART_ERR_TRUNCATED);
         HSART_NAME(HSART_ERR_CRC_MISMATCH);
         HSART_NAME(HSART_ERR_CORRUPT);
+        HSART_NAME(HSART_ERR_FLASH);
+        HSART_NAME(HSART_ERR_NO_SNAPSHOT);
+        HSART_NAME(HSART_ERR_FLASH_LAYOUT);
 #undef HSART_NAME
     }
     return "HSART_ERR_UNKNOWN";

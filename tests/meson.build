@@ -6,15 +6,18 @@ hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
   c_args : hsart_c_args + variant_args)
 
-unit_tests = ['status', 'hs_image', 'hs_quantize', 'hs_describe', 'art', 'loop']
-foreach name : unit_tests
+# name: arguments (test data the program reads).
+v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
+unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [],
+              'loop' : [], 'persist' : [v1_blob], 'journal' : []}
+foreach name, test_args : unit_tests
   foreach variant : [['', hsart_static, []], ['_options', hsart_variant, variant_args]]
     exe = executable('test_' + name + variant[0], 'test_' + name + '.c',
       include_directories : hsart_inc,
       c_args : variant[2],
       link_with : variant[1],
       dependencies : cmocka_dep)
-    test(name + variant[0], exe, suite : 'unit', timeout : 300)
+    test(name + variant[0], exe, args : test_args, suite : 'unit', timeout : 300)
   endforeach
 endforeach
 

@@ -7,6 +7,8 @@
  * - hs.h: the vision module (HS binning and the descriptor);
  * - art.h: the visual memory (Fuzzy ART view cells);
  * - loop.h: loop-closure detection over the two;
+ * - persist.h: the versioned, CRC-checked storage format of a memory;
+ * - journal.h: power-loss-safe A/B storage of a memory in flash;
  * - version.h: library and ABI versions.
  * options.h lists the compile-time options.
  */
@@ -19,5 +21,7 @@
 #include "hsart/hs.h"
 #include "hsart/art.h"
 #include "hsart/loop.h"
+#include "hsart/persist.h"
+#include "hsart/journal.h"
 
 #endif /* HSART_HSART_H */

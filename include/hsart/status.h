@@ -41,13 +41,16 @@ typedef enum hsart_status {
     HSART_ERR_CAPACITY = -36,          /**< capacity above HSART_ART_MAX_CAPACITY */
     /* Loop-closure detection (loop.h). */
     HSART_ERR_LOOP_CONFIG = -40, /**< a loop-detector parameter is out of its documented range */
-    /* Persistence (reserved for the storage format). */
+    /* Persistence (persist.h, journal.h). */
     HSART_ERR_BAD_MAGIC = -50,           /**< data does not start with the hsart magic */
     HSART_ERR_UNSUPPORTED_VERSION = -51, /**< format version not known to this build */
     HSART_ERR_HEADER_LENGTH = -52,       /**< header length field inconsistent */
     HSART_ERR_TRUNCATED = -53,           /**< data shorter than its header announces */
     HSART_ERR_CRC_MISMATCH = -54,        /**< CRC-32 does not match the content */
-    HSART_ERR_CORRUPT = -55              /**< a field is out of its valid range */
+    HSART_ERR_CORRUPT = -55,             /**< a field is out of its valid range */
+    HSART_ERR_FLASH = -56,               /**< a flash callback reported a failure */
+    HSART_ERR_NO_SNAPSHOT = -57,         /**< no journal slot holds a complete, valid snapshot */
+    HSART_ERR_FLASH_LAYOUT = -58         /**< sector size 0, or slots not whole sectors or past 2^32 */
 } hsart_status_t;
 
 /**

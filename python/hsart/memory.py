@@ -3,6 +3,9 @@
 The arrays live in numpy (owned here), the arithmetic in the C core.
 """
 import ctypes
+import os
+import pathlib
+import tempfile
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,37 +47,90 @@ class VisualMemory:
     """
 
     def __init__(self, dim, capacity, vigilance, choice=0.001, learning_rate=1.0):
-        self.dim = _args.integer("dim", dim, 1, MAX_DIM)
-        self.capacity = _args.integer("capacity", capacity, 0, MAX_CAPACITY)
-        self._config = lib.hsart_art_config_default()
-        self._config.dim = self.dim
-        self._config.capacity = self.capacity
-        self._config.vigilance = _args.fraction("vigilance", vigilance)
-        self._config.choice = _args.fraction("choice", choice, low_open=True)
-        self._config.learning_rate = _args.fraction("learning_rate", learning_rate, low_open=True)
+        config = lib.hsart_art_config_default()
+        config.dim = _args.integer("dim", dim, 1, MAX_DIM)
+        config.capacity = _args.integer("capacity", capacity, 0, MAX_CAPACITY)
+        config.vigilance = _args.fraction("vigilance", vigilance)
+        config.choice = _args.fraction("choice", choice, low_open=True)
+        config.learning_rate = _args.fraction("learning_rate", learning_rate, low_open=True)
+        self._bind(config)
+
+    def _bind(self, config):
+        """Allocate the buffers for a validated hsart_art_config_t and init the C memory."""
+        self.dim = config.dim
+        self.capacity = config.capacity
         weights_len, cells_len = ctypes.c_size_t(), ctypes.c_size_t()
-        check(lib.hsart_art_buffer_lengths(ctypes.byref(self._config), ctypes.byref(weights_len),
+        check(lib.hsart_art_buffer_lengths(ctypes.byref(config), ctypes.byref(weights_len),
                                            ctypes.byref(cells_len)), "VisualMemory")
         self._weights = np.zeros((self.capacity, 2 * self.dim), dtype=np.uint16)
         self._cells = np.zeros(self.capacity, dtype=CELL_DTYPE)
         self._art = Art()
-        check(lib.hsart_art_init(ctypes.byref(self._art), ctypes.byref(self._config),
+        check(lib.hsart_art_init(ctypes.byref(self._art), ctypes.byref(config),
                                  pointer(self._weights, ctypes.c_uint16), self._weights.size,
                                  self._cells.ctypes.data_as(ctypes.POINTER(Cell)), self._cells.size),
               "VisualMemory")
         self._result = ArtResult()
 
+    # --- persistence (include/hsart/persist.h) ---------------------------------------
+
+    def to_bytes(self):
+        """The memory as a version-1 blob: little-endian, CRC-32 checked (persist.h)."""
+        size = ctypes.c_size_t()
+        check(lib.hsart_persist_size(ctypes.byref(self._art), ctypes.byref(size)), "to_bytes")
+        out = ctypes.create_string_buffer(size.value)
+        check(lib.hsart_persist_save(ctypes.byref(self._art), out, size.value, None), "to_bytes")
+        return out.raw
+
+    @classmethod
+    def from_bytes(cls, blob, capacity=None):
+        """A memory loaded from a blob of to_bytes, with the saved capacity or `capacity`.
+
+        Raises TypeError for a non-bytes argument, and HsartError naming the
+        status (HSART_ERR_CRC_MISMATCH, HSART_ERR_TRUNCATED, ...) for a bad blob.
+        """
+        if not isinstance(blob, (bytes, bytearray, memoryview)):
+            raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
+        data = bytes(blob)
+        config, count = ArtConfig(), ctypes.c_uint32()
+        check(lib.hsart_persist_peek(data, len(data), ctypes.byref(config), ctypes.byref(count)), "from_bytes")
+        if capacity is not None:
+            config.capacity = _args.integer("capacity", capacity, count.value, MAX_CAPACITY)
+        memory = cls.__new__(cls)
+        memory._bind(config)
+        check(lib.hsart_persist_load(ctypes.byref(memory._art), data, len(data)), "from_bytes")
+        return memory
+
+    def save(self, path):
+        """Write to_bytes() to path atomically: a temporary file in the same folder, then a rename."""
+        path = pathlib.Path(path)
+        blob = self.to_bytes()
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(blob)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            os.unlink(tmp)
+            raise
+
+    @classmethod
+    def load(cls, path, capacity=None):
+        """from_bytes of the file at path."""
+        return cls.from_bytes(pathlib.Path(path).read_bytes(), capacity)
+
     @property
     def vigilance_q(self):
-        return self._config.vigilance
+        return self._art.config.vigilance
 
     @property
     def choice_q(self):
-        return self._config.choice
+        return self._art.config.choice
 
     @property
     def learning_rate_q(self):
-        return self._config.learning_rate
+        return self._art.config.learning_rate
 
     def __len__(self):
         return self._art.count

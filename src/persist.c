@@ -1,0 +1,471 @@
+/* The version-1 storage format of a memory (include/hsart/persist.h). */
+#include <stdint.h>
+#include <string.h>
+
+#include "hsart/persist.h"
+#include "persist_internal.h"
+
+#define MAGIC_0 0x48u /* 'H' */
+#define MAGIC_1 0x53u /* 'S' */
+#define MAGIC_2 0x41u /* 'A' */
+#define MAGIC_3 0x4Du /* 'M' */
+#define CRC_BYTES 4u
+
+uint32_t hsart_crc32(uint32_t crc, const uint8_t *data, size_t length)
+{
+    size_t i;
+    int bit;
+    crc = ~crc;
+    for (i = 0; i < length; i++) {
+        crc ^= data[i];
+        for (bit = 0; bit < 8; bit++) {
+            /* Branchless: xor the polynomial when the low bit is set. */
+            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+    }
+    return ~crc;
+}
+
+/* --- Header ------------------------------------------------------------ */
+
+typedef struct header {
+    hsart_art_config_t config;
+    uint32_t count;
+    uint32_t frames;
+    uint32_t payload;   /* payload length field */
+    uint32_t reserved;  /* both reserved fields or'ed */
+    size_t total;       /* header + payload + CRC */
+} header_t;
+
+static size_t blob_size(uint32_t dim, uint32_t count)
+{
+    return HSART_PERSIST_BLOB_SIZE(dim, count);
+}
+
+static void header_write(const hsart_art_t *art, uint8_t *h)
+{
+    memset(h, 0, HSART_PERSIST_HEADER_LENGTH);
+    h[0] = MAGIC_0;
+    h[1] = MAGIC_1;
+    h[2] = MAGIC_2;
+    h[3] = MAGIC_3;
+    hsart_le16_put(h + 4, HSART_PERSIST_VERSION);
+    hsart_le16_put(h + 6, HSART_PERSIST_HEADER_LENGTH);
+    hsart_le32_put(h + 8, art->config.dim);
+    hsart_le32_put(h + 12, art->config.capacity);
+    hsart_le16_put(h + 16, art->config.vigilance);
+    hsart_le16_put(h + 18, art->config.choice);
+    hsart_le16_put(h + 20, art->config.learning_rate);
+    hsart_le32_put(h + 24, art->count);
+    hsart_le32_put(h + 28, art->frames);
+    /* count <= capacity and the buffers exist, so the payload fits; the
+     * size query checked that it fits 32 bits. */
+    hsart_le32_put(h + 32, (uint32_t)(blob_size(art->config.dim, art->count) - HSART_PERSIST_HEADER_LENGTH - CRC_BYTES));
+}
+
+/*
+ * Parse and check the header in h, of which avail bytes are valid, of a blob
+ * of length bytes. Only what the lengths need is checked here; the ranges of
+ * the configuration come after the CRC (fields_check).
+ */
+static hsart_status_t header_read(const uint8_t *h, size_t avail, size_t length, header_t *out)
+{
+    if (avail < 4) {
+        return HSART_ERR_TRUNCATED;
+    }
+    if (h[0] != MAGIC_0 || h[1] != MAGIC_1 || h[2] != MAGIC_2 || h[3] != MAGIC_3) {
+        return HSART_ERR_BAD_MAGIC;
+    }
+    if (avail < 8) {
+        return HSART_ERR_TRUNCATED;
+    }
+    if (hsart_le16_get(h + 4) == 0 || hsart_le16_get(h + 4) > HSART_PERSIST_VERSION) {
+        return HSART_ERR_UNSUPPORTED_VERSION;
+    }
+    if (hsart_le16_get(h + 6) != HSART_PERSIST_HEADER_LENGTH) {
+        return HSART_ERR_HEADER_LENGTH;
+    }
+    if (avail < HSART_PERSIST_HEADER_LENGTH) {
+        return HSART_ERR_TRUNCATED;
+    }
+    memset(out, 0, sizeof *out);
+    out->config.dim = hsart_le32_get(h + 8);
+    out->config.capacity = hsart_le32_get(h + 12);
+    out->config.vigilance = hsart_le16_get(h + 16);
+    out->config.choice = hsart_le16_get(h + 18);
+    out->config.learning_rate = hsart_le16_get(h + 20);
+    out->reserved = hsart_le16_get(h + 22) | hsart_le32_get(h + 36);
+    out->count = hsart_le32_get(h + 24);
+    out->frames = hsart_le32_get(h + 28);
+    out->payload = hsart_le32_get(h + 32);
+    /* The payload length must follow from dim and count, which locate the CRC. */
+    out->total = blob_size(out->config.dim, out->count);
+    if (out->total == 0 || out->total - HSART_PERSIST_HEADER_LENGTH - CRC_BYTES != out->payload) {
+        return HSART_ERR_CORRUPT;
+    }
+    if (length < out->total) {
+        return HSART_ERR_TRUNCATED;
+    }
+    if (length > out->total) {
+        return HSART_ERR_CORRUPT; /* trailing bytes: not this blob */
+    }
+    return HSART_OK;
+}
+
+/* The configuration's ranges, as hsart_art_init checks them. */
+static int fields_valid(const header_t *h)
+{
+    return h->config.dim >= 1 && h->config.dim <= HSART_ART_MAX_DIM &&
+           h->config.capacity <= HSART_ART_MAX_CAPACITY && h->count <= h->config.capacity &&
+           h->config.choice >= 1 && h->config.learning_rate >= 1 && h->reserved == 0 && h->frames >= h->count;
+}
+
+/* --- Chunked streams ----------------------------------------------------- */
+
+typedef struct writer {
+    uint8_t chunk[HSART_PERSIST_CHUNK];
+    size_t fill;
+    size_t at; /* blob offset of chunk[0] */
+    uint32_t crc;
+    hsart_persist_sink_t sink;
+    void *context;
+    hsart_status_t status; /* the first failure, sticky */
+} writer_t;
+
+static void writer_flush(writer_t *w)
+{
+    if (w->status == HSART_OK && w->fill > 0) {
+        w->crc = hsart_crc32(w->crc, w->chunk, w->fill);
+        w->status = w->sink(w->context, w->at, w->chunk, w->fill);
+    }
+    w->at += w->fill;
+    w->fill = 0;
+}
+
+static void writer_put(writer_t *w, const uint8_t *bytes, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        if (w->fill == sizeof w->chunk) {
+            writer_flush(w);
+        }
+        w->chunk[w->fill++] = bytes[i];
+    }
+}
+
+static void writer_u32(writer_t *w, uint32_t v)
+{
+    uint8_t b[4];
+    hsart_le32_put(b, v);
+    writer_put(w, b, 4);
+}
+
+typedef struct reader {
+    uint8_t chunk[HSART_PERSIST_CHUNK];
+    size_t fill, pos;
+    size_t at;  /* blob offset of the next byte to fetch */
+    size_t end; /* bytes past end are never fetched */
+    uint32_t crc;
+    hsart_persist_source_t source;
+    void *context;
+    hsart_status_t status;
+} reader_t;
+
+static void reader_get(reader_t *r, uint8_t *bytes, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        if (r->pos == r->fill) {
+            size_t want = r->end - r->at < sizeof r->chunk ? r->end - r->at : sizeof r->chunk;
+            r->pos = 0;
+            r->fill = want;
+            if (r->status == HSART_OK) {
+                r->status = r->source(r->context, r->at, r->chunk, want);
+            }
+            if (r->status != HSART_OK) {
+                memset(r->chunk, 0, sizeof r->chunk);
+            }
+            r->crc = hsart_crc32(r->crc, r->chunk, want);
+            r->at += want;
+        }
+        bytes[i] = r->chunk[r->pos++];
+    }
+}
+
+static uint32_t reader_u32(reader_t *r)
+{
+    uint8_t b[4];
+    reader_get(r, b, 4);
+    return hsart_le32_get(b);
+}
+
+static uint16_t reader_u16(reader_t *r)
+{
+    uint8_t b[2];
+    reader_get(r, b, 2);
+    return hsart_le16_get(b);
+}
+
+/* --- Encoding ------------------------------------------------------------ */
+
+hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t sink, void *context)
+{
+    uint8_t h[HSART_PERSIST_HEADER_LENGTH], crc[CRC_BYTES];
+    writer_t w;
+    uint32_t j;
+    size_t i, n;
+
+    memset(&w, 0, sizeof w);
+    w.sink = sink;
+    w.context = context;
+    header_write(art, h);
+    writer_put(&w, h, sizeof h);
+    for (j = 0; j < art->count; j++) {
+        writer_u32(&w, art->cells[j].activations);
+        writer_u32(&w, art->cells[j].first_frame);
+        writer_u32(&w, art->cells[j].last_frame);
+    }
+    n = (size_t)art->count * 2u * art->config.dim;
+    for (i = 0; i < n; i++) {
+        uint8_t b[2];
+        hsart_le16_put(b, art->weights[i]);
+        writer_put(&w, b, 2);
+    }
+    writer_flush(&w);
+    hsart_le32_put(crc, w.crc);
+    if (w.status == HSART_OK) {
+        w.status = sink(context, w.at, crc, sizeof crc);
+    }
+    return w.status;
+}
+
+/* --- Decoding ------------------------------------------------------------ */
+
+/*
+ * Pass 1 over the payload: CRC and per-cell ranges. Returns the CRC status
+ * first, then HSART_ERR_CORRUPT, as the file comment of persist.h orders them.
+ */
+static hsart_status_t payload_check(reader_t *r, const header_t *h, const uint8_t *header_bytes)
+{
+    uint8_t crc_bytes[CRC_BYTES];
+    uint64_t activations_sum = 0;
+    uint32_t j, previous_first = 0;
+    size_t i, weights;
+    int valid = fields_valid(h);
+
+    r->crc = hsart_crc32(0, header_bytes, HSART_PERSIST_HEADER_LENGTH);
+    for (j = 0; j < h->count; j++) {
+        uint32_t activations = reader_u32(r), first = reader_u32(r), last = reader_u32(r);
+        valid = valid && activations >= 1 && first <= last && last < h->frames &&
+                (j == 0 || first > previous_first) && activations - 1u <= last - first;
+        activations_sum += activations;
+        previous_first = first;
+    }
+    weights = (size_t)h->count * 2u * h->config.dim;
+    for (i = 0; i < weights; i++) {
+        (void)reader_u16(r);
+    }
+    if (r->status != HSART_OK) {
+        return r->status;
+    }
+    r->status = r->source(r->context, h->total - CRC_BYTES, crc_bytes, CRC_BYTES);
+    if (r->status != HSART_OK) {
+        return r->status;
+    }
+    if (hsart_le32_get(crc_bytes) != r->crc) {
+        return HSART_ERR_CRC_MISMATCH;
+    }
+    if (!valid || activations_sum != h->frames) {
+        return HSART_ERR_CORRUPT;
+    }
+    return HSART_OK;
+}
+
+/* Pass 2: copy into dest, recomputing weight sums; the CRC is checked again. */
+static hsart_status_t payload_copy(reader_t *r, const header_t *h, const uint8_t *header_bytes,
+                                   uint32_t expected_crc, hsart_art_t *dest)
+{
+    const uint32_t dim = h->config.dim;
+    uint32_t j;
+    size_t i;
+
+    r->crc = hsart_crc32(0, header_bytes, HSART_PERSIST_HEADER_LENGTH);
+    for (j = 0; j < h->count; j++) {
+        dest->cells[j].activations = reader_u32(r);
+        dest->cells[j].first_frame = reader_u32(r);
+        dest->cells[j].last_frame = reader_u32(r);
+    }
+    for (j = 0; j < h->count; j++) {
+        uint16_t *w = dest->weights + (size_t)j * 2u * dim;
+        uint32_t sum = 0; /* < 2 * 32768 * 65536 = 2^32 */
+        for (i = 0; i < 2u * (size_t)dim; i++) {
+            w[i] = reader_u16(r);
+            sum += w[i];
+        }
+        dest->cells[j].weight_sum = sum;
+    }
+    if (r->status != HSART_OK || r->crc != expected_crc) {
+        /* The source changed or failed between the passes: leave a
+         * consistent, empty memory rather than a half-copied one. */
+        dest->count = 0;
+        dest->frames = 0;
+        return r->status != HSART_OK ? r->status : HSART_ERR_CRC_MISMATCH;
+    }
+    dest->config.vigilance = h->config.vigilance;
+    dest->config.choice = h->config.choice;
+    dest->config.learning_rate = h->config.learning_rate;
+    dest->count = h->count;
+    dest->frames = h->frames;
+    return HSART_OK;
+}
+
+hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t source, void *context,
+                                    size_t length, int load)
+{
+    uint8_t h[HSART_PERSIST_HEADER_LENGTH], crc_bytes[CRC_BYTES];
+    size_t avail = length < sizeof h ? length : sizeof h;
+    header_t header;
+    reader_t r;
+    hsart_status_t status;
+
+    status = source(context, 0, h, avail);
+    if (status != HSART_OK) {
+        return status;
+    }
+    status = header_read(h, avail, length, &header);
+    if (status != HSART_OK) {
+        return status;
+    }
+    memset(&r, 0, sizeof r);
+    r.source = source;
+    r.context = context;
+    r.at = HSART_PERSIST_HEADER_LENGTH;
+    r.end = header.total - CRC_BYTES;
+    status = payload_check(&r, &header, h);
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (header.config.dim != dest->config.dim) {
+        return HSART_ERR_DIMENSION;
+    }
+    if (header.count > dest->config.capacity) {
+        return HSART_ERR_CAPACITY;
+    }
+    if (!load) {
+        return HSART_OK;
+    }
+    hsart_le32_put(crc_bytes, r.crc);
+    memset(&r, 0, sizeof r);
+    r.source = source;
+    r.context = context;
+    r.at = HSART_PERSIST_HEADER_LENGTH;
+    r.end = header.total - CRC_BYTES;
+    return payload_copy(&r, &header, h, hsart_le32_get(crc_bytes), dest);
+}
+
+/* --- Blobs in RAM ---------------------------------------------------------- */
+
+typedef struct memory_span {
+    uint8_t *out;
+    const uint8_t *in;
+} memory_span_t;
+
+static hsart_status_t memory_sink(void *context, size_t at, const uint8_t *bytes, size_t n)
+{
+    memcpy(((memory_span_t *)context)->out + at, bytes, n);
+    return HSART_OK;
+}
+
+static hsart_status_t memory_source(void *context, size_t at, uint8_t *bytes, size_t n)
+{
+    memcpy(bytes, ((memory_span_t *)context)->in + at, n);
+    return HSART_OK;
+}
+
+static hsart_status_t check_art(const hsart_art_t *art)
+{
+    if (art == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    return art->initialized == HSART_ART_INITIALIZED ? HSART_OK : HSART_ERR_NOT_INITIALIZED;
+}
+
+hsart_status_t hsart_persist_size(const hsart_art_t *art, size_t *size)
+{
+    hsart_status_t status = check_art(art);
+    size_t bytes;
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (size == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    bytes = blob_size(art->config.dim, art->count);
+    /* The payload length is a u32 field. */
+    if (bytes == 0 || (uint64_t)bytes - HSART_PERSIST_HEADER_LENGTH - CRC_BYTES > UINT32_MAX) {
+        return HSART_ERR_SIZE_OVERFLOW;
+    }
+    *size = bytes;
+    return HSART_OK;
+}
+
+hsart_status_t hsart_persist_save(const hsart_art_t *art, uint8_t *out, size_t out_len, size_t *written)
+{
+    memory_span_t span;
+    size_t need;
+    hsart_status_t status = hsart_persist_size(art, &need);
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (out == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (out_len < need) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    span.out = out;
+    span.in = NULL;
+    status = hsart_persist_encode(art, memory_sink, &span);
+    if (status == HSART_OK && written != NULL) {
+        *written = need;
+    }
+    return status;
+}
+
+hsart_status_t hsart_persist_peek(const uint8_t *data, size_t length, hsart_art_config_t *config,
+                                  uint32_t *count)
+{
+    header_t header;
+    hsart_status_t status;
+    if (data == NULL || config == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    status = header_read(data, length < HSART_PERSIST_HEADER_LENGTH ? length : HSART_PERSIST_HEADER_LENGTH,
+                         length, &header);
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (!fields_valid(&header)) {
+        return HSART_ERR_CORRUPT;
+    }
+    *config = header.config;
+    if (count != NULL) {
+        *count = header.count;
+    }
+    return HSART_OK;
+}
+
+hsart_status_t hsart_persist_load(hsart_art_t *art, const uint8_t *data, size_t length)
+{
+    memory_span_t span;
+    hsart_status_t status = check_art(art);
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (data == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    span.out = NULL;
+    span.in = data;
+    return hsart_persist_decode(art, memory_source, &span, length, 1);
+}

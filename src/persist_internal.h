@@ -1,0 +1,55 @@
+/* Internals shared by persist.c (blobs in RAM) and journal.c (blobs in flash). */
+#ifndef HSART_PERSIST_INTERNAL_H
+#define HSART_PERSIST_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hsart/art.h"
+#include "hsart/status.h"
+
+/* Bytes moved per callback: the codec's only buffer, on the stack. */
+#define HSART_PERSIST_CHUNK 64u
+
+/* Little-endian byte order, whatever the host's. */
+static inline void hsart_le16_put(uint8_t *p, uint16_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)(v >> 8);
+}
+
+static inline void hsart_le32_put(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+    p[2] = (uint8_t)((v >> 16) & 0xFFu);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+static inline uint16_t hsart_le16_get(const uint8_t *p)
+{
+    return (uint16_t)(p[0] | (p[1] << 8));
+}
+
+static inline uint32_t hsart_le32_get(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+/* Write n bytes at offset at of the blob; HSART_OK or the failure. */
+typedef hsart_status_t (*hsart_persist_sink_t)(void *context, size_t at, const uint8_t *bytes, size_t n);
+/* Read n bytes at offset at of the blob (never past the length given to decode). */
+typedef hsart_status_t (*hsart_persist_source_t)(void *context, size_t at, uint8_t *bytes, size_t n);
+
+/* Stream art's blob to sink in chunks at increasing offsets. */
+hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t sink, void *context);
+
+/*
+ * Check the blob of length bytes that source reads, completely (header, CRC,
+ * fields, fit into dest); then, if load is nonzero, copy it into dest with a
+ * second read. dest must be initialized.
+ */
+hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t source, void *context,
+                                    size_t length, int load);
+
+#endif /* HSART_PERSIST_INTERNAL_H */
