@@ -345,6 +345,9 @@ hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t so
     if (status != HSART_OK) {
         return status;
     }
+    if (dest == NULL) {
+        return HSART_OK; /* a check only */
+    }
     if (header.config.dim != dest->config.dim) {
         return HSART_ERR_DIMENSION;
     }
@@ -453,6 +456,17 @@ hsart_status_t hsart_persist_peek(const uint8_t *data, size_t length, hsart_art_
         *count = header.count;
     }
     return HSART_OK;
+}
+
+hsart_status_t hsart_persist_check(const uint8_t *data, size_t length)
+{
+    memory_span_t span;
+    if (data == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    span.out = NULL;
+    span.in = data;
+    return hsart_persist_decode(NULL, memory_source, &span, length, 0);
 }
 
 hsart_status_t hsart_persist_load(hsart_art_t *art, const uint8_t *data, size_t length)

@@ -47,7 +47,7 @@ hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t
 /*
  * Check the blob of length bytes that source reads, completely (header, CRC,
  * fields, fit into dest); then, if load is nonzero, copy it into dest with a
- * second read. dest must be initialized.
+ * second read. dest must be initialized, or NULL for a check only.
  */
 hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t source, void *context,
                                     size_t length, int load);

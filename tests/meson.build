@@ -49,3 +49,20 @@ test('recip_table_current', python3,
 test('core_no_malloc', python3,
   args : [meson.current_source_dir() / 'check_core_sources.py', meson.project_source_root() / 'src'],
   suite : 'static')
+
+# Fuzz targets (tests/fuzz) replayed over their committed corpora and every
+# crash found so far, without libFuzzer: a fixed input set that must never
+# crash again. tools/fuzz.sh runs the coverage-guided search itself (clang).
+fuzz_corpus = meson.current_source_dir() / 'fuzz' / 'corpus'
+fuzz_crashes = meson.current_source_dir() / 'fuzz' / 'crashes'
+fuzz_seed_dirs = {
+  'persist_load' : [fuzz_corpus / 'persist', meson.current_source_dir() / 'data', fuzz_crashes / 'persist_load'],
+  'journal_load' : [fuzz_corpus / 'journal', fuzz_crashes / 'journal_load'],
+  'describe' : [fuzz_corpus / 'describe', fuzz_crashes / 'describe'],
+}
+foreach target, dirs : fuzz_seed_dirs
+  replay = executable('fuzz_replay_' + target, 'fuzz/replay.c', 'fuzz/fuzz_' + target + '.c',
+    include_directories : hsart_inc,
+    link_with : hsart_static)
+  test('fuzz_replay_' + target, replay, args : dirs, suite : 'fuzz')
+endforeach

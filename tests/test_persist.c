@@ -159,8 +159,10 @@ static void assert_load_fails_unchanged(const uint8_t *blob, size_t n, hsart_sta
     before = d;
     if (expected != HSART_OK) {
         assert_int_equal(hsart_persist_load(&d.art, blob, n), expected);
+        assert_int_equal(hsart_persist_check(blob, n), expected);
     } else {
         assert_int_not_equal(hsart_persist_load(&d.art, blob, n), HSART_OK);
+        assert_int_not_equal(hsart_persist_check(blob, n), HSART_OK);
     }
     assert_memory_equal(d.weights, before.weights, sizeof d.weights);
     assert_memory_equal(d.cells, before.cells, sizeof d.cells);
@@ -278,6 +280,7 @@ static void each_failure_has_its_status(void **state)
         c.dim = FIX_DIM + 1;
         c.capacity = FIX_CAP;
         assert_int_equal(hsart_art_init(&other, &c, w, sizeof w / 2, cl, FIX_CAP), HSART_OK);
+        assert_int_equal(hsart_persist_check(blob, n), HSART_OK);
         assert_int_equal(hsart_persist_load(&other, blob, n), HSART_ERR_DIMENSION);
         assert_int_equal(other.count, 0);
         fixture_init(&small, f.art.count - 1);
@@ -307,6 +310,7 @@ static void bad_arguments(void **state)
     assert_int_equal(hsart_persist_load(NULL, blob, n), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_persist_load(&f.art, NULL, n), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_persist_load(&blank, blob, n), HSART_ERR_NOT_INITIALIZED);
+    assert_int_equal(hsart_persist_check(NULL, n), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_persist_peek(NULL, n, &c, &count), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_persist_peek(blob, n, NULL, &count), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_persist_peek(blob, n, &c, &count), HSART_OK);

@@ -109,13 +109,24 @@ hsart_status_t hsart_persist_save(const hsart_art_t *art, uint8_t *out, size_t o
  * @brief Read the configuration and cell count of a blob, checking its
  *        header only (magic, version, header length, lengths), not its CRC.
  *
- * For callers that size the destination from the blob (the Python shim).
+ * For callers that size the destination from the blob (the Python shim):
+ * call hsart_persist_check first, since the CRC is not verified here.
  * @param config out: dim, capacity, vigilance, choice, learning rate as saved
  * @param count  out: committed cells; may be NULL
  * @return HSART_OK or the header statuses listed in the file comment.
  */
 hsart_status_t hsart_persist_peek(const uint8_t *data, size_t length, hsart_art_config_t *config,
                                   uint32_t *count);
+
+/**
+ * @brief Check a whole blob (header, CRC, every field) without loading it.
+ *
+ * For a blob that arrives over a link, or before allocating the memory that
+ * peek sized: a peeked header is not yet covered by the CRC.
+ * @return HSART_OK, HSART_ERR_NULL_POINTER or a status of the file comment
+ *         (never HSART_ERR_DIMENSION or HSART_ERR_CAPACITY).
+ */
+hsart_status_t hsart_persist_check(const uint8_t *data, size_t length);
 
 /**
  * @brief Load a blob into an initialized memory.

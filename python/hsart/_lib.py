@@ -162,6 +162,7 @@ _SIGNATURES = {
     "hsart_persist_size": (_c.c_int, [_c.POINTER(Art), _c.POINTER(_c.c_size_t)]),
     "hsart_persist_save": (_c.c_int, [_c.POINTER(Art), _c.c_char_p, _c.c_size_t, _c.POINTER(_c.c_size_t)]),
     "hsart_persist_peek": (_c.c_int, [_c.c_char_p, _c.c_size_t, _c.POINTER(ArtConfig), _u32p]),
+    "hsart_persist_check": (_c.c_int, [_c.c_char_p, _c.c_size_t]),
     "hsart_persist_load": (_c.c_int, [_c.POINTER(Art), _c.c_char_p, _c.c_size_t]),
     "hsart_loop_config_default": (LoopConfig, []),
     "hsart_loop_init": (_c.c_int, [_c.POINTER(Loop), _c.POINTER(LoopConfig), _c.POINTER(LoopCell), _c.c_uint32]),

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _args
-from ._lib import Art, ArtResult, Cell, check, lib, pointer
+from ._lib import Art, ArtConfig, ArtResult, Cell, check, lib, pointer
 
 MAX_DIM = 32768
 MAX_CAPACITY = 2**31 - 1
@@ -92,6 +92,8 @@ class VisualMemory:
             raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
         data = bytes(blob)
         config, count = ArtConfig(), ctypes.c_uint32()
+        # The whole blob is checked before its header sizes any allocation.
+        check(lib.hsart_persist_check(data, len(data)), "from_bytes")
         check(lib.hsart_persist_peek(data, len(data), ctypes.byref(config), ctypes.byref(count)), "from_bytes")
         if capacity is not None:
             config.capacity = _args.integer("capacity", capacity, count.value, MAX_CAPACITY)

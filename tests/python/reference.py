@@ -88,3 +88,20 @@ class FuzzyArt:
             return None  # memory full
         self.weights = np.vstack([self.weights, inp[None, :]])
         return len(self.weights) - 1, True, norm_i
+
+
+def parse_blob_v1(blob):
+    """An independent reader of the version-1 blob layout of include/hsart/persist.h."""
+    import struct
+    import zlib
+    magic, version, header_len, dim, capacity, vig, choice, rate, reserved, count, frames, payload, reserved2 = \
+        struct.unpack_from("<4sHHIIHHHHIIII", blob, 0)
+    assert (magic, version, header_len, reserved, reserved2) == (b"HSAM", 1, 40, 0, 0)
+    assert payload == count * (12 + 4 * dim) and len(blob) == 40 + payload + 4
+    (crc,) = struct.unpack_from("<I", blob, len(blob) - 4)
+    assert crc == zlib.crc32(blob[:-4])
+    meta = np.frombuffer(blob, dtype="<u4", count=3 * count, offset=40).reshape(count, 3)
+    weights = np.frombuffer(blob, dtype="<u2", count=2 * dim * count, offset=40 + 12 * count).reshape(count, 2 * dim)
+    return {"dim": dim, "capacity": capacity, "vigilance_q": vig, "choice_q": choice, "learning_rate_q": rate,
+            "count": count, "frames": frames, "activations": meta[:, 0], "first_frame": meta[:, 1],
+            "last_frame": meta[:, 2], "weights": weights}

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Coverage-guided fuzzing of the loaders and the descriptor with libFuzzer
+# (clang, with AddressSanitizer and UndefinedBehaviorSanitizer).
+#   tools/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]    # default 60 s, all targets
+# Starts from the committed corpora (tests/fuzz/corpus/<target>, read only)
+# and writes new inputs to build-fuzz/corpus/<target>. A crash stops the run
+# with a nonzero status and leaves its input in build-fuzz/artifacts/; copy
+# it into tests/fuzz/crashes/<target>/ so that the replay tests keep it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(persist_load journal_load describe)
+
+CLANG=$(command -v clang-14 || command -v clang || true)
+if [ -z "$CLANG" ]; then
+  echo "fuzz: clang not found (apt-get install clang libclang-rt-14-dev)" >&2
+  exit 1
+fi
+out=build-fuzz
+mkdir -p "$out/artifacts"
+flags=(-std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -Iinclude)
+for t in "${targets[@]}"; do
+  "$CLANG" "${flags[@]}" src/*.c "tests/fuzz/fuzz_$t.c" -o "$out/fuzz_$t"
+  mkdir -p "$out/corpus/$t"
+  seeds=("tests/fuzz/corpus/${t%_load}" "tests/fuzz/crashes/$t")
+  [ "$t" = persist_load ] && seeds+=(tests/data)
+  echo "fuzz: $t for ${seconds}s"
+  rc=0
+  "$out/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$out/artifacts/$t-" "$out/corpus/$t" "${seeds[@]}" >"$out/$t.log" 2>&1 || rc=$?
+  grep -E "^(INFO: seed corpus|stat::number_of_executed_units|stat::peak_rss|==[0-9]+==ERROR|SUMMARY)" "$out/$t.log" || true
+  if [ "$rc" -ne 0 ]; then
+    tail -n 30 "$out/$t.log" >&2
+    echo "fuzz: $t failed (exit $rc); inputs in $out/artifacts/, log in $out/$t.log" >&2
+    exit 1
+  fi
+done
+echo "fuzz: no crash in ${targets[*]}"
