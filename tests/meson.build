@@ -66,3 +66,15 @@ foreach target, dirs : fuzz_seed_dirs
     link_with : hsart_static)
   test('fuzz_replay_' + target, replay, args : dirs, suite : 'fuzz')
 endforeach
+
+# The committed blob loads identically on a big-endian target (powerpc,
+# static, under qemu-user): same fields, same later results, same re-save.
+persist_probe = executable('persist_probe', 'persist_probe.c',
+  include_directories : hsart_inc,
+  link_with : hsart_static)
+test('persist_big_endian', python3,
+  args : [meson.current_source_dir() / 'cross_probe.py', '--host', persist_probe,
+          '--cc', 'powerpc-linux-gnu-gcc', '--qemu', 'qemu-ppc-static',
+          '--source-root', meson.project_source_root(), '--out', meson.current_build_dir() / 'cross',
+          '--program', 'tests/persist_probe.c', '--expect-byte-order', 'big', '--', v1_blob],
+  suite : 'cross', timeout : 600)

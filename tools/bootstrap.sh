@@ -7,7 +7,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 DEB_PACKAGES=(meson ninja-build pkg-config gcc g++ libcmocka-dev libopencv-dev
-              python3 python3-venv python3-pip python3-numpy python3-opencv python3-matplotlib)
+              python3 python3-venv python3-pip python3-numpy python3-opencv python3-matplotlib
+              # checkers: sanitizers, libFuzzer, valgrind, static analysis
+              clang libclang-rt-14-dev valgrind cppcheck clang-tidy
+              # firmware targets and emulators (tools/cross, tests/cross_probe.py)
+              gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm qemu-user-static
+              gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf
+              gcc-powerpc-linux-gnu libc6-dev-powerpc-cross
+              gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf
+              # cmocka for the suites under qemu-user (Debian multiarch)
+              libcmocka-dev:arm64 libcmocka-dev:armhf)
 missing=()
 for p in "${DEB_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -15,6 +24,9 @@ done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "bootstrap: installing ${missing[*]}"
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  for arch in arm64 armhf; do
+    dpkg --print-foreign-architectures | grep -qx "$arch" || $SUDO dpkg --add-architecture "$arch"
+  done
   $SUDO apt-get update -q
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"
 fi
