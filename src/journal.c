@@ -40,6 +40,12 @@ static hsart_status_t flash_sink(void *context, size_t at, const uint8_t *bytes,
     return s->flash->write(s->flash->context, s->offset + (uint32_t)at, bytes, n) == 0 ? HSART_OK : HSART_ERR_FLASH;
 }
 
+/* The 4 bytes at p equal magic (the core uses no libc beyond memcpy and memset). */
+static int is_magic(const uint8_t *p, const uint8_t *magic)
+{
+    return p[0] == magic[0] && p[1] == magic[1] && p[2] == magic[2] && p[3] == magic[3];
+}
+
 /* Serial-number order: a is newer than b (RFC 1982 style, mod 2^32). */
 static int newer(uint32_t a, uint32_t b)
 {
@@ -91,7 +97,7 @@ static hsart_status_t slot_probe(const hsart_flash_t *flash, uint32_t k, hsart_a
     }
     slot->sequence = hsart_le32_get(record + 4);
     slot->length = hsart_le32_get(record + 8);
-    if (memcmp(record, record_magic, 4) != 0 || hsart_le32_get(record + 12) != hsart_crc32(0, record, 12) ||
+    if (!is_magic(record, record_magic) || hsart_le32_get(record + 12) != hsart_crc32(0, record, 12) ||
         flash->slot_size < RECORD_BYTES + COMMIT_BYTES ||
         slot->length > flash->slot_size - RECORD_BYTES - COMMIT_BYTES) {
         return HSART_OK;
@@ -99,7 +105,7 @@ static hsart_status_t slot_probe(const hsart_flash_t *flash, uint32_t k, hsart_a
     if (flash->read(flash->context, at + RECORD_BYTES + slot->length, commit, sizeof commit) != 0) {
         return HSART_ERR_FLASH;
     }
-    if (memcmp(commit, commit_magic, 4) != 0 || hsart_le32_get(commit + 4) != slot->sequence) {
+    if (!is_magic(commit, commit_magic) || hsart_le32_get(commit + 4) != slot->sequence) {
         return HSART_OK;
     }
     stream.flash = flash;

@@ -18,7 +18,7 @@ hsart_static = static_library('hsart', hsart_sources,
   c_args : hsart_c_args + hsart_option_args,
   install : true)
 
-if not get_option('python').disabled()
+if not get_option('python').disabled() and host_machine.system() != 'none'
   hsart_shared = shared_library('hsart', hsart_sources,
     include_directories : hsart_inc,
     c_args : hsart_c_args + hsart_option_args,

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Fail when a core source calls an allocator, includes stdio/stdlib/math,
-or uses a floating-point type. Usage: check_core_sources.py SRC_DIR"""
+"""Fail when a core source calls an allocator or a libc function beyond
+memcpy/memset, includes stdio/stdlib/math, or uses a floating-point type. Usage: check_core_sources.py SRC_DIR"""
 import pathlib
 import re
 import sys
@@ -9,6 +9,8 @@ FORBIDDEN = [
     (re.compile(r"\b(malloc|calloc|realloc|free|alloca)\s*\("), "allocator call"),
     (re.compile(r"#\s*include\s*<(stdio|stdlib|math|float|malloc)\.h>"), "forbidden header"),
     (re.compile(r"\b(float|double)\b"), "floating-point type"),
+    # Of <string.h>, only memcpy and memset: what every firmware libc has.
+    (re.compile(r"\b(memcmp|memmove|memchr|str[a-z]+)\s*\("), "libc call beyond memcpy/memset"),
 ]
 ALLOWED_HEADERS = {"stdint.h", "stddef.h", "stdbool.h", "string.h"}
 

@@ -1,15 +1,18 @@
 #!/usr/bin/env python3
-"""Run a probe program natively and on another target under qemu-user; outputs must match.
+"""Build a program for another target, run it there under QEMU, and compare
+its standard output with the same program built for the host.
 
-    cross_probe.py --host HOST_EXE --cc CROSS_GCC --qemu QEMU --source-root DIR --out DIR \
-        --program tests/persist_probe.c [--expect-byte-order big] -- ARGS...
+    cross_probe.py --host HOST_EXE --cc CROSS_GCC --run "QEMU ARGS" --source-root DIR --out DIR \
+        --program FILE.c [--extra FILE.c] [--include DIR] [--cflags "..."] \
+        [--expect-byte-order big] -- PROGRAM_ARGS...
 
-Compiles the program and the core sources statically with the cross compiler,
-runs both builds with ARGS, and compares their standard output line by line.
-Exit 77 (skipped) when the cross compiler or qemu is missing.
+The cross build compiles the core sources (src/*.c) with the program, with
+-Werror. QEMU runs under `timeout` (a fault on a bare-metal target hangs).
+Exit 77 (skipped) when the cross compiler or QEMU is not installed.
 """
 import argparse
 import pathlib
+import shlex
 import shutil
 import subprocess
 import sys
@@ -17,32 +20,42 @@ import sys
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--host", required=True)
+    ap.add_argument("--host", required=True, help="the same program built for this machine")
     ap.add_argument("--cc", required=True)
-    ap.add_argument("--qemu", required=True)
+    ap.add_argument("--run", required=True, help="emulator command line; the program follows it")
     ap.add_argument("--source-root", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--program", required=True)
-    ap.add_argument("--expect-byte-order")
+    ap.add_argument("--extra", action="append", default=[], help="more sources for the target only")
+    ap.add_argument("--include", action="append", default=[])
+    ap.add_argument("--cflags", default="-static")
+    ap.add_argument("--expect-byte-order", help="the program prints 'byte order: X' on stderr")
+    ap.add_argument("--timeout", type=int, default=300)
     ap.add_argument("args", nargs="*")
     a = ap.parse_args()
-    for tool in (a.cc, a.qemu):
+    run = shlex.split(a.run)
+    for tool in (a.cc, run[0]):
         if shutil.which(tool) is None:
             print(f"SKIP: {tool} not installed (tools/bootstrap.sh installs it)")
             return 77
     root = pathlib.Path(a.source_root)
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    exe = out / (pathlib.Path(a.program).stem + "-" + pathlib.Path(a.cc).name.replace("-gcc", ""))
+    exe = out / f"{pathlib.Path(a.program).stem}-{pathlib.Path(a.cc).name.removesuffix('-gcc')}"
     sources = sorted(str(p) for p in (root / "src").glob("*.c"))
-    cmd = [a.cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-static", "-I", str(root / "include"),
-           *sources, str(root / a.program), "-o", str(exe)]
+    includes = [f"-I{root / 'include'}", *(f"-I{root / d}" for d in a.include)]
+    cmd = [a.cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", *shlex.split(a.cflags), *includes, *sources,
+           str(root / a.program), *(str(root / e) for e in a.extra), "-o", str(exe)]
     subprocess.run(cmd, check=True)
     native = subprocess.run([a.host, *a.args], capture_output=True, text=True, timeout=120)
-    cross = subprocess.run([a.qemu, str(exe), *a.args], capture_output=True, text=True, timeout=600)
-    print(f"native: exit {native.returncode}, {native.stderr.strip()}")
-    print(f"{pathlib.Path(a.cc).name} under {pathlib.Path(a.qemu).name}: exit {cross.returncode}, "
-          f"{cross.stderr.strip()}")
+    try:
+        cross = subprocess.run(["timeout", str(a.timeout), *run, str(exe), *a.args], capture_output=True, text=True,
+                               timeout=a.timeout + 30)
+    except subprocess.TimeoutExpired:
+        print(f"FAIL: {exe.name} did not finish in {a.timeout} s under {run[0]} (a fault hangs)")
+        return 1
+    print(f"native: exit {native.returncode} {native.stderr.strip()}")
+    print(f"{exe.name} under {run[0]}: exit {cross.returncode} {cross.stderr.strip()}")
     if a.expect_byte_order and f"byte order: {a.expect_byte_order}" not in cross.stderr:
         print(f"FAIL: the target is not {a.expect_byte_order}-endian")
         return 1
@@ -52,11 +65,12 @@ def main():
     if native.stdout != cross.stdout:
         for i, (x, y) in enumerate(zip(native.stdout.splitlines(), cross.stdout.splitlines())):
             if x != y:
-                print(f"FAIL: line {i + 1} differs:\n  native: {x}\n  cross:  {y}")
+                print(f"FAIL: line {i + 1} differs:\n  native: {x}\n  target: {y}")
                 break
         else:
             print("FAIL: outputs differ in length")
         return 1
+    print(native.stdout.strip().splitlines()[-1])
     print(f"OK: {len(native.stdout.splitlines())} lines identical")
     return 0
 

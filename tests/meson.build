@@ -67,14 +67,32 @@ foreach target, dirs : fuzz_seed_dirs
   test('fuzz_replay_' + target, replay, args : dirs, suite : 'fuzz')
 endforeach
 
-# The committed blob loads identically on a big-endian target (powerpc,
-# static, under qemu-user): same fields, same later results, same re-save.
-persist_probe = executable('persist_probe', 'persist_probe.c',
-  include_directories : hsart_inc,
-  link_with : hsart_static)
-test('persist_big_endian', python3,
-  args : [meson.current_source_dir() / 'cross_probe.py', '--host', persist_probe,
-          '--cc', 'powerpc-linux-gnu-gcc', '--qemu', 'qemu-ppc-static',
-          '--source-root', meson.project_source_root(), '--out', meson.current_build_dir() / 'cross',
-          '--program', 'tests/persist_probe.c', '--expect-byte-order', 'big', '--', v1_blob],
-  suite : 'cross', timeout : 600)
+# Runs on other targets (skipped where the cross tools are missing, and in
+# cross builds, whose executables cannot run on this machine directly).
+if not meson.is_cross_build()
+  cross_probe_args = [meson.current_source_dir() / 'cross_probe.py',
+                      '--source-root', meson.project_source_root(), '--out', meson.current_build_dir() / 'cross']
+
+  # The committed blob loads identically on a big-endian target (powerpc,
+  # static, under qemu-user): same fields, same later results, same re-save.
+  persist_probe = executable('persist_probe', 'persist_probe.c',
+    include_directories : hsart_inc,
+    link_with : hsart_static)
+  test('persist_big_endian', python3,
+    args : cross_probe_args + ['--host', persist_probe, '--cc', 'powerpc-linux-gnu-gcc', '--run', 'qemu-ppc-static',
+            '--program', 'tests/persist_probe.c', '--expect-byte-order', 'big', '--', v1_blob],
+    suite : 'cross', timeout : 600)
+
+  # The example firmware on QEMU's mps2-an385 (Cortex-M3, semihosting) prints
+  # the same digest of all its outputs as its host build.
+  firmware_host = executable('firmware_host', meson.project_source_root() / 'tools' / 'firmware' / 'main.c',
+    include_directories : hsart_inc,
+    link_with : hsart_static)
+  test('firmware_mps2_an385', python3,
+    args : cross_probe_args + ['--host', firmware_host, '--cc', 'arm-none-eabi-gcc',
+            '--run', 'qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -semihosting-config enable=on,target=native -kernel',
+            '--program', 'tools/firmware/main.c', '--extra', 'tools/firmware/startup_mps2.c',
+            '--include', 'tools/firmware',
+            '--cflags', '-Os -mcpu=cortex-m3 -mthumb --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0'],
+    suite : 'cross', timeout : 600)
+endif
