@@ -25,6 +25,10 @@ if get_option('no_recip_table')
   hsart_option_args += '-DHSART_NO_RECIP_TABLE'
 endif
 
+if get_option('stack_usage')
+  hsart_option_args += ['-fstack-usage', '-fcallgraph-info=su']
+endif
+
 hsart_inc = include_directories('include')
 subdir('include')
 subdir('src')

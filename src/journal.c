@@ -80,9 +80,9 @@ static uint32_t slot_address(const hsart_flash_t *flash, uint32_t k)
 }
 
 /*
- * Read slot k: record header, commit marker and a full check of the blob
- * against art (which is not changed). Only a failing read is an error; a
- * torn or corrupt slot is just not complete.
+ * Read slot k: record header, commit marker and a full check of the blob,
+ * and of its fit into art unless art is NULL (art is not changed). Only a
+ * failing read is an error; a torn or corrupt slot is just not complete.
  */
 static hsart_status_t slot_probe(const hsart_flash_t *flash, uint32_t k, hsart_art_t *art, slot_t *slot)
 {
@@ -165,7 +165,6 @@ hsart_status_t hsart_journal_save(const hsart_flash_t *flash, const hsart_art_t 
     uint8_t record[RECORD_BYTES], commit[COMMIT_BYTES];
     slot_t slots[SLOTS];
     flash_stream_t stream;
-    hsart_art_t probe_art;
     uint32_t target, seq, at;
     uint64_t end, sector; /* the slot may end at 2^32 */
     size_t length;
@@ -179,9 +178,8 @@ hsart_status_t hsart_journal_save(const hsart_flash_t *flash, const hsart_art_t 
     if (length > flash->slot_size || flash->slot_size - length < RECORD_BYTES + COMMIT_BYTES) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
-    /* The probe only reads art's dim and capacity; a copy keeps art const. */
-    probe_art = *art;
-    if ((status = slots_probe(flash, &probe_art, slots, &newest)) != HSART_OK) {
+    /* Which slot holds the newest complete snapshot, whatever it would fit. */
+    if ((status = slots_probe(flash, NULL, slots, &newest)) != HSART_OK) {
         return status;
     }
     /* Never touch the slot with the newest complete snapshot. */

@@ -245,7 +245,7 @@ hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t
  * Pass 1 over the payload: CRC and per-cell ranges. Returns the CRC status
  * first, then HSART_ERR_CORRUPT, as the file comment of persist.h orders them.
  */
-static hsart_status_t payload_check(reader_t *r, const header_t *h, const uint8_t *header_bytes)
+static hsart_status_t payload_check(reader_t *r, const header_t *h, uint32_t header_crc)
 {
     uint8_t crc_bytes[CRC_BYTES];
     uint64_t activations_sum = 0;
@@ -253,7 +253,7 @@ static hsart_status_t payload_check(reader_t *r, const header_t *h, const uint8_
     size_t i, weights;
     int valid = fields_valid(h);
 
-    r->crc = hsart_crc32(0, header_bytes, HSART_PERSIST_HEADER_LENGTH);
+    r->crc = header_crc;
     for (j = 0; j < h->count; j++) {
         uint32_t activations = reader_u32(r), first = reader_u32(r), last = reader_u32(r);
         valid = valid && activations >= 1 && first <= last && last < h->frames &&
@@ -282,14 +282,14 @@ static hsart_status_t payload_check(reader_t *r, const header_t *h, const uint8_
 }
 
 /* Pass 2: copy into dest, recomputing weight sums; the CRC is checked again. */
-static hsart_status_t payload_copy(reader_t *r, const header_t *h, const uint8_t *header_bytes,
+static hsart_status_t payload_copy(reader_t *r, const header_t *h, uint32_t header_crc,
                                    uint32_t expected_crc, hsart_art_t *dest)
 {
     const uint32_t dim = h->config.dim;
     uint32_t j;
     size_t i;
 
-    r->crc = hsart_crc32(0, header_bytes, HSART_PERSIST_HEADER_LENGTH);
+    r->crc = header_crc;
     for (j = 0; j < h->count; j++) {
         dest->cells[j].activations = reader_u32(r);
         dest->cells[j].first_frame = reader_u32(r);
@@ -319,29 +319,45 @@ static hsart_status_t payload_copy(reader_t *r, const header_t *h, const uint8_t
     return HSART_OK;
 }
 
+/*
+ * Read and check the header; *crc is the CRC of its bytes. A function of its
+ * own, so that the header's bytes leave the stack before the payload passes.
+ */
+static hsart_status_t header_fetch(hsart_persist_source_t source, void *context, size_t length, header_t *header,
+                                   uint32_t *crc)
+{
+    uint8_t h[HSART_PERSIST_HEADER_LENGTH];
+    size_t avail = length < sizeof h ? length : sizeof h;
+    hsart_status_t status = source(context, 0, h, avail);
+    if (status != HSART_OK) {
+        return status;
+    }
+    *crc = hsart_crc32(0, h, avail);
+    return header_read(h, avail, length, header);
+}
+
+static void reader_start(reader_t *r, hsart_persist_source_t source, void *context, const header_t *header)
+{
+    memset(r, 0, sizeof *r);
+    r->source = source;
+    r->context = context;
+    r->at = HSART_PERSIST_HEADER_LENGTH;
+    r->end = header->total - CRC_BYTES;
+}
+
 hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t source, void *context,
                                     size_t length, int load)
 {
-    uint8_t h[HSART_PERSIST_HEADER_LENGTH], crc_bytes[CRC_BYTES];
-    size_t avail = length < sizeof h ? length : sizeof h;
     header_t header;
     reader_t r;
-    hsart_status_t status;
+    uint32_t header_crc = 0, payload_crc;
+    hsart_status_t status = header_fetch(source, context, length, &header, &header_crc);
 
-    status = source(context, 0, h, avail);
     if (status != HSART_OK) {
         return status;
     }
-    status = header_read(h, avail, length, &header);
-    if (status != HSART_OK) {
-        return status;
-    }
-    memset(&r, 0, sizeof r);
-    r.source = source;
-    r.context = context;
-    r.at = HSART_PERSIST_HEADER_LENGTH;
-    r.end = header.total - CRC_BYTES;
-    status = payload_check(&r, &header, h);
+    reader_start(&r, source, context, &header);
+    status = payload_check(&r, &header, header_crc);
     if (status != HSART_OK) {
         return status;
     }
@@ -357,13 +373,9 @@ hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t so
     if (!load) {
         return HSART_OK;
     }
-    hsart_le32_put(crc_bytes, r.crc);
-    memset(&r, 0, sizeof r);
-    r.source = source;
-    r.context = context;
-    r.at = HSART_PERSIST_HEADER_LENGTH;
-    r.end = header.total - CRC_BYTES;
-    return payload_copy(&r, &header, h, hsart_le32_get(crc_bytes), dest);
+    payload_crc = r.crc;
+    reader_start(&r, source, context, &header);
+    return payload_copy(&r, &header, header_crc, payload_crc, dest);
 }
 
 /* --- Blobs in RAM ---------------------------------------------------------- */

@@ -8,8 +8,9 @@
 #include "hsart/art.h"
 #include "hsart/status.h"
 
-/* Bytes moved per callback: the codec's only buffer, on the stack. */
-#define HSART_PERSIST_CHUNK 64u
+/* Bytes moved per callback: the codec's only buffer, on the stack. 32
+ * keeps the journal's worst-case stack under 512 bytes on Cortex-M. */
+#define HSART_PERSIST_CHUNK 32u
 
 /* Little-endian byte order, whatever the host's. */
 static inline void hsart_le16_put(uint8_t *p, uint16_t v)

@@ -95,4 +95,11 @@ if not meson.is_cross_build()
             '--include', 'tools/firmware',
             '--cflags', '-Os -mcpu=cortex-m3 -mthumb --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0'],
     suite : 'cross', timeout : 600)
+
+  # Every firmware target builds with -Werror and proves: no float helper,
+  # allocator or stdio symbol, no .data/.bss, worst-case stack <= 512 B.
+  test('firmware_footprint', python3,
+    args : [meson.project_source_root() / 'tools' / 'footprint.py', '--check',
+            '--builddir', meson.current_build_dir() / 'footprint'],
+    suite : 'cross', timeout : 900)
 endif

@@ -58,7 +58,7 @@ static int sim_write(void *context, uint32_t offset, const uint8_t *data, size_t
 {
     sim_t *s = (sim_t *)context;
     size_t i;
-    if (s->fail_write || offset + length > FLASH_BYTES || length > 64) {
+    if (s->fail_write || offset + length > FLASH_BYTES || length > 32) { /* journal.h: chunks of <= 32 */
         return -1;
     }
     for (i = 0; i < length; i++) {

@@ -23,12 +23,12 @@
  *  16 + L      4     commit magic "HSJC"
  *  20 + L      4     sequence number again
  *
- * No RAM buffer of the blob's size is needed: saving encodes into 64-byte
+ * No RAM buffer of the blob's size is needed: saving encodes into 32-byte
  * chunks and loading reads the slot twice (validate, then copy), so a failed
  * load leaves the destination unchanged.
  *
  * Flash model: erase sets a whole sector to 0xFF; writes go to erased bytes
- * only, at increasing offsets within a save, in chunks of at most 64 bytes
+ * only, at increasing offsets within a save, in chunks of at most 32 bytes
  * (a callback for a flash with a write granularity buffers them).
  */
 #ifndef HSART_JOURNAL_H

@@ -1,0 +1,173 @@
+#!/usr/bin/env python3
+"""Footprint of the core on each firmware target, and the proofs that go with it.
+
+    python tools/footprint.py [--check] [--builddir build/footprint] [TARGET...]
+
+For each cross file of tools/cross (Cortex-M0+, M3, M4F, rv32imc) it builds
+the static library at -Os with the host's warnings (-Werror), twice: with the
+default options and with every size option on (-Dno_errmsg=true
+-Dno_recip_table=true). It prints, per target:
+- .text, .data and .bss of the library (Berkeley `size`, read-only data
+  counted in .text, as it lives in flash);
+- the worst-case stack of the entry points, from GCC's call graphs
+  (-fcallgraph-info=su): the deepest path of static frames. Indirect calls in
+  the blob codec go to its own four stream functions; indirect calls to the
+  caller's flash callbacks are not counted (add your callbacks' stack);
+- RAM per view cell: 4 bytes per descriptor element of weights plus the
+  16-byte hsart_cell_t (and 16 bytes of hsart_loop_cell_t with loop detection);
+- the library's undefined symbols.
+
+--check fails (exit 1) when a target breaks a proof: an undefined symbol
+beyond memcpy, memset and the compiler's integer helpers (any floating-point
+helper, allocator or stdio symbol fails), any .data or .bss, or a worst-case
+stack above 512 bytes. The .text target (8 KiB on Cortex-M0+) is reported,
+not enforced: it is a size goal, not a correctness property.
+"""
+import argparse
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+TARGETS = {  # name: (cross file, binutils prefix)
+    "cortex-m0plus": ("arm-cortex-m0plus.txt", "arm-none-eabi-"),
+    "cortex-m3": ("arm-cortex-m3.txt", "arm-none-eabi-"),
+    "cortex-m4f": ("arm-cortex-m4f.txt", "arm-none-eabi-"),
+    "rv32imc": ("riscv32-rv32imc.txt", "riscv64-unknown-elf-"),
+}
+VARIANTS = {"default": [], "minimal": ["-Dno_errmsg=true", "-Dno_recip_table=true"]}
+ENTRY_POINTS = ["hsart_describe", "hsart_hs_quantize", "hsart_art_present", "hsart_loop_update",
+                "hsart_persist_save", "hsart_persist_load", "hsart_journal_save", "hsart_journal_load"]
+STACK_LIMIT = 512
+TEXT_GOAL_M0 = 8 * 1024
+DIM = 128
+
+ALLOWED_UNDEFINED = re.compile(
+    r"^(memcpy|memset|__aeabi_memcpy[48]?|__aeabi_memset[48]?|__aeabi_memclr[48]?"
+    r"|__aeabi_u?idiv(mod)?|__aeabi_u?ldivmod|__aeabi_lmul|__aeabi_ll[sr][lr]|__aeabi_lasr"
+    r"|__gnu_thumb1_case_[a-z]+|__(u?div|u?mod|mul|ashl|ashr|lshr)[sd]i3)$")
+FLOAT_HELPER = re.compile(r"^(__aeabi_[fd]|__aeabi_[iu]?[fd]2|__.*[sdt]f[0-9]?$|__.*[sdt]f2$|__fix|__float)")
+CODEC_STREAMS = ("memory_sink", "memory_source", "flash_sink", "flash_source")
+
+
+def build(target, variant, builddir):
+    cross, _ = TARGETS[target]
+    out = builddir / f"{target}-{variant}"
+    if not (out / "build.ninja").exists():
+        subprocess.run(["meson", "setup", str(out), "--cross-file", str(ROOT / "tools" / "cross" / cross),
+                        "-Dtests=disabled", "-Dpython=disabled", "-Dopencv=disabled", "-Doptimization=s",
+                        "-Ddebug=false", "-Dstack_usage=true", *VARIANTS[variant]],
+                       cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["ninja", "-C", str(out)], check=True, stdout=subprocess.DEVNULL)
+    return out
+
+
+def sizes(prefix, lib):
+    lines = subprocess.run([prefix + "size", str(lib)], check=True, capture_output=True, text=True).stdout
+    text = data = bss = 0
+    for line in lines.splitlines()[1:]:
+        f = line.split()
+        text, data, bss = text + int(f[0]), data + int(f[1]), bss + int(f[2])
+    return text, data, bss
+
+
+def undefined(prefix, lib):
+    out = subprocess.run([prefix + "nm", "-u", str(lib)], check=True, capture_output=True, text=True).stdout
+    defined = subprocess.run([prefix + "nm", "--defined-only", str(lib)], check=True, capture_output=True,
+                             text=True).stdout
+    have = {line.split()[-1] for line in defined.splitlines() if len(line.split()) == 3}
+    return sorted({line.split()[-1] for line in out.splitlines() if line.strip().startswith("U")} - have)
+
+
+def call_graph(objdir):
+    """Nodes {name: (bytes, file)} and edges {name: [callee]} of every .ci file."""
+    nodes, edges = {}, {}
+    for ci in objdir.glob("*.ci"):
+        src = ci.name.removesuffix(".c.ci")
+        for m in re.finditer(r'node: \{ title: "([^"]+)" label: "[^"]*?\\n[^"]*?\\n(\d+) bytes', ci.read_text()):
+            nodes[m.group(1)] = (int(m.group(2)), src)
+        for m in re.finditer(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"', ci.read_text()):
+            edges.setdefault(m.group(1), []).append(m.group(2))
+    return nodes, edges
+
+
+def worst_stack(name, nodes, edges, seen=()):
+    """Deepest static stack from name; raises on recursion."""
+    if name in seen:
+        raise RuntimeError(f"recursion through {name}")
+    own, src = nodes.get(name, (0, None))
+    deepest = 0
+    for callee in edges.get(name, []):
+        if callee == "__indirect_call":
+            # The codec (persist.c) calls its stream functions; the journal's
+            # stream functions call the user's flash callbacks (not counted).
+            if src != "persist":
+                continue
+            targets = [n for n in nodes if n.rsplit(":", 1)[-1] in CODEC_STREAMS]
+        else:
+            targets = [callee]
+        for t in targets:
+            deepest = max(deepest, worst_stack(t, nodes, edges, seen + (name,)))
+    return own + deepest
+
+
+def report(target, variant, builddir):
+    _, prefix = TARGETS[target]
+    out = build(target, variant, builddir)
+    lib = out / "src" / "libhsart.a"
+    text, data, bss = sizes(prefix, lib)
+    symbols = undefined(prefix, lib)
+    nodes, edges = call_graph(out / "src" / "libhsart.a.p")
+    stacks = {e: worst_stack(e, nodes, edges) for e in ENTRY_POINTS}
+    problems = []
+    bad = [s for s in symbols if not ALLOWED_UNDEFINED.match(s)]
+    floats = [s for s in symbols if FLOAT_HELPER.match(s)]
+    if bad:
+        problems.append(f"undefined symbols beyond memcpy/memset and integer helpers: {bad}")
+    if floats:
+        problems.append(f"floating-point helpers: {floats}")
+    if data or bss:
+        problems.append(f"writable global state: .data {data} B, .bss {bss} B")
+    over = {e: s for e, s in stacks.items() if s > STACK_LIMIT}
+    if over:
+        problems.append(f"stack above {STACK_LIMIT} B: {over}")
+    print(f"{target:14s} {variant:8s} .text {text:6d} B  .data {data} B  .bss {bss} B   "
+          f"stack: " + ", ".join(f"{e.removeprefix('hsart_')} {s}" for e, s in stacks.items()))
+    print(f"{'':24s}undefined: {' '.join(symbols)}")
+    return text, problems
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("targets", nargs="*", help=f"some of {', '.join(TARGETS)} (default: all)")
+    ap.add_argument("--builddir", type=pathlib.Path, default=ROOT / "build" / "footprint")
+    ap.add_argument("--check", action="store_true", help="exit 1 when a proof fails")
+    args = ap.parse_args()
+    targets = args.targets or list(TARGETS)
+    unknown = [t for t in targets if t not in TARGETS]
+    if unknown:
+        ap.error(f"unknown targets {unknown}; known: {', '.join(TARGETS)}")
+    missing = sorted({TARGETS[t][1] + "gcc" for t in targets if shutil.which(TARGETS[t][1] + "gcc") is None})
+    if missing:
+        print(f"SKIP: {', '.join(missing)} not installed (tools/bootstrap.sh installs them)")
+        return 77
+    failures = []
+    print(f"RAM per view cell (dim {DIM}): weights {4 * DIM} B + hsart_cell_t 16 B = {4 * DIM + 16} B; "
+          f"+ hsart_loop_cell_t 16 B with loop detection = {4 * DIM + 32} B")
+    for target in targets:
+        for variant in VARIANTS:
+            text, problems = report(target, variant, args.builddir)
+            if target == "cortex-m0plus":
+                verdict = "within" if text <= TEXT_GOAL_M0 else "ABOVE"
+                print(f"{'':24s}.text {verdict} the {TEXT_GOAL_M0} B goal for Cortex-M0+")
+            failures += [f"{target} {variant}: {p}" for p in problems]
+    for f in failures:
+        print("FAIL:", f)
+    print(f"footprint: {len(targets)} targets, {len(failures)} proof failures")
+    return 1 if failures and args.check else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
