@@ -38,12 +38,16 @@ hsart_dep = declare_dependency(
   include_directories : hsart_inc)
 meson.override_dependency('hsart', hsart_dep)
 
+opencv_dep = dependency('opencv4', required : get_option('opencv'))
+if opencv_dep.found() and not meson.is_cross_build()
+  subdir('tools/cli')
+endif
+
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 if cmocka_dep.found()
   subdir('tests')
 endif
 
-opencv_dep = dependency('opencv4', required : get_option('opencv'))
 
 summary({
   'tests' : cmocka_dep.found(),

@@ -1,0 +1,210 @@
+"""The hsart command-line tool (tools/cli) against the Python shim, on the shared dataset."""
+import csv
+import io
+import os
+import pathlib
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import hsart
+from conftest import dataset_path
+from data_paths import REPO
+from hsart.dataset import image_files
+
+CLI = pathlib.Path(os.environ.get("HSART_CLI", REPO / "build" / "tools" / "cli" / "hsart"))
+PARAMS = dict(vigilance=0.985, capacity=200, exclusion_frames=10, consistency=2, tolerance=2, max_gap=1)
+CLI_PARAMS = ["--vigilance", "0.985", "--capacity", "200", "--exclusion", "10", "--consistency", "2",
+              "--tolerance", "2", "--max-gap", "1"]
+EXIT = {"ok": 0, "library": 1, "usage": 2, "open": 3, "empty": 4, "decode": 5, "memory_file": 6}
+
+pytestmark = pytest.mark.skipif(not CLI.exists(), reason=f"{CLI} not built (meson feature 'opencv')")
+cv2 = pytest.importorskip("cv2")
+
+
+def run(*args, check_exit=0):
+    p = subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True, timeout=300)
+    assert p.returncode == check_exit, f"exit {p.returncode}, stderr: {p.stderr}"
+    return p
+
+
+def rows(text):
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def shim_rows(frames):
+    """What the shim decides for RGB frames, formatted as the CLI prints it."""
+    pipe = None
+    out = []
+    for img in frames:
+        pipe = pipe or hsart.Pipeline(img.shape, **PARAMS)
+        d = pipe.process(img)
+        out.append({"frame": str(d.frame), "cell": str(d.cell), "new": str(int(d.is_new)), "loop": str(int(d.loop)),
+                    "matched_frame": str(d.matched_frame), "score": f"{d.score:.6f}",
+                    "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}"})
+    return out
+
+
+def read_rgb(folder):
+    return [cv2.cvtColor(cv2.imread(str(f)), cv2.COLOR_BGR2RGB) for f in image_files(folder)]
+
+
+def test_run_equals_the_shim_on_the_dataset(rtabmap_frames):
+    got = rows(run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS).stdout)
+    want = shim_rows(rtabmap_frames)
+    assert len(got) == len(want) == 84
+    assert got == want
+    assert any(r["loop"] == "1" for r in got)  # the comparison covers loop closures too
+
+
+def test_describe_equals_the_shim(rtabmap_frames):
+    files = image_files(dataset_path("rtabmap-samples"))[:6]
+    for cli_args, kwargs in [([], {}), (["--grid", "4x2", "--step", "2", "--hue-bins", "16", "--sat-bins", "2",
+                                          "--norm", "max"],
+                                         dict(grid=(4, 2), step=2, hue_bins=16, sat_bins=2, norm="max")),
+                             (["--roi", "10,20,300,100"], dict(roi=(10, 20, 300, 100))),
+                             (["--horizon", "100"], dict(horizon=100))]:
+        got = rows(run("describe", *files, *cli_args).stdout)
+        for f, row in zip(files, got):
+            img = cv2.cvtColor(cv2.imread(str(f)), cv2.COLOR_BGR2RGB)
+            want = hsart.describe(img, **kwargs)
+            assert row["image"] == str(f)
+            np.testing.assert_array_equal([int(row[f"d{k}"]) for k in range(len(want))], want)
+    import json
+    line = run("describe", files[0], "--format", "json").stdout.splitlines()[0]
+    assert json.loads(line)["descriptor"] == hsart.describe(rtabmap_frames[0]).tolist()
+
+
+def test_a_video_gives_the_same_results_as_its_frames(tmp_path, rtabmap_frames):
+    video = tmp_path / "route.avi"
+    h, w = rtabmap_frames[0].shape[:2]
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"MJPG"), 10, (w, h))
+    assert writer.isOpened()
+    for img in rtabmap_frames:
+        writer.write(cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+    writer.release()
+    # The frames exactly as the video decodes them, as a folder of lossless PNGs.
+    folder = tmp_path / "decoded"
+    (folder / "images").mkdir(parents=True)
+    cap = cv2.VideoCapture(str(video))
+    n = 0
+    while True:
+        ok, bgr = cap.read()
+        if not ok:
+            break
+        cv2.imwrite(str(folder / "images" / f"{n}.png"), bgr)
+        n += 1
+    assert n == len(rtabmap_frames)
+    from_video = run("run", video, *CLI_PARAMS).stdout
+    assert from_video == run("run", folder, *CLI_PARAMS).stdout
+    assert rows(from_video) == shim_rows(read_rgb(folder))
+    # MJPG re-encodes (lossy): with a lossless codec (FFV1) the video carries
+    # the folder's own pixels, and the results are the folder's exactly.
+    lossless = tmp_path / "route_ffv1.avi"
+    writer = cv2.VideoWriter(str(lossless), cv2.VideoWriter_fourcc(*"FFV1"), 10, (w, h))
+    assert writer.isOpened()
+    for img in rtabmap_frames:
+        writer.write(cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+    writer.release()
+    assert run("run", lossless, *CLI_PARAMS).stdout == run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS).stdout
+
+
+def test_json_lines(tmp_path):
+    import json
+    src = image_files(dataset_path("rtabmap-samples"))[:3]
+    for f in src:
+        shutil.copy(f, tmp_path)
+    lines = [json.loads(x) for x in run("run", tmp_path, "--format", "json").stdout.splitlines()]
+    assert [x["frame"] for x in lines] == [0, 1, 2]
+    assert [x["name"] for x in lines] == [f.name for f in src]
+    assert set(lines[0]) == {"frame", "name", "cell", "new", "loop", "matched_frame", "score", "candidate_frame",
+                             "candidate_score"}
+
+
+def test_save_then_load_continues_the_memory(tmp_path, rtabmap_frames):
+    files = image_files(dataset_path("rtabmap-samples"))
+    first, second = tmp_path / "first", tmp_path / "second"
+    first.mkdir()
+    second.mkdir()
+    for f in files[:40]:
+        shutil.copy(f, first)
+    for f in files[40:]:
+        shutil.copy(f, second)
+    blob = tmp_path / "memory.hsart"
+    run("run", first, *CLI_PARAMS, "--save", blob)
+    mem = hsart.VisualMemory.load(blob)
+    shim = hsart.VisualMemory(128, 200, 0.985)
+    for img in rtabmap_frames[:40]:
+        shim.present(hsart.describe(img))
+    np.testing.assert_array_equal(mem.weights, shim.weights)
+    resumed = rows(run("run", second, *CLI_PARAMS, "--load", blob, "--save", blob).stdout)
+    whole = rows(run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS).stdout)
+    # The memory continues exactly (frame numbers, cells); loop state is not part of the memory file.
+    assert [(r["frame"], r["cell"], r["new"]) for r in resumed] == \
+        [(r["frame"], r["cell"], r["new"]) for r in whole[40:]]
+    assert len(hsart.VisualMemory.load(blob)) == 1 + max(int(r["cell"]) for r in whole)
+
+
+def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
+    files = image_files(dataset_path("rtabmap-samples"))[:6]
+    p = run("run", tmp_path / "missing", check_exit=EXIT["open"])
+    assert "no such file, folder or camera" in p.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    (empty / "notes.txt").write_text("no images here")
+    p = run("run", empty, check_exit=EXIT["empty"])
+    assert "holds no image" in p.stderr
+    p = run("describe", tmp_path / "nope.jpg", check_exit=EXIT["open"])
+    assert "no such file" in p.stderr
+    bad = tmp_path / "bad.jpg"
+    bad.write_bytes(b"\xff\xd8 this is not a JPEG" * 10)
+    p = run("describe", bad, check_exit=EXIT["decode"])
+    assert "bad.jpg: cannot be decoded" in p.stderr
+    p = run("run", bad, check_exit=EXIT["empty"])  # OpenCV opens it as a video of no readable frame
+    assert "no frame could be read" in p.stderr
+    # A corrupt JPEG in the middle of a sequence: reported, then skipped (default) or stopped.
+    seq = tmp_path / "seq"
+    seq.mkdir()
+    for f in files:
+        shutil.copy(f, seq)
+    (seq / files[3].name).write_bytes(b"\xff\xd8\xff\xe0 garbage" * 50)
+    p = run("run", seq)
+    assert f"{files[3].name}: cannot be decoded, skipped" in p.stderr
+    assert len(rows(p.stdout)) == 5
+    p = run("run", seq, "--on-error", "stop", check_exit=EXIT["decode"])
+    assert "stopping" in p.stderr and len(rows(p.stdout)) == 3
+    # A memory file that is not one.
+    junk = tmp_path / "junk.hsart"
+    junk.write_bytes(b"HSAM" + bytes(60))
+    p = run("run", seq, "--load", junk, check_exit=EXIT["memory_file"])
+    assert "not a valid memory: HSART_ERR_" in p.stderr
+    p = run("run", seq, "--save", tmp_path / "no" / "dir" / "m.hsart", check_exit=EXIT["memory_file"])
+    assert "cannot write" in p.stderr
+    # A full memory names its status.
+    p = run("run", seq, "--capacity", "1", "--vigilance", "1", check_exit=EXIT["library"])
+    assert "HSART_ERR_MEMORY_FULL" in p.stderr
+
+
+@pytest.mark.parametrize("args,word", [
+    (["run"], "exactly one SOURCE"), (["describe"], "at least one IMAGE"), (["fly"], "unknown command"),
+    (["run", "x", "--vigilance", "1.5"], "[0, 1]"), (["run", "x", "--vigilance", "nan"], "[0, 1]"),
+    (["run", "x", "--choice", "0"], "(0, 1]"), (["run", "x", "--grid", "2by2"], "COLSxROWS"),
+    (["run", "x", "--hue-bins", "33"], "[1, 32]"), (["run", "x", "--consistency", "-1"], "whole number"),
+    (["run", "x", "--format", "xml"], "csv or json"), (["run", "x", "--bogus"], "unknown option"),
+    (["run", "x", "--capacity"], "needs a value"), ([], "usage"),
+])
+def test_bad_command_lines(args, word):
+    p = run(*args, check_exit=EXIT["usage"])
+    assert word in p.stderr
+
+
+def test_help_documents_every_option_and_exit_code():
+    text = run("--help").stdout
+    for option in ["--hue-bins", "--sat-bins", "--grid", "--step", "--norm", "--roi", "--horizon", "--vigilance",
+                   "--choice", "--learning-rate", "--capacity", "--exclusion", "--consistency", "--tolerance",
+                   "--min-match", "--max-gap", "--format", "--load", "--save", "--on-error", "--stats"]:
+        assert option in text
+    for code in range(7):
+        assert f"{code} " in text.split("exit status:")[1]

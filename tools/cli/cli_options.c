@@ -1,0 +1,239 @@
+/* Command-line parsing of the hsart tool (cli_options.h). */
+#define _GNU_SOURCE /* getopt_long */
+#include "cli_options.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage[] =
+    "usage: hsart describe [OPTIONS] IMAGE...\n"
+    "       hsart run [OPTIONS] SOURCE\n"
+    "\n"
+    "describe  prints one descriptor per image (CSV: file, then the elements; or JSON lines).\n"
+    "run       streams SOURCE (an image folder, or a dataset folder with images/, in natural\n"
+    "          order; a video file; or a camera index such as 0) through the descriptor, the\n"
+    "          visual memory and loop detection, and prints one line per frame:\n"
+    "          frame,cell,new,loop,matched_frame,score,candidate_frame,candidate_score\n"
+    "          (matched frames -1 for none, scores in [0, 1]). Memory use is fixed by --capacity.\n"
+    "\n"
+    "descriptor (SPEC section 2):\n"
+    "  --hue-bins N          hue bins, 1..32 (default 8)\n"
+    "  --sat-bins N          saturation bins, 1..16 (default 4)\n"
+    "  --grid COLSxROWS      patch grid, 1..16 each (default 2x2)\n"
+    "  --step N              count every N-th column and row (default 1)\n"
+    "  --norm sum|max        patch normalization (default sum)\n"
+    "  --roi X,Y,W,H         attention window in pixels (default: the rows above the horizon)\n"
+    "  --horizon N           rows above the horizon (default: half the height)\n"
+    "memory (SPEC section 3):\n"
+    "  --vigilance X         in [0, 1] (default 0.98)\n"
+    "  --choice X            in (0, 1] (default 0.001)\n"
+    "  --learning-rate X     in (0, 1] (default 1)\n"
+    "  --capacity N          most view cells (default 4096, or the loaded memory's)\n"
+    "loop detection (run):\n"
+    "  --exclusion N         frames too recent to match (default 10)\n"
+    "  --consistency N       consecutive consistent candidates, 1..32 (default 3)\n"
+    "  --tolerance N         frames of slack between matched frames, 0..1000 (default 2)\n"
+    "  --min-match X         drop candidates whose match is below X, in [0, 1] (default 0)\n"
+    "  --max-gap N           frames a chain may skip, 1..1000 (default 1)\n"
+    "input and output:\n"
+    "  --format csv|json     output format (default csv)\n"
+    "  --load FILE           start from a saved memory (version-1 blob)\n"
+    "  --save FILE           save the memory at the end (atomically: a temporary file, then rename)\n"
+    "  --on-error skip|stop  an undecodable frame is reported on stderr, then skipped (default)\n"
+    "                        or ends the run with exit status 5\n"
+    "  --stats               timing on stderr: frames per second with and without decoding\n"
+    "  --help                this text\n"
+    "\n"
+    "exit status: 0 done; 1 library error (named on stderr, e.g. HSART_ERR_MEMORY_FULL);\n"
+    "2 bad command line; 3 input missing or unopenable; 4 no frame (a folder without images,\n"
+    "a video without a readable frame);\n"
+    "5 undecodable frame (describe: any; run: with --on-error stop); 6 --load/--save failed.\n";
+
+enum {
+    OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,
+    OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
+    OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP
+};
+
+static const struct option long_options[] = {
+    {"hue-bins", required_argument, NULL, OPT_HUE}, {"sat-bins", required_argument, NULL, OPT_SAT},
+    {"grid", required_argument, NULL, OPT_GRID}, {"step", required_argument, NULL, OPT_STEP},
+    {"norm", required_argument, NULL, OPT_NORM}, {"roi", required_argument, NULL, OPT_ROI},
+    {"horizon", required_argument, NULL, OPT_HORIZON}, {"vigilance", required_argument, NULL, OPT_VIGILANCE},
+    {"choice", required_argument, NULL, OPT_CHOICE}, {"learning-rate", required_argument, NULL, OPT_RATE},
+    {"capacity", required_argument, NULL, OPT_CAPACITY}, {"exclusion", required_argument, NULL, OPT_EXCLUSION},
+    {"consistency", required_argument, NULL, OPT_CONSISTENCY}, {"tolerance", required_argument, NULL, OPT_TOLERANCE},
+    {"min-match", required_argument, NULL, OPT_MIN_MATCH}, {"max-gap", required_argument, NULL, OPT_MAX_GAP},
+    {"format", required_argument, NULL, OPT_FORMAT}, {"load", required_argument, NULL, OPT_LOAD},
+    {"save", required_argument, NULL, OPT_SAVE}, {"on-error", required_argument, NULL, OPT_ON_ERROR},
+    {"stats", no_argument, NULL, OPT_STATS}, {"help", no_argument, NULL, OPT_HELP},
+    {NULL, 0, NULL, 0},
+};
+
+static int bad(const char *option, const char *value, const char *want)
+{
+    fprintf(stderr, "hsart: --%s %s: %s\n", option, value, want);
+    return EXIT_USAGE;
+}
+
+/* A whole decimal number in [low, high]. */
+static int parse_uint(const char *option, const char *text, unsigned long low, unsigned long high, uint32_t *out)
+{
+    char *end;
+    unsigned long v;
+    errno = 0;
+    v = strtoul(text, &end, 10);
+    if (text[0] == '-' || text[0] == '\0' || *end != '\0' || errno != 0 || v < low || v > high) {
+        char want[96];
+        snprintf(want, sizeof want, "expected a whole number in [%lu, %lu]", low, high);
+        return bad(option, text, want);
+    }
+    *out = (uint32_t)v;
+    return 0;
+}
+
+/* A real in [0, 1] (or (0, 1]) as the unorm16 floor(x * 65535 + 0.5), as the Python shim computes it. */
+static int parse_fraction(const char *option, const char *text, bool low_open, uint16_t *out)
+{
+    char *end;
+    double v, q;
+    errno = 0;
+    v = strtod(text, &end);
+    if (text[0] == '\0' || *end != '\0' || errno != 0 || !(v >= 0.0 && v <= 1.0) || (low_open && !(v > 0.0))) {
+        return bad(option, text, low_open ? "expected a number in (0, 1]" : "expected a number in [0, 1]");
+    }
+    q = floor(v * 65535.0 + 0.5);
+    if (low_open && q < 1.0) {
+        return bad(option, text, "rounds to 0 in unorm16; the smallest is 1/65535");
+    }
+    *out = (uint16_t)q;
+    return 0;
+}
+
+/* "AxB" or "A,B,C,D": count numbers separated by sep. */
+static int parse_list(const char *option, const char *text, char sep, int count, uint32_t *out, unsigned long high)
+{
+    const char *p = text;
+    int i;
+    for (i = 0; i < count; i++) {
+        char part[32];
+        const char *stop = i + 1 < count ? strchr(p, sep) : p + strlen(p);
+        size_t n = stop ? (size_t)(stop - p) : 0;
+        if (stop == NULL || n == 0 || n >= sizeof part) {
+            return bad(option, text, sep == 'x' ? "expected COLSxROWS, e.g. 2x2" : "expected X,Y,W,H in pixels");
+        }
+        memcpy(part, p, n);
+        part[n] = '\0';
+        if (parse_uint(option, part, 0, high, &out[i]) != 0) {
+            return EXIT_USAGE;
+        }
+        p = stop + 1;
+    }
+    return 0;
+}
+
+int cli_parse(int argc, char **argv, cli_options_t *o)
+{
+    int c, r = 0;
+    uint32_t list[4] = {0, 0, 0, 0};
+    memset(o, 0, sizeof *o);
+    o->describe = hsart_describe_config_default();
+    o->memory = hsart_art_config_default();
+    o->memory.capacity = 4096;
+    o->loop = hsart_loop_config_default();
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        fputs(usage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? EXIT_USAGE : -1;
+    }
+    if (strcmp(argv[1], "describe") == 0) {
+        o->command = CLI_DESCRIBE;
+    } else if (strcmp(argv[1], "run") == 0) {
+        o->command = CLI_RUN;
+    } else {
+        fprintf(stderr, "hsart: unknown command '%s' (describe or run; see hsart --help)\n", argv[1]);
+        return EXIT_USAGE;
+    }
+    optind = 2;
+    opterr = 0;
+    while (r == 0 && (c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+        switch (c) {
+        case OPT_HUE: r = parse_uint("hue-bins", optarg, 1, HSART_HS_MAX_HUE_BINS, &o->describe.hue_bins); break;
+        case OPT_SAT: r = parse_uint("sat-bins", optarg, 1, HSART_HS_MAX_SAT_BINS, &o->describe.sat_bins); break;
+        case OPT_GRID:
+            r = parse_list("grid", optarg, 'x', 2, list, HSART_HS_MAX_GRID);
+            if (r == 0 && (list[0] == 0 || list[1] == 0)) r = bad("grid", optarg, "columns and rows must be >= 1");
+            o->describe.grid_cols = list[0];
+            o->describe.grid_rows = list[1];
+            break;
+        case OPT_STEP: r = parse_uint("step", optarg, 1, 65535, &o->describe.step); break;
+        case OPT_NORM:
+            if (strcmp(optarg, "sum") == 0) o->describe.norm = HSART_NORM_SUM;
+            else if (strcmp(optarg, "max") == 0) o->describe.norm = HSART_NORM_MAX;
+            else r = bad("norm", optarg, "expected sum or max");
+            break;
+        case OPT_ROI:
+            r = parse_list("roi", optarg, ',', 4, list, HSART_HS_MAX_IMAGE_SIDE);
+            o->describe.use_roi = true;
+            o->describe.roi_x = list[0];
+            o->describe.roi_y = list[1];
+            o->describe.roi_width = list[2];
+            o->describe.roi_height = list[3];
+            break;
+        case OPT_HORIZON: r = parse_uint("horizon", optarg, 1, HSART_HS_MAX_IMAGE_SIDE, &o->describe.horizon); break;
+        case OPT_VIGILANCE: r = parse_fraction("vigilance", optarg, false, &o->memory.vigilance); break;
+        case OPT_CHOICE: r = parse_fraction("choice", optarg, true, &o->memory.choice); break;
+        case OPT_RATE: r = parse_fraction("learning-rate", optarg, true, &o->memory.learning_rate); break;
+        case OPT_CAPACITY:
+            r = parse_uint("capacity", optarg, 1, 1u << 24, &o->memory.capacity);
+            o->capacity_set = true;
+            break;
+        case OPT_EXCLUSION: r = parse_uint("exclusion", optarg, 0, 1ul << 31, &o->loop.exclusion_frames); break;
+        case OPT_CONSISTENCY:
+            r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->loop.consistency);
+            break;
+        case OPT_TOLERANCE: r = parse_uint("tolerance", optarg, 0, 1000, &o->loop.tolerance); break;
+        case OPT_MIN_MATCH: r = parse_fraction("min-match", optarg, false, &o->loop.min_match); break;
+        case OPT_MAX_GAP: r = parse_uint("max-gap", optarg, 1, 1000, &o->loop.max_gap); break;
+        case OPT_FORMAT:
+            if (strcmp(optarg, "csv") == 0) o->format = CLI_CSV;
+            else if (strcmp(optarg, "json") == 0) o->format = CLI_JSON;
+            else r = bad("format", optarg, "expected csv or json");
+            break;
+        case OPT_LOAD: o->load = optarg; break;
+        case OPT_SAVE: o->save = optarg; break;
+        case OPT_ON_ERROR:
+            if (strcmp(optarg, "skip") == 0) o->stop_on_error = false;
+            else if (strcmp(optarg, "stop") == 0) o->stop_on_error = true;
+            else r = bad("on-error", optarg, "expected skip or stop");
+            break;
+        case OPT_STATS: o->stats = true; break;
+        case 'h':
+        case OPT_HELP: fputs(usage, stdout); return -1;
+        case ':':
+            fprintf(stderr, "hsart: %s needs a value (see hsart --help)\n", argv[optind - 1]);
+            return EXIT_USAGE;
+        default:
+            fprintf(stderr, "hsart: unknown option '%s' (see hsart --help)\n", optind > 0 ? argv[optind - 1] : "?");
+            return EXIT_USAGE;
+        }
+    }
+    if (r != 0) {
+        return r;
+    }
+    o->inputs = argv + optind;
+    o->input_count = argc - optind;
+    if (o->command == CLI_DESCRIBE && o->input_count < 1) {
+        fprintf(stderr, "hsart describe: give at least one IMAGE\n");
+        return EXIT_USAGE;
+    }
+    if (o->command == CLI_RUN && o->input_count != 1) {
+        fprintf(stderr, "hsart run: give exactly one SOURCE (a folder, a video file or a camera index)\n");
+        return EXIT_USAGE;
+    }
+    o->memory.dim = (uint32_t)hsart_describe_length(&o->describe);
+    return 0;
+}

@@ -1,0 +1,46 @@
+/**
+ * @file cli_options.h
+ * @brief Command line of the hsart tool: every parameter of the descriptor,
+ *        the memory and loop detection, parsed and range-checked before any
+ *        work starts.
+ */
+#ifndef HSART_CLI_OPTIONS_H
+#define HSART_CLI_OPTIONS_H
+
+#include <stdbool.h>
+
+#include "hsart/hsart.h"
+
+/** Exit codes of the tool (documented in --help and the README). */
+enum cli_exit {
+    EXIT_OK = 0,         /**< every frame processed */
+    EXIT_LIBRARY = 1,    /**< the library refused (e.g. HSART_ERR_MEMORY_FULL), named on stderr */
+    EXIT_USAGE = 2,      /**< bad command line */
+    EXIT_OPEN = 3,       /**< an input does not exist or cannot be opened */
+    EXIT_EMPTY = 4,      /**< the input holds no frame: a folder without images, a video without a readable frame */
+    EXIT_DECODE = 5,     /**< a frame or image could not be decoded (run stops with --on-error stop) */
+    EXIT_MEMORY_FILE = 6 /**< --load or --save failed (bad blob, unwritable file) */
+};
+
+typedef enum cli_command { CLI_DESCRIBE, CLI_RUN } cli_command_t;
+typedef enum cli_format { CLI_CSV, CLI_JSON } cli_format_t;
+
+typedef struct cli_options {
+    cli_command_t command;
+    hsart_describe_config_t describe;
+    hsart_art_config_t memory;
+    hsart_loop_config_t loop;
+    cli_format_t format;
+    bool stop_on_error; /**< --on-error stop (default skip) */
+    bool stats;         /**< timing summary on stderr */
+    const char *load;   /**< --load FILE or NULL */
+    const char *save;   /**< --save FILE or NULL */
+    bool capacity_set;  /**< --capacity given (else the loaded blob's, or the default) */
+    char **inputs;      /**< IMAGE... or SOURCE */
+    int input_count;
+} cli_options_t;
+
+/** Parse argv; on error prints the reason and returns EXIT_USAGE; --help prints and returns -1. */
+int cli_parse(int argc, char **argv, cli_options_t *options);
+
+#endif /* HSART_CLI_OPTIONS_H */
