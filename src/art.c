@@ -163,7 +163,7 @@ static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
 hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
                                  hsart_art_result_t *result)
 {
-    uint32_t dim, j, threshold, best_s = 0, best_w = 0, alpha;
+    uint32_t dim, j, threshold, best_s = 0, best_w = 0, alpha, input_norm, match = 0;
     int32_t best = HSART_ART_NO_CELL;
     const uint16_t *w;
 
@@ -174,6 +174,9 @@ hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, s
         return HSART_ERR_NOT_INITIALIZED;
     }
     dim = art->config.dim;
+    if (dim == 0 || dim > HSART_ART_MAX_DIM) {
+        return HSART_ERR_NOT_INITIALIZED; /* a damaged instance: never divide by |I| = 0 */
+    }
     if (length != dim) {
         return HSART_ERR_DESCRIPTOR_LENGTH;
     }
@@ -183,7 +186,7 @@ hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, s
     /* S * 65535 >= rho * dim * 65535  <=>  S >= rho * dim  (< 2^31). */
     threshold = (uint32_t)art->config.vigilance * dim;
     alpha = art->config.choice;
-    for (j = 0, w = art->weights; j < art->count; j++, w += 2u * dim) {
+    for (j = 0, w = art->weights; j < art->count; j++, w += (size_t)2u * dim) {
         const uint32_t s = match_sum(descriptor, w, dim);
         const uint32_t wj = art->cells[j].weight_sum;
         if (s < threshold) {
@@ -197,13 +200,16 @@ hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, s
         }
     }
 
+    /* The result is built from locals: the memory's buffers are the
+     * caller's and could overlap *result. */
+    input_norm = dim * UNORM16_ONE;
     memset(result, 0, sizeof *result);
     result->cell = best;
-    result->input_norm = dim * UNORM16_ONE;
+    result->input_norm = input_norm;
     result->frame = art->frames;
     if (best >= 0) {
         hsart_cell_t *cell = &art->cells[best];
-        result->match = best_s;
+        match = best_s;
         result->previous_frame = cell->last_frame;
         result->first_frame = cell->first_frame;
         if (learn_now) {
@@ -218,14 +224,15 @@ hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, s
         }
         result->cell = (int32_t)art->count;
         result->is_new = true;
-        result->match = result->input_norm;
+        match = input_norm;
         result->previous_frame = art->frames;
         result->first_frame = art->frames;
         commit(art, descriptor, art->frames);
         art->frames++;
     }
+    result->match = match;
     /* match <= input_norm < 2^32: the product fits 64 bits, the quotient 16. */
-    result->match_q = (uint16_t)(((uint64_t)result->match * UNORM16_ONE) / result->input_norm);
+    result->match_q = (uint16_t)(((uint64_t)match * UNORM16_ONE) / input_norm);
     return HSART_OK;
 }
 

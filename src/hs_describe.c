@@ -186,7 +186,7 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * 2u;
-        for (x = 0; x < p->columns; x++, px += 2u * step) {
+        for (x = 0; x < p->columns; x++, px += (size_t)2u * step) {
             uint32_t r, g, b;
             hs_load_rgb565(px, &r, &g, &b);
             hist[hs_bin(r, g, b, nh, ns)]++;

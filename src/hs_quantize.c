@@ -38,7 +38,7 @@ hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t hue_bins, 
         if (image->format == HSART_PIXEL_RGB565) {
             for (x = 0; x < image->width; x++) {
                 uint32_t r, g, b;
-                hs_load_rgb565(row + 2u * x, &r, &g, &b);
+                hs_load_rgb565(row + (size_t)2u * x, &r, &g, &b);
                 out[x] = (uint16_t)hs_bin(r, g, b, hue_bins, sat_bins);
             }
         } else {

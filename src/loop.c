@@ -103,8 +103,8 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
     if (loop == NULL || result == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (loop->initialized != HSART_LOOP_INITIALIZED) {
-        return HSART_ERR_NOT_INITIALIZED;
+    if (loop->initialized != HSART_LOOP_INITIALIZED || k == 0 || k > HSART_LOOP_MAX_CONSISTENCY) {
+        return HSART_ERR_NOT_INITIALIZED; /* k out of range: a damaged instance */
     }
     if (loop->last_frame != HSART_LOOP_NO_FRAME && t <= loop->last_frame) {
         return HSART_ERR_LOOP_CONFIG;

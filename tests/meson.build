@@ -21,6 +21,14 @@ foreach name, test_args : unit_tests
   endforeach
 endforeach
 
+# Two instances in two threads give what they give one after the other.
+threads_dep = dependency('threads')
+test_threads = executable('test_threads', 'test_threads.c',
+  include_directories : hsart_inc,
+  link_with : hsart_static,
+  dependencies : [cmocka_dep, threads_dep])
+test('threads', test_threads, suite : 'unit', timeout : 300)
+
 # The outside client is compiled against an install-like include path only.
 outside = executable('test_outside_client', 'test_outside_client.c',
   include_directories : hsart_inc,

@@ -1,11 +1,65 @@
 #!/usr/bin/env bash
 # README command 2: every test. Installs what it needs first (tools/bootstrap.sh).
 # CI=true also installs the optional artlib reference so that its test runs.
+#
+# Stages, in order (HSART_STAGES="unit python" runs only some):
+#   unit      meson test: cmocka per module, outside client, fuzz-corpus replay,
+#             big-endian and mps2-an385 QEMU runs, firmware footprint proofs
+#   python    pytest: numpy reference, artlib, CLI, persistence, regression
+#   qemu      the whole cmocka suite built for arm64 and armhf, under qemu-user
+#   sanitize  meson test and pytest with AddressSanitizer + UBSan (gcc)
+#   valgrind  meson test under valgrind memcheck
+#   lint      cppcheck and clang-tidy on src/
+#   fuzz      libFuzzer, HSART_FUZZ_SECONDS (default 60) per target
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${CI:-}" = true ]; then export HSART_WITH_ARTLIB=1; fi
 tools/bootstrap.sh
-echo "== C tests (meson test)"
-meson test -C build --print-errorlogs
-echo "== Python tests (pytest)"
-.venv/bin/python -m pytest tests/python -q -rs "$@"
+stages=${HSART_STAGES:-unit python qemu sanitize valgrind lint fuzz}
+want() { [[ " $stages " == *" $1 "* ]]; }
+
+if want unit; then
+  echo "== C tests (meson test)"
+  meson test -C build --print-errorlogs
+fi
+if want python; then
+  echo "== Python tests (pytest)"
+  .venv/bin/python -m pytest tests/python -q -rs "$@"
+fi
+if want qemu; then
+  for arch in arm64:aarch64-linux-gnu armhf:arm-linux-gnueabihf; do
+    name=${arch%%:*}; triplet=${arch#*:}
+    echo "== C tests for $name under qemu-user (meson test)"
+    [ -f "build-$name/build.ninja" ] ||
+      meson setup "build-$name" --cross-file "tools/cross/$triplet.txt" -Dpython=disabled -Dopencv=disabled >/dev/null
+    ninja -C "build-$name" >/dev/null
+    meson test -C "build-$name" --print-errorlogs
+  done
+fi
+if want sanitize; then
+  echo "== C tests with AddressSanitizer and UndefinedBehaviorSanitizer (meson test)"
+  [ -f build-asan/build.ninja ] ||
+    meson setup build-asan -Db_sanitize=address,undefined -Db_lundef=false -Doptimization=1 \
+      -Dc_args=-fno-sanitize-recover=all -Dcpp_args=-fno-sanitize-recover=all >/dev/null
+  ninja -C build-asan >/dev/null
+  meson test -C build-asan --print-errorlogs --no-suite cross
+  echo "== Python tests against the sanitized library (pytest)"
+  LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    HSART_LIBRARY=build-asan/src/libhsart.so HSART_CLI=build-asan/tools/cli/hsart \
+    .venv/bin/python -m pytest tests/python -q -rs -p no:cacheprovider "$@"
+fi
+if want valgrind; then
+  echo "== C tests under valgrind (meson test)"
+  meson test -C build --print-errorlogs --no-suite cross --no-suite generated --no-suite static \
+    --wrapper "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --quiet"
+fi
+if want lint; then
+  echo "== static analysis (cppcheck, clang-tidy)"
+  tools/lint.sh
+fi
+if want fuzz; then
+  echo "== fuzzing (libFuzzer, ${HSART_FUZZ_SECONDS:-60} s per target)"
+  tools/fuzz.sh "${HSART_FUZZ_SECONDS:-60}"
+fi
+echo "== all stages passed: $stages"
