@@ -64,6 +64,12 @@ static void init_checks(void **state)
                      HSART_ERR_BUFFER_TOO_SMALL);
     assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP - 1),
                      HSART_ERR_BUFFER_TOO_SMALL);
+    /* A damaged instance: dim 0 would divide by |I| = 0. */
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
+    art.config.dim = 0;
+    assert_int_equal(hsart_art_present(&art, a, 0, true, &r), HSART_ERR_NOT_INITIALIZED);
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP - 1),
+                     HSART_ERR_BUFFER_TOO_SMALL);
     /* A failed init leaves the instance unusable, never half set up. */
     assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_ERR_NOT_INITIALIZED);
     assert_int_equal(hsart_art_reset(&art), HSART_ERR_NOT_INITIALIZED);

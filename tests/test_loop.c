@@ -173,6 +173,11 @@ static void bad_input(void **state)
     c.tolerance = 2;
     c.max_gap = 0;
     assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_ERR_LOOP_CONFIG);
+    /* A damaged instance: consistency 0 would divide by zero. */
+    c.max_gap = 1;
+    assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_OK);
+    loop.config.consistency = 0;
+    assert_int_equal(hsart_loop_update(&loop, &r, &d), HSART_ERR_NOT_INITIALIZED);
     c.max_gap = 1;
     assert_int_equal(hsart_loop_init(&loop, &c, cells, 8), HSART_OK);
     assert_int_equal(hsart_loop_update(&loop, NULL, &d), HSART_ERR_NULL_POINTER);

@@ -289,6 +289,34 @@ static void each_failure_has_its_status(void **state)
     }
 }
 
+/* Blobs from writers that cast structs: a big-endian one, and a raw dump of the instance. */
+static void wrong_endian_and_struct_dumps_fail(void **state)
+{
+    static const size_t u16_fields[] = {4, 6, 16, 18, 20, 22}, u32_fields[] = {8, 12, 24, 28, 32, 36};
+    fixture_t f;
+    uint8_t blob[BLOB_MAX];
+    size_t n, i;
+    uint8_t t;
+    (void)state;
+    fixture_init(&f, FIX_CAP);
+    fixture_feed(&f, 8, 0, 30);
+    n = save(&f, blob);
+    for (i = 0; i < sizeof u16_fields / sizeof u16_fields[0]; i++) {
+        t = blob[u16_fields[i]];
+        blob[u16_fields[i]] = blob[u16_fields[i] + 1];
+        blob[u16_fields[i] + 1] = t;
+    }
+    for (i = 0; i < sizeof u32_fields / sizeof u32_fields[0]; i++) {
+        uint8_t *p = blob + u32_fields[i];
+        t = p[0], p[0] = p[3], p[3] = t;
+        t = p[1], p[1] = p[2], p[2] = t;
+    }
+    reseal(blob, n);
+    assert_load_fails_unchanged(blob, n, HSART_ERR_UNSUPPORTED_VERSION); /* version 1 reads as 256 */
+    memcpy(blob, &f.art, sizeof f.art);
+    assert_load_fails_unchanged(blob, n, HSART_ERR_BAD_MAGIC);
+}
+
 static void bad_arguments(void **state)
 {
     fixture_t f;
@@ -366,6 +394,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(every_bit_flip_fails),
         cmocka_unit_test(random_garbage_fails),
         cmocka_unit_test(each_failure_has_its_status),
+        cmocka_unit_test(wrong_endian_and_struct_dumps_fail),
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(committed_v1_blob_loads),
     };
