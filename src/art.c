@@ -160,8 +160,9 @@ static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
     art->count++;
 }
 
-hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
-                                 hsart_art_result_t *result)
+/* present, and with scores != NULL the match of every cell (hsart_art_present_scores). */
+static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
+                              hsart_art_result_t *result, uint16_t *scores)
 {
     uint32_t dim, j, threshold, best_s = 0, best_w = 0, alpha, input_norm, match = 0;
     int32_t best = HSART_ART_NO_CELL;
@@ -189,6 +190,9 @@ hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, s
     for (j = 0, w = art->weights; j < art->count; j++, w += (size_t)2u * dim) {
         const uint32_t s = match_sum(descriptor, w, dim);
         const uint32_t wj = art->cells[j].weight_sum;
+        if (scores != NULL) {
+            scores[j] = (uint16_t)(s / dim); /* floor(S_j * 65535 / |I|), |I| = dim * 65535 */
+        }
         if (s < threshold) {
             continue;
         }
@@ -229,11 +233,32 @@ hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, s
         result->first_frame = art->frames;
         commit(art, descriptor, art->frames);
         art->frames++;
+        if (scores != NULL) {
+            scores[result->cell] = UNORM16_ONE;
+        }
     }
     result->match = match;
     /* match <= input_norm < 2^32: the product fits 64 bits, the quotient 16. */
     result->match_q = (uint16_t)(((uint64_t)match * UNORM16_ONE) / input_norm);
     return HSART_OK;
+}
+
+hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
+                                 hsart_art_result_t *result)
+{
+    return present(art, descriptor, length, learn_now, result, NULL);
+}
+
+hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
+                                        hsart_art_result_t *result, uint16_t *scores, size_t scores_len)
+{
+    if (art == NULL || scores == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (art->initialized == HSART_ART_INITIALIZED && scores_len < art->config.capacity) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    return present(art, descriptor, length, learn_now, result, scores);
 }
 
 const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j)

@@ -8,6 +8,7 @@ hsart_sources = files(
   'hs_describe.c',
   'art.c',
   'loop.c',
+  'seq.c',
   'persist.c',
   'journal.c',
 )

@@ -159,6 +159,22 @@ hsart_status_t hsart_art_reset(hsart_art_t *art);
 hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn,
                                  hsart_art_result_t *result);
 
+/**
+ * @brief hsart_art_present, also writing the match of every cell.
+ *
+ * In the same single pass: scores[j] = floor(S_j / dim), which is
+ * floor(S_j * 65535 / |I|) (unorm16), for every cell j committed before
+ * this presentation, and 65535 for the cell it commits. The sequence
+ * matcher (seq.h) reads them. Elements from the memory's count on are not
+ * written.
+ * @param scores     out, scores_len elements
+ * @param scores_len at least config.capacity
+ * @return as hsart_art_present; HSART_ERR_NULL_POINTER for scores;
+ *         HSART_ERR_BUFFER_TOO_SMALL when scores_len < capacity.
+ */
+hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn,
+                                        hsart_art_result_t *result, uint16_t *scores, size_t scores_len);
+
 /** @brief Weights of cell j (2 * dim elements), or NULL when j >= count. */
 const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j);
 

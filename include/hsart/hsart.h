@@ -6,7 +6,8 @@
  * - status.h: status codes and hsart_status_str();
  * - hs.h: the vision module (HS binning and the descriptor);
  * - art.h: the visual memory (Fuzzy ART view cells);
- * - loop.h: loop-closure detection over the two;
+ * - loop.h: single-frame loop candidates and a consistency-chain filter;
+ * - seq.h: sequence matching over the view cells (the temporal filter);
  * - persist.h: the versioned, CRC-checked storage format of a memory;
  * - journal.h: power-loss-safe A/B storage of a memory in flash;
  * - version.h: library and ABI versions.
@@ -21,6 +22,7 @@
 #include "hsart/hs.h"
 #include "hsart/art.h"
 #include "hsart/loop.h"
+#include "hsart/seq.h"
 #include "hsart/persist.h"
 #include "hsart/journal.h"
 

@@ -132,6 +132,28 @@ class LoopDecision(ctypes.Structure):
                 ("score", ctypes.c_uint16)]
 
 
+SEQ_MAX_LENGTH = 64
+
+
+class SeqConfig(ctypes.Structure):
+    """hsart_seq_config_t"""
+    _fields_ = [("length", ctypes.c_uint32), ("exclusion_frames", ctypes.c_uint32), ("min_score", ctypes.c_int32)]
+
+
+class Seq(ctypes.Structure):
+    """hsart_seq_t"""
+    _fields_ = [("config", SeqConfig), ("rows", ctypes.POINTER(ctypes.c_int16)), ("cells", ctypes.c_uint32),
+                ("history", ctypes.POINTER(ctypes.c_uint32)), ("frames", ctypes.c_uint32),
+                ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
+                ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32)]
+
+
+class SeqDecision(ctypes.Structure):
+    """hsart_seq_decision_t"""
+    _fields_ = [("frame", ctypes.c_uint32), ("best_frame", ctypes.c_uint32), ("best_score", ctypes.c_int32),
+                ("loop", ctypes.c_bool), ("matched_frame", ctypes.c_uint32)]
+
+
 _u16p = ctypes.POINTER(ctypes.c_uint16)
 _u32p = ctypes.POINTER(ctypes.c_uint32)
 _c = ctypes
@@ -159,6 +181,14 @@ _SIGNATURES = {
     "hsart_art_reset": (_c.c_int, [_c.POINTER(Art)]),
     "hsart_art_present": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult)]),
     "hsart_art_cell_weights": (_u16p, [_c.POINTER(Art), _c.c_uint32]),
+    "hsart_art_present_scores": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult),
+                                            _u16p, _c.c_size_t]),
+    "hsart_seq_config_default": (SeqConfig, []),
+    "hsart_seq_init": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(SeqConfig), _c.POINTER(_c.c_int16), _c.c_size_t,
+                                  _c.c_uint32, _u32p, _c.c_uint32]),
+    "hsart_seq_reset": (_c.c_int, [_c.POINTER(Seq)]),
+    "hsart_seq_update": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(ArtResult), _u16p, _c.c_uint32,
+                                    _c.POINTER(SeqDecision)]),
     "hsart_persist_size": (_c.c_int, [_c.POINTER(Art), _c.POINTER(_c.c_size_t)]),
     "hsart_persist_save": (_c.c_int, [_c.POINTER(Art), _c.c_char_p, _c.c_size_t, _c.POINTER(_c.c_size_t)]),
     "hsart_persist_peek": (_c.c_int, [_c.c_char_p, _c.c_size_t, _c.POINTER(ArtConfig), _u32p]),

@@ -2,18 +2,23 @@
 
     python -m hsart.eval DATASET --out DIR [options]
 
-Runs the C pipeline (descriptor, Fuzzy ART memory, loop detector) over the
+Runs the C pipeline (descriptor, Fuzzy ART memory, loop layers) over the
 frames, and on the same frames the baselines:
   paper              the published method: single-frame view-cell re-activation
-  temporal           ours: the same memory with the temporal-consistency filter
+  temporal           ours: the same memory with the temporal filter, sequence
+                     matching over the view cells (include/hsart/seq.h)
+  chain              the same memory with the simpler consistency-chain filter
+                     (k consecutive candidates whose matched frames advance together)
   nearest_neighbour  brute force over all stored descriptors (best Fuzzy-ART
                      match |min(I_t, I_r)| with r < t - exclusion), single frame
   separate_hs        the authors' earlier descriptor, separate H and S
-                     histograms per patch, with our memory and filter
-Writes DIR/metrics.json (method `temporal` at the top level, every method under
-"methods"), DIR/frames.csv, and plots (precision-recall, detections against the
-ground truth, the trajectory where positions exist). --sweep tries a grid of
-vigilance, consistency and max_gap and picks the best by recall at 100% precision.
+                     histograms per patch, with our memory and temporal filter
+Each method's detections are ranked by its score; the precision-recall curve
+sweeps the threshold. Writes DIR/metrics.json (method `temporal` at the top
+level, every method under "methods"), DIR/frames.csv (the temporal method),
+and plots (precision-recall, detections against the ground truth, the
+trajectory where positions exist). --sweep tries a grid of vigilance and
+sequence length and picks the best by recall at 100% precision.
 """
 import argparse
 import csv
@@ -29,7 +34,7 @@ from .loop import Tracker
 from .metrics import evaluate
 from .vision import Describer, hs_quantize
 
-METHODS = ("paper", "temporal", "nearest_neighbour", "separate_hs")
+METHODS = ("paper", "temporal", "chain", "nearest_neighbour", "separate_hs")
 
 
 class Progress:
@@ -90,12 +95,13 @@ def describe_dataset(ds, args):
     return np.stack(joint), (np.stack(separate) if separate else None), seconds, describer.shape
 
 
-def run_memory(descriptors, cfg):
-    """The C memory and loop detector over precomputed descriptors; per-frame decisions, seconds, cells."""
+def run_memory(descriptors, cfg, filter="sequence"):
+    """The C memory and loop layers over precomputed descriptors; per-frame decisions, seconds, cells."""
     tracker = Tracker(descriptors.shape[1], capacity=cfg["capacity"], vigilance=cfg["vigilance"],
                       choice=cfg["choice"], learning_rate=cfg["learning_rate"],
                       exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
-                      tolerance=cfg["tolerance"], max_gap=cfg["max_gap"])
+                      tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter, length=cfg["length"],
+                      history=max(1, len(descriptors)), min_score=cfg["min_score"])
     start = time.perf_counter()
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     return decisions, time.perf_counter() - start, len(tracker.memory)
@@ -118,8 +124,12 @@ def nearest_neighbour(descriptors, exclusion):
 
 
 def detections_of(decisions, kind):
+    """paper: single-frame candidates; temporal: the sequence filter's best frame, scored (the
+    threshold is the curve's); chain: the loops the chain filter accepts."""
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
+    if kind == "temporal":
+        return [(d.frame, d.best_frame, d.score) for d in decisions if d.best_frame >= 0]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]
 
 
@@ -135,6 +145,10 @@ def run_all(ds, joint, separate, cfg, methods):
         if name in methods:
             det = detections_of(decisions, name)
             curves[name] = (evaluate(det, ds.gt), det)
+    if "chain" in methods:
+        chain_decisions, _, _ = run_memory(joint, cfg, filter="chain")
+        det = detections_of(chain_decisions, "chain")
+        curves["chain"] = (evaluate(det, ds.gt), det)
     if "nearest_neighbour" in methods:
         det = nearest_neighbour(joint, cfg["exclusion_frames"])
         curves["nearest_neighbour"] = (evaluate(det, ds.gt), det)
@@ -148,23 +162,24 @@ def run_all(ds, joint, separate, cfg, methods):
 
 
 def sweep(ds, joint, cfg, quiet):
+    """Vigilance x sequence length for the temporal method; prints the table, returns the best config."""
     rows = []
-    grid = [(v, k, g) for v in (0.97, 0.975, 0.98, 0.985, 0.99, 0.993) for k in (1, 2, 3, 4) for g in (1, 3, 6)]
+    grid = [(v, k) for v in (0.97, 0.975, 0.98, 0.985, 0.99, 0.993, 0.995) for k in (1, 4, 8, 12, 16, 24)]
     progress = Progress("sweeping", len(grid), quiet)
-    for i, (v, k, g) in enumerate(grid):
-        c = dict(cfg, vigilance=v, consistency=k, max_gap=g)
+    for i, (v, k) in enumerate(grid):
+        c = dict(cfg, vigilance=v, length=k)
         decisions, _, cells = run_memory(joint, c)
         det = detections_of(decisions, "temporal")
         curve = evaluate(det, ds.gt)
-        rows.append((curve.recall_at_100_precision, curve.average_precision, v, k, g, cells, len(det)))
+        rows.append((curve.recall_at_100_precision, curve.average_precision, v, k, cells, len(det)))
         progress(i + 1)
-    print(f"{'vigilance':>9} {'consistency':>11} {'max_gap':>7} {'cells':>6} {'detections':>10} {'R@100P':>7} {'AP':>6}")
-    for r100, ap, v, k, g, cells, n in rows:
-        print(f"{v:>9.3f} {k:>11d} {g:>7d} {cells:>6d} {n:>10d} {r100:>7.3f} {ap:>6.3f}")
+    print(f"{'vigilance':>9} {'length':>6} {'cells':>6} {'detections':>10} {'R@100P':>7} {'AP':>6}")
+    for r100, ap, v, k, cells, n in rows:
+        print(f"{v:>9.3f} {k:>6d} {cells:>6d} {n:>10d} {r100:>7.3f} {ap:>6.3f}")
     best = max(rows, key=lambda r: (r[0], r[1]))
-    print(f"best by recall at 100% precision: vigilance {best[2]}, consistency {best[3]}, max_gap {best[4]} "
+    print(f"best by recall at 100% precision: vigilance {best[2]}, length {best[3]} "
           f"(R@100P {best[0]:.3f}, AP {best[1]:.3f})")
-    return dict(cfg, vigilance=best[2], consistency=best[3], max_gap=best[4])
+    return dict(cfg, vigilance=best[2], length=best[3])
 
 
 def write_frames_csv(path, decisions):
@@ -247,20 +262,24 @@ def build_parser():
     g.add_argument("--step", type=int, default=1, help="pixel step (default 1)")
     g.add_argument("--horizon", type=int, default=None, help="rows above the horizon (default H/2)")
     g = ap.add_argument_group("memory")
-    g.add_argument("--vigilance", type=float, default=0.985, help="vigilance rho in [0, 1] (default 0.985)")
+    g.add_argument("--vigilance", type=float, default=0.99, help="vigilance rho in [0, 1] (default 0.99)")
     g.add_argument("--choice", type=float, default=0.001, help="choice alpha in (0, 1] (default 0.001)")
     g.add_argument("--learning-rate", type=float, default=1.0, help="learning rate beta in (0, 1] (default 1)")
     g.add_argument("--capacity", type=int, default=None, help="most cells (default: the number of frames)")
-    g = ap.add_argument_group("loop detection")
+    g = ap.add_argument_group("loop detection (temporal: sequence matching; chain: the consistency chain)")
     g.add_argument("--exclusion", type=int, default=None,
                    help="exclusion window in frames (default: dataset.json exclusion_frames, else 10)")
-    g.add_argument("--consistency", type=int, default=2, help="consecutive consistent candidates (default 2)")
-    g.add_argument("--tolerance", type=int, default=2, help="frames of slack between matched frames (default 2)")
-    g.add_argument("--max-gap", type=int, default=1, help="frames a chain may skip between candidates (default 1)")
+    g.add_argument("--length", type=int, default=12, help="temporal: frames per sequence (default 12)")
+    g.add_argument("--min-score", type=float, default=2.0,
+                   help="temporal: mean normalized match a loop needs, for frames.csv's loop column (default 2.0); "
+                        "the curves sweep it")
+    g.add_argument("--consistency", type=int, default=2, help="chain: consecutive consistent candidates (default 2)")
+    g.add_argument("--tolerance", type=int, default=2, help="chain: frames of slack between matched frames (default 2)")
+    g.add_argument("--max-gap", type=int, default=1, help="chain: frames a chain may skip between candidates (default 1)")
     g.add_argument("--gt-radius", type=float, default=None, help="ground-truth radius in metres (positions only)")
     g = ap.add_argument_group("run")
     g.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS, help="methods to run (default all)")
-    g.add_argument("--sweep", action="store_true", help="sweep vigilance x consistency x max_gap, then report the best")
+    g.add_argument("--sweep", action="store_true", help="sweep vigilance x sequence length, then report the best")
     g.add_argument("--no-plots", action="store_true", help="skip the plots")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap
@@ -277,7 +296,8 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     cfg = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
            "capacity": args.capacity or len(ds), "exclusion_frames": exclusion_of(ds, args), "consistency": args.consistency,
-           "tolerance": args.tolerance, "max_gap": args.max_gap}
+           "tolerance": args.tolerance, "max_gap": args.max_gap, "length": args.length,
+           "min_score": args.min_score}
     joint, separate, describe_s, shape = describe_dataset(ds, args)
     if args.sweep:
         cfg = sweep(ds, joint, cfg, args.quiet)

@@ -5,18 +5,26 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _args
-from ._lib import LOOP_MAX_CONSISTENCY, Loop, LoopCell, LoopDecision, check, lib
+from ._lib import LOOP_MAX_CONSISTENCY, SEQ_MAX_LENGTH, Loop, LoopCell, LoopDecision, Seq, SeqDecision, check, lib
 from .memory import VisualMemory
 from .vision import Describer
 
 NO_FRAME = 2**32 - 1
 
 
+SEQ_ONE = 256  # Q8 of seq.h
+FILTERS = ("sequence", "chain")
+
+
 @dataclass(frozen=True)
 class Decision:
     """One frame: the memory's cell, the single-frame candidate and the filtered loop.
 
-    matched_frame / candidate_frame are -1 for none; scores are in [0, 1].
+    candidate_*: the paper's single-frame view-cell re-activation (score in [0, 1]).
+    best_frame: the temporal filter's best earlier frame, whether or not it is accepted;
+    loop / matched_frame: accepted by the filter; score: the filter's score of best_frame
+    (sequence: mean normalized match in deviations, see seq.h; chain: in [0, 1]).
+    Frames are -1 for none.
     """
     frame: int
     cell: int
@@ -28,6 +36,7 @@ class Decision:
     loop: bool
     matched_frame: int
     score: float
+    best_frame: int = -1
 
 
 def _frame(value):
@@ -69,20 +78,87 @@ class LoopDetector:
         check(lib.hsart_loop_reset(ctypes.byref(self._loop)), "reset")
 
 
+class SequenceMatcher:
+    """hsart_seq_t: sequence matching over the view cells (include/hsart/seq.h).
+
+    cells: the memory's capacity; history: frames a loop can reach back;
+    length: frames per sequence; exclusion_frames: as LoopDetector;
+    min_score: mean normalized match (in mean absolute deviations) a loop needs.
+    """
+
+    def __init__(self, cells, history=4096, length=12, exclusion_frames=10, min_score=2.0):
+        self.cells = _args.integer("cells", cells, 0, 2**31 - 1)
+        self.history = _args.integer("history", history, 1, 2**31 - 1)
+        cfg = lib.hsart_seq_config_default()
+        cfg.length = _args.integer("length", length, 1, SEQ_MAX_LENGTH)
+        cfg.exclusion_frames = _args.integer("exclusion_frames", exclusion_frames, 0, 2**31)
+        cfg.min_score = _q8("min_score", min_score)
+        self.config = cfg
+        self._rows = np.zeros(max(1, cfg.length * self.cells), np.int16)
+        self._history = np.zeros(self.history, np.uint32)
+        self._seq = Seq()
+        check(lib.hsart_seq_init(ctypes.byref(self._seq), ctypes.byref(cfg),
+                                 self._rows.ctypes.data_as(ctypes.POINTER(ctypes.c_int16)), self._rows.size,
+                                 self.cells, self._history.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)),
+                                 self.history), "SequenceMatcher")
+        self._decision = SeqDecision()
+
+    def update(self, art_result, scores, scored):
+        """Decide for one frame from VisualMemory.present_raw(..., scores=) and the memory's count."""
+        check(lib.hsart_seq_update(ctypes.byref(self._seq), ctypes.byref(art_result),
+                                   scores.ctypes.data_as(ctypes.POINTER(ctypes.c_uint16)), scored,
+                                   ctypes.byref(self._decision)), "sequence update")
+        return self._decision
+
+    def reset(self):
+        check(lib.hsart_seq_reset(ctypes.byref(self._seq)), "reset")
+
+
+def _q8(name, value):
+    """A real score as the Q8 integer of seq.h (floor(x * 256 + 0.5)), within int32 and finite."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
+    if not np.isfinite(value) or abs(value) > 2**22:
+        raise ValueError(f"{name} must be a finite number within +-2^22, got {value}")
+    return int(np.floor(value * SEQ_ONE + 0.5))
+
+
 class Tracker:
-    """The memory and the loop detector over descriptors: the per-frame decision after the descriptor."""
+    """The memory and the loop layers over descriptors: the per-frame decision after the descriptor.
+
+    filter="sequence" (default): loops from SequenceMatcher (length, history, min_score);
+    filter="chain": loops from LoopDetector's consistency chain (consistency, tolerance, max_gap).
+    The single-frame candidate (the paper's method) is reported either way.
+    """
 
     def __init__(self, dim, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0, exclusion_frames=10,
-                 consistency=3, tolerance=2, min_match=0.0, max_gap=1):
+                 consistency=3, tolerance=2, min_match=0.0, max_gap=1, filter="sequence", length=12,
+                 history=None, min_score=2.0):
+        if filter not in FILTERS:
+            raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
+        self.filter = filter
         self.memory = VisualMemory(dim, capacity, vigilance, choice, learning_rate)
         self.detector = LoopDetector(capacity, exclusion_frames, consistency, tolerance, min_match, max_gap)
+        self.matcher = None
+        if filter == "sequence":
+            self.matcher = SequenceMatcher(capacity, history or 4096, length, exclusion_frames, min_score)
+            self._scores = np.zeros(max(1, capacity), np.uint16)
 
     def process_descriptor(self, descriptor):
-        r = self.memory.present_raw(descriptor, learn=True)
+        if self.matcher is None:
+            r = self.memory.present_raw(descriptor, learn=True)
+        else:
+            r = self.memory.present_raw(descriptor, learn=True, scores=self._scores)
         d = self.detector.update(r)
-        return Decision(int(r.frame), int(r.cell), bool(r.is_new), r.match / r.input_norm, bool(d.candidate),
-                        _frame(d.candidate_frame), d.candidate_score / 65535, bool(d.loop),
-                        _frame(d.matched_frame), d.score / 65535)
+        common = (int(r.frame), int(r.cell), bool(r.is_new), r.match / r.input_norm, bool(d.candidate),
+                  _frame(d.candidate_frame), d.candidate_score / 65535)
+        if self.matcher is None:
+            return Decision(*common, bool(d.loop), _frame(d.matched_frame), d.score / 65535,
+                            _frame(d.matched_frame))
+        s = self.matcher.update(r, self._scores, len(self.memory))
+        best = _frame(s.best_frame)
+        return Decision(*common, bool(s.loop), _frame(s.matched_frame), s.best_score / SEQ_ONE if best >= 0 else 0.0,
+                        best)
 
 
 class Pipeline(Tracker):
@@ -92,11 +168,11 @@ class Pipeline(Tracker):
     """
 
     def __init__(self, shape, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0,
-                 exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1, pixel_format="rgb",
-                 **describe_options):
+                 exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1, filter="sequence",
+                 length=12, history=None, min_score=2.0, pixel_format="rgb", **describe_options):
         self.describer = Describer(shape, pixel_format=pixel_format, **describe_options)
         super().__init__(self.describer.length, capacity, vigilance, choice, learning_rate, exclusion_frames,
-                         consistency, tolerance, min_match, max_gap)
+                         consistency, tolerance, min_match, max_gap, filter, length, history, min_score)
         self._descriptor = np.empty(self.describer.length, np.uint16)
 
     def process(self, img):

@@ -169,14 +169,32 @@ class VisualMemory:
         """
         return self._wrap(self.present_raw(descriptor, learn))
 
-    def present_raw(self, descriptor, learn=True):
-        """As present, but returns the C hsart_art_result_t (reused by the next call), for LoopDetector."""
+    def present_raw(self, descriptor, learn=True, scores=None):
+        """As present, but returns the C hsart_art_result_t (reused by the next call), for the loop layers.
+
+        With scores (a uint16 array of at least capacity elements), the match
+        of every cell is written into it (hsart_art_present_scores).
+        """
         if not isinstance(learn, bool):
             raise TypeError(f"learn must be a bool, not {type(learn).__name__}")
         a = self.descriptor_array(descriptor)
-        check(lib.hsart_art_present(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
-                                    ctypes.byref(self._result)), "present")
+        if scores is None:
+            check(lib.hsart_art_present(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
+                                        ctypes.byref(self._result)), "present")
+        else:
+            if not (isinstance(scores, np.ndarray) and scores.dtype == np.uint16 and scores.flags.c_contiguous
+                    and scores.ndim == 1 and scores.size >= self.capacity):
+                raise TypeError(f"scores must be a contiguous uint16 array of at least {self.capacity} elements")
+            check(lib.hsart_art_present_scores(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
+                                               ctypes.byref(self._result), pointer(scores, ctypes.c_uint16),
+                                               scores.size), "present")
         return self._result
+
+    def scores(self, descriptor):
+        """The match of every committed cell with descriptor, unorm16 [cells]; recognise-only, nothing changes."""
+        out = np.zeros(max(1, self.capacity), np.uint16)
+        self.present_raw(descriptor, learn=False, scores=out)
+        return out[: len(self)].copy()
 
     @staticmethod
     def _wrap(r):

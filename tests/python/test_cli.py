@@ -15,9 +15,10 @@ from data_paths import REPO
 from hsart.dataset import image_files
 
 CLI = pathlib.Path(os.environ.get("HSART_CLI", REPO / "build" / "tools" / "cli" / "hsart"))
-PARAMS = dict(vigilance=0.985, capacity=200, exclusion_frames=10, consistency=2, tolerance=2, max_gap=1)
-CLI_PARAMS = ["--vigilance", "0.985", "--capacity", "200", "--exclusion", "10", "--consistency", "2",
-              "--tolerance", "2", "--max-gap", "1"]
+PARAMS = dict(vigilance=0.99, capacity=200, exclusion_frames=10, consistency=2, tolerance=2, max_gap=1, length=12,
+              min_score=0.75)
+CLI_PARAMS = ["--vigilance", "0.99", "--capacity", "200", "--exclusion", "10", "--consistency", "2",
+              "--tolerance", "2", "--max-gap", "1", "--length", "12", "--min-score", "0.75"]
 EXIT = {"ok": 0, "library": 1, "usage": 2, "open": 3, "empty": 4, "decode": 5, "memory_file": 6}
 
 pytestmark = pytest.mark.skipif(not CLI.exists(), reason=f"{CLI} not built (meson feature 'opencv')")
@@ -34,12 +35,12 @@ def rows(text):
     return list(csv.DictReader(io.StringIO(text)))
 
 
-def shim_rows(frames):
+def shim_rows(frames, filter="sequence"):
     """What the shim decides for RGB frames, formatted as the CLI prints it."""
     pipe = None
     out = []
     for img in frames:
-        pipe = pipe or hsart.Pipeline(img.shape, **PARAMS)
+        pipe = pipe or hsart.Pipeline(img.shape, filter=filter, **PARAMS)
         d = pipe.process(img)
         out.append({"frame": str(d.frame), "cell": str(d.cell), "new": str(int(d.is_new)), "loop": str(int(d.loop)),
                     "matched_frame": str(d.matched_frame), "score": f"{d.score:.6f}",
@@ -51,9 +52,10 @@ def read_rgb(folder):
     return [cv2.cvtColor(cv2.imread(str(f)), cv2.COLOR_BGR2RGB) for f in image_files(folder)]
 
 
-def test_run_equals_the_shim_on_the_dataset(rtabmap_frames):
-    got = rows(run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS).stdout)
-    want = shim_rows(rtabmap_frames)
+@pytest.mark.parametrize("filter", ["sequence", "chain"])
+def test_run_equals_the_shim_on_the_dataset(rtabmap_frames, filter):
+    got = rows(run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS, "--filter", filter).stdout)
+    want = shim_rows(rtabmap_frames, filter)
     assert len(got) == len(want) == 84
     assert got == want
     assert any(r["loop"] == "1" for r in got)  # the comparison covers loop closures too
@@ -135,7 +137,7 @@ def test_save_then_load_continues_the_memory(tmp_path, rtabmap_frames):
     blob = tmp_path / "memory.hsart"
     run("run", first, *CLI_PARAMS, "--save", blob)
     mem = hsart.VisualMemory.load(blob)
-    shim = hsart.VisualMemory(128, 200, 0.985)
+    shim = hsart.VisualMemory(128, 200, 0.99)
     for img in rtabmap_frames[:40]:
         shim.present(hsart.describe(img))
     np.testing.assert_array_equal(mem.weights, shim.weights)
@@ -193,7 +195,8 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     (["run", "x", "--choice", "0"], "(0, 1]"), (["run", "x", "--grid", "2by2"], "COLSxROWS"),
     (["run", "x", "--hue-bins", "33"], "[1, 32]"), (["run", "x", "--consistency", "-1"], "whole number"),
     (["run", "x", "--format", "xml"], "csv or json"), (["run", "x", "--bogus"], "unknown option"),
-    (["run", "x", "--capacity"], "needs a value"), ([], "usage"),
+    (["run", "x", "--capacity"], "needs a value"), ([], "usage"), (["run", "x", "--filter", "best"], "sequence or chain"),
+    (["run", "x", "--length", "65"], "[1, 64]"), (["run", "x", "--min-score", "inf"], "finite"),
 ])
 def test_bad_command_lines(args, word):
     p = run(*args, check_exit=EXIT["usage"])
@@ -204,7 +207,8 @@ def test_help_documents_every_option_and_exit_code():
     text = run("--help").stdout
     for option in ["--hue-bins", "--sat-bins", "--grid", "--step", "--norm", "--roi", "--horizon", "--vigilance",
                    "--choice", "--learning-rate", "--capacity", "--exclusion", "--consistency", "--tolerance",
-                   "--min-match", "--max-gap", "--format", "--load", "--save", "--on-error", "--stats"]:
+                   "--min-match", "--max-gap", "--format", "--load", "--save", "--on-error", "--stats", "--filter",
+                   "--length", "--history", "--min-score"]:
         assert option in text
     for code in range(7):
         assert f"{code} " in text.split("exit status:")[1]

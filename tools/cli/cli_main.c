@@ -165,10 +165,14 @@ static int write_file_atomically(const char *path, const uint8_t *data, size_t s
 typedef struct pipeline {
     hsart_art_t art;
     hsart_loop_t loop;
+    hsart_seq_t seq;
     uint16_t *weights;
     hsart_cell_t *cells;
     hsart_loop_cell_t *runs;
     uint16_t *descriptor;
+    uint16_t *scores;   /* the match of every cell, per frame (sequence filter) */
+    int16_t *seq_rows;
+    uint32_t *seq_history;
 } pipeline_t;
 
 static void pipeline_free(pipeline_t *p)
@@ -177,6 +181,9 @@ static void pipeline_free(pipeline_t *p)
     free(p->cells);
     free(p->runs);
     free(p->descriptor);
+    free(p->scores);
+    free(p->seq_rows);
+    free(p->seq_history);
 }
 
 /* Allocate and bind the memory (fresh, or from --load) and the loop detector. */
@@ -218,7 +225,11 @@ static int pipeline_setup(const cli_options_t *o, pipeline_t *p)
         p->cells = malloc(cells_len * sizeof *p->cells);
         p->runs = malloc(cells_len * sizeof *p->runs);
         p->descriptor = malloc(config.dim * sizeof *p->descriptor);
-        if (!p->weights || !p->cells || !p->runs || !p->descriptor) {
+        p->scores = malloc((cells_len ? cells_len : 1) * sizeof *p->scores);
+        p->seq_rows = malloc((HSART_SEQ_ROWS_LENGTH(o->seq.length, cells_len) + 1) * sizeof *p->seq_rows);
+        p->seq_history = malloc((size_t)o->history * sizeof *p->seq_history);
+        if (!p->weights || !p->cells || !p->runs || !p->descriptor || !p->scores || !p->seq_rows ||
+            !p->seq_history) {
             fprintf(stderr, "hsart: out of memory for %u cells\n", (unsigned)config.capacity);
             free(blob);
             return EXIT_LIBRARY;
@@ -237,6 +248,10 @@ static int pipeline_setup(const cli_options_t *o, pipeline_t *p)
     free(blob);
     if (status == HSART_OK) {
         status = hsart_loop_init(&p->loop, &o->loop, p->runs, config.capacity);
+    }
+    if (status == HSART_OK) {
+        status = hsart_seq_init(&p->seq, &o->seq, p->seq_rows, HSART_SEQ_ROWS_LENGTH(o->seq.length, cells_len) + 1,
+                                config.capacity, p->seq_history, o->history);
     }
     return status == HSART_OK ? EXIT_OK : library_error("memory", NULL, status);
 }
@@ -267,21 +282,54 @@ static long frame_or_none(uint32_t frame)
     return frame == HSART_LOOP_NO_FRAME ? -1L : (long)frame;
 }
 
+/* The filter's verdict for one frame, whichever filter runs. */
+typedef struct verdict {
+    bool loop;
+    long matched_frame;
+    double score; /* sequence: mean normalized match (Q8 / 256); chain: unorm16 / 65535 */
+} verdict_t;
+
 static void print_decision(const cli_options_t *o, const char *name, const hsart_art_result_t *r,
-                           const hsart_loop_decision_t *d)
+                           const hsart_loop_decision_t *d, const verdict_t *v)
 {
     if (o->format == CLI_CSV) {
-        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f\n", (unsigned)r->frame, (int)r->cell, (int)r->is_new, (int)d->loop,
-               frame_or_none(d->matched_frame), d->score / 65535.0, frame_or_none(d->candidate_frame),
-               d->candidate_score / 65535.0);
+        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f\n", (unsigned)r->frame, (int)r->cell, (int)r->is_new, (int)v->loop,
+               v->matched_frame, v->score, frame_or_none(d->candidate_frame), d->candidate_score / 65535.0);
         return;
     }
     printf("{\"frame\": %u, \"name\": ", (unsigned)r->frame);
     print_json_string(name);
     printf(", \"cell\": %d, \"new\": %s, \"loop\": %s, \"matched_frame\": %ld, \"score\": %.6f, "
            "\"candidate_frame\": %ld, \"candidate_score\": %.6f}\n",
-           (int)r->cell, r->is_new ? "true" : "false", d->loop ? "true" : "false", frame_or_none(d->matched_frame),
-           d->score / 65535.0, frame_or_none(d->candidate_frame), d->candidate_score / 65535.0);
+           (int)r->cell, r->is_new ? "true" : "false", v->loop ? "true" : "false", v->matched_frame, v->score,
+           frame_or_none(d->candidate_frame), d->candidate_score / 65535.0);
+}
+
+/* Memory, candidate and temporal filter for one descriptor. */
+static hsart_status_t decide(pipeline_t *p, const cli_options_t *o, hsart_art_result_t *r, hsart_loop_decision_t *d,
+                             verdict_t *v)
+{
+    hsart_seq_decision_t s;
+    hsart_status_t status = o->chain ? hsart_art_present(&p->art, p->descriptor, p->art.config.dim, true, r)
+                                     : hsart_art_present_scores(&p->art, p->descriptor, p->art.config.dim, true, r,
+                                                                p->scores, p->art.config.capacity);
+    if (status == HSART_OK) {
+        status = hsart_loop_update(&p->loop, r, d);
+    }
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (o->chain) {
+        v->loop = d->loop;
+        v->matched_frame = frame_or_none(d->matched_frame);
+        v->score = d->score / 65535.0;
+        return HSART_OK;
+    }
+    status = hsart_seq_update(&p->seq, r, p->scores, p->art.count, &s);
+    v->loop = s.loop;
+    v->matched_frame = frame_or_none(s.matched_frame);
+    v->score = s.best_frame == HSART_SEQ_NO_FRAME ? 0.0 : s.best_score / (double)HSART_SEQ_ONE;
+    return status;
 }
 
 static int command_run(const cli_options_t *o)
@@ -312,6 +360,7 @@ static int command_run(const cli_options_t *o)
     for (;;) {
         hsart_art_result_t r;
         hsart_loop_decision_t d;
+        verdict_t v;
         hsart_image_t image;
         hsart_status_t status;
 
@@ -336,10 +385,7 @@ static int command_run(const cli_options_t *o)
         status = hsart_describe(&image, &o->describe, scratch, sizeof scratch / sizeof scratch[0], p.descriptor,
                                 p.art.config.dim);
         if (status == HSART_OK) {
-            status = hsart_art_present(&p.art, p.descriptor, p.art.config.dim, true, &r);
-        }
-        if (status == HSART_OK) {
-            status = hsart_loop_update(&p.loop, &r, &d);
+            status = decide(&p, o, &r, &d, &v);
         }
         pipeline_s += now_seconds() - t0;
         if (status != HSART_OK) {
@@ -347,9 +393,9 @@ static int command_run(const cli_options_t *o)
                                    frame.name, status);
             break;
         }
-        print_decision(o, frame.name, &r, &d);
+        print_decision(o, frame.name, &r, &d, &v);
         frames++;
-        loops += d.loop;
+        loops += v.loop;
     }
     hsart_cv_close(source);
     if (result == EXIT_OK && frames == 0) {

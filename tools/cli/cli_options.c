@@ -34,11 +34,16 @@ static const char usage[] =
     "  --learning-rate X     in (0, 1] (default 1)\n"
     "  --capacity N          most view cells (default 4096, or the loaded memory's)\n"
     "loop detection (run):\n"
+    "  --filter sequence|chain  the temporal filter: sequence matching over the view cells\n"
+    "                        (default), or the consistency chain of single-frame candidates\n"
     "  --exclusion N         frames too recent to match (default 10)\n"
-    "  --consistency N       consecutive consistent candidates, 1..32 (default 3)\n"
-    "  --tolerance N         frames of slack between matched frames, 0..1000 (default 2)\n"
-    "  --min-match X         drop candidates whose match is below X, in [0, 1] (default 0)\n"
-    "  --max-gap N           frames a chain may skip, 1..1000 (default 1)\n"
+    "  --length N            sequence: frames per sequence, 1..64 (default 12)\n"
+    "  --history N           sequence: frames a loop can reach back (default 65536; 4 bytes each)\n"
+    "  --min-score X         sequence: mean normalized match a loop needs (default 2.0)\n"
+    "  --consistency N       chain: consecutive consistent candidates, 1..32 (default 3)\n"
+    "  --tolerance N         chain: frames of slack between matched frames, 0..1000 (default 2)\n"
+    "  --min-match X         chain: drop candidates whose match is below X, in [0, 1] (default 0)\n"
+    "  --max-gap N           chain: frames a chain may skip, 1..1000 (default 1)\n"
     "input and output:\n"
     "  --format csv|json     output format (default csv)\n"
     "  --load FILE           start from a saved memory (version-1 blob)\n"
@@ -56,7 +61,7 @@ static const char usage[] =
 enum {
     OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
-    OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP
+    OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE
 };
 
 static const struct option long_options[] = {
@@ -71,6 +76,8 @@ static const struct option long_options[] = {
     {"format", required_argument, NULL, OPT_FORMAT}, {"load", required_argument, NULL, OPT_LOAD},
     {"save", required_argument, NULL, OPT_SAVE}, {"on-error", required_argument, NULL, OPT_ON_ERROR},
     {"stats", no_argument, NULL, OPT_STATS}, {"help", no_argument, NULL, OPT_HELP},
+    {"filter", required_argument, NULL, OPT_FILTER}, {"length", required_argument, NULL, OPT_LENGTH},
+    {"history", required_argument, NULL, OPT_HISTORY}, {"min-score", required_argument, NULL, OPT_MIN_SCORE},
     {NULL, 0, NULL, 0},
 };
 
@@ -114,6 +121,20 @@ static int parse_fraction(const char *option, const char *text, bool low_open, u
     return 0;
 }
 
+/* A real score as Q8 (floor(x * 256 + 0.5)), finite, within +-2^22. */
+static int parse_q8(const char *option, const char *text, int32_t *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(text, &end);
+    if (text[0] == '\0' || *end != '\0' || errno != 0 || !(v >= -4194304.0 && v <= 4194304.0)) {
+        return bad(option, text, "expected a finite number within +-2^22");
+    }
+    *out = (int32_t)floor(v * HSART_SEQ_ONE + 0.5);
+    return 0;
+}
+
 /* "AxB" or "A,B,C,D": count numbers separated by sep. */
 static int parse_list(const char *option, const char *text, char sep, int count, uint32_t *out, unsigned long high)
 {
@@ -145,6 +166,8 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
     o->memory = hsart_art_config_default();
     o->memory.capacity = 4096;
     o->loop = hsart_loop_config_default();
+    o->seq = hsart_seq_config_default();
+    o->history = 65536;
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         fputs(usage, argc < 2 ? stderr : stdout);
         return argc < 2 ? EXIT_USAGE : -1;
@@ -191,7 +214,18 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             r = parse_uint("capacity", optarg, 1, 1u << 24, &o->memory.capacity);
             o->capacity_set = true;
             break;
-        case OPT_EXCLUSION: r = parse_uint("exclusion", optarg, 0, 1ul << 31, &o->loop.exclusion_frames); break;
+        case OPT_EXCLUSION:
+            r = parse_uint("exclusion", optarg, 0, 1ul << 31, &o->loop.exclusion_frames);
+            o->seq.exclusion_frames = o->loop.exclusion_frames;
+            break;
+        case OPT_FILTER:
+            if (strcmp(optarg, "sequence") == 0) o->chain = false;
+            else if (strcmp(optarg, "chain") == 0) o->chain = true;
+            else r = bad("filter", optarg, "expected sequence or chain");
+            break;
+        case OPT_LENGTH: r = parse_uint("length", optarg, 1, HSART_SEQ_MAX_LENGTH, &o->seq.length); break;
+        case OPT_HISTORY: r = parse_uint("history", optarg, 1, 1ul << 28, &o->history); break;
+        case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->seq.min_score); break;
         case OPT_CONSISTENCY:
             r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->loop.consistency);
             break;

@@ -30,6 +30,9 @@ typedef struct cli_options {
     hsart_describe_config_t describe;
     hsart_art_config_t memory;
     hsart_loop_config_t loop;
+    hsart_seq_config_t seq;
+    bool chain;         /**< --filter chain (default sequence) */
+    uint32_t history;   /**< --history: frames a sequence loop can reach back */
     cli_format_t format;
     bool stop_on_error; /**< --on-error stop (default skip) */
     bool stats;         /**< timing summary on stderr */

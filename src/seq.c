@@ -1,0 +1,160 @@
+/* Sequence matching over view cells (include/hsart/seq.h). */
+#include <stdint.h>
+#include <string.h>
+
+#include "hsart/seq.h"
+
+hsart_seq_config_t hsart_seq_config_default(void)
+{
+    hsart_seq_config_t c;
+    memset(&c, 0, sizeof c);
+    c.length = 12;
+    c.exclusion_frames = 10;
+    c.min_score = 512; /* 2.0 mean absolute deviations above the mean */
+    return c;
+}
+
+hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config, int16_t *rows, size_t rows_len,
+                              uint32_t cells, uint32_t *history, uint32_t frames)
+{
+    if (seq == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    memset(seq, 0, sizeof *seq);
+    if (config == NULL || history == NULL || (rows == NULL && cells > 0)) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (config->length == 0 || config->length > HSART_SEQ_MAX_LENGTH || config->exclusion_frames > 0x80000000u) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
+    if (cells > HSART_ART_MAX_CAPACITY || frames == 0) {
+        return HSART_ERR_CAPACITY;
+    }
+    /* length <= 64 and cells < 2^31: the product fits 64 bits; compare with size_t. */
+    if ((uint64_t)config->length * cells > SIZE_MAX / sizeof(int16_t)) {
+        return HSART_ERR_SIZE_OVERFLOW;
+    }
+    if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, cells)) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    seq->config = *config;
+    seq->rows = rows;
+    seq->cells = cells;
+    seq->history = history;
+    seq->frames = frames;
+    seq->initialized = HSART_SEQ_INITIALIZED;
+    return HSART_OK;
+}
+
+hsart_status_t hsart_seq_reset(hsart_seq_t *seq)
+{
+    if (seq == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (seq->initialized != HSART_SEQ_INITIALIZED) {
+        return HSART_ERR_NOT_INITIALIZED;
+    }
+    seq->seen = 0;
+    seq->start = 0;
+    seq->next = 0;
+    return HSART_OK;
+}
+
+/* Row `row` <- the scores centred on their mean, over their mean absolute deviation, Q8. */
+static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
+{
+    uint64_t sum = 0, dev = 0;
+    uint32_t j, mean, mad;
+    for (j = 0; j < n; j++) {
+        sum += scores[j];
+    }
+    mean = n ? (uint32_t)(sum / n) : 0; /* <= 65535 */
+    for (j = 0; j < n; j++) {
+        dev += scores[j] >= mean ? scores[j] - mean : mean - scores[j];
+    }
+    mad = n ? (uint32_t)(dev / n) : 0;
+    if (mad == 0) {
+        mad = 1;
+    }
+    for (j = 0; j < n; j++) {
+        /* |s - mean| * 256 < 2^24: int32. */
+        int32_t z = (((int32_t)scores[j] - (int32_t)mean) * HSART_SEQ_ONE) / (int32_t)mad;
+        row[j] = (int16_t)(z > INT16_MAX ? INT16_MAX : z < INT16_MIN ? INT16_MIN : z);
+    }
+}
+
+hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
+                                uint32_t scored, hsart_seq_decision_t *decision)
+{
+    uint32_t t, k, i, m, lowest, reach, slot;
+    int32_t best = INT32_MIN;
+    uint32_t best_m = HSART_SEQ_NO_FRAME;
+
+    if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (seq->initialized != HSART_SEQ_INITIALIZED || seq->config.length == 0 ||
+        seq->config.length > HSART_SEQ_MAX_LENGTH || seq->frames == 0) {
+        return HSART_ERR_NOT_INITIALIZED;
+    }
+    if (result->cell < 0) {
+        return HSART_ERR_DESCRIPTOR_LENGTH;
+    }
+    if ((uint32_t)result->cell >= seq->cells || scored > seq->cells || (uint32_t)result->cell >= scored) {
+        return HSART_ERR_CAPACITY;
+    }
+    t = result->frame;
+    if (seq->seen > 0 && t != seq->next) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
+    if (seq->seen == 0) {
+        seq->start = t;
+    }
+    if (t == UINT32_MAX) {
+        return HSART_ERR_SIZE_OVERFLOW; /* next would wrap */
+    }
+
+    k = seq->config.length;
+    slot = t % k;
+    normalize(seq->rows + (size_t)slot * seq->cells, scores, scored);
+    seq->scored[slot] = scored;
+    seq->history[t % seq->frames] = (uint32_t)result->cell;
+    seq->next = t + 1;
+    seq->seen += seq->seen < UINT32_MAX;
+
+    memset(decision, 0, sizeof *decision);
+    decision->frame = t;
+    decision->best_frame = HSART_SEQ_NO_FRAME;
+    decision->matched_frame = HSART_SEQ_NO_FRAME;
+    decision->best_score = INT32_MIN;
+
+    /* Frames still in the history: [lowest, t]. Candidates: [lowest, t - exclusion). */
+    reach = seq->seen < seq->frames ? seq->seen : seq->frames;
+    lowest = t + 1 - reach;
+    if (t - lowest <= seq->config.exclusion_frames) {
+        return HSART_OK;
+    }
+    for (m = lowest; m < t - seq->config.exclusion_frames; m++) {
+        int32_t q = 0; /* |q| <= 64 * 32768 < 2^22 */
+        for (i = 0; i < k && i <= m - lowest && i <= t - seq->start; i++) {
+            const uint32_t row = (t - i) % k;
+            const uint32_t cell = seq->history[(m - i) % seq->frames];
+            if (cell < seq->scored[row]) {
+                q += seq->rows[(size_t)row * seq->cells + cell];
+            }
+        }
+        if (q > best) { /* ties: the earliest frame */
+            best = q;
+            best_m = m;
+        }
+    }
+    if (best_m != HSART_SEQ_NO_FRAME) {
+        /* floor(q / k), toward minus infinity. */
+        int32_t mean = best >= 0 ? best / (int32_t)k : -((-best + (int32_t)k - 1) / (int32_t)k);
+        decision->best_frame = best_m;
+        decision->best_score = mean;
+        decision->loop = mean >= seq->config.min_score;
+        decision->matched_frame = decision->loop ? best_m : HSART_SEQ_NO_FRAME;
+    }
+    return HSART_OK;
+}
