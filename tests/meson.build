@@ -9,7 +9,7 @@ hsart_variant = static_library('hsart_variant', hsart_sources,
 # name: arguments (test data the program reads).
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [],
-              'loop' : [], 'persist' : [v1_blob], 'journal' : []}
+              'loop' : [], 'seq' : [], 'persist' : [v1_blob], 'journal' : []}
 foreach name, test_args : unit_tests
   foreach variant : [['', hsart_static, []], ['_options', hsart_variant, variant_args]]
     exe = executable('test_' + name + variant[0], 'test_' + name + '.c',

@@ -209,9 +209,41 @@ static void largest_dimension(void **state)
     assert_true(r.is_new); /* S = 0 for the complement of everything */
 }
 
+/* present_scores: floor(S_j / dim) for every earlier cell, 65535 for a new one, nothing else changes. */
+static void scores_of_every_cell(void **state)
+{
+    hsart_art_t art, plain;
+    hsart_art_config_t c = config(65535); /* every distinct descriptor commits */
+    hsart_art_result_t r, r2;
+    static uint16_t w2[HSART_ART_WEIGHTS_LENGTH(DIM, CAP)];
+    static hsart_cell_t c2[CAP];
+    const uint16_t a[DIM] = {60000, 0, 30000, 65535}, b[DIM] = {50000, 1000, 30000, 65535};
+    uint16_t scores[CAP] = {7, 7, 7};
+    (void)state;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
+    assert_int_equal(hsart_art_init(&plain, &c, w2, sizeof w2 / 2, c2, CAP), HSART_OK);
+    assert_int_equal(hsart_art_present_scores(&art, a, DIM, true, &r, scores, CAP), HSART_OK);
+    assert_int_equal(scores[0], 65535); /* the new cell */
+    assert_int_equal(scores[1], 7);     /* not written */
+    assert_int_equal(hsart_art_present_scores(&art, b, DIM, true, &r, scores, CAP), HSART_OK);
+    assert_true(r.is_new);
+    /* S_0 = min-sums of (b, 1 - b) against w_0 = (a, 1 - a): 50000 + 0 + 30000 + 65535 + 5535 + 64535 + 35535 + 0. */
+    assert_int_equal(scores[0], (50000u + 0 + 30000 + 65535 + 5535 + 64535 + 35535 + 0) / DIM);
+    assert_int_equal(scores[1], 65535);
+    /* The same decisions as present. */
+    assert_int_equal(hsart_art_present(&plain, a, DIM, true, &r2), HSART_OK);
+    assert_int_equal(hsart_art_present(&plain, b, DIM, true, &r2), HSART_OK);
+    assert_memory_equal(&r, &r2, sizeof r);
+    assert_memory_equal(weights, w2, sizeof w2);
+    assert_int_equal(hsart_art_present_scores(&art, a, DIM, true, &r, scores, CAP - 1), HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_art_present_scores(&art, a, DIM, true, &r, NULL, CAP), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_art_present_scores(NULL, a, DIM, true, &r, scores, CAP), HSART_ERR_NULL_POINTER);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(scores_of_every_cell),
         cmocka_unit_test(sizes),
         cmocka_unit_test(init_checks),
         cmocka_unit_test(present_rules),

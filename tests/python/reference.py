@@ -105,3 +105,44 @@ def parse_blob_v1(blob):
     return {"dim": dim, "capacity": capacity, "vigilance_q": vig, "choice_q": choice, "learning_rate_q": rate,
             "count": count, "frames": frames, "activations": meta[:, 0], "first_frame": meta[:, 1],
             "last_frame": meta[:, 2], "weights": weights}
+
+
+def _trunc_div(a, b):
+    """C's integer division: toward zero."""
+    q = abs(a) // abs(b)
+    return q if (a >= 0) == (b > 0) else -q
+
+
+class SequenceMatcher:
+    """include/hsart/seq.h in plain integers: MAD-normalized matches (Q8) summed along the diagonal."""
+
+    def __init__(self, length, exclusion_frames, min_score_q8, history):
+        self.k, self.exclusion, self.min_score, self.history = length, exclusion_frames, min_score_q8, history
+        self.rows, self.cells = [], []
+
+    @staticmethod
+    def normalize(scores):
+        s = [int(x) for x in scores]
+        n = len(s)
+        mean = sum(s) // n if n else 0
+        mad = (sum(abs(x - mean) for x in s) // n if n else 0) or 1
+        return [max(-32768, min(32767, _trunc_div((x - mean) * 256, mad))) for x in s]
+
+    def update(self, cell, scores):
+        """scores: the match of every cell (count after this frame); returns (best_frame, mean_q8, loop) or None."""
+        t = len(self.cells)
+        self.cells.append(cell)
+        self.rows.append(self.normalize(scores))
+        lowest = max(0, t + 1 - self.history)
+        if t - lowest <= self.exclusion:
+            return None
+        best = None
+        for m in range(lowest, t - self.exclusion):
+            q = 0
+            for i in range(min(self.k, m - lowest + 1, t + 1)):
+                row, c = self.rows[t - i], self.cells[m - i]
+                q += row[c] if c < len(row) else 0
+            if best is None or q > best[0]:
+                best = (q, m)
+        mean = best[0] // self.k  # floor, as seq.c
+        return best[1], mean, mean >= self.min_score

@@ -1,0 +1,98 @@
+"""The sequence matcher (include/hsart/seq.h) against an integer reference, and its parameters."""
+import numpy as np
+import pytest
+
+import hsart
+import reference as ref
+from test_memory import dataset_descriptors, q, random_stream  # noqa: F401 (a fixture)
+
+
+def run_both(stream, vigilance, length, exclusion, history, min_score=1.0):
+    dim = stream.shape[1]
+    n = len(stream)
+    mem = hsart.VisualMemory(dim, n, vigilance, 0.01, 0.5)
+    model = ref.FuzzyArt(dim, n, q(vigilance), q(0.01), q(0.5))
+    matcher = hsart.SequenceMatcher(n, history, length, exclusion, min_score)
+    want = ref.SequenceMatcher(length, exclusion, int(np.floor(min_score * 256 + 0.5)), history)
+    scores = np.zeros(n, np.uint16)
+    loops = 0
+    for a in stream:
+        # The match of every cell, before learning (SPEC 3's S_j), as floor(S_j / dim).
+        inp = np.concatenate([a, 65535 - a]).astype(np.int64)
+        expected = [int(np.minimum(inp, w).sum()) // dim for w in model.weights]
+        r = mem.present_raw(a, learn=True, scores=scores)
+        cell, is_new, _ = model.present(a)
+        assert (r.cell, r.is_new) == (cell, is_new)
+        if is_new:
+            expected.append(65535)
+        np.testing.assert_array_equal(scores[: len(mem)], expected)
+        d = matcher.update(r, scores, len(mem))
+        w = want.update(cell, expected)
+        if w is None:
+            assert d.best_frame == 2**32 - 1 and not d.loop
+        else:
+            assert (d.best_frame, d.best_score, bool(d.loop)) == w
+            loops += w[2]
+    return loops
+
+
+@pytest.mark.parametrize("vigilance,length,exclusion,history", [
+    (0.97, 8, 10, 1000), (0.99, 12, 5, 1000), (0.95, 1, 0, 1000), (0.985, 64, 3, 1000), (0.98, 6, 4, 25),
+])
+def test_random_streams_match_reference(vigilance, length, exclusion, history):
+    rng = np.random.default_rng(length * 31 + exclusion)
+    # A route that is driven twice: the second pass revisits the first.
+    route = random_stream(rng, 60, 16, prototypes=20, noise=2500)
+    again = np.clip(route.astype(np.int64) + rng.integers(-800, 801, route.shape), 0, 65535).astype(np.uint16)
+    loops = run_both(np.concatenate([route, again]), vigilance, length, exclusion, history)
+    assert loops > 0
+
+
+def test_dataset_descriptors_match_reference(dataset_descriptors):
+    run_both(dataset_descriptors, 0.99, 12, 10, 84)
+
+
+def test_revisit_is_found_at_the_right_frame():
+    """A route of distinct places driven twice: every frame of the second pass matches its twin."""
+    rng = np.random.default_rng(5)
+    places = rng.integers(0, 65536, (40, 32)).astype(np.uint16)
+    tracker = hsart.Tracker(32, capacity=100, vigilance=0.9, length=6, exclusion_frames=10, min_score=1.0)
+    decisions = [tracker.process_descriptor(p) for p in np.concatenate([places, places])]
+    second = decisions[40 + 6:]
+    assert all(d.loop and d.matched_frame == d.frame - 40 for d in second)
+    assert not any(d.loop for d in decisions[:40])
+
+
+@pytest.mark.parametrize("kwargs,exc,word", [
+    (dict(length=0), ValueError, "length"), (dict(length=65), ValueError, "length"),
+    (dict(history=0), ValueError, "history"), (dict(min_score=float("nan")), ValueError, "min_score"),
+    (dict(min_score="high"), TypeError, "min_score"), (dict(exclusion_frames=-1), ValueError, "exclusion"),
+])
+def test_bad_parameters(kwargs, exc, word):
+    with pytest.raises(exc, match=word):
+        hsart.SequenceMatcher(10, **kwargs)
+
+
+def test_frames_must_follow_each_other():
+    mem = hsart.VisualMemory(4, 8, 0.9)
+    matcher = hsart.SequenceMatcher(8)
+    scores = np.zeros(8, np.uint16)
+    r = mem.present_raw(np.array([1, 2, 3, 4], np.uint16), scores=scores)
+    matcher.update(r, scores, len(mem))
+    with pytest.raises(hsart.HsartError, match="HSART_ERR_LOOP_CONFIG"):
+        matcher.update(r, scores, len(mem))  # the same frame again
+    r = mem.present_raw(np.array([60000, 60000, 60000, 60000], np.uint16), learn=False, scores=scores)
+    assert r.cell == -1
+    with pytest.raises(hsart.HsartError, match="HSART_ERR_DESCRIPTOR_LENGTH"):
+        matcher.update(r, scores, len(mem))  # a result without a cell
+
+
+def test_scores_are_recognise_only():
+    mem = hsart.VisualMemory(4, 8, 0.5)
+    a = np.array([100, 200, 300, 400], np.uint16)
+    mem.present(a)
+    before = mem.to_bytes()
+    s = mem.scores(a)
+    assert s.tolist() == [65535] and mem.to_bytes() == before
+    with pytest.raises(TypeError, match="scores"):
+        mem.present_raw(a, scores=np.zeros(2, np.uint16))  # shorter than the capacity

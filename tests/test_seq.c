@@ -1,0 +1,211 @@
+/* seq.c: the sequence score against a direct computation, the history ring, ties, bad input. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "hsart/seq.h"
+
+enum { CELLS = 6, FRAMES = 80, LEN = 5 };
+
+static int16_t rows[HSART_SEQ_ROWS_LENGTH(HSART_SEQ_MAX_LENGTH, CELLS)];
+static uint32_t history[FRAMES];
+
+/* The whole run, kept in full, for the direct computation. */
+static uint16_t all_scores[FRAMES][CELLS];
+static uint32_t all_scored[FRAMES], all_cells[FRAMES];
+
+static uint32_t rnd(uint32_t *s)
+{
+    *s = *s * 1664525u + 1013904223u;
+    return *s >> 8;
+}
+
+static hsart_art_result_t result_at(uint32_t frame, uint32_t cell)
+{
+    hsart_art_result_t r;
+    memset(&r, 0, sizeof r);
+    r.frame = frame;
+    r.cell = (int32_t)cell;
+    return r;
+}
+
+/* z of cell c at frame f, straight from seq.h's definition. */
+static int32_t z_of(uint32_t f, uint32_t c)
+{
+    uint32_t n = all_scored[f], j;
+    int64_t sum = 0, dev = 0, mean, mad, z;
+    if (c >= n) {
+        return 0;
+    }
+    for (j = 0; j < n; j++) {
+        sum += all_scores[f][j];
+    }
+    mean = sum / n;
+    for (j = 0; j < n; j++) {
+        dev += all_scores[f][j] > mean ? all_scores[f][j] - mean : mean - all_scores[f][j];
+    }
+    mad = dev / n ? dev / n : 1;
+    z = ((int64_t)all_scores[f][c] - mean) * 256 / mad;
+    return (int32_t)(z > 32767 ? 32767 : z < -32768 ? -32768 : z);
+}
+
+/* The best m for query t with a history of `keep` frames. */
+static void direct(uint32_t t, uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t *best_m, int32_t *best_q)
+{
+    uint32_t lowest = t + 1 > keep ? t + 1 - keep : 0, m, i;
+    *best_m = HSART_SEQ_NO_FRAME;
+    *best_q = INT32_MIN;
+    for (m = lowest; m + exclusion < t; m++) {
+        int32_t q = 0;
+        for (i = 0; i < k && i <= m - lowest && i <= t; i++) {
+            q += z_of(t - i, all_cells[m - i]);
+        }
+        if (q > *best_q) {
+            *best_q = q;
+            *best_m = m;
+        }
+    }
+}
+
+static void run(uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t seed)
+{
+    hsart_seq_config_t c = hsart_seq_config_default();
+    hsart_seq_t seq;
+    hsart_seq_decision_t d;
+    uint32_t t, j, s = seed, count = 0, found = 0;
+    c.length = k;
+    c.exclusion_frames = exclusion;
+    c.min_score = 200;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / sizeof rows[0], CELLS, history, keep), HSART_OK);
+    for (t = 0; t < FRAMES; t++) {
+        hsart_art_result_t r;
+        uint32_t cell, best_m;
+        int32_t best_q;
+        if (count < CELLS && (t < 3 || rnd(&s) % 5 == 0)) {
+            cell = count++;
+        } else {
+            cell = (t / 2) % count; /* a route that comes back around */
+        }
+        all_cells[t] = cell;
+        all_scored[t] = count;
+        for (j = 0; j < count; j++) {
+            all_scores[t][j] = (uint16_t)(j == cell ? 60000 + rnd(&s) % 5000 : 20000 + rnd(&s) % 30000);
+        }
+        r = result_at(t, cell);
+        assert_int_equal(hsart_seq_update(&seq, &r, all_scores[t], count, &d), HSART_OK);
+        direct(t, k, exclusion, keep, &best_m, &best_q);
+        assert_int_equal(d.frame, t);
+        assert_int_equal(d.best_frame, best_m);
+        if (best_m != HSART_SEQ_NO_FRAME) {
+            int32_t mean = best_q >= 0 ? best_q / (int32_t)k : -((-best_q + (int32_t)k - 1) / (int32_t)k);
+            assert_int_equal(d.best_score, mean);
+            assert_int_equal(d.loop, mean >= 200);
+            assert_int_equal(d.matched_frame, d.loop ? best_m : HSART_SEQ_NO_FRAME);
+            assert_true(best_m + exclusion < t && best_m + keep > t);
+            found += d.loop;
+        } else {
+            assert_false(d.loop);
+        }
+    }
+    assert_true(found > 0);
+}
+
+static void matches_the_direct_computation(void **state)
+{
+    (void)state;
+    run(LEN, 10, FRAMES, 1);
+    run(1, 0, FRAMES, 2);
+    run(12, 4, FRAMES, 3);
+    run(HSART_SEQ_MAX_LENGTH, 3, FRAMES, 4);
+}
+
+static void history_ring_bounds_the_reach(void **state)
+{
+    (void)state;
+    run(LEN, 5, 30, 5); /* wraps twice and more */
+    run(3, 2, 8, 6);
+}
+
+static void bad_input(void **state)
+{
+    hsart_seq_config_t c = hsart_seq_config_default();
+    hsart_seq_t seq;
+    hsart_seq_decision_t d;
+    hsart_art_result_t r = result_at(0, 0);
+    uint16_t scores[CELLS] = {1, 2, 3, 4, 5, 6};
+    (void)state;
+    assert_int_equal(hsart_seq_init(NULL, &c, rows, 100, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, NULL, rows, 100, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, NULL, 100, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 100, CELLS, NULL, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_NOT_INITIALIZED);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS - 1, CELLS, history, FRAMES), HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, 0), HSART_ERR_CAPACITY);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, HSART_ART_MAX_CAPACITY + 1u, history, 1),
+                     HSART_ERR_CAPACITY);
+    c.length = 0;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
+    c.length = HSART_SEQ_MAX_LENGTH + 1;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / 2, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
+    c.length = 12;
+    c.exclusion_frames = 0x80000001u;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
+    c.exclusion_frames = 10;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, FRAMES), HSART_OK);
+    assert_int_equal(hsart_seq_update(NULL, &r, scores, 1, &d), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_update(&seq, NULL, scores, 1, &d), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_update(&seq, &r, NULL, 1, &d), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, NULL), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, CELLS + 1, &d), HSART_ERR_CAPACITY);
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 0, &d), HSART_ERR_CAPACITY); /* cell 0 not scored */
+    r.cell = HSART_ART_NO_CELL;
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_DESCRIPTOR_LENGTH);
+    r.cell = 0;
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_OK);
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_LOOP_CONFIG); /* frame 0 again */
+    r.frame = 2;
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_LOOP_CONFIG); /* frame 1 skipped */
+    r.frame = 1;
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_OK);
+    assert_int_equal(hsart_seq_reset(&seq), HSART_OK);
+    r.frame = 7; /* after a reset any frame may start */
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_OK);
+    seq.config.length = 0; /* damaged */
+    r.frame = 8;
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_NOT_INITIALIZED);
+}
+
+static void ties_go_to_the_earliest_frame(void **state)
+{
+    hsart_seq_config_t c = hsart_seq_config_default();
+    hsart_seq_t seq;
+    hsart_seq_decision_t d;
+    uint16_t scores[2] = {50000, 10000};
+    uint32_t t;
+    (void)state;
+    c.length = 1;
+    c.exclusion_frames = 0;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, 2, history, FRAMES), HSART_OK);
+    for (t = 0; t < 6; t++) {
+        hsart_art_result_t r = result_at(t, 0); /* every frame in cell 0 */
+        assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
+    }
+    assert_int_equal(d.best_frame, 0);
+    assert_int_equal(d.best_score, 256); /* (50000 - 30000) / 20000 deviations = 1.0 */
+    assert_true(d.loop == (256 >= c.min_score));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(matches_the_direct_computation),
+        cmocka_unit_test(history_ring_bounds_the_reach),
+        cmocka_unit_test(bad_input),
+        cmocka_unit_test(ties_go_to_the_earliest_frame),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
