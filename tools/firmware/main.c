@@ -2,7 +2,8 @@
  * Example firmware: the whole hsart pipeline over camera frames compiled in
  * (frames.h, RGB565 from a DCMI-style camera), with static buffers only.
  *
- * Per frame: descriptor -> visual memory -> loop detection. At the end the
+ * Per frame: descriptor -> visual memory -> single-frame candidate and
+ * sequence matching (the temporal filter, 4-frame sequences). At the end the
  * memory is saved as a blob and through the flash journal (a RAM-backed
  * flash here), and loaded back. Every output goes into one FNV-1a digest,
  * printed with the counts by semihosting (or stdout on the host, where
@@ -29,6 +30,9 @@ static hsart_cell_t cells[HSART_ART_CELLS_LENGTH(CAPACITY)];
 static uint16_t weights_copy[HSART_ART_WEIGHTS_LENGTH(DIM, CAPACITY)];
 static hsart_cell_t cells_copy[HSART_ART_CELLS_LENGTH(CAPACITY)];
 static hsart_loop_cell_t runs[CAPACITY];
+static uint16_t scores[CAPACITY];
+static int16_t seq_rows[HSART_SEQ_ROWS_LENGTH(4, CAPACITY)];
+static uint32_t seq_history[DEMO_FRAMES];
 static uint8_t blob[HSART_PERSIST_BLOB_SIZE(DIM, CAPACITY)];
 static uint8_t flash[2u * 36u * SECTOR]; /* two slots of 36 sectors: 36 KiB each */
 
@@ -71,24 +75,32 @@ int main(void)
     hsart_describe_config_t dcfg = hsart_describe_config_default();
     hsart_art_config_t acfg = hsart_art_config_default();
     hsart_loop_config_t lcfg = hsart_loop_config_default();
+    hsart_seq_config_t scfg = hsart_seq_config_default();
     hsart_art_t art, copy;
     hsart_loop_t loop;
+    hsart_seq_t seq;
+    hsart_seq_decision_t s;
     hsart_flash_t fl = {NULL, flash_read, flash_write, flash_erase, SECTOR, 0, sizeof flash / 2};
     hsart_image_t image;
     hsart_art_result_t r;
     hsart_loop_decision_t d;
-    uint32_t t, i, loops = 0, candidates = 0, seq = 0;
+    uint32_t t, i, loops = 0, candidates = 0, snapshot = 0;
     size_t n = 0;
     int failures = 0;
 
     acfg.capacity = CAPACITY;
-    /* Tuned for this short, coarse sequence (32 x 24, every 3rd frame), on
-     * which no two consecutive candidates agree: the single-frame method. */
+    /* For this short, coarse sequence (32 x 24, every 3rd frame): short
+     * sequences, a short exclusion window. */
     acfg.vigilance = 64000; /* 0.977 */
     lcfg.consistency = 1;
     lcfg.exclusion_frames = 3;
+    scfg.length = 4;
+    scfg.exclusion_frames = 3;
+    scfg.min_score = HSART_SEQ_ONE; /* 1.0 */
     failures += hsart_art_init(&art, &acfg, weights, sizeof weights / 2, cells, CAPACITY) != HSART_OK;
     failures += hsart_loop_init(&loop, &lcfg, runs, CAPACITY) != HSART_OK;
+    failures += hsart_seq_init(&seq, &scfg, seq_rows, sizeof seq_rows / sizeof seq_rows[0], CAPACITY, seq_history,
+                               DEMO_FRAMES) != HSART_OK;
     image.width = DEMO_WIDTH;
     image.height = DEMO_HEIGHT;
     image.stride = DEMO_WIDTH * 2u;
@@ -97,8 +109,9 @@ int main(void)
     for (t = 0; t < DEMO_FRAMES && failures == 0; t++) {
         image.data = demo_frames[t];
         failures += hsart_describe(&image, &dcfg, scratch, 32, descriptor, DIM) != HSART_OK;
-        failures += hsart_art_present(&art, descriptor, DIM, true, &r) != HSART_OK;
+        failures += hsart_art_present_scores(&art, descriptor, DIM, true, &r, scores, CAPACITY) != HSART_OK;
         failures += hsart_loop_update(&loop, &r, &d) != HSART_OK;
+        failures += hsart_seq_update(&seq, &r, scores, art.count, &s) != HSART_OK;
         for (i = 0; i < DIM; i++) {
             mix(descriptor[i]);
         }
@@ -107,14 +120,14 @@ int main(void)
         mix(r.match);
         mix(d.candidate);
         mix(d.candidate_frame);
-        mix(d.loop);
-        mix(d.matched_frame);
-        mix(d.score);
+        mix(s.best_frame);
+        mix((uint32_t)s.best_score);
+        mix(s.loop);
         candidates += d.candidate;
-        loops += d.loop;
-        if (d.loop) {
-            printf("frame %u: loop with frame %u, score %u\n", (unsigned)t, (unsigned)d.matched_frame,
-                   (unsigned)d.score);
+        loops += s.loop;
+        if (s.loop) {
+            printf("frame %u: loop with frame %u, sequence score %d/256\n", (unsigned)t, (unsigned)s.matched_frame,
+                   (int)s.best_score);
         }
     }
 
@@ -123,11 +136,11 @@ int main(void)
     mix((uint32_t)n);
     mix(hsart_crc32(0, blob, n));
     memset(flash, 0xFF, sizeof flash);
-    failures += hsart_journal_save(&fl, &art, &seq) != HSART_OK;
+    failures += hsart_journal_save(&fl, &art, &snapshot) != HSART_OK;
     failures += hsart_art_init(&copy, &acfg, weights_copy, sizeof weights_copy / 2, cells_copy, CAPACITY) != HSART_OK;
-    failures += hsart_journal_load(&fl, &copy, &seq) != HSART_OK;
+    failures += hsart_journal_load(&fl, &copy, &snapshot) != HSART_OK;
     failures += copy.count != art.count || memcmp(weights_copy, weights, sizeof weights) != 0;
-    mix(seq);
+    mix(snapshot);
     mix(hsart_crc32(0, flash, sizeof flash));
 
     printf("frames %u cells %u candidates %u loops %u failures %d\n", (unsigned)DEMO_FRAMES, (unsigned)art.count,
