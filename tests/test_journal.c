@@ -134,6 +134,18 @@ static void snapshot(fixture_t *f, uint32_t frames)
     fixture_feed(f, 1, 0, frames);
 }
 
+/* An erased flash holding snapshot s1 (20 frames); s2 (30 frames) is ready to save. */
+static hsart_flash_t flash_with_first_snapshot(fixture_t *s1, fixture_t *s2)
+{
+    hsart_flash_t flash;
+    sim_erased(&sim);
+    flash = flash_for(&sim, slot_size());
+    snapshot(s1, 20);
+    snapshot(s2, 30);
+    assert_int_equal(hsart_journal_save(&flash, &s1->art, NULL), HSART_OK);
+    return flash;
+}
+
 static void slot_sizes(void **state)
 {
     uint32_t size = 0;
@@ -274,11 +286,7 @@ static void corrupt_newest_falls_back_and_is_overwritten(void **state)
     uint32_t seq = 0;
     size_t n;
     (void)state;
-    sim_erased(&sim);
-    flash = flash_for(&sim, slot_size());
-    snapshot(&s1, 20);
-    snapshot(&s2, 30);
-    assert_int_equal(hsart_journal_save(&flash, &s1.art, NULL), HSART_OK);
+    flash = flash_with_first_snapshot(&s1, &s2);
     assert_int_equal(hsart_journal_save(&flash, &s2.art, NULL), HSART_OK);
     sim.bytes[BASE + flash.slot_size + 16 + 100] ^= 0x04; /* a bit in slot B's blob */
     fixture_init(&got, FIX_CAP);
@@ -322,11 +330,7 @@ static void sequence_wraps_around(void **state)
     fixture_t s1, s2, got;
     uint32_t seq = 0;
     (void)state;
-    sim_erased(&sim);
-    flash = flash_for(&sim, slot_size());
-    snapshot(&s1, 20);
-    snapshot(&s2, 30);
-    assert_int_equal(hsart_journal_save(&flash, &s1.art, NULL), HSART_OK);
+    flash = flash_with_first_snapshot(&s1, &s2);
     set_sequence(&flash, 0, 0xFFFFFFFFu);
     assert_int_equal(hsart_journal_save(&flash, &s2.art, &seq), HSART_OK);
     assert_int_equal(seq, 0);
@@ -342,11 +346,7 @@ static void device_errors(void **state)
     fixture_t s1, s2, got;
     uint32_t seq = 0;
     (void)state;
-    sim_erased(&sim);
-    flash = flash_for(&sim, slot_size());
-    snapshot(&s1, 20);
-    snapshot(&s2, 30);
-    assert_int_equal(hsart_journal_save(&flash, &s1.art, NULL), HSART_OK);
+    flash = flash_with_first_snapshot(&s1, &s2);
     sim.fail_write = 1;
     assert_int_equal(hsart_journal_save(&flash, &s2.art, NULL), HSART_ERR_FLASH);
     sim.fail_write = 0;

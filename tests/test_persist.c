@@ -23,6 +23,14 @@ static size_t save(const fixture_t *f, uint8_t *blob)
     return n;
 }
 
+/* f after `frames` frames of stream seed, and its blob; returns the blob's length. */
+static size_t trained(fixture_t *f, uint32_t seed, uint32_t frames, uint8_t *blob)
+{
+    fixture_init(f, FIX_CAP);
+    fixture_feed(f, seed, 0, frames);
+    return save(f, blob);
+}
+
 /* Rewrite the trailing CRC after editing a blob, so that only the edited field is wrong. */
 static void reseal(uint8_t *blob, size_t n)
 {
@@ -92,9 +100,7 @@ static void layout_is_little_endian(void **state)
     uint8_t blob[BLOB_MAX];
     size_t n;
     (void)state;
-    fixture_init(&f, FIX_CAP);
-    fixture_feed(&f, 2, 0, 30);
-    n = save(&f, blob);
+    n = trained(&f, 2, 30, blob);
     assert_memory_equal(blob, "HSAM", 4);
     assert_int_equal(blob[4] | blob[5] << 8, 1);
     assert_int_equal(blob[6] | blob[7] << 8, 40);
@@ -177,9 +183,7 @@ static void every_truncation_fails(void **state)
     uint8_t blob[BLOB_MAX];
     size_t n, len;
     (void)state;
-    fixture_init(&f, FIX_CAP);
-    fixture_feed(&f, 4, 0, 40);
-    n = save(&f, blob);
+    n = trained(&f, 4, 40, blob);
     for (len = 0; len < n; len++) {
         /* A copy of exactly len bytes on the heap, so that ASan sees any over-read. */
         uint8_t *copy = malloc(len ? len : 1);
@@ -196,9 +200,7 @@ static void every_bit_flip_fails(void **state)
     uint8_t blob[BLOB_MAX];
     size_t n, bit;
     (void)state;
-    fixture_init(&f, FIX_CAP);
-    fixture_feed(&f, 5, 0, 40);
-    n = save(&f, blob);
+    n = trained(&f, 5, 40, blob);
     for (bit = 0; bit < 8 * n; bit++) {
         blob[bit / 8] ^= (uint8_t)(1u << (bit % 8));
         assert_load_fails_unchanged(blob, n, HSART_OK /* any error */);
@@ -230,9 +232,7 @@ static void each_failure_has_its_status(void **state)
     uint8_t blob[BLOB_MAX], edit[BLOB_MAX + 1];
     size_t n, cell0;
     (void)state;
-    fixture_init(&f, FIX_CAP);
-    fixture_feed(&f, 6, 0, 40);
-    n = save(&f, blob);
+    n = trained(&f, 6, 40, blob);
     cell0 = 40;
 
 #define EDIT(stmt, status)                          \
@@ -298,9 +298,7 @@ static void wrong_endian_and_struct_dumps_fail(void **state)
     size_t n, i;
     uint8_t t;
     (void)state;
-    fixture_init(&f, FIX_CAP);
-    fixture_feed(&f, 8, 0, 30);
-    n = save(&f, blob);
+    n = trained(&f, 8, 30, blob);
     for (i = 0; i < sizeof u16_fields / sizeof u16_fields[0]; i++) {
         t = blob[u16_fields[i]];
         blob[u16_fields[i]] = blob[u16_fields[i] + 1];
