@@ -9,13 +9,14 @@
 #   qemu      the whole cmocka suite built for arm64 and armhf, under qemu-user
 #   sanitize  meson test and pytest with AddressSanitizer + UBSan (gcc)
 #   valgrind  meson test under valgrind memcheck
+#   footprint the firmware footprint report (sizes, stacks, symbols per target)
 #   lint      cppcheck and clang-tidy on src/
 #   fuzz      libFuzzer, HSART_FUZZ_SECONDS (default 60) per target
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${CI:-}" = true ]; then export HSART_WITH_ARTLIB=1; fi
 tools/bootstrap.sh
-stages=${HSART_STAGES:-unit python qemu sanitize valgrind lint fuzz}
+stages=${HSART_STAGES:-unit python qemu sanitize valgrind footprint lint fuzz}
 want() { [[ " $stages " == *" $1 "* ]]; }
 
 if want unit; then
@@ -53,6 +54,10 @@ if want valgrind; then
   echo "== C tests under valgrind (meson test)"
   meson test -C build --print-errorlogs --no-suite cross --no-suite generated --no-suite static \
     --wrapper "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --quiet"
+fi
+if want footprint; then
+  echo "== firmware footprint (tools/footprint.py, -Os)"
+  .venv/bin/python tools/footprint.py --check --builddir build/footprint
 fi
 if want lint; then
   echo "== static analysis (cppcheck, clang-tidy)"
