@@ -8,7 +8,9 @@ the static library at -Os with the host's warnings (-Werror), twice: with the
 default options and with every size option on (-Dno_errmsg=true
 -Dno_recip_table=true). It prints, per target:
 - .text, .data and .bss of the library (Berkeley `size`, read-only data
-  counted in .text, as it lives in flash);
+  counted in .text, as it lives in flash), and the .text of the core without
+  the storage modules (persist.c, journal.c), which a firmware that does not
+  keep its memory leaves out at link time;
 - the worst-case stack of the entry points, from GCC's call graphs
   (-fcallgraph-info=su): the deepest path of static frames. Indirect calls in
   the blob codec go to its own four stream functions; indirect calls to the
@@ -65,13 +67,19 @@ def build(target, variant, builddir):
     return out
 
 
+STORAGE_OBJECTS = ("persist.c.o", "journal.c.o")
+
+
 def sizes(prefix, lib):
+    """.text, .data, .bss of the whole library, and .text without the storage modules."""
     lines = subprocess.run([prefix + "size", str(lib)], check=True, capture_output=True, text=True).stdout
-    text = data = bss = 0
+    text = data = bss = core_text = 0
     for line in lines.splitlines()[1:]:
         f = line.split()
         text, data, bss = text + int(f[0]), data + int(f[1]), bss + int(f[2])
-    return text, data, bss
+        if not f[5].startswith(STORAGE_OBJECTS):
+            core_text += int(f[0])
+    return text, data, bss, core_text
 
 
 def undefined(prefix, lib):
@@ -118,7 +126,7 @@ def report(target, variant, builddir):
     _, prefix = TARGETS[target]
     out = build(target, variant, builddir)
     lib = out / "src" / "libhsart.a"
-    text, data, bss = sizes(prefix, lib)
+    text, data, bss, core_text = sizes(prefix, lib)
     symbols = undefined(prefix, lib)
     nodes, edges = call_graph(out / "src" / "libhsart.a.p")
     stacks = {e: worst_stack(e, nodes, edges) for e in ENTRY_POINTS}
@@ -134,10 +142,11 @@ def report(target, variant, builddir):
     over = {e: s for e, s in stacks.items() if s > STACK_LIMIT}
     if over:
         problems.append(f"stack above {STACK_LIMIT} B: {over}")
-    print(f"{target:14s} {variant:8s} .text {text:6d} B  .data {data} B  .bss {bss} B   "
+    print(f"{target:14s} {variant:8s} .text {text:6d} B (vision, memory, loop: {core_text:5d} B; storage "
+          f"{text - core_text:4d} B)  .data {data} B  .bss {bss} B   "
           f"stack: " + ", ".join(f"{e.removeprefix('hsart_')} {s}" for e, s in stacks.items()))
     print(f"{'':24s}undefined: {' '.join(symbols)}")
-    return text, problems
+    return text, core_text, problems
 
 
 def main():
@@ -159,10 +168,12 @@ def main():
           f"+ hsart_loop_cell_t 16 B with loop detection = {4 * DIM + 32} B")
     for target in targets:
         for variant in VARIANTS:
-            text, problems = report(target, variant, args.builddir)
+            text, core_text, problems = report(target, variant, args.builddir)
             if target == "cortex-m0plus":
-                verdict = "within" if text <= TEXT_GOAL_M0 else "ABOVE"
-                print(f"{'':24s}.text {verdict} the {TEXT_GOAL_M0} B goal for Cortex-M0+")
+                def verdict(n):
+                    return "within" if n <= TEXT_GOAL_M0 else "ABOVE"
+                print(f"{'':24s}Cortex-M0+ goal {TEXT_GOAL_M0} B: the core {verdict(core_text)}, "
+                      f"with storage {verdict(text)}")
             failures += [f"{target} {variant}: {p}" for p in problems]
     for f in failures:
         print("FAIL:", f)
