@@ -8,7 +8,9 @@
 #   python    pytest: numpy reference, artlib, CLI, persistence, regression
 #   qemu      the whole cmocka suite built for arm64 and armhf, under qemu-user
 #   sanitize  meson test and pytest with AddressSanitizer + UBSan (gcc)
-#   valgrind  meson test under valgrind memcheck
+#   valgrind  meson test under valgrind memcheck, and the Python tests of the
+#             shim's C calls (memory, sequence, loop, persistence, bad inputs;
+#             not the exhaustive 2^24-colour ones, hours under valgrind)
 #   footprint the firmware footprint report (sizes, stacks, symbols per target)
 #   lint      cppcheck and clang-tidy on src/
 #   fuzz      libFuzzer, HSART_FUZZ_SECONDS (default 60) per target
@@ -54,6 +56,11 @@ if want valgrind; then
   echo "== C tests under valgrind (meson test)"
   meson test -C build --print-errorlogs --no-suite cross --no-suite generated --no-suite static \
     --wrapper "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --quiet"
+  echo "== Python tests of the shim under valgrind (pytest)"
+  PYTHONMALLOC=malloc valgrind --error-exitcode=99 --leak-check=no --quiet \
+    --suppressions=tools/lint/valgrind-python.supp .venv/bin/python -m pytest -q -p no:cacheprovider \
+    tests/python/test_bad_inputs.py tests/python/test_persist.py tests/python/test_sequence.py \
+    tests/python/test_loop.py tests/python/test_memory.py -k "not artlib"
 fi
 if want footprint; then
   echo "== firmware footprint (tools/footprint.py, -Os)"
