@@ -91,7 +91,10 @@ hsart_status_t hsart_journal_save(const hsart_flash_t *flash, const hsart_art_t 
  *         HSART_ERR_FLASH_LAYOUT; HSART_ERR_FLASH; HSART_ERR_NO_SNAPSHOT
  *         when no slot holds a complete valid snapshot; or the load status
  *         of persist.h (HSART_ERR_DIMENSION, HSART_ERR_CAPACITY) when the
- *         newest valid snapshot does not fit art. On error art is unchanged.
+ *         newest valid snapshot does not fit art. On error art is unchanged,
+ *         with one exception: when a read fails, or the flash changes,
+ *         between the check and the copy, art is left empty (count 0, with
+ *         the status), never half-copied.
  */
 hsart_status_t hsart_journal_load(const hsart_flash_t *flash, hsart_art_t *art, uint32_t *sequence);
 
