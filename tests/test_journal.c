@@ -25,6 +25,8 @@ typedef struct sim {
     int fail_read;   /* injected device errors */
     int fail_write;
     int fail_erase;
+    long reads_left;   /* reads that succeed before reads fail; -1: no limit */
+    unsigned long reads;
     unsigned long ops; /* one per byte written and per sector erased */
 } sim_t;
 
@@ -47,9 +49,13 @@ static int consume(sim_t *s)
 static int sim_read(void *context, uint32_t offset, uint8_t *data, size_t length)
 {
     sim_t *s = (sim_t *)context;
-    if (s->off || s->fail_read || offset + length > FLASH_BYTES) {
+    if (s->off || s->fail_read || offset + length > FLASH_BYTES || s->reads_left == 0) {
         return -1;
     }
+    if (s->reads_left > 0) {
+        s->reads_left--;
+    }
+    s->reads++;
     memcpy(data, s->bytes + offset, length);
     return 0;
 }
@@ -118,6 +124,7 @@ static void sim_erased(sim_t *s)
     memset(s, 0, sizeof *s);
     memset(s->bytes, 0xFF, sizeof s->bytes);
     s->budget = -1;
+    s->reads_left = -1;
 }
 
 static size_t blob_of(const hsart_art_t *art, uint8_t *blob)
@@ -362,6 +369,38 @@ static void device_errors(void **state)
     assert_int_equal(got.art.frames, 20);
 }
 
+/* A read failing at any point of a load: the memory is unchanged, or (when the
+ * copy had begun) empty; never partly loaded. */
+static void read_failure_at_every_read(void **state)
+{
+    hsart_flash_t flash;
+    fixture_t s1, s2, got, before;
+    unsigned long total, n, emptied = 0;
+    (void)state;
+    flash = flash_with_first_snapshot(&s1, &s2);
+    assert_int_equal(hsart_journal_save(&flash, &s2.art, NULL), HSART_OK);
+    fixture_init(&got, FIX_CAP);
+    sim.reads = 0;
+    assert_int_equal(hsart_journal_load(&flash, &got.art, NULL), HSART_OK);
+    total = sim.reads;
+    for (n = 0; n < total; n++) {
+        snapshot(&got, 7); /* some other content to protect */
+        before = got;
+        sim.reads_left = (long)n;
+        assert_int_equal(hsart_journal_load(&flash, &got.art, NULL), HSART_ERR_FLASH);
+        sim.reads_left = -1;
+        if (got.art.count == 0) {
+            emptied++;
+            assert_int_equal(got.art.frames, 0);
+        } else {
+            assert_memory_equal(got.weights, before.weights, sizeof got.weights);
+            assert_memory_equal(got.cells, before.cells, sizeof got.cells);
+            assert_int_equal(got.art.frames, before.art.frames);
+        }
+    }
+    assert_true(emptied > 0 && emptied < total); /* both cases were reached */
+}
+
 static void layout_and_argument_errors(void **state)
 {
     hsart_flash_t flash, bad;
@@ -429,6 +468,7 @@ int main(void)
         cmocka_unit_test(corrupt_newest_falls_back_and_is_overwritten),
         cmocka_unit_test(sequence_wraps_around),
         cmocka_unit_test(device_errors),
+        cmocka_unit_test(read_failure_at_every_read),
         cmocka_unit_test(layout_and_argument_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
