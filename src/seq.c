@@ -107,11 +107,11 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     if (seq->seen > 0 && t != seq->next) {
         return HSART_ERR_LOOP_CONFIG;
     }
-    if (seq->seen == 0) {
-        seq->start = t;
-    }
     if (t == UINT32_MAX) {
         return HSART_ERR_SIZE_OVERFLOW; /* next would wrap */
+    }
+    if (seq->seen == 0) {
+        seq->start = t;
     }
 
     k = seq->config.length;

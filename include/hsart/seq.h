@@ -21,7 +21,8 @@
  *
  * No image and no descriptor is stored: only the cell of each frame (a
  * ring of `history` frames, which bounds how far back a loop can reach) and
- * the normalized matches of the last `length` frames.
+ * the normalized matches of the last `length` frames. Each update costs
+ * about history x length additions (the candidates times the sequence).
  *
  * Formats
  * - z values are int16 in Q8 (z * 256), clamped to [-32768, 32767]:

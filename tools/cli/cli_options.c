@@ -38,7 +38,8 @@ static const char usage[] =
     "                        (default), or the consistency chain of single-frame candidates\n"
     "  --exclusion N         frames too recent to match (default 10)\n"
     "  --length N            sequence: frames per sequence, 1..64 (default 12)\n"
-    "  --history N           sequence: frames a loop can reach back (default 65536; 4 bytes each)\n"
+    "  --history N           sequence: frames a loop can reach back (default 4096; 4 bytes each;\n"
+    "                        each frame costs history x length additions)\n"
     "  --min-score X         sequence: mean normalized match a loop needs (default 2.0)\n"
     "  --consistency N       chain: consecutive consistent candidates, 1..32 (default 3)\n"
     "  --tolerance N         chain: frames of slack between matched frames, 0..1000 (default 2)\n"
@@ -167,7 +168,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
     o->memory.capacity = 4096;
     o->loop = hsart_loop_config_default();
     o->seq = hsart_seq_config_default();
-    o->history = 65536;
+    o->history = 4096; /* as the Python Tracker */
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         fputs(usage, argc < 2 ? stderr : stdout);
         return argc < 2 ? EXIT_USAGE : -1;
