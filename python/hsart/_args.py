@@ -28,6 +28,16 @@ def fraction(name, value, low_open=False):
     return q
 
 
+def q8(name, value):
+    """A real score as the Q8 integer of seq.h, floor(x * 256 + 0.5): finite, within +-2^22."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
+    value = float(value)
+    if not math.isfinite(value) or abs(value) > 2**22:
+        raise ValueError(f"{name} must be a finite number within +-2^22, got {value}")
+    return math.floor(value * 256 + 0.5)
+
+
 def choice(name, value, options):
     if value not in options:
         raise ValueError(f"{name} must be one of {sorted(options)}, got {value!r}")

@@ -92,7 +92,7 @@ class SequenceMatcher:
         cfg = lib.hsart_seq_config_default()
         cfg.length = _args.integer("length", length, 1, SEQ_MAX_LENGTH)
         cfg.exclusion_frames = _args.integer("exclusion_frames", exclusion_frames, 0, 2**31)
-        cfg.min_score = _q8("min_score", min_score)
+        cfg.min_score = _args.q8("min_score", min_score)
         self.config = cfg
         self._rows = np.zeros(max(1, cfg.length * self.cells), np.int16)
         self._history = np.zeros(self.history, np.uint32)
@@ -112,15 +112,6 @@ class SequenceMatcher:
 
     def reset(self):
         check(lib.hsart_seq_reset(ctypes.byref(self._seq)), "reset")
-
-
-def _q8(name, value):
-    """A real score as the Q8 integer of seq.h (floor(x * 256 + 0.5)), within int32 and finite."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
-    if not np.isfinite(value) or abs(value) > 2**22:
-        raise ValueError(f"{name} must be a finite number within +-2^22, got {value}")
-    return int(np.floor(value * SEQ_ONE + 0.5))
 
 
 class Tracker:
