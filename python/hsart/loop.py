@@ -5,7 +5,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _args
-from ._lib import LOOP_MAX_CONSISTENCY, SEQ_MAX_LENGTH, Loop, LoopCell, LoopDecision, Seq, SeqDecision, check, lib
+from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_LENGTH, ArtResult, Loop, LoopCell, LoopDecision, Seq, SeqDecision,
+                   check, lib)
 from .memory import VisualMemory
 from .vision import Describer
 
@@ -105,6 +106,12 @@ class SequenceMatcher:
 
     def update(self, art_result, scores, scored):
         """Decide for one frame from VisualMemory.present_raw(..., scores=) and the memory's count."""
+        if not isinstance(art_result, ArtResult):
+            raise TypeError(f"art_result must come from VisualMemory.present_raw, not {type(art_result).__name__}")
+        scored = _args.integer("scored", scored, 0, self.cells)
+        if not (isinstance(scores, np.ndarray) and scores.dtype == np.uint16 and scores.ndim == 1
+                and scores.flags.c_contiguous and scores.size >= scored):
+            raise TypeError(f"scores must be a contiguous uint16 array of at least {scored} elements")
         check(lib.hsart_seq_update(ctypes.byref(self._seq), ctypes.byref(art_result),
                                    scores.ctypes.data_as(ctypes.POINTER(ctypes.c_uint16)), scored,
                                    ctypes.byref(self._decision)), "sequence update")

@@ -87,6 +87,21 @@ def test_frames_must_follow_each_other():
         matcher.update(r, scores, len(mem))  # a result without a cell
 
 
+def test_update_checks_its_arguments():
+    mem = hsart.VisualMemory(4, 8, 0.9)
+    matcher = hsart.SequenceMatcher(8)
+    scores = np.zeros(8, np.uint16)
+    r = mem.present_raw(np.array([1, 2, 3, 4], np.uint16), scores=scores)
+    with pytest.raises(TypeError, match="scores"):
+        matcher.update(r, scores[:0], 1)            # fewer scores than scored
+    with pytest.raises(TypeError, match="scores"):
+        matcher.update(r, scores.astype(np.int32), 1)
+    with pytest.raises(ValueError, match="scored"):
+        matcher.update(r, scores, 9)                # more than the matcher's cells
+    with pytest.raises(TypeError, match="art_result"):
+        matcher.update("result", scores, 1)
+
+
 def test_scores_are_recognise_only():
     mem = hsart.VisualMemory(4, 8, 0.5)
     a = np.array([100, 200, 300, 400], np.uint16)
