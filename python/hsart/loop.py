@@ -40,6 +40,12 @@ class Decision:
     best_frame: int = -1
 
 
+def _check_result(art_result):
+    """ctypes would pass anything by reference: refuse what is not an hsart_art_result_t."""
+    if not isinstance(art_result, ArtResult):
+        raise TypeError(f"art_result must come from VisualMemory.present_raw, not {type(art_result).__name__}")
+
+
 def _frame(value):
     return -1 if value == NO_FRAME else int(value)
 
@@ -71,6 +77,7 @@ class LoopDetector:
 
     def update(self, art_result):
         """Decide for one frame from VisualMemory.present_raw's result; returns the C decision (reused)."""
+        _check_result(art_result)
         check(lib.hsart_loop_update(ctypes.byref(self._loop), ctypes.byref(art_result),
                                     ctypes.byref(self._decision)), "loop update")
         return self._decision
@@ -106,8 +113,7 @@ class SequenceMatcher:
 
     def update(self, art_result, scores, scored):
         """Decide for one frame from VisualMemory.present_raw(..., scores=) and the memory's count."""
-        if not isinstance(art_result, ArtResult):
-            raise TypeError(f"art_result must come from VisualMemory.present_raw, not {type(art_result).__name__}")
+        _check_result(art_result)
         scored = _args.integer("scored", scored, 0, self.cells)
         if not (isinstance(scores, np.ndarray) and scores.dtype == np.uint16 and scores.ndim == 1
                 and scores.flags.c_contiguous and scores.size >= scored):

@@ -33,6 +33,11 @@ def test_sequence_filter_reports_the_revisit():
     assert [d.best_frame for d in decisions[12:]] == list(range(12))
 
 
+def test_detector_refuses_what_is_not_a_result():
+    with pytest.raises(TypeError, match="art_result"):
+        hsart.LoopDetector(4).update(object())
+
+
 def test_unknown_filter():
     with pytest.raises(ValueError, match="filter"):
         hsart.Tracker(8, filter="kalman")
