@@ -1,6 +1,11 @@
 /**
  * @file loop.h
- * @brief Loop-closure detection over the visual memory's decisions.
+ * @brief Single-frame loop candidates (the paper's method) and a simple
+ *        consistency-chain filter over them.
+ *
+ * The stronger temporal filter is sequence matching (seq.h); this layer
+ * still gives every frame its single-frame candidate, and the chain filter
+ * below is kept as a baseline.
  *
  * Per frame, the memory (art.h) names a view cell. This layer turns that
  * into a decision: nothing, or a loop closure with an earlier matched frame
