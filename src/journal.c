@@ -66,14 +66,6 @@ static hsart_status_t layout_check(const hsart_flash_t *flash)
     return HSART_OK;
 }
 
-static hsart_status_t art_check(const hsart_art_t *art)
-{
-    if (art == NULL) {
-        return HSART_ERR_NULL_POINTER;
-    }
-    return art->initialized == HSART_ART_INITIALIZED ? HSART_OK : HSART_ERR_NOT_INITIALIZED;
-}
-
 static uint32_t slot_address(const hsart_flash_t *flash, uint32_t k)
 {
     return flash->base + k * flash->slot_size;
@@ -171,7 +163,7 @@ hsart_status_t hsart_journal_save(const hsart_flash_t *flash, const hsart_art_t 
     int newest;
     hsart_status_t status;
 
-    if ((status = layout_check(flash)) != HSART_OK || (status = art_check(art)) != HSART_OK ||
+    if ((status = layout_check(flash)) != HSART_OK || (status = hsart_art_check(art)) != HSART_OK ||
         (status = hsart_persist_size(art, &length)) != HSART_OK) {
         return status;
     }
@@ -224,7 +216,7 @@ hsart_status_t hsart_journal_load(const hsart_flash_t *flash, hsart_art_t *art, 
     int newest;
     hsart_status_t status;
 
-    if ((status = layout_check(flash)) != HSART_OK || (status = art_check(art)) != HSART_OK ||
+    if ((status = layout_check(flash)) != HSART_OK || (status = hsart_art_check(art)) != HSART_OK ||
         (status = slots_probe(flash, art, slots, &newest)) != HSART_OK) {
         return status;
     }

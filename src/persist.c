@@ -397,17 +397,9 @@ static hsart_status_t memory_source(void *context, size_t at, uint8_t *bytes, si
     return HSART_OK;
 }
 
-static hsart_status_t check_art(const hsart_art_t *art)
-{
-    if (art == NULL) {
-        return HSART_ERR_NULL_POINTER;
-    }
-    return art->initialized == HSART_ART_INITIALIZED ? HSART_OK : HSART_ERR_NOT_INITIALIZED;
-}
-
 hsart_status_t hsart_persist_size(const hsart_art_t *art, size_t *size)
 {
-    hsart_status_t status = check_art(art);
+    hsart_status_t status = hsart_art_check(art);
     size_t bytes;
     if (status != HSART_OK) {
         return status;
@@ -484,7 +476,7 @@ hsart_status_t hsart_persist_check(const uint8_t *data, size_t length)
 hsart_status_t hsart_persist_load(hsart_art_t *art, const uint8_t *data, size_t length)
 {
     memory_span_t span;
-    hsart_status_t status = check_art(art);
+    hsart_status_t status = hsart_art_check(art);
     if (status != HSART_OK) {
         return status;
     }

@@ -37,6 +37,15 @@ static inline uint32_t hsart_le32_get(const uint8_t *p)
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
+/* HSART_OK for an initialized memory, else why not (persist.c and journal.c). */
+static inline hsart_status_t hsart_art_check(const hsart_art_t *art)
+{
+    if (art == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    return art->initialized == HSART_ART_INITIALIZED ? HSART_OK : HSART_ERR_NOT_INITIALIZED;
+}
+
 /* Write n bytes at offset at of the blob; HSART_OK or the failure. */
 typedef hsart_status_t (*hsart_persist_sink_t)(void *context, size_t at, const uint8_t *bytes, size_t n);
 /* Read n bytes at offset at of the blob (never past the length given to decode). */

@@ -3,6 +3,8 @@ ValueError naming the argument, before any C call."""
 import math
 import numbers
 
+import numpy as np
+
 
 def integer(name, value, low=None, high=None):
     """An int (not bool) in [low, high]."""
@@ -36,6 +38,14 @@ def q8(name, value):
     if not math.isfinite(value) or abs(value) > 2**22:
         raise ValueError(f"{name} must be a finite number within +-2^22, got {value}")
     return math.floor(value * 256 + 0.5)
+
+
+def uint16_buffer(name, array, size):
+    """A writable-by-C buffer: a 1-D C-contiguous numpy uint16 array of at least size elements."""
+    if not (isinstance(array, np.ndarray) and array.dtype == np.uint16 and array.ndim == 1
+            and array.flags.c_contiguous and array.size >= size):
+        raise TypeError(f"{name} must be a contiguous uint16 array of at least {size} elements")
+    return array
 
 
 def choice(name, value, options):

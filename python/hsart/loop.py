@@ -115,9 +115,7 @@ class SequenceMatcher:
         """Decide for one frame from VisualMemory.present_raw(..., scores=) and the memory's count."""
         _check_result(art_result)
         scored = _args.integer("scored", scored, 0, self.cells)
-        if not (isinstance(scores, np.ndarray) and scores.dtype == np.uint16 and scores.ndim == 1
-                and scores.flags.c_contiguous and scores.size >= scored):
-            raise TypeError(f"scores must be a contiguous uint16 array of at least {scored} elements")
+        _args.uint16_buffer("scores", scores, scored)
         check(lib.hsart_seq_update(ctypes.byref(self._seq), ctypes.byref(art_result),
                                    scores.ctypes.data_as(ctypes.POINTER(ctypes.c_uint16)), scored,
                                    ctypes.byref(self._decision)), "sequence update")

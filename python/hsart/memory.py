@@ -182,9 +182,7 @@ class VisualMemory:
             check(lib.hsart_art_present(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
                                         ctypes.byref(self._result)), "present")
         else:
-            if not (isinstance(scores, np.ndarray) and scores.dtype == np.uint16 and scores.flags.c_contiguous
-                    and scores.ndim == 1 and scores.size >= self.capacity):
-                raise TypeError(f"scores must be a contiguous uint16 array of at least {self.capacity} elements")
+            _args.uint16_buffer("scores", scores, self.capacity)
             check(lib.hsart_art_present_scores(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
                                                ctypes.byref(self._result), pointer(scores, ctypes.c_uint16),
                                                scores.size), "present")
