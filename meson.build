@@ -24,6 +24,9 @@ endif
 if get_option('no_recip_table')
   hsart_option_args += '-DHSART_NO_RECIP_TABLE'
 endif
+if get_option('no_simd')
+  hsart_option_args += '-DHSART_NO_SIMD'
+endif
 
 if get_option('stack_usage')
   hsart_option_args += ['-fstack-usage', '-fcallgraph-info=su']
@@ -54,4 +57,5 @@ summary({
   'opencv' : opencv_dep.found(),
   'no_errmsg' : get_option('no_errmsg'),
   'no_recip_table' : get_option('no_recip_table'),
+  'no_simd' : get_option('no_simd'),
 }, section : 'hsart')

@@ -2,6 +2,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "art_match.h"
 #include "hsart/art.h"
 
 #define UNORM16_ONE 65535u
@@ -89,38 +90,6 @@ hsart_status_t hsart_art_reset(hsart_art_t *art)
     return HSART_OK;
 }
 
-/*
- * |min(I, w)| with I = (a, 65535 - a): the hot loop, one read of w.
- * Blocks of MATCH_LANES independent sums with a constant trip count, so
- * that compilers vectorize them even at -O2 (GCC's cheap cost model); on a
- * Cortex-M they stay a compare, a select and an add per element. Each lane
- * sums at most 2 * 32768 / MATCH_LANES values below 2^16: no overflow.
- */
-#define MATCH_LANES 16u
-
-static uint32_t match_sum(const uint16_t *a, const uint16_t *w, uint32_t dim)
-{
-    uint32_t lane[MATCH_LANES] = {0};
-    uint32_t total = 0, i, k;
-    const uint16_t *wc = w + dim;
-    for (i = 0; i + MATCH_LANES <= dim; i += MATCH_LANES) {
-        for (k = 0; k < MATCH_LANES; k++) {
-            uint16_t x = a[i + k], y = w[i + k];
-            uint16_t xc = (uint16_t)(UNORM16_ONE - x), yc = wc[i + k];
-            lane[k] += (uint32_t)(x < y ? x : y) + (uint32_t)(xc < yc ? xc : yc);
-        }
-    }
-    for (; i < dim; i++) {
-        uint16_t x = a[i], y = w[i];
-        uint16_t xc = (uint16_t)(UNORM16_ONE - x), yc = wc[i];
-        total += (uint32_t)(x < y ? x : y) + (uint32_t)(xc < yc ? xc : yc);
-    }
-    for (k = 0; k < MATCH_LANES; k++) {
-        total += lane[k];
-    }
-    return total;
-}
-
 /* Learn: w <- floor((beta * min(I, w) + (65535 - beta) * w + 32767) / 65535); returns the new |w|. */
 static uint32_t learn(const uint16_t *a, uint16_t *w, uint32_t dim, uint32_t beta)
 {
@@ -167,6 +136,7 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
     uint32_t dim, j, threshold, best_s = 0, best_w = 0, alpha, input_norm, match = 0;
     int32_t best = HSART_ART_NO_CELL;
     const uint16_t *w;
+    art_match_t matcher;
 
     if (art == NULL || descriptor == NULL || result == NULL) {
         return HSART_ERR_NULL_POINTER;
@@ -187,8 +157,9 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
     /* S * 65535 >= rho * dim * 65535  <=>  S >= rho * dim  (< 2^31). */
     threshold = (uint32_t)art->config.vigilance * dim;
     alpha = art->config.choice;
+    art_match_init(&matcher, descriptor, dim);
     for (j = 0, w = art->weights; j < art->count; j++, w += (size_t)2u * dim) {
-        const uint32_t s = match_sum(descriptor, w, dim);
+        const uint32_t s = art_match_sum(&matcher, w);
         const uint32_t wj = art->cells[j].weight_sum;
         if (scores != NULL) {
             scores[j] = (uint16_t)(s / dim); /* floor(S_j * 65535 / |I|), |I| = dim * 65535 */

@@ -13,6 +13,9 @@ FORBIDDEN = [
     (re.compile(r"\b(memcmp|memmove|memchr|str[a-z]+)\s*\("), "libc call beyond memcpy/memset"),
 ]
 ALLOWED_HEADERS = {"stdint.h", "stddef.h", "stdbool.h", "string.h"}
+# The host's vector intrinsics, in the one file that guards them by the
+# compiler's own target macro (__SSE2__) and HSART_NO_SIMD.
+ALLOWED_ELSEWHERE = {"simd.h": {"emmintrin.h"}}
 
 
 def strip_comments(text):
@@ -30,7 +33,7 @@ def main(src):
                 if pattern.search(line):
                     problems.append(f"{path.name}:{lineno}: {what}: {line.strip()}")
             m = re.search(r"#\s*include\s*<([^>]+)>", line)
-            if m and m.group(1) not in ALLOWED_HEADERS:
+            if m and m.group(1) not in ALLOWED_HEADERS | ALLOWED_ELSEWHERE.get(path.name, set()):
                 problems.append(f"{path.name}:{lineno}: system header <{m.group(1)}> outside "
                                 f"{sorted(ALLOWED_HEADERS)}")
     for p in problems:

@@ -1,7 +1,7 @@
 # One cmocka program per source file, plus an outside client that sees only
 # the public headers. Each program also runs against the variant library
 # built with every compile-time option on (include/hsart/options.h).
-variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE']
+variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD']
 hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
   c_args : hsart_c_args + variant_args)

@@ -240,6 +240,64 @@ static void scores_of_every_cell(void **state)
     assert_int_equal(hsart_art_present_scores(NULL, a, DIM, true, &r, scores, CAP), HSART_ERR_NULL_POINTER);
 }
 
+/* A small deterministic generator, biased towards the extremes 0 and 65535. */
+static uint16_t next_value(uint32_t *seed)
+{
+    *seed = *seed * 1664525u + 1013904223u;
+    switch (*seed >> 29) {
+    case 0:
+        return 0;
+    case 1:
+        return 65535;
+    default:
+        return (uint16_t)(*seed >> 12);
+    }
+}
+
+/*
+ * The match S = |min(I, w)| of one cell with arbitrary weights (not only those
+ * learning reaches) equals a plain sum, for every length from 1 to 300: each
+ * block size and tail of the vector loops, and past the longest descriptor the
+ * SSE2 path serves (256). The variant build runs the portable loops.
+ */
+static void match_of_every_length(void **state)
+{
+    enum { LONGEST = 300 };
+    static uint16_t w[2 * LONGEST];
+    static uint16_t a[LONGEST];
+    hsart_cell_t cell;
+    hsart_art_t art;
+    hsart_art_config_t c = hsart_art_config_default();
+    hsart_art_result_t r;
+    uint32_t seed = 12345, dim, i, round;
+    (void)state;
+    c.capacity = 1;
+    c.vigilance = 0; /* the only cell always wins: r.match is its S */
+    for (dim = 1; dim <= LONGEST; dim++) {
+        c.dim = dim;
+        for (round = 0; round < 4; round++) {
+            uint32_t expected = 0, weight_sum = 0;
+            for (i = 0; i < dim; i++) {
+                a[i] = next_value(&seed);
+            }
+            for (i = 0; i < 2 * dim; i++) {
+                uint32_t x = i < dim ? a[i] : 65535u - a[i - dim];
+                w[i] = round == 0 ? 65535 : next_value(&seed); /* round 0: the largest sum */
+                expected += x < w[i] ? x : w[i];
+                weight_sum += w[i];
+            }
+            assert_int_equal(hsart_art_init(&art, &c, w, 2 * dim, &cell, 1), HSART_OK);
+            art.count = 1;
+            cell.weight_sum = weight_sum;
+            cell.activations = 1;
+            cell.first_frame = cell.last_frame = 0;
+            assert_int_equal(hsart_art_present(&art, a, dim, false, &r), HSART_OK);
+            assert_int_equal(r.cell, 0);
+            assert_int_equal(r.match, expected);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -250,6 +308,7 @@ int main(void)
         cmocka_unit_test(full_memory_changes_nothing),
         cmocka_unit_test(tie_goes_to_lowest_index),
         cmocka_unit_test(largest_dimension),
+        cmocka_unit_test(match_of_every_length),
     };
     return cmocka_run_group_tests_name("art", tests, NULL, NULL);
 }

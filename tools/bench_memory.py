@@ -9,7 +9,13 @@ For 100; 1,000; 10,000; 100,000 cells of length 128, in one process:
   (skipped past --artlib-max cells, it is slow; needs the artlib extra).
 Prints ns per cell, the ratios, and bytes of weights read per second.
 
-    .venv/bin/python tools/bench_memory.py [--artlib-max N]
+Timing: each peer is measured in --rounds rounds, interleaved (hsart, numpy,
+plain sum, artlib, then again), each round the mean of calls over a time
+budget; every figure is the best round of its peer. This VM's speed drifts by
+up to 1.6x over seconds, and the best round of each peer is the least
+disturbed one: the same rule for all peers keeps the ratios fair.
+
+    .venv/bin/python tools/bench_memory.py [--artlib-max N] [--rounds N]
 """
 import argparse
 import time
@@ -32,7 +38,8 @@ def filled_memory(cells, rng):
     return mem
 
 
-def per_call(fn, budget_s=0.3, min_calls=3):
+def per_call(fn, budget_s=0.1, min_calls=2):
+    """Mean seconds per call of fn over one round of at least budget_s."""
     calls, start = 0, time.perf_counter()
     while calls < min_calls or time.perf_counter() - start < budget_s:
         fn()
@@ -40,9 +47,20 @@ def per_call(fn, budget_s=0.3, min_calls=3):
     return (time.perf_counter() - start) / calls
 
 
+def best_rounds(peers, rounds):
+    """{name: best per-call seconds} over interleaved rounds of every (name, fn, budget_s) peer."""
+    best = {}
+    for _ in range(rounds):
+        for name, fn, budget_s in peers:
+            t = per_call(fn, budget_s)
+            best[name] = min(best.get(name, t), t)
+    return best
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--artlib-max", type=int, default=10000)
+    ap.add_argument("--rounds", type=int, default=5, help="interleaved rounds per peer; the best counts (default 5)")
     args = ap.parse_args()
     try:
         import artlib
@@ -55,10 +73,9 @@ def main():
     for cells in (100, 1000, 10000, 100000):
         mem = filled_memory(cells, rng)
         weights = mem._weights
-        t_hsart = per_call(lambda: mem.present(probe, learn=False))
-        t_numpy = per_call(lambda: np.minimum(coded, weights).sum(axis=1))
-        t_sum = per_call(lambda: weights.sum(dtype=np.uint64))
-        ratio_art = float("nan")
+        peers = [("hsart", lambda: mem.present(probe, learn=False), 0.1),
+                 ("numpy", lambda: np.minimum(coded, weights).sum(axis=1), 0.1),
+                 ("sum", lambda: weights.sum(dtype=np.uint64), 0.1)]
         if artlib is not None and cells <= args.artlib_max:
             model = artlib.FuzzyART(rho=0.98, alpha=0.001, beta=1.0)
             x = weights[:, :DIM].astype(np.float64) / 65535
@@ -66,8 +83,10 @@ def main():
             model.W = [w.astype(np.float64) / 65535 for w in weights]
             model.weight_sample_counter_ = [1] * cells
             sample = (coded / 65535.0)[None, :]
-            t_art = per_call(lambda: model.partial_fit(sample), budget_s=1.0, min_calls=2)
-            ratio_art = t_art / t_hsart
+            peers.append(("artlib", lambda: model.partial_fit(sample), 0.3))
+        best = best_rounds(peers, args.rounds)
+        t_hsart, t_numpy, t_sum = best["hsart"], best["numpy"], best["sum"]
+        ratio_art = best["artlib"] / t_hsart if "artlib" in best else float("nan")
         gbps = weights.nbytes / t_hsart / 1e9
         print(f"{cells:>8} {t_hsart / cells * 1e9:>14.2f} {gbps:>6.2f} {t_numpy / t_hsart:>8.1f} "
               f"{t_sum / t_hsart:>12.2f} {ratio_art:>9.1f}")
