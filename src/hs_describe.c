@@ -2,6 +2,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "hs_bin_sse2.h"
 #include "hs_internal.h"
 
 /* The region of interest in pixels, resolved from the configuration. */
@@ -160,6 +161,17 @@ typedef struct patch {
     uint32_t x0, columns, y0, rows;
 } patch_t;
 
+#if HSART_SIMD_SSE2
+/*
+ * Pixels binned per call of hs_bin_run (bins on the stack, 128 bytes), and
+ * the histograms that count them in turn: consecutive pixels often share a
+ * bin (sky), and one histogram would make every increment wait for the last.
+ */
+#define COUNT_RUN 64u
+#define COUNT_HISTOGRAMS 4u
+#define COUNT_MAX_BINS 64u /* the interleaved histograms' size: 1 KiB of stack */
+#endif
+
 /*
  * Count the bins of one patch of an 8-bit format. Called with constant
  * offsets (see count_patch) so that the compiler specialises each format.
@@ -170,6 +182,35 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
 {
     const size_t advance = (size_t)step * size;
     uint32_t y, x;
+#if HSART_SIMD_SSE2
+    if (step == 1u && nh * ns <= COUNT_MAX_BINS) {
+        uint32_t counts[COUNT_HISTOGRAMS][COUNT_MAX_BINS];
+        uint16_t bins[COUNT_RUN];
+        uint32_t k, i;
+        memset(counts, 0, sizeof counts);
+        for (y = 0; y < p->rows; y++) {
+            const uint8_t *px =
+                (const uint8_t *)image->data + (size_t)(p->y0 + y) * image->stride + (size_t)p->x0 * size;
+            for (x = 0; x < p->columns; x += COUNT_RUN) {
+                const uint32_t run = p->columns - x < COUNT_RUN ? p->columns - x : COUNT_RUN;
+                hs_bin_run(px + (size_t)x * size, run, size, ro, go, bo, nh, ns, bins);
+                for (i = 0; i + COUNT_HISTOGRAMS <= run; i += COUNT_HISTOGRAMS) {
+                    counts[0][bins[i]]++;
+                    counts[1][bins[i + 1u]]++;
+                    counts[2][bins[i + 2u]]++;
+                    counts[3][bins[i + 3u]]++;
+                }
+                for (; i < run; i++) {
+                    counts[0][bins[i]]++;
+                }
+            }
+        }
+        for (k = 0; k < nh * ns; k++) {
+            hist[k] += counts[0][k] + counts[1][k] + counts[2][k] + counts[3][k];
+        }
+        return;
+    }
+#endif
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * size;

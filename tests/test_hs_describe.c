@@ -155,6 +155,83 @@ static void bad_buffers(void **state)
     assert_int_equal(hsart_describe_length(NULL), 0);
 }
 
+/*
+ * SPEC section 2 in its own words, over hsart_hs_bin per pixel: the
+ * descriptor of a random image, for configurations that take each counting
+ * path (vector runs with interleaved histograms on x86 hosts for step 1 and
+ * up to 64 bins; the plain loop otherwise) and odd patch widths (run tails).
+ */
+static void reference_descriptor(const hsart_image_t *img, const hsart_describe_config_t *c, uint16_t *out)
+{
+    static uint32_t hist[512];
+    const uint32_t bins = c->hue_bins * c->sat_bins;
+    const uint32_t x0 = c->use_roi ? c->roi_x : 0, y0 = c->use_roi ? c->roi_y : 0;
+    const uint32_t w = c->use_roi ? c->roi_width : img->width;
+    const uint32_t h = c->use_roi ? c->roi_height : img->height / 2;
+    const uint32_t size = (uint32_t)hsart_pixel_size(img->format);
+    const int bgr = img->format == HSART_PIXEL_BGR888 || img->format == HSART_PIXEL_BGRA8888;
+    uint32_t i, j, x, y, k;
+    for (j = 0; j < c->grid_rows; j++) {
+        for (i = 0; i < c->grid_cols; i++) {
+            uint32_t n = 0, most = 0;
+            memset(hist, 0, sizeof hist);
+            for (y = y0 + j * h / c->grid_rows; y < y0 + (j + 1) * h / c->grid_rows; y++) {
+                for (x = x0 + i * w / c->grid_cols; x < x0 + (i + 1) * w / c->grid_cols; x++) {
+                    const uint8_t *px = (const uint8_t *)img->data + y * img->stride + x * size;
+                    if ((x - x0) % c->step == 0 && (y - y0) % c->step == 0) {
+                        hist[hsart_hs_bin(bgr ? px[2] : px[0], px[1], bgr ? px[0] : px[2], c->hue_bins,
+                                          c->sat_bins)]++;
+                        n++;
+                    }
+                }
+            }
+            for (k = 0; k < bins; k++) {
+                most = hist[k] > most ? hist[k] : most;
+            }
+            n = c->norm == HSART_NORM_MAX ? most : n;
+            for (k = 0; k < bins; k++) {
+                out[(j * c->grid_cols + i) * bins + k] = (uint16_t)((hist[k] * 65535ull + n / 2) / n);
+            }
+        }
+    }
+}
+
+static void random_images_match_reference(void **state)
+{
+    enum { RW = 203, RH = 77 };
+    static uint8_t data[RH * RW * 4];
+    static uint16_t got[16 * 512], want[16 * 512];
+    static uint32_t scratch[512];
+    static const hsart_pixel_format_t formats[] = {HSART_PIXEL_RGB888, HSART_PIXEL_BGR888, HSART_PIXEL_RGBA8888,
+                                                   HSART_PIXEL_BGRA8888};
+    uint32_t seed = 99, f, v, i;
+    (void)state;
+    for (i = 0; i < sizeof data; i++) {
+        seed = seed * 1664525u + 1013904223u;
+        /* Runs of equal bytes too, as in sky: the same bin many times in a row. */
+        data[i] = (uint8_t)((seed >> 28) < 4 ? 200 : seed >> 24);
+    }
+    for (f = 0; f < 4; f++) {
+        const uint32_t size = (uint32_t)hsart_pixel_size(formats[f]);
+        const hsart_image_t img = {data, RW, RH, RW * size, formats[f]};
+        for (v = 0; v < 6; v++) {
+            hsart_describe_config_t c = hsart_describe_config_default();
+            switch (v) {
+            case 1: c.hue_bins = 32, c.sat_bins = 16; break; /* over 64 bins: the plain loop */
+            case 2: c.hue_bins = 7, c.sat_bins = 3, c.grid_cols = 3, c.grid_rows = 5; break;
+            case 3: c.step = 2, c.norm = HSART_NORM_MAX; break;
+            case 4: c.use_roi = true, c.roi_x = 13, c.roi_y = 5, c.roi_width = 171, c.roi_height = 70, c.grid_cols = 4;
+                break;
+            case 5: c.hue_bins = 16, c.sat_bins = 4, c.grid_cols = 16, c.grid_rows = 1; break; /* 12-13 px runs */
+            default: break;
+            }
+            assert_int_equal(hsart_describe(&img, &c, scratch, 512, got, 16 * 512), HSART_OK);
+            reference_descriptor(&img, &c, want);
+            assert_memory_equal(got, want, hsart_describe_length(&c) * sizeof got[0]);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +240,7 @@ int main(void)
         cmocka_unit_test_setup(horizon, setup),
         cmocka_unit_test_setup(bad_configurations, setup),
         cmocka_unit_test_setup(bad_buffers, setup),
+        cmocka_unit_test(random_images_match_reference),
     };
     return cmocka_run_group_tests_name("hs_describe", tests, NULL, NULL);
 }

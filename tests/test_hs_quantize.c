@@ -82,6 +82,89 @@ static void formats_agree(void **state)
     }
 }
 
+/*
+ * hs_quantize (vector loop on x86 hosts, portable in the variant build) equals
+ * the per-pixel hs_bin on every colour: rows of 4096 colours, 4096 rows. The
+ * 3-byte layout for every bin-count pair, the others for the default one.
+ */
+static void every_colour_through_quantize(void **state)
+{
+    static const uint32_t pairs[][2] = {{8, 4}, {32, 16}, {1, 1}, {7, 3}, {32, 1}, {1, 16}, {12, 5}};
+    static const struct {
+        hsart_pixel_format_t format;
+        uint32_t size, r, g, b, pairs;
+    } layouts[] = {{HSART_PIXEL_RGB888, 3, 0, 1, 2, 7},
+                   {HSART_PIXEL_BGR888, 3, 2, 1, 0, 1},
+                   {HSART_PIXEL_RGBA8888, 4, 0, 1, 2, 1},
+                   {HSART_PIXEL_BGRA8888, 4, 2, 1, 0, 1}};
+    static uint8_t row[4096 * 4];
+    static uint16_t bins[4096];
+    size_t l, p;
+    uint32_t y, x;
+    (void)state;
+    for (l = 0; l < sizeof layouts / sizeof layouts[0]; l++) {
+        const hsart_image_t img = {row, 4096, 1, 4096 * layouts[l].size, layouts[l].format};
+        for (p = 0; p < layouts[l].pairs; p++) {
+            const uint32_t nh = pairs[p][0], ns = pairs[p][1];
+            for (y = 0; y < 4096; y++) {
+                for (x = 0; x < 4096; x++) {
+                    uint8_t *px = row + x * layouts[l].size;
+                    const uint32_t rgb = y * 4096 + x;
+                    px[layouts[l].r] = (uint8_t)(rgb >> 16);
+                    px[layouts[l].g] = (uint8_t)(rgb >> 8);
+                    px[layouts[l].b] = (uint8_t)rgb;
+                    if (layouts[l].size == 4) {
+                        px[3] = (uint8_t)(x * 37); /* alpha, ignored */
+                    }
+                }
+                assert_int_equal(hsart_hs_quantize(&img, nh, ns, bins, 4096), HSART_OK);
+                for (x = 0; x < 4096; x++) {
+                    const uint32_t rgb = y * 4096 + x;
+                    const uint32_t want =
+                        hsart_hs_bin((uint8_t)(rgb >> 16), (uint8_t)(rgb >> 8), (uint8_t)rgb, nh, ns);
+                    if (bins[x] != want) {
+                        fail_msg("format %d, colour %06x, %u x %u bins: %u, expected %u", (int)layouts[l].format,
+                                 (unsigned)rgb, (unsigned)nh, (unsigned)ns, (unsigned)bins[x], (unsigned)want);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/*
+ * Every row length from 1 to 40, in every 8-bit format, with the row ending
+ * exactly at the end of a static array (sanitizers see any read past it).
+ */
+static void every_run_length(void **state)
+{
+    static const hsart_pixel_format_t formats[] = {HSART_PIXEL_RGB888, HSART_PIXEL_BGR888, HSART_PIXEL_RGBA8888,
+                                                   HSART_PIXEL_BGRA8888};
+    static uint8_t tail[40 * 4];
+    uint16_t bins[40];
+    uint32_t seed = 7, width, x;
+    size_t f;
+    (void)state;
+    for (f = 0; f < sizeof formats / sizeof formats[0]; f++) {
+        const uint32_t size = (uint32_t)hsart_pixel_size(formats[f]);
+        const int bgr = formats[f] == HSART_PIXEL_BGR888 || formats[f] == HSART_PIXEL_BGRA8888;
+        for (width = 1; width <= 40; width++) {
+            uint8_t *data = tail + sizeof tail - width * size;
+            const hsart_image_t img = {data, width, 1, width * size, formats[f]};
+            for (x = 0; x < width * size; x++) {
+                seed = seed * 1664525u + 1013904223u;
+                data[x] = (uint8_t)(seed >> 24);
+            }
+            assert_int_equal(hsart_hs_quantize(&img, 8, 4, bins, width), HSART_OK);
+            for (x = 0; x < width; x++) {
+                const uint8_t *px = data + x * size;
+                const uint8_t r = bgr ? px[2] : px[0], b = bgr ? px[0] : px[2];
+                assert_int_equal(bins[x], hsart_hs_bin(r, px[1], b, 8, 4));
+            }
+        }
+    }
+}
+
 static void bad_arguments(void **state)
 {
     uint8_t px[2][6] = {{0}};
@@ -107,6 +190,8 @@ int main(void)
         cmocka_unit_test(formats_agree),
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(every_colour_matches_division),
+        cmocka_unit_test(every_colour_through_quantize),
+        cmocka_unit_test(every_run_length),
     };
     return cmocka_run_group_tests_name("hs_quantize", tests, NULL, NULL);
 }

@@ -63,6 +63,7 @@ CONFIGS = [
     {"step": 2},
     {"norm": "max"},
     {"hue_bins": 16, "sat_bins": 2},
+    {"hue_bins": 32, "sat_bins": 16},  # over 64 bins: the plain counting loop on x86 hosts
     {"step": 3, "grid": (3, 5), "horizon": 200},
     {"roi": (37, 11, 301, 97), "grid": (5, 3), "step": 4},
 ]
