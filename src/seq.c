@@ -11,20 +11,23 @@ hsart_seq_config_t hsart_seq_config_default(void)
     c.length = 12;
     c.exclusion_frames = 10;
     c.min_score = 512; /* 2.0 mean absolute deviations above the mean */
+    c.cell_mean_window = 256;
     return c;
 }
 
 hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config, int16_t *rows, size_t rows_len,
-                              uint32_t cells, uint32_t *history, uint32_t frames)
+                              hsart_seq_cell_t *cell_means, size_t cell_means_len, uint32_t cells,
+                              uint32_t *history, uint32_t frames)
 {
     if (seq == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
     memset(seq, 0, sizeof *seq);
-    if (config == NULL || history == NULL || (rows == NULL && cells > 0)) {
+    if (config == NULL || history == NULL || ((rows == NULL || cell_means == NULL) && cells > 0)) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (config->length == 0 || config->length > HSART_SEQ_MAX_LENGTH || config->exclusion_frames > 0x80000000u) {
+    if (config->length == 0 || config->length > HSART_SEQ_MAX_LENGTH || config->exclusion_frames > 0x80000000u ||
+        config->cell_mean_window > HSART_SEQ_MAX_CELL_MEAN_WINDOW) {
         return HSART_ERR_LOOP_CONFIG;
     }
     if (cells > HSART_ART_MAX_CAPACITY || frames == 0) {
@@ -34,11 +37,12 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
     if ((uint64_t)config->length * cells > SIZE_MAX / sizeof(int16_t)) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
-    if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, cells)) {
+    if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, cells) || cell_means_len < cells) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     seq->config = *config;
     seq->rows = rows;
+    seq->cell_means = cell_means;
     seq->cells = cells;
     seq->history = history;
     seq->frames = frames;
@@ -57,6 +61,7 @@ hsart_status_t hsart_seq_reset(hsart_seq_t *seq)
     seq->seen = 0;
     seq->start = 0;
     seq->next = 0;
+    seq->cells_seen = 0;
     return HSART_OK;
 }
 
@@ -80,6 +85,38 @@ static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
         /* |s - mean| * 256 < 2^24: int32. */
         int32_t z = (((int32_t)scores[j] - (int32_t)mean) * HSART_SEQ_ONE) / (int32_t)mad;
         row[j] = (int16_t)(z > INT16_MAX ? INT16_MAX : z < INT16_MIN ? INT16_MIN : z);
+    }
+}
+
+/* floor(x / 256) for any int32 (C99's >> of a negative value is implementation-defined). */
+static int32_t floor_q8(int32_t x)
+{
+    return x >= 0 ? x / 256 : -((-(x + 1)) / 256) - 1;
+}
+
+/*
+ * Centre row[j] on cell j's mean of the earlier frames, then fold the
+ * uncentred value into that mean (seq.h, Formats). Cells beyond cells_seen
+ * appear here for the first time and start from an empty mean.
+ */
+static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
+{
+    const uint32_t window = seq->config.cell_mean_window;
+    uint32_t j;
+    for (; seq->cells_seen < n; seq->cells_seen++) {
+        seq->cell_means[seq->cells_seen].mean = 0;
+        seq->cell_means[seq->cells_seen].frames = 0;
+    }
+    for (j = 0; j < n; j++) {
+        hsart_seq_cell_t *cell = &seq->cell_means[j];
+        const int32_t z = row[j];
+        /* |z| <= 32768 and |mean| <= 2^23: the centred value and the step fit int32. */
+        const int32_t centred = z - floor_q8(cell->mean);
+        if (cell->frames < window) {
+            cell->frames++;
+        }
+        cell->mean += (z * 256 - cell->mean) / (int32_t)cell->frames;
+        row[j] = (int16_t)(centred > INT16_MAX ? INT16_MAX : centred < INT16_MIN ? INT16_MIN : centred);
     }
 }
 
@@ -117,6 +154,9 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     k = seq->config.length;
     slot = t % k;
     normalize(seq->rows + (size_t)slot * seq->cells, scores, scored);
+    if (seq->config.cell_mean_window > 0) {
+        centre_on_cells(seq, seq->rows + (size_t)slot * seq->cells, scored);
+    }
     seq->scored[slot] = scored;
     seq->history[t % seq->frames] = (uint32_t)result->cell;
     seq->next = t + 1;

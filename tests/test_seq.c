@@ -12,6 +12,7 @@
 enum { CELLS = 6, FRAMES = 80, LEN = 5 };
 
 static int16_t rows[HSART_SEQ_ROWS_LENGTH(HSART_SEQ_MAX_LENGTH, CELLS)];
+static hsart_seq_cell_t means[CELLS];
 static uint32_t history[FRAMES];
 
 /* The whole run, kept in full, for the direct computation. */
@@ -53,8 +54,31 @@ static int32_t z_of(uint32_t f, uint32_t c)
     return (int32_t)(z > 32767 ? 32767 : z < -32768 ? -32768 : z);
 }
 
+/*
+ * z of cell c at frame f centred on the cell's mean over the earlier frames
+ * (seq.h, Formats), the mean rebuilt from frame 0 on every call. window 0: z.
+ */
+static int32_t centred_of(uint32_t f, uint32_t c, uint32_t window)
+{
+    int64_t mean = 0, centred, floor_mean;
+    uint32_t g, n = 0;
+    if (window == 0 || c >= all_scored[f]) {
+        return z_of(f, c);
+    }
+    for (g = 0; g < f; g++) {
+        if (c < all_scored[g]) {
+            n = n < window ? n + 1 : window;
+            mean += ((int64_t)z_of(g, c) * 256 - mean) / n; /* C99: truncation toward zero */
+        }
+    }
+    floor_mean = mean >= 0 ? mean / 256 : -((-mean + 255) / 256);
+    centred = z_of(f, c) - floor_mean;
+    return (int32_t)(centred > 32767 ? 32767 : centred < -32768 ? -32768 : centred);
+}
+
 /* The best m for query t with a history of `keep` frames. */
-static void direct(uint32_t t, uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t *best_m, int32_t *best_q)
+static void direct(uint32_t t, uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t window, uint32_t *best_m,
+                   int32_t *best_q)
 {
     uint32_t lowest = t + 1 > keep ? t + 1 - keep : 0, m, i;
     *best_m = HSART_SEQ_NO_FRAME;
@@ -62,7 +86,7 @@ static void direct(uint32_t t, uint32_t k, uint32_t exclusion, uint32_t keep, ui
     for (m = lowest; m + exclusion < t; m++) {
         int32_t q = 0;
         for (i = 0; i < k && i <= m - lowest && i <= t; i++) {
-            q += z_of(t - i, all_cells[m - i]);
+            q += centred_of(t - i, all_cells[m - i], window);
         }
         if (q > *best_q) {
             *best_q = q;
@@ -71,7 +95,7 @@ static void direct(uint32_t t, uint32_t k, uint32_t exclusion, uint32_t keep, ui
     }
 }
 
-static void run(uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t seed)
+static void run(uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t window, uint32_t seed)
 {
     hsart_seq_config_t c = hsart_seq_config_default();
     hsart_seq_t seq;
@@ -80,7 +104,9 @@ static void run(uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t seed)
     c.length = k;
     c.exclusion_frames = exclusion;
     c.min_score = 200;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / sizeof rows[0], CELLS, history, keep), HSART_OK);
+    c.cell_mean_window = window;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / sizeof rows[0], means, CELLS, CELLS, history, keep),
+                     HSART_OK);
     for (t = 0; t < FRAMES; t++) {
         hsart_art_result_t r;
         uint32_t cell, best_m;
@@ -97,7 +123,7 @@ static void run(uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t seed)
         }
         r = result_at(t, cell);
         assert_int_equal(hsart_seq_update(&seq, &r, all_scores[t], count, &d), HSART_OK);
-        direct(t, k, exclusion, keep, &best_m, &best_q);
+        direct(t, k, exclusion, keep, window, &best_m, &best_q);
         assert_int_equal(d.frame, t);
         assert_int_equal(d.best_frame, best_m);
         if (best_m != HSART_SEQ_NO_FRAME) {
@@ -117,17 +143,22 @@ static void run(uint32_t k, uint32_t exclusion, uint32_t keep, uint32_t seed)
 static void matches_the_direct_computation(void **state)
 {
     (void)state;
-    run(LEN, 10, FRAMES, 1);
-    run(1, 0, FRAMES, 2);
-    run(12, 4, FRAMES, 3);
-    run(HSART_SEQ_MAX_LENGTH, 3, FRAMES, 4);
+    run(LEN, 10, FRAMES, 0, 1); /* no centring */
+    run(1, 0, FRAMES, 0, 2);
+    run(12, 4, FRAMES, 0, 3);
+    run(HSART_SEQ_MAX_LENGTH, 3, FRAMES, 0, 4);
+    run(LEN, 10, FRAMES, 256, 1); /* the default window: the exact running mean here */
+    run(12, 4, FRAMES, 256, 3);
+    run(LEN, 6, FRAMES, 3, 7); /* a short window: the capped, exponential mean */
+    run(1, 0, FRAMES, 1, 8);   /* window 1: each cell centred on its previous value */
 }
 
 static void history_ring_bounds_the_reach(void **state)
 {
     (void)state;
-    run(LEN, 5, 30, 5); /* wraps twice and more */
-    run(3, 2, 8, 6);
+    run(LEN, 5, 30, 0, 5); /* wraps twice and more */
+    run(3, 2, 8, 0, 6);
+    run(LEN, 5, 30, 256, 9);
 }
 
 static void bad_input(void **state)
@@ -138,24 +169,32 @@ static void bad_input(void **state)
     hsart_art_result_t r = result_at(0, 0);
     uint16_t scores[CELLS] = {1, 2, 3, 4, 5, 6};
     (void)state;
-    assert_int_equal(hsart_seq_init(NULL, &c, rows, 100, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, NULL, rows, 100, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, &c, NULL, 100, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 100, CELLS, NULL, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(NULL, &c, rows, 100, means, CELLS, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, NULL, rows, 100, means, CELLS, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, NULL, 100, means, CELLS, CELLS, history, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 100, means, CELLS, CELLS, NULL, FRAMES), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_NOT_INITIALIZED);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS - 1, CELLS, history, FRAMES), HSART_ERR_BUFFER_TOO_SMALL);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, 0), HSART_ERR_CAPACITY);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, HSART_ART_MAX_CAPACITY + 1u, history, 1),
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS - 1, means, CELLS, CELLS, history, FRAMES), HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, 0), HSART_ERR_CAPACITY);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, HSART_ART_MAX_CAPACITY + 1u, history, 1),
                      HSART_ERR_CAPACITY);
     c.length = 0;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
     c.length = HSART_SEQ_MAX_LENGTH + 1;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / 2, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / 2, means, CELLS, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
     c.length = 12;
     c.exclusion_frames = 0x80000001u;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, FRAMES), HSART_ERR_LOOP_CONFIG);
     c.exclusion_frames = 10;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, CELLS, history, FRAMES), HSART_OK);
+    c.cell_mean_window = HSART_SEQ_MAX_CELL_MEAN_WINDOW + 1;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, FRAMES),
+                     HSART_ERR_LOOP_CONFIG);
+    c.cell_mean_window = HSART_SEQ_MAX_CELL_MEAN_WINDOW;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, NULL, CELLS, CELLS, history, FRAMES),
+                     HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS - 1, CELLS, history, FRAMES),
+                     HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, FRAMES), HSART_OK);
     assert_int_equal(hsart_seq_update(NULL, &r, scores, 1, &d), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_seq_update(&seq, NULL, scores, 1, &d), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_seq_update(&seq, &r, NULL, 1, &d), HSART_ERR_NULL_POINTER);
@@ -189,7 +228,8 @@ static void ties_go_to_the_earliest_frame(void **state)
     (void)state;
     c.length = 1;
     c.exclusion_frames = 0;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, 2, history, FRAMES), HSART_OK);
+    c.cell_mean_window = 0;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, means, CELLS, 2, history, FRAMES), HSART_OK);
     for (t = 0; t < 6; t++) {
         hsart_art_result_t r = result_at(t, 0); /* every frame in cell 0 */
         assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
@@ -199,6 +239,38 @@ static void ties_go_to_the_earliest_frame(void **state)
     assert_true(d.loop == (256 >= c.min_score));
 }
 
+/* A cell that matches every frame equally well is only as good as usual: its centred score falls to 0. */
+static void a_cell_that_always_matches_scores_nothing(void **state)
+{
+    hsart_seq_config_t c = hsart_seq_config_default();
+    hsart_seq_t seq;
+    hsart_seq_decision_t d;
+    uint16_t scores[2] = {50000, 10000};
+    uint32_t t;
+    (void)state;
+    c.length = 1;
+    c.exclusion_frames = 0;
+    assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, means, CELLS, 2, history, FRAMES), HSART_OK);
+    for (t = 0; t < 6; t++) {
+        hsart_art_result_t r = result_at(t, 0);
+        assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
+        if (t >= 1) {
+            assert_int_equal(d.best_frame, 0);
+            assert_int_equal(d.best_score, 0); /* z 256 less its mean 256 */
+            assert_false(d.loop);
+        }
+    }
+    assert_int_equal(means[0].frames, 6);
+    assert_int_equal(means[0].mean, 256 * 256); /* Q16 of z = 256 */
+    assert_int_equal(means[1].mean, -256 * 256);
+    assert_int_equal(hsart_seq_reset(&seq), HSART_OK);
+    {
+        hsart_art_result_t r = result_at(0, 0);
+        assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
+        assert_int_equal(means[0].frames, 1); /* the reset forgot the means */
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -206,6 +278,7 @@ int main(void)
         cmocka_unit_test(history_ring_bounds_the_reach),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(ties_go_to_the_earliest_frame),
+        cmocka_unit_test(a_cell_that_always_matches_scores_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

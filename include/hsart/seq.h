@@ -15,20 +15,32 @@
  * where z_f[j] is the memory's match of cell j at frame f (unorm16,
  * S_j / dim), normalized across the cells of that frame: centred on their
  * mean and divided by their mean absolute deviation (local contrast, as in
- * SeqSLAM; a frame that matches every cell alike contributes little). The
- * best m is the loop candidate; it is a loop closure when its mean score
- * Q / length reaches min_score. Terms before the first frame are 0.
+ * SeqSLAM; a frame that matches every cell alike contributes little), then
+ * centred on the cell's own mean: z_f[j] - mean_j, where mean_j is the mean
+ * of cell j's normalized matches over the frames before f (at most
+ * cell_mean_window of them). A cell that resembles every view (a generic
+ * stretch of road, the paper's perceptual aliasing) is scored against its
+ * usual match, so only an unusually good match counts. The best m is the
+ * loop candidate; it is a loop closure when its mean score Q / length
+ * reaches min_score. Terms before the first frame are 0.
  *
  * No image and no descriptor is stored: only the cell of each frame (a
- * ring of `history` frames, which bounds how far back a loop can reach) and
- * the normalized matches of the last `length` frames. Each update costs
- * about history x length additions (the candidates times the sequence).
+ * ring of `history` frames, which bounds how far back a loop can reach),
+ * the normalized matches of the last `length` frames and each cell's mean.
+ * Each update costs about history x length additions (the candidates times
+ * the sequence) and one division per cell.
  *
  * Formats
  * - z values are int16 in Q8 (z * 256), clamped to [-32768, 32767]:
  *   z = ((s - mean) * 256) / max(mad, 1), s and mean unorm16, mad >= 0;
  *   the product fits int32 (|s - mean| * 256 < 2^24); division truncates
  *   toward zero.
+ * - Cell means are int32 in Q16 (mean * 65536): before the first use of a
+ *   cell its mean is 0 and its count of frames 0; each frame, with
+ *   n = min(count + 1, cell_mean_window), the count becomes n and
+ *   mean += (z * 256 - mean) / n (truncating): the exact running mean up
+ *   to the window, then an exponential mean over about that many frames.
+ *   The centred value z - floor(mean / 256) is clamped to int16.
  * - Q is int32 (length * 32767 < 2^21); the reported score is
  *   floor(Q / length), rounded toward minus infinity, also Q8.
  */
@@ -53,19 +65,30 @@ extern "C" {
 
 /** Elements (int16_t) of the match buffer: length rows of cells. */
 #define HSART_SEQ_ROWS_LENGTH(length, cells) ((size_t)(length) * (size_t)(cells))
+/** Longest cell_mean_window. */
+#define HSART_SEQ_MAX_CELL_MEAN_WINDOW 65535u
+
+/** The running mean of one cell's normalized matches (caller buffer, one per cell). */
+typedef struct hsart_seq_cell {
+    int32_t mean;    /**< Q16 */
+    uint32_t frames; /**< frames in the mean, at most cell_mean_window */
+} hsart_seq_cell_t;
 
 /** Sequence-matcher parameters; start from hsart_seq_config_default(). */
 typedef struct hsart_seq_config {
     uint32_t length;           /**< frames per sequence, 1..HSART_SEQ_MAX_LENGTH; default 12 */
     uint32_t exclusion_frames; /**< a matched frame must be < t - exclusion_frames, <= 2^31; default 10 */
     int32_t min_score;         /**< Q8; a loop when the mean score reaches it; default 512 (2.0) */
+    uint32_t cell_mean_window; /**< frames in each cell's mean, 0 (no centring) .. 65535; default 256 */
 } hsart_seq_config_t;
 
 /** A matcher instance; fields are public for reading only. */
 typedef struct hsart_seq {
     hsart_seq_config_t config;
     int16_t *rows;      /**< caller buffer, length x cells: z of every cell for the last length frames (ring) */
+    hsart_seq_cell_t *cell_means; /**< caller buffer, cells elements */
     uint32_t cells;     /**< elements per row: at least the memory's capacity */
+    uint32_t cells_seen; /**< cells whose mean is in use (the others are set up when they first appear) */
     uint32_t *history;  /**< caller buffer, `frames` elements: the cell of each frame (ring by frame index) */
     uint32_t frames;    /**< history length: loops reach at most this many frames back */
     uint32_t scored[HSART_SEQ_MAX_LENGTH]; /**< cells present in each row (later cells read as 0) */
@@ -88,24 +111,28 @@ typedef struct hsart_seq_decision {
     uint32_t matched_frame; /**< best_frame when loop, else HSART_SEQ_NO_FRAME */
 } hsart_seq_decision_t;
 
-/** @brief length 12, exclusion 10 frames, min_score 2.0 (Q8 512). */
+/** @brief length 12, exclusion 10 frames, min_score 2.0 (Q8 512), cell_mean_window 256. */
 hsart_seq_config_t hsart_seq_config_default(void);
 
 /**
  * @brief Bind the caller's buffers and validate the configuration.
  * @param rows     HSART_SEQ_ROWS_LENGTH(length, cells) elements
+ * @param cell_means cells elements (written as cells appear; never read before)
+ * @param cell_means_len its length, >= cells
  * @param cells    cells per row: at least the memory's capacity
  * @param history  frames elements
  * @param frames   history length, >= 1
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_LOOP_CONFIG (length 0
- *         or above the maximum, exclusion above 2^31); HSART_ERR_CAPACITY
+ *         or above the maximum, exclusion above 2^31, cell_mean_window above
+ *         HSART_SEQ_MAX_CELL_MEAN_WINDOW); HSART_ERR_CAPACITY
  *         (cells above HSART_ART_MAX_CAPACITY, or frames 0);
  *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_SIZE_OVERFLOW.
  */
 hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config, int16_t *rows, size_t rows_len,
-                              uint32_t cells, uint32_t *history, uint32_t frames);
+                              hsart_seq_cell_t *cell_means, size_t cell_means_len, uint32_t cells,
+                              uint32_t *history, uint32_t frames);
 
-/** @brief Forget every frame. */
+/** @brief Forget every frame and every cell's mean. */
 hsart_status_t hsart_seq_reset(hsart_seq_t *seq);
 
 /**

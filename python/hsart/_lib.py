@@ -133,16 +133,24 @@ class LoopDecision(ctypes.Structure):
 
 
 SEQ_MAX_LENGTH = 64
+SEQ_MAX_CELL_MEAN_WINDOW = 65535
 
 
 class SeqConfig(ctypes.Structure):
     """hsart_seq_config_t"""
-    _fields_ = [("length", ctypes.c_uint32), ("exclusion_frames", ctypes.c_uint32), ("min_score", ctypes.c_int32)]
+    _fields_ = [("length", ctypes.c_uint32), ("exclusion_frames", ctypes.c_uint32), ("min_score", ctypes.c_int32),
+                ("cell_mean_window", ctypes.c_uint32)]
+
+
+class SeqCell(ctypes.Structure):
+    """hsart_seq_cell_t"""
+    _fields_ = [("mean", ctypes.c_int32), ("frames", ctypes.c_uint32)]
 
 
 class Seq(ctypes.Structure):
     """hsart_seq_t"""
-    _fields_ = [("config", SeqConfig), ("rows", ctypes.POINTER(ctypes.c_int16)), ("cells", ctypes.c_uint32),
+    _fields_ = [("config", SeqConfig), ("rows", ctypes.POINTER(ctypes.c_int16)),
+                ("cell_means", ctypes.POINTER(SeqCell)), ("cells", ctypes.c_uint32), ("cells_seen", ctypes.c_uint32),
                 ("history", ctypes.POINTER(ctypes.c_uint32)), ("frames", ctypes.c_uint32),
                 ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
                 ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32)]
@@ -185,7 +193,7 @@ _SIGNATURES = {
                                             _u16p, _c.c_size_t]),
     "hsart_seq_config_default": (SeqConfig, []),
     "hsart_seq_init": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(SeqConfig), _c.POINTER(_c.c_int16), _c.c_size_t,
-                                  _c.c_uint32, _u32p, _c.c_uint32]),
+                                  _c.POINTER(SeqCell), _c.c_size_t, _c.c_uint32, _u32p, _c.c_uint32]),
     "hsart_seq_reset": (_c.c_int, [_c.POINTER(Seq)]),
     "hsart_seq_update": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(ArtResult), _u16p, _c.c_uint32,
                                     _c.POINTER(SeqDecision)]),

@@ -7,6 +7,8 @@ frames, and on the same frames the baselines:
   paper              the published method: single-frame view-cell re-activation
   temporal           ours: the same memory with the temporal filter, sequence
                      matching over the view cells (include/hsart/seq.h)
+  temporal_uncentred the same without centring each cell on its mean match
+                     (--cell-mean-window 0): what that step adds
   chain              the same memory with the simpler consistency-chain filter
                      (k consecutive candidates whose matched frames advance together)
   nearest_neighbour  brute force over all stored descriptors (best Fuzzy-ART
@@ -34,7 +36,7 @@ from .loop import Tracker
 from .metrics import evaluate
 from .vision import Describer, hs_quantize
 
-METHODS = ("paper", "temporal", "chain", "nearest_neighbour", "separate_hs")
+METHODS = ("paper", "temporal", "temporal_uncentred", "chain", "nearest_neighbour", "separate_hs")
 
 
 class Progress:
@@ -101,7 +103,8 @@ def run_memory(descriptors, cfg, filter="sequence"):
                       choice=cfg["choice"], learning_rate=cfg["learning_rate"],
                       exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
                       tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter, length=cfg["length"],
-                      history=max(1, len(descriptors)), min_score=cfg["min_score"])
+                      history=max(1, len(descriptors)), min_score=cfg["min_score"],
+                      cell_mean_window=cfg["cell_mean_window"])
     start = time.perf_counter()
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     return decisions, time.perf_counter() - start, len(tracker.memory)
@@ -145,6 +148,10 @@ def run_all(ds, joint, separate, cfg, methods):
         if name in methods:
             det = detections_of(decisions, name)
             curves[name] = (evaluate(det, ds.gt), det)
+    if "temporal_uncentred" in methods:
+        plain_decisions, _, _ = run_memory(joint, dict(cfg, cell_mean_window=0))
+        det = detections_of(plain_decisions, "temporal")
+        curves["temporal_uncentred"] = (evaluate(det, ds.gt), det)
     if "chain" in methods:
         chain_decisions, _, _ = run_memory(joint, cfg, filter="chain")
         det = detections_of(chain_decisions, "chain")
@@ -262,7 +269,7 @@ def build_parser():
     g.add_argument("--step", type=int, default=1, help="pixel step (default 1)")
     g.add_argument("--horizon", type=int, default=None, help="rows above the horizon (default H/2)")
     g = ap.add_argument_group("memory")
-    g.add_argument("--vigilance", type=float, default=0.99, help="vigilance rho in [0, 1] (default 0.99)")
+    g.add_argument("--vigilance", type=float, default=0.98, help="vigilance rho in [0, 1] (default 0.98)")
     g.add_argument("--choice", type=float, default=0.001, help="choice alpha in (0, 1] (default 0.001)")
     g.add_argument("--learning-rate", type=float, default=1.0, help="learning rate beta in (0, 1] (default 1)")
     g.add_argument("--capacity", type=int, default=None, help="most cells (default: the number of frames)")
@@ -273,6 +280,9 @@ def build_parser():
     g.add_argument("--min-score", type=float, default=2.0,
                    help="temporal: mean normalized match a loop needs, for frames.csv's loop column (default 2.0); "
                         "the curves sweep it")
+    g.add_argument("--cell-mean-window", type=int, default=256,
+                   help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
+                        "aliasing; 0 turns it off (default 256)")
     g.add_argument("--consistency", type=int, default=2, help="chain: consecutive consistent candidates (default 2)")
     g.add_argument("--tolerance", type=int, default=2, help="chain: frames of slack between matched frames (default 2)")
     g.add_argument("--max-gap", type=int, default=1, help="chain: frames a chain may skip between candidates (default 1)")
@@ -297,7 +307,7 @@ def main(argv=None):
     cfg = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
            "capacity": args.capacity or len(ds), "exclusion_frames": exclusion_of(ds, args), "consistency": args.consistency,
            "tolerance": args.tolerance, "max_gap": args.max_gap, "length": args.length,
-           "min_score": args.min_score}
+           "min_score": args.min_score, "cell_mean_window": args.cell_mean_window}
     joint, separate, describe_s, shape = describe_dataset(ds, args)
     if args.sweep:
         cfg = sweep(ds, joint, cfg, args.quiet)

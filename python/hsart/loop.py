@@ -5,8 +5,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _args
-from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_LENGTH, ArtResult, Loop, LoopCell, LoopDecision, Seq, SeqDecision,
-                   check, lib)
+from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_CELL_MEAN_WINDOW, SEQ_MAX_LENGTH, ArtResult, Loop, LoopCell,
+                   LoopDecision, Seq, SeqCell, SeqDecision, check, lib)
 from .memory import VisualMemory
 from .vision import Describer
 
@@ -91,23 +91,27 @@ class SequenceMatcher:
 
     cells: the memory's capacity; history: frames a loop can reach back;
     length: frames per sequence; exclusion_frames: as LoopDetector;
-    min_score: mean normalized match (in mean absolute deviations) a loop needs.
+    min_score: mean normalized match (in mean absolute deviations) a loop needs;
+    cell_mean_window: frames in each cell's mean match, which is subtracted from
+    its match (against perceptual aliasing); 0 turns that off.
     """
 
-    def __init__(self, cells, history=4096, length=12, exclusion_frames=10, min_score=2.0):
+    def __init__(self, cells, history=4096, length=12, exclusion_frames=10, min_score=2.0, cell_mean_window=256):
         self.cells = _args.integer("cells", cells, 0, 2**31 - 1)
         self.history = _args.integer("history", history, 1, 2**31 - 1)
         cfg = lib.hsart_seq_config_default()
         cfg.length = _args.integer("length", length, 1, SEQ_MAX_LENGTH)
         cfg.exclusion_frames = _args.integer("exclusion_frames", exclusion_frames, 0, 2**31)
         cfg.min_score = _args.q8("min_score", min_score)
+        cfg.cell_mean_window = _args.integer("cell_mean_window", cell_mean_window, 0, SEQ_MAX_CELL_MEAN_WINDOW)
         self.config = cfg
         self._rows = np.zeros(max(1, cfg.length * self.cells), np.int16)
+        self._cell_means = (SeqCell * max(1, self.cells))()
         self._history = np.zeros(self.history, np.uint32)
         self._seq = Seq()
         check(lib.hsart_seq_init(ctypes.byref(self._seq), ctypes.byref(cfg),
                                  self._rows.ctypes.data_as(ctypes.POINTER(ctypes.c_int16)), self._rows.size,
-                                 self.cells, self._history.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)),
+                                 self._cell_means, len(self._cell_means), self.cells, self._history.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)),
                                  self.history), "SequenceMatcher")
         self._decision = SeqDecision()
 
@@ -128,14 +132,14 @@ class SequenceMatcher:
 class Tracker:
     """The memory and the loop layers over descriptors: the per-frame decision after the descriptor.
 
-    filter="sequence" (default): loops from SequenceMatcher (length, history, min_score);
+    filter="sequence" (default): loops from SequenceMatcher (length, history, min_score, cell_mean_window);
     filter="chain": loops from LoopDetector's consistency chain (consistency, tolerance, max_gap).
     The single-frame candidate (the paper's method) is reported either way.
     """
 
     def __init__(self, dim, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0, exclusion_frames=10,
                  consistency=3, tolerance=2, min_match=0.0, max_gap=1, filter="sequence", length=12,
-                 history=None, min_score=2.0):
+                 history=None, min_score=2.0, cell_mean_window=256):
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         self.filter = filter
@@ -143,7 +147,8 @@ class Tracker:
         self.detector = LoopDetector(capacity, exclusion_frames, consistency, tolerance, min_match, max_gap)
         self.matcher = None
         if filter == "sequence":
-            self.matcher = SequenceMatcher(capacity, history or 4096, length, exclusion_frames, min_score)
+            self.matcher = SequenceMatcher(capacity, history or 4096, length, exclusion_frames, min_score,
+                                           cell_mean_window)
             self._scores = np.zeros(max(1, capacity), np.uint16)
 
     def process_descriptor(self, descriptor):
@@ -171,10 +176,12 @@ class Pipeline(Tracker):
 
     def __init__(self, shape, capacity=4096, vigilance=0.98, choice=0.001, learning_rate=1.0,
                  exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1, filter="sequence",
-                 length=12, history=None, min_score=2.0, pixel_format="rgb", **describe_options):
+                 length=12, history=None, min_score=2.0, cell_mean_window=256, pixel_format="rgb",
+                 **describe_options):
         self.describer = Describer(shape, pixel_format=pixel_format, **describe_options)
         super().__init__(self.describer.length, capacity, vigilance, choice, learning_rate, exclusion_frames,
-                         consistency, tolerance, min_match, max_gap, filter, length, history, min_score)
+                         consistency, tolerance, min_match, max_gap, filter, length, history, min_score,
+                         cell_mean_window)
         self._descriptor = np.empty(self.describer.length, np.uint16)
 
     def process(self, img):

@@ -114,11 +114,27 @@ def _trunc_div(a, b):
 
 
 class SequenceMatcher:
-    """include/hsart/seq.h in plain integers: MAD-normalized matches (Q8) summed along the diagonal."""
+    """include/hsart/seq.h in plain integers: MAD-normalized matches (Q8), centred on each cell's
+    running mean (Q16, at most `window` frames; 0: not centred), summed along the diagonal."""
 
-    def __init__(self, length, exclusion_frames, min_score_q8, history):
+    def __init__(self, length, exclusion_frames, min_score_q8, history, window=256):
         self.k, self.exclusion, self.min_score, self.history = length, exclusion_frames, min_score_q8, history
+        self.window = window
         self.rows, self.cells = [], []
+        self.means, self.counts = [], []  # per cell: Q16 mean, frames in it
+
+    def centre(self, z):
+        if self.window == 0:
+            return z
+        while len(self.means) < len(z):
+            self.means.append(0)
+            self.counts.append(0)
+        out = []
+        for j, x in enumerate(z):
+            out.append(max(-32768, min(32767, x - self.means[j] // 256)))  # floor, as seq.c
+            self.counts[j] = min(self.counts[j] + 1, self.window)
+            self.means[j] += _trunc_div(x * 256 - self.means[j], self.counts[j])
+        return out
 
     @staticmethod
     def normalize(scores):
@@ -132,7 +148,7 @@ class SequenceMatcher:
         """scores: the match of every cell (count after this frame); returns (best_frame, mean_q8, loop) or None."""
         t = len(self.cells)
         self.cells.append(cell)
-        self.rows.append(self.normalize(scores))
+        self.rows.append(self.centre(self.normalize(scores)))
         lowest = max(0, t + 1 - self.history)
         if t - lowest <= self.exclusion:
             return None

@@ -7,13 +7,13 @@ import reference as ref
 from test_memory import dataset_descriptors, q, random_stream  # noqa: F401 (a fixture)
 
 
-def run_both(stream, vigilance, length, exclusion, history, min_score=1.0):
+def run_both(stream, vigilance, length, exclusion, history, min_score=1.0, window=256):
     dim = stream.shape[1]
     n = len(stream)
     mem = hsart.VisualMemory(dim, n, vigilance, 0.01, 0.5)
     model = ref.FuzzyArt(dim, n, q(vigilance), q(0.01), q(0.5))
-    matcher = hsart.SequenceMatcher(n, history, length, exclusion, min_score)
-    want = ref.SequenceMatcher(length, exclusion, int(np.floor(min_score * 256 + 0.5)), history)
+    matcher = hsart.SequenceMatcher(n, history, length, exclusion, min_score, window)
+    want = ref.SequenceMatcher(length, exclusion, int(np.floor(min_score * 256 + 0.5)), history, window)
     scores = np.zeros(n, np.uint16)
     loops = 0
     for a in stream:
@@ -36,20 +36,22 @@ def run_both(stream, vigilance, length, exclusion, history, min_score=1.0):
     return loops
 
 
-@pytest.mark.parametrize("vigilance,length,exclusion,history", [
-    (0.97, 8, 10, 1000), (0.99, 12, 5, 1000), (0.95, 1, 0, 1000), (0.985, 64, 3, 1000), (0.98, 6, 4, 25),
+@pytest.mark.parametrize("vigilance,length,exclusion,history,window", [
+    (0.97, 8, 10, 1000, 256), (0.99, 12, 5, 1000, 256), (0.95, 1, 0, 1000, 256), (0.985, 64, 3, 1000, 256),
+    (0.98, 6, 4, 25, 256), (0.97, 8, 10, 1000, 0), (0.98, 6, 4, 25, 0), (0.97, 8, 10, 1000, 7),
 ])
-def test_random_streams_match_reference(vigilance, length, exclusion, history):
+def test_random_streams_match_reference(vigilance, length, exclusion, history, window):
     rng = np.random.default_rng(length * 31 + exclusion)
     # A route that is driven twice: the second pass revisits the first.
     route = random_stream(rng, 60, 16, prototypes=20, noise=2500)
     again = np.clip(route.astype(np.int64) + rng.integers(-800, 801, route.shape), 0, 65535).astype(np.uint16)
-    loops = run_both(np.concatenate([route, again]), vigilance, length, exclusion, history)
+    loops = run_both(np.concatenate([route, again]), vigilance, length, exclusion, history, window=window)
     assert loops > 0
 
 
-def test_dataset_descriptors_match_reference(dataset_descriptors):
-    run_both(dataset_descriptors, 0.99, 12, 10, 84)
+@pytest.mark.parametrize("window", [256, 0])
+def test_dataset_descriptors_match_reference(dataset_descriptors, window):
+    run_both(dataset_descriptors, 0.98, 12, 10, 84, window=window)
 
 
 def test_revisit_is_found_at_the_right_frame():
@@ -67,6 +69,9 @@ def test_revisit_is_found_at_the_right_frame():
     (dict(length=0), ValueError, "length"), (dict(length=65), ValueError, "length"),
     (dict(history=0), ValueError, "history"), (dict(min_score=float("nan")), ValueError, "min_score"),
     (dict(min_score="high"), TypeError, "min_score"), (dict(exclusion_frames=-1), ValueError, "exclusion"),
+    (dict(cell_mean_window=-1), ValueError, "cell_mean_window"),
+    (dict(cell_mean_window=65536), ValueError, "cell_mean_window"),
+    (dict(cell_mean_window=2.5), TypeError, "cell_mean_window"),
 ])
 def test_bad_parameters(kwargs, exc, word):
     with pytest.raises(exc, match=word):

@@ -172,6 +172,7 @@ typedef struct pipeline {
     uint16_t *descriptor;
     uint16_t *scores;   /* the match of every cell, per frame (sequence filter) */
     int16_t *seq_rows;
+    hsart_seq_cell_t *seq_cell_means;
     uint32_t *seq_history;
 } pipeline_t;
 
@@ -183,6 +184,7 @@ static void pipeline_free(pipeline_t *p)
     free(p->descriptor);
     free(p->scores);
     free(p->seq_rows);
+    free(p->seq_cell_means);
     free(p->seq_history);
 }
 
@@ -227,9 +229,10 @@ static int pipeline_setup(const cli_options_t *o, pipeline_t *p)
         p->descriptor = malloc(config.dim * sizeof *p->descriptor);
         p->scores = malloc((cells_len ? cells_len : 1) * sizeof *p->scores);
         p->seq_rows = malloc((HSART_SEQ_ROWS_LENGTH(o->seq.length, cells_len) + 1) * sizeof *p->seq_rows);
+        p->seq_cell_means = malloc((cells_len ? cells_len : 1) * sizeof *p->seq_cell_means);
         p->seq_history = malloc((size_t)o->history * sizeof *p->seq_history);
         if (!p->weights || !p->cells || !p->runs || !p->descriptor || !p->scores || !p->seq_rows ||
-            !p->seq_history) {
+            !p->seq_cell_means || !p->seq_history) {
             fprintf(stderr, "hsart: out of memory for %u cells\n", (unsigned)config.capacity);
             free(blob);
             return EXIT_LIBRARY;
@@ -251,7 +254,7 @@ static int pipeline_setup(const cli_options_t *o, pipeline_t *p)
     }
     if (status == HSART_OK) {
         status = hsart_seq_init(&p->seq, &o->seq, p->seq_rows, HSART_SEQ_ROWS_LENGTH(o->seq.length, cells_len) + 1,
-                                config.capacity, p->seq_history, o->history);
+                                p->seq_cell_means, cells_len, config.capacity, p->seq_history, o->history);
     }
     return status == HSART_OK ? EXIT_OK : library_error("memory", NULL, status);
 }

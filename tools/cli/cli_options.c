@@ -41,6 +41,8 @@ static const char usage[] =
     "  --history N           sequence: frames a loop can reach back (default 4096; 4 bytes each;\n"
     "                        each frame costs history x length additions)\n"
     "  --min-score X         sequence: mean normalized match a loop needs (default 2.0)\n"
+    "  --cell-mean-window N  sequence: frames in each cell's mean match, which is subtracted\n"
+    "                        from it (against perceptual aliasing), 0 (off)..65535 (default 256)\n"
     "  --consistency N       chain: consecutive consistent candidates, 1..32 (default 3)\n"
     "  --tolerance N         chain: frames of slack between matched frames, 0..1000 (default 2)\n"
     "  --min-match X         chain: drop candidates whose match is below X, in [0, 1] (default 0)\n"
@@ -64,7 +66,8 @@ static const char usage[] =
 enum {
     OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
-    OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE
+    OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
+    OPT_CELL_MEAN_WINDOW
 };
 
 static const struct option long_options[] = {
@@ -81,7 +84,7 @@ static const struct option long_options[] = {
     {"stats", no_argument, NULL, OPT_STATS}, {"help", no_argument, NULL, OPT_HELP},
     {"filter", required_argument, NULL, OPT_FILTER}, {"length", required_argument, NULL, OPT_LENGTH},
     {"history", required_argument, NULL, OPT_HISTORY}, {"min-score", required_argument, NULL, OPT_MIN_SCORE},
-    {NULL, 0, NULL, 0},
+    {"cell-mean-window", required_argument, NULL, OPT_CELL_MEAN_WINDOW}, {NULL, 0, NULL, 0},
 };
 
 static int bad(const char *option, const char *value, const char *want)
@@ -229,6 +232,9 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         case OPT_LENGTH: r = parse_uint("length", optarg, 1, HSART_SEQ_MAX_LENGTH, &o->seq.length); break;
         case OPT_HISTORY: r = parse_uint("history", optarg, 1, 1ul << 28, &o->history); break;
         case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->seq.min_score); break;
+        case OPT_CELL_MEAN_WINDOW:
+            r = parse_uint("cell-mean-window", optarg, 0, HSART_SEQ_MAX_CELL_MEAN_WINDOW, &o->seq.cell_mean_window);
+            break;
         case OPT_CONSISTENCY:
             r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->loop.consistency);
             break;
