@@ -16,9 +16,9 @@ from hsart.dataset import image_files
 
 CLI = pathlib.Path(os.environ.get("HSART_CLI", REPO / "build" / "tools" / "cli" / "hsart"))
 PARAMS = dict(vigilance=0.99, capacity=200, exclusion_frames=10, consistency=2, tolerance=2, max_gap=1, length=12,
-              min_score=0.75)
+              min_score=0.75, cell_mean_window=64)
 CLI_PARAMS = ["--vigilance", "0.99", "--capacity", "200", "--exclusion", "10", "--consistency", "2",
-              "--tolerance", "2", "--max-gap", "1", "--length", "12", "--min-score", "0.75"]
+              "--tolerance", "2", "--max-gap", "1", "--length", "12", "--min-score", "0.75", "--cell-mean-window", "64"]
 EXIT = {"ok": 0, "library": 1, "usage": 2, "open": 3, "empty": 4, "decode": 5, "memory_file": 6}
 
 pytestmark = pytest.mark.skipif(not CLI.exists(), reason=f"{CLI} not built (meson feature 'opencv')")
@@ -197,6 +197,7 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     (["run", "x", "--format", "xml"], "csv or json"), (["run", "x", "--bogus"], "unknown option"),
     (["run", "x", "--capacity"], "needs a value"), ([], "usage"), (["run", "x", "--filter", "best"], "sequence or chain"),
     (["run", "x", "--length", "65"], "[1, 64]"), (["run", "x", "--min-score", "inf"], "finite"),
+    (["run", "x", "--cell-mean-window", "65536"], "[0, 65535]"),
 ])
 def test_bad_command_lines(args, word):
     p = run(*args, check_exit=EXIT["usage"])
@@ -208,7 +209,7 @@ def test_help_documents_every_option_and_exit_code():
     for option in ["--hue-bins", "--sat-bins", "--grid", "--step", "--norm", "--roi", "--horizon", "--vigilance",
                    "--choice", "--learning-rate", "--capacity", "--exclusion", "--consistency", "--tolerance",
                    "--min-match", "--max-gap", "--format", "--load", "--save", "--on-error", "--stats", "--filter",
-                   "--length", "--history", "--min-score"]:
+                   "--length", "--history", "--min-score", "--cell-mean-window"]:
         assert option in text
     for code in range(7):
         assert f"{code} " in text.split("exit status:")[1]
