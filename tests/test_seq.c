@@ -218,57 +218,44 @@ static void bad_input(void **state)
     assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_NOT_INITIALIZED);
 }
 
-static void ties_go_to_the_earliest_frame(void **state)
+/*
+ * Every frame filed under cell 0, with the same scores, in sequences of one
+ * frame: ties go to the earliest frame; uncentred each frame scores 1.0,
+ * centred on its cell's mean the always-matching cell scores 0.
+ */
+static void one_cell_every_frame(void **state)
 {
+    static const uint32_t windows[] = {0, 256};
     hsart_seq_config_t c = hsart_seq_config_default();
     hsart_seq_t seq;
     hsart_seq_decision_t d;
+    hsart_art_result_t r;
     uint16_t scores[2] = {50000, 10000};
-    uint32_t t;
+    uint32_t t, w;
     (void)state;
     c.length = 1;
     c.exclusion_frames = 0;
-    c.cell_mean_window = 0;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, means, CELLS, 2, history, FRAMES), HSART_OK);
-    for (t = 0; t < 6; t++) {
-        hsart_art_result_t r = result_at(t, 0); /* every frame in cell 0 */
-        assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
-    }
-    assert_int_equal(d.best_frame, 0);
-    assert_int_equal(d.best_score, 256); /* (50000 - 30000) / 20000 deviations = 1.0 */
-    assert_true(d.loop == (256 >= c.min_score));
-}
-
-/* A cell that matches every frame equally well is only as good as usual: its centred score falls to 0. */
-static void a_cell_that_always_matches_scores_nothing(void **state)
-{
-    hsart_seq_config_t c = hsart_seq_config_default();
-    hsart_seq_t seq;
-    hsart_seq_decision_t d;
-    uint16_t scores[2] = {50000, 10000};
-    uint32_t t;
-    (void)state;
-    c.length = 1;
-    c.exclusion_frames = 0;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, means, CELLS, 2, history, FRAMES), HSART_OK);
-    for (t = 0; t < 6; t++) {
-        hsart_art_result_t r = result_at(t, 0);
-        assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
-        if (t >= 1) {
-            assert_int_equal(d.best_frame, 0);
-            assert_int_equal(d.best_score, 0); /* z 256 less its mean 256 */
-            assert_false(d.loop);
+    for (w = 0; w < 2; w++) {
+        c.cell_mean_window = windows[w];
+        assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, means, CELLS, 2, history, FRAMES), HSART_OK);
+        for (t = 0; t < 6; t++) {
+            r = result_at(t, 0);
+            assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
+            if (t >= 1) {
+                assert_int_equal(d.best_frame, 0);
+                /* (50000 - 30000) / 20000 deviations = 1.0, less the cell's mean 1.0 when centred */
+                assert_int_equal(d.best_score, windows[w] ? 0 : 256);
+                assert_true(d.loop == (d.best_score >= c.min_score));
+            }
         }
     }
     assert_int_equal(means[0].frames, 6);
     assert_int_equal(means[0].mean, 256 * 256); /* Q16 of z = 256 */
     assert_int_equal(means[1].mean, -256 * 256);
     assert_int_equal(hsart_seq_reset(&seq), HSART_OK);
-    {
-        hsart_art_result_t r = result_at(0, 0);
-        assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
-        assert_int_equal(means[0].frames, 1); /* the reset forgot the means */
-    }
+    r = result_at(0, 0);
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
+    assert_int_equal(means[0].frames, 1); /* the reset forgot the means */
 }
 
 int main(void)
@@ -277,8 +264,7 @@ int main(void)
         cmocka_unit_test(matches_the_direct_computation),
         cmocka_unit_test(history_ring_bounds_the_reach),
         cmocka_unit_test(bad_input),
-        cmocka_unit_test(ties_go_to_the_earliest_frame),
-        cmocka_unit_test(a_cell_that_always_matches_scores_nothing),
+        cmocka_unit_test(one_cell_every_frame),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
