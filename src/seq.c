@@ -110,12 +110,14 @@ static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
     for (j = 0; j < n; j++) {
         hsart_seq_cell_t *cell = &seq->cell_means[j];
         const int32_t z = row[j];
-        /* |z| <= 32768 and |mean| <= 2^23: the centred value and the step fit int32. */
-        const int32_t centred = z - floor_q8(cell->mean);
-        if (cell->frames < window) {
-            cell->frames++;
-        }
-        cell->mean += (z * 256 - cell->mean) / (int32_t)cell->frames;
+        /* 1..window. A mean made of values |z * 256| <= 2^23 stays within them; the
+         * clamp only matters for a buffer changed by hand, and keeps the
+         * arithmetic below inside int32 whatever it holds. */
+        const uint32_t frames = cell->frames < window ? cell->frames + 1u : window;
+        const int32_t mean = cell->mean > (1 << 23) ? (1 << 23) : cell->mean < -(1 << 23) ? -(1 << 23) : cell->mean;
+        const int32_t centred = z - floor_q8(mean);
+        cell->frames = frames;
+        cell->mean = mean + (z * 256 - mean) / (int32_t)frames;
         row[j] = (int16_t)(centred > INT16_MAX ? INT16_MAX : centred < INT16_MIN ? INT16_MIN : centred);
     }
 }

@@ -256,6 +256,12 @@ static void one_cell_every_frame(void **state)
     r = result_at(0, 0);
     assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
     assert_int_equal(means[0].frames, 1); /* the reset forgot the means */
+    /* A means buffer changed by hand: no overflow (the sanitizer stage runs this), the count back in range. */
+    means[0].mean = INT32_MIN;
+    means[0].frames = UINT32_MAX;
+    r = result_at(1, 0);
+    assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
+    assert_int_equal(means[0].frames, 256);
 }
 
 int main(void)
