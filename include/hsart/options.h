@@ -14,9 +14,11 @@
  *   Smaller, slower where division is slow (Cortex-M0 has no divider).
  * - HSART_NO_SIMD: no vector intrinsics on x86 hosts. By default, where the
  *   compiler targets SSE2 (every x86-64 build; never a microcontroller), the
- *   memory's min-sum uses SSE2 for descriptors of up to 256 elements, with
- *   1 KiB more stack in hsart_art_present. Other targets always compile the
- *   portable loops; the results are identical.
+ *   memory's min-sum uses SSE2 for descriptors of up to 256 elements, and the
+ *   HS binning of the 8-bit formats eight pixels at a time (hs_quantize, and
+ *   describe at step 1 with up to 64 bins), each with about 1 KiB more stack.
+ *   Other targets always compile the portable loops; the results are
+ *   identical.
  */
 #ifndef HSART_OPTIONS_H
 #define HSART_OPTIONS_H
