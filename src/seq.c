@@ -65,6 +65,11 @@ hsart_status_t hsart_seq_reset(hsart_seq_t *seq)
     return HSART_OK;
 }
 
+static int16_t clamp_int16(int32_t x)
+{
+    return (int16_t)(x > INT16_MAX ? INT16_MAX : x < INT16_MIN ? INT16_MIN : x);
+}
+
 /* Row `row` <- the scores centred on their mean, over their mean absolute deviation, Q8. */
 static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
 {
@@ -84,14 +89,8 @@ static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
     for (j = 0; j < n; j++) {
         /* |s - mean| * 256 < 2^24: int32. */
         int32_t z = (((int32_t)scores[j] - (int32_t)mean) * HSART_SEQ_ONE) / (int32_t)mad;
-        row[j] = (int16_t)(z > INT16_MAX ? INT16_MAX : z < INT16_MIN ? INT16_MIN : z);
+        row[j] = clamp_int16(z);
     }
-}
-
-/* floor(x / 256) for any int32 (C99's >> of a negative value is implementation-defined). */
-static int32_t floor_q8(int32_t x)
-{
-    return x >= 0 ? x / 256 : -((-(x + 1)) / 256) - 1;
 }
 
 /*
@@ -115,10 +114,12 @@ static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
          * arithmetic below inside int32 whatever it holds. */
         const uint32_t frames = cell->frames < window ? cell->frames + 1u : window;
         const int32_t mean = cell->mean > (1 << 23) ? (1 << 23) : cell->mean < -(1 << 23) ? -(1 << 23) : cell->mean;
-        const int32_t centred = z - floor_q8(mean);
+        /* floor(mean / 256) by a shift of the mean made non-negative (C99's >>
+         * of a negative value is implementation-defined): 2^23 / 256 = 32768. */
+        const int32_t centred = z - ((int32_t)((uint32_t)(mean + (1 << 23)) >> 8) - 32768);
         cell->frames = frames;
         cell->mean = mean + (z * 256 - mean) / (int32_t)frames;
-        row[j] = (int16_t)(centred > INT16_MAX ? INT16_MAX : centred < INT16_MIN ? INT16_MIN : centred);
+        row[j] = clamp_int16(centred);
     }
 }
 

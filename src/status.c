@@ -2,6 +2,29 @@
 #include "hsart/status.h"
 
 #include <stddef.h>
+#include <stdint.h>
+
+#ifndef HSART_NO_ERRMSG
+/* Every status, once: the negated values and the names below follow it. */
+#define HSART_STATUSES(X)                                                                                     \
+    X(HSART_OK)                                                                                               \
+    X(HSART_ERR_NULL_POINTER) X(HSART_ERR_BUFFER_TOO_SMALL) X(HSART_ERR_SIZE_OVERFLOW)                        \
+    X(HSART_ERR_PIXEL_FORMAT) X(HSART_ERR_IMAGE_SIZE) X(HSART_ERR_STRIDE) X(HSART_ERR_HUE_BINS)               \
+    X(HSART_ERR_SAT_BINS) X(HSART_ERR_GRID) X(HSART_ERR_STEP) X(HSART_ERR_ROI) X(HSART_ERR_HORIZON)           \
+    X(HSART_ERR_EMPTY_PATCH) X(HSART_ERR_NORM)                                                                \
+    X(HSART_ERR_DIMENSION) X(HSART_ERR_CHOICE) X(HSART_ERR_LEARNING_RATE) X(HSART_ERR_MEMORY_FULL)            \
+    X(HSART_ERR_DESCRIPTOR_LENGTH) X(HSART_ERR_NOT_INITIALIZED) X(HSART_ERR_CAPACITY)                         \
+    X(HSART_ERR_LOOP_CONFIG)                                                                                  \
+    X(HSART_ERR_BAD_MAGIC) X(HSART_ERR_UNSUPPORTED_VERSION) X(HSART_ERR_HEADER_LENGTH) X(HSART_ERR_TRUNCATED) \
+    X(HSART_ERR_CRC_MISMATCH) X(HSART_ERR_CORRUPT) X(HSART_ERR_FLASH) X(HSART_ERR_NO_SNAPSHOT)                \
+    X(HSART_ERR_FLASH_LAYOUT)
+
+#define HSART_NEGATED(x) (uint8_t)(-(x)),
+#define HSART_NAME(x) #x "\0"
+static const uint8_t negated[] = {HSART_STATUSES(HSART_NEGATED)};
+/* The names back to back, each ended by its NUL: no pointer table (firmware flash). */
+static const char names[] = HSART_STATUSES(HSART_NAME);
+#endif
 
 const char *hsart_status_str(int status)
 {
@@ -9,43 +32,14 @@ const char *hsart_status_str(int status)
     (void)status;
     return "";
 #else
-    switch ((hsart_status_t)status) {
-#define HSART_NAME(x) \
-    case x:           \
-        return #x
-        HSART_NAME(HSART_OK);
-        HSART_NAME(HSART_ERR_NULL_POINTER);
-        HSART_NAME(HSART_ERR_BUFFER_TOO_SMALL);
-        HSART_NAME(HSART_ERR_SIZE_OVERFLOW);
-        HSART_NAME(HSART_ERR_PIXEL_FORMAT);
-        HSART_NAME(HSART_ERR_IMAGE_SIZE);
-        HSART_NAME(HSART_ERR_STRIDE);
-        HSART_NAME(HSART_ERR_HUE_BINS);
-        HSART_NAME(HSART_ERR_SAT_BINS);
-        HSART_NAME(HSART_ERR_GRID);
-        HSART_NAME(HSART_ERR_STEP);
-        HSART_NAME(HSART_ERR_ROI);
-        HSART_NAME(HSART_ERR_HORIZON);
-        HSART_NAME(HSART_ERR_EMPTY_PATCH);
-        HSART_NAME(HSART_ERR_NORM);
-        HSART_NAME(HSART_ERR_DIMENSION);
-        HSART_NAME(HSART_ERR_CHOICE);
-        HSART_NAME(HSART_ERR_LEARNING_RATE);
-        HSART_NAME(HSART_ERR_MEMORY_FULL);
-        HSART_NAME(HSART_ERR_DESCRIPTOR_LENGTH);
-        HSART_NAME(HSART_ERR_NOT_INITIALIZED);
-        HSART_NAME(HSART_ERR_CAPACITY);
-        HSART_NAME(HSART_ERR_LOOP_CONFIG);
-        HSART_NAME(HSART_ERR_BAD_MAGIC);
-        HSART_NAME(HSART_ERR_UNSUPPORTED_VERSION);
-        HSART_NAME(HSART_ERR_HEADER_LENGTH);
-        HSART_NAME(HSART_ERR_TRUNCATED);
-        HSART_NAME(HSART_ERR_CRC_MISMATCH);
-        HSART_NAME(HSART_ERR_CORRUPT);
-        HSART_NAME(HSART_ERR_FLASH);
-        HSART_NAME(HSART_ERR_NO_SNAPSHOT);
-        HSART_NAME(HSART_ERR_FLASH_LAYOUT);
-#undef HSART_NAME
+    const char *name = names;
+    size_t i;
+    for (i = 0; i < sizeof negated && status <= 0 && status >= -255; i++) {
+        if (negated[i] == (uint8_t)-status) {
+            return name;
+        }
+        while (*name++ != '\0') {
+        }
     }
     return "HSART_ERR_UNKNOWN";
 #endif

@@ -1,6 +1,7 @@
 /* status.c: every status has its own name. */
 #include <setjmp.h>
 #include <stdarg.h>
+#include <limits.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -38,6 +39,9 @@ static void names_are_distinct_and_prefixed(void **state)
 #ifndef HSART_NO_ERRMSG
     assert_string_equal(hsart_status_str(HSART_OK), "HSART_OK");
     assert_string_equal(hsart_status_str(HSART_ERR_STRIDE), "HSART_ERR_STRIDE");
+    assert_string_equal(hsart_status_str(HSART_ERR_NULL_POINTER), "HSART_ERR_NULL_POINTER");
+    assert_string_equal(hsart_status_str(HSART_ERR_LOOP_CONFIG), "HSART_ERR_LOOP_CONFIG");
+    assert_string_equal(hsart_status_str(HSART_ERR_FLASH_LAYOUT), "HSART_ERR_FLASH_LAYOUT");
 #endif
     (void)j;
 }
@@ -48,6 +52,10 @@ static void unknown_status_has_a_name(void **state)
 #ifndef HSART_NO_ERRMSG
     assert_string_equal(hsart_status_str(-9999), "HSART_ERR_UNKNOWN");
     assert_string_equal(hsart_status_str(7), "HSART_ERR_UNKNOWN");
+    assert_string_equal(hsart_status_str(-4), "HSART_ERR_UNKNOWN");   /* gaps between the groups */
+    assert_string_equal(hsart_status_str(-59), "HSART_ERR_UNKNOWN");
+    assert_string_equal(hsart_status_str(-256), "HSART_ERR_UNKNOWN"); /* -256 & 0xFF would be 0 */
+    assert_string_equal(hsart_status_str(INT_MIN), "HSART_ERR_UNKNOWN");
 #else
     assert_string_equal(hsart_status_str(-9999), "");
 #endif
