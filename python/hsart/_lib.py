@@ -11,7 +11,7 @@ import ctypes.util
 import os
 import pathlib
 
-ABI_VERSION = 1
+ABI_VERSION = 2
 
 _REPO = pathlib.Path(__file__).resolve().parent.parent.parent
 _NAMES = ("libhsart.so", "libhsart.dylib", "hsart.dll")
