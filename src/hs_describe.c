@@ -2,7 +2,7 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "hs_bin_sse2.h"
+#include "hs_bin_run.h"
 #include "hs_internal.h"
 
 /* The region of interest in pixels, resolved from the configuration. */

@@ -1,7 +1,7 @@
 /* Per-pixel HS bin maps (SPEC section 1). */
 #include <stdint.h>
 
-#include "hs_bin_sse2.h"
+#include "hs_bin_run.h"
 #include "hs_internal.h"
 
 uint32_t hsart_hs_bin(uint8_t r, uint8_t g, uint8_t b, uint32_t hue_bins, uint32_t sat_bins)
@@ -43,15 +43,7 @@ hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t hue_bins, 
                 out[x] = (uint16_t)hs_bin(r, g, b, hue_bins, sat_bins);
             }
         } else {
-#if HSART_SIMD_SSE2
             hs_bin_run(row, image->width, o.size, o.r, o.g, o.b, hue_bins, sat_bins, out);
-            (void)x;
-#else
-            for (x = 0; x < image->width; x++) {
-                const uint8_t *p = row + (size_t)x * o.size;
-                out[x] = (uint16_t)hs_bin(p[o.r], p[o.g], p[o.b], hue_bins, sat_bins);
-            }
-#endif
         }
     }
     return HSART_OK;

@@ -1,9 +1,9 @@
 /*
- * Private to hsart: the HS bins of a run of consecutive 8-bit pixels with
- * SSE2, eight pixels at a time (simd.h says when it is compiled).
+ * Private to hsart: the HS bins of a run of consecutive 8-bit pixels. With
+ * SSE2 (simd.h says when) eight pixels at a time, the rest with hs_bin().
  *
- * The divisions of SPEC section 1 become counts of comparisons, exact in
- * 16-bit lanes:
+ * In the vector blocks the divisions of SPEC section 1 become counts of
+ * comparisons, exact in 16-bit lanes:
  *   s = floor(NS * C / V)        = #{k in 1..NS-1 : k * V <= NS * C}
  *   h = floor(NH * num / (6 C))  = #{k in 1..NH-1 : k * 6C <= NH * num}
  * (each count stops at NS-1, NH-1, which is SPEC's min). Ranges: NS * C and
@@ -14,8 +14,8 @@
  * every colour and bin-count pair: tests/test_hs_quantize.c checks all 2^24
  * colours for seven pairs.
  */
-#ifndef HSART_HS_BIN_SSE2_H
-#define HSART_HS_BIN_SSE2_H
+#ifndef HSART_HS_BIN_RUN_H
+#define HSART_HS_BIN_RUN_H
 
 #include <stdint.h>
 #include <string.h>
@@ -84,16 +84,19 @@ static inline __m128i hs_bin_eight(__m128i r, __m128i g, __m128i b, uint32_t nh,
     return _mm_and_si128(_mm_add_epi16(_mm_mullo_epi16(h, _mm_set1_epi16((short)ns)), s), chromatic);
 }
 
+#endif /* HSART_SIMD_SSE2 */
+
 /*
  * out[i] = hs_bin of pixel i of `count` consecutive pixels of `size` bytes at
- * px (channels at byte offsets ro, go, bo). The 3-byte format reads 4 bytes
- * per pixel, so a block of eight runs only while a ninth pixel follows in the
- * run: nothing outside the run is ever read.
+ * px (channels at byte offsets ro, go, bo). The 3-byte format's vector blocks
+ * read 4 bytes per pixel, so a block of eight runs only while a ninth pixel
+ * follows in the run: nothing outside the run is ever read.
  */
 static inline void hs_bin_run(const uint8_t *px, uint32_t count, uint32_t size, uint32_t ro, uint32_t go,
                               uint32_t bo, uint32_t nh, uint32_t ns, uint16_t *out)
 {
     uint32_t i = 0;
+#if HSART_SIMD_SSE2
     const uint32_t spare = size == 4u ? 0u : 1u;
     for (; i + 8u + spare <= count; i += 8u) {
         const uint8_t *p = px + (size_t)i * size;
@@ -102,12 +105,11 @@ static inline void hs_bin_run(const uint8_t *px, uint32_t count, uint32_t size, 
             hs_bin_eight(hs_channel(lo, hi, ro), hs_channel(lo, hi, go), hs_channel(lo, hi, bo), nh, ns);
         _mm_storeu_si128((__m128i *)(void *)(out + i), bins);
     }
+#endif
     for (; i < count; i++) {
         const uint8_t *p = px + (size_t)i * size;
         out[i] = (uint16_t)hs_bin(p[ro], p[go], p[bo], nh, ns);
     }
 }
 
-#endif /* HSART_SIMD_SSE2 */
-
-#endif /* HSART_HS_BIN_SSE2_H */
+#endif /* HSART_HS_BIN_RUN_H */
