@@ -36,8 +36,8 @@ def make_video(path, frames, dataset):
                    for f in image_files(dataset)]
     else:
         from hsart.synth import Route
-        route = Route(seed=1)
-        sources = [cv2.cvtColor(route.render(t, 640, 480), cv2.COLOR_RGB2BGR) for t in range(100)]
+        route = Route(frames=100, seed=1, width=640, height=480)
+        sources = [cv2.cvtColor(route.frame(t), cv2.COLOR_RGB2BGR) for t in range(route.frames)]
     for i in range(frames):
         writer.write(sources[i % len(sources)])
     writer.release()
