@@ -2,10 +2,12 @@
 """Benchmark (not a test): frames per second of `hsart run` on a 640x480 video,
 with decoding and without, beside the Python shim on the same video in the same run.
 
-    .venv/bin/python tools/bench_cli.py [--frames 1000] [--dataset DIR]
+    .venv/bin/python tools/bench_cli.py [--frames 1000] [--dataset DIR] [--synthetic]
 
 The video is MJPG, made from the shared dataset's frames resized to 640x480
-(or, without the dataset, from the synthetic route). The CLI's own --stats
+and repeated (or, without the dataset, 100 frames of the synthetic route);
+with --synthetic, every frame is a distinct frame of the synthetic route, so
+the memory grows as on a long drive. The CLI's own --stats
 split the time between decoding (OpenCV, incl. BGR->RGB) and the pipeline
 (descriptor, memory, loop detection). The peer is hsart.Pipeline fed by
 cv2.VideoCapture: the same C core behind Python and numpy.
@@ -29,17 +31,20 @@ from hsart.dataset import image_files  # noqa: E402
 CLI = ROOT / "build" / "tools" / "cli" / "hsart"
 
 
-def make_video(path, frames, dataset):
+def make_video(path, frames, dataset, synthetic):
     writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 30, (640, 480))
-    if dataset.is_dir():
+    if synthetic or not dataset.is_dir():
+        # The synthetic route at 640x480: every frame distinct with --synthetic
+        # (a long drive whose memory keeps growing), else 100 frames repeated.
+        from hsart.synth import Route
+        route = Route(frames=frames if synthetic else 100, seed=7, width=640, height=480)
+        for i in range(frames):
+            writer.write(cv2.cvtColor(route.frame(i % route.frames), cv2.COLOR_RGB2BGR))
+    else:
         sources = [cv2.resize(cv2.imread(str(f)), (640, 480), interpolation=cv2.INTER_LINEAR)
                    for f in image_files(dataset)]
-    else:
-        from hsart.synth import Route
-        route = Route(frames=100, seed=1, width=640, height=480)
-        sources = [cv2.cvtColor(route.frame(t), cv2.COLOR_RGB2BGR) for t in range(route.frames)]
-    for i in range(frames):
-        writer.write(sources[i % len(sources)])
+        for i in range(frames):
+            writer.write(sources[i % len(sources)])
     writer.release()
 
 
@@ -48,12 +53,15 @@ def main():
     ap.add_argument("--frames", type=int, default=1000)
     default = pathlib.Path(os.environ.get("HSART_DATASETS", ROOT.parent / "shared" / "datasets")) / "rtabmap-samples"
     ap.add_argument("--dataset", type=pathlib.Path, default=default)
+    ap.add_argument("--synthetic", action="store_true",
+                    help="distinct frames of the synthetic route instead of the dataset's, repeated "
+                         "(rendering takes about 0.1 s per frame)")
     args = ap.parse_args()
     if not CLI.exists():
         sys.exit(f"{CLI} not built (meson feature 'opencv')")
     with tempfile.TemporaryDirectory() as tmp:
         video = pathlib.Path(tmp) / "route.avi"
-        make_video(video, args.frames, args.dataset)
+        make_video(video, args.frames, args.dataset, args.synthetic)
         start = time.perf_counter()
         p = subprocess.run([str(CLI), "run", str(video), "--stats", "--capacity", str(args.frames)],
                            capture_output=True, text=True, check=True)
