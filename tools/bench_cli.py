@@ -68,6 +68,7 @@ def main():
         cli_wall = time.perf_counter() - start
         m = re.search(r"(\d+) frames/s with decoding, (\d+) without", p.stderr)
         with_decoding, without = int(m.group(1)), int(m.group(2))
+        memory = re.search(r"(\d+) cells, (\d+) loops", p.stderr)
 
         cap = cv2.VideoCapture(str(video))
         pipe = hsart.Pipeline((480, 640, 3), capacity=args.frames)
@@ -83,7 +84,8 @@ def main():
             t2 = time.perf_counter()
             decode_s, pipe_s, n = decode_s + t1 - t0, pipe_s + t2 - t1, n + 1
     py_with, py_without = n / (decode_s + pipe_s), n / pipe_s
-    print(f"{args.frames} frames of 640x480 MJPG, one process each, one thread")
+    print(f"{args.frames} frames of 640x480 MJPG, one process each, one thread; "
+          f"the CLI ended with {memory.group(1)} cells and reported {memory.group(2)} loops")
     print(f"hsart run : {with_decoding:6d} frames/s with decoding, {without:6d} without "
           f"(wall {cli_wall:.2f} s incl. start-up)")
     print(f"Python    : {py_with:6.0f} frames/s with decoding, {py_without:6.0f} without")
