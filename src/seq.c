@@ -126,7 +126,7 @@ static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
                                 uint32_t scored, hsart_seq_decision_t *decision)
 {
-    uint32_t t, k, i, m, lowest, reach, slot;
+    uint32_t t, k, i, m, lowest, reach, slot, slot_m;
     int32_t best = INT32_MIN;
     uint32_t best_m = HSART_SEQ_NO_FRAME;
 
@@ -177,19 +177,26 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     if (t - lowest <= seq->config.exclusion_frames) {
         return HSART_OK;
     }
+    /* The row of frame t - i and the history slot of frame m - i are stepped
+     * back, not divided for: the inner loop runs history x length times per
+     * frame, and a Cortex-M0 has no divider. */
+    slot_m = lowest % seq->frames;
     for (m = lowest; m < t - seq->config.exclusion_frames; m++) {
         int32_t q = 0; /* |q| <= 64 * 32768 < 2^22 */
+        uint32_t row = slot, h = slot_m;
         for (i = 0; i < k && i <= m - lowest && i <= t - seq->start; i++) {
-            const uint32_t row = (t - i) % k;
-            const uint32_t cell = seq->history[(m - i) % seq->frames];
+            const uint32_t cell = seq->history[h]; /* the cell of frame m - i, row of frame t - i */
             if (cell < seq->scored[row]) {
                 q += seq->rows[(size_t)row * seq->cells + cell];
             }
+            row = row == 0 ? k - 1u : row - 1u;
+            h = h == 0 ? seq->frames - 1u : h - 1u;
         }
         if (q > best) { /* ties: the earliest frame */
             best = q;
             best_m = m;
         }
+        slot_m = slot_m + 1u == seq->frames ? 0 : slot_m + 1u;
     }
     if (best_m != HSART_SEQ_NO_FRAME) {
         /* floor(q / k), toward minus infinity. */
