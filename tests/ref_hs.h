@@ -7,6 +7,8 @@
 
 #include <stdint.h>
 
+#include "hsart/hs.h"
+
 static inline uint32_t ref_hs_bin(int r, int g, int b, int nh, int ns)
 {
     int v = r > g ? (r > b ? r : b) : (g > b ? g : b);
@@ -36,6 +38,13 @@ static inline uint32_t ref_hs_bin(int r, int g, int b, int nh, int ns)
         }
     }
     return (uint32_t)(h * ns + s);
+}
+
+/* ref_hs_bin of the pixel at px in an 8-bit format (RGB888, BGR888, RGBA8888, BGRA8888; alpha ignored). */
+static inline uint32_t ref_pixel_bin(const uint8_t *px, hsart_pixel_format_t format, uint32_t nh, uint32_t ns)
+{
+    const int bgr = format == HSART_PIXEL_BGR888 || format == HSART_PIXEL_BGRA8888;
+    return ref_hs_bin(bgr ? px[2] : px[0], px[1], bgr ? px[0] : px[2], (int)nh, (int)ns);
 }
 
 #endif

@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include "hsart/hs.h"
+#include "ref_hs.h"
 
 enum { W = 8, H = 8 };
 static uint8_t pixels[H][W][3];
@@ -156,7 +157,7 @@ static void bad_buffers(void **state)
 }
 
 /*
- * SPEC section 2 in its own words, over hsart_hs_bin per pixel: the
+ * SPEC section 2 in its own words, over the per-pixel reference bin: the
  * descriptor of a random image, for configurations that take each counting
  * path (vector runs with interleaved histograms on x86 hosts for step 1 and
  * up to 64 bins; the plain loop otherwise) and odd patch widths (run tails).
@@ -169,7 +170,6 @@ static void reference_descriptor(const hsart_image_t *img, const hsart_describe_
     const uint32_t w = c->use_roi ? c->roi_width : img->width;
     const uint32_t h = c->use_roi ? c->roi_height : img->height / 2;
     const uint32_t size = (uint32_t)hsart_pixel_size(img->format);
-    const int bgr = img->format == HSART_PIXEL_BGR888 || img->format == HSART_PIXEL_BGRA8888;
     uint32_t i, j, x, y, k;
     for (j = 0; j < c->grid_rows; j++) {
         for (i = 0; i < c->grid_cols; i++) {
@@ -179,8 +179,7 @@ static void reference_descriptor(const hsart_image_t *img, const hsart_describe_
                 for (x = x0 + i * w / c->grid_cols; x < x0 + (i + 1) * w / c->grid_cols; x++) {
                     const uint8_t *px = (const uint8_t *)img->data + y * img->stride + x * size;
                     if ((x - x0) % c->step == 0 && (y - y0) % c->step == 0) {
-                        hist[hsart_hs_bin(bgr ? px[2] : px[0], px[1], bgr ? px[0] : px[2], c->hue_bins,
-                                          c->sat_bins)]++;
+                        hist[ref_pixel_bin(px, img->format, c->hue_bins, c->sat_bins)]++;
                         n++;
                     }
                 }

@@ -147,7 +147,6 @@ static void every_run_length(void **state)
     (void)state;
     for (f = 0; f < sizeof formats / sizeof formats[0]; f++) {
         const uint32_t size = (uint32_t)hsart_pixel_size(formats[f]);
-        const int bgr = formats[f] == HSART_PIXEL_BGR888 || formats[f] == HSART_PIXEL_BGRA8888;
         for (width = 1; width <= 40; width++) {
             uint8_t *data = tail + sizeof tail - width * size;
             const hsart_image_t img = {data, width, 1, width * size, formats[f]};
@@ -157,9 +156,7 @@ static void every_run_length(void **state)
             }
             assert_int_equal(hsart_hs_quantize(&img, 8, 4, bins, width), HSART_OK);
             for (x = 0; x < width; x++) {
-                const uint8_t *px = data + x * size;
-                const uint8_t r = bgr ? px[2] : px[0], b = bgr ? px[0] : px[2];
-                assert_int_equal(bins[x], hsart_hs_bin(r, px[1], b, 8, 4));
+                assert_int_equal(bins[x], ref_pixel_bin(data + x * size, formats[f], 8, 4));
             }
         }
     }
