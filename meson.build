@@ -27,6 +27,9 @@ endif
 if get_option('no_simd')
   hsart_option_args += '-DHSART_NO_SIMD'
 endif
+if get_option('no_avx2')
+  hsart_option_args += '-DHSART_NO_AVX2'
+endif
 
 if get_option('stack_usage')
   hsart_option_args += ['-fstack-usage', '-fcallgraph-info=su']
@@ -58,4 +61,5 @@ summary({
   'no_errmsg' : get_option('no_errmsg'),
   'no_recip_table' : get_option('no_recip_table'),
   'no_simd' : get_option('no_simd'),
+  'no_avx2' : get_option('no_avx2'),
 }, section : 'hsart')

@@ -133,9 +133,10 @@ static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
 static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
                               hsart_art_result_t *result, uint16_t *scores)
 {
-    uint32_t dim, j, threshold, best_s = 0, best_w = 0, alpha, input_norm, match = 0;
+    uint32_t dim, done, n, k, threshold, best_s = 0, best_w = 0, alpha, input_norm, match = 0;
+    uint32_t sums[ART_MATCH_BLOCK] = {0}; /* zeroed only to quiet -Wmaybe-uninitialized */
     int32_t best = HSART_ART_NO_CELL;
-    const uint16_t *w;
+    bool backward;
     art_match_t matcher;
 
     if (art == NULL || descriptor == NULL || result == NULL) {
@@ -158,20 +159,39 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
     threshold = (uint32_t)art->config.vigilance * dim;
     alpha = art->config.choice;
     art_match_init(&matcher, descriptor, dim);
-    for (j = 0, w = art->weights; j < art->count; j++, w += (size_t)2u * dim) {
-        const uint32_t s = art_match_sum(&matcher, w);
-        const uint32_t wj = art->cells[j].weight_sum;
-        if (scores != NULL) {
-            scores[j] = (uint16_t)(s / dim); /* floor(S_j * 65535 / |I|), |I| = dim * 65535 */
-        }
-        if (s < threshold) {
-            continue;
-        }
-        /* T_j > T_best, exactly: both products < 2^32 * 2^32. */
-        if (best < 0 || (uint64_t)s * ((uint64_t)alpha + best_w) > (uint64_t)best_s * ((uint64_t)alpha + wj)) {
-            best = (int32_t)j;
-            best_s = s;
-            best_w = wj;
+    /* The pass runs forward on even frame counts and backward on odd ones:
+     * a learning stream alternates, so each pass begins with the cells the
+     * previous one read last, still in the data cache when the weights are
+     * a few times its size. Ties still go to the lowest index. */
+    backward = (art->frames & 1u) != 0;
+    for (done = 0; done < art->count; done += n) {
+        /* The matches of a block of n cells from index first, then the
+         * rules cell by cell; backward, the blocks and the cells in each
+         * run from the top down. */
+        const uint32_t left = art->count - done;
+        uint32_t first;
+        n = left < ART_MATCH_BLOCK ? left : ART_MATCH_BLOCK;
+        first = backward ? left - n : done;
+        art_match_sums(&matcher, weights_of(art, first), n, sums);
+        for (k = 0; k < n; k++) {
+            const uint32_t at = backward ? n - 1u - k : k;
+            const uint32_t j = first + at, s = sums[at];
+            const uint32_t wj = art->cells[j].weight_sum;
+            uint64_t t_j, t_best;
+            if (scores != NULL) {
+                scores[j] = (uint16_t)(s / dim); /* floor(S_j * 65535 / |I|), |I| = dim * 65535 */
+            }
+            if (s < threshold) {
+                continue;
+            }
+            /* T_j > T_best, exactly: both products < 2^32 * 2^32. */
+            t_j = (uint64_t)s * ((uint64_t)alpha + best_w);
+            t_best = (uint64_t)best_s * ((uint64_t)alpha + wj);
+            if (best < 0 || t_j > t_best || (backward && t_j == t_best)) {
+                best = (int32_t)j;
+                best_s = s;
+                best_w = wj;
+            }
         }
     }
 

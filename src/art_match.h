@@ -3,8 +3,9 @@
  *
  * I = (a, 65535 - a) is complement-coded from the descriptor a once per
  * call (art_match_init); art_match_sum then reads the 2 * dim weights of one
- * cell once. Two implementations give identical sums: portable C, and SSE2
- * on x86 hosts (simd.h). The test suite runs every unit test on both.
+ * cell once. Three implementations give identical sums: portable C, SSE2
+ * on x86 hosts, and AVX2 where the x86 CPU has it (simd.h says when). The
+ * test suite runs every unit test on each.
  */
 #ifndef HSART_ART_MATCH_H
 #define HSART_ART_MATCH_H
@@ -23,6 +24,9 @@
 typedef struct art_match {
     const uint16_t *a; /* the descriptor, dim elements */
     uint32_t dim;
+#if HSART_SIMD_AVX2
+    bool avx2; /* the CPU has AVX2: art_match_sum_avx2, any dim */
+#endif
 #if HSART_SIMD_SSE2
     bool simd;                                      /* dim <= ART_MATCH_SIMD_MAX_DIM */
     int16_t biased[2u * ART_MATCH_SIMD_MAX_DIM]; /* I - 32768, element by element */
@@ -96,11 +100,81 @@ static inline uint32_t art_match_sum_sse2(const int16_t *biased, const uint16_t 
 }
 #endif
 
+#if HSART_SIMD_AVX2
+/*
+ * AVX2 has an unsigned 16-bit min, and needs no bias. For one element,
+ * min(a, u) + min(65535 - a, v) <= a + (65535 - a) = 65535 whatever the
+ * weights u, v, so the two minima of an element add exactly in a 16-bit
+ * lane (vpaddw). That sum e is widened by pmaddwd by 1 after an XOR with
+ * 0x8000 (e - 32768 as int16): each 32-bit lane adds at most dim / 8 values
+ * in [-32768, 32767] (dim <= HSART_ART_MAX_DIM), far from int32's limits.
+ * The complement 65535 - a is ~a, one XOR in a register.
+ */
+__attribute__((target("avx2"), always_inline)) static inline uint32_t art_match_sum_avx2(const uint16_t *a,
+                                                                                        const uint16_t *w,
+                                                                                        uint32_t dim)
+{
+    const __m256i bias = _mm256_set1_epi16((short)0x8000);
+    const __m256i ones = _mm256_set1_epi16(1);
+    const __m256i all = _mm256_set1_epi16(-1);
+    const uint16_t *wc = w + dim;
+    __m256i even = _mm256_setzero_si256(), odd = _mm256_setzero_si256();
+    uint32_t i, total;
+
+    for (i = 0; i + 32u <= dim; i += 32u) {
+        const __m256i x0 = _mm256_loadu_si256((const __m256i *)(const void *)(a + i));
+        const __m256i x1 = _mm256_loadu_si256((const __m256i *)(const void *)(a + i + 16u));
+        const __m256i e0 = _mm256_add_epi16(
+            _mm256_min_epu16(x0, _mm256_loadu_si256((const __m256i *)(const void *)(w + i))),
+            _mm256_min_epu16(_mm256_xor_si256(x0, all), _mm256_loadu_si256((const __m256i *)(const void *)(wc + i))));
+        const __m256i e1 = _mm256_add_epi16(
+            _mm256_min_epu16(x1, _mm256_loadu_si256((const __m256i *)(const void *)(w + i + 16u))),
+            _mm256_min_epu16(_mm256_xor_si256(x1, all),
+                             _mm256_loadu_si256((const __m256i *)(const void *)(wc + i + 16u))));
+        even = _mm256_add_epi32(even, _mm256_madd_epi16(_mm256_xor_si256(e0, bias), ones));
+        odd = _mm256_add_epi32(odd, _mm256_madd_epi16(_mm256_xor_si256(e1, bias), ones));
+    }
+    {
+        /* The eight 32-bit lanes added, then the bias of the i sums e undone
+         * in uint32 (modulo 2^32): exact, the true sum is at most
+         * dim * 65535 < 2^32. */
+        const __m256i both = _mm256_add_epi32(even, odd);
+        __m128i half = _mm_add_epi32(_mm256_castsi256_si128(both), _mm256_extracti128_si256(both, 1));
+        half = _mm_add_epi32(half, _mm_shuffle_epi32(half, 0x4E));
+        half = _mm_add_epi32(half, _mm_shuffle_epi32(half, 0xB1));
+        total = (uint32_t)_mm_cvtsi128_si32(half) + i * 32768u;
+    }
+    for (; i < dim; i++) {
+        const uint16_t x = a[i], xc = (uint16_t)(65535u - x);
+        total += (uint32_t)(x < w[i] ? x : w[i]) + (uint32_t)(xc < wc[i] ? xc : wc[i]);
+    }
+    return total;
+}
+
+/* The cells of one block in one call: the constants above stay in registers
+ * and no call is made per cell. */
+__attribute__((target("avx2"))) static void art_match_sums_avx2(const uint16_t *a, const uint16_t *w, uint32_t dim,
+                                                                uint32_t count, uint32_t *sums)
+{
+    uint32_t k;
+    for (k = 0; k < count; k++) {
+        sums[k] = art_match_sum_avx2(a, w + (size_t)k * 2u * dim, dim);
+    }
+}
+#endif
+
 /* Prepare the matcher for descriptor a of length dim (1..HSART_ART_MAX_DIM). */
 static inline void art_match_init(art_match_t *m, const uint16_t *a, uint32_t dim)
 {
     m->a = a;
     m->dim = dim;
+#if HSART_SIMD_AVX2
+    m->avx2 = hsart_cpu_has_avx2();
+    if (m->avx2) {
+        m->simd = false; /* nor is the SSE2 input below */
+        return;
+    }
+#endif
 #if HSART_SIMD_SSE2
     m->simd = dim <= ART_MATCH_SIMD_MAX_DIM;
     if (m->simd) {
@@ -113,15 +187,38 @@ static inline void art_match_init(art_match_t *m, const uint16_t *a, uint32_t di
 #endif
 }
 
-/* S = |min(I, w)| over the 2 * dim weights w of one cell. */
-static inline uint32_t art_match_sum(const art_match_t *m, const uint16_t *w)
-{
+/*
+ * sums[k] = S = |min(I, w_k)| for the count cells stored one after another
+ * from w (2 * dim weights each; count <= ART_MATCH_BLOCK). The vector loops
+ * take 16 cells per call, which keeps their constants in registers; the
+ * portable loop has nothing to keep, and one cell per block lets the
+ * compiler fold the block away (smaller firmware).
+ */
 #if HSART_SIMD_SSE2
-    if (m->simd) {
-        return art_match_sum_sse2(m->biased, w, 2u * m->dim);
+#define ART_MATCH_BLOCK 16u
+#else
+#define ART_MATCH_BLOCK 1u
+#endif
+
+static inline void art_match_sums(const art_match_t *m, const uint16_t *w, uint32_t count, uint32_t *sums)
+{
+    uint32_t k;
+#if HSART_SIMD_AVX2
+    if (m->avx2) {
+        art_match_sums_avx2(m->a, w, m->dim, count, sums);
+        return;
     }
 #endif
-    return art_match_sum_portable(m->a, w, m->dim);
+    for (k = 0; k < count; k++) {
+        const uint16_t *wk = w + (size_t)k * 2u * m->dim;
+#if HSART_SIMD_SSE2
+        if (m->simd) {
+            sums[k] = art_match_sum_sse2(m->biased, wk, 2u * m->dim);
+            continue;
+        }
+#endif
+        sums[k] = art_match_sum_portable(m->a, wk, m->dim);
+    }
 }
 
 #endif /* HSART_ART_MATCH_H */

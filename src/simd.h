@@ -8,6 +8,14 @@
  * HSART_NO_SIMD as well, and the qemu stage runs the portable loops on Arm.
  * A build without vector registers (-mgeneral-regs-only, the kernel's
  * -mno-sse) has no __SSE2__ and gets the portable loops too.
+ *
+ * AVX2 is not in every x86-64 processor, so its loops are compiled beside
+ * the SSE2 ones with the compiler's target attribute and chosen at run time:
+ * GCC's and Clang's __builtin_cpu_supports("avx2"), which reads the CPU
+ * model the compiler's runtime (libgcc or compiler-rt) records at program
+ * start and also requires the OS to save the 256-bit registers. A build
+ * with -mavx2 needs no check. HSART_NO_AVX2 leaves AVX2 out (SSE2 stays);
+ * the test suite runs every unit test in that build as well.
  */
 #ifndef HSART_SIMD_H
 #define HSART_SIMD_H
@@ -17,6 +25,18 @@
 #include <emmintrin.h>
 #else
 #define HSART_SIMD_SSE2 0
+#endif
+
+#if HSART_SIMD_SSE2 && !defined(HSART_NO_AVX2) && defined(__GNUC__)
+#define HSART_SIMD_AVX2 1
+#include <immintrin.h>
+#if defined(__AVX2__)
+#define hsart_cpu_has_avx2() 1
+#else
+#define hsart_cpu_has_avx2() (__builtin_cpu_supports("avx2") != 0)
+#endif
+#else
+#define HSART_SIMD_AVX2 0
 #endif
 
 #endif /* HSART_SIMD_H */

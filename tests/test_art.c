@@ -1,4 +1,4 @@
-/* art.c: buffer sizes, init checks, the present rules, full memory, ties. */
+/* art.c: buffer sizes, init checks, the present rules, full memory, ties, the min-sum loops. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -7,6 +7,7 @@
 
 #include <cmocka.h>
 
+#include "../src/art_match.h" /* private: which min-sum loop runs */
 #include "hsart/art.h"
 
 enum { DIM = 4, CAP = 3 };
@@ -170,18 +171,91 @@ static void tie_goes_to_lowest_index(void **state)
     hsart_art_config_t c = config(65535);
     hsart_art_result_t r;
     const uint16_t left[DIM] = {40000, 20000, 0, 0}, right[DIM] = {20000, 40000, 0, 0};
-    const uint16_t middle[DIM] = {30000, 30000, 0, 0};
+    const uint16_t middle[DIM] = {30000, 30000, 0, 0}, far[DIM] = {0, 0, 65535, 65535};
     (void)state;
     assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
     assert_int_equal(hsart_art_present(&art, left, DIM, true, &r), HSART_OK);
     assert_int_equal(hsart_art_present(&art, right, DIM, true, &r), HSART_OK);
     assert_int_equal(r.cell, 1);
     art.config.vigilance = 0; /* everything passes */
+    assert_int_equal(art.frames % 2, 0); /* the pass runs forward */
     assert_int_equal(hsart_art_present(&art, middle, DIM, false, &r), HSART_OK);
     assert_int_equal(r.cell, 0);
     assert_false(r.is_new);
     assert_null(hsart_art_cell_weights(&art, 2));
     assert_ptr_equal(hsart_art_cell_weights(&art, 1), weights + 2 * DIM);
+    /* A third cell, far from middle, makes the frame count odd: the pass
+     * runs backward (2, 1, 0) and must still give the tie to cell 0. */
+    art.config.vigilance = 65535;
+    assert_int_equal(hsart_art_present(&art, far, DIM, true, &r), HSART_OK);
+    assert_int_equal(r.cell, 2);
+    assert_int_equal(art.frames % 2, 1);
+    art.config.vigilance = 0;
+    assert_int_equal(hsart_art_present(&art, middle, DIM, false, &r), HSART_OK);
+    assert_int_equal(r.cell, 0);
+}
+
+/*
+ * Every cell count from 1 to 40 (the pass reads blocks of 16 cells), in both
+ * directions (even and odd frame counts): equal cells tie and the lowest
+ * index wins; a single best cell at any index wins; every score is written.
+ */
+static void every_count_both_directions(void **state)
+{
+    enum { MOST = 40 };
+    static uint16_t w[HSART_ART_WEIGHTS_LENGTH(DIM, MOST)];
+    static hsart_cell_t many[MOST];
+    const uint16_t probe[DIM] = {30000, 1000, 65535, 0};
+    uint16_t scores[MOST];
+    hsart_art_t art;
+    hsart_art_config_t c = config(0);
+    hsart_art_result_t r;
+    uint32_t count, best, j, i, parity;
+    (void)state;
+    c.capacity = MOST;
+    assert_int_equal(hsart_art_init(&art, &c, w, sizeof w / 2, many, MOST), HSART_OK);
+    for (count = 1; count <= MOST; count++) {
+        for (best = 0; best <= count; best++) { /* best == count: all cells equal */
+            for (j = 0; j < count; j++) {
+                for (i = 0; i < DIM; i++) {
+                    /* Cell best holds the probe itself; the others differ in element 0. */
+                    const uint16_t a = j == best ? probe[i] : (uint16_t)(i == 0 ? 20000 : probe[i]);
+                    w[2 * DIM * j + i] = a;
+                    w[2 * DIM * j + DIM + i] = (uint16_t)(65535u - a);
+                }
+                many[j].weight_sum = DIM * 65535u;
+            }
+            art.count = count;
+            for (parity = 0; parity < 2; parity++) {
+                art.frames = parity;
+                memset(scores, 0, sizeof scores);
+                assert_int_equal(hsart_art_present_scores(&art, probe, DIM, false, &r, scores, MOST), HSART_OK);
+                assert_int_equal(r.cell, best == count ? 0 : (int32_t)best);
+                for (j = 0; j < count; j++) {
+                    /* S = dim * 65535 for the probe's own cell; 10000 less for element 0 otherwise. */
+                    const uint32_t s = DIM * 65535u - (j == best ? 0u : 10000u);
+                    assert_int_equal(scores[j], s / DIM);
+                }
+            }
+        }
+    }
+}
+
+/* The min-sum loop follows the CPU: AVX2 exactly where the processor has it (simd.h). */
+static void simd_path_follows_cpu(void **state)
+{
+    const uint16_t a[DIM] = {1, 2, 3, 4};
+    art_match_t m;
+    (void)state;
+    art_match_init(&m, a, DIM);
+#if HSART_SIMD_AVX2
+    assert_int_equal(m.avx2, __builtin_cpu_supports("avx2") != 0);
+    assert_false(m.avx2 && m.simd);
+#elif HSART_SIMD_SSE2
+    assert_true(m.simd);
+#else
+    skip(); /* the portable loop is the only one */
+#endif
 }
 
 /* The largest dimension: sums near 2^32 must not wrap. */
@@ -258,7 +332,8 @@ static uint16_t next_value(uint32_t *seed)
  * The match S = |min(I, w)| of one cell with arbitrary weights (not only those
  * learning reaches) equals a plain sum, for every length from 1 to 300: each
  * block size and tail of the vector loops, and past the longest descriptor the
- * SSE2 path serves (256). The variant build runs the portable loops.
+ * SSE2 path serves (256). The default build runs AVX2 on a CPU that has it,
+ * the _sse2 variant SSE2 and the _options variant the portable loops.
  */
 static void match_of_every_length(void **state)
 {
@@ -309,6 +384,8 @@ int main(void)
         cmocka_unit_test(tie_goes_to_lowest_index),
         cmocka_unit_test(largest_dimension),
         cmocka_unit_test(match_of_every_length),
+        cmocka_unit_test(every_count_both_directions),
+        cmocka_unit_test(simd_path_follows_cpu),
     };
     return cmocka_run_group_tests_name("art", tests, NULL, NULL);
 }

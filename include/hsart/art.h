@@ -131,7 +131,9 @@ hsart_status_t hsart_art_reset(hsart_art_t *art);
 /**
  * @brief Present one descriptor (SPEC section 3).
  *
- * One pass over the committed cells, in index order, no sorting:
+ * One pass over the committed cells, no sorting (in index order when the
+ * frame count is even, in reverse when it is odd, which keeps the cache
+ * warm across a learning stream and changes no result):
  * S_j = |min(I, w_j)|; j passes vigilance iff S_j * 65535 >= rho_q * |I|
  * (computed as S_j >= rho_q * dim, the same test); the winner J is the
  * passing cell with the largest T_j = S_j / (alpha_q + |w_j|), compared

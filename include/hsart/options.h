@@ -19,6 +19,11 @@
  *   describe at step 1 with up to 64 bins), each with about 1 KiB more stack.
  *   Other targets always compile the portable loops; the results are
  *   identical.
+ * - HSART_NO_AVX2: on x86 hosts, SSE2 only. By default the memory's min-sum
+ *   also has an AVX2 loop (GCC and Clang's target attribute), taken at run
+ *   time when the CPU and the OS support AVX2, for any descriptor length.
+ *   Leave it out where __builtin_cpu_supports is unavailable (a freestanding
+ *   x86 build without the compiler's runtime library).
  */
 #ifndef HSART_OPTIONS_H
 #define HSART_OPTIONS_H
