@@ -1,8 +1,9 @@
 # One cmocka program per source file, plus an outside client that sees only
 # the public headers. Each program also runs against the variant library
-# built with every compile-time option on (include/hsart/options.h), and on
-# x86 against one with SSE2 but not AVX2, so that each of the three min-sum
-# loops of the memory is tested on an AVX2 machine.
+# built with every compile-time option on (include/hsart/options.h). On x86
+# the programs that present descriptors to the memory also run against a
+# library with SSE2 but not AVX2 (the only code AVX2 changes is the memory's
+# min-sum), so that each of its three loops is tested on an AVX2 machine.
 variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD']
 hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
@@ -12,15 +13,19 @@ if host_machine.cpu_family() in ['x86', 'x86_64']
   hsart_sse2 = static_library('hsart_sse2', hsart_sources,
     include_directories : hsart_inc,
     c_args : hsart_c_args + ['-DHSART_NO_AVX2'])
-  test_variants += [['_sse2', hsart_sse2, ['-DHSART_NO_AVX2']]]
 endif
+sse2_tests = ['art', 'loop', 'seq']
 
 # name: arguments (test data the program reads).
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [],
               'loop' : [], 'seq' : [], 'persist' : [v1_blob], 'journal' : []}
 foreach name, test_args : unit_tests
-  foreach variant : test_variants
+  variants = test_variants
+  if name in sse2_tests and is_variable('hsart_sse2')
+    variants += [['_sse2', hsart_sse2, ['-DHSART_NO_AVX2']]]
+  endif
+  foreach variant : variants
     exe = executable('test_' + name + variant[0], 'test_' + name + '.c',
       include_directories : hsart_inc,
       c_args : variant[2],

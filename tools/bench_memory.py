@@ -10,10 +10,14 @@ For 100; 1,000; 10,000; 100,000 cells of length 128, in one process:
   learning stream (art.h), and start on cells still in the cache;
 - numpy: np.minimum(I, W).sum(axis=1) over the same weights (the min-sum alone);
 - plain sum: numpy's sum over the same weight bytes (a memory-bandwidth peer);
+- fastest read: numpy's max over the same bytes seen as uint64, the quickest
+  way numpy has here to read every byte once (the memory bandwidth's floor);
 - hsart resonant: present(learn=True) of a stored cell's own descriptor: it
   resonates with that cell, which learning (rate 1) leaves as it is;
 - numpy: np.minimum(I, W).sum(axis=1) over the same weights (the min-sum alone);
 - plain sum: numpy's sum over the same weight bytes (a memory-bandwidth peer);
+- fastest read: numpy's max over the same bytes seen as uint64, the quickest
+  way numpy has here to read every byte once (the memory bandwidth's floor);
 - artlib: FuzzyART.partial_fit of the same two samples on a model holding the
   same cells, the cell the first commits dropped again after each call
   (skipped past --artlib-max cells, it is slow; needs the artlib extra).
@@ -108,18 +112,20 @@ def main():
     rng = np.random.default_rng(0)
     probe = rng.integers(0, 65536, DIM, dtype=np.uint16)
     coded = np.concatenate([probe, 65535 - probe]).astype(np.int64)
-    print(f"{'':>8} {'hsart ns/cell':>32} {'':>6} {'vs recognise':>21} {'artlib x':>17}")
+    print(f"{'':>8} {'hsart ns/cell':>32} {'':>6} {'vs recognise':>28} {'artlib x':>17}")
     print(f"{'cells':>8} {'recognise':>10} {'new cell':>10} {'resonant':>10} {'GB/s':>6} {'numpy x':>8} "
-          f"{'plain-sum x':>12} {'new cell':>8} {'resonant':>8}")
+          f"{'plain-sum x':>12} {'read x':>6} {'new cell':>8} {'resonant':>8}")
     for cells in (100, 1000, 10000, 100000):
         mem = filled_memory(cells, rng)
         weights = mem._weights[:cells]
+        words = weights.view(np.uint64)
         stored = weights[cells // 2, :DIM].copy()  # resonates with its own cell, which learning leaves as it is
         peers = [("recognise", lambda: mem.present(probe, learn=False), 0.1),
                  ("new", lambda: learn_and_forget(mem, probe, cells), 0.1),
                  ("resonant", lambda: mem.present(stored, learn=True), 0.1),
                  ("numpy", lambda: np.minimum(coded, weights).sum(axis=1), 0.1),
-                 ("sum", lambda: weights.sum(dtype=np.uint64), 0.1)]
+                 ("sum", lambda: weights.sum(dtype=np.uint64), 0.1),
+                 ("read", lambda: words.max(), 0.1)]
         if artlib is not None and cells <= args.artlib_max:
             model = artlib_model(artlib, weights)
             sample = (coded / 65535.0)[None, :]
@@ -135,10 +141,11 @@ def main():
         gbps = weights.nbytes / t_rec / 1e9
         print(f"{cells:>8} {t_rec / cells * 1e9:>10.2f} {best['new'] / cells * 1e9:>10.2f} "
               f"{best['resonant'] / cells * 1e9:>10.2f} {gbps:>6.2f} {best['numpy'] / t_rec:>8.1f} "
-              f"{best['sum'] / t_rec:>12.2f} {art_new:>8.1f} {art_res:>8.1f}")
+              f"{best['sum'] / t_rec:>12.2f} {best['read'] / t_rec:>6.2f} {art_new:>8.1f} {art_res:>8.1f}")
     print("numpy x, artlib x: how many times hsart is faster; plain-sum x: sum time / hsart time "
-          "(>= 0.5 meets 'within 2x'). artlib x compares partial_fit with the learning present of the same "
-          "sample: new cell (no cell resonates, both commit one) and resonant (a stored cell's own descriptor)")
+          "(>= 0.5 meets 'within 2x'); read x: fastest-read time / hsart time (1 = at the bandwidth floor). "
+          "artlib x compares partial_fit with the learning present of the same sample: new cell (no cell "
+          "resonates, both commit one) and resonant (a stored cell's own descriptor)")
 
 
 if __name__ == "__main__":
