@@ -36,7 +36,10 @@ if [ ! -x .venv/bin/python ]; then
   /usr/bin/python3 -m venv --system-site-packages .venv
 fi
 # The shim is checked as an installed distribution: importing it needs the library built below.
-if ! .venv/bin/python -c "import pytest" 2>/dev/null || ! .venv/bin/pip show -q hsart >/dev/null 2>&1; then
+# Installed again when pyproject.toml's version moved (the editable install's metadata is a copy).
+want_version=$(sed -n 's/^version = "\(.*\)"$/\1/p' python/pyproject.toml)
+have_version=$(.venv/bin/pip show hsart 2>/dev/null | sed -n 's/^Version: //p')
+if ! .venv/bin/python -c "import pytest" 2>/dev/null || [ "$have_version" != "$want_version" ]; then
   .venv/bin/pip install -q --disable-pip-version-check "pytest>=7" -e python
 fi
 if [ "${HSART_WITH_ARTLIB:-0}" = 1 ] && ! .venv/bin/python -c "import artlib" 2>/dev/null; then
