@@ -38,7 +38,7 @@ fi
 # The shim is checked as an installed distribution: importing it needs the library built below.
 # Installed again when pyproject.toml's version moved (the editable install's metadata is a copy).
 want_version=$(sed -n 's/^version = "\(.*\)"$/\1/p' python/pyproject.toml)
-have_version=$(.venv/bin/pip show hsart 2>/dev/null | sed -n 's/^Version: //p')
+have_version=$(.venv/bin/pip show hsart 2>/dev/null | sed -n 's/^Version: //p' || true)
 if ! .venv/bin/python -c "import pytest" 2>/dev/null || [ "$have_version" != "$want_version" ]; then
   .venv/bin/pip install -q --disable-pip-version-check "pytest>=7" -e python
 fi
