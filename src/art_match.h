@@ -2,10 +2,10 @@
  * Private to art.c: S_j = |min(I, w_j)|, the hot loop of present.
  *
  * I = (a, 65535 - a) is complement-coded from the descriptor a once per
- * call (art_match_init); art_match_sum then reads the 2 * dim weights of one
- * cell once. Three implementations give identical sums: portable C, SSE2
- * on x86 hosts, and AVX2 where the x86 CPU has it (simd.h says when). The
- * test suite runs every unit test on each.
+ * call (art_match_init); art_match_sums then reads the 2 * dim weights of
+ * each cell of a block once. Three implementations give identical sums:
+ * portable C, SSE2 on x86 hosts, and AVX2 where the x86 CPU has it (simd.h
+ * says when). The test suite runs the memory's suites on each.
  */
 #ifndef HSART_ART_MATCH_H
 #define HSART_ART_MATCH_H
@@ -189,10 +189,10 @@ static inline void art_match_init(art_match_t *m, const uint16_t *a, uint32_t di
 
 /*
  * sums[k] = S = |min(I, w_k)| for the count cells stored one after another
- * from w (2 * dim weights each; count <= ART_MATCH_BLOCK). The vector loops
- * take 16 cells per call, which keeps their constants in registers; the
- * portable loop has nothing to keep, and one cell per block lets the
- * compiler fold the block away (smaller firmware).
+ * from w (2 * dim weights each; count <= ART_MATCH_BLOCK). On x86 a block
+ * is 16 cells, so that the AVX2 loop, behind its target attribute, is one
+ * call per block rather than per cell; without vector code a block is one
+ * cell, which the compiler folds away (smaller firmware).
  */
 #if HSART_SIMD_SSE2
 #define ART_MATCH_BLOCK 16u

@@ -15,7 +15,7 @@
  * model the compiler's runtime (libgcc or compiler-rt) records at program
  * start and also requires the OS to save the 256-bit registers. A build
  * with -mavx2 needs no check. HSART_NO_AVX2 leaves AVX2 out (SSE2 stays);
- * the test suite runs every unit test in that build as well.
+ * the test suite runs the memory's suites (art, loop, seq) that way too.
  */
 #ifndef HSART_SIMD_H
 #define HSART_SIMD_H
