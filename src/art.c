@@ -168,11 +168,13 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
         /* The matches of a block of n cells from index first, then the
          * rules cell by cell; backward, the blocks and the cells in each
          * run from the top down. */
-        const uint32_t left = art->count - done;
+        const uint32_t left = art->count - done; /* >= 1 */
         uint32_t first;
-        n = left < ART_MATCH_BLOCK ? left : ART_MATCH_BLOCK;
+        n = left > ART_MATCH_BLOCK ? ART_MATCH_BLOCK : left;
         first = backward ? left - n : done;
         art_match_sums(&matcher, weights_of(art, first), n, sums);
+        /* cppcheck 2.10 takes left for 0 when ART_MATCH_BLOCK is 1 and calls this loop dead. */
+        /* cppcheck-suppress knownConditionTrueFalse */
         for (k = 0; k < n; k++) {
             const uint32_t at = backward ? n - 1u - k : k;
             const uint32_t j = first + at, s = sums[at];
