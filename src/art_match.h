@@ -151,14 +151,63 @@ __attribute__((target("avx2"), always_inline)) static inline uint32_t art_match_
     return total;
 }
 
+/*
+ * Four cells at once, as above: each 16 elements of the input are loaded and
+ * complemented once for the four, and the four sums are reduced together
+ * (three horizontal adds). sums[c] is the match of the cell at w + c * row.
+ */
+__attribute__((target("avx2"), always_inline)) static inline void art_match_sum4_avx2(const uint16_t *a,
+                                                                                     const uint16_t *w,
+                                                                                     uint32_t dim, size_t row,
+                                                                                     uint32_t *sums)
+{
+    const __m256i bias = _mm256_set1_epi16((short)0x8000);
+    const __m256i ones = _mm256_set1_epi16(1);
+    const __m256i all = _mm256_set1_epi16(-1);
+    __m256i acc[4];
+    uint32_t i, c;
+
+    for (c = 0; c < 4u; c++) {
+        acc[c] = _mm256_setzero_si256();
+    }
+    for (i = 0; i + 16u <= dim; i += 16u) {
+        const __m256i x = _mm256_loadu_si256((const __m256i *)(const void *)(a + i));
+        const __m256i xc = _mm256_xor_si256(x, all);
+        for (c = 0; c < 4u; c++) {
+            const uint16_t *u = w + c * row + i, *v = u + dim;
+            const __m256i e = _mm256_add_epi16(_mm256_min_epu16(x, _mm256_loadu_si256((const __m256i *)(const void *)u)),
+                                               _mm256_min_epu16(xc, _mm256_loadu_si256((const __m256i *)(const void *)v)));
+            acc[c] = _mm256_add_epi32(acc[c], _mm256_madd_epi16(_mm256_xor_si256(e, bias), ones));
+        }
+    }
+    {
+        /* Lanes of cell c end in element c of the 128-bit sum; bias undone as above. */
+        const __m256i t = _mm256_hadd_epi32(_mm256_hadd_epi32(acc[0], acc[1]), _mm256_hadd_epi32(acc[2], acc[3]));
+        __m128i four = _mm_add_epi32(_mm256_castsi256_si128(t), _mm256_extracti128_si256(t, 1));
+        four = _mm_add_epi32(four, _mm_set1_epi32((int)(i * 32768u)));
+        _mm_storeu_si128((__m128i *)(void *)sums, four);
+    }
+    for (; i < dim; i++) {
+        const uint16_t x = a[i], xc = (uint16_t)(65535u - x);
+        for (c = 0; c < 4u; c++) {
+            const uint16_t u = w[c * row + i], v = w[c * row + dim + i];
+            sums[c] += (uint32_t)(x < u ? x : u) + (uint32_t)(xc < v ? xc : v);
+        }
+    }
+}
+
 /* The cells of one block in one call: the constants above stay in registers
- * and no call is made per cell. */
+ * and no call is made per cell; four cells at a time, the rest one by one. */
 __attribute__((target("avx2"))) static void art_match_sums_avx2(const uint16_t *a, const uint16_t *w, uint32_t dim,
                                                                 uint32_t count, uint32_t *sums)
 {
-    uint32_t k;
-    for (k = 0; k < count; k++) {
-        sums[k] = art_match_sum_avx2(a, w + (size_t)k * 2u * dim, dim);
+    const size_t row = 2u * (size_t)dim;
+    uint32_t k = 0;
+    for (; k + 4u <= count; k += 4u) {
+        art_match_sum4_avx2(a, w + k * row, dim, row, sums + k);
+    }
+    for (; k < count; k++) {
+        sums[k] = art_match_sum_avx2(a, w + k * row, dim);
     }
 }
 #endif

@@ -373,6 +373,43 @@ static void match_of_every_length(void **state)
     }
 }
 
+/*
+ * The matcher itself (private art_match.h), block by block: every length 1 to
+ * 300 and every block size 1 to 16 (the AVX2 loop takes four cells at a
+ * time, then the rest one by one), arbitrary weights, against a plain sum.
+ */
+static void sums_of_every_block(void **state)
+{
+    enum { LONGEST = 300 };
+    static uint16_t w[ART_MATCH_BLOCK * 2 * LONGEST];
+    static uint16_t a[LONGEST];
+    uint32_t sums[ART_MATCH_BLOCK];
+    art_match_t m;
+    uint32_t seed = 777, dim, count, k, i;
+    (void)state;
+    for (dim = 1; dim <= LONGEST; dim++) {
+        for (i = 0; i < dim; i++) {
+            a[i] = next_value(&seed);
+        }
+        for (i = 0; i < ART_MATCH_BLOCK * 2 * dim; i++) {
+            w[i] = next_value(&seed);
+        }
+        art_match_init(&m, a, dim);
+        for (count = 1; count <= ART_MATCH_BLOCK; count++) {
+            art_match_sums(&m, w, count, sums);
+            for (k = 0; k < count; k++) {
+                const uint16_t *wk = w + 2 * dim * k;
+                uint32_t expected = 0;
+                for (i = 0; i < dim; i++) {
+                    const uint32_t x = a[i], xc = 65535u - a[i];
+                    expected += (x < wk[i] ? x : wk[i]) + (xc < wk[dim + i] ? xc : wk[dim + i]);
+                }
+                assert_int_equal(sums[k], expected);
+            }
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -385,6 +422,7 @@ int main(void)
         cmocka_unit_test(largest_dimension),
         cmocka_unit_test(match_of_every_length),
         cmocka_unit_test(every_count_both_directions),
+        cmocka_unit_test(sums_of_every_block),
         cmocka_unit_test(simd_path_follows_cpu),
     };
     return cmocka_run_group_tests_name("art", tests, NULL, NULL);
