@@ -13,8 +13,10 @@
  * the SSE2 ones with the compiler's target attribute and chosen at run time:
  * GCC's and Clang's __builtin_cpu_supports("avx2"), which reads the CPU
  * model the compiler's runtime (libgcc or compiler-rt) records at program
- * start and also requires the OS to save the 256-bit registers. A build
- * with -mavx2 needs no check. HSART_NO_AVX2 leaves AVX2 out (SSE2 stays);
+ * start and also requires the OS to save the 256-bit registers. Called
+ * before that record exists (from another library's constructor), it reads
+ * false and the SSE2 loop runs: slower, the same results. A build with
+ * -mavx2 needs no check. HSART_NO_AVX2 leaves AVX2 out (SSE2 stays);
  * the test suite runs the memory's suites (art, loop, seq) that way too.
  */
 #ifndef HSART_SIMD_H
