@@ -33,6 +33,13 @@ typedef struct art_match {
 #endif
 } art_match_t;
 
+/* The match of one element of a and its complement: min(a, u) + min(65535 - a, v) <= 65535. */
+static inline uint32_t art_match_element(uint16_t x, uint16_t u, uint16_t v)
+{
+    const uint16_t xc = (uint16_t)(65535u - x);
+    return (uint32_t)(x < u ? x : u) + (uint32_t)(xc < v ? xc : v);
+}
+
 /*
  * Portable: blocks of ART_MATCH_LANES independent sums with a constant trip
  * count, so that compilers vectorize them even at -O2 (GCC's cheap cost
@@ -48,15 +55,11 @@ static inline uint32_t art_match_sum_portable(const uint16_t *a, const uint16_t 
     const uint16_t *wc = w + dim;
     for (i = 0; i + ART_MATCH_LANES <= dim; i += ART_MATCH_LANES) {
         for (k = 0; k < ART_MATCH_LANES; k++) {
-            uint16_t x = a[i + k], y = w[i + k];
-            uint16_t xc = (uint16_t)(65535u - x), yc = wc[i + k];
-            lane[k] += (uint32_t)(x < y ? x : y) + (uint32_t)(xc < yc ? xc : yc);
+            lane[k] += art_match_element(a[i + k], w[i + k], wc[i + k]);
         }
     }
     for (; i < dim; i++) {
-        uint16_t x = a[i], y = w[i];
-        uint16_t xc = (uint16_t)(65535u - x), yc = wc[i];
-        total += (uint32_t)(x < y ? x : y) + (uint32_t)(xc < yc ? xc : yc);
+        total += art_match_element(a[i], w[i], wc[i]);
     }
     for (k = 0; k < ART_MATCH_LANES; k++) {
         total += lane[k];
@@ -102,64 +105,19 @@ static inline uint32_t art_match_sum_sse2(const int16_t *biased, const uint16_t 
 
 #if HSART_SIMD_AVX2
 /*
- * AVX2 has an unsigned 16-bit min, and needs no bias. For one element,
- * min(a, u) + min(65535 - a, v) <= a + (65535 - a) = 65535 whatever the
- * weights u, v, so the two minima of an element add exactly in a 16-bit
+ * AVX2, four cells at once. AVX2 has an unsigned 16-bit min and needs no
+ * bias. For one element, min(a, u) + min(65535 - a, v) <= 65535 whatever
+ * the weights u, v, so the two minima of an element add exactly in a 16-bit
  * lane (vpaddw). That sum e is widened by pmaddwd by 1 after an XOR with
  * 0x8000 (e - 32768 as int16): each 32-bit lane adds at most dim / 8 values
  * in [-32768, 32767] (dim <= HSART_ART_MAX_DIM), far from int32's limits.
- * The complement 65535 - a is ~a, one XOR in a register.
- */
-__attribute__((target("avx2"), always_inline)) static inline uint32_t art_match_sum_avx2(const uint16_t *a,
-                                                                                        const uint16_t *w,
-                                                                                        uint32_t dim)
-{
-    const __m256i bias = _mm256_set1_epi16((short)0x8000);
-    const __m256i ones = _mm256_set1_epi16(1);
-    const __m256i all = _mm256_set1_epi16(-1);
-    const uint16_t *wc = w + dim;
-    __m256i even = _mm256_setzero_si256(), odd = _mm256_setzero_si256();
-    uint32_t i, total;
-
-    for (i = 0; i + 32u <= dim; i += 32u) {
-        const __m256i x0 = _mm256_loadu_si256((const __m256i *)(const void *)(a + i));
-        const __m256i x1 = _mm256_loadu_si256((const __m256i *)(const void *)(a + i + 16u));
-        const __m256i e0 = _mm256_add_epi16(
-            _mm256_min_epu16(x0, _mm256_loadu_si256((const __m256i *)(const void *)(w + i))),
-            _mm256_min_epu16(_mm256_xor_si256(x0, all), _mm256_loadu_si256((const __m256i *)(const void *)(wc + i))));
-        const __m256i e1 = _mm256_add_epi16(
-            _mm256_min_epu16(x1, _mm256_loadu_si256((const __m256i *)(const void *)(w + i + 16u))),
-            _mm256_min_epu16(_mm256_xor_si256(x1, all),
-                             _mm256_loadu_si256((const __m256i *)(const void *)(wc + i + 16u))));
-        even = _mm256_add_epi32(even, _mm256_madd_epi16(_mm256_xor_si256(e0, bias), ones));
-        odd = _mm256_add_epi32(odd, _mm256_madd_epi16(_mm256_xor_si256(e1, bias), ones));
-    }
-    {
-        /* The eight 32-bit lanes added, then the bias of the i sums e undone
-         * in uint32 (modulo 2^32): exact, the true sum is at most
-         * dim * 65535 < 2^32. */
-        const __m256i both = _mm256_add_epi32(even, odd);
-        __m128i half = _mm_add_epi32(_mm256_castsi256_si128(both), _mm256_extracti128_si256(both, 1));
-        half = _mm_add_epi32(half, _mm_shuffle_epi32(half, 0x4E));
-        half = _mm_add_epi32(half, _mm_shuffle_epi32(half, 0xB1));
-        total = (uint32_t)_mm_cvtsi128_si32(half) + i * 32768u;
-    }
-    for (; i < dim; i++) {
-        const uint16_t x = a[i], xc = (uint16_t)(65535u - x);
-        total += (uint32_t)(x < w[i] ? x : w[i]) + (uint32_t)(xc < wc[i] ? xc : wc[i]);
-    }
-    return total;
-}
-
-/*
- * Four cells at once, as above: each 16 elements of the input are loaded and
- * complemented once for the four, and the four sums are reduced together
- * (three horizontal adds). sums[c] is the match of the cell at w + c * row.
+ * Each 16 elements of the input are loaded and complemented (~a, one XOR)
+ * once for the four cells, and the four sums are reduced together (three
+ * horizontal adds). sums[c] = S of the 2 * dim weights at w[c].
  */
 __attribute__((target("avx2"), always_inline)) static inline void art_match_sum4_avx2(const uint16_t *a,
-                                                                                     const uint16_t *w,
-                                                                                     uint32_t dim, size_t row,
-                                                                                     uint32_t *sums)
+                                                                                     const uint16_t *const w[4],
+                                                                                     uint32_t dim, uint32_t *sums)
 {
     const __m256i bias = _mm256_set1_epi16((short)0x8000);
     const __m256i ones = _mm256_set1_epi16(1);
@@ -174,40 +132,51 @@ __attribute__((target("avx2"), always_inline)) static inline void art_match_sum4
         const __m256i x = _mm256_loadu_si256((const __m256i *)(const void *)(a + i));
         const __m256i xc = _mm256_xor_si256(x, all);
         for (c = 0; c < 4u; c++) {
-            const uint16_t *u = w + c * row + i, *v = u + dim;
+            const uint16_t *u = w[c] + i, *v = u + dim;
             const __m256i e = _mm256_add_epi16(_mm256_min_epu16(x, _mm256_loadu_si256((const __m256i *)(const void *)u)),
                                                _mm256_min_epu16(xc, _mm256_loadu_si256((const __m256i *)(const void *)v)));
             acc[c] = _mm256_add_epi32(acc[c], _mm256_madd_epi16(_mm256_xor_si256(e, bias), ones));
         }
     }
     {
-        /* Lanes of cell c end in element c of the 128-bit sum; bias undone as above. */
+        /* Cell c's lanes end in element c of the 128-bit sum. The bias of
+         * the i sums e is undone in uint32 (modulo 2^32): exact, the true
+         * sum is at most dim * 65535 < 2^32. */
         const __m256i t = _mm256_hadd_epi32(_mm256_hadd_epi32(acc[0], acc[1]), _mm256_hadd_epi32(acc[2], acc[3]));
         __m128i four = _mm_add_epi32(_mm256_castsi256_si128(t), _mm256_extracti128_si256(t, 1));
         four = _mm_add_epi32(four, _mm_set1_epi32((int)(i * 32768u)));
         _mm_storeu_si128((__m128i *)(void *)sums, four);
     }
     for (; i < dim; i++) {
-        const uint16_t x = a[i], xc = (uint16_t)(65535u - x);
         for (c = 0; c < 4u; c++) {
-            const uint16_t u = w[c * row + i], v = w[c * row + dim + i];
-            sums[c] += (uint32_t)(x < u ? x : u) + (uint32_t)(xc < v ? xc : v);
+            sums[c] += art_match_element(a[i], w[c][i], w[c][dim + i]);
         }
     }
 }
 
-/* The cells of one block in one call: the constants above stay in registers
- * and no call is made per cell; four cells at a time, the rest one by one. */
+/* The cells of one block in one call, four at a time: the constants above
+ * stay in registers and no call is made per cell. A last group of one to
+ * three cells repeats its last cell to fill the four. */
 __attribute__((target("avx2"))) static void art_match_sums_avx2(const uint16_t *a, const uint16_t *w, uint32_t dim,
                                                                 uint32_t count, uint32_t *sums)
 {
     const size_t row = 2u * (size_t)dim;
-    uint32_t k = 0;
-    for (; k + 4u <= count; k += 4u) {
-        art_match_sum4_avx2(a, w + k * row, dim, row, sums + k);
+    uint32_t k, c, last[4];
+    const uint16_t *cells[4];
+    for (k = 0; k + 4u <= count; k += 4u) {
+        for (c = 0; c < 4u; c++) {
+            cells[c] = w + (size_t)(k + c) * row;
+        }
+        art_match_sum4_avx2(a, cells, dim, sums + k);
     }
-    for (; k < count; k++) {
-        sums[k] = art_match_sum_avx2(a, w + k * row, dim);
+    if (k < count) {
+        for (c = 0; c < 4u; c++) {
+            cells[c] = w + (size_t)(k + c < count ? k + c : count - 1u) * row;
+        }
+        art_match_sum4_avx2(a, cells, dim, last);
+        for (c = 0; k + c < count; c++) {
+            sums[k + c] = last[c];
+        }
     }
 }
 #endif
