@@ -25,7 +25,7 @@ typedef struct art_match {
     const uint16_t *a; /* the descriptor, dim elements */
     uint32_t dim;
 #if HSART_SIMD_AVX2
-    bool avx2; /* the CPU has AVX2: art_match_sum_avx2, any dim */
+    bool avx2; /* the CPU has AVX2: art_match_sums_avx2, any dim */
 #endif
 #if HSART_SIMD_SSE2
     bool simd;                                      /* dim <= ART_MATCH_SIMD_MAX_DIM */

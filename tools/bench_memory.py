@@ -3,15 +3,11 @@
 
 For 100; 1,000; 10,000; 100,000 cells of length 128, in one process:
 - hsart recognise: present(learn=False), one pass over every cell;
-- hsart learn: present(learn=True) of a sample that resonates with no cell,
-  so it commits one, as partial_fit below does; the benchmark then drops the
-  new cell again (count back to `cells`), so every call sees the same cells.
-  Its frame count advances, so its passes alternate direction as in a
+- hsart new cell: present(learn=True) of a sample that resonates with no
+  cell, so it commits one, as partial_fit below does; the benchmark then drops
+  the new cell again (count back to `cells`), so every call sees the same
+  cells. Its frame count advances, so its passes alternate direction as in a
   learning stream (art.h), and start on cells still in the cache;
-- numpy: np.minimum(I, W).sum(axis=1) over the same weights (the min-sum alone);
-- plain sum: numpy's sum over the same weight bytes (a memory-bandwidth peer);
-- fastest read: numpy's max over the same bytes seen as uint64, the quickest
-  way numpy has here to read every byte once (the memory bandwidth's floor);
 - hsart resonant: present(learn=True) of a stored cell's own descriptor: it
   resonates with that cell, which learning (rate 1) leaves as it is;
 - numpy: np.minimum(I, W).sum(axis=1) over the same weights (the min-sum alone);
@@ -24,9 +20,10 @@ For 100; 1,000; 10,000; 100,000 cells of length 128, in one process:
   artlib computes the choice of every cell, sorts, then tests vigilance in
   that order until one passes: the first sample tests all of them, the second
   only its own cell, so it takes about half the time.
-Prints ns per cell, the ratios, and bytes of weights read per second. numpy
-and the plain sum are compared with the recognise-only pass, the pass alone;
-artlib, which learns, with the learning present of the same sample.
+Prints ns per cell, the ratios, and bytes of weights read per second. numpy,
+the plain sum and the fastest read are compared with the recognise-only pass,
+the pass alone; artlib, which learns, with the learning present of the same
+sample.
 
 Timing: each peer is measured in --rounds rounds, interleaved (hsart, numpy,
 plain sum, artlib, then again), each round the mean of calls over a time
