@@ -314,6 +314,17 @@ static void scores_of_every_cell(void **state)
     assert_int_equal(hsart_art_present_scores(NULL, a, DIM, true, &r, scores, CAP), HSART_ERR_NULL_POINTER);
 }
 
+/* S = |min(I, w)| written out: I = (a, 65535 - a), w the 2 * dim weights of one cell. */
+static uint32_t reference_match(const uint16_t *a, const uint16_t *w, uint32_t dim)
+{
+    uint32_t s = 0, i;
+    for (i = 0; i < 2 * dim; i++) {
+        const uint32_t x = i < dim ? a[i] : 65535u - a[i - dim];
+        s += x < w[i] ? x : w[i];
+    }
+    return s;
+}
+
 /* A small deterministic generator, biased towards the extremes 0 and 65535. */
 static uint16_t next_value(uint32_t *seed)
 {
@@ -351,16 +362,15 @@ static void match_of_every_length(void **state)
     for (dim = 1; dim <= LONGEST; dim++) {
         c.dim = dim;
         for (round = 0; round < 4; round++) {
-            uint32_t expected = 0, weight_sum = 0;
+            uint32_t expected, weight_sum = 0;
             for (i = 0; i < dim; i++) {
                 a[i] = next_value(&seed);
             }
             for (i = 0; i < 2 * dim; i++) {
-                uint32_t x = i < dim ? a[i] : 65535u - a[i - dim];
                 w[i] = round == 0 ? 65535 : next_value(&seed); /* round 0: the largest sum */
-                expected += x < w[i] ? x : w[i];
                 weight_sum += w[i];
             }
+            expected = reference_match(a, w, dim);
             assert_int_equal(hsart_art_init(&art, &c, w, 2 * dim, &cell, 1), HSART_OK);
             art.count = 1;
             cell.weight_sum = weight_sum;
@@ -398,13 +408,7 @@ static void sums_of_every_block(void **state)
         for (count = 1; count <= ART_MATCH_BLOCK; count++) {
             art_match_sums(&m, w, count, sums);
             for (k = 0; k < count; k++) {
-                const uint16_t *wk = w + 2 * dim * k;
-                uint32_t expected = 0;
-                for (i = 0; i < dim; i++) {
-                    const uint32_t x = a[i], xc = 65535u - a[i];
-                    expected += (x < wk[i] ? x : wk[i]) + (xc < wk[dim + i] ? xc : wk[dim + i]);
-                }
-                assert_int_equal(sums[k], expected);
+                assert_int_equal(sums[k], reference_match(a, w + 2 * dim * k, dim));
             }
         }
     }

@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _args
 from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_CELL_MEAN_WINDOW, SEQ_MAX_LENGTH, ArtResult, Loop, LoopCell,
-                   LoopDecision, Seq, SeqCell, SeqDecision, check, lib)
+                   LoopDecision, Seq, SeqCell, SeqDecision, check, lib, pointer)
 from .memory import VisualMemory
 from .vision import Describer
 
@@ -110,9 +110,9 @@ class SequenceMatcher:
         self._history = np.zeros(self.history, np.uint32)
         self._seq = Seq()
         check(lib.hsart_seq_init(ctypes.byref(self._seq), ctypes.byref(cfg),
-                                 self._rows.ctypes.data_as(ctypes.POINTER(ctypes.c_int16)), self._rows.size,
-                                 self._cell_means, len(self._cell_means), self.cells, self._history.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)),
-                                 self.history), "SequenceMatcher")
+                                 pointer(self._rows, ctypes.c_int16), self._rows.size,
+                                 self._cell_means, len(self._cell_means), self.cells,
+                                 pointer(self._history, ctypes.c_uint32), self.history), "SequenceMatcher")
         self._decision = SeqDecision()
 
     def update(self, art_result, scores, scored):
@@ -121,7 +121,7 @@ class SequenceMatcher:
         scored = _args.integer("scored", scored, 0, self.cells)
         _args.uint16_buffer("scores", scores, scored)
         check(lib.hsart_seq_update(ctypes.byref(self._seq), ctypes.byref(art_result),
-                                   scores.ctypes.data_as(ctypes.POINTER(ctypes.c_uint16)), scored,
+                                   pointer(scores, ctypes.c_uint16), scored,
                                    ctypes.byref(self._decision)), "sequence update")
         return self._decision
 
