@@ -49,6 +49,11 @@ if opencv_dep.found() and not meson.is_cross_build()
   subdir('tools/cli')
 endif
 
+# pip install . (pyproject.toml, meson-python): the package and its copy of the library.
+if get_option('python_package')
+  subdir('python')
+endif
+
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 if cmocka_dep.found()
   subdir('tests')
@@ -62,4 +67,5 @@ summary({
   'no_recip_table' : get_option('no_recip_table'),
   'no_simd' : get_option('no_simd'),
   'no_avx2' : get_option('no_avx2'),
+  'python_package' : get_option('python_package'),
 }, section : 'hsart')

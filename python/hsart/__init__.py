@@ -1,13 +1,30 @@
 """hsart: visual loop-closure detection (HS descriptor + Fuzzy ART), Python shim.
 
     import hsart
-    d = hsart.describe(rgb_image)              # uint16 [128]
+    d = hsart.describe(rgb_image)              # uint16 [128], unorm16 (65535 = 1.0)
+    tracker = hsart.Tracker(len(d))
+    decision = tracker.process_descriptor(d)   # one call per frame
+
+Importing hsart loads numpy and the C library only. The evaluation harness is
+in modules of its own, imported when asked for: hsart.eval (python -m
+hsart.eval), hsart.dataset, hsart.metrics, hsart.synth, hsart.seqslam.
 """
-from ._lib import ABI_VERSION, HsartError, LibraryNotFound
+from ._lib import ABI_VERSION, HsartError, LibraryNotFound, lib as _lib
 from .loop import Decision, LoopDetector, Pipeline, SequenceMatcher, Tracker
 from .memory import Result, VisualMemory
 from .vision import Describer, describe, hs_quantize
 
 __all__ = ["ABI_VERSION", "HsartError", "LibraryNotFound", "Describer", "describe", "hs_quantize", "Result",
-           "VisualMemory", "Decision", "LoopDetector", "Pipeline", "SequenceMatcher", "Tracker"]
+           "VisualMemory", "Decision", "LoopDetector", "Pipeline", "SequenceMatcher", "Tracker", "library_path",
+           "library_version"]
 __version__ = "0.3.0"
+
+
+def library_path() -> str:
+    """The file of the C library this shim loaded (HSART_LIBRARY, the package's own, or the build tree's)."""
+    return str(_lib._name)
+
+
+def library_version() -> str:
+    """The loaded C library's version, HSART_VERSION_STRING of include/hsart/version.h."""
+    return _lib.hsart_version_string().decode("ascii")

@@ -1,8 +1,10 @@
 """Loading of the hsart shared library and the ctypes declarations of its C API.
 
 This is the only module that touches ctypes' loader. The library is found
-through the environment variable HSART_LIBRARY, else the repository's build/
-folder (build/src/libhsart.so next to python/), else the system loader. At
+through the environment variable HSART_LIBRARY, else the package's own copy
+(hsart/libhsart.so beside this file: what `pip install .` installs), else the
+repository's build/ folder (build/src/libhsart.so next to python/: the
+development shim), else the system loader. At
 load the library's hsart_abi_version() must equal ABI_VERSION, the version of
 include/hsart/version.h this shim was written for.
 """
@@ -13,7 +15,8 @@ import pathlib
 
 ABI_VERSION = 3
 
-_REPO = pathlib.Path(__file__).resolve().parent.parent.parent
+_PACKAGE = pathlib.Path(__file__).resolve().parent
+_REPO = _PACKAGE.parent.parent
 _NAMES = ("libhsart.so", "libhsart.dylib", "hsart.dll")
 
 
@@ -35,10 +38,11 @@ def _candidates():
     if env:
         yield env
         return
-    for name in _NAMES:
-        path = _REPO / "build" / "src" / name
-        if path.exists():
-            yield str(path)
+    for folder in (_PACKAGE, _REPO / "build" / "src"):
+        for name in _NAMES:
+            path = folder / name
+            if path.exists():
+                yield str(path)
     found = ctypes.util.find_library("hsart")
     if found:
         yield found
@@ -52,8 +56,8 @@ def _load():
         except OSError as exc:
             tried.append(f"{path}: {exc}")
     raise LibraryNotFound(
-        "libhsart not found; set HSART_LIBRARY or build the repository "
-        "(meson setup build && ninja -C build). Tried: " + ("; ".join(tried) or "nothing"))
+        "libhsart not found; set HSART_LIBRARY, install the package with its library (pip install .) or build "
+        "the repository (meson setup build && ninja -C build). Tried: " + ("; ".join(tried) or "nothing"))
 
 
 class Image(ctypes.Structure):

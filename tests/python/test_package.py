@@ -1,0 +1,85 @@
+"""The package as a caller gets it: what `import hsart` loads, where its library comes from, its version,
+its type hints. The same tests run against the development shim (python/, editable) and, in the wheel
+stage of tools/test.sh, against the wheel installed in a clean virtual environment."""
+import importlib
+import importlib.metadata
+import os
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+import hsart
+from data_paths import REPO
+
+PACKAGE = pathlib.Path(hsart.__file__).resolve().parent
+HARNESS = ("hsart.eval", "hsart.dataset", "hsart.metrics", "hsart.synth", "hsart.seqslam")
+
+
+def run_python(code, tmp_path, **env):
+    """python -c code in a folder outside the repository, with env changed (None removes a variable)."""
+    environ = dict(os.environ)
+    for k, v in env.items():
+        if v is None:
+            environ.pop(k, None)
+        else:
+            environ[k] = v
+    return subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=environ, capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_import_loads_numpy_and_the_library_only(tmp_path):
+    p = run_python("import sys, hsart; print('\\n'.join(sorted(sys.modules)))", tmp_path)
+    assert p.returncode == 0, p.stderr
+    modules = set(p.stdout.split())
+    assert "numpy" in modules and "hsart._lib" in modules
+    loaded = sorted(m for m in modules if m in HARNESS or m.split(".")[0] in ("matplotlib", "cv2", "distributed",
+                                                                             "dask", "scipy", "PIL"))
+    assert not loaded, f"import hsart loads {loaded}"
+
+
+def test_harness_modules_stay_importable():
+    for name in HARNESS:
+        assert importlib.import_module(name).__name__ == name
+
+
+def test_version_is_meson_builds():
+    """One version: meson.build's project version, which the wheel's metadata takes; hsart.__version__ and the
+    C library's HSART_VERSION_STRING must say the same."""
+    meson = re.search(r"project\('hsart'.*?version\s*:\s*'([^']+)'", (REPO / "meson.build").read_text(), re.S)
+    assert meson, "no project version in meson.build"
+    version = meson.group(1)
+    assert hsart.__version__ == version
+    assert hsart.library_version() == version
+    assert importlib.metadata.version("hsart") == version
+
+
+def test_library_is_the_packages_own_unless_overridden():
+    """HSART_LIBRARY wins; else a package that carries libhsart.so loads it; an installed package (outside the
+    repository) must carry one."""
+    loaded = pathlib.Path(hsart.library_path()).resolve()
+    if os.environ.get("HSART_LIBRARY"):
+        assert loaded == pathlib.Path(os.environ["HSART_LIBRARY"]).resolve()
+        return
+    own = PACKAGE / "libhsart.so"
+    if REPO not in PACKAGE.parents:
+        assert own.exists(), f"the installed package at {PACKAGE} carries no libhsart.so"
+    if own.exists():
+        assert loaded == own
+    else:
+        assert loaded == (REPO / "build" / "src" / "libhsart.so").resolve()
+
+
+def test_hsart_library_overrides_the_packaged_one(tmp_path):
+    missing = tmp_path / "no" / "libhsart.so"
+    p = run_python("import hsart", tmp_path, HSART_LIBRARY=str(missing))
+    assert p.returncode != 0 and "LibraryNotFound" in p.stderr and str(missing) in p.stderr
+
+
+def test_meson_installs_every_module():
+    """python/meson.build lists each file of python/hsart (a module left out would be missing from the wheel)."""
+    listed = set(re.findall(r"'hsart/([^']+)'", (REPO / "python" / "meson.build").read_text()))
+    present = {p.name for p in (REPO / "python" / "hsart").iterdir() if p.suffix == ".py" or p.name == "py.typed"}
+    assert listed == present
