@@ -35,12 +35,20 @@ fi
 if [ ! -x .venv/bin/python ]; then
   /usr/bin/python3 -m venv --system-site-packages .venv
 fi
-# The shim is checked as an installed distribution: importing it needs the library built below.
-# Installed again when pyproject.toml's version moved (the editable install's metadata is a copy).
-want_version=$(sed -n 's/^version = "\(.*\)"$/\1/p' python/pyproject.toml)
+# pytest, and the shim installed editable: importing it needs the library built below.
+# Installed again when hsart.__version__ moved (the editable install's metadata is a copy).
+want_version=$(sed -n 's/^__version__ = "\(.*\)"$/\1/p' python/hsart/__init__.py)
 have_version=$(.venv/bin/pip show hsart 2>/dev/null | sed -n 's/^Version: //p' || true)
 if ! .venv/bin/python -c "import pytest" 2>/dev/null || [ "$have_version" != "$want_version" ]; then
   .venv/bin/pip install -q --disable-pip-version-check "pytest>=7" -e python
+fi
+# distributed: Dask jobs for python -m hsart.eval --workers/--scheduler, and the test of a two-worker cluster.
+if ! .venv/bin/python -c "import distributed" 2>/dev/null; then
+  .venv/bin/pip install -q --disable-pip-version-check "distributed>=2023.1"
+fi
+# build: the PEP 517 front end the wheel stage of tools/test.sh uses (the sdist, then the wheel from it).
+if ! .venv/bin/python -I -c "import build" 2>/dev/null; then  # -I: not the build/ folder
+  .venv/bin/pip install -q --disable-pip-version-check "build>=1"
 fi
 if [ "${HSART_WITH_ARTLIB:-0}" = 1 ] && ! .venv/bin/python -c "import artlib" 2>/dev/null; then
   .venv/bin/pip install -q --disable-pip-version-check "artlib==0.1.12"

@@ -6,6 +6,9 @@
 #   unit      meson test: cmocka per module, outside client, fuzz-corpus replay,
 #             big-endian and mps2-an385 QEMU runs, firmware footprint proofs
 #   python    pytest: numpy reference, artlib, CLI, persistence, regression
+#   wheel     the package as pip installs it: the sdist (committed files), the wheel built from it,
+#             installed with its extras into a clean venv in a temporary folder, and the Python
+#             suite run there from outside the repository with HSART_LIBRARY unset
 #   qemu      the whole cmocka suite built for arm64 and armhf, under qemu-user
 #   sanitize  meson test and pytest with AddressSanitizer + UBSan (gcc)
 #   valgrind  meson test under valgrind memcheck, and the Python tests of the
@@ -18,7 +21,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${CI:-}" = true ]; then export HSART_WITH_ARTLIB=1; fi
 tools/bootstrap.sh
-stages=${HSART_STAGES:-unit python qemu sanitize valgrind footprint lint fuzz}
+stages=${HSART_STAGES:-unit python wheel qemu sanitize valgrind footprint lint fuzz}
 want() { [[ " $stages " == *" $1 "* ]]; }
 
 if want unit; then
@@ -28,6 +31,25 @@ fi
 if want python; then
   echo "== Python tests (pytest)"
   .venv/bin/python -m pytest tests/python -q -rs "$@"
+fi
+if want wheel; then
+  echo "== the package as pip installs it: sdist, wheel, clean venv, pytest outside the repository"
+  wheel_dir=$(mktemp -d "${TMPDIR:-/tmp}/hsart-wheel.XXXXXX")
+  trap 'rm -rf "$wheel_dir"' EXIT
+  if ! .venv/bin/python -m build --outdir "$wheel_dir/dist" . >"$wheel_dir/build.log" 2>&1; then
+    cat "$wheel_dir/build.log"; exit 1
+  fi
+  wheel=$(ls "$wheel_dir"/dist/hsart-*.whl)
+  echo "built $(basename "$wheel") from $(basename "$(ls "$wheel_dir"/dist/hsart-*.tar.gz)")"
+  # Debian's numpy and OpenCV (as in .venv), nothing of the repository: hsart comes from the wheel alone.
+  /usr/bin/python3 -m venv --system-site-packages "$wheel_dir/venv"
+  "$wheel_dir/venv/bin/pip" install -q --disable-pip-version-check "$wheel[dask,test]"
+  repo=$PWD
+  (cd "$wheel_dir" && env -u HSART_LIBRARY -u PYTHONPATH "$wheel_dir/venv/bin/python" -c \
+    'import hsart; print("hsart", hsart.__version__, "from", hsart.__file__, "library", hsart.library_path())')
+  (cd "$wheel_dir" && env -u HSART_LIBRARY -u PYTHONPATH "$wheel_dir/venv/bin/python" -m pytest \
+    "$repo/tests/python" -q -rs -p no:cacheprovider "$@")
+  rm -rf "$wheel_dir"; trap - EXIT
 fi
 if want qemu; then
   for arch in arm64:aarch64-linux-gnu armhf:arm-linux-gnueabihf; do
