@@ -116,32 +116,30 @@ static int fields_valid(const header_t *h)
 
 /* --- Encoding ------------------------------------------------------------ */
 
-hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t sink, void *context)
+hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t sink, void *context,
+                                    const hsart_window_t *window)
 {
     uint8_t h[HSART_PERSIST_HEADER_LENGTH], crc[CRC_BYTES];
     hsart_writer_t w;
     uint32_t j;
     size_t i, n;
 
-    hsart_writer_start(&w, sink, context);
+    hsart_writer_start(&w, sink, context, window);
     header_write(art, h);
     hsart_writer_put(&w, h, sizeof h);
-    for (j = 0; j < art->count; j++) {
+    for (j = (uint32_t)hsart_writer_skip(&w, 12u, art->count); j < art->count && hsart_writer_open(&w); j++) {
         hsart_writer_u32(&w, art->cells[j].activations);
         hsart_writer_u32(&w, art->cells[j].first_frame);
         hsart_writer_u32(&w, art->cells[j].last_frame);
     }
     n = (size_t)art->count * 2u * art->config.dim;
-    for (i = 0; i < n; i++) {
-        uint8_t b[2];
-        hsart_le16_put(b, art->weights[i]);
-        hsart_writer_put(&w, b, 2);
+    for (i = hsart_writer_skip(&w, 2u, n); i < n && hsart_writer_open(&w); i++) {
+        hsart_writer_u16(&w, art->weights[i]);
     }
     hsart_writer_flush(&w);
     hsart_le32_put(crc, w.crc);
-    if (w.status == HSART_OK) {
-        w.status = sink(context, w.at, crc, sizeof crc);
-    }
+    hsart_writer_put(&w, crc, sizeof crc);
+    hsart_writer_flush(&w);
     return w.status;
 }
 
@@ -318,11 +316,30 @@ hsart_status_t hsart_persist_save(const hsart_art_t *art, uint8_t *out, size_t o
     }
     span.out = out;
     span.in = NULL;
-    status = hsart_persist_encode(art, hsart_memory_sink, &span);
+    status = hsart_persist_encode(art, hsart_memory_sink, &span, NULL);
     if (status == HSART_OK && written != NULL) {
         *written = need;
     }
     return status;
+}
+
+hsart_status_t hsart_persist_write(const hsart_art_t *art, hsart_sink_t sink, void *context)
+{
+    size_t need;
+    hsart_status_t status = hsart_persist_size(art, &need);
+    if (status == HSART_OK && sink == NULL) {
+        status = HSART_ERR_NULL_POINTER;
+    }
+    return status == HSART_OK ? hsart_persist_encode(art, sink, context, NULL) : status;
+}
+
+hsart_status_t hsart_persist_read(hsart_art_t *art, hsart_source_t source, void *context, size_t length)
+{
+    hsart_status_t status = hsart_art_check(art);
+    if (status == HSART_OK && source == NULL) {
+        status = HSART_ERR_NULL_POINTER;
+    }
+    return status == HSART_OK ? hsart_persist_decode(art, source, context, length, 1) : status;
 }
 
 hsart_status_t hsart_persist_peek(const uint8_t *data, size_t length, hsart_art_config_t *config,

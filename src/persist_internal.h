@@ -7,10 +7,10 @@
 
 #include "hsart/art.h"
 #include "hsart/status.h"
+#include "hsart/stream.h"
 
-/* Bytes moved per callback: the codec's only buffer, on the stack. 32
- * keeps the journal's worst-case stack under 512 bytes on Cortex-M. */
-#define HSART_PERSIST_CHUNK 32u
+/* Bytes moved per callback: the codec's only buffer, on the stack. */
+#define HSART_PERSIST_CHUNK HSART_STREAM_CHUNK
 
 /* Keeps a helper's buffers out of its caller's frame, where the caller then
  * calls deeper: the stack budget (512 B) is for the deepest path. */
@@ -68,13 +68,24 @@ static inline hsart_status_t hsart_art_check(const hsart_art_t *art)
     return art->initialized == HSART_ART_INITIALIZED ? HSART_OK : HSART_ERR_NOT_INITIALIZED;
 }
 
-/* Write n bytes at offset at of the blob; HSART_OK or the failure. */
-typedef hsart_status_t (*hsart_persist_sink_t)(void *context, size_t at, const uint8_t *bytes, size_t n);
-/* Read n bytes at offset at of the blob (never past the length given to decode). */
-typedef hsart_status_t (*hsart_persist_source_t)(void *context, size_t at, uint8_t *bytes, size_t n);
+/* The streams of stream.h (never read past the length given to decode). */
+typedef hsart_sink_t hsart_persist_sink_t;
+typedef hsart_source_t hsart_persist_source_t;
 
-/* Stream art's blob to sink in chunks at increasing offsets. */
-hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t sink, void *context);
+/*
+ * Bytes [from, to) of a blob: an encoder given a window hands the sink only
+ * those bytes and skips whole fields and arrays outside it without encoding
+ * them, so any stretch of a blob costs its length plus a constant per field
+ * (journal.c's stepped save). CRC fields inside a window are not computed
+ * (the bytes before the window were not seen): the caller supplies them.
+ */
+typedef struct hsart_window {
+    size_t from, to;
+} hsart_window_t;
+
+/* Stream art's blob to sink in chunks at increasing offsets; window NULL for the whole blob. */
+hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t sink, void *context,
+                                    const hsart_window_t *window);
 
 /*
  * Check the blob of length bytes that source reads, completely (header, CRC,

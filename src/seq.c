@@ -98,6 +98,35 @@ static int16_t clamp_int16(int32_t x)
     return (int16_t)(x > INT16_MAX ? INT16_MAX : x < INT16_MIN ? INT16_MIN : x);
 }
 
+/* floor(a / b) for b > 0, toward minus infinity. */
+static int32_t floor_div(int32_t a, int32_t b)
+{
+    return a >= 0 ? a / b : -(int32_t)(((uint32_t)-(int64_t)a + (uint32_t)b - 1u) / (uint32_t)b);
+}
+
+/*
+ * floor(s / n) for n >= 1 and a quotient below 2^24: binary long division,
+ * 24 compare-and-subtract steps on the 64-bit s. Every mean and deviation
+ * of a frame is below 2^23 (matches <= 65535; |Q| <= 2^21), and this keeps
+ * libgcc's 64-bit division (hundreds of cycles on Cortex-M0+) out of the
+ * per-frame path.
+ */
+static uint32_t quotient_below_2_24(uint64_t s, uint32_t n)
+{
+    uint64_t d = (uint64_t)n << 23;
+    uint32_t q = 0;
+    int i;
+    for (i = 0; i < 24; i++) {
+        q <<= 1;
+        if (s >= d) {
+            s -= d;
+            q |= 1u;
+        }
+        d >>= 1;
+    }
+    return q;
+}
+
 /* Row `row` <- the scores centred on their mean, over their mean absolute deviation, Q8. */
 static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
 {
@@ -106,11 +135,11 @@ static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
     for (j = 0; j < n; j++) {
         sum += scores[j];
     }
-    mean = n ? (uint32_t)(sum / n) : 0; /* <= 65535 */
+    mean = n ? quotient_below_2_24(sum, n) : 0; /* <= 65535 */
     for (j = 0; j < n; j++) {
         dev += scores[j] >= mean ? scores[j] - mean : mean - scores[j];
     }
-    mad = n ? (uint32_t)(dev / n) : 0;
+    mad = n ? quotient_below_2_24(dev, n) : 0;
     if (mad == 0) {
         mad = 1;
     }
@@ -190,12 +219,6 @@ static int32_t candidate_score(const hsart_seq_t *seq, uint32_t t, uint32_t m, u
     return best;
 }
 
-/* floor(a / b) for b > 0, toward minus infinity. */
-static int64_t floor_div(int64_t a, int64_t b)
-{
-    return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
 /*
  * The decision over the n candidate scores Q (seq.h): the best, its scale
  * against the others, and the middle of its peak.
@@ -208,7 +231,7 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     int64_t sum = 0;
     uint64_t dev = 0;
     int32_t mean, mad, limit;
-    int64_t score;
+    uint32_t score;
     if (n == 0 || k == 0) {
         return; /* not reached: n >= min_candidates >= 2 and 1 <= length (config_is_valid) */
     }
@@ -218,11 +241,13 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
             best_m = m;
         }
     }
-    mean = (int32_t)floor_div(sum, (int64_t)n); /* within the range of q */
+    /* mean = floor(sum / n), within the range of q */
+    mean = sum >= 0 ? (int32_t)quotient_below_2_24((uint64_t)sum, n)
+                    : -(int32_t)quotient_below_2_24((uint64_t)-sum + n - 1u, n);
     for (m = 0; m < n; m++) {
-        dev += (uint64_t)(q[m] >= mean ? (int64_t)q[m] - mean : (int64_t)mean - q[m]);
+        dev += (uint32_t)(q[m] >= mean ? q[m] - mean : mean - q[m]); /* < 2^22 */
     }
-    mad = (int32_t)(dev / n); /* <= 2^22 */
+    mad = (int32_t)quotient_below_2_24(dev, n); /* < 2^22 */
     if (mad == 0) {
         mad = 1;
     }
@@ -236,10 +261,10 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     while (hi + 1 < n && hi - best_m < k && q[hi + 1] >= limit) {
         hi++;
     }
-    score = ((int64_t)q[best_m] - mean) * HSART_SEQ_ONE / mad; /* >= 0, <= 2^30 */
+    score = (uint32_t)(q[best_m] - mean) * (uint32_t)HSART_SEQ_ONE / (uint32_t)mad; /* < 2^30 */
     decision->best_frame = lowest + lo + (hi - lo) / 2;
     decision->best_score = (int32_t)score;
-    decision->sequence_score = (int32_t)floor_div(q[best_m], (int64_t)k);
+    decision->sequence_score = floor_div(q[best_m], (int32_t)k);
     decision->loop = decision->best_score >= seq->config.min_score;
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
 }

@@ -31,24 +31,25 @@ static uint64_t section_size(const hsart_tracker_t *t)
     return bytes;
 }
 
-/* The tracker section (snapshot.h). */
+/* The tracker section (snapshot.h); a windowed writer skips the arrays outside its window. */
 static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
 {
     const hsart_loop_t *loop = &t->candidate;
     const hsart_seq_t *seq = &t->sequence;
     const uint32_t count = t->memory.count, length = seq->config.length;
     const uint32_t rows = min32(seq->seen, length), kept = min32(seq->seen, seq->frames);
-    uint32_t i, j;
+    size_t i, j;
     hsart_writer_u32(w, loop->last_frame);
     hsart_writer_u32(w, loop->chain_length);
     hsart_writer_u32(w, loop->chain_head);
-    for (i = 0; i < HSART_LOOP_MAX_CONSISTENCY; i++) {
+    for (i = hsart_writer_skip(w, CHAIN_ENTRY_BYTES, HSART_LOOP_MAX_CONSISTENCY);
+         i < HSART_LOOP_MAX_CONSISTENCY && hsart_writer_open(w); i++) {
         hsart_writer_u32(w, loop->chain[i].frame);
         hsart_writer_u32(w, loop->chain[i].matched);
         hsart_writer_u16(w, loop->chain[i].score);
         hsart_writer_u16(w, 0);
     }
-    for (j = 0; j < count; j++) {
+    for (j = hsart_writer_skip(w, 16u, count); j < count && hsart_writer_open(w); j++) {
         const hsart_loop_cell_t *c = &loop->cells[j];
         hsart_writer_u32(w, c->run_first);
         hsart_writer_u32(w, c->run_last);
@@ -59,20 +60,23 @@ static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
     hsart_writer_u32(w, seq->next);
     hsart_writer_u32(w, seq->seen);
     hsart_writer_u32(w, seq->cells_seen);
-    for (i = 0; i < rows; i++) { /* frame next - 1 - i */
-        const uint32_t slot = (seq->next - 1u - i) % length;
+    for (i = 0; i < rows && hsart_writer_open(w); i++) { /* frame next - 1 - i */
+        const uint32_t slot = (seq->next - 1u - (uint32_t)i) % length;
         const int16_t *row = seq->rows + (size_t)slot * seq->cells;
-        hsart_writer_u32(w, seq->scored[slot]);
-        for (j = 0; j < seq->scored[slot]; j++) {
-            hsart_writer_u16(w, (uint16_t)row[j]);
+        if (hsart_writer_wants(w, 4u + 2u * (size_t)seq->scored[slot])) {
+            hsart_writer_u32(w, seq->scored[slot]);
+            for (j = hsart_writer_skip(w, 2u, seq->scored[slot]); j < seq->scored[slot] && hsart_writer_open(w);
+                 j++) {
+                hsart_writer_u16(w, (uint16_t)row[j]);
+            }
         }
     }
-    for (j = 0; j < seq->cells_seen; j++) {
+    for (j = hsart_writer_skip(w, 8u, seq->cells_seen); j < seq->cells_seen && hsart_writer_open(w); j++) {
         hsart_writer_u32(w, (uint32_t)seq->cell_means[j].mean);
         hsart_writer_u32(w, seq->cell_means[j].frames);
     }
-    for (i = 0; i < kept; i++) { /* frames next - kept .. next - 1 */
-        hsart_writer_u32(w, seq->history[(seq->next - kept + i) % seq->frames]);
+    for (i = hsart_writer_skip(w, 4u, kept); i < kept && hsart_writer_open(w); i++) { /* frames next - kept .. */
+        hsart_writer_u32(w, seq->history[(seq->next - kept + (uint32_t)i) % seq->frames]);
     }
 }
 
@@ -114,11 +118,12 @@ hsart_status_t hsart_snapshot_size(const hsart_tracker_t *tracker, size_t *size)
 
 /* The header (snapshot.h); *crc becomes its CRC-32. */
 HSART_NOINLINE static hsart_status_t encode_header(const hsart_tracker_t *tracker, size_t memory, size_t section,
-                                                   hsart_persist_sink_t sink, void *context, uint32_t *crc)
+                                                   hsart_persist_sink_t sink, void *context,
+                                                   const hsart_window_t *window, uint32_t *crc)
 {
     uint8_t magic[4];
     hsart_writer_t w;
-    hsart_writer_start(&w, sink, context);
+    hsart_writer_start(&w, sink, context, window);
     hsart_magic_put(magic);
     hsart_writer_put(&w, magic, sizeof magic);
     hsart_writer_u16(&w, HSART_SNAPSHOT_VERSION);
@@ -136,25 +141,27 @@ HSART_NOINLINE static hsart_status_t encode_header(const hsart_tracker_t *tracke
 
 /* The tracker section from offset at, the CRC carried on from crc, then the CRC-32 of the whole. */
 HSART_NOINLINE static hsart_status_t encode_section(const hsart_tracker_t *tracker, size_t at, uint32_t crc,
-                                                    hsart_persist_sink_t sink, void *context)
+                                                    hsart_persist_sink_t sink, void *context,
+                                                    const hsart_window_t *window)
 {
     uint8_t bytes[CRC_BYTES];
     hsart_writer_t w;
-    hsart_writer_start(&w, sink, context);
+    hsart_writer_start(&w, sink, context, window);
     w.at = at;
     w.crc = crc;
     put_section(&w, tracker);
     hsart_writer_flush(&w);
-    if (w.status != HSART_OK) {
-        return w.status;
-    }
     hsart_le32_put(bytes, w.crc);
-    return sink(context, w.at, bytes, sizeof bytes);
+    hsart_writer_put(&w, bytes, sizeof bytes);
+    hsart_writer_flush(&w);
+    return w.status;
 }
 
-hsart_status_t hsart_snapshot_encode(const hsart_tracker_t *tracker, hsart_persist_sink_t sink, void *context)
+hsart_status_t hsart_snapshot_encode(const hsart_tracker_t *tracker, hsart_persist_sink_t sink, void *context,
+                                     const hsart_window_t *window)
 {
     hsart_offset_stream_t inner;
+    hsart_window_t shifted;
     size_t memory, section, total;
     uint32_t crc = 0;
     hsart_status_t status = check_tracker(tracker);
@@ -165,7 +172,7 @@ hsart_status_t hsart_snapshot_encode(const hsart_tracker_t *tracker, hsart_persi
         status = lengths(tracker, &memory, &section, &total);
     }
     if (status == HSART_OK) {
-        status = encode_header(tracker, memory, section, sink, context, &crc);
+        status = encode_header(tracker, memory, section, sink, context, window, &crc);
     }
     if (status != HSART_OK) {
         return status;
@@ -176,10 +183,21 @@ hsart_status_t hsart_snapshot_encode(const hsart_tracker_t *tracker, hsart_persi
     inner.context = context;
     inner.offset = HSART_SNAPSHOT_HEADER_LENGTH;
     inner.crc = crc;
-    status = hsart_persist_encode(&tracker->memory, hsart_offset_sink, &inner);
+    status = hsart_persist_encode(&tracker->memory, hsart_offset_sink, &inner,
+                                  hsart_window_shift(window, HSART_SNAPSHOT_HEADER_LENGTH, &shifted));
     return status == HSART_OK
-               ? encode_section(tracker, HSART_SNAPSHOT_HEADER_LENGTH + memory, inner.crc, sink, context)
+               ? encode_section(tracker, HSART_SNAPSHOT_HEADER_LENGTH + memory, inner.crc, sink, context, window)
                : status;
+}
+
+hsart_status_t hsart_snapshot_write(const hsart_tracker_t *tracker, hsart_sink_t sink, void *context)
+{
+    return hsart_snapshot_encode(tracker, sink, context, NULL);
+}
+
+hsart_status_t hsart_snapshot_read(hsart_tracker_t *tracker, hsart_source_t source, void *context, size_t length)
+{
+    return hsart_snapshot_decode(tracker, source, context, length, 1);
 }
 
 hsart_status_t hsart_snapshot_save(const hsart_tracker_t *tracker, uint8_t *out, size_t out_len, size_t *written)
@@ -198,7 +216,7 @@ hsart_status_t hsart_snapshot_save(const hsart_tracker_t *tracker, uint8_t *out,
     }
     span.out = out;
     span.in = NULL;
-    status = hsart_snapshot_encode(tracker, hsart_memory_sink, &span);
+    status = hsart_snapshot_encode(tracker, hsart_memory_sink, &span, NULL);
     if (status == HSART_OK) {
         *written = size;
     }
@@ -409,8 +427,16 @@ hsart_status_t hsart_snapshot_decode(hsart_tracker_t *tracker, hsart_persist_sou
     }
     if (length >= sizeof start && hsart_magic_is(start) && hsart_le16_get(start + 4) == 1u) {
         /* Version 1: the memory only; frames, candidates and sequences start again. */
-        status = hsart_persist_decode(&tracker->memory, source, context, length, load);
-        return status == HSART_OK && load ? hsart_tracker_restart(tracker) : status;
+        status = hsart_persist_decode(&tracker->memory, source, context, length, 0);
+        if (status != HSART_OK || !load) {
+            return status; /* nothing changed */
+        }
+        status = hsart_persist_decode(&tracker->memory, source, context, length, 1);
+        if (status != HSART_OK) {
+            (void)hsart_tracker_reset(tracker); /* the second read differed: empty, never half-loaded */
+            return status;
+        }
+        return hsart_tracker_restart(tracker);
     }
     status = read_header(source, context, length, &h);
     if (status == HSART_OK) {
@@ -442,9 +468,11 @@ hsart_status_t hsart_snapshot_decode(hsart_tracker_t *tracker, hsart_persist_sou
     if (status == HSART_OK && !read_section(source, context, &h, tracker)) {
         status = HSART_ERR_FLASH; /* the second read differed from the first */
     }
-    if (status == HSART_OK) {
-        tracker->frame = h.frame;
+    if (status != HSART_OK) {
+        (void)hsart_tracker_reset(tracker); /* empty, never half-loaded */
+        return status;
     }
+    tracker->frame = h.frame;
     return status;
 }
 

@@ -5,9 +5,9 @@
 #include <stdint.h>
 
 #ifndef HSART_NO_ERRMSG
-/* Every status, once: the negated values and the names below follow it. */
+/* Every status, once: the negated values (mod 256: HSART_IN_PROGRESS is 255) and the names follow it. */
 #define HSART_STATUSES(X)                                                                                     \
-    X(HSART_OK)                                                                                               \
+    X(HSART_OK) X(HSART_IN_PROGRESS)                                                                          \
     X(HSART_ERR_NULL_POINTER) X(HSART_ERR_BUFFER_TOO_SMALL) X(HSART_ERR_SIZE_OVERFLOW)                        \
     X(HSART_ERR_PIXEL_FORMAT) X(HSART_ERR_IMAGE_SIZE) X(HSART_ERR_STRIDE) X(HSART_ERR_HUE_BINS)               \
     X(HSART_ERR_SAT_BINS) X(HSART_ERR_GRID) X(HSART_ERR_STEP) X(HSART_ERR_ROI) X(HSART_ERR_HORIZON)           \
@@ -17,7 +17,7 @@
     X(HSART_ERR_LOOP_CONFIG) X(HSART_ERR_FRAME_ORDER) X(HSART_ERR_NO_CELL)                                    \
     X(HSART_ERR_BAD_MAGIC) X(HSART_ERR_UNSUPPORTED_VERSION) X(HSART_ERR_HEADER_LENGTH) X(HSART_ERR_TRUNCATED) \
     X(HSART_ERR_CRC_MISMATCH) X(HSART_ERR_CORRUPT) X(HSART_ERR_FLASH) X(HSART_ERR_NO_SNAPSHOT)                \
-    X(HSART_ERR_FLASH_LAYOUT)
+    X(HSART_ERR_FLASH_LAYOUT) X(HSART_ERR_CHANGED)
 
 #define HSART_NEGATED(x) (uint8_t)(-(x)),
 #define HSART_NAME(x) #x "\0"
@@ -34,7 +34,7 @@ const char *hsart_status_str(int status)
 #else
     const char *name = names;
     size_t i;
-    for (i = 0; i < sizeof negated && status <= 0 && status >= -255; i++) {
+    for (i = 0; i < sizeof negated && status <= 1 && status >= -254; i++) {
         if (negated[i] == (uint8_t)-status) {
             return name;
         }

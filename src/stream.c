@@ -4,11 +4,61 @@
 #include "hsart/persist.h"
 #include "stream_internal.h"
 
-void hsart_writer_start(hsart_writer_t *w, hsart_persist_sink_t sink, void *context)
+void hsart_writer_start(hsart_writer_t *w, hsart_persist_sink_t sink, void *context, const hsart_window_t *window)
 {
     memset(w, 0, sizeof *w);
     w->sink = sink;
     w->context = context;
+    if (window != NULL) {
+        w->windowed = 1;
+        w->window = *window;
+    }
+}
+
+const hsart_window_t *hsart_window_shift(const hsart_window_t *window, size_t offset, hsart_window_t *shifted)
+{
+    if (window == NULL) {
+        return NULL;
+    }
+    shifted->from = window->from > offset ? window->from - offset : 0;
+    shifted->to = window->to > offset ? window->to - offset : 0;
+    return shifted;
+}
+
+int hsart_writer_wants(hsart_writer_t *w, size_t n)
+{
+    if (!w->windowed || (w->at < w->window.to && w->at + n > w->window.from)) {
+        return 1;
+    }
+    w->at += n;
+    return 0;
+}
+
+size_t hsart_writer_skip(hsart_writer_t *w, size_t item, size_t n)
+{
+    size_t k = 0;
+    if (w->windowed && w->at < w->window.from) {
+        k = (w->window.from - w->at) / item;
+        k = k < n ? k : n;
+        w->at += k * item;
+    }
+    return k;
+}
+
+int hsart_writer_open(const hsart_writer_t *w)
+{
+    return !w->windowed || w->at < w->window.to;
+}
+
+/* A windowed put: the part of [at, at + n) inside the window goes straight to the sink. */
+static void put_windowed(hsart_writer_t *w, const uint8_t *bytes, size_t n)
+{
+    const size_t lo = w->at > w->window.from ? w->at : w->window.from;
+    const size_t hi = w->at + n < w->window.to ? w->at + n : w->window.to;
+    if (lo < hi && w->status == HSART_OK) {
+        w->status = w->sink(w->context, lo, bytes + (lo - w->at), hi - lo);
+    }
+    w->at += n;
 }
 
 void hsart_writer_flush(hsart_writer_t *w)
@@ -24,6 +74,10 @@ void hsart_writer_flush(hsart_writer_t *w)
 void hsart_writer_put(hsart_writer_t *w, const uint8_t *bytes, size_t n)
 {
     size_t i;
+    if (w->windowed) {
+        put_windowed(w, bytes, n);
+        return;
+    }
     for (i = 0; i < n; i++) {
         if (w->fill == sizeof w->chunk) {
             hsart_writer_flush(w);

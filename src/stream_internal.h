@@ -12,7 +12,11 @@
 
 #include "persist_internal.h"
 
-/* Bytes to a sink at increasing offsets, from offset `at` on. */
+/*
+ * Bytes to a sink at increasing offsets, from offset `at` on. A windowed
+ * writer (persist_internal.h) hands the sink only the bytes of its window,
+ * unbuffered, and computes no CRC.
+ */
 typedef struct hsart_writer {
     uint8_t chunk[HSART_PERSIST_CHUNK];
     size_t fill;
@@ -21,12 +25,31 @@ typedef struct hsart_writer {
     hsart_persist_sink_t sink;
     void *context;
     hsart_status_t status; /* the first failure, sticky */
+    int windowed;
+    hsart_window_t window; /* when windowed, in this writer's offsets */
 } hsart_writer_t;
 
-/* A writer at offset 0 with CRC 0. */
-void hsart_writer_start(hsart_writer_t *w, hsart_persist_sink_t sink, void *context);
+/* A writer at offset 0 with CRC 0; window NULL for every byte. */
+void hsart_writer_start(hsart_writer_t *w, hsart_persist_sink_t sink, void *context, const hsart_window_t *window);
 void hsart_writer_flush(hsart_writer_t *w);
 void hsart_writer_put(hsart_writer_t *w, const uint8_t *bytes, size_t n);
+/*
+ * Nonzero when the next n bytes are wanted (always, unless windowed); else
+ * they are skipped (the offset moves on) and the caller must not put them.
+ */
+int hsart_writer_wants(hsart_writer_t *w, size_t n);
+/*
+ * For an array of n items of `item` bytes each: how many leading items lie
+ * wholly before the window; they are skipped. Put the rest while
+ * hsart_writer_open: past the window's end nothing more reaches the sink.
+ */
+size_t hsart_writer_skip(hsart_writer_t *w, size_t item, size_t n);
+int hsart_writer_open(const hsart_writer_t *w);
+/*
+ * The window of a stream that starts `offset` bytes into the stream of
+ * `window` (a blob inside a blob), clamped at 0; NULL stays NULL.
+ */
+const hsart_window_t *hsart_window_shift(const hsart_window_t *window, size_t offset, hsart_window_t *shifted);
 void hsart_writer_u16(hsart_writer_t *w, uint16_t v);
 void hsart_writer_u32(hsart_writer_t *w, uint32_t v);
 

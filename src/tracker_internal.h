@@ -8,8 +8,9 @@
 /* Forget the frames, the candidates and the sequences; keep the memory (an initialized tracker). */
 hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker);
 
-/* Stream the tracker's snapshot (snapshot.h) to sink in chunks at increasing offsets. */
-hsart_status_t hsart_snapshot_encode(const hsart_tracker_t *tracker, hsart_persist_sink_t sink, void *context);
+/* Stream the tracker's snapshot (snapshot.h) to sink in chunks at increasing offsets; window NULL for all of it. */
+hsart_status_t hsart_snapshot_encode(const hsart_tracker_t *tracker, hsart_persist_sink_t sink, void *context,
+                                     const hsart_window_t *window);
 
 /*
  * Check the snapshot (version 2) or memory blob (version 1) of length bytes

@@ -42,5 +42,9 @@ int main(void)
     AT(hsart_tracker_t, frame);
     SIZE(hsart_tracker_decision_t);
     SIZE(hsart_flash_t);
+    AT(hsart_flash_t, program_unit);
+    SIZE(hsart_journal_saver_t);
+    AT(hsart_journal_saver_t, status);
+    AT(hsart_journal_saver_t, buffer);
     return 0;
 }

@@ -19,7 +19,8 @@ sse2_tests = ['art', 'loop', 'seq', 'tracker']
 # name: arguments (test data the program reads).
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [],
-              'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : []}
+              'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : [],
+              'journal_tracker' : []}
 foreach name, test_args : unit_tests
   variants = test_variants
   if name in sse2_tests and is_variable('hsart_sse2')

@@ -1,6 +1,8 @@
 /*
- * journal.c: the A/B flash journal on a simulated NOR flash, with a power
- * cut at every byte written and during every erase of a save.
+ * journal.c with a memory: the A/B flash journal on a simulated NOR flash,
+ * with a power cut at every byte written and during every erase of a save,
+ * for every program unit from 1 to 256 bytes (test_journal_tracker.c: the
+ * same for a tracker's snapshot, and the stepped save).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -14,7 +16,14 @@
 #include "hsart/journal.h"
 #include "hsart/persist.h"
 
-enum { SECTOR = 64, BASE = 2 * SECTOR, FLASH_BYTES = 4096, BLOB_MAX = 4096 };
+enum { SECTOR = 256, BASE = 2 * SECTOR, FLASH_BYTES = 8192, BLOB_MAX = 4096 };
+
+/* The alignment of uint64_t: journal.h promises it for the data of every write. */
+struct align_probe {
+    char c;
+    uint64_t x;
+};
+#define WRITE_ALIGN offsetof(struct align_probe, x)
 
 /* A NOR flash: erase sets 0xFF, a write can only clear bits. */
 typedef struct sim {
@@ -26,6 +35,8 @@ typedef struct sim {
     int fail_write;
     int fail_erase;
     long reads_left;   /* reads that succeed before reads fail; -1: no limit */
+    uint32_t unit;     /* program unit: writes must be whole, aligned units */
+    int misaligned;    /* writes that broke the unit or alignment rule: a journal bug */
     unsigned long reads;
     unsigned long ops; /* one per byte written and per sector erased */
 } sim_t;
@@ -64,7 +75,13 @@ static int sim_write(void *context, uint32_t offset, const uint8_t *data, size_t
 {
     sim_t *s = (sim_t *)context;
     size_t i;
-    if (s->fail_write || offset + length > FLASH_BYTES || length > 32) { /* journal.h: chunks of <= 32 */
+    if (s->fail_write || offset + length > FLASH_BYTES) {
+        return -1;
+    }
+    /* journal.h: whole units at unit offsets, at most max(32, unit) bytes, data aligned as a uint64_t. */
+    if (offset % s->unit != 0 || length % s->unit != 0 || length == 0 ||
+        length > (s->unit > 32 ? s->unit : 32) || (uintptr_t)data % WRITE_ALIGN != 0) {
+        s->misaligned++;
         return -1;
     }
     for (i = 0; i < length; i++) {
@@ -108,23 +125,32 @@ static hsart_flash_t flash_for(sim_t *s, uint32_t slot_size)
     f.sector_size = SECTOR;
     f.base = BASE;
     f.slot_size = slot_size;
+    f.program_unit = s->unit;
     return f;
 }
 
+/* Slot bytes for the fixture's largest blob, with the simulated flash's unit. */
 static uint32_t slot_size(void)
 {
+    hsart_flash_t f = flash_for(&sim, 0);
     uint32_t size = 0;
-    assert_int_equal(hsart_journal_slot_size(FIX_DIM, FIX_CAP, SECTOR, &size), HSART_OK);
+    assert_int_equal(hsart_journal_slot_size(&f, HSART_PERSIST_BLOB_SIZE(FIX_DIM, FIX_CAP), &size), HSART_OK);
     assert_true(BASE + 2 * size <= FLASH_BYTES);
     return size;
 }
 
-static void sim_erased(sim_t *s)
+static void sim_erased_with_unit(sim_t *s, uint32_t unit)
 {
     memset(s, 0, sizeof *s);
     memset(s->bytes, 0xFF, sizeof s->bytes);
     s->budget = -1;
     s->reads_left = -1;
+    s->unit = unit;
+}
+
+static void sim_erased(sim_t *s)
+{
+    sim_erased_with_unit(s, 1);
 }
 
 static size_t blob_of(const hsart_art_t *art, uint8_t *blob)
@@ -155,18 +181,44 @@ static hsart_flash_t flash_with_first_snapshot(fixture_t *s1, fixture_t *s2)
 
 static void slot_sizes(void **state)
 {
-    uint32_t size = 0;
+    hsart_flash_t f;
+    uint32_t size = 0, unit;
+    const size_t blob = HSART_PERSIST_BLOB_SIZE(FIX_DIM, FIX_CAP);
     (void)state;
-    assert_int_equal(hsart_journal_slot_size(FIX_DIM, FIX_CAP, SECTOR, &size), HSART_OK);
+    sim_erased(&sim);
+    f = flash_for(&sim, 0);
+    assert_int_equal(hsart_journal_slot_size(&f, blob, &size), HSART_OK);
     assert_int_equal(size % SECTOR, 0);
-    assert_true(size >= HSART_JOURNAL_OVERHEAD + HSART_PERSIST_BLOB_SIZE(FIX_DIM, FIX_CAP));
-    assert_true(size < SECTOR + HSART_JOURNAL_OVERHEAD + HSART_PERSIST_BLOB_SIZE(FIX_DIM, FIX_CAP));
-    assert_int_equal(hsart_journal_slot_size(128, 1000, 4096, &size), HSART_OK);
+    assert_true(size >= 24 + blob && size < SECTOR + 24 + blob); /* unit 1: 16 + L + 8 */
+    assert_int_equal(size, HSART_JOURNAL_SLOT_SIZE(blob, SECTOR, 1u));
+    f.sector_size = 4096;
+    assert_int_equal(hsart_journal_slot_size(&f, HSART_PERSIST_BLOB_SIZE(128, 1000), &size), HSART_OK);
     assert_int_equal(size, 524288); /* 24 + 44 + 1000 * 524 = 524068 bytes: 128 sectors */
-    assert_int_equal(hsart_journal_slot_size(0, 1, SECTOR, &size), HSART_ERR_DIMENSION);
-    assert_int_equal(hsart_journal_slot_size(8, 1, 0, &size), HSART_ERR_FLASH_LAYOUT);
-    assert_int_equal(hsart_journal_slot_size(128, 10000000, SECTOR, &size), HSART_ERR_SIZE_OVERFLOW);
-    assert_int_equal(hsart_journal_slot_size(8, 1, SECTOR, NULL), HSART_ERR_NULL_POINTER);
+    for (unit = 1; unit <= HSART_JOURNAL_MAX_UNIT; unit *= 2) {
+        f.program_unit = unit;
+        f.sector_size = 256;
+        assert_int_equal(hsart_journal_slot_size(&f, 1001, &size), HSART_OK);
+        /* header, blob and marker each padded to the unit, then whole sectors */
+        assert_int_equal(size, HSART_JOURNAL_SLOT_SIZE(1001, 256u, unit));
+        assert_true(size >= (unit > 16 ? unit : 16) + (1001 + unit - 1) / unit * unit + (unit > 8 ? unit : 8));
+    }
+    f.program_unit = 0; /* 0 is byte-writable, as 1 */
+    assert_int_equal(hsart_journal_slot_size(&f, 1001, &size), HSART_OK);
+    assert_int_equal(size, HSART_JOURNAL_SLOT_SIZE(1001, 256u, 1u));
+    f.program_unit = 3; /* not a power of two */
+    assert_int_equal(hsart_journal_slot_size(&f, 1001, &size), HSART_ERR_FLASH_LAYOUT);
+    f.program_unit = 512; /* above HSART_JOURNAL_MAX_UNIT */
+    assert_int_equal(hsart_journal_slot_size(&f, 1001, &size), HSART_ERR_FLASH_LAYOUT);
+    f.program_unit = 64;
+    f.sector_size = 32; /* the unit must divide the sector */
+    assert_int_equal(hsart_journal_slot_size(&f, 1001, &size), HSART_ERR_FLASH_LAYOUT);
+    f.program_unit = 1;
+    f.sector_size = 0;
+    assert_int_equal(hsart_journal_slot_size(&f, 1001, &size), HSART_ERR_FLASH_LAYOUT);
+    f.sector_size = SECTOR;
+    assert_int_equal(hsart_journal_slot_size(&f, (size_t)0xFFFFFFF0u, &size), HSART_ERR_SIZE_OVERFLOW);
+    assert_int_equal(hsart_journal_slot_size(&f, 8, NULL), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_journal_slot_size(NULL, 8, &size), HSART_ERR_NULL_POINTER);
 }
 
 static void save_load_alternates_slots(void **state)
@@ -201,7 +253,7 @@ static void save_load_alternates_slots(void **state)
  * Save snapshot `next` over a flash that holds snapshots 1..previous, with
  * the power cut before operation `cut`, for every cut; then power up and load.
  */
-static void power_cut_at_every_operation(uint32_t previous)
+static void power_cut_at_every_operation(uint32_t previous, uint32_t unit)
 {
     static sim_t before;
     hsart_flash_t flash;
@@ -211,7 +263,8 @@ static void power_cut_at_every_operation(uint32_t previous)
     unsigned long total, cut, loaded_old = 0, loaded_new = 0;
     uint32_t k, seq;
 
-    sim_erased(&before);
+    sim_erased_with_unit(&sim, unit);
+    sim_erased_with_unit(&before, unit);
     flash = flash_for(&before, slot_size());
     for (k = 1; k <= previous; k++) {
         snapshot(&old_mem, 12 * k);
@@ -258,6 +311,7 @@ static void power_cut_at_every_operation(uint32_t previous)
             loaded_old++;
         }
         assert_int_equal(sim.overwrites, 0);
+        assert_int_equal(sim.misaligned, 0);
     }
     /* Only the complete save (and a cut after the marker's last byte: none) gives the new one. */
     assert_int_equal(loaded_new, 1);
@@ -269,20 +323,31 @@ static void power_cut_at_every_operation(uint32_t previous)
 static void power_cut_first_save(void **state)
 {
     (void)state;
-    power_cut_at_every_operation(0);
+    power_cut_at_every_operation(0, 1);
 }
 
 static void power_cut_second_save(void **state)
 {
     (void)state;
-    power_cut_at_every_operation(1);
+    power_cut_at_every_operation(1, 1);
 }
 
 static void power_cut_with_both_slots_full(void **state)
 {
     (void)state;
-    power_cut_at_every_operation(2);
-    power_cut_at_every_operation(3);
+    power_cut_at_every_operation(2, 1);
+    power_cut_at_every_operation(3, 1);
+}
+
+/* Every program unit: aligned whole-unit writes only, and the power-cut guarantees. */
+static void power_cut_with_every_unit(void **state)
+{
+    uint32_t unit;
+    (void)state;
+    for (unit = 2; unit <= HSART_JOURNAL_MAX_UNIT; unit *= 2) {
+        power_cut_at_every_operation(0, unit);
+        power_cut_at_every_operation(2, unit);
+    }
 }
 
 static void corrupt_newest_falls_back_and_is_overwritten(void **state)
@@ -431,6 +496,10 @@ static void layout_and_argument_errors(void **state)
     bad.slot_size = 0x1000u;
     assert_int_equal(hsart_journal_save(&bad, &s1.art, NULL), HSART_ERR_FLASH_LAYOUT);
     bad = flash;
+    bad.program_unit = 6;
+    assert_int_equal(hsart_journal_save(&bad, &s1.art, NULL), HSART_ERR_FLASH_LAYOUT);
+    assert_int_equal(hsart_journal_load(&bad, &got.art, NULL), HSART_ERR_FLASH_LAYOUT);
+    bad = flash;
     bad.erase = NULL;
     assert_int_equal(hsart_journal_save(&bad, &s1.art, NULL), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_journal_save(NULL, &s1.art, NULL), HSART_ERR_NULL_POINTER);
@@ -440,7 +509,9 @@ static void layout_and_argument_errors(void **state)
     assert_int_equal(hsart_journal_load(&flash, NULL, NULL), HSART_ERR_NULL_POINTER);
     /* A slot too small for the blob: refused before anything is erased. */
     bad = flash;
-    bad.slot_size = SECTOR * 2;
+    bad.sector_size = 64;
+    bad.slot_size = 64;
+    assert_true(HSART_PERSIST_BLOB_SIZE(FIX_DIM, s1.art.count) > 64 - 24);
     sim.ops = 0;
     assert_int_equal(hsart_journal_save(&bad, &s1.art, NULL), HSART_ERR_BUFFER_TOO_SMALL);
     assert_int_equal(sim.ops, 0);
@@ -465,6 +536,7 @@ int main(void)
         cmocka_unit_test(power_cut_first_save),
         cmocka_unit_test(power_cut_second_save),
         cmocka_unit_test(power_cut_with_both_slots_full),
+        cmocka_unit_test(power_cut_with_every_unit),
         cmocka_unit_test(corrupt_newest_falls_back_and_is_overwritten),
         cmocka_unit_test(sequence_wraps_around),
         cmocka_unit_test(device_errors),

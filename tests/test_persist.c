@@ -143,6 +143,67 @@ static void round_trip_then_identical_results(void **state)
     assert_same_memory(&a.art, &b.art);
 }
 
+/* A RAM blob seen through the stream callbacks of stream.h, checking their contract. */
+typedef struct span {
+    uint8_t *bytes;
+    size_t next, length;
+    int change_after; /* reads after which the source's bytes change (0: never) */
+    int reads;
+} span_t;
+
+static hsart_status_t span_sink(void *context, size_t at, const uint8_t *bytes, size_t n)
+{
+    span_t *s = (span_t *)context;
+    assert_int_equal(at, s->next);
+    assert_true(n >= 1 && n <= HSART_STREAM_CHUNK);
+    memcpy(s->bytes + at, bytes, n);
+    s->next += n;
+    return HSART_OK;
+}
+
+static hsart_status_t span_source(void *context, size_t at, uint8_t *bytes, size_t n)
+{
+    span_t *s = (span_t *)context;
+    assert_true(n >= 1 && n <= HSART_STREAM_READ_MAX && at + n <= s->length);
+    memcpy(bytes, s->bytes + at, n);
+    if (++s->reads > s->change_after && s->change_after > 0) {
+        bytes[n - 1] ^= 0x80;
+    }
+    return HSART_OK;
+}
+
+/* hsart_persist_write gives hsart_persist_save's bytes; hsart_persist_read loads them, or nothing. */
+static void streams(void **state)
+{
+    fixture_t a, b;
+    uint8_t blob[BLOB_MAX], streamed[BLOB_MAX];
+    span_t s;
+    size_t n;
+    int reads;
+    (void)state;
+    n = trained(&a, 3, 50, blob);
+    memset(&s, 0, sizeof s);
+    s.bytes = streamed;
+    assert_int_equal(hsart_persist_write(&a.art, span_sink, &s), HSART_OK);
+    assert_int_equal(s.next, n);
+    assert_memory_equal(streamed, blob, n);
+    assert_int_equal(hsart_persist_write(&a.art, NULL, &s), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_persist_write(NULL, span_sink, &s), HSART_ERR_NULL_POINTER);
+    s.length = n;
+    (void)trained(&b, 9, 5, streamed + n);
+    assert_int_equal(hsart_persist_read(&b.art, span_source, &s, n), HSART_OK);
+    assert_same_memory(&a.art, &b.art);
+    reads = s.reads;
+    /* Bytes that change between the check and the copy: an empty memory, never a half-copied one. */
+    (void)trained(&b, 9, 5, streamed + n);
+    s.reads = 0;
+    s.change_after = reads - reads / 4; /* in the copy, the second pass */
+    assert_int_equal(hsart_persist_read(&b.art, span_source, &s, n), HSART_ERR_CRC_MISMATCH);
+    assert_int_equal(b.art.count, 0);
+    assert_int_equal(b.art.frames, 0);
+    assert_int_equal(hsart_persist_read(&b.art, NULL, &s, n), HSART_ERR_NULL_POINTER);
+}
+
 static void empty_memory_round_trip(void **state)
 {
     fixture_t a, b;
@@ -395,6 +456,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(wrong_endian_and_struct_dumps_fail),
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(committed_v1_blob_loads),
+        cmocka_unit_test(streams),
     };
     v1_blob_path = argc > 1 ? argv[1] : NULL;
     return cmocka_run_group_tests(tests, NULL, NULL);

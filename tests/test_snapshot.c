@@ -281,6 +281,96 @@ static void version_1_loads_the_memory(void **state)
     assert_int_equal(d.sequence.frame, 0);
 }
 
+/* A sink that checks the stream contract (in order, chunks of at most HSART_STREAM_CHUNK) into a buffer. */
+typedef struct recorder {
+    uint8_t *bytes;
+    size_t next;
+    size_t fail_at; /* the call that fails, counted from 1; 0: none */
+    size_t calls;
+    int flip_second_pass; /* a source whose bytes change after the first pass */
+    size_t reads_past_end;
+} recorder_t;
+
+static hsart_status_t record_sink(void *context, size_t at, const uint8_t *bytes, size_t n)
+{
+    recorder_t *r = (recorder_t *)context;
+    assert_int_equal(at, r->next);
+    assert_true(n >= 1 && n <= HSART_STREAM_CHUNK);
+    if (++r->calls == r->fail_at) {
+        return HSART_ERR_FLASH;
+    }
+    memcpy(r->bytes + at, bytes, n);
+    r->next += n;
+    return HSART_OK;
+}
+
+static hsart_status_t replay_source(void *context, size_t at, uint8_t *bytes, size_t n)
+{
+    recorder_t *r = (recorder_t *)context;
+    assert_true(n >= 1 && n <= HSART_STREAM_READ_MAX && at + n <= r->next);
+    if (++r->calls == r->fail_at) {
+        return HSART_ERR_TRUNCATED;
+    }
+    memcpy(bytes, r->bytes + at, n);
+    if (r->flip_second_pass && r->calls > r->reads_past_end) {
+        bytes[0] ^= 0x01;
+    }
+    return HSART_OK;
+}
+
+/* hsart_snapshot_write streams what hsart_snapshot_save writes; hsart_snapshot_read loads it back. */
+static void streams_to_a_sink_and_from_a_source(void **state)
+{
+    hsart_tracker_config_t c = config();
+    hsart_tracker_t a, b;
+    recorder_t r;
+    size_t n = 0, m = 0, first_pass;
+    (void)state;
+    assert_int_equal(hsart_tracker_init(&a, &c, arena_a, sizeof arena_a / 4), HSART_OK);
+    run(&a, 0, 80, scratch);
+    assert_int_equal(hsart_snapshot_save(&a, blob, sizeof blob, &n), HSART_OK);
+    memset(&r, 0, sizeof r);
+    r.bytes = copy;
+    assert_int_equal(hsart_snapshot_write(&a, record_sink, &r), HSART_OK);
+    assert_int_equal(r.next, n);
+    assert_memory_equal(copy, blob, n);
+    /* A sink that fails stops the stream with its status. */
+    r.next = 0;
+    r.calls = 0;
+    r.fail_at = 7;
+    assert_int_equal(hsart_snapshot_write(&a, record_sink, &r), HSART_ERR_FLASH);
+    assert_int_equal(r.next, 6 * HSART_STREAM_CHUNK);
+    assert_int_equal(hsart_snapshot_write(&a, NULL, &r), HSART_ERR_NULL_POINTER);
+    /* Loading from a source: the same tracker, byte for byte. */
+    memcpy(copy, blob, n);
+    memset(&r, 0, sizeof r);
+    r.bytes = copy;
+    r.next = n;
+    assert_int_equal(hsart_tracker_init(&b, &c, arena_b, sizeof arena_b / 4), HSART_OK);
+    run(&b, 0, 10, scratch);
+    assert_int_equal(hsart_snapshot_read(&b, replay_source, &r, n), HSART_OK);
+    first_pass = r.calls / 2;
+    assert_int_equal(hsart_snapshot_save(&b, copy + n, sizeof copy - n, &m), HSART_OK);
+    assert_int_equal(m, n);
+    assert_memory_equal(copy + n, blob, n);
+    /* A source whose bytes change after the check: reset, never half-loaded. */
+    r.calls = 0;
+    r.flip_second_pass = 1;
+    r.reads_past_end = first_pass + 2;
+    assert_int_not_equal(hsart_snapshot_read(&b, replay_source, &r, n), HSART_OK);
+    assert_int_equal(b.frame, 0);
+    assert_int_equal(b.memory.count, 0);
+    /* A source that fails during the check changes nothing. */
+    assert_int_equal(hsart_snapshot_read(&b, replay_source, &r, 0), HSART_ERR_TRUNCATED);
+    run(&b, 0, 10, scratch);
+    r.calls = 0;
+    r.flip_second_pass = 0;
+    r.fail_at = 3;
+    assert_int_equal(hsart_snapshot_read(&b, replay_source, &r, n), HSART_ERR_TRUNCATED);
+    assert_int_equal(b.frame, 10);
+    assert_int_equal(hsart_snapshot_read(&b, NULL, &r, n), HSART_ERR_NULL_POINTER);
+}
+
 int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
@@ -289,6 +379,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(fields_out_of_range),
         cmocka_unit_test(foreign_destinations),
         cmocka_unit_test(version_1_loads_the_memory),
+        cmocka_unit_test(streams_to_a_sink_and_from_a_source),
     };
     if (argc < 2) {
         fprintf(stderr, "usage: %s tests/data/memory_v1.bin\n", argv[0]);

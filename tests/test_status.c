@@ -10,13 +10,14 @@
 #include "hsart/status.h"
 
 static const int all_statuses[] = {
-    HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_BUFFER_TOO_SMALL, HSART_ERR_SIZE_OVERFLOW,
+    HSART_OK, HSART_IN_PROGRESS, HSART_ERR_NULL_POINTER, HSART_ERR_BUFFER_TOO_SMALL, HSART_ERR_SIZE_OVERFLOW,
     HSART_ERR_PIXEL_FORMAT, HSART_ERR_IMAGE_SIZE, HSART_ERR_STRIDE, HSART_ERR_HUE_BINS, HSART_ERR_SAT_BINS,
     HSART_ERR_GRID, HSART_ERR_STEP, HSART_ERR_ROI, HSART_ERR_HORIZON, HSART_ERR_EMPTY_PATCH, HSART_ERR_NORM,
     HSART_ERR_DIMENSION, HSART_ERR_CHOICE, HSART_ERR_LEARNING_RATE, HSART_ERR_MEMORY_FULL,
     HSART_ERR_DESCRIPTOR_LENGTH, HSART_ERR_NOT_INITIALIZED, HSART_ERR_CAPACITY, HSART_ERR_LOOP_CONFIG, HSART_ERR_FRAME_ORDER, HSART_ERR_NO_CELL,
     HSART_ERR_BAD_MAGIC, HSART_ERR_UNSUPPORTED_VERSION, HSART_ERR_HEADER_LENGTH, HSART_ERR_TRUNCATED,
     HSART_ERR_CRC_MISMATCH, HSART_ERR_CORRUPT, HSART_ERR_FLASH, HSART_ERR_NO_SNAPSHOT, HSART_ERR_FLASH_LAYOUT,
+    HSART_ERR_CHANGED,
 };
 #define COUNT (sizeof all_statuses / sizeof all_statuses[0])
 
@@ -42,6 +43,8 @@ static void names_are_distinct_and_prefixed(void **state)
     assert_string_equal(hsart_status_str(HSART_ERR_NULL_POINTER), "HSART_ERR_NULL_POINTER");
     assert_string_equal(hsart_status_str(HSART_ERR_LOOP_CONFIG), "HSART_ERR_LOOP_CONFIG");
     assert_string_equal(hsart_status_str(HSART_ERR_FLASH_LAYOUT), "HSART_ERR_FLASH_LAYOUT");
+    assert_string_equal(hsart_status_str(HSART_ERR_CHANGED), "HSART_ERR_CHANGED");
+    assert_string_equal(hsart_status_str(HSART_IN_PROGRESS), "HSART_IN_PROGRESS");
 #endif
     (void)j;
 }
@@ -53,7 +56,9 @@ static void unknown_status_has_a_name(void **state)
     assert_string_equal(hsart_status_str(-9999), "HSART_ERR_UNKNOWN");
     assert_string_equal(hsart_status_str(7), "HSART_ERR_UNKNOWN");
     assert_string_equal(hsart_status_str(-4), "HSART_ERR_UNKNOWN");   /* gaps between the groups */
-    assert_string_equal(hsart_status_str(-59), "HSART_ERR_UNKNOWN");
+    assert_string_equal(hsart_status_str(-60), "HSART_ERR_UNKNOWN");
+    assert_string_equal(hsart_status_str(2), "HSART_ERR_UNKNOWN");
+    assert_string_equal(hsart_status_str(-255), "HSART_ERR_UNKNOWN"); /* -255 & 0xFF is HSART_IN_PROGRESS's */
     assert_string_equal(hsart_status_str(-256), "HSART_ERR_UNKNOWN"); /* -256 & 0xFF would be 0 */
     assert_string_equal(hsart_status_str(INT_MIN), "HSART_ERR_UNKNOWN");
 #else

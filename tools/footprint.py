@@ -22,7 +22,10 @@ default options and with every size option on (-Dno_errmsg=true
 --check fails (exit 1) when a target breaks a proof: an undefined symbol
 beyond memcpy, memset and the compiler's integer helpers (any floating-point
 helper, allocator or stdio symbol fails), any .data or .bss, or a worst-case
-stack above 512 bytes. The .text target (8 KiB on Cortex-M0+) is reported,
+stack above 512 bytes for a per-frame entry point, above 1024 bytes for a
+storage one (saves and loads run between frames; a one-call journal save
+holds its hsart_journal_saver_t, with a buffer of one program unit, on the
+stack; the stepped save keeps it in the caller's memory). The .text target (8 KiB on Cortex-M0+) is reported,
 not enforced: it is a size goal, not a correctness property.
 """
 import argparse
@@ -40,11 +43,15 @@ TARGETS = {  # name: (cross file, binutils prefix)
     "rv32imc": ("riscv32-rv32imc.txt", "riscv64-unknown-elf-"),
 }
 VARIANTS = {"default": [], "minimal": ["-Dno_errmsg=true", "-Dno_recip_table=true"]}
-ENTRY_POINTS = ["hsart_describe", "hsart_hs_quantize", "hsart_art_present", "hsart_art_present_scores",
-                "hsart_loop_update", "hsart_seq_update", "hsart_tracker_frame",
-                "hsart_persist_save", "hsart_persist_load", "hsart_snapshot_save", "hsart_snapshot_load",
-                "hsart_journal_save", "hsart_journal_load"]
-STACK_LIMIT = 512
+PER_FRAME = ["hsart_describe", "hsart_hs_quantize", "hsart_art_present", "hsart_art_present_scores",
+             "hsart_loop_update", "hsart_seq_update", "hsart_tracker_frame"]
+STORAGE = ["hsart_persist_save", "hsart_persist_load", "hsart_persist_write", "hsart_persist_read",
+           "hsart_snapshot_save", "hsart_snapshot_load", "hsart_snapshot_write", "hsart_snapshot_read",
+           "hsart_journal_save", "hsart_journal_load", "hsart_journal_save_tracker", "hsart_journal_load_tracker",
+           "hsart_journal_step"]
+ENTRY_POINTS = PER_FRAME + STORAGE
+STACK_LIMIT = 512          # per-frame entry points
+STORAGE_STACK_LIMIT = 1024  # saves and loads
 TEXT_GOAL_M0 = 8 * 1024
 DIM = 128
 
@@ -55,7 +62,7 @@ ALLOWED_UNDEFINED = re.compile(
 FLOAT_HELPER = re.compile(r"^(__aeabi_[fd]|__aeabi_[iu]?[fd]2|__.*[sdt]f[0-9]?$|__.*[sdt]f2$|__fix|__float)")
 # The streams the codecs call through pointers (stream.c): the base ones, and
 # the offset streams that wrap one of them (a blob inside a blob or a slot).
-BASE_STREAMS = ("hsart_memory_sink", "hsart_memory_source", "flash_sink", "flash_source")
+BASE_STREAMS = ("hsart_memory_sink", "hsart_memory_source", "window_sink", "flash_source")
 WRAPPER_STREAMS = ("hsart_offset_sink", "hsart_offset_source")
 
 
@@ -145,9 +152,9 @@ def report(target, variant, builddir):
         problems.append(f"floating-point helpers: {floats}")
     if data or bss:
         problems.append(f"writable global state: .data {data} B, .bss {bss} B")
-    over = {e: s for e, s in stacks.items() if s > STACK_LIMIT}
+    over = {e: s for e, s in stacks.items() if s > (STACK_LIMIT if e in PER_FRAME else STORAGE_STACK_LIMIT)}
     if over:
-        problems.append(f"stack above {STACK_LIMIT} B: {over}")
+        problems.append(f"stack above {STACK_LIMIT} B per frame or {STORAGE_STACK_LIMIT} B for storage: {over}")
     print(f"{target:14s} {variant:8s} .text {text:6d} B (vision, memory, loop: {core_text:5d} B; storage "
           f"{text - core_text:4d} B)  .data {data} B  .bss {bss} B   "
           f"stack: " + ", ".join(f"{e.removeprefix('hsart_')} {s}" for e, s in stacks.items()))

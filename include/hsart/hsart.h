@@ -11,7 +11,9 @@
  * - tracker.h: the whole per-frame pipeline, one call per camera frame;
  * - snapshot.h: the whole tracker saved and resumed exactly (format version 2);
  * - persist.h: the versioned, CRC-checked storage format of a memory;
- * - journal.h: power-loss-safe A/B storage of a memory in flash;
+ * - stream.h: saving and loading either through callbacks, without a copy;
+ * - journal.h: power-loss-safe A/B storage of a snapshot or a memory in
+ *   flash, in one call or in bounded steps;
  * - version.h: library and ABI versions.
  * options.h lists the compile-time options.
  */
@@ -28,6 +30,7 @@
 #include "hsart/tracker.h"
 #include "hsart/snapshot.h"
 #include "hsart/persist.h"
+#include "hsart/stream.h"
 #include "hsart/journal.h"
 
 #endif /* HSART_HSART_H */

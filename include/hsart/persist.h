@@ -57,6 +57,7 @@
 
 #include "hsart/art.h"
 #include "hsart/status.h"
+#include "hsart/stream.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -140,6 +141,29 @@ HSART_API hsart_status_t hsart_persist_check(const uint8_t *data, size_t length)
  *         the statuses of the file comment. On error art is unchanged.
  */
 HSART_API hsart_status_t hsart_persist_load(hsart_art_t *art, const uint8_t *data, size_t length);
+
+/**
+ * @brief Stream art's version-1 blob to a sink (stream.h): the bytes
+ *        hsart_persist_save writes, in chunks of at most
+ *        HSART_STREAM_CHUNK at increasing offsets, with no buffer of the
+ *        blob's size.
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
+ *         HSART_ERR_SIZE_OVERFLOW; or the first status the sink returned.
+ */
+HSART_API hsart_status_t hsart_persist_write(const hsart_art_t *art, hsart_sink_t sink, void *context);
+
+/**
+ * @brief Load a blob of length bytes from a source (stream.h) into an
+ *        initialized memory, as hsart_persist_load does.
+ *
+ * The source is read twice: a full check first, which changes nothing when
+ * it fails, then the copy. If the source fails or gives other bytes during
+ * the copy, art is left empty (count 0, frames 0), never half-copied, and
+ * the status is the source's, or HSART_ERR_CRC_MISMATCH (the bytes changed).
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED; the
+ *         statuses of the file comment; or the source's status.
+ */
+HSART_API hsart_status_t hsart_persist_read(hsart_art_t *art, hsart_source_t source, void *context, size_t length);
 
 #ifdef __cplusplus
 }

@@ -57,6 +57,7 @@
 
 #include "hsart/persist.h"
 #include "hsart/status.h"
+#include "hsart/stream.h"
 #include "hsart/tracker.h"
 
 #ifdef __cplusplus
@@ -113,6 +114,32 @@ HSART_API hsart_status_t hsart_snapshot_peek(const uint8_t *data, size_t length,
  *         the statuses listed in the file comment.
  */
 HSART_API hsart_status_t hsart_snapshot_load(hsart_tracker_t *tracker, const uint8_t *data, size_t length);
+
+/**
+ * @brief Stream the tracker's snapshot to a sink (stream.h): the bytes
+ *        hsart_snapshot_save writes, in chunks of at most
+ *        HSART_STREAM_CHUNK at increasing offsets, with no buffer of the
+ *        snapshot's size. Stack: one chunk and the codec's frames.
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
+ *         HSART_ERR_SIZE_OVERFLOW; or the first status the sink returned
+ *         (the bytes before it were delivered).
+ */
+HSART_API hsart_status_t hsart_snapshot_write(const hsart_tracker_t *tracker, hsart_sink_t sink, void *context);
+
+/**
+ * @brief Load a snapshot (version 2) or memory blob (version 1) of length
+ *        bytes from a source (stream.h), as hsart_snapshot_load does.
+ *
+ * The source is read twice: a full check first, which changes nothing when
+ * it fails, then the copy. If the source fails or gives other bytes during
+ * the copy, the tracker is reset (empty, frame 0), never half-loaded, and
+ * the status is the source's, or HSART_ERR_CRC_MISMATCH or HSART_ERR_FLASH
+ * (the bytes changed).
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED; the
+ *         statuses of the file comment; or the source's status.
+ */
+HSART_API hsart_status_t hsart_snapshot_read(hsart_tracker_t *tracker, hsart_source_t source, void *context,
+                                             size_t length);
 
 #ifdef __cplusplus
 }

@@ -3,7 +3,9 @@
  * @brief Status codes returned by every hsart function that can fail.
  *
  * HSART_OK is zero; every error is negative and names one distinct cause, so
- * that a caller (or the Python shim) can tell exactly what was wrong.
+ * that a caller (or the Python shim) can tell exactly what was wrong. One
+ * positive value, HSART_IN_PROGRESS, is no error: a stepped operation
+ * (hsart_journal_step) has steps left.
  * The numeric values are part of the ABI: new codes are only ever appended.
  */
 #ifndef HSART_STATUS_H
@@ -17,6 +19,7 @@ extern "C" {
 
 typedef enum hsart_status {
     HSART_OK = 0,
+    HSART_IN_PROGRESS = 1, /**< not an error: a stepped save has steps left (journal.h) */
     /* Arguments common to all modules. */
     HSART_ERR_NULL_POINTER = -1,     /**< a required pointer is NULL */
     HSART_ERR_BUFFER_TOO_SMALL = -2, /**< an output or scratch buffer is shorter than required */
@@ -54,7 +57,8 @@ typedef enum hsart_status {
     HSART_ERR_CORRUPT = -55,             /**< a field is out of its valid range */
     HSART_ERR_FLASH = -56,               /**< a flash callback reported a failure */
     HSART_ERR_NO_SNAPSHOT = -57,         /**< no journal slot holds a complete, valid snapshot */
-    HSART_ERR_FLASH_LAYOUT = -58         /**< sector size 0, or slots not whole sectors or past 2^32 */
+    HSART_ERR_FLASH_LAYOUT = -58,        /**< sector size 0, a bad program unit, or slots not whole sectors or past 2^32 */
+    HSART_ERR_CHANGED = -59              /**< the memory or tracker changed during a stepped save (journal.h) */
 } hsart_status_t;
 
 /**

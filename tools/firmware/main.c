@@ -6,8 +6,9 @@
  * single-frame candidate and sequence matching (4-frame sequences here).
  * Halfway, the whole tracker is saved as a snapshot and resumed in a second
  * tracker, as after a power cycle; both then see the rest of the frames and
- * must decide alike. At the end the memory goes through the flash journal
- * (a RAM-backed flash here) and loads back. Every output goes into one
+ * must decide alike. At the end the whole tracker goes through the flash
+ * journal (a RAM-backed flash with 8-byte program units, as STM32L4's) in
+ * bounded steps, and loads back into the second tracker. Every output goes into one
  * FNV-1a digest, printed with the counts by semihosting (or stdout on the
  * host, where tests/cross_probe.py builds the same file and compares the
  * digests). Exit status 0 when every call returned HSART_OK.
@@ -22,15 +23,16 @@
 #include "frames.h"
 #include "hsart/hsart.h"
 
-enum { DIM = 128, CAPACITY = 64, LENGTH = 4, SECTOR = 1024 };
+enum { DIM = 128, CAPACITY = 64, LENGTH = 4, SECTOR = 1024, UNIT = 8 };
+#define SNAPSHOT_MAX HSART_SNAPSHOT_MAX_SIZE(DIM, CAPACITY, LENGTH, DEMO_FRAMES)
+#define SLOT HSART_JOURNAL_SLOT_SIZE(SNAPSHOT_MAX, SECTOR, UNIT)
 
 /* All state is static: what a firmware reserves at link time. */
 static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, DEMO_FRAMES)];
 static uint32_t arena_resumed[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, DEMO_FRAMES)];
-static uint16_t weights_copy[HSART_ART_WEIGHTS_LENGTH(DIM, CAPACITY)];
-static hsart_cell_t cells_copy[HSART_ART_CELLS_LENGTH(CAPACITY)];
-static uint8_t blob[HSART_SNAPSHOT_MAX_SIZE(DIM, CAPACITY, LENGTH, DEMO_FRAMES)]; /* the whole tracker */
-static uint8_t flash[2u * 36u * SECTOR]; /* two slots of 36 sectors: 36 KiB each */
+static uint8_t blob[SNAPSHOT_MAX]; /* the whole tracker */
+static uint8_t flash[2u * SLOT];    /* the journal's two slots */
+static hsart_journal_saver_t saver;
 
 static uint32_t digest = 2166136261u;
 
@@ -71,11 +73,11 @@ int main(void)
     hsart_tracker_config_t cfg = hsart_tracker_config_default();
     hsart_tracker_t tracker, resumed;
     hsart_tracker_decision_t d, r;
-    hsart_art_t copy;
-    hsart_flash_t fl = {NULL, flash_read, flash_write, flash_erase, SECTOR, 0, sizeof flash / 2};
+    hsart_flash_t fl = {NULL, flash_read, flash_write, flash_erase, SECTOR, 0, SLOT, UNIT};
     hsart_image_t image;
-    uint32_t t, loops = 0, candidates = 0, snapshot = 0;
+    uint32_t t, loops = 0, candidates = 0, snapshot = 0, steps = 0, crc;
     size_t n = 0;
+    hsart_status_t status;
     int failures = 0;
 
     /* For this short, coarse sequence (32 x 24, every 3rd frame): a lower
@@ -129,15 +131,26 @@ int main(void)
         }
     }
 
-    /* Keep the memory in flash: the journal; it loads back. */
+    /* Keep the whole tracker in flash: the journal, saved a step at a time (one
+     * flash call each, so a control loop can interleave them); it loads back. */
     memset(flash, 0xFF, sizeof flash);
-    failures += hsart_journal_save(&fl, &tracker.memory, &snapshot) != HSART_OK;
-    failures += hsart_art_init(&copy, &tracker.memory.config, weights_copy, sizeof weights_copy / 2, cells_copy,
-                               CAPACITY) != HSART_OK;
-    failures += hsart_journal_load(&fl, &copy, &snapshot) != HSART_OK;
-    failures += copy.count != tracker.memory.count ||
-                memcmp(weights_copy, tracker.memory.weights, (size_t)copy.count * 2u * DIM * 2u) != 0;
+    status = hsart_journal_begin_tracker(&saver, &fl, &tracker);
+    while (status == HSART_OK || status == HSART_IN_PROGRESS) {
+        steps++;
+        if ((status = hsart_journal_step(&saver, &snapshot)) == HSART_OK) {
+            break;
+        }
+    }
+    failures += status != HSART_OK;
+    failures += hsart_tracker_init(&resumed, &cfg, arena_resumed, sizeof arena_resumed / sizeof arena_resumed[0]) !=
+                HSART_OK;
+    failures += hsart_journal_load_tracker(&fl, &resumed, &snapshot) != HSART_OK;
+    failures += hsart_snapshot_save(&tracker, blob, sizeof blob, &n) != HSART_OK;
+    crc = hsart_crc32(0, blob, n);
+    failures += hsart_snapshot_save(&resumed, blob, sizeof blob, &n) != HSART_OK;
+    failures += hsart_crc32(0, blob, n) != crc; /* the same tracker, byte for byte */
     mix(snapshot);
+    mix(steps);
     mix(hsart_crc32(0, flash, sizeof flash));
 
     printf("frames %u cells %u candidates %u loops %u failures %d\n", (unsigned)DEMO_FRAMES,
