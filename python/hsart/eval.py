@@ -29,17 +29,24 @@ Writes DIR/metrics.json (method `temporal` at the top level, every method
 under "methods"), DIR/frames.csv (the temporal method), and plots
 (precision-recall, detections against the ground truth, the trajectory where
 positions exist). With several recordings each gets DIR/<name>/;
-DIR/summary.json holds them all. --compare OLD/summary.json is a regression
-gate (exit 1, each regression named).
+DIR/summary.json holds them all, DIR/summary.md and DIR/summary.csv are the
+table across them. --compare OLD/summary.json [--tolerance 0.01] is a
+regression gate (exit 1, each regression named; hsart.compare).
 
---sweep tries a grid of sequence length and cell centring (and, with
---sweep-vigilance, of vigilance) on
+--sweep tries a grid of vigilance (--sweep-vigilance), sequence length
+(--sweep-length) and cell centring (--sweep-cell-mean-window) on
 every recording given and chooses by leaving one recording out: for each
 recording, the configuration and threshold are chosen on the others (the
 threshold: the lowest that makes no false loop on any of them; the
 configuration: the best mean recall at that threshold), then measured on the
 one left out. It prints the per-recording grid and the transfer table and
-writes DIR/sweep.json.
+writes DIR/sweep.json and DIR/sweep.md.
+
+Recordings, and the configurations of a sweep, are independent jobs: by
+default they run one after the other; --workers N runs them on a local Dask
+cluster of N processes, --scheduler ADDRESS on an existing one (both need
+dask.distributed: pip install 'hsart[dask]'). Each job gets the descriptors
+it needs, never images; the results equal the serial run's (hsart.jobs).
 """
 import argparse
 import csv
@@ -50,37 +57,17 @@ import time
 
 import numpy as np
 
+from .compare import compare
 from .dataset import Dataset, DatasetError
+from .jobs import JobsError, Progress, Runner
 from .loop import SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
 from .metrics import evaluate, operating_point
+from .report import write_summary_tables, write_sweep_table
 from .vision import Describer, hs_quantize
 from . import seqslam
 
 METHODS = ("paper", "temporal", "temporal_by_sequence_score", "temporal_uncentred", "chain", "nearest_neighbour",
            "separate_hs", "seqslam")
-
-
-class Progress:
-    """A one-line progress bar on stderr (silent when quiet)."""
-
-    def __init__(self, label, total, quiet=False):
-        self.label, self.total, self.quiet = label, total, quiet
-        self.start = time.perf_counter()
-        self.shown = -1
-
-    def __call__(self, done):
-        if self.quiet:
-            return
-        pct = int(100 * done / max(1, self.total))
-        if pct == self.shown and done != self.total:
-            return
-        self.shown = pct
-        bar = "#" * (pct // 4) + "-" * (25 - pct // 4)
-        rate = done / max(1e-9, time.perf_counter() - self.start)
-        sys.stderr.write(f"\r{self.label:<22} [{bar}] {done}/{self.total} {rate:7.1f}/s")
-        if done == self.total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
 
 
 def separate_hs(bins, nh, ns, grid, horizon):
@@ -182,8 +169,10 @@ def summarize(curve, detections, loops, gt):
             "operating_point": operating_point(loops, gt), "localisation": localisation(detections, gt)}
 
 
-def run_all(ds, joint, separate, grey, cfg, methods):
-    """Every method on the same frames: {name: summary}, {name: (curve, detections)}, and the temporal run."""
+def run_all(gt, joint, separate, grey, cfg, methods):
+    """Every method on the same frames (gt: the ground-truth matrix; the descriptors of describe_dataset):
+    {name: summary}, {name: (curve, detections)}, the temporal run's decisions, seconds and cells. One
+    recording's job."""
     results, curves = {}, {}
     decisions, seconds, cells = run_memory(joint, cfg)
     runs = {}  # name: (detections, loops at the threshold in use)
@@ -211,9 +200,9 @@ def run_all(ds, joint, separate, grey, cfg, methods):
         det = seqslam.detect_preprocessed(grey, cfg["exclusion_frames"])
         runs["seqslam"] = (det, det)
     for name, (det, loops) in runs.items():
-        curve = evaluate(det, ds.gt)
+        curve = evaluate(det, gt)
         curves[name] = (curve, det)
-        results[name] = summarize(curve, det, loops, ds.gt)
+        results[name] = summarize(curve, det, loops, gt)
     return results, curves, decisions, seconds, cells
 
 
@@ -222,18 +211,20 @@ SWEEP_CELL_MEAN_WINDOW = (0, 256)
 THRESHOLD_STEP = 0.25  # min_score is chosen on a grid of quarter deviations
 
 
-def sweep_recording(joint, gt, cfg, vigilances, progress=None):
-    """The temporal method over the grid on one recording: {(vigilance, length, window): (scored, curve)},
-    scored = the (score, is_true) of every decided frame."""
-    grid = [(v, k, w) for v in vigilances for k in SWEEP_LENGTH for w in SWEEP_CELL_MEAN_WINDOW]
-    out = {}
-    for i, (v, k, w) in enumerate(grid):
-        decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w))
-        det = detections_of(decisions, "temporal")
-        out[(v, k, w)] = ([(s, bool(gt[t, m])) for t, m, s in det], evaluate(det, gt))
-        if progress:
-            progress(i + 1)
-    return out, len(grid)
+def sweep_grid(vigilances, lengths=SWEEP_LENGTH, windows=SWEEP_CELL_MEAN_WINDOW):
+    """The sweep's configurations, (vigilance, length, cell_mean_window), in the order they are reported."""
+    return [(v, k, w) for v in vigilances for k in lengths for w in windows]
+
+
+def sweep_job(recording, cfg, key):
+    """One recording at one configuration of the grid: the (score, is_true) of every decided frame of the
+    temporal method, its R@100P and AP. recording: (joint descriptors, gt)."""
+    joint, gt = recording
+    v, k, w = key
+    decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w))
+    det = detections_of(decisions, "temporal")
+    curve = evaluate(det, gt)
+    return [(s, bool(gt[t, m])) for t, m, s in det], curve.recall_at_100_precision, curve.average_precision
 
 
 def lowest_clean_threshold(scored_lists):
@@ -255,32 +246,33 @@ def choose(results, names, positives):
         with_positives = [n for n in names if positives[n]]
         recall = float(np.mean([recall_at(results[n][key][0], threshold, positives[n]) for n in with_positives])) \
             if with_positives else 0.0
-        ap = float(np.mean([results[n][key][1].average_precision for n in with_positives])) if with_positives else 0.0
+        ap = float(np.mean([results[n][key][2] for n in with_positives])) if with_positives else 0.0
         if best is None or (recall, ap) > (best[1], best[2]):
             best = (key, recall, ap, threshold)
     return best
 
 
-def sweep(recordings, cfg, vigilances, quiet):
+def sweep(recordings, cfg, grid, runner):
     """Leave-one-out choice of (vigilance, length, cell_mean_window, min_score) over the recordings
-    [(name, joint descriptors, gt)]; prints the grid and the transfer table; returns the report."""
-    results, positives = {}, {}
+    [(name, joint descriptors, gt)] and the grid of sweep_grid(); every recording at every configuration is a
+    job of runner (hsart.jobs.Runner). Prints the grid and the transfer table; returns the report."""
+    jobs, positives = [], {}
     for name, joint, gt in recordings:
-        progress = Progress(f"sweeping {name}"[:22], len(vigilances) * len(SWEEP_LENGTH) *
-                            len(SWEEP_CELL_MEAN_WINDOW), quiet)
-        results[name], _ = sweep_recording(joint, gt, dict(cfg, exclusion_frames=cfg["exclusion"][name]),
-                                           vigilances, progress)
+        shared = runner.share((joint, gt))
+        jobs += [(name, key, (shared, dict(cfg, exclusion_frames=cfg["exclusion"][name]), key)) for key in grid]
         positives[name] = int(gt.any(axis=1).sum())
+    done = runner.map(sweep_job, [args for _, _, args in jobs], "sweeping")
+    results = {name: {} for name, _, _ in recordings}
+    for (name, key, _), result in zip(jobs, done):
+        results[name][key] = result
     names = [r[0] for r in recordings]
     print(f"{'recording':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'R@100P':>7} {'AP':>6}")
     for name in names:
-        for (v, k, w), (_, curve) in results[name].items():
-            print(f"{name:<28} {v:>9.3f} {k:>6d} {w:>6d} {curve.recall_at_100_precision:>7.3f} "
-                  f"{curve.average_precision:>6.3f}")
+        for (v, k, w), (_, r100, ap) in results[name].items():
+            print(f"{name:<28} {v:>9.3f} {k:>6d} {w:>6d} {r100:>7.3f} {ap:>6.3f}")
     report = {"grid": {n: [{"vigilance": v, "length": k, "cell_mean_window": w,
-                             "recall_at_100_precision": round(c.recall_at_100_precision, 6),
-                             "average_precision": round(c.average_precision, 6)}
-                            for (v, k, w), (_, c) in results[n].items()] for n in names}, "transfer": []}
+                             "recall_at_100_precision": round(r100, 6), "average_precision": round(ap, 6)}
+                            for (v, k, w), (_, r100, ap) in results[n].items()] for n in names}, "transfer": []}
     print("\nleave one out: chosen on the others, measured on the one left out")
     print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'min_score':>9} {'loops':>6} "
           f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6}")
@@ -289,13 +281,12 @@ def sweep(recordings, cfg, vigilances, quiet):
         if not others:
             break
         (v, k, w), _, _, threshold = choose(results, others, positives)
-        scored, curve = results[held][(v, k, w)]
+        scored, r100, ap_held = results[held][(v, k, w)]
         loops = [ok for s, ok in scored if s >= threshold]
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                "loops": len(loops), "false_loops": loops.count(False),
                "recall": round(recall_at(scored, threshold, positives[held]), 6),
-               "recall_at_100_precision": round(curve.recall_at_100_precision, 6),
-               "average_precision": round(curve.average_precision, 6)}
+               "recall_at_100_precision": round(r100, 6), "average_precision": round(ap_held, 6)}
         report["transfer"].append(row)
         print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {threshold:>9.2f} {row['loops']:>6d} "
               f"{row['false_loops']:>6d} {row['recall']:>7.3f} {row['recall_at_100_precision']:>7.3f} "
@@ -376,6 +367,9 @@ def exclusion_of(ds, args):
     return 10
 
 
+COMPARE_TOLERANCE = 0.01
+
+
 def build_parser():
     seq, trk = sequence_defaults(), tracker_defaults()
     ap = argparse.ArgumentParser(prog="python -m hsart.eval", description=__doc__,
@@ -419,8 +413,9 @@ def build_parser():
                         + " ".join(f"{v:.4g}" for v in seq["slopes"]) + ")")
     g.add_argument("--consistency", type=int, default=trk["consistency"],
                    help=f"chain: consecutive consistent candidates (default {trk['consistency']})")
-    g.add_argument("--tolerance", type=int, default=trk["tolerance"],
-                   help=f"chain: frames of slack between matched frames (default {trk['tolerance']})")
+    g.add_argument("--chain-tolerance", type=int, default=trk["tolerance"], metavar="FRAMES",
+                   help=f"chain: frames of slack between matched frames (default {trk['tolerance']}; the CLI's "
+                        "--tolerance)")
     g.add_argument("--max-gap", type=int, default=trk["max_gap"],
                    help=f"chain: frames a chain may skip between candidates (default {trk['max_gap']})")
     g.add_argument("--gt-radius", type=float, default=None, help="ground-truth radius in metres (positions only)")
@@ -431,21 +426,35 @@ def build_parser():
                         "one out (see above)")
     g.add_argument("--sweep-vigilance", type=float, nargs="+", default=None, metavar="RHO",
                    help="vigilances the sweep tries (default: --vigilance alone, the memory's own)")
+    g.add_argument("--sweep-length", type=int, nargs="+", default=list(SWEEP_LENGTH), metavar="FRAMES",
+                   help="sequence lengths the sweep tries (default " + " ".join(map(str, SWEEP_LENGTH)) + ")")
+    g.add_argument("--sweep-cell-mean-window", type=int, nargs="+", default=list(SWEEP_CELL_MEAN_WINDOW),
+                   metavar="FRAMES", help="cell mean windows the sweep tries, 0 for no centring (default "
+                                          + " ".join(map(str, SWEEP_CELL_MEAN_WINDOW)) + ")")
     g.add_argument("--compare", metavar="OLD_SUMMARY", default=None,
                    help="regression gate: exit 1, naming each one, when R@100P, AP or the operating point's precision "
                         "or recall of a recording and method got worse than in OLD_SUMMARY (a summary.json) by more "
-                        "than --compare-tolerance")
-    g.add_argument("--compare-tolerance", type=float, default=0.01,
-                   help="for --compare (default 0.01; --tolerance is the chain filter's)")
+                        "than --tolerance")
+    g.add_argument("--tolerance", type=float, default=None, metavar="DELTA",
+                   help="for --compare: how much a metric (in [0, 1]) may fall before it is a regression (default "
+                        f"{COMPARE_TOLERANCE}; the chain filter's frames of slack are --chain-tolerance)")
+    g = ap.add_argument_group("jobs (recordings, and the configurations of a sweep): serial unless one of these "
+                              "is given; both need dask.distributed (pip install 'hsart[dask]')")
+    g.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="run the jobs on a local Dask cluster of N worker processes")
+    g.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the jobs on the existing Dask cluster whose scheduler is at ADDRESS (tcp://host:8786); "
+                        "its workers need the same hsart")
     g.add_argument("--no-plots", action="store_true", help="skip the plots")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap
 
 
-def evaluate_recording(ds, joint, separate, grey, describe_s, shape, cfg, args, out):
-    """Every method on one recording; writes out/metrics.json, frames.csv and plots; returns the metrics."""
+def evaluate_recording(ds, run, describe_s, shape, cfg, args, out):
+    """One recording's metrics from its job's result (run_all); writes out/metrics.json, frames.csv and plots;
+    returns the metrics."""
     out.mkdir(parents=True, exist_ok=True)
-    results, curves, decisions, memory_s, cells = run_all(ds, joint, separate, grey, cfg, args.methods)
+    results, curves, decisions, memory_s, cells = run
     ours = results.get("temporal", next(iter(results.values())))
     metrics = {
         "dataset": ds.name, "frames": len(ds), "gt_pairs": int(ds.gt.sum()),
@@ -474,8 +483,32 @@ def evaluate_recording(ds, joint, separate, grey, describe_s, shape, cfg, args, 
     return metrics
 
 
+def check_args(args):
+    """A message naming what is wrong with the command line, or None."""
+    if args.tolerance is not None and args.compare is None:
+        return "--tolerance is the regression gate's and needs --compare OLD/summary.json (the chain filter's " \
+               "frames of slack are --chain-tolerance)"
+    if args.tolerance is not None and not (0 <= args.tolerance < float("inf")):
+        return f"--tolerance must be a finite number >= 0, got {args.tolerance}"
+    if args.workers is not None and args.scheduler is not None:
+        return "give --workers N (a local cluster) or --scheduler ADDRESS (an existing one), not both"
+    if args.workers is not None and args.workers < 1:
+        return f"--workers must be at least 1, got {args.workers}"
+    for name in ("sweep_length", "sweep_cell_mean_window"):
+        values = getattr(args, name)
+        if len(set(values)) != len(values):
+            return f"--{name.replace('_', '-')} repeats a value: {values}"
+    if args.sweep_vigilance and len(set(args.sweep_vigilance)) != len(args.sweep_vigilance):
+        return f"--sweep-vigilance repeats a value: {args.sweep_vigilance}"
+    return None
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    problem = check_args(args)
+    if problem:
+        print(f"hsart.eval: {problem}", file=sys.stderr)
+        return 2
     try:
         recordings = [Dataset(d, exclusion_frames=args.exclusion, gt_radius_m=args.gt_radius) for d in args.datasets]
     except DatasetError as exc:
@@ -486,75 +519,52 @@ def main(argv=None):
         print(f"hsart.eval: two recordings share a name ({', '.join(names)}): each needs its own output folder",
               file=sys.stderr)
         return 2
+    try:
+        with Runner(args.workers, args.scheduler, args.quiet) as runner:
+            return evaluate_all(recordings, args, runner)
+    except JobsError as exc:
+        print(f"hsart.eval: {exc}", file=sys.stderr)
+        return 2
+
+
+def evaluate_all(recordings, args, runner):
+    """Describe every recording here, run the jobs on runner, write the files; the exit status."""
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     base = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
-            "consistency": args.consistency, "tolerance": args.tolerance, "max_gap": args.max_gap,
+            "consistency": args.consistency, "tolerance": args.chain_tolerance, "max_gap": args.max_gap,
             "length": args.length, "min_score": args.min_score, "cell_mean_window": args.cell_mean_window,
             "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes)}
+    if args.sweep:
+        args.methods = ["temporal"]  # the sweep needs the joint descriptors only
     described = []
     for ds in recordings:
         cfg = dict(base, capacity=args.capacity or len(ds), exclusion_frames=exclusion_of(ds, args))
         described.append((ds, cfg) + describe_dataset(ds, args))
     if args.sweep:
         exclusion = {ds.name: cfg["exclusion_frames"] for ds, cfg, *_ in described}
+        grid = sweep_grid(args.sweep_vigilance or [args.vigilance], args.sweep_length, args.sweep_cell_mean_window)
         report = sweep([(ds.name, joint, ds.gt) for ds, _, joint, *_ in described],
-                       dict(base, capacity=max(len(ds) for ds in recordings), exclusion=exclusion),
-                       args.sweep_vigilance or [args.vigilance], args.quiet)
+                       dict(base, capacity=max(len(ds) for ds in recordings), exclusion=exclusion), grid, runner)
         (out / "sweep.json").write_text(json.dumps(report, indent=2) + "\n")
-        print(f"wrote {out / 'sweep.json'}")
+        print(f"wrote {out / 'sweep.json'}, {write_sweep_table(out, report)}")
         return 0
+    jobs = [(ds.gt, joint, separate, grey, cfg, args.methods)
+            for ds, cfg, joint, separate, grey, _, _ in described]
+    runs = runner.map(run_all, jobs, "evaluating")
     summary = {}
-    for ds, cfg, joint, separate, grey, describe_s, shape in described:
+    for (ds, cfg, _, _, _, describe_s, shape), run in zip(described, runs):
         folder = out if len(recordings) == 1 else out / ds.name
-        summary[ds.name] = evaluate_recording(ds, joint, separate, grey, describe_s, shape, cfg, args, folder)
+        summary[ds.name] = evaluate_recording(ds, run, describe_s, shape, cfg, args, folder)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    print(f"wrote {out / 'summary.json'}")
+    tables = write_summary_tables(out, summary)
+    print(f"wrote {out / 'summary.json'}, " + ", ".join(map(str, tables)))
     if args.compare is not None:
-        return compare(summary, args.compare, args.compare_tolerance)
+        return compare(summary, args.compare, COMPARE_TOLERANCE if args.tolerance is None else args.tolerance)
     return 0
 
 
-GATED = ("recall_at_100_precision", "average_precision")
-GATED_OPERATING = ("precision", "recall")
-
-
-def regressions(new, old, tolerance):
-    """Each (recording, method, metric, old, new) where new is worse than old by more than tolerance:
-    R@100P, AP, and the operating point's precision and recall (frames per second aside)."""
-    out = []
-    for name, was in old.items():
-        now = new.get(name)
-        if now is None:
-            continue
-        for method, w in was.get("methods", {}).items():
-            n = now.get("methods", {}).get(method)
-            if n is None:
-                continue
-            pairs = [(k, w.get(k), n.get(k)) for k in GATED]
-            pairs += [(f"operating_point.{k}", w.get("operating_point", {}).get(k), n.get("operating_point", {}).get(k))
-                      for k in GATED_OPERATING]
-            out += [(name, method, k, a, b) for k, a, b in pairs if a is not None and b is not None and b < a - tolerance]
-    return out
-
-
-def compare(summary, old_path, tolerance):
-    """The regression gate: 0 when nothing got worse than OLD by more than tolerance, else 1, each named."""
-    try:
-        old = json.loads(pathlib.Path(old_path).read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        print(f"hsart.eval: --compare {old_path}: {exc}", file=sys.stderr)
-        return 2
-    if not isinstance(old, dict):
-        print(f"hsart.eval: --compare {old_path}: not a summary.json (an object of recordings)", file=sys.stderr)
-        return 2
-    worse = regressions(summary, old, tolerance)
-    common = sorted(set(summary) & set(old))
-    for name, method, metric, a, b in worse:
-        print(f"regression: {name} {method} {metric}: {b:.6f}, was {a:.6f} (tolerance {tolerance})")
-    print(f"compared {len(common)} recording(s) with {old_path}: {len(worse)} regression(s)")
-    return 1 if worse else 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    # Through the module's own name, so that the jobs a Dask worker receives refer to hsart.eval, not __main__.
+    from hsart.eval import main as _main
+    sys.exit(_main())

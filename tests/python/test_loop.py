@@ -71,7 +71,7 @@ def test_defaults_are_c_s():
                                         c.candidate.exclusion_frames, c.history, 1)
     d = hsart.loop.tracker_defaults()
     args = hsart_eval.build_parser().parse_args(["x", "--out", "y"])
-    assert (args.vigilance, args.choice, args.learning_rate, args.consistency, args.tolerance, args.max_gap) == \
+    assert (args.vigilance, args.choice, args.learning_rate, args.consistency, args.chain_tolerance, args.max_gap) == \
         (d["vigilance"], d["choice"], d["learning_rate"], d["consistency"], d["tolerance"], d["max_gap"])
 
 

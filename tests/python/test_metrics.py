@@ -57,8 +57,9 @@ def test_two_detections_for_one_frame_are_refused():
 
 
 def test_regression_gate_passes_on_equal_results_and_names_a_planted_regression(tmp_path, capsys):
-    """python -m hsart.eval ... --compare OLD/summary.json: exit 0 on identical results; a planted
-    regression beyond the tolerance makes it exit 1 and name the recording, method and metric."""
+    """python -m hsart.eval ... --compare OLD/summary.json --tolerance 0.01: exit 0 on identical results; a
+    planted regression beyond the tolerance makes it exit 1 and name the recording, method and metric; a
+    larger tolerance lets it pass; an unreadable OLD is exit 2."""
     import copy
     import json
     from hsart import eval as hsart_eval
@@ -67,15 +68,22 @@ def test_regression_gate_passes_on_equal_results_and_names_a_planted_regression(
     args = [str(data), "--no-plots", "--quiet", "--methods", "temporal", "paper"]
     assert hsart_eval.main(args + ["--out", str(tmp_path / "a")]) == 0
     old = json.loads((tmp_path / "a" / "summary.json").read_text())
-    assert hsart_eval.main(args + ["--out", str(tmp_path / "b"), "--compare", str(tmp_path / "a" / "summary.json")]) == 0
+    assert hsart_eval.main(args + ["--out", str(tmp_path / "b"), "--compare", str(tmp_path / "a" / "summary.json"),
+                                   "--tolerance", "0.01"]) == 0
     assert "0 regression(s)" in capsys.readouterr().out
     better = copy.deepcopy(old)  # OLD claims more than we have: a regression of ours
     name = next(iter(better))
     better[name]["methods"]["temporal"]["average_precision"] += 0.05
     better[name]["methods"]["paper"]["operating_point"]["recall"] += 0.005  # within the tolerance
     (tmp_path / "old.json").write_text(json.dumps(better))
-    assert hsart_eval.main(args + ["--out", str(tmp_path / "c"), "--compare", str(tmp_path / "old.json")]) == 1
+    gate = ["--compare", str(tmp_path / "old.json"), "--tolerance", "0.01"]
+    assert hsart_eval.main(args + ["--out", str(tmp_path / "c")] + gate) == 1
     out = capsys.readouterr().out
     assert f"regression: {name} temporal average_precision" in out and "1 regression(s)" in out
+    assert f"regression: {name} paper" not in out
+    assert hsart_eval.main(args + ["--out", str(tmp_path / "c"), "--compare", str(tmp_path / "old.json")]) == 1
+    assert "(tolerance 0.01)" in capsys.readouterr().out  # the default
+    assert hsart_eval.main(args + ["--out", str(tmp_path / "c"), "--compare", str(tmp_path / "old.json"),
+                                   "--tolerance", "0.1"]) == 0
     (tmp_path / "bad.json").write_text("[1, 2]")
     assert hsart_eval.main(args + ["--out", str(tmp_path / "d"), "--compare", str(tmp_path / "bad.json")]) == 2

@@ -15,7 +15,8 @@ import hsart
 from data_paths import REPO
 
 PACKAGE = pathlib.Path(hsart.__file__).resolve().parent
-HARNESS = ("hsart.eval", "hsart.dataset", "hsart.metrics", "hsart.synth", "hsart.seqslam")
+HARNESS = ("hsart.eval", "hsart.dataset", "hsart.metrics", "hsart.synth", "hsart.seqslam", "hsart.jobs",
+           "hsart.compare", "hsart.report")
 
 
 def run_python(code, tmp_path, **env):
