@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/seq.h"
+#include "seq_internal.h"
 
 /* The default slopes: 0.8 to 1.25 reference frames per query frame, 1.0 among them. */
 static const uint16_t default_slopes[] = {205, 228, 256, 288, 320};
@@ -42,38 +43,41 @@ static bool config_is_valid(const hsart_seq_config_t *c)
     return true;
 }
 
-hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config, int16_t *rows, size_t rows_len,
-                              hsart_seq_cell_t *cell_means, size_t cell_means_len, uint32_t cells,
-                              uint32_t *history, int32_t *candidate_scores, uint32_t frames)
+hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config, uint32_t capacity,
+                              uint32_t history_frames, int16_t *rows, size_t rows_len, hsart_seq_cell_t *cell_means,
+                              size_t cell_means_len, uint32_t *history, size_t history_words,
+                              int32_t *candidate_scores, size_t candidate_scores_len)
 {
     if (seq == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
     memset(seq, 0, sizeof *seq);
     if (config == NULL || history == NULL || candidate_scores == NULL ||
-        ((rows == NULL || cell_means == NULL) && cells > 0)) {
+        ((rows == NULL || cell_means == NULL) && capacity > 0)) {
         return HSART_ERR_NULL_POINTER;
     }
     if (!config_is_valid(config)) {
         return HSART_ERR_LOOP_CONFIG;
     }
-    if (cells > HSART_ART_MAX_CAPACITY || frames == 0) {
+    if (capacity > HSART_ART_MAX_CAPACITY || history_frames == 0) {
         return HSART_ERR_CAPACITY;
     }
-    /* length <= 64 and cells < 2^31: the product fits 64 bits; compare with size_t. */
-    if ((uint64_t)config->length * cells > SIZE_MAX / sizeof(int16_t)) {
+    /* length <= 64 and capacity < 2^31: the product fits 64 bits; compare with size_t. */
+    if ((uint64_t)config->length * capacity > SIZE_MAX / sizeof(int16_t)) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
-    if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, cells) || cell_means_len < cells) {
+    if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, capacity) || cell_means_len < capacity ||
+        history_words < HSART_SEQ_HISTORY_WORDS(capacity, history_frames) || candidate_scores_len < history_frames) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     seq->config = *config;
     seq->rows = rows;
     seq->cell_means = cell_means;
-    seq->cells = cells;
+    seq->capacity = capacity;
     seq->history = history;
+    seq->history_width = HSART_SEQ_HISTORY_WIDTH(capacity);
     seq->candidate_scores = candidate_scores;
-    seq->frames = frames;
+    seq->history_frames = history_frames;
     seq->initialized = HSART_SEQ_INITIALIZED;
     return HSART_OK;
 }
@@ -205,10 +209,10 @@ static int32_t candidate_score(const hsart_seq_t *seq, uint32_t t, uint32_t m, u
             if (off > back) {
                 break; /* older than the history: this term and the later ones are 0 */
             }
-            h = slot_m >= off ? slot_m - off : slot_m + seq->frames - off;
-            cell = seq->history[h]; /* the cell of frame m - off, row of frame t - i */
+            h = slot_m >= off ? slot_m - off : slot_m + seq->history_frames - off;
+            cell = hsart_seq_history_get(seq, h); /* the cell of frame m - off, row of frame t - i */
             if (cell < seq->scored[row]) {
-                q += seq->rows[(size_t)row * seq->cells + cell];
+                q += seq->rows[(size_t)row * seq->capacity + cell];
             }
             row = row == 0 ? k - 1u : row - 1u;
         }
@@ -277,14 +281,14 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (seq->initialized != HSART_SEQ_INITIALIZED || !config_is_valid(&seq->config) || seq->frames == 0 ||
+    if (seq->initialized != HSART_SEQ_INITIALIZED || !config_is_valid(&seq->config) || seq->history_frames == 0 ||
         seq->candidate_scores == NULL) {
         return HSART_ERR_NOT_INITIALIZED;
     }
     if (result->cell < 0) {
         return HSART_ERR_NO_CELL;
     }
-    if ((uint32_t)result->cell >= seq->cells || scored > seq->cells || (uint32_t)result->cell >= scored) {
+    if ((uint32_t)result->cell >= seq->capacity || scored > seq->capacity || (uint32_t)result->cell >= scored) {
         return HSART_ERR_CAPACITY;
     }
     t = result->frame;
@@ -299,12 +303,12 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     }
 
     slot = t % seq->config.length;
-    normalize(seq->rows + (size_t)slot * seq->cells, scores, scored);
+    normalize(seq->rows + (size_t)slot * seq->capacity, scores, scored);
     if (seq->config.cell_mean_window > 0) {
-        centre_on_cells(seq, seq->rows + (size_t)slot * seq->cells, scored);
+        centre_on_cells(seq, seq->rows + (size_t)slot * seq->capacity, scored);
     }
     seq->scored[slot] = scored;
-    seq->history[t % seq->frames] = (uint32_t)result->cell;
+    hsart_seq_history_set(seq, t % seq->history_frames, (uint32_t)result->cell);
     seq->next = t + 1;
     seq->seen += seq->seen < UINT32_MAX;
 
@@ -316,17 +320,17 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     decision->sequence_score = INT32_MIN;
 
     /* Frames still in the history: [lowest, t]. Candidates: [lowest, t - exclusion). */
-    reach = seq->seen < seq->frames ? seq->seen : seq->frames;
+    reach = seq->seen < seq->history_frames ? seq->seen : seq->history_frames;
     lowest = t + 1 - reach;
     n = t - lowest > seq->config.exclusion_frames ? t - lowest - seq->config.exclusion_frames : 0;
     decision->candidates = n;
     if (n < seq->config.min_candidates) {
         return HSART_OK;
     }
-    slot_m = lowest % seq->frames;
+    slot_m = lowest % seq->history_frames;
     for (m = 0; m < n; m++) {
         seq->candidate_scores[m] = candidate_score(seq, t, lowest + m, lowest, slot, slot_m);
-        slot_m = slot_m + 1u == seq->frames ? 0 : slot_m + 1u;
+        slot_m = slot_m + 1u == seq->history_frames ? 0 : slot_m + 1u;
     }
     decide(seq, seq->candidate_scores, n, lowest, decision);
     return HSART_OK;

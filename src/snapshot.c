@@ -6,6 +6,7 @@
 #include "hsart/snapshot.h"
 #include "persist_internal.h"
 #include "stream_internal.h"
+#include "seq_internal.h"
 #include "tracker_internal.h"
 
 #define CHAIN_ENTRY_BYTES 12u
@@ -21,7 +22,7 @@ static uint32_t min32(uint32_t a, uint32_t b)
 static uint64_t section_size(const hsart_tracker_t *t)
 {
     const hsart_seq_t *seq = &t->sequence;
-    const uint32_t rows = min32(seq->seen, seq->config.length), kept = min32(seq->seen, seq->frames);
+    const uint32_t rows = min32(seq->seen, seq->config.length), kept = min32(seq->seen, seq->history_frames);
     uint64_t bytes = 12u + (uint64_t)HSART_LOOP_MAX_CONSISTENCY * CHAIN_ENTRY_BYTES + 16u * (uint64_t)t->memory.count +
                      16u + 8u * (uint64_t)seq->cells_seen + 4u * (uint64_t)kept;
     uint32_t i;
@@ -37,7 +38,7 @@ static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
     const hsart_loop_t *loop = &t->candidate;
     const hsart_seq_t *seq = &t->sequence;
     const uint32_t count = t->memory.count, length = seq->config.length;
-    const uint32_t rows = min32(seq->seen, length), kept = min32(seq->seen, seq->frames);
+    const uint32_t rows = min32(seq->seen, length), kept = min32(seq->seen, seq->history_frames);
     size_t i, j;
     hsart_writer_u32(w, loop->last_frame);
     hsart_writer_u32(w, loop->chain_length);
@@ -62,7 +63,7 @@ static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
     hsart_writer_u32(w, seq->cells_seen);
     for (i = 0; i < rows && hsart_writer_open(w); i++) { /* frame next - 1 - i */
         const uint32_t slot = (seq->next - 1u - (uint32_t)i) % length;
-        const int16_t *row = seq->rows + (size_t)slot * seq->cells;
+        const int16_t *row = seq->rows + (size_t)slot * seq->capacity;
         if (hsart_writer_wants(w, 4u + 2u * (size_t)seq->scored[slot])) {
             hsart_writer_u32(w, seq->scored[slot]);
             for (j = hsart_writer_skip(w, 2u, seq->scored[slot]); j < seq->scored[slot] && hsart_writer_open(w);
@@ -76,7 +77,7 @@ static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
         hsart_writer_u32(w, seq->cell_means[j].frames);
     }
     for (i = hsart_writer_skip(w, 4u, kept); i < kept && hsart_writer_open(w); i++) { /* frames next - kept .. */
-        hsart_writer_u32(w, seq->history[(seq->next - kept + (uint32_t)i) % seq->frames]);
+        hsart_writer_u32(w, hsart_seq_history_get(seq, (seq->next - kept + (uint32_t)i) % seq->history_frames));
     }
 }
 
@@ -132,7 +133,7 @@ HSART_NOINLINE static hsart_status_t encode_header(const hsart_tracker_t *tracke
     hsart_writer_u32(&w, (uint32_t)section);
     hsart_writer_u32(&w, tracker->frame);
     hsart_writer_u32(&w, tracker->sequence.config.length);
-    hsart_writer_u32(&w, tracker->sequence.frames);
+    hsart_writer_u32(&w, tracker->sequence.history_frames);
     hsart_writer_u32(&w, 0);
     hsart_writer_flush(&w);
     *crc = w.crc;
@@ -387,7 +388,7 @@ static int read_section(hsart_persist_source_t source, void *context, const head
         for (j = 0; j < scored && ok && r.status == HSART_OK; j++) {
             const int16_t z = (int16_t)hsart_reader_u16(&r);
             if (apply != NULL) {
-                apply->sequence.rows[(size_t)slot * apply->sequence.cells + j] = z;
+                apply->sequence.rows[(size_t)slot * apply->sequence.capacity + j] = z;
             }
         }
     }
@@ -404,7 +405,7 @@ static int read_section(hsart_persist_source_t source, void *context, const head
         const uint32_t cell = hsart_reader_u32(&r);
         ok &= cell < h->count;
         if (apply != NULL) {
-            apply->sequence.history[(next - kept + i) % apply->sequence.frames] = cell;
+            hsart_seq_history_set(&apply->sequence, (next - kept + i) % apply->sequence.history_frames, cell);
         }
     }
     return ok && r.status == HSART_OK && hsart_reader_offset(&r) == h->end;
@@ -451,7 +452,7 @@ hsart_status_t hsart_snapshot_decode(hsart_tracker_t *tracker, hsart_persist_sou
     if (h.dim != tracker->memory.config.dim) {
         return HSART_ERR_DIMENSION;
     }
-    if (h.count > tracker->memory.config.capacity || h.history != tracker->sequence.frames) {
+    if (h.count > tracker->memory.config.capacity || h.history != tracker->sequence.history_frames) {
         return HSART_ERR_CAPACITY;
     }
     if (h.length != tracker->sequence.config.length) {

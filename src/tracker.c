@@ -23,7 +23,7 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
 /* The arena's buffers, in words from its start, for one configuration. */
 typedef struct layout {
     size_t weights, cells, runs, scores, rows, means, history, candidates, descriptor, scratch, total;
-    size_t weights_len, cells_len, rows_len, scratch_len, dim;
+    size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
 } layout_t;
 
 /* Place a buffer of `words` words at *at: *offset = *at, then *at += words; false on overflow. */
@@ -76,13 +76,14 @@ static hsart_status_t plan(const hsart_tracker_config_t *c, layout_t *l)
         return HSART_ERR_SIZE_OVERFLOW;
     }
     l->rows_len = (size_t)c->sequence.length * capacity;
+    l->history_words = HSART_SEQ_HISTORY_WORDS(capacity, c->history);
     /* In the order of HSART_TRACKER_ARENA_WORDS. capacity < 2^31, so 4 * capacity fits 64 bits;
      * on a 32-bit size_t the weights already bound it (hsart_art_buffer_lengths). */
     if ((uint64_t)capacity * 4u > SIZE_MAX || !place(&at, &l->weights, HSART_TRACKER_HALF_WORDS(l->weights_len)) ||
         !place(&at, &l->cells, 4u * capacity) || !place(&at, &l->runs, 4u * capacity) ||
         !place(&at, &l->scores, HSART_TRACKER_HALF_WORDS(capacity)) ||
         !place(&at, &l->rows, HSART_TRACKER_HALF_WORDS(l->rows_len)) || !place(&at, &l->means, 2u * capacity) ||
-        !place(&at, &l->history, c->history) || !place(&at, &l->candidates, c->history) ||
+        !place(&at, &l->history, l->history_words) || !place(&at, &l->candidates, c->history) ||
         !place(&at, &l->descriptor, HSART_TRACKER_HALF_WORDS(l->dim)) ||
         !place(&at, &l->scratch, l->scratch_len)) {
         return HSART_ERR_SIZE_OVERFLOW;
@@ -140,10 +141,10 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
                                  (hsart_loop_cell_t *)(void *)(arena + l.runs), memory.capacity);
     }
     if (status == HSART_OK) {
-        status = hsart_seq_init(&tracker->sequence, &config->sequence, (int16_t *)(void *)(arena + l.rows),
-                                l.rows_len, (hsart_seq_cell_t *)(void *)(arena + l.means), l.cells_len,
-                                memory.capacity, arena + l.history, (int32_t *)(void *)(arena + l.candidates),
-                                config->history);
+        status = hsart_seq_init(&tracker->sequence, &config->sequence, memory.capacity, config->history,
+                                (int16_t *)(void *)(arena + l.rows), l.rows_len,
+                                (hsart_seq_cell_t *)(void *)(arena + l.means), l.cells_len, arena + l.history,
+                                l.history_words, (int32_t *)(void *)(arena + l.candidates), config->history);
     }
     if (status != HSART_OK) {
         memset(tracker, 0, sizeof *tracker);

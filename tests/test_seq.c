@@ -15,6 +15,10 @@ static int16_t rows[HSART_SEQ_ROWS_LENGTH(HSART_SEQ_MAX_LENGTH, CELLS)];
 static hsart_seq_cell_t means[CELLS];
 static uint32_t history[FRAMES];
 static int32_t candidates[FRAMES];
+/* A matcher for more cells than 16 bits index: its history ring holds uint32_t entries. */
+enum { WIDE = 65537, WIDE_LEN = 8 };
+static int16_t wide_rows[HSART_SEQ_ROWS_LENGTH(WIDE_LEN, WIDE)];
+static hsart_seq_cell_t wide_means[WIDE];
 
 /* The whole run, kept in full, for the direct computation. */
 static uint16_t all_scores[FRAMES][CELLS];
@@ -138,14 +142,24 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
     return d;
 }
 
-static void run_with(hsart_seq_config_t c, uint32_t keep, uint32_t seed)
+/* The matcher over capacity cells (CELLS, or WIDE for 32-bit history entries) against the direct computation. */
+static void run_on(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint32_t capacity)
 {
     hsart_seq_t seq;
     hsart_seq_decision_t d;
     uint32_t t, j, s = seed, count = 0, found = 0;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / sizeof rows[0], means, CELLS, CELLS, history,
-                                    candidates, keep),
-                     HSART_OK);
+    if (capacity == WIDE) {
+        assert_true(c.length <= WIDE_LEN);
+        assert_int_equal(hsart_seq_init(&seq, &c, WIDE, keep, wide_rows, sizeof wide_rows / sizeof wide_rows[0],
+                                        wide_means, WIDE, history, FRAMES, candidates, FRAMES),
+                         HSART_OK);
+        assert_int_equal(seq.history_width, 4);
+    } else {
+        assert_int_equal(hsart_seq_init(&seq, &c, CELLS, keep, rows, sizeof rows / sizeof rows[0], means, CELLS,
+                                        history, HSART_SEQ_HISTORY_WORDS(CELLS, keep), candidates, keep),
+                         HSART_OK);
+        assert_int_equal(seq.history_width, 2);
+    }
     for (t = 0; t < FRAMES; t++) {
         hsart_art_result_t r;
         hsart_seq_decision_t want;
@@ -176,6 +190,11 @@ static void run_with(hsart_seq_config_t c, uint32_t keep, uint32_t seed)
         found += d.loop;
     }
     assert_true(found > 0);
+}
+
+static void run_with(hsart_seq_config_t c, uint32_t keep, uint32_t seed)
+{
+    run_on(c, keep, seed, CELLS);
 }
 
 /* One slope (1.0), as versions before 0.3 searched, and a low threshold. */
@@ -250,6 +269,21 @@ static void slopes_and_decision_match_the_direct_computation(void **state)
     run_with(c, FRAMES, 40);
 }
 
+/* 16-bit and 32-bit history entries decide alike, as the direct computation does. */
+static void history_of_either_width(void **state)
+{
+    hsart_seq_config_t c = hsart_seq_config_default();
+    (void)state;
+    c.length = LEN;
+    c.min_score = 200;
+    c.min_candidates = 2;
+    run_on(c, FRAMES, 51, WIDE);
+    run_on(c, 30, 52, WIDE); /* the ring wraps */
+    run_on(c, 30, 52, CELLS);
+    assert_int_equal(HSART_SEQ_HISTORY_WORDS(65536u, 5u), 3);
+    assert_int_equal(HSART_SEQ_HISTORY_WORDS(65537u, 5u), 5);
+}
+
 static void bad_input(void **state)
 {
     hsart_seq_config_t c = hsart_seq_config_default();
@@ -258,61 +292,69 @@ static void bad_input(void **state)
     hsart_art_result_t r = result_at(0, 0);
     uint16_t scores[CELLS] = {1, 2, 3, 4, 5, 6};
     (void)state;
-    assert_int_equal(hsart_seq_init(NULL, &c, rows, 100, means, CELLS, CELLS, history, candidates, FRAMES), HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, NULL, rows, 100, means, CELLS, CELLS, history, candidates, FRAMES), HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, &c, NULL, 100, means, CELLS, CELLS, history, candidates, FRAMES), HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 100, means, CELLS, CELLS, NULL, candidates, FRAMES), HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 100, means, CELLS, CELLS, history, NULL, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(NULL, &c, CELLS, FRAMES, rows, 100, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, NULL, CELLS, FRAMES, rows, 100, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, NULL, 100, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 100, means, CELLS, NULL, FRAMES, candidates, FRAMES), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 100, means, CELLS, history, FRAMES, NULL, FRAMES), HSART_ERR_NULL_POINTER);
+    /* Every buffer with its own length: one short of what it needs is refused. */
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history,
+                                    HSART_SEQ_HISTORY_WORDS(CELLS, FRAMES) - 1, candidates, FRAMES),
+                     HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history,
+                                    HSART_SEQ_HISTORY_WORDS(CELLS, FRAMES), candidates, FRAMES - 1),
+                     HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(seq.initialized, 0);
     assert_int_equal(hsart_seq_update(&seq, &r, scores, 1, &d), HSART_ERR_NOT_INITIALIZED);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS - 1, means, CELLS, CELLS, history, candidates, FRAMES), HSART_ERR_BUFFER_TOO_SMALL);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, 0), HSART_ERR_CAPACITY);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, HSART_ART_MAX_CAPACITY + 1u, history, candidates, 1),
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS - 1, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, 0, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_CAPACITY);
+    assert_int_equal(hsart_seq_init(&seq, &c, HSART_ART_MAX_CAPACITY + 1u, 1, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                      HSART_ERR_CAPACITY);
     c.length = 0;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES), HSART_ERR_LOOP_CONFIG);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_LOOP_CONFIG);
     c.length = HSART_SEQ_MAX_LENGTH + 1;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, sizeof rows / 2, means, CELLS, CELLS, history, candidates, FRAMES), HSART_ERR_LOOP_CONFIG);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, sizeof rows / 2, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_LOOP_CONFIG);
     c.length = 12;
     c.exclusion_frames = 0x80000001u;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES), HSART_ERR_LOOP_CONFIG);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_ERR_LOOP_CONFIG);
     c.exclusion_frames = 10;
     c.cell_mean_window = HSART_SEQ_MAX_CELL_MEAN_WINDOW + 1;
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                      HSART_ERR_LOOP_CONFIG);
     c.cell_mean_window = HSART_SEQ_MAX_CELL_MEAN_WINDOW;
     {
         /* Each new field out of its range, one at a time. */
         hsart_seq_config_t b = c;
         b.min_candidates = 1;
-        assert_int_equal(hsart_seq_init(&seq, &b, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+        assert_int_equal(hsart_seq_init(&seq, &b, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                          HSART_ERR_LOOP_CONFIG);
         b = c;
         b.peak_drop = HSART_SEQ_ONE + 1;
-        assert_int_equal(hsart_seq_init(&seq, &b, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+        assert_int_equal(hsart_seq_init(&seq, &b, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                          HSART_ERR_LOOP_CONFIG);
         b = c;
         b.slope_count = 0;
-        assert_int_equal(hsart_seq_init(&seq, &b, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+        assert_int_equal(hsart_seq_init(&seq, &b, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                          HSART_ERR_LOOP_CONFIG);
         b.slope_count = HSART_SEQ_MAX_SLOPES + 1;
-        assert_int_equal(hsart_seq_init(&seq, &b, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+        assert_int_equal(hsart_seq_init(&seq, &b, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                          HSART_ERR_LOOP_CONFIG);
         b = c;
         b.slopes[b.slope_count - 1] = 0;
-        assert_int_equal(hsart_seq_init(&seq, &b, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+        assert_int_equal(hsart_seq_init(&seq, &b, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                          HSART_ERR_LOOP_CONFIG);
         b.slopes[b.slope_count - 1] = HSART_SEQ_MAX_SLOPE + 1;
-        assert_int_equal(hsart_seq_init(&seq, &b, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+        assert_int_equal(hsart_seq_init(&seq, &b, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                          HSART_ERR_LOOP_CONFIG);
         b.slopes[b.slope_count - 1] = HSART_SEQ_MAX_SLOPE; /* the steepest is allowed */
-        assert_int_equal(hsart_seq_init(&seq, &b, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES),
+        assert_int_equal(hsart_seq_init(&seq, &b, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES),
                          HSART_OK);
     }
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, NULL, CELLS, CELLS, history, candidates, FRAMES),
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, NULL, CELLS, history, FRAMES, candidates, FRAMES),
                      HSART_ERR_NULL_POINTER);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS - 1, CELLS, history, candidates, FRAMES),
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS - 1, history, FRAMES, candidates, FRAMES),
                      HSART_ERR_BUFFER_TOO_SMALL);
-    assert_int_equal(hsart_seq_init(&seq, &c, rows, 12 * CELLS, means, CELLS, CELLS, history, candidates, FRAMES), HSART_OK);
+    assert_int_equal(hsart_seq_init(&seq, &c, CELLS, FRAMES, rows, 12 * CELLS, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_OK);
     assert_int_equal(hsart_seq_update(NULL, &r, scores, 1, &d), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_seq_update(&seq, NULL, scores, 1, &d), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_seq_update(&seq, &r, NULL, 1, &d), HSART_ERR_NULL_POINTER);
@@ -359,7 +401,7 @@ static void one_cell_every_frame(void **state)
     c.min_score = 0;
     for (w = 0; w < 2; w++) {
         c.cell_mean_window = windows[w];
-        assert_int_equal(hsart_seq_init(&seq, &c, rows, CELLS, means, CELLS, 2, history, candidates, FRAMES), HSART_OK);
+        assert_int_equal(hsart_seq_init(&seq, &c, 2, FRAMES, rows, CELLS, means, CELLS, history, FRAMES, candidates, FRAMES), HSART_OK);
         for (t = 0; t < 6; t++) {
             r = result_at(t, 0);
             assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
@@ -397,6 +439,7 @@ int main(void)
         cmocka_unit_test(matches_the_direct_computation),
         cmocka_unit_test(history_ring_bounds_the_reach),
         cmocka_unit_test(slopes_and_decision_match_the_direct_computation),
+        cmocka_unit_test(history_of_either_width),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(one_cell_every_frame),
     };

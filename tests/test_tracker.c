@@ -127,8 +127,7 @@ static void equals_its_parts(void **state)
     assert_int_equal(tracker.memory.config.dim, DIM);
     assert_int_equal(hsart_art_init(&art, &mc, weights, sizeof weights / 2, cells, CAPACITY), HSART_OK);
     assert_int_equal(hsart_loop_init(&loop, &c.candidate, runs, CAPACITY), HSART_OK);
-    assert_int_equal(hsart_seq_init(&seq, &c.sequence, rows, sizeof rows / 2, means, CAPACITY, CAPACITY, history,
-                                    candidates, HISTORY),
+    assert_int_equal(hsart_seq_init(&seq, &c.sequence, CAPACITY, HISTORY, rows, sizeof rows / 2, means, CAPACITY, history, HISTORY, candidates, HISTORY),
                      HSART_OK);
     for (t = 0; t < FRAMES; t++) {
         hsart_tracker_decision_t got, want;

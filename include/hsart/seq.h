@@ -48,9 +48,11 @@
  *
  * Cost per update: history x length x slopes additions for the candidates
  * (each term an add, a shift and a compare), 3 x history for the mean and
- * deviation, at most 2 x length for the peak, and one division per cell.
- * RAM: 4 bytes (cell) + 4 bytes (score) per frame of history, 2 x length +
- * 8 bytes per cell.
+ * deviation, at most 2 x length for the peak, and one division per cell
+ * (32-bit: the means and deviations divide by long division, no 64-bit
+ * division helper).
+ * RAM: per frame of history 2 bytes (its cell, 16 bits up to 65,536 cells;
+ * 4 above) + 4 bytes (its candidate score); per cell 2 x length + 8 bytes.
  *
  * Formats
  * - z values are int16 in Q8 (z * 256), clamped to [-32768, 32767]:
@@ -99,6 +101,11 @@ extern "C" {
 
 /** Elements (int16_t) of the match buffer: length rows of cells. */
 #define HSART_SEQ_ROWS_LENGTH(length, cells) ((size_t)(length) * (size_t)(cells))
+/** Bytes per entry of the history ring: 2 (uint16_t) when cell indices fit 16 bits, else 4. */
+#define HSART_SEQ_HISTORY_WIDTH(capacity) ((capacity) <= 65536u ? 2u : 4u)
+/** uint32_t words of the history ring of history_frames entries, for a memory of capacity cells. */
+#define HSART_SEQ_HISTORY_WORDS(capacity, history_frames) \
+    ((capacity) <= 65536u ? ((size_t)(history_frames) + 1u) / 2u : (size_t)(history_frames))
 /** Longest cell_mean_window. */
 #define HSART_SEQ_MAX_CELL_MEAN_WINDOW 65535u
 
@@ -124,13 +131,15 @@ typedef struct hsart_seq_config {
 /** A matcher instance; fields are public for reading only. */
 typedef struct hsart_seq {
     hsart_seq_config_t config;
-    int16_t *rows;      /**< caller buffer, length x cells: z of every cell for the last length frames (ring) */
-    hsart_seq_cell_t *cell_means; /**< caller buffer, cells elements */
-    uint32_t cells;     /**< elements per row: at least the memory's capacity */
+    int16_t *rows;      /**< caller buffer, length x capacity: z of every cell for the last length frames (ring) */
+    hsart_seq_cell_t *cell_means; /**< caller buffer, capacity elements */
+    uint32_t capacity;  /**< cells per row: at least the memory's capacity */
     uint32_t cells_seen; /**< cells whose mean is in use (the others are set up when they first appear) */
-    uint32_t *history;  /**< caller buffer, `frames` elements: the cell of each frame (ring by frame index) */
-    int32_t *candidate_scores; /**< caller buffer, `frames` elements: Q of each candidate of the last update */
-    uint32_t frames;    /**< history length: loops reach at most this many frames back */
+    uint32_t *history;  /**< caller buffer, HSART_SEQ_HISTORY_WORDS(capacity, history_frames) words: the cell
+                             of each frame (ring by frame index), history_width bytes each */
+    uint32_t history_width; /**< HSART_SEQ_HISTORY_WIDTH(capacity): 2 (uint16_t entries) or 4 (uint32_t) */
+    int32_t *candidate_scores; /**< caller buffer, history_frames elements: Q of each candidate of the last update */
+    uint32_t history_frames; /**< frames kept: loops reach at most this many frames back */
     uint32_t scored[HSART_SEQ_MAX_LENGTH]; /**< cells present in each row (later cells read as 0) */
     uint32_t start;     /**< frame index of the first frame seen */
     uint32_t next;      /**< frame index expected next; start + frames seen */
@@ -162,24 +171,28 @@ typedef struct hsart_seq_decision {
 HSART_API hsart_seq_config_t hsart_seq_config_default(void);
 
 /**
- * @brief Bind the caller's buffers and validate the configuration.
- * @param rows     HSART_SEQ_ROWS_LENGTH(length, cells) elements
- * @param cell_means cells elements (written as cells appear; never read before)
- * @param cell_means_len its length, >= cells
- * @param cells    cells per row: at least the memory's capacity
- * @param history  frames elements
- * @param candidate_scores frames elements (scratch of each update)
- * @param frames   history length, >= 1
+ * @brief Bind the caller's buffers and validate the configuration. Every
+ *        buffer comes with its length in elements, as in every init of
+ *        hsart; nothing is read from a buffer before it is written.
+ * @param capacity cells per row: at least the memory's capacity
+ * @param history_frames frames kept, >= 1: loops reach at most this far back
+ * @param rows     HSART_SEQ_ROWS_LENGTH(length, capacity) elements
+ * @param cell_means capacity elements (written as cells appear)
+ * @param history  HSART_SEQ_HISTORY_WORDS(capacity, history_frames) words
+ * @param candidate_scores history_frames elements (scratch of each update)
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_LOOP_CONFIG (length,
  *         slope_count, a slope, min_candidates or peak_drop out of range,
  *         exclusion above 2^31, cell_mean_window above
  *         HSART_SEQ_MAX_CELL_MEAN_WINDOW); HSART_ERR_CAPACITY
- *         (cells above HSART_ART_MAX_CAPACITY, or frames 0);
- *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_SIZE_OVERFLOW.
+ *         (capacity above HSART_ART_MAX_CAPACITY, or history_frames 0);
+ *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_SIZE_OVERFLOW. On error
+ *         seq is zeroed (not initialized).
  */
-HSART_API hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config, int16_t *rows, size_t rows_len,
-                              hsart_seq_cell_t *cell_means, size_t cell_means_len, uint32_t cells,
-                              uint32_t *history, int32_t *candidate_scores, uint32_t frames);
+HSART_API hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config, uint32_t capacity,
+                                        uint32_t history_frames, int16_t *rows, size_t rows_len,
+                                        hsart_seq_cell_t *cell_means, size_t cell_means_len, uint32_t *history,
+                                        size_t history_words, int32_t *candidate_scores,
+                                        size_t candidate_scores_len);
 
 /** @brief Forget every frame and every cell's mean. */
 HSART_API hsart_status_t hsart_seq_reset(hsart_seq_t *seq);

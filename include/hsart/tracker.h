@@ -29,8 +29,8 @@
  * RAM: the arena holds every buffer (HSART_TRACKER_ARENA_WORDS). Per view
  * cell, 4 * dim bytes of weights + 16 (cell) + 16 (runs of the single-frame
  * candidate) + 2 (score) + 2 * length (normalized matches) + 8 (cell mean):
- * 578 bytes at dim 128, length 12. Per frame of history 8 bytes (its cell
- * and its candidate score). Plus the descriptor (2 * dim bytes) and the
+ * 578 bytes at dim 128, length 12. Per frame of history 6 bytes (its cell,
+ * 2 bytes up to 65,536 cells and 4 above, and its candidate score). Plus the descriptor (2 * dim bytes) and the
  * describe scratch (4 * NH * NS bytes, the macro reserves 4 * dim; none for
  * a tracker of descriptors only).
  *
@@ -72,7 +72,8 @@ extern "C" {
      + HSART_TRACKER_HALF_WORDS(capacity)                        /* scores */                                    \
      + HSART_TRACKER_HALF_WORDS((size_t)(length) * (capacity))   /* sequence rows */                             \
      + 2u * (size_t)(capacity)                                   /* hsart_seq_cell_t */                          \
-     + 2u * (size_t)(history)                                    /* cell and candidate score of each frame */   \
+     + HSART_SEQ_HISTORY_WORDS(capacity, history)                /* cell of each frame, 16 bits up to 65,536 */ \
+     + (size_t)(history)                                         /* candidate score of each frame */            \
      + HSART_TRACKER_HALF_WORDS(dim)                             /* descriptor */                                \
      + (size_t)(dim))                                            /* describe scratch, NH * NS <= dim */
 

@@ -158,9 +158,9 @@ class SeqCell(ctypes.Structure):
 class Seq(ctypes.Structure):
     """hsart_seq_t"""
     _fields_ = [("config", SeqConfig), ("rows", ctypes.POINTER(ctypes.c_int16)),
-                ("cell_means", ctypes.POINTER(SeqCell)), ("cells", ctypes.c_uint32), ("cells_seen", ctypes.c_uint32),
-                ("history", ctypes.POINTER(ctypes.c_uint32)), ("candidate_scores", ctypes.POINTER(ctypes.c_int32)),
-                ("frames", ctypes.c_uint32), ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
+                ("cell_means", ctypes.POINTER(SeqCell)), ("capacity", ctypes.c_uint32), ("cells_seen", ctypes.c_uint32),
+                ("history", ctypes.POINTER(ctypes.c_uint32)), ("history_width", ctypes.c_uint32),
+                ("candidate_scores", ctypes.POINTER(ctypes.c_int32)), ("history_frames", ctypes.c_uint32), ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
                 ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32)]
 
 
@@ -222,9 +222,9 @@ _SIGNATURES = {
     "hsart_art_present_scores": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult),
                                             _u16p, _c.c_size_t]),
     "hsart_seq_config_default": (SeqConfig, []),
-    "hsart_seq_init": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(SeqConfig), _c.POINTER(_c.c_int16), _c.c_size_t,
-                                  _c.POINTER(SeqCell), _c.c_size_t, _c.c_uint32, _u32p, _c.POINTER(_c.c_int32),
-                                  _c.c_uint32]),
+    "hsart_seq_init": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(SeqConfig), _c.c_uint32, _c.c_uint32,
+                                  _c.POINTER(_c.c_int16), _c.c_size_t, _c.POINTER(SeqCell), _c.c_size_t, _u32p,
+                                  _c.c_size_t, _c.POINTER(_c.c_int32), _c.c_size_t]),
     "hsart_seq_reset": (_c.c_int, [_c.POINTER(Seq)]),
     "hsart_seq_update": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(ArtResult), _u16p, _c.c_uint32,
                                     _c.POINTER(SeqDecision)]),

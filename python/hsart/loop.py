@@ -161,14 +161,16 @@ class SequenceMatcher:
         self.config = cfg
         self._rows = np.zeros(max(1, cfg.length * self.cells), np.int16)
         self._cell_means = (SeqCell * max(1, self.cells))()
-        self._history = np.zeros(self.history, np.uint32)
+        # The history ring: uint16 cell indices up to 65,536 cells (seq.h, HSART_SEQ_HISTORY_WORDS).
+        self._history = np.zeros((self.history + 1) // 2 if self.cells <= 65536 else self.history, np.uint32)
         self._candidates = np.zeros(self.history, np.int32)
         self._seq = Seq()
-        check(lib.hsart_seq_init(ctypes.byref(self._seq), ctypes.byref(cfg),
+        check(lib.hsart_seq_init(ctypes.byref(self._seq), ctypes.byref(cfg), self.cells, self.history,
                                  pointer(self._rows, ctypes.c_int16), self._rows.size,
-                                 self._cell_means, len(self._cell_means), self.cells,
-                                 pointer(self._history, ctypes.c_uint32), pointer(self._candidates, ctypes.c_int32),
-                                 self.history), "SequenceMatcher")
+                                 self._cell_means, len(self._cell_means),
+                                 pointer(self._history, ctypes.c_uint32), self._history.size,
+                                 pointer(self._candidates, ctypes.c_int32), self._candidates.size),
+                  "SequenceMatcher")
         self._decision = SeqDecision()
 
     def update(self, art_result, scores, scored):

@@ -1,0 +1,25 @@
+/* The sequence matcher's history ring, shared by seq.c and snapshot.c. */
+#ifndef HSART_SEQ_INTERNAL_H
+#define HSART_SEQ_INTERNAL_H
+
+#include <stdint.h>
+
+#include "hsart/seq.h"
+
+/* The cell of the frame in slot h of the ring: uint16_t or uint32_t entries (seq.h). */
+static inline uint32_t hsart_seq_history_get(const hsart_seq_t *seq, uint32_t h)
+{
+    return seq->history_width == 2u ? ((const uint16_t *)(const void *)seq->history)[h] : seq->history[h];
+}
+
+/* cell < capacity, which fits the entries. */
+static inline void hsart_seq_history_set(hsart_seq_t *seq, uint32_t h, uint32_t cell)
+{
+    if (seq->history_width == 2u) {
+        ((uint16_t *)(void *)seq->history)[h] = (uint16_t)cell;
+    } else {
+        seq->history[h] = cell;
+    }
+}
+
+#endif /* HSART_SEQ_INTERNAL_H */
