@@ -106,6 +106,36 @@ hsart_status_t hsart_tracker_arena_words(const hsart_tracker_config_t *config, s
     return status;
 }
 
+hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tracker_ram_t *ram)
+{
+    layout_t l;
+    hsart_status_t status;
+    if (config == NULL || ram == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    status = plan(config, &l);
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (l.total > (SIZE_MAX - sizeof(hsart_tracker_t)) / 4u) {
+        return HSART_ERR_SIZE_OVERFLOW;
+    }
+    /* Each buffer's words: the distance to the next one (the plan's order). */
+    ram->weights = 4u * (l.cells - l.weights);
+    ram->cells = 4u * (l.runs - l.cells);
+    ram->runs = 4u * (l.scores - l.runs);
+    ram->scores = 4u * (l.rows - l.scores);
+    ram->rows = 4u * (l.means - l.rows);
+    ram->means = 4u * (l.history - l.means);
+    ram->history = 4u * (l.candidates - l.history);
+    ram->candidates = 4u * (l.descriptor - l.candidates);
+    ram->descriptor = 4u * (l.scratch - l.descriptor);
+    ram->scratch = 4u * (l.total - l.scratch);
+    ram->arena = 4u * l.total;
+    ram->total = ram->arena + sizeof(hsart_tracker_t);
+    return HSART_OK;
+}
+
 hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,
                                   size_t arena_words)
 {

@@ -67,6 +67,25 @@ static void arena_sizes(void **state)
     assert_true(words <= sizeof arena / sizeof arena[0]);
     /* Exactly what the buffers need (scratch NH * NS = 16 here, the macro reserves dim = 32). */
     assert_int_equal(words, sizeof arena / sizeof arena[0] - (DIM - 16));
+    {
+        hsart_tracker_ram_t ram;
+        assert_int_equal(hsart_tracker_ram(&c, &ram), HSART_OK);
+        assert_int_equal(ram.arena, 4u * words);
+        assert_int_equal(ram.weights + ram.cells + ram.runs + ram.scores + ram.rows + ram.means + ram.history +
+                             ram.candidates + ram.descriptor + ram.scratch,
+                         ram.arena);
+        assert_int_equal(ram.weights, 4u * DIM * CAPACITY);
+        assert_int_equal(ram.cells, sizeof(hsart_cell_t) * CAPACITY);
+        assert_int_equal(ram.runs, sizeof(hsart_loop_cell_t) * CAPACITY);
+        assert_int_equal(ram.means, sizeof(hsart_seq_cell_t) * CAPACITY);
+        assert_int_equal(ram.history, 4u * HSART_SEQ_HISTORY_WORDS(CAPACITY, c.history)); /* 16-bit cells */
+        assert_int_equal(ram.candidates, 4u * c.history);
+        assert_int_equal(ram.scratch, 4u * 16u);
+        assert_int_equal(ram.total, ram.arena + sizeof(hsart_tracker_t));
+        assert_true(ram.total <= HSART_TRACKER_RAM_BYTES(DIM, CAPACITY, c.sequence.length, c.history));
+        assert_int_equal(hsart_tracker_ram(NULL, &ram), HSART_ERR_NULL_POINTER);
+        assert_int_equal(hsart_tracker_ram(&c, NULL), HSART_ERR_NULL_POINTER);
+    }
     c.history = 0;
     assert_int_equal(hsart_tracker_arena_words(&c, &words), HSART_ERR_CAPACITY);
     c = small_config();

@@ -77,6 +77,30 @@ extern "C" {
      + HSART_TRACKER_HALF_WORDS(dim)                             /* descriptor */                                \
      + (size_t)(dim))                                            /* describe scratch, NH * NS <= dim */
 
+/**
+ * Bytes of RAM of a tracker for (dim, capacity, length, history): the arena
+ * (HSART_TRACKER_ARENA_WORDS words) and the hsart_tracker_t itself; the
+ * stack comes on top (the README's footprint table).
+ */
+#define HSART_TRACKER_RAM_BYTES(dim, capacity, length, history) \
+    (4u * HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) + sizeof(hsart_tracker_t))
+
+/** Bytes of each buffer of a tracker's arena (hsart_tracker_ram), in the arena's order. */
+typedef struct hsart_tracker_ram {
+    size_t weights;    /**< the memory's weights: 4 * dim per cell */
+    size_t cells;      /**< hsart_cell_t per cell */
+    size_t runs;       /**< hsart_loop_cell_t per cell (the single-frame candidate) */
+    size_t scores;     /**< the match of every cell, 2 per cell */
+    size_t rows;       /**< the sequence matcher's normalized matches, 2 * length per cell */
+    size_t means;      /**< hsart_seq_cell_t per cell */
+    size_t history;    /**< the cell of each frame, 2 (4 above 65,536 cells) per frame */
+    size_t candidates; /**< each candidate's score, 4 per frame */
+    size_t descriptor; /**< the last descriptor, 2 * dim */
+    size_t scratch;    /**< describe scratch (0 for a tracker of descriptors) */
+    size_t arena;      /**< all of the above, rounded to words: 4 * hsart_tracker_arena_words */
+    size_t total;      /**< arena + sizeof(hsart_tracker_t) */
+} hsart_tracker_ram_t;
+
 /** Tracker parameters; start from hsart_tracker_config_default(). */
 typedef struct hsart_tracker_config {
     hsart_describe_config_t describe; /**< the descriptor; its length becomes memory.dim */
@@ -131,6 +155,13 @@ HSART_API hsart_tracker_config_t hsart_tracker_config_default(void);
  *         (sequence length); HSART_ERR_SIZE_OVERFLOW.
  */
 HSART_API hsart_status_t hsart_tracker_arena_words(const hsart_tracker_config_t *config, size_t *words);
+
+/**
+ * @brief The RAM of a tracker of this configuration, buffer by buffer, in
+ *        bytes (each rounded up to whole uint32_t words, as the arena holds it).
+ * @return as hsart_tracker_arena_words; *ram is written on HSART_OK only.
+ */
+HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tracker_ram_t *ram);
 
 /**
  * @brief Validate the configuration, carve the arena and set up every byte

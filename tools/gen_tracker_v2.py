@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""Write the committed version-2 tracker snapshot that every later build must still load.
+
+    python tools/gen_tracker_v2.py            # writes tests/data/tracker_v2.bin and .json
+    python tools/gen_tracker_v2.py --check    # the library still writes those bytes
+
+Like tests/data/memory_v1.bin, the snapshot is history, not a golden vector
+to refresh: the script refuses to overwrite it unless --force is given. It is
+a tracker of 16-element descriptors (capacity 40, sequences of 6 frames,
+history 48, so that the ring has wrapped) saved after 60 frames of a route
+that passes 20 places three times with noise. The .json beside it records
+the configuration, the 30 descriptors that follow and the decisions an
+uninterrupted tracker makes on them: a tracker that loads the snapshot must
+make the same ones (tests/python/test_snapshot_data.py).
+"""
+import argparse
+import json
+import pathlib
+import sys
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "python"))
+import hsart  # noqa: E402
+
+OUT = ROOT / "tests" / "data" / "tracker_v2"
+CONFIG = {"capacity": 40, "vigilance": 0.93, "exclusion_frames": 5, "history": 48, "length": 6,
+          "min_candidates": 6, "min_score": 1.5, "consistency": 2}
+SAVED_AT, FRAMES = 60, 90
+
+
+def descriptors():
+    # A small LCG rather than numpy's generators, so that the stream is the same on any numpy.
+    state = 20261216
+    def rand():
+        nonlocal state
+        state = (state * 1103515245 + 12345) % 2**31
+        return state >> 8
+    places = [[rand() % 65536 for _ in range(16)] for _ in range(20)]
+    return [np.array([min(65535, max(0, v + rand() % 1201 - 600)) for v in places[t % 20]], dtype=np.uint16)
+            for t in range(FRAMES)]
+
+
+def decision_fields(d):
+    return {"frame": d.frame, "cell": d.cell, "loop": d.loop, "matched_frame": d.matched_frame,
+            "best_frame": d.best_frame, "score_q8": round(d.score * 256), "candidate_frame": d.candidate_frame}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--force", action="store_true", help="overwrite the committed snapshot")
+    ap.add_argument("--check", action="store_true", help="compare with the committed snapshot, write nothing")
+    args = ap.parse_args()
+    stream = descriptors()
+    tracker = hsart.Tracker(16, **CONFIG)
+    for d in stream[:SAVED_AT]:
+        tracker.process_descriptor(d)
+    blob = tracker.save()
+    cells = tracker.cells
+    after = [decision_fields(tracker.process_descriptor(d)) for d in stream[SAVED_AT:]]
+    bin_path, json_path = OUT.with_suffix(".bin"), OUT.with_suffix(".json")
+    if args.check:
+        same = bin_path.read_bytes() == blob
+        print(f"{bin_path.name}: {'the library writes the same bytes' if same else 'DIFFERS from what the library writes'}")
+        return 0 if same else 1
+    if bin_path.exists() and not args.force:
+        print(f"{bin_path} exists; it is history and must not change (use --force only for a new version)")
+        return 1
+    bin_path.write_bytes(blob)
+    summary = {"format_version": 2, "dim": 16, "config": CONFIG, "saved_at_frame": SAVED_AT,
+               "cells": cells, "blob_bytes": len(blob),
+               "descriptors_after": [d.tolist() for d in stream[SAVED_AT:]], "decisions_after": after}
+    json_path.write_text(json.dumps(summary, indent=1) + "\n")
+    print(f"wrote {bin_path} ({len(blob)} bytes) and {json_path.name}; "
+          f"{sum(d['loop'] for d in after)} loops after the save")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
