@@ -220,3 +220,23 @@ def test_help_documents_every_option_and_exit_code():
         assert option in text
     for code in range(7):
         assert f"{code} " in text.split("exit status:")[1]
+
+
+def test_help_states_c_s_defaults():
+    """The defaults the usage text states are the library's (hsart_tracker_config_default): the CLI starts
+    from that struct, and its help text must not drift from it."""
+    import re
+    text = run("--help").stdout
+    stated = {m.group(1): m.group(2) for m in re.finditer(r"--([a-z-]+) .*?\(default ([^;,)]+(?:,[0-9.]+)*)",
+                                                            text.replace("\n                        ", " "))}
+    t, s = hsart.loop.tracker_defaults(), hsart.loop.sequence_defaults()
+    numbers = {"vigilance": t["vigilance"], "choice": t["choice"], "learning-rate": t["learning_rate"],
+               "capacity": t["capacity"], "exclusion": t["exclusion_frames"], "history": t["history"],
+               "consistency": t["consistency"], "tolerance": t["tolerance"], "max-gap": t["max_gap"],
+               "min-match": t["min_match"], "length": s["length"], "min-score": s["min_score"],
+               "min-candidates": s["min_candidates"], "peak-drop": s["peak_drop"],
+               "cell-mean-window": s["cell_mean_window"]}
+    for name, value in numbers.items():
+        step = 1 / 256 if name in ("peak-drop", "min-score") else 1 / 65535  # Q8 and unorm16 steps
+        assert float(stated[name].split()[0]) == pytest.approx(value, rel=2e-3, abs=step), name
+    assert [float(v) for v in stated["slopes"].split(",")] == pytest.approx(list(s["slopes"]), rel=5e-3)

@@ -43,7 +43,7 @@ static const char usage_more[] =
     "                        (default), or the consistency chain of single-frame candidates\n"
     "  --exclusion N         frames too recent to match (default 10)\n"
     "  --length N            sequence: frames per sequence, 1..64 (default 12)\n"
-    "  --history N           sequence: frames a loop can reach back (default 4096; 8 bytes each;\n"
+    "  --history N           sequence: frames a loop can reach back (default 4096; 6 bytes each;\n"
     "                        each frame costs history x length x slopes additions)\n"
     "  --min-score X         sequence: how far the best candidate must stand above the frame's\n"
     "                        other candidates, in their mean absolute deviations (default 6.0)\n"
