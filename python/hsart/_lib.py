@@ -23,7 +23,7 @@ _NAMES = ("libhsart.so", "libhsart.dylib", "hsart.dll")
 class HsartError(Exception):
     """A C function returned an error status; .status is the code, .name its C name."""
 
-    def __init__(self, status, name, context=""):
+    def __init__(self, status: int, name: str, context: str = "") -> None:
         self.status = status
         self.name = name
         super().__init__(f"{context + ': ' if context else ''}{name} ({status})")

@@ -1,6 +1,9 @@
 """Loop-closure detection (include/hsart/loop.h) and the whole per-frame pipeline."""
+from __future__ import annotations
+
 import ctypes
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Optional, Sequence, Union
 
 import numpy as np
 
@@ -10,6 +13,10 @@ from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_CELL_MEAN_WINDOW, SEQ_MAX_LENGT
                    check, lib, pointer)
 from .memory import art_config
 from .vision import Describer, image_view
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+    from ._lib import DescribeConfig
 
 NO_FRAME = 2**32 - 1
 
@@ -59,14 +66,16 @@ def _frame(value):
 class LoopDetector:
     """hsart_loop_t over a VisualMemory's learning results.
 
-    exclusion_frames: matches must be older than t - exclusion_frames;
-    consistency: consecutive consistent candidates needed (1 = single frame);
-    tolerance: frames of slack between consecutive matched frames;
-    min_match: candidates with a memory match below it are dropped;
-    max_gap: a chain continues from a candidate at most max_gap frames back.
+    capacity: the memory's, in cells (0 to 2^31 - 1);
+    exclusion_frames: matches must be older than t - exclusion_frames (0 to 2^31);
+    consistency: consecutive consistent candidates needed, 1 (single frame) to 32;
+    tolerance: frames of slack between consecutive matched frames, 0 to 1000;
+    min_match: candidates with a memory match below it (in [0, 1]) are dropped;
+    max_gap: a chain continues from a candidate at most max_gap frames back, 1 to 1000.
     """
 
-    def __init__(self, capacity, exclusion_frames=10, consistency=3, tolerance=2, min_match=0.0, max_gap=1):
+    def __init__(self, capacity: int, exclusion_frames: int = 10, consistency: int = 3, tolerance: int = 2,
+                 min_match: float = 0.0, max_gap: int = 1) -> None:
         self.capacity = _args.integer("capacity", capacity, 0, 2**31 - 1)
         cfg = lib.hsart_loop_config_default()
         cfg.exclusion_frames = _args.integer("exclusion_frames", exclusion_frames, 0, 2**31)
@@ -81,18 +90,18 @@ class LoopDetector:
               "LoopDetector")
         self._decision = LoopDecision()
 
-    def update(self, art_result):
+    def update(self, art_result: ArtResult) -> LoopDecision:
         """Decide for one frame from VisualMemory.present_raw's result; returns the C decision (reused)."""
         _check_result(art_result)
         check(lib.hsart_loop_update(ctypes.byref(self._loop), ctypes.byref(art_result),
                                     ctypes.byref(self._decision)), "loop update")
         return self._decision
 
-    def reset(self):
+    def reset(self) -> None:
         check(lib.hsart_loop_reset(ctypes.byref(self._loop)), "reset")
 
 
-def sequence_defaults():
+def sequence_defaults() -> dict:
     """The sequence matcher's defaults, read from C (hsart_seq_config_default), in the shim's units:
     length, exclusion_frames, min_score (mean absolute deviations), cell_mean_window, min_candidates,
     peak_drop (a fraction) and slopes (reference frames per query frame)."""
@@ -122,23 +131,28 @@ def _slopes(values):
 class SequenceMatcher:
     """hsart_seq_t: sequence matching over the view cells (include/hsart/seq.h).
 
-    cells: the memory's capacity; history: frames a loop can reach back.
-    Every other parameter defaults to C's (sequence_defaults()):
-    length: frames per sequence; exclusion_frames: as LoopDetector;
+    cells: the memory's capacity (0 to 2^31 - 1); history: frames a loop can
+    reach back (1 to 2^31 - 1). Every other parameter defaults to C's
+    (sequence_defaults()):
+    length: frames per sequence, 1 to 64; exclusion_frames: as LoopDetector;
     min_score: how far the best candidate must stand above the frame's other
-    candidates, in their mean absolute deviations, to be a loop;
+    candidates, in their mean absolute deviations (finite, Q8: 1/256 steps),
+    to be a loop;
     cell_mean_window: frames in each cell's mean match, which is subtracted
-    from its match (against perceptual aliasing), 0 turns that off;
-    min_candidates: candidates a decision needs; peak_drop: the fraction of
-    the best score's height that bounds its peak (the matched frame is the
-    peak's middle); slopes: reference frames per query frame searched.
+    from its match (against perceptual aliasing), 0 turns that off (0 to 65535);
+    min_candidates: candidates a decision needs (>= 2); peak_drop: the fraction
+    of the best score's height that bounds its peak, in [0, 1] (the matched
+    frame is the peak's middle); slopes: 1 to 16 values of reference frames
+    per query frame searched, each in [1/256, 4].
     """
 
     INTEGER_RANGES = {"length": (1, SEQ_MAX_LENGTH), "exclusion_frames": (0, 2**31),
                       "cell_mean_window": (0, SEQ_MAX_CELL_MEAN_WINDOW), "min_candidates": (2, 2**31)}
 
-    def __init__(self, cells, history=4096, length=None, exclusion_frames=None, min_score=None,
-                 cell_mean_window=None, min_candidates=None, peak_drop=None, slopes=None):
+    def __init__(self, cells: int, history: int = 4096, length: Optional[int] = None,
+                 exclusion_frames: Optional[int] = None, min_score: Optional[float] = None,
+                 cell_mean_window: Optional[int] = None, min_candidates: Optional[int] = None,
+                 peak_drop: Optional[float] = None, slopes: Optional[Sequence[float]] = None) -> None:
         self.cells = _args.integer("cells", cells, 0, 2**31 - 1)
         self.history = _args.integer("history", history, 1, 2**31 - 1)
         cfg = lib.hsart_seq_config_default()
@@ -173,7 +187,7 @@ class SequenceMatcher:
                   "SequenceMatcher")
         self._decision = SeqDecision()
 
-    def update(self, art_result, scores, scored):
+    def update(self, art_result: ArtResult, scores: NDArray, scored: int) -> SeqDecision:
         """Decide for one frame from VisualMemory.present_raw(..., scores=) and the memory's count."""
         _check_result(art_result)
         scored = _args.integer("scored", scored, 0, self.cells)
@@ -183,7 +197,7 @@ class SequenceMatcher:
                                    ctypes.byref(self._decision)), "sequence update")
         return self._decision
 
-    def reset(self):
+    def reset(self) -> None:
         check(lib.hsart_seq_reset(ctypes.byref(self._seq)), "reset")
 
 
@@ -194,7 +208,7 @@ def _or(value, default):
     return default if value is None else value
 
 
-def tracker_defaults():
+def tracker_defaults() -> dict:
     """The tracker's defaults, read from C (hsart_tracker_config_default): capacity, vigilance, choice,
     learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap and history."""
     c = lib.hsart_tracker_config_default()
@@ -218,9 +232,12 @@ class Tracker:
     memory files frames under their best cell and loop detection goes on.
     """
 
-    def __init__(self, dim, capacity=None, vigilance=None, choice=None, learning_rate=None, exclusion_frames=None,
-                 consistency=None, tolerance=None, min_match=None, max_gap=None, filter="sequence", history=None,
-                 learn=True, describe_config=None, **sequence):
+    def __init__(self, dim: int, capacity: Optional[int] = None, vigilance: Optional[float] = None,
+                 choice: Optional[float] = None, learning_rate: Optional[float] = None,
+                 exclusion_frames: Optional[int] = None, consistency: Optional[int] = None,
+                 tolerance: Optional[int] = None, min_match: Optional[float] = None, max_gap: Optional[int] = None,
+                 filter: str = "sequence", history: Optional[int] = None, learn: bool = True,
+                 describe_config: Optional[DescribeConfig] = None, **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -261,16 +278,16 @@ class Tracker:
         self.dim = dim
 
     @property
-    def cells(self):
+    def cells(self) -> int:
         """View cells committed."""
         return int(self._state.memory.count)
 
     @property
-    def frame(self):
+    def frame(self) -> int:
         """The next frame's index: frames processed since the start or the last reset."""
         return int(self._state.frame)
 
-    def memory_blob(self):
+    def memory_blob(self) -> bytes:
         """The memory as a version-1 blob (include/hsart/persist.h), bytes."""
         size = ctypes.c_size_t()
         check(lib.hsart_persist_size(ctypes.byref(self._state.memory), ctypes.byref(size)), "memory_blob")
@@ -279,7 +296,7 @@ class Tracker:
               "memory_blob")
         return out.raw[: size.value]
 
-    def save(self):
+    def save(self) -> bytes:
         """A snapshot of the whole tracker (format version 2, include/hsart/snapshot.h), bytes: loaded into a
         tracker of the same configuration, every later decision equals this tracker's."""
         size = ctypes.c_size_t()
@@ -288,14 +305,14 @@ class Tracker:
         check(lib.hsart_snapshot_save(ctypes.byref(self._state), out, size.value, ctypes.byref(size)), "save")
         return out.raw[: size.value]
 
-    def load(self, blob):
+    def load(self, blob: Union[bytes, bytearray]) -> None:
         """Resume from save()'s snapshot, or load a version-1 memory blob (a map: frames and sequences start
         again). A blob that does not load raises HsartError and changes nothing."""
         if not isinstance(blob, (bytes, bytearray)):
             raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
         check(lib.hsart_snapshot_load(ctypes.byref(self._state), bytes(blob), len(blob)), "load")
 
-    def reset(self):
+    def reset(self) -> None:
         check(lib.hsart_tracker_reset(ctypes.byref(self._state)), "reset")
 
     def _decide(self):
@@ -312,7 +329,8 @@ class Tracker:
                         best, s.sequence_score / SEQ_ONE if best >= 0 else 0.0, int(s.candidates),
                         learned=bool(d.learned))
 
-    def process_descriptor(self, descriptor):
+    def process_descriptor(self, descriptor: NDArray) -> Decision:
+        """Decide for one frame given its descriptor (uint16 [dim], unorm16), the next frame of the tracker."""
         a = np.ascontiguousarray(descriptor)
         if a.dtype != np.uint16 or a.shape != (self.dim,):
             raise ValueError(f"descriptor must be a uint16 array of {self.dim} elements")
@@ -329,16 +347,20 @@ class Pipeline(Tracker):
 
     DESCRIBE_OPTIONS = ("hue_bins", "sat_bins", "grid", "roi", "horizon", "step", "norm")
 
-    def __init__(self, shape, capacity=None, vigilance=None, choice=None, learning_rate=None,
-                 exclusion_frames=None, consistency=None, tolerance=None, min_match=None, max_gap=None,
-                 filter="sequence", history=None, pixel_format="rgb", learn=True, **options):
+    def __init__(self, shape: Sequence[int], capacity: Optional[int] = None, vigilance: Optional[float] = None,
+                 choice: Optional[float] = None, learning_rate: Optional[float] = None,
+                 exclusion_frames: Optional[int] = None, consistency: Optional[int] = None,
+                 tolerance: Optional[int] = None, min_match: Optional[float] = None, max_gap: Optional[int] = None,
+                 filter: str = "sequence", history: Optional[int] = None, pixel_format: str = "rgb",
+                 learn: bool = True, **options: Any) -> None:
         describe = {k: options.pop(k) for k in self.DESCRIBE_OPTIONS if k in options}
         self.describer = Describer(shape, pixel_format=pixel_format, **describe)
         super().__init__(self.describer.length, capacity, vigilance, choice, learning_rate, exclusion_frames,
                          consistency, tolerance, min_match, max_gap, filter, history, learn,
                          self.describer.config, **options)
 
-    def process(self, img):
+    def process(self, img: NDArray) -> Decision:
+        """Describe one camera frame (of this Pipeline's shape and pixel format, see hs_quantize) and decide."""
         view, keep = image_view(img, self.describer.pixel_format)
         if (view.height, view.width) != self.describer.shape:
             raise ValueError(f"img is {view.height}x{view.width}, this Pipeline is for {self.describer.shape}")

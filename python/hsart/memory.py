@@ -2,16 +2,22 @@
 
 The arrays live in numpy (owned here), the arithmetic in the C core.
 """
+from __future__ import annotations
+
 import ctypes
 import os
 import pathlib
 import tempfile
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Optional, Union
 
 import numpy as np
 
 from . import _args
 from ._lib import Art, ArtConfig, ArtResult, Cell, check, lib, pointer
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
 MAX_DIM = 32768
 MAX_CAPACITY = 2**31 - 1
@@ -53,11 +59,14 @@ def art_config(dim, capacity, vigilance, choice, learning_rate):
 class VisualMemory:
     """A Fuzzy ART memory of at most `capacity` view cells over descriptors of length `dim`.
 
-    vigilance in [0, 1], choice and learning_rate in (0, 1]; each becomes the
-    unorm16 floor(x * 65535 + 0.5) of SPEC section 3.
+    dim in [1, 32768] (descriptor elements); capacity in [0, 2^31 - 1] cells,
+    each 4 * dim bytes of weights; vigilance in [0, 1], choice and
+    learning_rate in (0, 1]; each becomes the unorm16 floor(x * 65535 + 0.5)
+    of SPEC section 3.
     """
 
-    def __init__(self, dim, capacity, vigilance, choice=0.001, learning_rate=1.0):
+    def __init__(self, dim: int, capacity: int, vigilance: float, choice: float = 0.001,
+                 learning_rate: float = 1.0) -> None:
         self._bind(art_config(dim, capacity, vigilance, choice, learning_rate))
 
     def _bind(self, config):
@@ -78,7 +87,7 @@ class VisualMemory:
 
     # --- persistence (include/hsart/persist.h) ---------------------------------------
 
-    def to_bytes(self):
+    def to_bytes(self) -> bytes:
         """The memory as a version-1 blob: little-endian, CRC-32 checked (persist.h)."""
         size = ctypes.c_size_t()
         check(lib.hsart_persist_size(ctypes.byref(self._art), ctypes.byref(size)), "to_bytes")
@@ -87,7 +96,7 @@ class VisualMemory:
         return out.raw
 
     @classmethod
-    def from_bytes(cls, blob, capacity=None):
+    def from_bytes(cls, blob: Union[bytes, bytearray, memoryview], capacity: Optional[int] = None) -> VisualMemory:
         """A memory loaded from a blob of to_bytes, with the saved capacity or `capacity`.
 
         Raises TypeError for a non-bytes argument, and HsartError naming the
@@ -107,7 +116,7 @@ class VisualMemory:
         check(lib.hsart_persist_load(ctypes.byref(memory._art), data, len(data)), "from_bytes")
         return memory
 
-    def save(self, path):
+    def save(self, path: Union[str, os.PathLike]) -> None:
         """Write to_bytes() to path atomically: a temporary file in the same folder, then a rename."""
         path = pathlib.Path(path)
         blob = self.to_bytes()
@@ -123,41 +132,45 @@ class VisualMemory:
             raise
 
     @classmethod
-    def load(cls, path, capacity=None):
+    def load(cls, path: Union[str, os.PathLike], capacity: Optional[int] = None) -> VisualMemory:
         """from_bytes of the file at path."""
         return cls.from_bytes(pathlib.Path(path).read_bytes(), capacity)
 
     @property
-    def vigilance_q(self):
+    def vigilance_q(self) -> int:
+        """The vigilance as C holds it, unorm16 (65535 = 1.0)."""
         return self._art.config.vigilance
 
     @property
-    def choice_q(self):
+    def choice_q(self) -> int:
+        """The choice parameter, unorm16."""
         return self._art.config.choice
 
     @property
-    def learning_rate_q(self):
+    def learning_rate_q(self) -> int:
+        """The learning rate, unorm16."""
         return self._art.config.learning_rate
 
-    def __len__(self):
+    def __len__(self) -> int:
         return self._art.count
 
     @property
-    def frames(self):
+    def frames(self) -> int:
         """Presentations with learning so far (the next frame's index)."""
         return self._art.frames
 
     @property
-    def weights(self):
+    def weights(self) -> NDArray:
         """Read-only uint16 view [cells, 2 * dim] of the committed weights."""
         return _readonly(self._weights[: self._art.count])
 
     @property
-    def cells(self):
+    def cells(self) -> NDArray:
         """Read-only per-cell metadata: weight_sum, activations, first_frame, last_frame."""
         return _readonly(self._cells[: self._art.count])
 
-    def descriptor_array(self, descriptor):
+    def descriptor_array(self, descriptor: NDArray) -> NDArray:
+        """descriptor checked (a uint16 numpy array of shape (dim,)) and C-contiguous."""
         if not isinstance(descriptor, np.ndarray):
             raise TypeError(f"descriptor must be a numpy array, not {type(descriptor).__name__}")
         if descriptor.dtype != np.uint16:
@@ -166,7 +179,7 @@ class VisualMemory:
             raise ValueError(f"descriptor must have shape ({self.dim},), got {descriptor.shape}")
         return np.ascontiguousarray(descriptor)
 
-    def present(self, descriptor, learn=True):
+    def present(self, descriptor: NDArray, learn: bool = True) -> Result:
         """Present one descriptor; learn=False recognises only and changes nothing.
 
         Raises HsartError(HSART_ERR_MEMORY_FULL) when a new cell is needed and
@@ -174,7 +187,7 @@ class VisualMemory:
         """
         return self._wrap(self.present_raw(descriptor, learn))
 
-    def present_raw(self, descriptor, learn=True, scores=None):
+    def present_raw(self, descriptor: NDArray, learn: bool = True, scores: Optional[NDArray] = None) -> ArtResult:
         """As present, but returns the C hsart_art_result_t (reused by the next call), for the loop layers.
 
         With scores (a uint16 array of at least capacity elements), the match
@@ -193,7 +206,7 @@ class VisualMemory:
                                                scores.size), "present")
         return self._result
 
-    def scores(self, descriptor):
+    def scores(self, descriptor: NDArray) -> NDArray:
         """The match of every committed cell with descriptor, unorm16 [cells]; recognise-only, nothing changes."""
         out = np.zeros(max(1, self.capacity), np.uint16)
         self.present_raw(descriptor, learn=False, scores=out)
@@ -204,6 +217,6 @@ class VisualMemory:
         return Result(r.cell, bool(r.is_new), r.match / r.input_norm, r.match_q, r.frame, r.previous_frame,
                       r.first_frame)
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget every cell and the frame count."""
         check(lib.hsart_art_reset(ctypes.byref(self._art)), "reset")

@@ -3,12 +3,18 @@
 Every number comes from the C core; this module checks arguments, wraps
 numpy arrays without copying where it can, and turns statuses into errors.
 """
+from __future__ import annotations
+
 import ctypes
+from typing import TYPE_CHECKING, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import _args
 from ._lib import DescribeConfig, Image, check, lib, pointer
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
 PIXEL_FORMATS = {"rgb": 0, "bgr": 1, "rgba": 2, "bgra": 3, "rgb565": 4}
 _CHANNELS = {"rgb": 3, "bgr": 3, "rgba": 4, "bgra": 4}
@@ -19,7 +25,7 @@ MAX_GRID = 16
 MAX_SIDE = 65535
 
 
-def image_view(img, pixel_format):
+def image_view(img: NDArray, pixel_format: str) -> Tuple[Image, NDArray]:
     """Check an image array and describe it to C as an hsart_image_t.
 
     Returns (Image, array kept alive). Copies only when the pixels of a row
@@ -84,10 +90,13 @@ def _config(hue_bins, sat_bins, grid=(2, 2), roi=None, horizon=None, step=1, nor
     return cfg
 
 
-def hs_quantize(img, hue_bins=8, sat_bins=4, pixel_format="rgb"):
+def hs_quantize(img: NDArray, hue_bins: int = 8, sat_bins: int = 4, pixel_format: str = "rgb") -> NDArray:
     """Bin index k = h * sat_bins + s of every pixel (SPEC section 1).
 
-    Returns a [H, W] array: uint8 when hue_bins * sat_bins <= 256, else uint16.
+    img: uint8 [H, W, 3 or 4] in pixel_format ("rgb", "bgr", "rgba", "bgra"),
+    or uint16 [H, W] for "rgb565"; sides 1 to 65535 pixels. hue_bins in
+    [1, 32], sat_bins in [1, 16]. Returns a [H, W] array of bins in
+    [0, hue_bins * sat_bins): uint8 when hue_bins * sat_bins <= 256, else uint16.
     """
     hue_bins = _args.integer("hue_bins", hue_bins, 1, MAX_HUE_BINS)
     sat_bins = _args.integer("sat_bins", sat_bins, 1, MAX_SAT_BINS)
@@ -103,11 +112,14 @@ class Describer:
     """A descriptor configuration checked once, reused for many frames.
 
     `describe(img, ...)` is `Describer(img.shape, ...)(img)`; a harness that
-    describes a whole sequence builds one Describer per frame size.
+    describes a whole sequence builds one Describer per frame size. The
+    arguments are describe()'s; `length` is the descriptor's length,
+    grid columns x rows x hue_bins x sat_bins.
     """
 
-    def __init__(self, shape, hue_bins=8, sat_bins=4, grid=(2, 2), roi=None, horizon=None, step=1,
-                 norm="sum", pixel_format="rgb"):
+    def __init__(self, shape: Sequence[int], hue_bins: int = 8, sat_bins: int = 4, grid: Sequence[int] = (2, 2),
+                 roi: Optional[Sequence[int]] = None, horizon: Optional[int] = None, step: int = 1,
+                 norm: str = "sum", pixel_format: str = "rgb") -> None:
         self.shape = tuple(shape[:2])
         self.pixel_format = pixel_format
         _args.choice("pixel_format", pixel_format, PIXEL_FORMATS)
@@ -115,7 +127,8 @@ class Describer:
         self.length = lib.hsart_describe_length(ctypes.byref(self.config))
         self._scratch = np.empty(lib.hsart_describe_scratch_length(ctypes.byref(self.config)), np.uint32)
 
-    def __call__(self, img, out=None):
+    def __call__(self, img: NDArray, out: Optional[NDArray] = None) -> NDArray:
+        """The descriptor of img (of this Describer's shape), uint16 [length], written into out when given."""
         view, keep = image_view(img, self.pixel_format)
         if (view.height, view.width) != self.shape:
             raise ValueError(f"img is {view.height}x{view.width}, this Describer is for {self.shape}")
@@ -130,12 +143,18 @@ class Describer:
         return out
 
 
-def describe(img, hue_bins=8, sat_bins=4, grid=(2, 2), roi=None, horizon=None, step=1, norm="sum",
-             pixel_format="rgb"):
+def describe(img: NDArray, hue_bins: int = 8, sat_bins: int = 4, grid: Sequence[int] = (2, 2),
+             roi: Optional[Sequence[int]] = None, horizon: Optional[int] = None, step: int = 1, norm: str = "sum",
+             pixel_format: str = "rgb") -> NDArray:
     """The HS descriptor of an image (SPEC section 2): uint16 [gx*gy*hue_bins*sat_bins].
 
-    grid is (columns, rows); roi (x0, y0, w, h) or horizon (rows above it,
-    default H // 2) give the window; unorm16 elements, patches row-major.
+    img as for hs_quantize; hue_bins in [1, 32], sat_bins in [1, 16]; grid is
+    (columns, rows), each in [1, 16]; roi (x0, y0, w, h) in pixels, inside the
+    image, or horizon (rows above it, 1 to H; default H // 2) give the window;
+    step: every step-th pixel of every step-th row (>= 1). Elements are unorm16
+    (65535 = 1.0), patches row-major, bin k = h * sat_bins + s within a patch;
+    norm "sum":
+    each patch's histogram sums to about 65535, "max": its largest bin is 65535.
     """
     if not isinstance(img, np.ndarray):
         raise TypeError(f"img must be a numpy array, not {type(img).__name__}")

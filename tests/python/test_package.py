@@ -3,6 +3,7 @@ its type hints. The same tests run against the development shim (python/, editab
 stage of tools/test.sh, against the wheel installed in a clean virtual environment."""
 import importlib
 import importlib.metadata
+import inspect
 import os
 import pathlib
 import re
@@ -77,6 +78,31 @@ def test_hsart_library_overrides_the_packaged_one(tmp_path):
     missing = tmp_path / "no" / "libhsart.so"
     p = run_python("import hsart", tmp_path, HSART_LIBRARY=str(missing))
     assert p.returncode != 0 and "LibraryNotFound" in p.stderr and str(missing) in p.stderr
+
+
+def test_typed():
+    """py.typed is packaged, and every public function and method of the shim has its parameters and return
+    annotated."""
+    assert (PACKAGE / "py.typed").exists()
+    missing = []
+    for name in hsart.__all__:
+        obj = getattr(hsart, name)
+        if not (inspect.isfunction(obj) or inspect.isclass(obj)):
+            continue
+        members = [(name, obj)] if inspect.isfunction(obj) else \
+            [(f"{name}.{m}", f) for m, f in vars(obj).items()
+             if (not m.startswith("_") or m in ("__init__", "__call__")) and inspect.isfunction(f)] + \
+            [(f"{name}.{m}", f.__func__) for m, f in vars(obj).items()
+             if not m.startswith("_") and isinstance(f, (classmethod, staticmethod))] + \
+            [(f"{name}.{m}", f.fget) for m, f in vars(obj).items() if isinstance(f, property)]
+        for label, fn in members:
+            sig = inspect.signature(fn)
+            for p in sig.parameters.values():
+                if p.name not in ("self", "cls") and p.annotation is inspect.Parameter.empty:
+                    missing.append(f"{label}({p.name})")
+            if sig.return_annotation is inspect.Signature.empty:
+                missing.append(f"{label} -> ?")
+    assert not missing, f"not annotated: {missing}"
 
 
 def test_meson_installs_every_module():
