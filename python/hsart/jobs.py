@@ -54,6 +54,15 @@ def _distributed():
     return distributed
 
 
+SHARE_INLINE_BYTES = 1 << 20
+
+
+def _nbytes(value):
+    """Bytes of the numpy arrays in value, or in the tuple or list value."""
+    items = value if isinstance(value, (tuple, list)) else (value,)
+    return sum(getattr(v, "nbytes", 0) for v in items)
+
+
 def _run_chunk(fn, chunk):
     """A Dask task: several jobs, one after the other."""
     return [fn(*args) for args in chunk]
@@ -127,8 +136,9 @@ class Runner:
         self.close()
 
     def share(self, value):
-        """value as jobs should take it: itself when serial, else a handle to a copy on every worker."""
-        if self.client is None:
+        """value as jobs should take it: itself when serial or small (arrays of less than SHARE_INLINE_BYTES
+        travel inside each task, cheaper than a broadcast), else a handle to a copy on every worker."""
+        if self.client is None or _nbytes(value) < SHARE_INLINE_BYTES:
             return value
         return self.client.scatter(value, broadcast=True)
 
