@@ -99,8 +99,11 @@ class Runner:
         dd = _distributed()
         try:
             if self.workers is not None:
-                self.cluster = dd.LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
-                                               dashboard_address=None)
+                import dask
+                # No dashboard, and no statistical profiler: it samples the running job's stack every 10 ms.
+                with dask.config.set({"distributed.worker.profile.enabled": False}):
+                    self.cluster = dd.LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
+                                                   dashboard_address=None)
                 self.client = dd.Client(self.cluster)
             else:
                 self.client = dd.Client(self.scheduler, timeout="10s")
