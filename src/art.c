@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "art_match.h"
+#include "div_internal.h"
 #include "hsart/art.h"
 
 #define UNORM16_ONE 65535u
@@ -231,8 +232,8 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
         }
     }
     result->match = match;
-    /* match <= input_norm < 2^32: the product fits 64 bits, the quotient 16. */
-    result->match_q = (uint16_t)(((uint64_t)match * UNORM16_ONE) / input_norm);
+    /* match <= input_norm < 2^32: the product fits 64 bits, the quotient 16 bits. */
+    result->match_q = (uint16_t)hsart_div_small((uint64_t)match * UNORM16_ONE, input_norm, 17u);
     return HSART_OK;
 }
 

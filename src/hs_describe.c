@@ -2,6 +2,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "div_internal.h"
 #include "hs_bin_run.h"
 #include "hs_internal.h"
 
@@ -74,7 +75,7 @@ static uint32_t first_multiple(uint32_t begin, uint32_t step)
 static uint32_t split(uint32_t i, uint32_t length, uint32_t n)
 {
     /* i <= 16 and length <= 65535: the product fits in 32 bits. */
-    return (uint32_t)(((uint64_t)i * length) / n);
+    return i * length / n;
 }
 
 static hsart_status_t resolve_roi(const hsart_image_t *image, const hsart_describe_config_t *c, roi_t *roi)
@@ -263,7 +264,7 @@ static void normalize(const uint32_t *hist, size_t bins, uint32_t n, uint16_t *o
 {
     size_t k;
     for (k = 0; k < bins; k++) {
-        out[k] = (uint16_t)(((uint64_t)hist[k] * 65535u + n / 2u) / n);
+        out[k] = (uint16_t)hsart_div_small((uint64_t)hist[k] * 65535u + n / 2u, n, 17u); /* < 2^17 */
     }
 }
 

@@ -1,6 +1,7 @@
 # The core: C99, integer only, no allocation. One module per file.
 hsart_sources = files(
   'status.c',
+  'div.c',
   'version.c',
   'hs_image.c',
   'hs_recip_table.c',
@@ -10,6 +11,7 @@ hsart_sources = files(
   'loop.c',
   'seq.c',
   'tracker.c',
+  'tracker_ram.c',
   'snapshot.c',
   'stream.c',
   'persist.c',

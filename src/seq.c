@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/seq.h"
+#include "div_internal.h"
 #include "seq_internal.h"
 
 /* The default slopes: 0.8 to 1.25 reference frames per query frame, 1.0 among them. */
@@ -105,30 +106,7 @@ static int16_t clamp_int16(int32_t x)
 /* floor(a / b) for b > 0, toward minus infinity. */
 static int32_t floor_div(int32_t a, int32_t b)
 {
-    return a >= 0 ? a / b : -(int32_t)(((uint32_t)-(int64_t)a + (uint32_t)b - 1u) / (uint32_t)b);
-}
-
-/*
- * floor(s / n) for n >= 1 and a quotient below 2^24: binary long division,
- * 24 compare-and-subtract steps on the 64-bit s. Every mean and deviation
- * of a frame is below 2^23 (matches <= 65535; |Q| <= 2^21), and this keeps
- * libgcc's 64-bit division (hundreds of cycles on Cortex-M0+) out of the
- * per-frame path.
- */
-static uint32_t quotient_below_2_24(uint64_t s, uint32_t n)
-{
-    uint64_t d = (uint64_t)n << 23;
-    uint32_t q = 0;
-    int i;
-    for (i = 0; i < 24; i++) {
-        q <<= 1;
-        if (s >= d) {
-            s -= d;
-            q |= 1u;
-        }
-        d >>= 1;
-    }
-    return q;
+    return a >= 0 ? a / b : -(int32_t)(((0u - (uint32_t)a) + (uint32_t)b - 1u) / (uint32_t)b); /* 0u - a: |a| */
 }
 
 /* Row `row` <- the scores centred on their mean, over their mean absolute deviation, Q8. */
@@ -139,11 +117,11 @@ static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
     for (j = 0; j < n; j++) {
         sum += scores[j];
     }
-    mean = n ? quotient_below_2_24(sum, n) : 0; /* <= 65535 */
+    mean = n ? hsart_div_small(sum, n, 17u) : 0; /* <= 65535 */
     for (j = 0; j < n; j++) {
         dev += scores[j] >= mean ? scores[j] - mean : mean - scores[j];
     }
-    mad = n ? quotient_below_2_24(dev, n) : 0;
+    mad = n ? hsart_div_small(dev, n, 17u) : 0;
     if (mad == 0) {
         mad = 1;
     }
@@ -246,12 +224,12 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
         }
     }
     /* mean = floor(sum / n), within the range of q */
-    mean = sum >= 0 ? (int32_t)quotient_below_2_24((uint64_t)sum, n)
-                    : -(int32_t)quotient_below_2_24((uint64_t)-sum + n - 1u, n);
+    mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, n, 24u)
+                    : -(int32_t)hsart_div_small((uint64_t)-sum + n - 1u, n, 24u);
     for (m = 0; m < n; m++) {
         dev += (uint32_t)(q[m] >= mean ? q[m] - mean : mean - q[m]); /* < 2^22 */
     }
-    mad = (int32_t)quotient_below_2_24(dev, n); /* < 2^22 */
+    mad = (int32_t)hsart_div_small(dev, n, 24u); /* < 2^22: means and deviations of Q are below 2^23 */
     if (mad == 0) {
         mad = 1;
     }

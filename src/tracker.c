@@ -20,11 +20,6 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     return c;
 }
 
-/* The arena's buffers, in words from its start, for one configuration. */
-typedef struct layout {
-    size_t weights, cells, runs, scores, rows, means, history, candidates, descriptor, scratch, total;
-    size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
-} layout_t;
 
 /* Place a buffer of `words` words at *at: *offset = *at, then *at += words; false on overflow. */
 static int place(size_t *at, size_t *offset, size_t words)
@@ -37,7 +32,7 @@ static int place(size_t *at, size_t *offset, size_t words)
     return 1;
 }
 
-static hsart_status_t plan(const hsart_tracker_config_t *c, layout_t *l)
+hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l)
 {
     hsart_art_config_t memory;
     hsart_status_t status;
@@ -92,56 +87,12 @@ static hsart_status_t plan(const hsart_tracker_config_t *c, layout_t *l)
     return HSART_OK;
 }
 
-hsart_status_t hsart_tracker_arena_words(const hsart_tracker_config_t *config, size_t *words)
-{
-    layout_t l;
-    hsart_status_t status;
-    if (config == NULL || words == NULL) {
-        return HSART_ERR_NULL_POINTER;
-    }
-    status = plan(config, &l);
-    if (status == HSART_OK) {
-        *words = l.total;
-    }
-    return status;
-}
-
-hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tracker_ram_t *ram)
-{
-    layout_t l;
-    hsart_status_t status;
-    if (config == NULL || ram == NULL) {
-        return HSART_ERR_NULL_POINTER;
-    }
-    status = plan(config, &l);
-    if (status != HSART_OK) {
-        return status;
-    }
-    if (l.total > (SIZE_MAX - sizeof(hsart_tracker_t)) / 4u) {
-        return HSART_ERR_SIZE_OVERFLOW;
-    }
-    /* Each buffer's words: the distance to the next one (the plan's order). */
-    ram->weights = 4u * (l.cells - l.weights);
-    ram->cells = 4u * (l.runs - l.cells);
-    ram->runs = 4u * (l.scores - l.runs);
-    ram->scores = 4u * (l.rows - l.scores);
-    ram->rows = 4u * (l.means - l.rows);
-    ram->means = 4u * (l.history - l.means);
-    ram->history = 4u * (l.candidates - l.history);
-    ram->candidates = 4u * (l.descriptor - l.candidates);
-    ram->descriptor = 4u * (l.scratch - l.descriptor);
-    ram->scratch = 4u * (l.total - l.scratch);
-    ram->arena = 4u * l.total;
-    ram->total = ram->arena + sizeof(hsart_tracker_t);
-    return HSART_OK;
-}
-
 hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,
                                   size_t arena_words)
 {
     hsart_art_config_t memory;
     hsart_status_t status;
-    layout_t l;
+    hsart_tracker_layout_t l;
     if (tracker == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
@@ -152,7 +103,7 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
     if (config->learn > 1) {
         return HSART_ERR_LOOP_CONFIG;
     }
-    status = plan(config, &l);
+    status = hsart_tracker_plan(config, &l);
     if (status != HSART_OK) {
         return status;
     }

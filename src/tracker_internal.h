@@ -1,9 +1,18 @@
-/* Internals shared by tracker.c, snapshot.c and journal.c. */
+/* Internals shared by tracker.c, tracker_ram.c, snapshot.c and journal.c. */
 #ifndef HSART_TRACKER_INTERNAL_H
 #define HSART_TRACKER_INTERNAL_H
 
 #include "hsart/tracker.h"
 #include "persist_internal.h"
+
+/* The arena's buffers, in words from its start, for one configuration. */
+typedef struct hsart_tracker_layout {
+    size_t weights, cells, runs, scores, rows, means, history, candidates, descriptor, scratch, total;
+    size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
+} hsart_tracker_layout_t;
+
+/* The arena's layout for a configuration, every size checked (tracker.c). */
+hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l);
 
 /* Forget the frames, the candidates and the sequences; keep the memory (an initialized tracker). */
 hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker);

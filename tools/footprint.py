@@ -21,7 +21,8 @@ default options and with every size option on (-Dno_errmsg=true
 
 --check fails (exit 1) when a target breaks a proof: an undefined symbol
 beyond memcpy, memset and the compiler's integer helpers (any floating-point
-helper, allocator or stdio symbol fails), any .data or .bss, or a worst-case
+helper, allocator or stdio symbol fails), any .data or .bss, a 64-bit division helper
+reachable from a per-frame entry point (in GCC's call graph), or a worst-case
 stack above 512 bytes for a per-frame entry point, above 1024 bytes for a
 storage one (saves and loads run between frames; a one-call journal save
 holds its hsart_journal_saver_t, with a buffer of one program unit, on the
@@ -59,6 +60,8 @@ ALLOWED_UNDEFINED = re.compile(
     r"^(memcpy|memset|__aeabi_memcpy[48]?|__aeabi_memset[48]?|__aeabi_memclr[48]?"
     r"|__aeabi_u?idiv(mod)?|__aeabi_u?ldivmod|__aeabi_lmul|__aeabi_ll[sr][lr]|__aeabi_lasr"
     r"|__gnu_thumb1_case_[a-z]+|__(u?div|u?mod|mul|ashl|ashr|lshr)[sd]i3)$")
+# libgcc's 64-bit division: hundreds of cycles on Cortex-M0+, and never reached from a per-frame function.
+DIV64_HELPER = re.compile(r"^(__aeabi_u?ldivmod|__u?divdi3|__u?moddi3)$")
 FLOAT_HELPER = re.compile(r"^(__aeabi_[fd]|__aeabi_[iu]?[fd]2|__.*[sdt]f[0-9]?$|__.*[sdt]f2$|__fix|__float)")
 # The streams the codecs call through pointers (stream.c): the base ones, and
 # the offset streams that wrap one of them (a blob inside a blob or a slot).
@@ -78,7 +81,9 @@ def build(target, variant, builddir):
     return out
 
 
-STORAGE_OBJECTS = ("persist.c.o", "journal.c.o", "snapshot.c.o", "stream.c.o")
+# Outside the per-frame core: the storage modules, and the RAM queries (tracker_ram.c), which a firmware
+# that sizes its arena with HSART_TRACKER_ARENA_WORDS does not link.
+STORAGE_OBJECTS = ("persist.c.o", "journal.c.o", "snapshot.c.o", "stream.c.o", "tracker_ram.c.o")
 
 
 def sizes(prefix, lib):
@@ -135,6 +140,18 @@ def worst_stack(name, nodes, edges, seen=()):
     return own + deepest
 
 
+def reachable(name, nodes, edges, seen=None):
+    """Every function and helper that name may call, directly or not (indirect calls: the streams)."""
+    seen = set() if seen is None else seen
+    for callee in edges.get(name, []):
+        if callee == "__indirect_call":
+            continue  # the per-frame functions make none; the storage ones call the streams and callbacks
+        if callee not in seen:
+            seen.add(callee)
+            reachable(callee, nodes, edges, seen)
+    return seen
+
+
 def report(target, variant, builddir):
     _, prefix = TARGETS[target]
     out = build(target, variant, builddir)
@@ -152,13 +169,20 @@ def report(target, variant, builddir):
         problems.append(f"floating-point helpers: {floats}")
     if data or bss:
         problems.append(f"writable global state: .data {data} B, .bss {bss} B")
+    div64 = {e: sorted(h for h in reachable(e, nodes, edges) if DIV64_HELPER.match(h.rsplit(":", 1)[-1]))
+             for e in PER_FRAME}
+    div64 = {e: h for e, h in div64.items() if h}
+    if div64:
+        problems.append(f"64-bit division reached from per-frame functions: {div64}")
     over = {e: s for e, s in stacks.items() if s > (STACK_LIMIT if e in PER_FRAME else STORAGE_STACK_LIMIT)}
     if over:
         problems.append(f"stack above {STACK_LIMIT} B per frame or {STORAGE_STACK_LIMIT} B for storage: {over}")
-    print(f"{target:14s} {variant:8s} .text {text:6d} B (vision, memory, loop: {core_text:5d} B; storage "
+    print(f"{target:14s} {variant:8s} .text {text:6d} B (vision, memory, loop: {core_text:5d} B; storage, RAM queries "
           f"{text - core_text:4d} B)  .data {data} B  .bss {bss} B   "
           f"stack: " + ", ".join(f"{e.removeprefix('hsart_')} {s}" for e, s in stacks.items()))
     print(f"{'':24s}undefined: {' '.join(symbols)}")
+    print(f"{'':24s}64-bit division reached from describe, present, loop, seq or tracker_frame: "
+          f"{div64 or 'none'}")
     return text, core_text, problems
 
 
