@@ -38,6 +38,24 @@ def test_serial_runner_keeps_job_order_and_counts_jobs(capsys):
     assert "5/5" in capsys.readouterr().err
 
 
+def test_several_recordings_one_command_one_summary_and_a_table(routes, tmp_path):
+    """python -m hsart.eval A B --out DIR: each recording's own files, one summary.json and the table across them
+    (summary.md, summary.csv: a row per recording and method)."""
+    import csv
+    methods = ["paper", "temporal"]  # the order of hsart.eval.METHODS
+    assert hsart_eval.main(routes + ["--no-plots", "--quiet", "--methods", *methods, "--out", str(tmp_path)]) == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert list(summary) == ["synthetic-route-seed7", "synthetic-route-seed3"]
+    for name in summary:
+        assert (tmp_path / name / "metrics.json").exists() and (tmp_path / name / "frames.csv").exists()
+    rows = list(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert [(r["recording"], r["method"]) for r in rows] == [(n, m) for n in summary for m in methods]
+    for r in rows:
+        assert float(r["average_precision"]) == summary[r["recording"]]["methods"][r["method"]]["average_precision"]
+    table = (tmp_path / "summary.md").read_text()
+    assert table.count("| synthetic-route-seed") == 4
+
+
 def test_a_two_worker_cluster_gives_the_serial_results(routes, tmp_path, capsys):
     """Evaluation (one job per recording) on a local cluster of two workers, and a sweep (one job per recording
     and configuration) on an existing cluster through --scheduler: summary.json and sweep.json equal the serial
