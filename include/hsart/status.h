@@ -6,6 +6,14 @@
  * that a caller (or the Python shim) can tell exactly what was wrong. One
  * positive value, HSART_IN_PROGRESS, is no error: a stepped operation
  * (hsart_journal_step) has steps left.
+ *
+ * Outputs on error: a call that returns an error writes none of its output
+ * parameters and changes no instance, except where its comment says
+ * otherwise: the init functions, which leave the instance zeroed or marked
+ * uninitialized; hsart_art_present's HSART_ERR_MEMORY_FULL, which writes
+ * the result; and the loads whose source fails or changes between their
+ * check and their copy, which leave the destination empty rather than half
+ * loaded (persist.h, snapshot.h, journal.h).
  * The numeric values are part of the ABI: new codes are only ever appended.
  */
 #ifndef HSART_STATUS_H
