@@ -78,7 +78,7 @@ class Runner:
     scheduler is at `scheduler` (an address such as tcp://10.0.0.5:8786). A context manager: the cluster
     starts on entry and stops on exit. chunks_per_worker: Dask tasks per worker that map() makes."""
 
-    def __init__(self, workers=None, scheduler=None, quiet=False, chunks_per_worker=4):
+    def __init__(self, workers=None, scheduler=None, quiet=False, chunks_per_worker=2):
         if workers is not None and scheduler is not None:
             raise ValueError("give workers (a local cluster) or scheduler (an existing one), not both")
         if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
