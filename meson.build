@@ -5,10 +5,16 @@ project('hsart', 'c',
   default_options : [
     'c_std=c99',
     'warning_level=3',
-    'werror=true',
     'optimization=3',
     'debug=true',
   ])
+
+# Warnings are errors in hsart's own builds (the test command, CI), never in a
+# parent project that takes hsart as a subproject: its compiler may warn where
+# this one does not.
+if not meson.is_subproject()
+  add_project_arguments('-Werror', language : ['c', 'cpp'])
+endif
 
 cc = meson.get_compiler('c')
 hsart_c_args = cc.get_supported_arguments(

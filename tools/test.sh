@@ -10,6 +10,8 @@
 #             installed with its extras into a clean venv in a temporary folder, and the Python
 #             suite run there from outside the repository with HSART_LIBRARY unset
 #   qemu      the whole cmocka suite built for arm64 and armhf, under qemu-user
+#   guide     docs/firmware.md's command blocks, run as written: the minimal
+#             firmware with Meson and with Make, on QEMU's Cortex-M3 and M4F
 #   sanitize  meson test and pytest with AddressSanitizer + UBSan (gcc)
 #   valgrind  meson test under valgrind memcheck, and the Python tests of the
 #             shim's C calls (memory, sequence, loop, persistence, bad inputs;
@@ -21,7 +23,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${CI:-}" = true ]; then export HSART_WITH_ARTLIB=1; fi
 tools/bootstrap.sh
-stages=${HSART_STAGES:-unit python wheel qemu sanitize valgrind footprint lint fuzz}
+stages=${HSART_STAGES:-unit python wheel qemu guide sanitize valgrind footprint lint fuzz}
 want() { [[ " $stages " == *" $1 "* ]]; }
 
 if want unit; then
@@ -60,6 +62,10 @@ if want qemu; then
     ninja -C "build-$name" >/dev/null
     meson test -C "build-$name" --print-errorlogs
   done
+fi
+if want guide; then
+  echo "== the firmware guide, run as written (tools/check_guide.py docs/firmware.md)"
+  .venv/bin/python tools/check_guide.py docs/firmware.md
 fi
 if want sanitize; then
   echo "== C tests with AddressSanitizer and UndefinedBehaviorSanitizer (meson test)"
