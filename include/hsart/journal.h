@@ -117,21 +117,29 @@ typedef struct hsart_flash {
 
 /** A stepped save in progress (caller memory; fields are private). */
 typedef struct hsart_journal_saver {
-    const hsart_flash_t *flash;
-    const hsart_art_t *art;         /* the memory saved (its own, or the tracker's) */
-    const hsart_tracker_t *tracker; /* the tracker saved, or NULL for a memory */
-    uint32_t frame, count;          /* the frame counter and cell count at begin */
-    uint32_t blob, inner;           /* blob bytes; a snapshot's embedded memory blob bytes */
-    uint32_t phase, at;             /* the step to do and its progress */
-    uint32_t slot;                  /* the slot being checked */
-    uint32_t crc, inner_crc;        /* running CRC-32s */
-    uint32_t complete[2], sequences[2], lengths[2];
-    uint32_t target, sequence;      /* the slot written and its sequence number */
-    int32_t status;                 /* an hsart_status_t: HSART_IN_PROGRESS, or how the save ended */
-    uint32_t initialized;
+    const hsart_flash_t *flash;     /**< the flash saved to */
+    const hsart_art_t *art;         /**< the memory saved (its own, or the tracker's) */
+    const hsart_tracker_t *tracker; /**< the tracker saved, or NULL for a memory */
+    uint32_t frame;                 /**< the frame counter at begin */
+    uint32_t count;                 /**< the cell count at begin */
+    uint32_t blob;                  /**< blob bytes */
+    uint32_t inner;                 /**< a snapshot's embedded memory blob bytes */
+    uint32_t phase;                 /**< the step to do */
+    uint32_t at;                    /**< its progress, bytes */
+    uint32_t slot;                  /**< the slot being checked */
+    uint32_t crc;                   /**< running CRC-32 of the blob */
+    uint32_t inner_crc;             /**< running CRC-32 of the embedded memory blob */
+    uint32_t complete[2];           /**< each slot holds a complete snapshot */
+    uint32_t sequences[2];          /**< each slot's sequence number */
+    uint32_t lengths[2];            /**< each slot's blob length */
+    uint32_t target;                /**< the slot written */
+    uint32_t sequence;              /**< the new snapshot's sequence number */
+    int32_t status;                 /**< an hsart_status_t: HSART_IN_PROGRESS, or how the save ended */
+    uint32_t initialized;           /**< set by begin */
+    /** One write's bytes, aligned for the write callback. */
     union {
-        uint8_t bytes[HSART_JOURNAL_MAX_UNIT];
-        uint64_t align; /* the write callbacks' data alignment */
+        uint8_t bytes[HSART_JOURNAL_MAX_UNIT]; /**< the bytes */
+        uint64_t align;                       /**< the write callbacks' data alignment */
     } buffer;
 } hsart_journal_saver_t;
 
@@ -141,6 +149,9 @@ typedef struct hsart_journal_saver {
  *        HSART_JOURNAL_SLOT_SIZE. The blob's size: hsart_snapshot_size or
  *        HSART_SNAPSHOT_MAX_SIZE for a tracker, hsart_persist_size or
  *        HSART_PERSIST_BLOB_SIZE for a memory.
+ * @param flash     the device: sector_size and program_unit
+ * @param blob_size bytes of the blob to store
+ * @param slot_size out: bytes per slot, whole sectors
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_FLASH_LAYOUT
  *         (sector_size 0, program_unit not a power of two up to
  *         HSART_JOURNAL_MAX_UNIT or not dividing sector_size);
@@ -151,6 +162,8 @@ HSART_API hsart_status_t hsart_journal_slot_size(const hsart_flash_t *flash, siz
 /**
  * @brief Save a tracker's snapshot (snapshot.h) into the slot that does not
  *        hold the newest complete snapshot; stack: a saver and the codec.
+ * @param flash    the device and its layout
+ * @param tracker  an initialized tracker, unchanged
  * @param sequence out: the new snapshot's sequence number; may be NULL
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_FLASH_LAYOUT; HSART_ERR_SIZE_OVERFLOW;
@@ -163,6 +176,8 @@ HSART_API hsart_status_t hsart_journal_save_tracker(const hsart_flash_t *flash, 
 /**
  * @brief Load the newest complete snapshot into an initialized tracker of
  *        the same configuration (or a memory blob, as hsart_snapshot_load).
+ * @param flash    the device and its layout
+ * @param tracker  an initialized tracker
  * @param sequence out: the loaded snapshot's sequence number; may be NULL
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_FLASH_LAYOUT; HSART_ERR_FLASH; HSART_ERR_NO_SNAPSHOT
@@ -179,11 +194,17 @@ HSART_API hsart_status_t hsart_journal_load_tracker(const hsart_flash_t *flash, 
 /**
  * @brief Save a memory's version-1 blob (persist.h); as
  *        hsart_journal_save_tracker otherwise.
+ * @param flash    the device and its layout
+ * @param art      an initialized memory, unchanged
+ * @param sequence out: the new snapshot's sequence number; may be NULL
+ * @return as hsart_journal_save_tracker
  */
 HSART_API hsart_status_t hsart_journal_save(const hsart_flash_t *flash, const hsart_art_t *art, uint32_t *sequence);
 
 /**
  * @brief Load the newest complete memory blob into an initialized memory.
+ * @param flash    the device and its layout
+ * @param art      an initialized memory
  * @param sequence out: the loaded snapshot's sequence number; may be NULL
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_FLASH_LAYOUT; HSART_ERR_FLASH; HSART_ERR_NO_SNAPSHOT;
@@ -200,6 +221,9 @@ HSART_API hsart_status_t hsart_journal_load(const hsart_flash_t *flash, hsart_ar
  * @brief Start a stepped save of a tracker's snapshot (see the file
  *        comment); no flash call yet. saver, flash and tracker must stay
  *        valid until the save ends.
+ * @param saver   caller memory for the save's state (set up here)
+ * @param flash   the device and its layout
+ * @param tracker an initialized tracker; it must not change until the save ends
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_FLASH_LAYOUT; HSART_ERR_SIZE_OVERFLOW;
  *         HSART_ERR_BUFFER_TOO_SMALL (the blob does not fit a slot).
@@ -207,12 +231,19 @@ HSART_API hsart_status_t hsart_journal_load(const hsart_flash_t *flash, hsart_ar
 HSART_API hsart_status_t hsart_journal_begin_tracker(hsart_journal_saver_t *saver, const hsart_flash_t *flash,
                                                      const hsart_tracker_t *tracker);
 
-/** @brief Start a stepped save of a memory; as hsart_journal_begin_tracker. */
+/**
+ * @brief Start a stepped save of a memory; as hsart_journal_begin_tracker.
+ * @param saver caller memory for the save's state (set up here)
+ * @param flash the device and its layout
+ * @param art   an initialized memory; it must not change until the save ends
+ * @return as hsart_journal_begin_tracker
+ */
 HSART_API hsart_status_t hsart_journal_begin(hsart_journal_saver_t *saver, const hsart_flash_t *flash,
                                              const hsart_art_t *art);
 
 /**
  * @brief One step of a save: one flash call at most.
+ * @param saver    a save started by hsart_journal_begin_tracker or hsart_journal_begin
  * @param sequence out, when the save completes: the new snapshot's sequence
  *        number; may be NULL
  * @return HSART_IN_PROGRESS while steps remain; HSART_OK when the snapshot

@@ -74,7 +74,7 @@ typedef struct hsart_loop_candidate {
 
 /** A detector instance; fields are public for reading only. */
 typedef struct hsart_loop {
-    hsart_loop_config_t config;
+    hsart_loop_config_t config; /**< as validated by init */
     hsart_loop_cell_t *cells; /**< caller buffer of `capacity` elements */
     uint32_t capacity;        /**< cells that can be tracked: at least the memory's capacity */
     hsart_loop_candidate_t chain[HSART_LOOP_MAX_CONSISTENCY]; /**< ring of the latest consistent candidates */
@@ -84,6 +84,7 @@ typedef struct hsart_loop {
     uint32_t initialized;     /**< HSART_LOOP_INITIALIZED after init */
 } hsart_loop_t;
 
+/** hsart_loop_t.initialized after init. */
 #define HSART_LOOP_INITIALIZED 0x48534C50u /* "HSLP" */
 
 /** The decision for one frame. */
@@ -97,11 +98,14 @@ typedef struct hsart_loop_decision {
     uint16_t score;         /**< mean candidate score over the consistency window (rounded down), unorm16 */
 } hsart_loop_decision_t;
 
-/** @brief exclusion 10 frames, consistency 3, tolerance 2, min_match 0. */
+/** @brief exclusion 10 frames, consistency 3, tolerance 2, min_match 0. @return the defaults */
 HSART_API hsart_loop_config_t hsart_loop_config_default(void);
 
 /**
  * @brief Bind a cell buffer and validate the configuration.
+ * @param loop     the instance (zeroed on error)
+ * @param config   the parameters, copied
+ * @param capacity cells that can be tracked: at least the memory's capacity
  * @param cells    capacity elements, caller memory (NULL only when capacity is 0);
  *                 init writes every element (no cell has a run yet), so a
  *                 memory loaded from a blob starts with clean bookkeeping
@@ -114,7 +118,11 @@ HSART_API hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_co
                                uint32_t capacity);
 
 
-/** @brief Forget the chain and every cell's runs (writes all capacity cells). */
+/**
+ * @brief Forget the chain and every cell's runs (writes all capacity cells).
+ * @param loop an initialized instance
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED
+ */
 HSART_API hsart_status_t hsart_loop_reset(hsart_loop_t *loop);
 
 /**
@@ -124,6 +132,9 @@ HSART_API hsart_status_t hsart_loop_reset(hsart_loop_t *loop);
  * hsart_art_present(..., learn = true, ...). A result without a cell (a
  * full memory, recognise-only) gives no candidate and breaks the chain.
  *
+ * @param loop     an initialized instance
+ * @param result   the memory's result for this frame
+ * @param decision out: this frame's decision, written in full on HSART_OK
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_CAPACITY when result->cell >= capacity;
  *         HSART_ERR_FRAME_ORDER when the frame does not advance.

@@ -89,11 +89,15 @@ extern "C" {
  * a followed by b. Bitwise, no table: 8 shifts per byte.
  * @param crc  0 to start, or the CRC of the preceding bytes
  * @param data may be NULL only when length is 0
+ * @param length bytes at data
+ * @return the CRC-32 of the preceding bytes followed by data
  */
 HSART_API uint32_t hsart_crc32(uint32_t crc, const uint8_t *data, size_t length);
 
 /**
  * @brief Bytes needed to save art: HSART_PERSIST_BLOB_SIZE(dim, count).
+ * @param art  an initialized memory
+ * @param size out: the blob's bytes
  * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_NOT_INITIALIZED or
  *         HSART_ERR_SIZE_OVERFLOW (the size does not fit size_t).
  */
@@ -101,6 +105,8 @@ HSART_API hsart_status_t hsart_persist_size(const hsart_art_t *art, size_t *size
 
 /**
  * @brief Write art into out as a version-1 blob.
+ * @param art     an initialized memory, unchanged
+ * @param out     the blob's buffer
  * @param out_len bytes available at out
  * @param written out: bytes written (the size query's value); may be NULL
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
@@ -114,6 +120,8 @@ HSART_API hsart_status_t hsart_persist_save(const hsart_art_t *art, uint8_t *out
  *
  * For callers that size the destination from the blob (the Python shim):
  * call hsart_persist_check first, since the CRC is not verified here.
+ * @param data   the blob
+ * @param length bytes at data
  * @param config out: dim, capacity, vigilance, choice, learning rate as saved
  * @param count  out: committed cells; may be NULL
  * @return HSART_OK or the header statuses listed in the file comment.
@@ -126,6 +134,8 @@ HSART_API hsart_status_t hsart_persist_peek(const uint8_t *data, size_t length, 
  *
  * For a blob that arrives over a link, or before allocating the memory that
  * peek sized: a peeked header is not yet covered by the CRC.
+ * @param data   the blob
+ * @param length bytes at data
  * @return HSART_OK, HSART_ERR_NULL_POINTER or a status of the file comment
  *         (never HSART_ERR_DIMENSION or HSART_ERR_CAPACITY).
  */
@@ -137,6 +147,9 @@ HSART_API hsart_status_t hsart_persist_check(const uint8_t *data, size_t length)
  * The memory keeps its buffers and capacity; it takes the blob's vigilance,
  * choice, learning rate, cells and frame counter. The blob's saved capacity
  * may differ from the destination's; its count must fit.
+ * @param art    an initialized memory
+ * @param data   the blob
+ * @param length bytes at data
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED; or
  *         the statuses of the file comment. On error art is unchanged.
  */
@@ -147,6 +160,9 @@ HSART_API hsart_status_t hsart_persist_load(hsart_art_t *art, const uint8_t *dat
  *        hsart_persist_save writes, in chunks of at most
  *        HSART_STREAM_CHUNK at increasing offsets, with no buffer of the
  *        blob's size.
+ * @param art     an initialized memory, unchanged
+ * @param sink    receives the blob (stream.h)
+ * @param context passed to sink
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_SIZE_OVERFLOW; or the first status the sink returned.
  */
@@ -160,6 +176,10 @@ HSART_API hsart_status_t hsart_persist_write(const hsart_art_t *art, hsart_sink_
  * it fails, then the copy. If the source fails or gives other bytes during
  * the copy, art is left empty (count 0, frames 0), never half-copied, and
  * the status is the source's, or HSART_ERR_CRC_MISMATCH (the bytes changed).
+ * @param art     an initialized memory
+ * @param source  reads the blob (stream.h), twice
+ * @param context passed to source
+ * @param length  the blob's bytes
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED; the
  *         statuses of the file comment; or the source's status.
  */

@@ -83,6 +83,8 @@ extern "C" {
 /**
  * @brief Bytes hsart_snapshot_save will write for the tracker now (it
  *        grows with the cells and, up to length and history, the frames).
+ * @param tracker an initialized tracker
+ * @param size    out: the snapshot's bytes
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_SIZE_OVERFLOW.
  */
@@ -90,6 +92,9 @@ HSART_API hsart_status_t hsart_snapshot_size(const hsart_tracker_t *tracker, siz
 
 /**
  * @brief Write the tracker's snapshot (version 2) to out.
+ * @param tracker an initialized tracker, unchanged
+ * @param out     the snapshot's buffer
+ * @param out_len bytes available at out
  * @param written out: bytes written
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_BUFFER_TOO_SMALL (nothing written); HSART_ERR_SIZE_OVERFLOW.
@@ -101,6 +106,12 @@ HSART_API hsart_status_t hsart_snapshot_save(const hsart_tracker_t *tracker, uin
  *        without a tracker, and say what a tracker needs to load it: the
  *        memory's configuration and cell count, the sequence length and the
  *        history length (both 0 for version 1, which saves no sequences).
+ * @param data            the snapshot or blob
+ * @param length          bytes at data
+ * @param memory          out: the memory's configuration as saved
+ * @param count           out: committed cells
+ * @param sequence_length out: the saved tracker's sequence length (0 for version 1)
+ * @param history         out: the saved tracker's history length (0 for version 1)
  * @return HSART_OK; HSART_ERR_NULL_POINTER; the load's statuses about the
  *         data (not those about a destination).
  */
@@ -110,6 +121,9 @@ HSART_API hsart_status_t hsart_snapshot_peek(const uint8_t *data, size_t length,
 /**
  * @brief Load a snapshot (version 2) or a memory blob (version 1) into an
  *        initialized tracker; on any error the tracker is unchanged.
+ * @param tracker an initialized tracker of the saved dim, sequence length and history
+ * @param data    the snapshot or blob
+ * @param length  bytes at data
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED; and
  *         the statuses listed in the file comment.
  */
@@ -120,6 +134,9 @@ HSART_API hsart_status_t hsart_snapshot_load(hsart_tracker_t *tracker, const uin
  *        hsart_snapshot_save writes, in chunks of at most
  *        HSART_STREAM_CHUNK at increasing offsets, with no buffer of the
  *        snapshot's size. Stack: one chunk and the codec's frames.
+ * @param tracker an initialized tracker, unchanged
+ * @param sink    receives the snapshot (stream.h)
+ * @param context passed to sink
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_SIZE_OVERFLOW; or the first status the sink returned
  *         (the bytes before it were delivered).
@@ -135,6 +152,10 @@ HSART_API hsart_status_t hsart_snapshot_write(const hsart_tracker_t *tracker, hs
  * the copy, the tracker is reset (empty, frame 0), never half-loaded, and
  * the status is the source's, or HSART_ERR_CRC_MISMATCH or HSART_ERR_FLASH
  * (the bytes changed).
+ * @param tracker an initialized tracker
+ * @param source  reads the snapshot (stream.h), twice
+ * @param context passed to source
+ * @param length  the snapshot's bytes
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED; the
  *         statuses of the file comment; or the source's status.
  */

@@ -25,6 +25,7 @@
 extern "C" {
 #endif
 
+/** Every status an hsart function returns (values are part of the ABI). */
 typedef enum hsart_status {
     HSART_OK = 0,
     HSART_IN_PROGRESS = 1, /**< not an error: a stepped save has steps left (journal.h) */
@@ -75,6 +76,8 @@ typedef enum hsart_status {
  * Always returns a valid NUL-terminated string in read-only memory; unknown
  * values give "HSART_ERR_UNKNOWN". With HSART_NO_ERRMSG defined (see
  * options.h) every status gives the empty string and the table is removed.
+ * @param status any value, an hsart_status_t or not
+ * @return the status's name
  */
 HSART_API const char *hsart_status_str(int status);
 
