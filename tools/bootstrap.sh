@@ -1,60 +1,99 @@
 #!/usr/bin/env bash
 # Install what hsart needs on a Debian machine, then configure and build.
-# Safe to run again: each step is skipped when already done.
-#   tools/bootstrap.sh            # system packages, .venv, build/
-#   HSART_WITH_ARTLIB=1 tools/bootstrap.sh   # also the artlib reference (about 800 MB)
+# Safe to run again: each step is skipped when already done, and says in one
+# line what it installs and why (apt's own output goes to build/bootstrap.log).
+#   tools/bootstrap.sh main   # the main job (tools/run.sh): compiler, Meson, numpy, OpenCV, matplotlib
+#   tools/bootstrap.sh test   # also everything the test command needs (tools/test.sh)
+#   HSART_WITH_ARTLIB=1 tools/bootstrap.sh test   # also the artlib reference (about 800 MB)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+profile=${1:-test}
+case "$profile" in main | test) ;; *) echo "usage: tools/bootstrap.sh [main|test]" >&2; exit 2 ;; esac
+mkdir -p build
+LOG=build/bootstrap.log
 
-DEB_PACKAGES=(meson ninja-build pkg-config gcc g++ libcmocka-dev libopencv-dev
-              python3 python3-venv python3-pip python3-numpy python3-opencv python3-matplotlib
-              # checkers: sanitizers, libFuzzer, valgrind, static analysis
-              clang libclang-rt-14-dev valgrind cppcheck clang-tidy
-              # firmware targets and emulators (tools/cross, tests/cross_probe.py)
-              gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm qemu-user-static
-              gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf
-              gcc-powerpc-linux-gnu libc6-dev-powerpc-cross
-              gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf
-              # cmocka for the suites under qemu-user (Debian multiarch)
-              libcmocka-dev:arm64 libcmocka-dev:armhf)
-missing=()
-for p in "${DEB_PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "bootstrap: installing ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
-  for arch in arm64 armhf; do
-    dpkg --print-foreign-architectures | grep -qx "$arch" || $SUDO dpkg --add-architecture "$arch"
+SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+apt_updated=0
+
+# apt_need WHY PACKAGE...: install the packages not yet installed, in one line of output.
+apt_need() {
+  local why=$1; shift
+  local missing=() p
+  for p in "$@"; do
+    # Captured, not piped into grep -q: under pipefail an early grep exit fails the pipeline.
+    # (A multiarch package answers once per architecture.)
+    [[ "$(dpkg-query -W -f='${Status}\n' "$p" 2>/dev/null || true)" == *"install ok installed"* ]] || missing+=("$p")
   done
-  $SUDO apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}"
-fi
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "bootstrap: apt-get install ${missing[*]} ($why)"
+  if [ $apt_updated = 0 ]; then
+    $SUDO apt-get update -q >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+    apt_updated=1
+  fi
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}" >>"$LOG" 2>&1 ||
+    { tail -20 "$LOG"; exit 1; }
+}
 
-# Debian's python3 with its numpy and OpenCV 4.6 (PyPI's wheels are OpenCV 5).
+# pip_need WHY MODULE SPEC...: pip-install the specs into .venv unless MODULE imports.
+pip_need() {
+  local why=$1 module=$2; shift 2
+  .venv/bin/python -I -c "import $module" 2>/dev/null && return 0
+  echo "bootstrap: pip install $* ($why)"
+  .venv/bin/pip install -q --disable-pip-version-check "$@" >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+}
+
+# --- The main job: build the library, evaluate recordings. -----------------------------
+apt_need "the C compiler and Meson, to build libhsart" gcc meson ninja-build pkg-config
+apt_need "Python with Debian's numpy, OpenCV 4.6 (PyPI's is 5) and matplotlib, for the evaluation" \
+  python3 python3-venv python3-pip python3-numpy python3-opencv python3-matplotlib
 if [ ! -x .venv/bin/python ]; then
+  echo "bootstrap: python3 -m venv --system-site-packages .venv (the repository's own Python environment)"
   /usr/bin/python3 -m venv --system-site-packages .venv
 fi
-# pytest, and the shim installed editable: importing it needs the library built below.
-# Installed again when hsart.__version__ moved (the editable install's metadata is a copy).
+# The shim installed editable (it loads build/src/libhsart.so); again when hsart.__version__ moved,
+# since the editable install's metadata is a copy.
 want_version=$(sed -n 's/^__version__ = "\(.*\)"$/\1/p' python/hsart/__init__.py)
 have_version=$(.venv/bin/pip show hsart 2>/dev/null | sed -n 's/^Version: //p' || true)
-if ! .venv/bin/python -c "import pytest" 2>/dev/null || [ "$have_version" != "$want_version" ]; then
-  .venv/bin/pip install -q --disable-pip-version-check "pytest>=7" -e python
-fi
-# distributed: Dask jobs for python -m hsart.eval --workers/--scheduler, and the test of a two-worker cluster.
-if ! .venv/bin/python -c "import distributed" 2>/dev/null; then
-  .venv/bin/pip install -q --disable-pip-version-check "distributed>=2023.1"
-fi
-# build: the PEP 517 front end the wheel stage of tools/test.sh uses (the sdist, then the wheel from it).
-if ! .venv/bin/python -I -c "import build" 2>/dev/null; then  # -I: not the build/ folder
-  .venv/bin/pip install -q --disable-pip-version-check "build>=1"
-fi
-if [ "${HSART_WITH_ARTLIB:-0}" = 1 ] && ! .venv/bin/python -c "import artlib" 2>/dev/null; then
-  .venv/bin/pip install -q --disable-pip-version-check "artlib==0.1.12"
+if [ "$have_version" != "$want_version" ]; then
+  echo "bootstrap: pip install -e python (the hsart shim, editable)"
+  .venv/bin/pip install -q --disable-pip-version-check -e python >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
 fi
 
-if [ ! -f build/build.ninja ]; then
-  meson setup build
+# --- The test command: checkers, cross compilers, emulators, test-only Python packages. ---
+if [ "$profile" = test ]; then
+  apt_need "C++, cmocka and OpenCV's headers, for the unit tests and the hsart CLI" g++ libcmocka-dev libopencv-dev
+  apt_need "sanitizers, libFuzzer, valgrind and static analysis" \
+    clang libclang-rt-14-dev valgrind cppcheck clang-tidy
+  apt_need "Doxygen, for the API reference" doxygen
+  apt_need "Cortex-M, RISC-V and big-endian cross compilers and QEMU, for the firmware tests" \
+    gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm qemu-user-static \
+    gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf gcc-powerpc-linux-gnu libc6-dev-powerpc-cross \
+    gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf
+  foreign=" $(dpkg --print-foreign-architectures | tr '\n' ' ') "
+  for arch in arm64 armhf; do
+    if [[ "$foreign" != *" $arch "* ]]; then
+      echo "bootstrap: dpkg --add-architecture $arch (cmocka for the suites under qemu-user)"
+      $SUDO dpkg --add-architecture "$arch"
+      apt_updated=0
+    fi
+  done
+  apt_need "cmocka for arm64 and armhf, for the suites under qemu-user" libcmocka-dev:arm64 libcmocka-dev:armhf
+  pip_need "the Python test runner" pytest "pytest>=7"
+  pip_need "Dask jobs of python -m hsart.eval and their two-worker test" distributed "distributed>=2023.1"
+  pip_need "the PEP 517 front end of the wheel stage" build "build>=1"
+  if [ "${HSART_WITH_ARTLIB:-0}" = 1 ]; then
+    pip_need "the artlib reference Fuzzy ART, for its comparison test" artlib "artlib==0.1.12"
+  fi
 fi
-ninja -C build
+
+# --- Build. The unit tests need cmocka: the test profile enables them. -------------------
+if [ ! -f build/build.ninja ]; then
+  echo "bootstrap: meson setup build"
+  meson setup build >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+fi
+if [ "$profile" = test ] && ! grep -q '"name": "tests", "value": "enabled"' build/meson-info/intro-buildoptions.json 2>/dev/null; then
+  echo "bootstrap: meson configure build -Dtests=enabled -Dopencv=enabled (the unit tests and the CLI)"
+  meson configure build -Dtests=enabled -Dopencv=enabled >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+fi
+echo "bootstrap: ninja -C build (libhsart$([ "$profile" = test ] && echo ", the tests and the CLI"))"
+ninja -C build >>"$LOG" 2>&1 || { tail -30 "$LOG"; exit 1; }

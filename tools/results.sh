@@ -5,7 +5,7 @@
 # Writes out/results/ (summary.json, per recording metrics) and out/sweep/sweep.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/bootstrap.sh >/dev/null
+tools/bootstrap.sh main
 PY=.venv/bin/python
 root=${1:-${HSART_DATASETS:-../shared/datasets}}
 recordings=()

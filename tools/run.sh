@@ -5,7 +5,7 @@
 # Results (metrics.json, frames.csv, plots) go to out/<dataset name>/. Installs what it needs first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/bootstrap.sh >/dev/null
+tools/bootstrap.sh main
 PY=.venv/bin/python
 if [ $# -ge 1 ] && [ "${1#-}" = "$1" ]; then
   dataset=$1; shift

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# README command 2: every test. Installs what it needs first (tools/bootstrap.sh).
+# README command 2: every test. Installs what it needs first (tools/bootstrap.sh test).
 # CI=true also installs the optional artlib reference so that its test runs.
 #
 # Stages, in order (HSART_STAGES="unit python" runs only some):
@@ -22,7 +22,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${CI:-}" = true ]; then export HSART_WITH_ARTLIB=1; fi
-tools/bootstrap.sh
+tools/bootstrap.sh test
 stages=${HSART_STAGES:-unit python wheel qemu guide sanitize valgrind footprint lint fuzz}
 want() { [[ " $stages " == *" $1 "* ]]; }
 
