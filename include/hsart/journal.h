@@ -7,11 +7,12 @@
  * Two slots of slot_size bytes, A at base and B at base + slot_size, each a
  * whole number of erase sectors. A save writes into the slot that does not
  * hold the newest complete snapshot: it checks both slots, erases the
- * target's sectors, programs a record header and the blob, and last a
- * commit marker. A power cut at any moment of a save therefore touches only
- * the slot being written, and the other slot still holds the previous
- * snapshot. Loading picks the complete, valid slot with the newest sequence
- * number, and falls back to the other slot when the newest fails.
+ * sectors of the target slot that the new snapshot needs, programs a
+ * record header and the blob, and last a commit marker. A power cut at any
+ * moment of a save therefore touches only the slot being written, and the
+ * other slot still holds the previous snapshot. Loading picks the complete,
+ * valid slot with the newest sequence number, and falls back to the other
+ * slot when the newest is damaged.
  *
  * Slot layout (u32 little-endian), with u the program unit and U(x) the
  * byte count x rounded up to a multiple of u:
@@ -36,8 +37,10 @@
  * (magic, the same sequence) and its blob's CRC (in both formats the blob's
  * last 4 bytes are the CRC-32 of the bytes before) are valid. A save never
  * writes the slot that holds the newest complete snapshot. A load takes the
- * newest complete slot whose blob also passes every check of its format
- * and fits the destination, else the other one.
+ * newest slot whose blob also passes every check of its format, else the
+ * other one; when that newest valid blob does not fit the destination
+ * (another dim, too many cells), the load says so (the status of the
+ * format's load) rather than falling back to an older snapshot.
  *
  * Flash model: erase sets a whole sector to 0xFF. A save programs erased
  * bytes only, at increasing offsets; every write starts at a multiple of

@@ -205,7 +205,9 @@ HSART_API hsart_status_t hsart_seq_reset(hsart_seq_t *seq);
  * @param scores the match of every cell for this frame, as that call wrote
  *               them: scored elements (the memory's count after it)
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
- *         HSART_ERR_CAPACITY (a cell or scored beyond cells);
+ *         HSART_ERR_CAPACITY (a cell or scored beyond the capacity, or
+ *         the cell not below scored); HSART_ERR_SIZE_OVERFLOW at frame
+ *         2^32 - 1 (the next index would wrap);
  *         HSART_ERR_FRAME_ORDER when frames are not consecutive (the
  *         result's frame must follow the previous one); HSART_ERR_NO_CELL
  *         when result->cell is HSART_ART_NO_CELL (a recognise-only result:

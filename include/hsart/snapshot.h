@@ -6,9 +6,11 @@
  *
  * Resuming is exact: a tracker that saves after frame k and loads into a
  * fresh tracker of the same configuration makes, for every later frame,
- * the decisions the uninterrupted tracker makes. The thresholds
- * (min_score, vigilance, ...) are the loading tracker's own; the state is
- * the saved one.
+ * the decisions the uninterrupted tracker makes. The memory takes the
+ * saved vigilance, choice and learning rate with its cells (as
+ * hsart_persist_load); the single-frame candidate's and the sequence
+ * matcher's settings (min_score, exclusion, slopes, ...) stay the loading
+ * tracker's own; the state is the saved one.
  *
  * Format version 2 (offsets in bytes; u16/u32 little-endian, i16/i32 two's
  * complement little-endian; never a struct cast):
@@ -42,9 +44,9 @@
  * for trailing bytes), magic, version (1 or 2), header length, the CRC,
  * the embedded memory blob as hsart_persist_check does, every field of the
  * tracker section against the ranges above (HSART_ERR_CORRUPT), then the
- * destination: dim (HSART_ERR_DIMENSION), capacity (HSART_ERR_CAPACITY),
- * sequence length (HSART_ERR_LOOP_CONFIG) and history (HSART_ERR_CAPACITY)
- * equal to the saved ones. A version-1 blob loads the memory only: frames,
+ * destination, in this order: dim (HSART_ERR_DIMENSION), capacity and
+ * history (HSART_ERR_CAPACITY: the cells must fit, the history equal the
+ * saved one), sequence length (HSART_ERR_LOOP_CONFIG, equal). A version-1 blob loads the memory only: frames,
  * candidates and sequences start again (tests/data/memory_v1.bin).
  */
 #ifndef HSART_SNAPSHOT_H
