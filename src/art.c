@@ -1,4 +1,4 @@
-/* Fuzzy ART visual memory over caller-owned buffers (SPEC section 3). */
+/* Fuzzy ART visual memory over caller-owned buffers (docs/contract.md section 4). */
 #include <stdint.h>
 #include <string.h>
 

@@ -39,7 +39,7 @@ static inline uint32_t hs_div_six_chroma(uint32_t a, uint32_t c)
 }
 
 /*
- * The bin k = h * ns + s of SPEC section 1. Preconditions: r, g, b <= 255,
+ * The bin k = h * ns + s of docs/contract.md section 2. Preconditions: r, g, b <= 255,
  * 1 <= nh <= 32, 1 <= ns <= 16 (then every division above is exact).
  * Larger counts are clamped to keep table indices and products in range.
  */
@@ -65,7 +65,7 @@ static inline uint32_t hs_bin(uint32_t r, uint32_t g, uint32_t b, uint32_t nh, u
     }
     /* The three hue sectors, selected without branches (they are unpredictable). */
     num = v == r ? g + (g < b ? 6u * c : 0u) - b : v == g ? b + 2u * c - r : r + 4u * c - g;
-    /* num < 6C in every branch, so h < nh already: SPEC's min() is a no-op. */
+    /* num < 6C in every branch, so h < nh already: the contract's min() is a no-op. */
     h = hs_div_six_chroma(nh * num, c);
     return h * ns + s;
 }

@@ -1,6 +1,6 @@
 /*
- * Test-only reference of SPEC section 1, written with plain division and in
- * the SPEC's own words, to check the library's reciprocal arithmetic.
+ * Test-only reference of docs/contract.md section 2, written with plain division and in
+ * the contract's own words, to check the library's reciprocal arithmetic.
  */
 #ifndef HSART_TEST_REF_HS_H
 #define HSART_TEST_REF_HS_H

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Generate src/hs_recip_table.c: exact reciprocals for the HS binning.
 
-The HS binning (SPEC section 1) needs two integer divisions per pixel:
+The HS binning (docs/contract.md section 2) needs two integer divisions per pixel:
     s = floor(NS * C / V)        with V in 1..255 and NS * C <= 16 * V
     h = floor(NH * num / (6 C))  with C in 1..255 and NH * num <= 32 * (6 C - 1)
 Each is replaced by a 32-bit multiply and shift, floor(a * m[d] >> k), with

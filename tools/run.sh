@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # README command 1, the main job: evaluate loop-closure detection.
 #   tools/run.sh                 generate the default synthetic route (out/synthetic), evaluate it
-#   tools/run.sh DATASET [opts]  evaluate a dataset folder (SPEC section 4); opts go to python -m hsart.eval
+#   tools/run.sh DATASET [opts]  evaluate a dataset folder (docs/contract.md section 8); opts go to python -m hsart.eval
 # Results (metrics.json, frames.csv, plots) go to out/<dataset name>/. Installs what it needs first.
 set -euo pipefail
 cd "$(dirname "$0")/.."

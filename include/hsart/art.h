@@ -1,7 +1,7 @@
 /**
  * @file art.h
  * @brief The visual memory: a Fuzzy ART network whose committed output
- *        neurons are view cells (SPEC section 3).
+ *        neurons are view cells (docs/contract.md section 4).
  *
  * Incremental, unsupervised and online: a descriptor that resonates with no
  * cell commits a new one; a cell that resonates again is a revisited place.
@@ -131,7 +131,7 @@ HSART_API hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config
 HSART_API hsart_status_t hsart_art_reset(hsart_art_t *art);
 
 /**
- * @brief Present one descriptor (SPEC section 3).
+ * @brief Present one descriptor (docs/contract.md section 4).
  *
  * One pass over the committed cells, no sorting (in index order when the
  * frame count is even, in reverse when it is odd, which keeps the cache

@@ -3,7 +3,7 @@
  * @brief The vision module: hue x saturation binning and the HS descriptor.
  *
  * Integer only, no allocation, no global state. The definitions are those of
- * SPEC sections 1 and 2, reproduced where each function is documented.
+ * docs/contract.md sections 2 and 3, reproduced where each function is documented.
  *
  * Units and formats
  * - Pixels are 8-bit per channel (RGB565 is widened to 8 bits first).
@@ -74,7 +74,7 @@ HSART_API size_t hsart_pixel_size(hsart_pixel_format_t format);
 HSART_API hsart_status_t hsart_image_validate(const hsart_image_t *image);
 
 /**
- * @brief Bin of one 8-bit RGB colour (SPEC section 1).
+ * @brief Bin of one 8-bit RGB colour (docs/contract.md section 2).
  *
  * With V = max(r,g,b), m = min(r,g,b), C = V - m:
  * - s = 0 if V == 0, else min(NS - 1, floor(NS * C / V));
@@ -118,7 +118,7 @@ typedef enum hsart_norm {
 #define HSART_HORIZON_AUTO UINT32_MAX
 
 /**
- * Descriptor configuration (SPEC section 2). Start from
+ * Descriptor configuration (docs/contract.md section 3). Start from
  * hsart_describe_config_default() and change what you need.
  *
  * The region of interest (the visual-attention window) is
@@ -169,7 +169,7 @@ HSART_API size_t hsart_describe_scratch_length(const hsart_describe_config_t *co
 HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, const hsart_describe_config_t *config);
 
 /**
- * @brief The HS descriptor of an image (SPEC section 2).
+ * @brief The HS descriptor of an image (docs/contract.md section 3).
  *
  * Patch (i, j) of the gx x gy grid covers columns
  * [x0 + floor(i*w/gx), x0 + floor((i+1)*w/gx)) and rows

@@ -1,4 +1,4 @@
-"""Datasets in the layout of SPEC section 4: reading frames and ground truth.
+"""Datasets in the layout of docs/contract.md section 8: reading frames and ground truth.
 
     images/        frames in natural file-name order (2 before 10)
     loops.csv      optional, header query,reference (0-based, query > reference)
@@ -106,7 +106,7 @@ def read_positions(path, frames):
 
 
 def ground_truth_from_positions(pos, exclusion_frames, radius_m):
-    """gt[t, r] iff r < t - exclusion_frames and |pos[t] - pos[r]| <= radius_m (SPEC section 4)."""
+    """gt[t, r] iff r < t - exclusion_frames and |pos[t] - pos[r]| <= radius_m (docs/contract.md section 8)."""
     frames = len(pos)
     dist = np.linalg.norm(pos[:, None, :] - pos[None, :, :], axis=2)
     t, r = np.meshgrid(np.arange(frames), np.arange(frames), indexing="ij")

@@ -1,4 +1,4 @@
-"""Evaluate loop-closure detection on a dataset (SPEC sections 4 and 5).
+"""Evaluate loop-closure detection on a dataset (docs/contract.md sections 8 and 9).
 
     python -m hsart.eval DATASET --out DIR [options]
 
@@ -71,7 +71,7 @@ METHODS = ("paper", "temporal", "temporal_by_sequence_score", "temporal_uncentre
 
 
 def separate_hs(bins, nh, ns, grid, horizon):
-    """Per patch: an NH hue histogram then an NS saturation histogram, each sum-normalized (SPEC 2 rounding)."""
+    """Per patch: an NH hue histogram then an NS saturation histogram, each sum-normalized (docs/contract.md section 3 rounding)."""
     height, width = bins.shape
     window = bins[: (height // 2 if horizon is None else horizon)]
     gx, gy = grid
@@ -374,7 +374,7 @@ def build_parser():
     seq, trk = sequence_defaults(), tracker_defaults()
     ap = argparse.ArgumentParser(prog="python -m hsart.eval", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("datasets", nargs="+", metavar="DATASET", help="dataset folders (SPEC section 4)")
+    ap.add_argument("datasets", nargs="+", metavar="DATASET", help="dataset folders (docs/contract.md section 8)")
     ap.add_argument("--out", required=True, help="output folder for metrics.json, frames.csv and plots")
     g = ap.add_argument_group("descriptor")
     g.add_argument("--hue-bins", type=int, default=8, help="hue bins NH (default 8)")

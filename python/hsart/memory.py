@@ -1,4 +1,4 @@
-"""The visual memory: Fuzzy ART view cells (SPEC sections 3 and 6).
+"""The visual memory: Fuzzy ART view cells (docs/contract.md sections 4 and 10).
 
 The arrays live in numpy (owned here), the arithmetic in the C core.
 """
@@ -62,7 +62,7 @@ class VisualMemory:
     dim in [1, 32768] (descriptor elements); capacity in [0, 2^31 - 1] cells,
     each 4 * dim bytes of weights; vigilance in [0, 1], choice and
     learning_rate in (0, 1]; each becomes the unorm16 floor(x * 65535 + 0.5)
-    of SPEC section 3.
+    of docs/contract.md section 4.
     """
 
     def __init__(self, dim: int, capacity: int, vigilance: float, choice: float = 0.001,

@@ -1,4 +1,4 @@
-"""Precision-recall of loop detections (SPEC section 5).
+"""Precision-recall of loop detections (docs/contract.md section 9).
 
 A detection is (frame t, matched frame, score); at most one per frame. Ranked
 by decreasing score, a detection is a true positive iff gt[t, matched]. Recall
@@ -51,7 +51,7 @@ def evaluate(detections, gt):
 
 
 def operating_point(loops, gt):
-    """The decisions made at the threshold in use (SPEC section 5, operating_point).
+    """The decisions made at the threshold in use (docs/contract.md section 9, operating_point).
 
     loops: the (t, matched, score) a method reported as loop closures. Returns loops, true_loops,
     false_loops, precision (1.0 with no loop: nothing reported is wrong) and recall (true loops over

@@ -10,8 +10,8 @@ cycled) and lane offset. Each frame is rendered procedurally: a sky gradient,
 façades of many hues with windows along both sides (anchored to the world, so
 a revisit sees the same buildings), trees, a road below the horizon, passing
 vehicles (different on every pass) and slowly drifting light. Frames are
-streamed one at a time: any length, constant memory. The folder follows SPEC
-section 4: images/, positions.csv (frame,x,y in metres), dataset.json.
+streamed one at a time: any length, constant memory. The folder follows
+docs/contract.md section 8: images/, positions.csv (frame,x,y in metres), dataset.json.
 
 Harder routes (none is on by default; without them the route is the one above,
 bit for bit). A "pass after the first" is every frame from the second lap on.
@@ -277,7 +277,7 @@ class Route:
 
 
 def write_dataset(out, frames=1200, seed=7, width=320, height=240, progress=None, **options):
-    """Render the route into a SPEC section 4 folder; returns its path. Streams frame by frame.
+    """Render the route into a docs/contract.md section 8 folder; returns its path. Streams frame by frame.
 
     options: the keyword options of Route (revisit_speed, lighting_change, colour_cast,
     partial_revisit, aliasing, no_revisit), recorded in dataset.json when on."""

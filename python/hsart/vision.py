@@ -1,4 +1,4 @@
-"""The vision module: HS binning and the HS descriptor (SPEC sections 1, 2, 6).
+"""The vision module: HS binning and the HS descriptor (docs/contract.md sections 2, 3, 10).
 
 Every number comes from the C core; this module checks arguments, wraps
 numpy arrays without copying where it can, and turns statuses into errors.
@@ -91,7 +91,7 @@ def _config(hue_bins, sat_bins, grid=(2, 2), roi=None, horizon=None, step=1, nor
 
 
 def hs_quantize(img: NDArray, hue_bins: int = 8, sat_bins: int = 4, pixel_format: str = "rgb") -> NDArray:
-    """Bin index k = h * sat_bins + s of every pixel (SPEC section 1).
+    """Bin index k = h * sat_bins + s of every pixel (docs/contract.md section 2).
 
     img: uint8 [H, W, 3 or 4] in pixel_format ("rgb", "bgr", "rgba", "bgra"),
     or uint16 [H, W] for "rgb565"; sides 1 to 65535 pixels. hue_bins in
@@ -146,7 +146,7 @@ class Describer:
 def describe(img: NDArray, hue_bins: int = 8, sat_bins: int = 4, grid: Sequence[int] = (2, 2),
              roi: Optional[Sequence[int]] = None, horizon: Optional[int] = None, step: int = 1, norm: str = "sum",
              pixel_format: str = "rgb") -> NDArray:
-    """The HS descriptor of an image (SPEC section 2): uint16 [gx*gy*hue_bins*sat_bins].
+    """The HS descriptor of an image (docs/contract.md section 3): uint16 [gx*gy*hue_bins*sat_bins].
 
     img as for hs_quantize; hue_bins in [1, 32], sat_bins in [1, 16]; grid is
     (columns, rows), each in [1, 16]; roi (x0, y0, w, h) in pixels, inside the

@@ -1,6 +1,6 @@
-"""Independent numpy implementations of SPEC sections 1-3, for the tests.
+"""Independent numpy implementations of docs/contract.md sections 2-4, for the tests.
 
-Written from the SPEC text, in int64, without the C core's tricks (no
+Written from the contract's text (docs/contract.md), in int64, without the C core's tricks (no
 reciprocals, no cached sums), so that agreement means something.
 """
 import numpy as np
@@ -58,7 +58,7 @@ def describe(rgb, nh=8, ns=4, grid=(2, 2), roi=None, horizon=None, step=1, norm=
 
 
 class FuzzyArt:
-    """SPEC section 3 in plain integers (one cell at a time, Python ints)."""
+    """docs/contract.md section 4 in plain integers (one cell at a time, Python ints)."""
 
     def __init__(self, dim, capacity, rho_q, alpha_q, beta_q):
         self.dim, self.capacity = dim, capacity

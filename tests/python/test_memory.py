@@ -1,4 +1,4 @@
-"""VisualMemory against the integer reference of SPEC section 3 and artlib."""
+"""VisualMemory against the integer reference of docs/contract.md section 4 and artlib."""
 import numpy as np
 import pytest
 

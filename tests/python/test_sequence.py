@@ -21,7 +21,7 @@ def run_both(stream, vigilance, length, exclusion, history, min_score=1.0, windo
     scores = np.zeros(n, np.uint16)
     loops = 0
     for a in stream:
-        # The match of every cell, before learning (SPEC 3's S_j), as floor(S_j / dim).
+        # The match of every cell, before learning (docs/contract.md section 4's S_j), as floor(S_j / dim).
         inp = np.concatenate([a, 65535 - a]).astype(np.int64)
         expected = [int(np.minimum(inp, w).sum()) // dim for w in model.weights]
         r = mem.present_raw(a, learn=True, scores=scores)

@@ -1,4 +1,4 @@
-"""hs_quantize and describe against the numpy reference of SPEC sections 1-2."""
+"""hs_quantize and describe against the numpy reference of docs/contract.md sections 2-3."""
 import numpy as np
 import pytest
 
