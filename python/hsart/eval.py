@@ -438,6 +438,8 @@ def build_parser():
     g.add_argument("--tolerance", type=float, default=None, metavar="DELTA",
                    help="for --compare: how much a metric (in [0, 1]) may fall before it is a regression (default "
                         f"{COMPARE_TOLERANCE}; the chain filter's frames of slack are --chain-tolerance)")
+    g.add_argument("--no-plots", action="store_true", help="skip the plots")
+    g.add_argument("--quiet", action="store_true", help="no progress bar")
     g = ap.add_argument_group("jobs (recordings, and the configurations of a sweep): serial unless one of these "
                               "is given; both need dask.distributed (pip install 'hsart[dask]')")
     g.add_argument("--workers", type=int, default=None, metavar="N",
@@ -445,8 +447,6 @@ def build_parser():
     g.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run the jobs on the existing Dask cluster whose scheduler is at ADDRESS (tcp://host:8786); "
                         "its workers need the same hsart")
-    g.add_argument("--no-plots", action="store_true", help="skip the plots")
-    g.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap
 
 
