@@ -83,9 +83,11 @@ static void formats_agree(void **state)
 }
 
 /*
- * hs_quantize (vector loop on x86 hosts, portable in the variant build) equals
- * the per-pixel hs_bin on every colour: rows of 4096 colours, 4096 rows. The
- * 3-byte layout for every bin-count pair, the others for the default one.
+ * hs_quantize (on x86 hosts the AVX2 loop where the CPU has it, SSE2 in the
+ * _sse2 build, portable in the _options build) equals the per-pixel hs_bin
+ * on every colour: rows of 4096 colours, 4096 rows, in every 8-bit layout
+ * for every bin-count pair (the AVX2 loop is specialised for 8 x 4 and for
+ * each pixel size).
  */
 static void every_colour_through_quantize(void **state)
 {
@@ -94,9 +96,9 @@ static void every_colour_through_quantize(void **state)
         hsart_pixel_format_t format;
         uint32_t size, r, g, b, pairs;
     } layouts[] = {{HSART_PIXEL_RGB888, 3, 0, 1, 2, 7},
-                   {HSART_PIXEL_BGR888, 3, 2, 1, 0, 1},
-                   {HSART_PIXEL_RGBA8888, 4, 0, 1, 2, 1},
-                   {HSART_PIXEL_BGRA8888, 4, 2, 1, 0, 1}};
+                   {HSART_PIXEL_BGR888, 3, 2, 1, 0, 7},
+                   {HSART_PIXEL_RGBA8888, 4, 0, 1, 2, 7},
+                   {HSART_PIXEL_BGRA8888, 4, 2, 1, 0, 7}};
     static uint8_t row[4096 * 4];
     static uint16_t bins[4096];
     size_t l, p;
@@ -132,31 +134,77 @@ static void every_colour_through_quantize(void **state)
     }
 }
 
+/* ref_hs_bin of the RGB565 word (little-endian) at px, widened as SPEC section 1 says. */
+static uint32_t ref_rgb565_bin(const uint8_t *px, uint32_t nh, uint32_t ns)
+{
+    const uint32_t word = (uint32_t)px[0] | ((uint32_t)px[1] << 8);
+    const uint32_t r5 = word >> 11, g6 = (word >> 5) & 63u, b5 = word & 31u;
+    return ref_hs_bin((int)((r5 << 3) | (r5 >> 2)), (int)((g6 << 2) | (g6 >> 4)), (int)((b5 << 3) | (b5 >> 2)),
+                      (int)nh, (int)ns);
+}
+
+/* Every RGB565 word, as rows of 256 words (the vector loops' blocks), for every bin-count pair. */
+static void every_rgb565_word(void **state)
+{
+    static const uint32_t pairs[][2] = {{8, 4}, {32, 16}, {1, 1}, {7, 3}, {32, 1}, {1, 16}, {12, 5}};
+    static uint8_t words[65536 * 2];
+    static uint16_t bins[65536];
+    const hsart_image_t img = {words, 256, 256, 256 * 2, HSART_PIXEL_RGB565};
+    uint32_t w, p;
+    (void)state;
+    for (w = 0; w < 65536u; w++) {
+        words[2u * w] = (uint8_t)w;
+        words[2u * w + 1u] = (uint8_t)(w >> 8);
+    }
+    for (p = 0; p < sizeof pairs / sizeof pairs[0]; p++) {
+        assert_int_equal(hsart_hs_quantize(&img, pairs[p][0], pairs[p][1], bins, 65536), HSART_OK);
+        for (w = 0; w < 65536u; w++) {
+            if (bins[w] != ref_rgb565_bin(words + 2u * w, pairs[p][0], pairs[p][1])) {
+                fail_msg("RGB565 word %04x, %u x %u bins: %u, expected %u", (unsigned)w, (unsigned)pairs[p][0],
+                         (unsigned)pairs[p][1], (unsigned)bins[w],
+                         (unsigned)ref_rgb565_bin(words + 2u * w, pairs[p][0], pairs[p][1]));
+            }
+        }
+    }
+}
+
 /*
- * Every row length from 1 to 40, in every 8-bit format, with the row ending
- * exactly at the end of a static array (sanitizers see any read past it).
+ * Every row length from 1 to 70 (runs shorter than one vector block, whole
+ * blocks, and every tail after one to four blocks), in every format, for
+ * the default bins and a pair that takes the unspecialised loop, with the
+ * row ending exactly at the end of a static array (sanitizers see any read
+ * past it).
  */
 static void every_run_length(void **state)
 {
     static const hsart_pixel_format_t formats[] = {HSART_PIXEL_RGB888, HSART_PIXEL_BGR888, HSART_PIXEL_RGBA8888,
-                                                   HSART_PIXEL_BGRA8888};
-    static uint8_t tail[40 * 4];
-    uint16_t bins[40];
-    uint32_t seed = 7, width, x;
+                                                   HSART_PIXEL_BGRA8888, HSART_PIXEL_RGB565};
+    static const uint32_t pairs[][2] = {{8, 4}, {7, 3}};
+    static uint8_t tail[70 * 4];
+    uint16_t bins[70 + 1];
+    uint32_t seed = 7, width, x, p;
     size_t f;
     (void)state;
     for (f = 0; f < sizeof formats / sizeof formats[0]; f++) {
         const uint32_t size = (uint32_t)hsart_pixel_size(formats[f]);
-        for (width = 1; width <= 40; width++) {
+        for (width = 1; width <= 70; width++) {
             uint8_t *data = tail + sizeof tail - width * size;
             const hsart_image_t img = {data, width, 1, width * size, formats[f]};
             for (x = 0; x < width * size; x++) {
                 seed = seed * 1664525u + 1013904223u;
                 data[x] = (uint8_t)(seed >> 24);
             }
-            assert_int_equal(hsart_hs_quantize(&img, 8, 4, bins, width), HSART_OK);
-            for (x = 0; x < width; x++) {
-                assert_int_equal(bins[x], ref_pixel_bin(data + x * size, formats[f], 8, 4));
+            for (p = 0; p < sizeof pairs / sizeof pairs[0]; p++) {
+                const uint32_t nh = pairs[p][0], ns = pairs[p][1];
+                bins[width] = 0xBEEF; /* nothing is written past the row */
+                assert_int_equal(hsart_hs_quantize(&img, nh, ns, bins, width), HSART_OK);
+                for (x = 0; x < width; x++) {
+                    const uint32_t want = formats[f] == HSART_PIXEL_RGB565
+                                              ? ref_rgb565_bin(data + x * size, nh, ns)
+                                              : ref_pixel_bin(data + x * size, formats[f], nh, ns);
+                    assert_int_equal(bins[x], want);
+                }
+                assert_int_equal(bins[width], 0xBEEF);
             }
         }
     }
@@ -188,6 +236,7 @@ int main(void)
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(every_colour_matches_division),
         cmocka_unit_test(every_colour_through_quantize),
+        cmocka_unit_test(every_rgb565_word),
         cmocka_unit_test(every_run_length),
     };
     return cmocka_run_group_tests_name("hs_quantize", tests, NULL, NULL);
