@@ -221,6 +221,162 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
     }
 }
 
+#if HSART_SIMD_AVX2
+/*
+ * AVX2 (the CPU has it, simd.h): sixteen pixels binned per step
+ * (hs_bin_run.h), then counted.
+ * - Up to COUNT_PAIR_BINS bins, in pairs: one vpmaddwd makes the eight
+ *   indices a * K + b of adjacent bins a, b (K = NH * NS), and one
+ *   increment of a K x K pair histogram counts two pixels. Two pair
+ *   histograms take the increments in turn, so that a run of equal pairs
+ *   (sky) makes two chains of stores, not one; they are folded back into
+ *   the K bins (row and column sums) once per patch. 8 KiB of stack.
+ * - More bins: one increment per pixel, into COUNT_HISTOGRAMS interleaved
+ *   histograms (up to 8 KiB).
+ * A row's last 1-15 pixels are binned as the row's last sixteen, the
+ * lanes counted already set to bin 0; in a row of fewer than sixteen, they
+ * are copied into a zeroed block, whose padding is black, bin 0. Either
+ * way 16 - tail pixels too many are counted in bin 0 per row, and taken
+ * off at the end. Nothing outside the patch's rows is read; the software
+ * prefetch (a hint, never a fault) touches the same columns a few rows
+ * below, inside the image.
+ */
+#define COUNT_PAIR_BINS 32u
+#define COUNT_PAIR_COPIES 2u
+/* Entries between the copies, so that the same entry of two copies is never 4 KiB apart (4K aliasing). */
+#define COUNT_SKEW 16u
+/* Prefetch distance: about this many bytes of the patch ahead, at least one row and at most ..._ROWS. */
+#define COUNT_PREFETCH_BYTES 3072u
+#define COUNT_PREFETCH_ROWS 16u
+/* Entries of the counting array: two pair histograms, or COUNT_HISTOGRAMS histograms of up to 512 bins. */
+#define COUNT_PAIR_ENTRIES (COUNT_PAIR_COPIES * (COUNT_PAIR_BINS * COUNT_PAIR_BINS + COUNT_SKEW))
+#define COUNT_SINGLE_ENTRIES (COUNT_HISTOGRAMS * (HSART_HS_MAX_BINS + COUNT_SKEW))
+#define COUNT_ENTRIES (COUNT_PAIR_ENTRIES > COUNT_SINGLE_ENTRIES ? COUNT_PAIR_ENTRIES : COUNT_SINGLE_ENTRIES)
+
+static const uint16_t count_keep[32] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                                        0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu,
+                                        0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu, 0xFFFFu};
+
+/* Count sixteen bins: in pairs (into two copies) or one by one (into four); copy c starts at counts + c * copy. */
+__attribute__((target("avx2"), always_inline)) static inline void count_sixteen_avx2(__m256i bins, bool paired,
+                                                                                   __m256i weights,
+                                                                                   uint32_t *counts,
+                                                                                   uint32_t copy)
+{
+    uint32_t i;
+    if (paired) {
+        uint32_t index[8];
+        _mm256_storeu_si256((__m256i *)(void *)index, _mm256_madd_epi16(bins, weights));
+        for (i = 0; i < 8u; i += 2u) {
+            counts[index[i]]++;
+            counts[copy + index[i + 1u]]++;
+        }
+    } else {
+        uint16_t run[16];
+        _mm256_storeu_si256((__m256i *)(void *)run, bins);
+        for (i = 0; i < 16u; i += 4u) {
+            counts[run[i]]++;
+            counts[copy + run[i + 1u]]++;
+            counts[2u * copy + run[i + 2u]]++;
+            counts[3u * copy + run[i + 3u]]++;
+        }
+    }
+}
+
+__attribute__((target("avx2"), always_inline)) static inline void count_avx2_body(const hsart_image_t *image,
+                                                                                 const patch_t *p, uint32_t size,
+                                                                                 uint32_t ro, uint32_t go,
+                                                                                 uint32_t bo, uint32_t nh,
+                                                                                 uint32_t ns, uint32_t *hist)
+{
+    /* Pair histograms, or COUNT_HISTOGRAMS histograms of up to HSART_HS_MAX_BINS bins: 8 KiB either way. */
+    uint32_t counts[COUNT_ENTRIES];
+    const uint32_t k = nh * ns, blocks = p->columns / 16u, tail = p->columns % 16u;
+    const bool paired = k <= COUNT_PAIR_BINS;
+    const uint32_t copy = (paired ? k * k : k) + COUNT_SKEW; /* offset of the second copy */
+    const uint32_t row_bytes = p->columns * size; /* 2 .. 4 * 65535 */
+    const uint32_t rows_in = COUNT_PREFETCH_BYTES / row_bytes;
+    const uint32_t ahead_rows = rows_in < 1u ? 1u : rows_in > COUNT_PREFETCH_ROWS ? COUNT_PREFETCH_ROWS : rows_in;
+    const __m256i weights = _mm256_set1_epi32((int)((1u << 16) | k)); /* a * K + b * 1 */
+    /* Lanes 16 - tail .. 15 kept: keep[i] = 0xFFFF for i >= 16 - tail. */
+    const __m256i keep = _mm256_loadu_si256((const __m256i *)(const void *)(count_keep + tail));
+    hs_unpack_avx2_t u;
+    uint32_t y, x, a, b;
+
+    if (size != 2u) {
+        hs_unpack_init_avx2(&u, size, ro, go, bo);
+    }
+    memset(counts, 0, (size_t)(paired ? COUNT_PAIR_COPIES : COUNT_HISTOGRAMS) * copy * sizeof counts[0]);
+    for (y = 0; y < p->rows; y++) {
+        const uint8_t *px =
+            (const uint8_t *)image->data + (size_t)(p->y0 + y) * image->stride + (size_t)p->x0 * size;
+        __m256i cr, cg, cb;
+        if (p->y0 + y + ahead_rows < image->height) {
+            const uint8_t *const below = px + (size_t)ahead_rows * image->stride;
+            for (x = 0; x < row_bytes; x += 64u) {
+                _mm_prefetch((const char *)(below + x), _MM_HINT_T0);
+            }
+            _mm_prefetch((const char *)(below + row_bytes - 1u), _MM_HINT_T0);
+        }
+        for (x = 0; x < blocks; x++, px += (size_t)16u * size) {
+            hs_load_sixteen_avx2(px, &u, size, &cr, &cg, &cb);
+            count_sixteen_avx2(hs_bin_sixteen_avx2(cr, cg, cb, nh, ns), paired, weights, counts, copy);
+        }
+        if (tail != 0 && blocks != 0) {
+            /* The row's last sixteen pixels again, the first 16 - tail (counted above) masked to bin 0. */
+            hs_load_sixteen_avx2(px - (size_t)(16u - tail) * size, &u, size, &cr, &cg, &cb);
+            count_sixteen_avx2(_mm256_and_si256(hs_bin_sixteen_avx2(cr, cg, cb, nh, ns), keep), paired, weights,
+                               counts, copy);
+        } else if (tail != 0) {
+            uint8_t last[64] = {0};
+            memcpy(last, px, (size_t)tail * size);
+            hs_load_sixteen_avx2(last, &u, size, &cr, &cg, &cb);
+            count_sixteen_avx2(hs_bin_sixteen_avx2(cr, cg, cb, nh, ns), paired, weights, counts, copy);
+        }
+    }
+    if (paired) {
+        /* Pair (a, b) counts once for bin a (row sums) and once for bin b (column sums). */
+        for (a = 0; a < k; a++) {
+            uint32_t row = 0;
+            for (b = 0; b < k; b++) {
+                const uint32_t n = counts[a * k + b] + counts[copy + a * k + b];
+                row += n;
+                hist[b] += n;
+            }
+            hist[a] += row;
+        }
+    } else {
+        for (b = 0; b < k; b++) {
+            hist[b] += counts[b] + counts[copy + b] + counts[2u * copy + b] + counts[3u * copy + b];
+        }
+    }
+    /* The padding's black pixels, modulo 2^32: hist[0] held at least that many. */
+    hist[0] -= p->rows * (tail != 0 ? 16u - tail : 0u);
+}
+
+/* Count the bins of one patch at step 1, specialised for each pixel size and for the default 8 x 4 bins. */
+__attribute__((target("avx2"))) static void count_avx2(const hsart_image_t *image, const patch_t *p,
+                                                       uint32_t nh, uint32_t ns, uint32_t *hist)
+{
+    const hs_channel_offsets_t o = hs_channel_offsets((hsart_pixel_format_t)image->format);
+    const int fixed = nh == 8u && ns == 4u;
+    switch (image->format == HSART_PIXEL_RGB565 ? 2u : o.size) {
+    case 2u:
+        fixed ? count_avx2_body(image, p, 2u, 0, 0, 0, 8u, 4u, hist)
+              : count_avx2_body(image, p, 2u, 0, 0, 0, nh, ns, hist);
+        break;
+    case 3u:
+        fixed ? count_avx2_body(image, p, 3u, o.r, o.g, o.b, 8u, 4u, hist)
+              : count_avx2_body(image, p, 3u, o.r, o.g, o.b, nh, ns, hist);
+        break;
+    default:
+        fixed ? count_avx2_body(image, p, 4u, o.r, o.g, o.b, 8u, 4u, hist)
+              : count_avx2_body(image, p, 4u, o.r, o.g, o.b, nh, ns, hist);
+        break;
+    }
+}
+#endif
+
 static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t step, uint32_t nh, uint32_t ns,
                       uint32_t *hist)
 {
@@ -237,9 +393,16 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
 }
 
 static void count_patch(const hsart_image_t *image, const patch_t *p, const hsart_describe_config_t *c,
-                        uint32_t *hist)
+                        bool avx2, uint32_t *hist)
 {
     const uint32_t nh = c->hue_bins, ns = c->sat_bins, step = c->step;
+#if HSART_SIMD_AVX2
+    if (avx2 && step == 1u) {
+        count_avx2(image, p, nh, ns, hist);
+        return;
+    }
+#endif
+    (void)avx2;
     switch (image->format) {
     case HSART_PIXEL_RGB888:
         count_888(image, p, step, 0, 1, 2, 3, nh, ns, hist);
@@ -274,6 +437,11 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
     roi_t roi;
     hsart_status_t status = validate(image, config, &roi);
     const size_t bins = hsart_describe_scratch_length(config);
+#if HSART_SIMD_AVX2
+    const bool avx2 = hsart_cpu_has_avx2();
+#else
+    const bool avx2 = false;
+#endif
     uint32_t i, j;
 
     if (status != HSART_OK) {
@@ -302,7 +470,7 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
             p.rows = counted(top, bottom, step);
 
             memset(scratch, 0, bins * sizeof *scratch);
-            count_patch(image, &p, config, scratch);
+            count_patch(image, &p, config, avx2, scratch);
 
             n = p.columns * p.rows; /* <= 65535^2 < 2^32 */
             if (config->norm == HSART_NORM_MAX) {

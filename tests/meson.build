@@ -1,9 +1,10 @@
 # One cmocka program per source file, plus an outside client that sees only
 # the public headers. Each program also runs against the variant library
 # built with every compile-time option on (include/hsart/options.h). On x86
-# the programs that present descriptors to the memory also run against a
-# library with SSE2 but not AVX2 (the only code AVX2 changes is the memory's
-# min-sum), so that each of its three loops is tested on an AVX2 machine.
+# the programs whose code AVX2 changes (the memory's min-sum, in the ones
+# that present descriptors to the memory; the HS binning and counting) also
+# run against a library with SSE2 but not AVX2, so that each of their loops
+# (portable, SSE2, AVX2) is tested on an AVX2 machine.
 variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD']
 hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
@@ -14,7 +15,7 @@ if host_machine.cpu_family() in ['x86', 'x86_64']
     include_directories : hsart_inc,
     c_args : hsart_c_args + ['-DHSART_NO_AVX2'])
 endif
-sse2_tests = ['art', 'loop', 'seq', 'tracker']
+sse2_tests = ['hs_quantize', 'hs_describe', 'art', 'loop', 'seq', 'tracker']
 
 # name: arguments (test data the program reads).
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'

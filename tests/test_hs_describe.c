@@ -159,9 +159,23 @@ static void bad_buffers(void **state)
 /*
  * SPEC section 2 in its own words, over the per-pixel reference bin: the
  * descriptor of a random image, for configurations that take each counting
- * path (vector runs with interleaved histograms on x86 hosts for step 1 and
- * up to 64 bins; the plain loop otherwise) and odd patch widths (run tails).
+ * path (on x86 hosts at step 1: AVX2 blocks counted in pairs up to 32 bins,
+ * one by one above, where the CPU has AVX2; SSE2 runs with interleaved
+ * histograms up to 64 bins in the _sse2 build; the plain loop otherwise)
+ * and odd patch widths (run tails).
  */
+/* ref_pixel_bin, and RGB565 widened as SPEC section 1 says. */
+static uint32_t reference_bin(const uint8_t *px, hsart_pixel_format_t format, uint32_t nh, uint32_t ns)
+{
+    if (format == HSART_PIXEL_RGB565) {
+        const uint32_t word = (uint32_t)px[0] | ((uint32_t)px[1] << 8);
+        const uint32_t r5 = word >> 11, g6 = (word >> 5) & 63u, b5 = word & 31u;
+        return ref_hs_bin((int)((r5 << 3) | (r5 >> 2)), (int)((g6 << 2) | (g6 >> 4)), (int)((b5 << 3) | (b5 >> 2)),
+                          (int)nh, (int)ns);
+    }
+    return ref_pixel_bin(px, format, nh, ns);
+}
+
 static void reference_descriptor(const hsart_image_t *img, const hsart_describe_config_t *c, uint16_t *out)
 {
     static uint32_t hist[512];
@@ -179,7 +193,7 @@ static void reference_descriptor(const hsart_image_t *img, const hsart_describe_
                 for (x = x0 + i * w / c->grid_cols; x < x0 + (i + 1) * w / c->grid_cols; x++) {
                     const uint8_t *px = (const uint8_t *)img->data + y * img->stride + x * size;
                     if ((x - x0) % c->step == 0 && (y - y0) % c->step == 0) {
-                        hist[ref_pixel_bin(px, img->format, c->hue_bins, c->sat_bins)]++;
+                        hist[reference_bin(px, (hsart_pixel_format_t)img->format, c->hue_bins, c->sat_bins)]++;
                         n++;
                     }
                 }
@@ -202,7 +216,7 @@ static void random_images_match_reference(void **state)
     static uint16_t got[16 * 512], want[16 * 512];
     static uint32_t scratch[512];
     static const hsart_pixel_format_t formats[] = {HSART_PIXEL_RGB888, HSART_PIXEL_BGR888, HSART_PIXEL_RGBA8888,
-                                                   HSART_PIXEL_BGRA8888};
+                                                   HSART_PIXEL_BGRA8888, HSART_PIXEL_RGB565};
     uint32_t seed = 99, f, v, i;
     (void)state;
     for (i = 0; i < sizeof data; i++) {
@@ -210,10 +224,10 @@ static void random_images_match_reference(void **state)
         /* Runs of equal bytes too, as in sky: the same bin many times in a row. */
         data[i] = (uint8_t)((seed >> 28) < 4 ? 200 : seed >> 24);
     }
-    for (f = 0; f < 4; f++) {
+    for (f = 0; f < sizeof formats / sizeof formats[0]; f++) {
         const uint32_t size = (uint32_t)hsart_pixel_size(formats[f]);
         const hsart_image_t img = {data, RW, RH, RW * size, formats[f]};
-        for (v = 0; v < 6; v++) {
+        for (v = 0; v < 7; v++) {
             hsart_describe_config_t c = hsart_describe_config_default();
             switch (v) {
             case 1: c.hue_bins = 32, c.sat_bins = 16; break; /* over 64 bins: the plain loop */
@@ -222,11 +236,54 @@ static void random_images_match_reference(void **state)
             case 4: c.use_roi = true, c.roi_x = 13, c.roi_y = 5, c.roi_width = 171, c.roi_height = 70, c.grid_cols = 4;
                 break;
             case 5: c.hue_bins = 16, c.sat_bins = 4, c.grid_cols = 16, c.grid_rows = 1; break; /* 12-13 px runs */
+            case 6: c.hue_bins = 8, c.sat_bins = 4, c.grid_cols = 9, c.grid_rows = 3; break; /* 22-23 px runs */
             default: break;
             }
             assert_int_equal(hsart_describe(&img, &c, scratch, 512, got, 16 * 512), HSART_OK);
             reference_descriptor(&img, &c, want);
             assert_memory_equal(got, want, hsart_describe_length(&c) * sizeof got[0]);
+        }
+    }
+}
+
+/*
+ * Every patch width from 1 to 70 (shorter than one vector block, whole
+ * blocks, every tail after one to four blocks), in every format, for bin
+ * counts that take each counting path, with the last row ending exactly
+ * at the end of a static array (sanitizers see any read past it).
+ */
+static void every_patch_width(void **state)
+{
+    enum { ROWS = 3 };
+    static const hsart_pixel_format_t formats[] = {HSART_PIXEL_RGB888, HSART_PIXEL_BGR888, HSART_PIXEL_RGBA8888,
+                                                   HSART_PIXEL_BGRA8888, HSART_PIXEL_RGB565};
+    static const uint32_t pairs[][2] = {{8, 4}, {7, 3}, {16, 4}, {32, 16}};
+    static uint8_t tail[ROWS * 70 * 4];
+    static uint32_t scratch[512];
+    static uint16_t got[512], want[512];
+    uint32_t seed = 5, width, x, p;
+    size_t f;
+    (void)state;
+    for (f = 0; f < sizeof formats / sizeof formats[0]; f++) {
+        const uint32_t size = (uint32_t)hsart_pixel_size(formats[f]);
+        for (width = 1; width <= 70; width++) {
+            uint8_t *data = tail + sizeof tail - ROWS * width * size;
+            const hsart_image_t img = {data, width, ROWS, width * size, formats[f]};
+            for (x = 0; x < ROWS * width * size; x++) {
+                seed = seed * 1664525u + 1013904223u;
+                /* Black pixels too: bin 0 is where the vector tails park what they count twice. */
+                data[x] = (uint8_t)((seed >> 29) == 0 ? 0 : seed >> 24);
+            }
+            for (p = 0; p < sizeof pairs / sizeof pairs[0]; p++) {
+                hsart_describe_config_t c = hsart_describe_config_default();
+                c.hue_bins = pairs[p][0], c.sat_bins = pairs[p][1];
+                c.grid_cols = 1, c.grid_rows = 1;
+                c.horizon = ROWS;
+                assert_int_equal(hsart_describe(&img, &c, scratch, 512, got, 512), HSART_OK);
+                c.use_roi = true, c.roi_x = 0, c.roi_y = 0, c.roi_width = width, c.roi_height = ROWS;
+                reference_descriptor(&img, &c, want);
+                assert_memory_equal(got, want, hsart_describe_length(&c) * sizeof got[0]);
+            }
         }
     }
 }
@@ -240,6 +297,7 @@ int main(void)
         cmocka_unit_test_setup(bad_configurations, setup),
         cmocka_unit_test_setup(bad_buffers, setup),
         cmocka_unit_test(random_images_match_reference),
+        cmocka_unit_test(every_patch_width),
     };
     return cmocka_run_group_tests_name("hs_describe", tests, NULL, NULL);
 }
