@@ -196,16 +196,17 @@ typedef struct hs_unpack_avx2 {
 HS_AVX2 void hs_unpack_init_avx2(hs_unpack_avx2_t *u, uint32_t size, uint32_t ro, uint32_t go, uint32_t bo)
 {
     uint8_t control[4][32];
-    uint32_t reg, lane, j;
+    size_t reg, lane, j;
     memset(control, 0x80, sizeof control); /* 0x80: a zero byte */
     for (reg = 0; reg < 2u; reg++) {
         for (lane = 0; lane < 2u; lane++) {
             const uint32_t start = reg == 1u && lane == 1u && size == 3u ? 4u : 0u;
             uint8_t *rg = control[2u * reg] + 16u * lane, *b = control[2u * reg + 1u] + 16u * lane;
             for (j = 0; j < 4u; j++) {
-                rg[2u * j] = (uint8_t)(start + j * size + ro);
-                rg[8u + 2u * j] = (uint8_t)(start + j * size + go);
-                b[2u * j] = (uint8_t)(start + j * size + bo);
+                const uint32_t pixel = start + (uint32_t)j * size;
+                rg[2u * j] = (uint8_t)(pixel + ro);
+                rg[8u + 2u * j] = (uint8_t)(pixel + go);
+                b[2u * j] = (uint8_t)(pixel + bo);
             }
         }
     }
