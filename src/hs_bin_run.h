@@ -168,14 +168,23 @@ HS_AVX2 __m256i hs_bin_sixteen_avx2(__m256i r, __m256i g, __m256i b, uint32_t nh
     __m256i sat_n = _mm256_add_epi16(_mm256_mullo_epi16(c, _mm256_set1_epi16((short)ns)), _mm256_cmpeq_epi16(m, zero));
     __m256i bin = zero;
     uint32_t k;
-    for (k = hue_bits; k-- > 0;) {
-        hs_quotient_bit_avx2(&hue_n, _mm256_sll_epi16(c6, _mm_cvtsi32_si128((int)k)),
-                             _mm256_set1_epi16((short)(ns << k)), nh >= 22u && k + 1u == hue_bits, k == 0,
-                             &bin);
+    if (hue_bits != 0) {
+        __m256i d = _mm256_sll_epi16(c6, _mm_cvtsi32_si128((int)hue_bits - 1));
+        __m256i w = _mm256_set1_epi16((short)(ns << (hue_bits - 1u)));
+        for (k = hue_bits; k-- > 0;) {
+            hs_quotient_bit_avx2(&hue_n, d, w, nh >= 22u && k + 1u == hue_bits, k == 0, &bin);
+            d = _mm256_srli_epi16(d, 1);
+            w = _mm256_srli_epi16(w, 1);
+        }
     }
-    for (k = sat_bits; k-- > 0;) {
-        hs_quotient_bit_avx2(&sat_n, _mm256_sll_epi16(v, _mm_cvtsi32_si128((int)k)), _mm256_set1_epi16((short)(1u << k)),
-                             0, k == 0, &bin);
+    if (sat_bits != 0) {
+        __m256i d = _mm256_sll_epi16(v, _mm_cvtsi32_si128((int)sat_bits - 1));
+        __m256i w = _mm256_set1_epi16((short)(1u << (sat_bits - 1u)));
+        for (k = sat_bits; k-- > 0;) {
+            hs_quotient_bit_avx2(&sat_n, d, w, 0, k == 0, &bin);
+            d = _mm256_srli_epi16(d, 1);
+            w = _mm256_srli_epi16(w, 1);
+        }
     }
     return bin;
 }
