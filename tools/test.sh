@@ -12,6 +12,7 @@
 #   qemu      the whole cmocka suite built for arm64 and armhf, under qemu-user
 #   guide     docs/firmware.md's command blocks, run as written: the minimal
 #             firmware with Meson and with Make, on QEMU's Cortex-M3 and M4F
+#   docs      the API reference of include/hsart/ with Doxygen, warnings as errors
 #   sanitize  meson test and pytest with AddressSanitizer + UBSan (gcc)
 #   valgrind  meson test under valgrind memcheck, and the Python tests of the
 #             shim's C calls (memory, sequence, loop, persistence, bad inputs;
@@ -23,7 +24,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${CI:-}" = true ]; then export HSART_WITH_ARTLIB=1; fi
 tools/bootstrap.sh test
-stages=${HSART_STAGES:-unit python wheel qemu guide sanitize valgrind footprint lint fuzz}
+stages=${HSART_STAGES:-unit python wheel qemu guide docs sanitize valgrind footprint lint fuzz}
 want() { [[ " $stages " == *" $1 "* ]]; }
 
 if want unit; then
@@ -66,6 +67,10 @@ fi
 if want guide; then
   echo "== the firmware guide, run as written (tools/check_guide.py docs/firmware.md)"
   .venv/bin/python tools/check_guide.py docs/firmware.md
+fi
+if want docs; then
+  echo "== the API reference (Doxygen, warnings are errors: tools/docs.sh)"
+  tools/docs.sh
 fi
 if want sanitize; then
   echo "== C tests with AddressSanitizer and UndefinedBehaviorSanitizer (meson test)"

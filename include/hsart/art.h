@@ -99,11 +99,12 @@ typedef struct hsart_art_result {
     uint32_t first_frame;    /**< the cell's first_frame (= frame when new) */
 } hsart_art_result_t;
 
-/** @brief dim 128, capacity 1024, vigilance 0.98, choice 0.001, learning rate 1. */
+/** @brief dim 128, capacity 1024, vigilance 0.98, choice 0.001, learning rate 1. @return the defaults */
 HSART_API hsart_art_config_t hsart_art_config_default(void);
 
 /**
  * @brief Buffer lengths for a configuration, checked for overflow.
+ * @param config      dim and capacity
  * @param weights_len out: uint16_t elements, 2 * dim * capacity
  * @param cells_len   out: hsart_cell_t elements, capacity
  * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_DIMENSION,
@@ -119,6 +120,12 @@ HSART_API hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *conf
  * The memory starts empty. Buffers need the natural alignment of their
  * element types; they may be NULL only when capacity is 0.
  *
+ * @param art         the instance
+ * @param config      the parameters, copied
+ * @param weights     weights_len elements, caller memory
+ * @param weights_len at least 2 * dim * capacity (hsart_art_buffer_lengths)
+ * @param cells       cells_len elements, caller memory
+ * @param cells_len   at least capacity
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_DIMENSION;
  *         HSART_ERR_CAPACITY; HSART_ERR_CHOICE (alpha_q == 0);
  *         HSART_ERR_LEARNING_RATE (beta_q == 0); HSART_ERR_SIZE_OVERFLOW;
@@ -127,7 +134,11 @@ HSART_API hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *conf
 HSART_API hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
                               size_t weights_len, hsart_cell_t *cells, size_t cells_len);
 
-/** @brief Forget every cell and the frame count; the buffers stay bound. */
+/**
+ * @brief Forget every cell and the frame count; the buffers stay bound.
+ * @param art an initialized memory
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED
+ */
 HSART_API hsart_status_t hsart_art_reset(hsart_art_t *art);
 
 /**
@@ -151,6 +162,7 @@ HSART_API hsart_status_t hsart_art_reset(hsart_art_t *art);
  * Scaling and overflow: S_j and |w_j| are uint32 sums (see
  * HSART_ART_MAX_DIM); the choice products are uint64.
  *
+ * @param art        an initialized memory
  * @param descriptor length elements, unorm16
  * @param length     must equal config.dim
  * @param learn      true to learn (and count the frame), false to recognise only
@@ -171,6 +183,11 @@ HSART_API hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *des
  * this presentation, and 65535 for the cell it commits. The sequence
  * matcher (seq.h) reads them. Elements from the memory's count on are not
  * written.
+ * @param art        an initialized memory
+ * @param descriptor length elements, unorm16
+ * @param length     must equal config.dim
+ * @param learn      as hsart_art_present
+ * @param result     out, as hsart_art_present
  * @param scores     out, scores_len elements
  * @param scores_len at least config.capacity
  * @return as hsart_art_present; HSART_ERR_NULL_POINTER for scores;
@@ -179,7 +196,12 @@ HSART_API hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *des
 HSART_API hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn,
                                         hsart_art_result_t *result, uint16_t *scores, size_t scores_len);
 
-/** @brief Weights of cell j (2 * dim elements), or NULL when j >= count. */
+/**
+ * @brief Weights of cell j: w then its complement part, 2 * dim unorm16.
+ * @param art an initialized memory
+ * @param j   a cell index
+ * @return the cell's weights, or NULL when j >= count
+ */
 HSART_API const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j);
 
 #ifdef __cplusplus

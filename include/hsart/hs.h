@@ -61,11 +61,16 @@ typedef struct hsart_image {
                                       field, so -fshort-enums does not change the layout) */
 } hsart_image_t;
 
-/** @brief Bytes per pixel of a format: 2, 3 or 4; 0 for an unknown format. */
+/**
+ * @brief Bytes per pixel of a format.
+ * @param format a pixel format
+ * @return 2, 3 or 4; 0 for an unknown format
+ */
 HSART_API size_t hsart_pixel_size(hsart_pixel_format_t format);
 
 /**
  * @brief Check an image's format, size, stride and pointer.
+ * @param image the image
  * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_PIXEL_FORMAT,
  *         HSART_ERR_IMAGE_SIZE, HSART_ERR_STRIDE, or HSART_ERR_SIZE_OVERFLOW
  *         when the last byte's offset, (height-1)*stride + width*pixel size,
@@ -87,9 +92,14 @@ HSART_API hsart_status_t hsart_image_validate(const hsart_image_t *image);
  * NH * num <= 48928). The two divisions are exact, either by division or
  * (default) by a proven 32-bit reciprocal from the generated table.
  *
- * @param hue_bins 1..HSART_HS_MAX_HUE_BINS; @param sat_bins 1..HSART_HS_MAX_SAT_BINS.
- *        Not checked here (this is the per-pixel primitive): out-of-range
- *        counts give an unspecified bin, never undefined behaviour.
+ * Not checked here (this is the per-pixel primitive): out-of-range bin
+ * counts give an unspecified bin, never undefined behaviour.
+ * @param r        red, 0..255
+ * @param g        green, 0..255
+ * @param b        blue, 0..255
+ * @param hue_bins NH, 1..HSART_HS_MAX_HUE_BINS
+ * @param sat_bins NS, 1..HSART_HS_MAX_SAT_BINS
+ * @return the bin h * NS + s, below NH * NS
  */
 HSART_API uint32_t hsart_hs_bin(uint8_t r, uint8_t g, uint8_t b, uint32_t hue_bins, uint32_t sat_bins);
 
@@ -140,7 +150,7 @@ typedef struct hsart_describe_config {
     uint32_t horizon;   /**< rows above the horizon, 1..height, or HSART_HORIZON_AUTO (default) */
 } hsart_describe_config_t;
 
-/** @brief The default configuration: 8 x 4 bins, 2 x 2 grid, step 1, sum, horizon at H/2. */
+/** @brief The default configuration: 8 x 4 bins, 2 x 2 grid, step 1, sum, horizon at H/2. @return it */
 HSART_API hsart_describe_config_t hsart_describe_config_default(void);
 
 /** Descriptor length for a grid and bin counts, for static arrays (constant arguments only). */
@@ -150,12 +160,18 @@ HSART_API hsart_describe_config_t hsart_describe_config_default(void);
 #define HSART_DESCRIBE_SCRATCH_LENGTH(hue_bins, sat_bins) ((size_t)(hue_bins) * (size_t)(sat_bins))
 
 /**
- * @brief Descriptor length gx * gy * NH * NS (elements), or 0 when the
- *        bins or grid are out of range (at most 16*16*512 = 131072, no overflow).
+ * @brief Descriptor length gx * gy * NH * NS (elements).
+ * @param config the configuration
+ * @return the length, at most 16*16*512 = 131072; 0 when config is NULL or
+ *         its bins or grid are out of range
  */
 HSART_API size_t hsart_describe_length(const hsart_describe_config_t *config);
 
-/** @brief Scratch length NH * NS (uint32_t elements), or 0 when the bins are out of range. */
+/**
+ * @brief Scratch length of hsart_describe.
+ * @param config the configuration
+ * @return NH * NS (uint32_t elements); 0 when config is NULL or the bins are out of range
+ */
 HSART_API size_t hsart_describe_scratch_length(const hsart_describe_config_t *config);
 
 /**
@@ -165,6 +181,9 @@ HSART_API size_t hsart_describe_scratch_length(const hsart_describe_config_t *co
  * the image (see hsart_image_validate), HSART_ERR_NULL_POINTER (config),
  * HSART_ERR_HUE_BINS, HSART_ERR_SAT_BINS, HSART_ERR_GRID, HSART_ERR_STEP,
  * HSART_ERR_NORM, HSART_ERR_ROI or HSART_ERR_HORIZON, HSART_ERR_EMPTY_PATCH.
+ * @param image  the image
+ * @param config the configuration
+ * @return HSART_OK or the first of those statuses that applies
  */
 HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, const hsart_describe_config_t *config);
 
@@ -183,6 +202,8 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  * (c * 65535 + floor(n / 2)) / n in 64 bits, rounding half up, where n is
  * n_p (sum) or the patch's largest count (max). Results are <= 65535.
  *
+ * @param image       the image (any format and stride, see hsart_image_t)
+ * @param config      the configuration
  * @param scratch     caller memory of hsart_describe_scratch_length() uint32_t
  * @param scratch_len elements at scratch
  * @param out         out: hsart_describe_length() elements

@@ -130,7 +130,7 @@ typedef struct hsart_seq_config {
 
 /** A matcher instance; fields are public for reading only. */
 typedef struct hsart_seq {
-    hsart_seq_config_t config;
+    hsart_seq_config_t config; /**< as validated by init */
     int16_t *rows;      /**< caller buffer, length x capacity: z of every cell for the last length frames (ring) */
     hsart_seq_cell_t *cell_means; /**< caller buffer, capacity elements */
     uint32_t capacity;  /**< cells per row: at least the memory's capacity */
@@ -147,6 +147,7 @@ typedef struct hsart_seq {
     uint32_t initialized; /**< HSART_SEQ_INITIALIZED after init */
 } hsart_seq_t;
 
+/** hsart_seq_t.initialized after init. */
 #define HSART_SEQ_INITIALIZED 0x48535352u /* "HSSR" */
 /** A frame index that means "none". */
 #define HSART_SEQ_NO_FRAME UINT32_MAX
@@ -167,6 +168,7 @@ typedef struct hsart_seq_decision {
  * @brief length 12, exclusion 10 frames, min_score 6.0 (Q8 1536),
  *        cell_mean_window 256, min_candidates 22, peak_drop 0.1 (Q8 26),
  *        slopes 0.8, 0.89, 1.0, 1.125, 1.25 (Q8 205 228 256 288 320).
+ * @return the defaults
  */
 HSART_API hsart_seq_config_t hsart_seq_config_default(void);
 
@@ -174,12 +176,18 @@ HSART_API hsart_seq_config_t hsart_seq_config_default(void);
  * @brief Bind the caller's buffers and validate the configuration. Every
  *        buffer comes with its length in elements, as in every init of
  *        hsart; nothing is read from a buffer before it is written.
+ * @param seq      the instance (zeroed on error)
+ * @param config   the parameters, copied
  * @param capacity cells per row: at least the memory's capacity
  * @param history_frames frames kept, >= 1: loops reach at most this far back
  * @param rows     HSART_SEQ_ROWS_LENGTH(length, capacity) elements
+ * @param rows_len elements at rows
  * @param cell_means capacity elements (written as cells appear)
+ * @param cell_means_len elements at cell_means
  * @param history  HSART_SEQ_HISTORY_WORDS(capacity, history_frames) words
+ * @param history_words words at history
  * @param candidate_scores history_frames elements (scratch of each update)
+ * @param candidate_scores_len elements at candidate_scores
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_LOOP_CONFIG (length,
  *         slope_count, a slope, min_candidates or peak_drop out of range,
  *         exclusion above 2^31, cell_mean_window above
@@ -194,16 +202,23 @@ HSART_API hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config
                                         size_t history_words, int32_t *candidate_scores,
                                         size_t candidate_scores_len);
 
-/** @brief Forget every frame and every cell's mean. */
+/**
+ * @brief Forget every frame and every cell's mean.
+ * @param seq an initialized instance
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED
+ */
 HSART_API hsart_status_t hsart_seq_reset(hsart_seq_t *seq);
 
 /**
  * @brief Decide for one frame presented with learning.
  *
+ * @param seq    an initialized instance
  * @param result the memory's result for this frame (from
  *               hsart_art_present_scores with learning)
  * @param scores the match of every cell for this frame, as that call wrote
  *               them: scored elements (the memory's count after it)
+ * @param scored elements at scores: the memory's count after the call
+ * @param decision out: this frame's decision, written in full on HSART_OK
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_CAPACITY (a cell or scored beyond the capacity, or
  *         the cell not below scored); HSART_ERR_SIZE_OVERFLOW at frame

@@ -115,18 +115,19 @@ typedef struct hsart_tracker_config {
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
 typedef struct hsart_tracker {
-    hsart_tracker_config_t config;
-    hsart_art_t memory;
-    hsart_loop_t candidate;
-    hsart_seq_t sequence;
+    hsart_tracker_config_t config; /**< as validated by init */
+    hsart_art_t memory;            /**< the visual memory (art.h) */
+    hsart_loop_t candidate;        /**< the single-frame candidate and its chain (loop.h) */
+    hsart_seq_t sequence;          /**< the sequence matcher (seq.h) */
     uint16_t *descriptor; /**< in the arena: the last frame's descriptor */
     uint16_t *scores;     /**< in the arena: the match of every cell for the last frame */
     uint32_t *scratch;    /**< in the arena: describe scratch */
-    size_t scratch_len;
+    size_t scratch_len;   /**< uint32_t elements at scratch */
     uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
 
+/** hsart_tracker_t.initialized after init. */
 #define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
 
 /** The decision for one camera frame. */
@@ -144,11 +145,14 @@ typedef struct hsart_tracker_decision {
  * @brief Defaults of every part: describe (8 x 4 bins, 2 x 2, above H/2),
  *        memory (dim 0: the descriptor's, capacity 1024, vigilance 0.98), candidate, sequence (seq.h),
  *        exclusion 10 frames for both, history 4096, learning on.
+ * @return the defaults
  */
 HSART_API hsart_tracker_config_t hsart_tracker_config_default(void);
 
 /**
  * @brief uint32_t words of the arena for a configuration, checked for overflow.
+ * @param config the configuration
+ * @param words  out: the arena's length in uint32_t words
  * @return HSART_OK; HSART_ERR_NULL_POINTER; the describe configuration's
  *         bin and grid statuses; HSART_ERR_DIMENSION (memory.dim above HSART_ART_MAX_DIM); HSART_ERR_CAPACITY (capacity above
  *         HSART_ART_MAX_CAPACITY or history 0); HSART_ERR_LOOP_CONFIG
@@ -159,6 +163,8 @@ HSART_API hsart_status_t hsart_tracker_arena_words(const hsart_tracker_config_t 
 /**
  * @brief The RAM of a tracker of this configuration, buffer by buffer, in
  *        bytes (each rounded up to whole uint32_t words, as the arena holds it).
+ * @param config the configuration
+ * @param ram    out: the bytes of each buffer, the arena and the total
  * @return as hsart_tracker_arena_words; *ram is written on HSART_OK only.
  */
 HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tracker_ram_t *ram);
@@ -166,7 +172,10 @@ HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config,
 /**
  * @brief Validate the configuration, carve the arena and set up every byte
  *        of state the tracker will read (an arena full of garbage is fine).
+ * @param tracker    the instance
+ * @param config     the configuration, copied
  * @param arena      arena_words uint32_t words, caller memory
+ * @param arena_words at least hsart_tracker_arena_words()
  * @return HSART_OK; the statuses of hsart_tracker_arena_words,
  *         hsart_art_init, hsart_loop_init and hsart_seq_init;
  *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1).
@@ -175,7 +184,11 @@ HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config,
 HSART_API hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,
                                   size_t arena_words);
 
-/** @brief Forget every frame, cell and sequence; the arena stays bound. */
+/**
+ * @brief Forget every frame, cell and sequence; the arena stays bound.
+ * @param tracker an initialized tracker
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED
+ */
 HSART_API hsart_status_t hsart_tracker_reset(hsart_tracker_t *tracker);
 
 /**
@@ -184,6 +197,10 @@ HSART_API hsart_status_t hsart_tracker_reset(hsart_tracker_t *tracker);
  * On HSART_OK *decision is written in full and the frame counted; on error
  * nothing changes (except a memory that needs a new cell and is full,
  * which is not an error, see above).
+ * @param tracker    an initialized tracker
+ * @param descriptor length elements, unorm16
+ * @param length     the memory's dim
+ * @param decision   out: the frame's decision
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_DESCRIPTOR_LENGTH; HSART_ERR_SIZE_OVERFLOW after 2^32 - 1 frames.
  */
@@ -192,6 +209,9 @@ HSART_API hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, cons
 
 /**
  * @brief One camera frame: the descriptor of image, then as hsart_tracker_descriptor.
+ * @param tracker  an initialized tracker
+ * @param image    the frame (any pixel format and stride of hs.h)
+ * @param decision out: the frame's decision
  * @return HSART_OK; HSART_ERR_DIMENSION for a tracker of descriptors of
  *         another length; the statuses of hsart_describe (nothing changes); as
  *         hsart_tracker_descriptor.
