@@ -9,7 +9,7 @@
 
 #include "hsart/hs.h"
 
-/* Shifts of the reciprocal table; tools/gen_recip_table.py proves them. */
+/* Shifts of the reciprocal table; tools/gen/gen_recip_table.py proves them. */
 #define HSART_RECIP_SAT_SHIFT 20
 #define HSART_RECIP_HUE_SHIFT 27
 

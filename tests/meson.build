@@ -66,7 +66,7 @@ endif
 # The reciprocal table in src/ is what the committed generator writes.
 python3 = find_program('python3')
 test('recip_table_current', python3,
-  args : [meson.project_source_root() / 'tools' / 'gen_recip_table.py', '--check'],
+  args : [meson.project_source_root() / 'tools' / 'gen' / 'gen_recip_table.py', '--check'],
   suite : 'generated')
 
 # The core calls no allocator and includes no stdio.

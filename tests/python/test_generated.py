@@ -21,4 +21,4 @@ def test_firmware_frames_are_current():
 def test_the_library_still_writes_the_committed_v1_blob():
     """Version 1 is the current format. A version 2 ends this test, never the blob:
     test_persist.py keeps loading it."""
-    check(REPO / "tools" / "gen_persist_v1.py")
+    check(REPO / "tools" / "gen" / "gen_persist_v1.py")

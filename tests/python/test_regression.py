@@ -1,7 +1,7 @@
 """Dataset-level regression: the default configuration must not lose more than 0.02
 of recall at 100% precision, average precision or recall at the operating point,
 nor make more false loops at its threshold, against the committed metrics
-(tests/python/expected_metrics.json, written by tools/update_expected_metrics.py)."""
+(tests/python/expected_metrics.json, written by tools/gen/update_expected_metrics.py)."""
 import json
 import pathlib
 

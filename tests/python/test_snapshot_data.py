@@ -1,4 +1,4 @@
-"""The committed version-2 snapshot (tests/data/tracker_v2.bin, tools/gen_tracker_v2.py) loads in this
+"""The committed version-2 snapshot (tests/data/tracker_v2.bin, tools/gen/gen_tracker_v2.py) loads in this
 version and the tracker then decides as the one that saved it did."""
 import json
 import pathlib

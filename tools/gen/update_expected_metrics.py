@@ -6,14 +6,14 @@ The regression test (tests/python/test_regression.py) fails when recall at
 this only when a change is meant to move the numbers, and say why in the
 commit.
 
-    .venv/bin/python tools/update_expected_metrics.py
+    .venv/bin/python tools/gen/update_expected_metrics.py
 """
 import json
 import pathlib
 import sys
 import tempfile
 
-HERE = pathlib.Path(__file__).resolve().parent
+HERE = pathlib.Path(__file__).resolve().parents[1]  # tools/
 sys.path.insert(0, str(HERE.parent / "tests" / "python"))
 from regression_cases import CASES, run_case  # noqa: E402
 

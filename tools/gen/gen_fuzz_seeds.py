@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Write the seed corpora of the fuzz targets in tests/fuzz/corpus/ (committed).
 
-    python tools/gen_fuzz_seeds.py
+    python tools/gen/gen_fuzz_seeds.py
 
 persist: blobs of an empty memory and of a trained one (the committed
 tests/data/memory_v1.bin is a seed too, passed by tools/fuzz.sh).
@@ -16,7 +16,7 @@ import zlib
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Write the committed version-1 memory blob that every later build must still load.
 
-    python tools/gen_persist_v1.py            # writes tests/data/memory_v1.bin and .json
-    python tools/gen_persist_v1.py --check    # the C library still writes those bytes
+    python tools/gen/gen_persist_v1.py            # writes tests/data/memory_v1.bin and .json
+    python tools/gen/gen_persist_v1.py --check    # the C library still writes those bytes
 
 The blob is history, not a golden vector to refresh: the script refuses to
 overwrite it unless --force is given. It holds a memory of dim 16 that learned
@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Write the committed version-2 tracker snapshot that every later build must still load.
 
-    python tools/gen_tracker_v2.py            # writes tests/data/tracker_v2.bin and .json
-    python tools/gen_tracker_v2.py --check    # the library still writes those bytes
+    python tools/gen/gen_tracker_v2.py            # writes tests/data/tracker_v2.bin and .json
+    python tools/gen/gen_tracker_v2.py --check    # the library still writes those bytes
 
 Like tests/data/memory_v1.bin, the snapshot is history, not a golden vector
 to refresh: the script refuses to overwrite it unless --force is given. It is
@@ -20,7 +20,7 @@ import sys
 
 import numpy as np
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
 
