@@ -3,15 +3,19 @@
 its standard output with the same program built for the host.
 
     cross_probe.py --host HOST_EXE --cc CROSS_GCC --run "QEMU ARGS" --source-root DIR --out DIR \
-        --program FILE.c [--extra FILE.c] [--include DIR] [--cflags "..."] \
-        [--expect-byte-order big] -- PROGRAM_ARGS...
+        --program FILE.c [--extra FILE.c] [--include DIR] [--cflags "..."] [--tag NAME] \
+        [--expect-byte-order big] [--expect-stderr REGEX]... -- PROGRAM_ARGS...
 
 The cross build compiles the core sources (src/*.c) with the program, with
 -Werror. QEMU runs under `timeout` (a fault on a bare-metal target hangs).
+--expect-stderr fails the run when the target's stderr has no match for
+REGEX (the benchmark firmware's instruction counts); --tag names the cross
+build apart when one program is built for several targets.
 Exit 77 (skipped) when the cross compiler or QEMU is not installed.
 """
 import argparse
 import pathlib
+import re
 import shlex
 import shutil
 import subprocess
@@ -30,6 +34,8 @@ def main():
     ap.add_argument("--include", action="append", default=[])
     ap.add_argument("--cflags", default="-static")
     ap.add_argument("--expect-byte-order", help="the program prints 'byte order: X' on stderr")
+    ap.add_argument("--expect-stderr", action="append", default=[], help="a regular expression the target's stderr matches")
+    ap.add_argument("--tag", default="", help="suffix of the cross build's file name")
     ap.add_argument("--timeout", type=int, default=300)
     ap.add_argument("args", nargs="*")
     a = ap.parse_args()
@@ -41,7 +47,7 @@ def main():
     root = pathlib.Path(a.source_root)
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    exe = out / f"{pathlib.Path(a.program).stem}-{pathlib.Path(a.cc).name.removesuffix('-gcc')}"
+    exe = out / f"{pathlib.Path(a.program).stem}-{pathlib.Path(a.cc).name.removesuffix('-gcc')}{'-' + a.tag if a.tag else ''}"
     sources = sorted(str(p) for p in (root / "src").glob("*.c"))
     includes = [f"-I{root / 'include'}", *(f"-I{root / d}" for d in a.include)]
     cmd = [a.cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", *shlex.split(a.cflags), *includes, *sources,
@@ -58,6 +64,10 @@ def main():
     print(f"{exe.name} under {run[0]}: exit {cross.returncode} {cross.stderr.strip()}")
     if a.expect_byte_order and f"byte order: {a.expect_byte_order}" not in cross.stderr:
         print(f"FAIL: the target is not {a.expect_byte_order}-endian")
+        return 1
+    missing = [r for r in a.expect_stderr if re.search(r, cross.stderr) is None]
+    if missing:
+        print(f"FAIL: nothing on the target's stderr matches {missing}")
         return 1
     if native.returncode != 0 or cross.returncode != 0:
         print(native.stdout[-2000:], cross.stdout[-2000:], sep="\n---\n")

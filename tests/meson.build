@@ -140,6 +140,36 @@ if not meson.is_cross_build()
             '--cflags', '-Os -mcpu=cortex-m3 -mthumb --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0'],
     suite : 'cross', timeout : 600)
 
+  # The benchmark firmware (tools/firmware/bench_main.c) on each Cortex-M
+  # under QEMU with -icount shift=0: it reports the instructions of each
+  # per-frame stage (tools/firmware/bench.py prints them as the tables of
+  # docs/performance.md) and computes what its host build computes. The
+  # Cortex-M0+ build (Thumb-1) runs on mps2-an385's M3: QEMU has no M0 board
+  # with the RAM it needs.
+  bench_host = executable('firmware_bench_host', meson.project_source_root() / 'tools' / 'firmware' / 'bench_main.c',
+    include_directories : hsart_inc,
+    link_with : hsart_static)
+  bench_counts = []
+  foreach stage : ['describe 160x120', 'describe 320x240', 'present 128 cells', 'present 256 cells',
+                   'seq 1024 candidates', 'seq 4085 candidates', 'loop', 'tracker 256 cells full, history 256']
+    bench_counts += ['--expect-stderr', 'count ' + stage + ': [0-9]+ instructions']
+  endforeach
+  bench_targets = {
+    'cortex_m0plus' : ['-mcpu=cortex-m0plus -mthumb -mfloat-abi=soft', 'mps2-an385 -cpu cortex-m3'],
+    'cortex_m3' : ['-mcpu=cortex-m3 -mthumb -mfloat-abi=soft', 'mps2-an385 -cpu cortex-m3'],
+    'cortex_m4f' : ['-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard', 'mps2-an386 -cpu cortex-m4'],
+  }
+  foreach name, target : bench_targets
+    test('firmware_bench_' + name, python3,
+      args : cross_probe_args + ['--host', bench_host, '--cc', 'arm-none-eabi-gcc', '--tag', name,
+              '--run', 'qemu-system-arm -M ' + target[1] + ' -nographic -semihosting-config enable=on,target=native' +
+                       ' -icount shift=0 -kernel',
+              '--program', 'tools/firmware/bench_main.c', '--extra', 'tools/firmware/startup_mps2.c',
+              '--cflags', '-Os ' + target[0] + ' --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0',
+              '--timeout', '500'] + bench_counts,
+      suite : 'cross', timeout : 600)
+  endforeach
+
   # Every firmware target builds with -Werror and proves: no float helper,
   # allocator or stdio symbol, no .data/.bss, worst-case stack <= 512 B.
   test('firmware_footprint', python3,
