@@ -285,6 +285,9 @@ static hsart_status_t begin(hsart_journal_saver_t *saver, const hsart_flash_t *f
     if (status != HSART_OK) {
         return status;
     }
+    if (art == NULL) {
+        return HSART_ERR_NULL_POINTER; /* not reached: the size queries refused it */
+    }
     if (!fits(flash, blob)) {
         return blob > UINT32_MAX ? HSART_ERR_SIZE_OVERFLOW : HSART_ERR_BUFFER_TOO_SMALL;
     }

@@ -76,6 +76,9 @@ static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
         hsart_writer_u32(w, (uint32_t)seq->cell_means[j].mean);
         hsart_writer_u32(w, seq->cell_means[j].frames);
     }
+    if (seq->history_frames == 0) {
+        return; /* not reached: init refuses a history of 0 frames */
+    }
     for (i = hsart_writer_skip(w, 4u, kept); i < kept && hsart_writer_open(w); i++) { /* frames next - kept .. */
         hsart_writer_u32(w, hsart_seq_history_get(seq, (seq->next - kept + (uint32_t)i) % seq->history_frames));
     }

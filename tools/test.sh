@@ -101,7 +101,7 @@ if want footprint; then
 fi
 if want lint; then
   echo "== static analysis (cppcheck, clang-tidy)"
-  tools/lint.sh
+  tools/lint/lint.sh
 fi
 if want fuzz; then
   echo "== fuzzing (libFuzzer, ${HSART_FUZZ_SECONDS:-60} s per target)"
