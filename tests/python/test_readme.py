@@ -1,0 +1,21 @@
+"""The README's C example compiles as it stands, with warnings as errors (it is what a reader copies)."""
+import pathlib
+import re
+import shutil
+import subprocess
+
+import pytest
+
+from data_paths import REPO
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
+def test_readme_c_example_compiles(tmp_path):
+    blocks = re.findall(r"```c\n(.*?)```", (REPO / "README.md").read_text(), re.S)
+    assert blocks, "README.md has no C example"
+    source = tmp_path / "readme_example.c"
+    source.write_text(blocks[0])
+    p = subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-I", str(REPO / "include"),
+                        "-c", str(source), "-o", str(tmp_path / "readme_example.o")], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert len(blocks[0].splitlines()) <= 25  # the README's promise: a short example
