@@ -5,6 +5,7 @@
 #include "hsart/seq.h"
 #include "div_internal.h"
 #include "seq_internal.h"
+#include "simd.h"
 
 /* The default slopes: 0.8 to 1.25 reference frames per query frame, 1.0 among them. */
 static const uint16_t default_slopes[] = {205, 228, 256, 288, 320};
@@ -201,6 +202,219 @@ static int32_t candidate_score(const hsart_seq_t *seq, uint32_t t, uint32_t m, u
     return best;
 }
 
+#if HSART_SIMD_AVX2
+/*
+ * On x86 with AVX2: the candidates' scores Q(t, m), the same values, with
+ * the terms the slopes have in common computed once.
+ *
+ * Slope v's trajectory from candidate m reads frame t - i against frame
+ * m - off_v(i). Beside the diagonal (slope 1.0, off(i) = i) from the same
+ * candidate it is shifted by d_v(i) = off_v(i) - i frames, which stays
+ * constant over runs of i: over a run [a, b] of shift d, v's terms are
+ * terms a..b of the diagonal from candidate m - d. With P_j(x) the sum of
+ * the first j terms of the diagonal from frame x (P_0 = 0),
+ *
+ *     Q_v(t, m) = sum over the runs [a, b] of v: P_{b+1}(m - d) - P_a(m - d)
+ *
+ * so the history is read once per candidate, along the diagonal (length
+ * reads of a cell and of its z), and each slope adds two sums per run: with
+ * the default slopes the shifts are -2..3 and 5 x 12 reads become 12 reads
+ * and 19 additions a candidate. Terms the definition makes 0 (a reference
+ * frame older than lowest or newer than t, a query frame before the first,
+ * a cell the query frame did not score) are 0 in P; P_j is an exact integer
+ * (|P_j| <= 64 * 32768 = 2^21), so every Q is the same value, bit for bit.
+ *
+ * Blocks of SEQ_WIDE_BLOCK candidates: first the cells of the frames the
+ * block's diagonals read (INT32_MAX for a frame outside the history, which
+ * no row scored), then P_j of every diagonal at the kept j, eight diagonals
+ * at a time (one gather of z per term; a gather reads 32 bits at an int16
+ * and keeps the half it wants: the low one in the row at slot 0, the high
+ * one, from the element before, in the others, so that no read leaves the
+ * buffer), then each slope's Q from the sums, eight candidates at a time.
+ * Configurations whose runs do not fit the plan below, and length 1, take
+ * the portable loop.
+ */
+enum {
+    SEQ_WIDE_BLOCK = 64,   /* candidates per block */
+    SEQ_WIDE_SHIFTS = 8,   /* dmax - dmin + 1 at most */
+    SEQ_WIDE_SUMS = 12,    /* values of j kept */
+    SEQ_WIDE_TERMS = 64,   /* sums read per candidate, all slopes */
+    SEQ_WIDE_X = SEQ_WIDE_BLOCK + 8 + SEQ_WIDE_SHIFTS /* diagonals per block, rounded to 8 */
+};
+
+typedef struct seq_plan {
+    int32_t dmin, dmax;                      /* the runs' shifts */
+    uint32_t sums, terms;
+    uint8_t sum_j[SEQ_WIDE_SUMS];            /* the values of j whose P_j is kept, increasing */
+    uint8_t runs[HSART_SEQ_MAX_SLOPES];      /* runs of each slope */
+    uint8_t term_sum[SEQ_WIDE_TERMS];        /* per slope: its runs' P_{b+1}, then their P_a (a > 0) */
+    uint8_t term_at[SEQ_WIDE_TERMS];         /* dmax - d: where candidate m's diagonal m - d is */
+} seq_plan_t;
+
+/* The plan over `count` terms, or false when the configuration's runs do not fit it. */
+static bool seq_plan(const hsart_seq_config_t *c, uint32_t count, seq_plan_t *p)
+{
+    int8_t shift[SEQ_WIDE_TERMS];
+    uint8_t j_of[SEQ_WIDE_TERMS];
+    uint32_t v, i, t;
+    memset(p, 0, sizeof *p);
+    for (v = 0; v < c->slope_count; v++) {
+        uint32_t step = 128u, runs = 0, first = p->terms;
+        int32_t d = 0;
+        for (i = 1; i <= count; i++) {
+            int32_t next = 0;
+            step += c->slopes[v];
+            if (i < count) {
+                next = (int32_t)(step >> 8) - (int32_t)i; /* the shift of term i */
+                if (next == d) {
+                    continue;
+                }
+            }
+            /* the run [a, i - 1] of shift d: + P_i, - P_a; the slope's 2 x runs - 1 terms must fit */
+            if (first + 2u * runs + 1u > SEQ_WIDE_TERMS || d < -(SEQ_WIDE_SHIFTS - 1) || d > SEQ_WIDE_SHIFTS - 1) {
+                return false;
+            }
+            p->dmin = d < p->dmin ? d : p->dmin;
+            p->dmax = d > p->dmax ? d : p->dmax;
+            j_of[first + runs] = (uint8_t)i;
+            shift[first + runs++] = (int8_t)d;
+            d = next;
+        }
+        /* then the starts a > 0 of the runs after the first: the end of the run before */
+        for (i = 1; i < runs; i++) {
+            j_of[first + runs + i - 1u] = j_of[first + i - 1u];
+            shift[first + runs + i - 1u] = shift[first + i];
+        }
+        p->terms = first + 2u * runs - 1u;
+        p->runs[v] = (uint8_t)runs;
+    }
+    if (p->dmax - p->dmin >= SEQ_WIDE_SHIFTS) {
+        return false;
+    }
+    for (t = 0; t < p->terms; t++) { /* the kept j, and each term's index among them */
+        uint32_t s = 0;
+        while (s < p->sums && p->sum_j[s] < j_of[t]) {
+            s++;
+        }
+        if (s == p->sums || p->sum_j[s] != j_of[t]) {
+            if (p->sums == SEQ_WIDE_SUMS) {
+                return false;
+            }
+            memmove(p->sum_j + s + 1, p->sum_j + s, p->sums - s);
+            p->sum_j[s] = j_of[t];
+            p->sums++;
+        }
+    }
+    for (t = 0; t < p->terms; t++) {
+        uint32_t s = 0;
+        while (p->sum_j[s] != j_of[t]) {
+            s++;
+        }
+        p->term_sum[t] = (uint8_t)s;
+        p->term_at[t] = (uint8_t)(p->dmax - shift[t]);
+    }
+    return true;
+}
+
+/*
+ * Q of the n candidates [lowest, lowest + n) into q with the plan, over
+ * `count` terms (query frames t - i, i < count); reach frames are in the
+ * history, from lowest, at slots from `first`.
+ */
+__attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *seq, const seq_plan_t *p,
+                                                            uint32_t count, uint32_t slot, uint32_t first,
+                                                            uint32_t reach, uint32_t n, int32_t *q)
+{
+    const uint32_t k = seq->config.length, frames = seq->history_frames;
+    const int *base[HSART_SEQ_MAX_LENGTH]; /* per term i: the row's gather base, its half, its cells */
+    int shift[HSART_SEQ_MAX_LENGTH], scored[HSART_SEQ_MAX_LENGTH];
+    int32_t cells[SEQ_WIDE_X + HSART_SEQ_MAX_LENGTH]; /* of the frames the block's diagonals read */
+    int32_t sums[SEQ_WIDE_SUMS * SEQ_WIDE_X];         /* P_{sum_j[s]} of the block's diagonals, s-major */
+    uint32_t at[SEQ_WIDE_TERMS];                      /* each term's sums, from a candidate's position */
+    int32_t best[SEQ_WIDE_BLOCK];
+    uint32_t i, c0, t, row = slot;
+    for (i = 0; i < count; i++) {
+        const int16_t *z = seq->rows + (size_t)row * seq->capacity;
+        shift[i] = row == 0 ? 16 : 0; /* the low half: shifted up first */
+        base[i] = (const int *)(const void *)(row == 0 ? z : z - 1);
+        scored[i] = (int)seq->scored[row];
+        row = row == 0 ? k - 1u : row - 1u;
+    }
+    for (t = 0; t < p->terms; t++) {
+        at[t] = p->term_sum[t] * (uint32_t)SEQ_WIDE_X + p->term_at[t];
+    }
+    for (c0 = 0; c0 < n; c0 += SEQ_WIDE_BLOCK) {
+        const uint32_t nb = n - c0 < SEQ_WIDE_BLOCK ? n - c0 : SEQ_WIDE_BLOCK;
+        /* diagonals x = c0 - dmax + xi (from lowest), xi < nx; frames F = x - i */
+        const int32_t x0 = (int32_t)c0 - p->dmax, f0 = x0 - (int32_t)(count - 1u);
+        const uint32_t nx = (nb + 7u + (uint32_t)(p->dmax - p->dmin)) & ~7u;
+        const uint32_t nf = nx + count - 1u;
+        uint32_t xi, v, s = 0;
+        if (f0 >= 0 && (uint32_t)f0 + nf <= reach && first + (uint32_t)f0 + nf <= frames && seq->history_width == 2u) {
+            /* every frame in the history, no wrap: widen the 16-bit cells, eight at a time */
+            const uint16_t *h16 = (const uint16_t *)(const void *)seq->history + first + (uint32_t)f0;
+            for (xi = 0; xi + 8u <= nf; xi += 8u) {
+                _mm256_storeu_si256((__m256i *)(void *)(cells + xi),
+                                    _mm256_cvtepu16_epi32(_mm_loadu_si128((const __m128i *)(const void *)(h16 + xi))));
+            }
+            for (; xi < nf; xi++) {
+                cells[xi] = h16[xi];
+            }
+        } else {
+            for (xi = 0; xi < nf; xi++) {
+                const int32_t f = f0 + (int32_t)xi;
+                uint32_t h;
+                if (f < 0 || (uint32_t)f >= reach) {
+                    cells[xi] = INT32_MAX;
+                    continue;
+                }
+                h = first + (uint32_t)f; /* first < frames, f < reach <= frames */
+                cells[xi] = (int32_t)hsart_seq_history_get(seq, h >= frames ? h - frames : h);
+            }
+        }
+        /* P_j of every diagonal, term i of all of them at a time (independent gathers): the running sum goes
+         * into sums[s] for the first kept j >= i + 1, read from the sums before it at the first term after one
+         * (the plan's last j is count: every sums[s] is written) */
+        for (i = 0; i < count; i++) {
+            const __m256i limit = _mm256_set1_epi32(scored[i]);
+            const __m128i up = _mm_cvtsi32_si128(shift[i]);
+            const int32_t *cell = cells + count - 1u - i;
+            int32_t *to = sums + (size_t)s * SEQ_WIDE_X;
+            const int32_t *from = i == 0 ? NULL : s > 0 && i == p->sum_j[s - 1u] ? to - SEQ_WIDE_X : to;
+            for (xi = 0; xi < nx; xi += 8u) {
+                const __m256i c = _mm256_loadu_si256((const __m256i *)(const void *)(cell + xi));
+                const __m256i z = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base[i], c,
+                                                              _mm256_cmpgt_epi32(limit, c), 2);
+                __m256i y = _mm256_srai_epi32(_mm256_sll_epi32(z, up), 16);
+                if (from != NULL) {
+                    y = _mm256_add_epi32(y, _mm256_loadu_si256((const __m256i *)(const void *)(from + xi)));
+                }
+                _mm256_storeu_si256((__m256i *)(void *)(to + xi), y);
+            }
+            s += i + 1u == p->sum_j[s];
+        }
+        for (xi = 0; xi < nb; xi += 8u) {
+            const int32_t *from = sums + xi;
+            __m256i top = _mm256_set1_epi32(INT32_MIN);
+            t = 0;
+            for (v = 0; v < seq->config.slope_count; v++) {
+                __m256i qv = _mm256_loadu_si256((const __m256i *)(const void *)(from + at[t++]));
+                uint32_t r;
+                for (r = 1; r < p->runs[v]; r++, t++) {
+                    qv = _mm256_add_epi32(qv, _mm256_loadu_si256((const __m256i *)(const void *)(from + at[t])));
+                }
+                for (r = 1; r < p->runs[v]; r++, t++) {
+                    qv = _mm256_sub_epi32(qv, _mm256_loadu_si256((const __m256i *)(const void *)(from + at[t])));
+                }
+                top = _mm256_max_epi32(top, qv);
+            }
+            _mm256_storeu_si256((__m256i *)(void *)(best + xi), top);
+        }
+        memcpy(q + c0, best, nb * sizeof best[0]);
+    }
+}
+#endif
+
 /*
  * The decision over the n candidate scores Q (seq.h): the best, its scale
  * against the others, and the middle of its peak.
@@ -305,6 +519,17 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     if (n < seq->config.min_candidates) {
         return HSART_OK;
     }
+#if HSART_SIMD_AVX2
+    if (seq->config.length > 1u && hsart_cpu_has_avx2()) {
+        const uint32_t queries = t - seq->start, count = seq->config.length <= queries ? seq->config.length : queries + 1u;
+        seq_plan_t plan;
+        if (seq_plan(&seq->config, count, &plan)) {
+            seq_scores_avx2(seq, &plan, count, slot, lowest % seq->history_frames, reach, n, seq->candidate_scores);
+            decide(seq, seq->candidate_scores, n, lowest, decision);
+            return HSART_OK;
+        }
+    }
+#endif
     slot_m = lowest % seq->history_frames;
     for (m = 0; m < n; m++) {
         seq->candidate_scores[m] = candidate_score(seq, t, lowest + m, lowest, slot, slot_m);
