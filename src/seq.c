@@ -292,7 +292,7 @@ static bool seq_plan(const hsart_seq_config_t *c, uint32_t count, seq_plan_t *p)
         return false;
     }
     for (t = 0; t < p->terms; t++) { /* the kept j, and each term's index among them */
-        uint32_t s = 0;
+        uint32_t s = 0, u;
         while (s < p->sums && p->sum_j[s] < j_of[t]) {
             s++;
         }
@@ -300,7 +300,9 @@ static bool seq_plan(const hsart_seq_config_t *c, uint32_t count, seq_plan_t *p)
             if (p->sums == SEQ_WIDE_SUMS) {
                 return false;
             }
-            memmove(p->sum_j + s + 1, p->sum_j + s, p->sums - s);
+            for (u = p->sums; u > s; u--) { /* shift up one place (no memmove in the core) */
+                p->sum_j[u] = p->sum_j[u - 1u];
+            }
             p->sum_j[s] = j_of[t];
             p->sums++;
         }
