@@ -183,6 +183,14 @@ HSART_API hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *des
  * this presentation, and 65535 for the cell it commits. The sequence
  * matcher (seq.h) reads them. Elements from the memory's count on are not
  * written.
+ *
+ * Cost: one pass over the count committed cells, about c_cell * count + c_0
+ * instructions, c_cell proportional to dim (a minimum and an addition per
+ * weight, 2 * dim a cell). At dim 128, built with -Os: c_cell = 3,144
+ * (Cortex-M0+), 3,618 (Cortex-M3), 3,746 (Cortex-M4F), c_0 below 1,000:
+ * 0.81 M to 0.96 M instructions over 256 cells. Learning adds the update
+ * of one cell's 2 * dim weights. Counted under QEMU (tools/firmware/bench.py,
+ * docs/performance.md); hsart_art_present costs about the same.
  * @param art        an initialized memory
  * @param descriptor length elements, unorm16
  * @param length     must equal config.dim

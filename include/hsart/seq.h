@@ -46,11 +46,22 @@
  * back a loop can reach), the normalized matches of the last `length`
  * frames and each cell's mean.
  *
- * Cost per update: history x length x slopes additions for the candidates
- * (each term an add, a shift and a compare), 3 x history for the mean and
- * deviation, at most 2 x length for the peak, and one division per cell
- * (32-bit: the means and deviations divide by long division, no 64-bit
- * division helper).
+ * Cost per update: for each of the n candidates (history_frames -
+ * exclusion_frames - 1 once the history is full) length x slopes terms,
+ * each the read of a cell and of its z, an add, a shift and a compare; 3
+ * passes over the candidates for the mean, the deviation and the best; at
+ * most 2 x length for the peak; per scored cell a normalization and a
+ * centring, a division each (32-bit: the means and deviations divide by
+ * long division, no 64-bit division helper). About c_cand * n + c_cell *
+ * scored instructions: at length 12 and 5 slopes, built with -Os,
+ * c_cand = 2,958 (Cortex-M0+), 2,467 (Cortex-M3), 2,530 (Cortex-M4F), 41 to
+ * 49 a term, and c_cell about 190 (M0+, which divides in software) or 15
+ * (M3, M4F): 12.1 M, 10.1 M and 10.3 M instructions with a full history of
+ * 4,096 frames and 256 cells, counted under QEMU (tools/firmware/bench.py,
+ * docs/performance.md). On x86 with AVX2 the terms the slopes have in
+ * common are added once (src/seq.c): about 5 ns a candidate with the
+ * default slopes instead of 90 (0.02 ms an update at 4,096 frames, 0.35 ms
+ * at 65,536, on the machine of docs/performance.md).
  * RAM: per frame of history 2 bytes (its cell, 16 bits up to 65,536 cells;
  * 4 above) + 4 bytes (its candidate score); per cell 2 x length + 8 bytes.
  *

@@ -34,9 +34,15 @@
  * describe scratch (4 * NH * NS bytes, the macro reserves 4 * dim; none for
  * a tracker of descriptors only).
  *
- * Cost per frame: describe (every counted pixel once), one pass over the
- * cells (two when the memory is full), and the sequence matcher's
- * history x length x slopes additions (seq.h).
+ * Cost per frame: hsart_describe (every counted pixel once) +
+ * hsart_art_present_scores (one pass over the cells; a second when the
+ * frame needs a new cell and the memory is full) + hsart_loop_update
+ * (110 to 150 instructions) + hsart_seq_update (history x length x slopes
+ * terms); each header gives its formula and constants. At 160 x 120 RGB565,
+ * 256 cells, length 12, 5 slopes and a full history of 4,096 frames, built
+ * with -Os: 0.87 M + 0.81 M + 12.1 M instructions on a Cortex-M0+, 0.77 M
+ * + 0.93 M + 10.1 M on a Cortex-M3, 0.77 M + 0.96 M + 10.3 M on a
+ * Cortex-M4F (docs/performance.md): the history is most of it.
  */
 #ifndef HSART_TRACKER_H
 #define HSART_TRACKER_H
