@@ -82,7 +82,7 @@ if want sanitize; then
   echo "== Python tests against the sanitized library (pytest)"
   LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    HSART_LIBRARY=build-asan/src/libhsart.so HSART_CLI=build-asan/tools/cli/hsart \
+    HSART_LIBRARY="$PWD/build-asan/src/libhsart.so" HSART_CLI="$PWD/build-asan/tools/cli/hsart" \
     .venv/bin/python -m pytest tests/python -q -rs -p no:cacheprovider "$@"
 fi
 if want valgrind; then
