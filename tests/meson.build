@@ -129,24 +129,24 @@ if not meson.is_cross_build()
 
   # The example firmware on QEMU's mps2-an385 (Cortex-M3, semihosting) prints
   # the same digest of all its outputs as its host build.
-  firmware_host = executable('firmware_host', meson.project_source_root() / 'tools' / 'firmware' / 'main.c',
+  firmware_host = executable('firmware_host', meson.project_source_root() / 'examples' / 'firmware' / 'main.c',
     include_directories : hsart_inc,
     link_with : hsart_static)
   test('firmware_mps2_an385', python3,
     args : cross_probe_args + ['--host', firmware_host, '--cc', 'arm-none-eabi-gcc',
             '--run', 'qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -semihosting-config enable=on,target=native -kernel',
-            '--program', 'tools/firmware/main.c', '--extra', 'tools/firmware/startup_mps2.c',
-            '--include', 'tools/firmware',
+            '--program', 'examples/firmware/main.c', '--extra', 'examples/firmware/startup_mps2.c',
+            '--include', 'examples/firmware',
             '--cflags', '-Os -mcpu=cortex-m3 -mthumb --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0'],
     suite : 'cross', timeout : 600)
 
-  # The benchmark firmware (tools/firmware/bench_main.c) on each Cortex-M
+  # The benchmark firmware (examples/firmware/bench_main.c) on each Cortex-M
   # under QEMU with -icount shift=0: it reports the instructions of each
-  # per-frame stage (tools/firmware/bench.py prints them as the tables of
+  # per-frame stage (examples/firmware/bench.py prints them as the tables of
   # docs/performance.md) and computes what its host build computes. The
   # Cortex-M0+ build (Thumb-1) runs on mps2-an385's M3: QEMU has no M0 board
   # with the RAM it needs.
-  bench_host = executable('firmware_bench_host', meson.project_source_root() / 'tools' / 'firmware' / 'bench_main.c',
+  bench_host = executable('firmware_bench_host', meson.project_source_root() / 'examples' / 'firmware' / 'bench_main.c',
     include_directories : hsart_inc,
     link_with : hsart_static)
   bench_counts = []
@@ -164,7 +164,7 @@ if not meson.is_cross_build()
       args : cross_probe_args + ['--host', bench_host, '--cc', 'arm-none-eabi-gcc', '--tag', name,
               '--run', 'qemu-system-arm -M ' + target[1] + ' -nographic -semihosting-config enable=on,target=native' +
                        ' -icount shift=0 -kernel',
-              '--program', 'tools/firmware/bench_main.c', '--extra', 'tools/firmware/startup_mps2.c',
+              '--program', 'examples/firmware/bench_main.c', '--extra', 'examples/firmware/startup_mps2.c',
               '--cflags', '-Os ' + target[0] + ' --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0',
               '--timeout', '500'] + bench_counts,
       suite : 'cross', timeout : 600)

@@ -189,7 +189,7 @@ HSART_API hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *des
  * weight, 2 * dim a cell). At dim 128, built with -Os: c_cell = 3,144
  * (Cortex-M0+), 3,618 (Cortex-M3), 3,746 (Cortex-M4F), c_0 below 1,000:
  * 0.81 M to 0.96 M instructions over 256 cells. Learning adds the update
- * of one cell's 2 * dim weights. Counted under QEMU (tools/firmware/bench.py,
+ * of one cell's 2 * dim weights. Counted under QEMU (examples/firmware/bench.py,
  * docs/performance.md); hsart_art_present costs about the same.
  * @param art        an initialized memory
  * @param descriptor length elements, unorm16

@@ -208,7 +208,7 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  * M4F); c_0 = 60,000 (M0+, which divides in software: the normalization's
  * divisions) and 31,000 (M3, M4F). 160 x 120 (P = 9,600): 0.87 M
  * instructions on the M0+, 0.77 M on the M3 and M4F. Instructions, not
- * cycles, counted under QEMU (tools/firmware/bench.py, docs/performance.md).
+ * cycles, counted under QEMU (examples/firmware/bench.py, docs/performance.md).
  *
  * @param image       the image (any format and stride, see hsart_image_t)
  * @param config      the configuration

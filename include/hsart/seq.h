@@ -57,7 +57,7 @@
  * c_cand = 2,958 (Cortex-M0+), 2,467 (Cortex-M3), 2,530 (Cortex-M4F), 41 to
  * 49 a term, and c_cell about 190 (M0+, which divides in software) or 15
  * (M3, M4F): 12.1 M, 10.1 M and 10.3 M instructions with a full history of
- * 4,096 frames and 256 cells, counted under QEMU (tools/firmware/bench.py,
+ * 4,096 frames and 256 cells, counted under QEMU (examples/firmware/bench.py,
  * docs/performance.md). On x86 with AVX2 the terms the slopes have in
  * common are added once (src/seq.c): about 5 ns a candidate with the
  * default slopes instead of 90 (0.02 ms an update at 4,096 frames, 0.35 ms

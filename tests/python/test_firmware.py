@@ -1,4 +1,4 @@
-"""The example firmware (tools/firmware/main.c) against the shim: the same frames, the same configuration,
+"""The example firmware (examples/firmware/main.c) against the shim: the same frames, the same configuration,
 the same loops, row for row."""
 import os
 import pathlib
@@ -15,8 +15,8 @@ HOST = pathlib.Path(os.environ.get("HSART_FIRMWARE_HOST", REPO / "build" / "test
 
 
 def firmware_frames():
-    """demo_frames of tools/firmware/frames.h as uint16 [frames, height, width] (RGB565 words)."""
-    text = (REPO / "tools" / "firmware" / "frames.h").read_text()
+    """demo_frames of examples/firmware/frames.h as uint16 [frames, height, width] (RGB565 words)."""
+    text = (REPO / "examples" / "firmware" / "frames.h").read_text()
     count, width, height = (int(re.search(rf"#define DEMO_{k} (\d+)u", text).group(1))
                             for k in ("FRAMES", "WIDTH", "HEIGHT"))
     body = text[text.index("demo_frames[DEMO_FRAMES]"):]

@@ -15,7 +15,7 @@ def check(*args):
 
 def test_firmware_frames_are_current():
     pytest.importorskip("cv2")
-    check(REPO / "tools" / "firmware" / "gen_frames.py", "--dataset", dataset_path("rtabmap-samples"))
+    check(REPO / "examples" / "firmware" / "gen_frames.py", "--dataset", dataset_path("rtabmap-samples"))
 
 
 def test_the_library_still_writes_the_committed_v1_blob():

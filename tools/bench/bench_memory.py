@@ -31,7 +31,7 @@ budget; every figure is the best round of its peer. This VM's speed drifts by
 up to 1.6x over seconds, and the best round of each peer is the least
 disturbed one: the same rule for all peers keeps the ratios fair.
 
-    .venv/bin/python tools/bench_memory.py [--artlib-max N] [--rounds N]
+    .venv/bin/python tools/bench/bench_memory.py [--artlib-max N] [--rounds N]
 """
 import argparse
 import time

@@ -21,7 +21,7 @@
  * Frames are synthetic and deterministic (make_frame): a drive past blocks
  * of colour under a sky, the blocks shifting with the frame index.
  *
- * Stages (tools/firmware/bench.py builds this for Cortex-M0+, M3 and M4F,
+ * Stages (examples/firmware/bench.py builds this for Cortex-M0+, M3 and M4F,
  * runs it and prints the table of docs/performance.md):
  *   describe      hsart_describe of one QQVGA frame (and of one QVGA frame:
  *                 two sizes give the cost per pixel);

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Instructions per frame on Cortex-M0+, M3 and M4F, counted under QEMU.
 
-    python3 tools/firmware/bench.py [--out DIR] [--timeout S] [TARGET...]
+    python3 examples/firmware/bench.py [--out DIR] [--timeout S] [TARGET...]
 
-Builds tools/firmware/bench_main.c with the core (src/*.c) at -Os for each
+Builds examples/firmware/bench_main.c with the core (src/*.c) at -Os for each
 target and for this machine, runs each target build under qemu-system-arm
 with `-icount shift=0` (the virtual clock advances 1 ns per instruction;
 bench_main.c reads it through SysTick), requires its stdout (the digest of
@@ -42,7 +42,7 @@ QEMU = "qemu-system-arm -nographic -semihosting-config enable=on,target=native -
 
 
 def sources():
-    return [str(p) for p in sorted((ROOT / "src").glob("*.c"))] + [str(ROOT / "tools" / "firmware" / "bench_main.c")]
+    return [str(p) for p in sorted((ROOT / "src").glob("*.c"))] + [str(ROOT / "examples" / "firmware" / "bench_main.c")]
 
 
 def build_host(out):
@@ -56,7 +56,7 @@ def build_target(name, out):
     exe = out / f"bench-{name}.elf"
     subprocess.run(["arm-none-eabi-gcc", *CFLAGS, *flags.split(), "--specs=nano.specs", "--specs=rdimon.specs",
                     "-Wl,--section-start=.vectors=0x0", f"-I{ROOT / 'include'}", *sources(),
-                    str(ROOT / "tools" / "firmware" / "startup_mps2.c"), "-o", str(exe)], check=True)
+                    str(ROOT / "examples" / "firmware" / "startup_mps2.c"), "-o", str(exe)], check=True)
     return exe
 
 

@@ -11,7 +11,7 @@ the frames rounded to 5-6-5 bits), against the same BGR peer. On x86 the
 library bins with AVX2 when the CPU has it (the line "cpu avx2" says), SSE2
 otherwise.
 
-    .venv/bin/python tools/bench_describe.py [--frames N] [--repeat R] [--format F]
+    .venv/bin/python tools/bench/bench_describe.py [--frames N] [--repeat R] [--format F]
 """
 import argparse
 import pathlib

@@ -19,7 +19,7 @@ Two measures:
 
 Both use every core of the machine: run it on an otherwise idle machine.
 
-    .venv/bin/python tools/bench_sweep.py [--rounds N]
+    .venv/bin/python tools/bench/bench_sweep.py [--rounds N]
 """
 import argparse
 import contextlib
@@ -43,7 +43,7 @@ GRID_ARGS = ["--sweep", "--sweep-vigilance", *VIGILANCE, "--sweep-length", *LENG
 
 def recordings_folder():
     env = os.environ.get("HSART_DATASETS")
-    return pathlib.Path(env) if env else pathlib.Path(__file__).resolve().parent.parent.parent / "shared" / "datasets"
+    return pathlib.Path(env) if env else pathlib.Path(__file__).resolve().parents[3] / "shared" / "datasets"
 
 
 def prepare(folders):

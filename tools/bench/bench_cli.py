@@ -2,8 +2,8 @@
 """Benchmark (not a test): frames per second of `hsart run` on a 640x480 video,
 with decoding and without, beside the Python shim on the same video in the same run.
 
-    .venv/bin/python tools/bench_cli.py [--frames 1000] [--dataset DIR] [--synthetic]
-    .venv/bin/python tools/bench_cli.py --history 4096 16384 65536 [--repeat 3] [--compare OTHER_HSART]
+    .venv/bin/python tools/bench/bench_cli.py [--frames 1000] [--dataset DIR] [--synthetic]
+    .venv/bin/python tools/bench/bench_cli.py --history 4096 16384 65536 [--repeat 3] [--compare OTHER_HSART]
 
 The video is MJPG, made from the shared dataset's frames resized to 640x480
 and repeated (or, without the dataset, 100 frames of the synthetic route);
@@ -35,7 +35,7 @@ import time
 
 import cv2
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
 from hsart.dataset import image_files  # noqa: E402
