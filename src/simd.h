@@ -16,9 +16,9 @@
  * start and also requires the OS to save the 256-bit registers. Called
  * before that record exists (from another library's constructor), it reads
  * false and the SSE2 loop runs: slower, the same results. A build with
- * -mavx2 needs no check. Two modules have AVX2 loops: the memory's min-sum
- * (art_match.h) and the HS binning and counting (hs_bin_run.h,
- * hs_describe.c). HSART_NO_AVX2 leaves AVX2 out (SSE2 stays); the test
+ * -mavx2 needs no check. Three modules have AVX2 loops: the memory's
+ * min-sum (art_match.h), the HS binning and counting (hs_bin_run.h,
+ * hs_describe.c) and the sequence matcher's candidate scores (seq.c). HSART_NO_AVX2 leaves AVX2 out (SSE2 stays); the test
  * suite runs those modules' suites (art, loop, seq, tracker, hs_quantize,
  * hs_describe) that way too.
  */

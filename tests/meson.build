@@ -2,7 +2,8 @@
 # the public headers. Each program also runs against the variant library
 # built with every compile-time option on (include/hsart/options.h). On x86
 # the programs whose code AVX2 changes (the memory's min-sum, in the ones
-# that present descriptors to the memory; the HS binning and counting) also
+# that present descriptors to the memory; the HS binning and counting; the
+# sequence matcher's candidate scores) also
 # run against a library with SSE2 but not AVX2, so that each of their loops
 # (portable, SSE2, AVX2) is tested on an AVX2 machine.
 variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD']

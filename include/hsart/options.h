@@ -19,12 +19,13 @@
  *   describe at step 1 with up to 64 bins), each with about 1 KiB more stack.
  *   Other targets always compile the portable loops; the results are
  *   identical.
- * - HSART_NO_AVX2: on x86 hosts, SSE2 only. By default two loops also have
- *   an AVX2 version (GCC and Clang's target attribute), taken at run time
- *   when the CPU and the OS support AVX2: the memory's min-sum, for any
- *   descriptor length, and the HS binning, sixteen pixels at a time in
- *   every format, RGB565 included (hs_quantize, and describe at step 1 with
- *   any bin counts, with about 8 KiB more stack). Leave it out where
+ * - HSART_NO_AVX2: on x86 hosts, SSE2 only. By default three parts also
+ *   have an AVX2 version (GCC and Clang's target attribute), taken at run
+ *   time when the CPU and the OS support AVX2: the memory's min-sum, for any
+ *   descriptor length; the HS binning, sixteen pixels at a time in every
+ *   format, RGB565 included (hs_quantize, and describe at step 1 with any
+ *   bin counts, with about 8 KiB more stack); and the sequence matcher's
+ *   candidate scores (seq.c, with about 6 KiB more stack). Leave it out where
  *   __builtin_cpu_supports is unavailable (a freestanding x86 build without
  *   the compiler's runtime library).
  */
