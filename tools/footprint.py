@@ -183,7 +183,20 @@ def report(target, variant, builddir):
     print(f"{'':24s}undefined: {' '.join(symbols)}")
     print(f"{'':24s}64-bit division reached from describe, present, loop, seq or tracker_frame: "
           f"{div64 or 'none'}")
-    return text, core_text, problems
+    return text, core_text, problems, {"stacks": stacks, "data": data, "bss": bss}
+
+
+def markdown(rows):
+    """The table of docs/performance.md: .text per target and variant, and the stacks that matter."""
+    print("| target | core .text, default / minimal | storage and RAM queries | .data / .bss | "
+          "stack: tracker_frame, seq_update, snapshot_load, journal_save |")
+    print("|---|---|---|---|---|")
+    for target, by_variant in rows.items():
+        (text, core, m), (_, core_min, _) = by_variant["default"], by_variant["minimal"]
+        stacks = m["stacks"]
+        print(f"| {target} | {core:,} / {core_min:,} B | {text - core:,} B | {m['data']} / {m['bss']} B | "
+              + ", ".join(f"{stacks[e]} B" for e in ("hsart_tracker_frame", "hsart_seq_update",
+                                                     "hsart_snapshot_load", "hsart_journal_save")) + " |")
 
 
 def main():
@@ -191,6 +204,7 @@ def main():
     ap.add_argument("targets", nargs="*", help=f"some of {', '.join(TARGETS)} (default: all)")
     ap.add_argument("--builddir", type=pathlib.Path, default=ROOT / "build" / "footprint")
     ap.add_argument("--check", action="store_true", help="exit 1 when a proof fails")
+    ap.add_argument("--markdown", action="store_true", help="also print the table of docs/performance.md")
     args = ap.parse_args()
     targets = args.targets or list(TARGETS)
     unknown = [t for t in targets if t not in TARGETS]
@@ -200,12 +214,13 @@ def main():
     if missing:
         print(f"SKIP: {', '.join(missing)} not installed (tools/bootstrap.sh installs them)")
         return 77
-    failures = []
+    failures, rows = [], {}
     print(f"RAM per view cell (dim {DIM}): weights {4 * DIM} B + hsart_cell_t 16 B = {4 * DIM + 16} B; "
           f"+ hsart_loop_cell_t 16 B with loop detection = {4 * DIM + 32} B")
     for target in targets:
         for variant in VARIANTS:
-            text, core_text, problems = report(target, variant, args.builddir)
+            text, core_text, problems, measured = report(target, variant, args.builddir)
+            rows.setdefault(target, {})[variant] = (text, core_text, measured)
             if target == "cortex-m0plus":
                 def verdict(n):
                     return "within" if n <= TEXT_GOAL_M0 else "ABOVE"
@@ -214,6 +229,8 @@ def main():
             failures += [f"{target} {variant}: {p}" for p in problems]
     for f in failures:
         print("FAIL:", f)
+    if args.markdown and set(VARIANTS) == {"default", "minimal"}:
+        markdown(rows)
     print(f"footprint: {len(targets)} targets, {len(failures)} proof failures")
     return 1 if failures and args.check else 0
 
