@@ -4,15 +4,15 @@
  * with AVX2, where the CPU has it (the second half of this file), sixteen
  * pixels of any format at a time.
  *
- * In the vector blocks the divisions of SPEC section 1 become counts of
+ * In the vector blocks the divisions of docs/contract.md section 2 become counts of
  * comparisons, exact in 16-bit lanes:
  *   s = floor(NS * C / V)        = #{k in 1..NS-1 : k * V <= NS * C}
  *   h = floor(NH * num / (6 C))  = #{k in 1..NH-1 : k * 6C <= NH * num}
- * (each count stops at NS-1, NH-1, which is SPEC's min). Ranges: NS * C and
+ * (each count stops at NS-1, NH-1, which is the contract's min). Ranges: NS * C and
  * k * V are below 16 * 256, so signed 16-bit compares serve; NH * num <
  * 32 * 1530 and k * 6C < 31 * 1530 exceed 32767, so those are compared as
  * unsigned, biased by 0x8000 into the signed range. Grey and black pixels
- * (C == 0) are forced to bin 0, as in SPEC. The result equals hs_bin() for
+ * (C == 0) are forced to bin 0, as in the contract. The result equals hs_bin() for
  * every colour and bin-count pair: tests/test_hs_quantize.c checks all 2^24
  * colours for seven pairs.
  */
@@ -62,7 +62,7 @@ static inline __m128i hs_bin_eight(__m128i r, __m128i g, __m128i b, uint32_t nh,
     const __m128i is_r = _mm_cmpeq_epi16(v, r);
     const __m128i is_g = _mm_andnot_si128(is_r, _mm_cmpeq_epi16(v, g));
     const __m128i is_b = _mm_andnot_si128(_mm_or_si128(is_r, is_g), _mm_set1_epi16(-1));
-    /* The three sectors of SPEC section 1; num < 6C in each. */
+    /* The three sectors of docs/contract.md section 2; num < 6C in each. */
     const __m128i num_r = _mm_add_epi16(_mm_sub_epi16(g, b), _mm_and_si128(_mm_cmpgt_epi16(b, g), c6));
     const __m128i num_g = _mm_add_epi16(_mm_sub_epi16(b, r), c2);
     const __m128i num_b = _mm_add_epi16(_mm_sub_epi16(r, g), _mm_add_epi16(c2, c2));
@@ -92,21 +92,21 @@ static inline __m128i hs_bin_eight(__m128i r, __m128i g, __m128i b, uint32_t nh,
 /*
  * AVX2, sixteen pixels a step in 16-bit lanes, for the CPUs that have it
  * (simd.h: compiled behind the target attribute, chosen at run time).
- * Here the two divisions of SPEC section 1 are restoring (shift-and-
+ * Here the two divisions of docs/contract.md section 2 are restoring (shift-and-
  * subtract) divisions, one compare per quotient bit instead of one per bin:
  *   h = floor(N / D), N = NH * num, D = 6C: with L = ceil(log2 NH) bits,
  *     N < NH * D <= 2^L * D, so for k = L-1 .. 0 "if N >= D << k then
- *     N -= D << k and h += 2^k" gives the quotient exactly, h < NH (SPEC's
+ *     N -= D << k and h += 2^k" gives the quotient exactly, h < NH (the contract's
  *     min is a no-op);
  *   s = floor(N / V), N = NS * C - (1 if m == 0): when m > 0, C < V and
  *     N < NS * V; when m == 0 (C == V), N = NS * V - 1 and s = NS - 1,
- *     which is SPEC's min(NS - 1, NS). Black (V == 0) gives N = -1 < 0 and
+ *     which is the contract's min(NS - 1, NS). Black (V == 0) gives N = -1 < 0 and
  *     s = 0.
  * Ranges: D << k <= 16 * 1530 and NS * C <= 4080 fit signed 16-bit
  * compares; N = NH * num <= 32 * 1529 exceeds 32767 when NH >= 22, so the
  * first hue bit is then compared unsigned (max_epu16). Grey (C == 0) has
  * num == 0 in every sector (r == g == b) and divides by max(6C, 6) instead:
- * h = 0, s = 0, bin 0, as SPEC says, with no final mask. Each bit adds its
+ * h = 0, s = 0, bin 0, as the contract says, with no final mask. Each bit adds its
  * weight (NS << k for hue, 1 << k for saturation) to the bin h * NS + s
  * directly. tests/test_hs_quantize.c checks every colour in every 8-bit
  * format, and every RGB565 word, for seven bin-count pairs against hs_bin().
@@ -157,7 +157,7 @@ HS_AVX2 __m256i hs_bin_sixteen_avx2(__m256i r, __m256i g, __m256i b, uint32_t nh
     const __m256i c2 = _mm256_add_epi16(c1, c1);
     const __m256i c4 = _mm256_add_epi16(c2, c2);
     const __m256i c6 = _mm256_add_epi16(c4, c2);
-    /* The three sectors of SPEC section 1 (V == R first, then V == G); num < 6C in each. */
+    /* The three sectors of docs/contract.md section 2 (V == R first, then V == G); num < 6C in each. */
     const __m256i num_r = _mm256_add_epi16(_mm256_sub_epi16(g, b), _mm256_and_si256(_mm256_cmpgt_epi16(b, g), c6));
     const __m256i num_g = _mm256_add_epi16(_mm256_sub_epi16(b, r), c2);
     const __m256i num_b = _mm256_add_epi16(_mm256_sub_epi16(r, g), c4);

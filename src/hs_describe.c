@@ -1,4 +1,4 @@
-/* The HS descriptor: per-patch hue x saturation histograms (SPEC section 2). */
+/* The HS descriptor: per-patch hue x saturation histograms (docs/contract.md section 3). */
 #include <stdint.h>
 #include <string.h>
 

@@ -1,4 +1,4 @@
-/* Per-pixel HS bin maps (SPEC section 1). */
+/* Per-pixel HS bin maps (docs/contract.md section 2). */
 #include <stdint.h>
 
 #include "hs_bin_run.h"

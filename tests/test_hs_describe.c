@@ -157,14 +157,14 @@ static void bad_buffers(void **state)
 }
 
 /*
- * SPEC section 2 in its own words, over the per-pixel reference bin: the
+ * docs/contract.md section 3 in its own words, over the per-pixel reference bin: the
  * descriptor of a random image, for configurations that take each counting
  * path (on x86 hosts at step 1: AVX2 blocks counted in pairs up to 32 bins,
  * one by one above, where the CPU has AVX2; SSE2 runs with interleaved
  * histograms up to 64 bins in the _sse2 build; the plain loop otherwise)
  * and odd patch widths (run tails).
  */
-/* ref_pixel_bin, and RGB565 widened as SPEC section 1 says. */
+/* ref_pixel_bin, and RGB565 widened as docs/contract.md section 2 says. */
 static uint32_t reference_bin(const uint8_t *px, hsart_pixel_format_t format, uint32_t nh, uint32_t ns)
 {
     if (format == HSART_PIXEL_RGB565) {

@@ -134,7 +134,7 @@ static void every_colour_through_quantize(void **state)
     }
 }
 
-/* ref_hs_bin of the RGB565 word (little-endian) at px, widened as SPEC section 1 says. */
+/* ref_hs_bin of the RGB565 word (little-endian) at px, widened as docs/contract.md section 2 says. */
 static uint32_t ref_rgb565_bin(const uint8_t *px, uint32_t nh, uint32_t ns)
 {
     const uint32_t word = (uint32_t)px[0] | ((uint32_t)px[1] << 8);

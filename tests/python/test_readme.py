@@ -18,4 +18,4 @@ def test_readme_c_example_compiles(tmp_path):
     p = subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-I", str(REPO / "include"),
                         "-c", str(source), "-o", str(tmp_path / "readme_example.o")], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    assert len(blocks[0].splitlines()) <= 25  # the README's promise: a short example
+    assert len(blocks[0].splitlines()) <= 20  # the README's promise: a 20-line example
