@@ -1,4 +1,4 @@
-# clang-tidy configuration for the core (tools/lint.sh). All enabled checks
+# clang-tidy configuration for the core (tools/lint/lint.sh). All enabled checks
 # are errors. Switched off, with the reason:
 # - readability-magic-numbers, readability-identifier-length: fixed-point
 #   code is full of documented constants (65535, 32767) and SPEC's one-letter
