@@ -13,104 +13,11 @@
 #include <cmocka.h>
 
 #include "fixture_memory.h"
+#include "flash_sim.h"
 #include "hsart/journal.h"
 #include "hsart/persist.h"
 
-enum { SECTOR = 256, BASE = 2 * SECTOR, FLASH_BYTES = 8192, BLOB_MAX = 4096 };
-
-/* The alignment of uint64_t: journal.h promises it for the data of every write. */
-struct align_probe {
-    char c;
-    uint64_t x;
-};
-#define WRITE_ALIGN offsetof(struct align_probe, x)
-
-/* A NOR flash: erase sets 0xFF, a write can only clear bits. */
-typedef struct sim {
-    uint8_t bytes[FLASH_BYTES];
-    long budget;     /* operations before the power cut; -1: no cut */
-    int off;         /* the power is cut: every operation fails */
-    int overwrites;  /* bytes written without an erase first: a journal bug */
-    int fail_read;   /* injected device errors */
-    int fail_write;
-    int fail_erase;
-    long reads_left;   /* reads that succeed before reads fail; -1: no limit */
-    uint32_t unit;     /* program unit: writes must be whole, aligned units */
-    int misaligned;    /* writes that broke the unit or alignment rule: a journal bug */
-    unsigned long reads;
-    unsigned long ops; /* one per byte written and per sector erased */
-} sim_t;
-
-static int consume(sim_t *s)
-{
-    if (s->off) {
-        return 0;
-    }
-    if (s->budget == 0) {
-        s->off = 1;
-        return 0;
-    }
-    if (s->budget > 0) {
-        s->budget--;
-    }
-    s->ops++;
-    return 1;
-}
-
-static int sim_read(void *context, uint32_t offset, uint8_t *data, size_t length)
-{
-    sim_t *s = (sim_t *)context;
-    if (s->off || s->fail_read || offset + length > FLASH_BYTES || s->reads_left == 0) {
-        return -1;
-    }
-    if (s->reads_left > 0) {
-        s->reads_left--;
-    }
-    s->reads++;
-    memcpy(data, s->bytes + offset, length);
-    return 0;
-}
-
-static int sim_write(void *context, uint32_t offset, const uint8_t *data, size_t length)
-{
-    sim_t *s = (sim_t *)context;
-    size_t i;
-    if (s->fail_write || offset + length > FLASH_BYTES) {
-        return -1;
-    }
-    /* journal.h: whole units at unit offsets, at most max(32, unit) bytes, data aligned as a uint64_t. */
-    if (offset % s->unit != 0 || length % s->unit != 0 || length == 0 ||
-        length > (s->unit > 32 ? s->unit : 32) || (uintptr_t)data % WRITE_ALIGN != 0) {
-        s->misaligned++;
-        return -1;
-    }
-    for (i = 0; i < length; i++) {
-        if (!consume(s)) {
-            return -1; /* the bytes before the cut are written */
-        }
-        s->overwrites += s->bytes[offset + i] != 0xFF;
-        s->bytes[offset + i] &= data[i];
-    }
-    return 0;
-}
-
-static int sim_erase(void *context, uint32_t offset)
-{
-    sim_t *s = (sim_t *)context;
-    uint32_t i;
-    if (s->fail_erase || offset % SECTOR != 0 || offset + SECTOR > FLASH_BYTES) {
-        return -1;
-    }
-    if (!consume(s)) {
-        /* Cut during the erase: half the sector erased, the rest scrambled. */
-        for (i = 0; i < SECTOR; i++) {
-            s->bytes[offset + i] = i < SECTOR / 2 ? 0xFF : (uint8_t)(s->bytes[offset + i] ^ (0x5A + i));
-        }
-        return -1;
-    }
-    memset(s->bytes + offset, 0xFF, SECTOR);
-    return 0;
-}
+enum { BASE = 2 * SECTOR, BLOB_MAX = 4096 };
 
 static sim_t sim;
 
@@ -137,15 +44,6 @@ static uint32_t slot_size(void)
     assert_int_equal(hsart_journal_slot_size(&f, HSART_PERSIST_BLOB_SIZE(FIX_DIM, FIX_CAP), &size), HSART_OK);
     assert_true(BASE + 2 * size <= FLASH_BYTES);
     return size;
-}
-
-static void sim_erased_with_unit(sim_t *s, uint32_t unit)
-{
-    memset(s, 0, sizeof *s);
-    memset(s->bytes, 0xFF, sizeof s->bytes);
-    s->budget = -1;
-    s->reads_left = -1;
-    s->unit = unit;
 }
 
 static void sim_erased(sim_t *s)

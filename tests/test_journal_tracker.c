@@ -13,110 +13,21 @@
 
 #include <cmocka.h>
 
+#include "flash_sim.h"
 #include "hsart/journal.h"
 #include "hsart/persist.h"
 #include "hsart/snapshot.h"
 
 enum { DIM = 8, CAPACITY = 14, LENGTH = 4, HISTORY = 24, PLACES = 12, FRAMES = 60 };
-enum { SECTOR = 256, BASE = SECTOR, FLASH_BYTES = 16384, BLOB_MAX = 8192 };
+enum { BASE = SECTOR, BLOB_MAX = 8192 };
 
 #define SNAPSHOT_MAX HSART_SNAPSHOT_MAX_SIZE(DIM, CAPACITY, LENGTH, HISTORY)
-
-struct align_probe {
-    char c;
-    uint64_t x;
-};
-#define WRITE_ALIGN offsetof(struct align_probe, x)
-
-/* A NOR flash: erase sets 0xFF, a write can only clear bits; it counts the calls of each kind. */
-typedef struct sim {
-    uint8_t bytes[FLASH_BYTES];
-    long budget; /* bytes written and sectors erased before the power cut; -1: none */
-    int off;
-    int fail_write;
-    uint32_t unit;
-    unsigned long calls, ops;
-    int broken_rules; /* overwrites, misaligned or partial-unit writes: journal bugs */
-} sim_t;
 
 static sim_t sim, before;
 static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)];
 static uint32_t arena_b[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)];
 static uint16_t stream[FRAMES][DIM];
 static hsart_tracker_decision_t straight[FRAMES];
-
-static int consume(sim_t *s)
-{
-    if (s->off || s->budget == 0) {
-        s->off = 1;
-        return 0;
-    }
-    if (s->budget > 0) {
-        s->budget--;
-    }
-    s->ops++;
-    return 1;
-}
-
-static int sim_read(void *context, uint32_t offset, uint8_t *data, size_t length)
-{
-    sim_t *s = (sim_t *)context;
-    s->calls++;
-    if (s->off || offset + length > FLASH_BYTES) {
-        return -1;
-    }
-    memcpy(data, s->bytes + offset, length);
-    return 0;
-}
-
-static int sim_write(void *context, uint32_t offset, const uint8_t *data, size_t length)
-{
-    sim_t *s = (sim_t *)context;
-    size_t i;
-    s->calls++;
-    if (s->fail_write || offset + length > FLASH_BYTES) {
-        return -1;
-    }
-    if (offset % s->unit != 0 || length % s->unit != 0 || length == 0 ||
-        length > (s->unit > 32 ? s->unit : 32) || (uintptr_t)data % WRITE_ALIGN != 0) {
-        s->broken_rules++;
-        return -1;
-    }
-    for (i = 0; i < length; i++) {
-        if (!consume(s)) {
-            return -1;
-        }
-        s->broken_rules += s->bytes[offset + i] != 0xFF;
-        s->bytes[offset + i] &= data[i];
-    }
-    return 0;
-}
-
-static int sim_erase(void *context, uint32_t offset)
-{
-    sim_t *s = (sim_t *)context;
-    uint32_t i;
-    s->calls++;
-    if (offset % SECTOR != 0 || offset + SECTOR > FLASH_BYTES) {
-        return -1;
-    }
-    if (!consume(s)) {
-        for (i = 0; i < SECTOR; i++) { /* half erased, half scrambled */
-            s->bytes[offset + i] = i < SECTOR / 2 ? 0xFF : (uint8_t)(s->bytes[offset + i] ^ (0x3C + i));
-        }
-        return -1;
-    }
-    memset(s->bytes + offset, 0xFF, SECTOR);
-    return 0;
-}
-
-static void sim_erased(sim_t *s, uint32_t unit)
-{
-    memset(s, 0, sizeof *s);
-    memset(s->bytes, 0xFF, sizeof s->bytes);
-    s->budget = -1;
-    s->unit = unit;
-}
 
 static hsart_flash_t flash_for(sim_t *s)
 {
@@ -243,7 +154,7 @@ static void stepped_save_writes_what_one_call_writes(void **state)
         for (k = 0; k < 2; k++) { /* a first save, and one over a flash that holds an older snapshot */
             const size_t n = snapshot_at(50, &t, blob);
             hsart_flash_t flash;
-            sim_erased(&sim, unit);
+            sim_erased_with_unit(&sim, unit);
             flash = flash_for(&sim);
             if (k == 1) {
                 uint8_t older[BLOB_MAX];
@@ -259,7 +170,7 @@ static void stepped_save_writes_what_one_call_writes(void **state)
             assert_int_equal(stepped(&flash, &t, NULL, &steps, &seq), HSART_OK);
             assert_int_equal(seq, k + 1);
             assert_memory_equal(sim.bytes, image, FLASH_BYTES);
-            assert_int_equal(sim.broken_rules, 0);
+            assert_int_equal(sim.overwrites + sim.misaligned, 0);
             /* slot k: the record, padding to the unit, then the snapshot byte for byte */
             assert_memory_equal(sim.bytes + BASE + k * flash.slot_size + HSART_JOURNAL_ALIGN(16u, unit), blob, n);
             assert_true(steps > n / HSART_JOURNAL_WRITE_MAX(unit)); /* a step is one call */
@@ -280,11 +191,11 @@ static void stepped_save_of_a_memory(void **state)
     assert_int_equal(hsart_persist_save(&t.memory, blob, sizeof blob, &n), HSART_OK);
     for (unit = 1; unit <= HSART_JOURNAL_MAX_UNIT; unit *= 4) {
         hsart_flash_t flash;
-        sim_erased(&sim, unit);
+        sim_erased_with_unit(&sim, unit);
         flash = flash_for(&sim);
         assert_int_equal(hsart_journal_save(&flash, &t.memory, &seq), HSART_OK);
         memcpy(image, sim.bytes, FLASH_BYTES);
-        sim_erased(&sim, unit);
+        sim_erased_with_unit(&sim, unit);
         assert_int_equal(stepped(&flash, NULL, &t.memory, &steps, &seq), HSART_OK);
         assert_memory_equal(sim.bytes, image, FLASH_BYTES);
         assert_memory_equal(sim.bytes + BASE + HSART_JOURNAL_ALIGN(16u, unit), blob, n);
@@ -306,7 +217,7 @@ static void power_cut_resumes_exactly(uint32_t unit)
     unsigned long total, cut, old_loads = 0, new_loads = 0;
     uint32_t seq = 0, f;
 
-    sim_erased(&sim, unit);
+    sim_erased_with_unit(&sim, unit);
     flash = flash_for(&sim);
     (void)snapshot_at(20, &t, blob);
     assert_int_equal(hsart_journal_save_tracker(&flash, &t, NULL), HSART_OK);
@@ -330,7 +241,7 @@ static void power_cut_resumes_exactly(uint32_t unit)
         for (f = b.frame; f < FRAMES; f++) {
             assert_memory_equal(&got[f], &straight[f], sizeof got[f]);
         }
-        assert_int_equal(sim.broken_rules, 0);
+        assert_int_equal(sim.overwrites + sim.misaligned, 0);
     }
     assert_int_equal(new_loads, 1); /* only the complete save: the marker is the last byte programmed */
     assert_int_equal(old_loads, total);
@@ -360,7 +271,7 @@ static void power_cut_during_stepped_save(void **state)
     unsigned long total, cut, steps;
     uint32_t seq = 0, f;
     (void)state;
-    sim_erased(&sim, 16);
+    sim_erased_with_unit(&sim, 16);
     flash = flash_for(&sim);
     (void)snapshot_at(20, &t, blob);
     assert_int_equal(hsart_journal_save_tracker(&flash, &t, NULL), HSART_OK);
@@ -395,7 +306,7 @@ static void change_during_stepped_save(void **state)
     hsart_flash_t flash;
     uint32_t seq = 0, i;
     (void)state;
-    sim_erased(&sim, 8);
+    sim_erased_with_unit(&sim, 8);
     flash = flash_for(&sim);
     (void)snapshot_at(20, &t, blob);
     assert_int_equal(hsart_journal_save_tracker(&flash, &t, &seq), HSART_OK);
@@ -423,7 +334,7 @@ static void memory_and_tracker_slots(void **state)
     uint32_t seq = 0;
     size_t n = 0, m = 0;
     (void)state;
-    sim_erased(&sim, 4);
+    sim_erased_with_unit(&sim, 4);
     flash = flash_for(&sim);
     (void)snapshot_at(45, &t, blob);
     assert_int_equal(hsart_journal_save(&flash, &t.memory, &seq), HSART_OK);
@@ -447,7 +358,7 @@ static void argument_and_device_errors(void **state)
     uint32_t seq = 0;
     (void)state;
     memset(&blank, 0, sizeof blank);
-    sim_erased(&sim, 1);
+    sim_erased_with_unit(&sim, 1);
     flash = flash_for(&sim);
     (void)snapshot_at(30, &t, blob);
     assert_int_equal(hsart_journal_begin_tracker(NULL, &flash, &t), HSART_ERR_NULL_POINTER);
