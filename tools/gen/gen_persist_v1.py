@@ -10,9 +10,7 @@ overwrite it unless --force is given. It holds a memory of dim 16 that learned
 cells, weights, activations and frames all vary. The .json beside it records
 what the blob holds, for the tests to compare an independent parse against.
 """
-import argparse
 import hashlib
-import json
 import pathlib
 import sys
 
@@ -21,6 +19,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
+import committed  # noqa: E402  (tools/gen, beside this file)
 
 OUT = ROOT / "tests" / "data" / "memory_v1"
 
@@ -53,24 +52,10 @@ def summary(mem, blob):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--force", action="store_true", help="overwrite the committed blob")
-    ap.add_argument("--check", action="store_true", help="compare with the committed blob, write nothing")
-    args = ap.parse_args()
+    args = committed.arguments(__doc__.splitlines()[0], "blob")
     mem = build_memory()
     blob = mem.to_bytes()
-    bin_path, json_path = OUT.with_suffix(".bin"), OUT.with_suffix(".json")
-    if args.check:
-        same = bin_path.read_bytes() == blob
-        print(f"{bin_path.name}: {'the library writes the same bytes' if same else 'DIFFERS from what the library writes'}")
-        return 0 if same else 1
-    if bin_path.exists() and not args.force:
-        print(f"{bin_path} exists; it is history and must not change (use --force only for a new version)")
-        return 1
-    bin_path.write_bytes(blob)
-    json_path.write_text(json.dumps(summary(mem, blob), indent=1) + "\n")
-    print(f"wrote {bin_path} ({len(blob)} bytes, {len(mem)} cells) and {json_path.name}")
-    return 0
+    return committed.publish(args, OUT, blob, summary(mem, blob), f"{len(mem)} cells")
 
 
 if __name__ == "__main__":

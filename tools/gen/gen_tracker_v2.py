@@ -13,8 +13,6 @@ the configuration, the 30 descriptors that follow and the decisions an
 uninterrupted tracker makes on them: a tracker that loads the snapshot must
 make the same ones (tests/python/test_snapshot_data.py).
 """
-import argparse
-import json
 import pathlib
 import sys
 
@@ -23,6 +21,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
+import committed  # noqa: E402  (tools/gen, beside this file)
 
 OUT = ROOT / "tests" / "data" / "tracker_v2"
 CONFIG = {"capacity": 40, "vigilance": 0.93, "exclusion_frames": 5, "history": 48, "length": 6,
@@ -48,10 +47,7 @@ def decision_fields(d):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--force", action="store_true", help="overwrite the committed snapshot")
-    ap.add_argument("--check", action="store_true", help="compare with the committed snapshot, write nothing")
-    args = ap.parse_args()
+    args = committed.arguments(__doc__.splitlines()[0], "snapshot")
     stream = descriptors()
     tracker = hsart.Tracker(16, **CONFIG)
     for d in stream[:SAVED_AT]:
@@ -59,22 +55,10 @@ def main():
     blob = tracker.save()
     cells = tracker.cells
     after = [decision_fields(tracker.process_descriptor(d)) for d in stream[SAVED_AT:]]
-    bin_path, json_path = OUT.with_suffix(".bin"), OUT.with_suffix(".json")
-    if args.check:
-        same = bin_path.read_bytes() == blob
-        print(f"{bin_path.name}: {'the library writes the same bytes' if same else 'DIFFERS from what the library writes'}")
-        return 0 if same else 1
-    if bin_path.exists() and not args.force:
-        print(f"{bin_path} exists; it is history and must not change (use --force only for a new version)")
-        return 1
-    bin_path.write_bytes(blob)
     summary = {"format_version": 2, "dim": 16, "config": CONFIG, "saved_at_frame": SAVED_AT,
                "cells": cells, "blob_bytes": len(blob),
                "descriptors_after": [d.tolist() for d in stream[SAVED_AT:]], "decisions_after": after}
-    json_path.write_text(json.dumps(summary, indent=1) + "\n")
-    print(f"wrote {bin_path} ({len(blob)} bytes) and {json_path.name}; "
-          f"{sum(d['loop'] for d in after)} loops after the save")
-    return 0
+    return committed.publish(args, OUT, blob, summary, f"{sum(d['loop'] for d in after)} loops after the save")
 
 
 if __name__ == "__main__":
