@@ -331,7 +331,7 @@ class Tracker:
 
     def process_descriptor(self, descriptor: NDArray) -> Decision:
         """Decide for one frame given its descriptor (uint16 [dim], unorm16), the next frame of the tracker."""
-        a = np.ascontiguousarray(descriptor)
+        a = np.require(descriptor, requirements=("C", "A"))  # contiguous and aligned for C's uint16_t reads
         if a.dtype != np.uint16 or a.shape != (self.dim,):
             raise ValueError(f"descriptor must be a uint16 array of {self.dim} elements")
         check(lib.hsart_tracker_descriptor(ctypes.byref(self._state), pointer(a, ctypes.c_uint16), a.size,

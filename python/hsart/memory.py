@@ -177,7 +177,9 @@ class VisualMemory:
             raise TypeError(f"descriptor must be uint16 (unorm16), not {descriptor.dtype}")
         if descriptor.shape != (self.dim,):
             raise ValueError(f"descriptor must have shape ({self.dim},), got {descriptor.shape}")
-        return np.ascontiguousarray(descriptor)
+        # C-contiguous and aligned: an array unpickled from a byte buffer (Dask) may start at an odd address,
+        # and the C library reads uint16_t elements.
+        return np.require(descriptor, requirements=("C", "A"))
 
     def present(self, descriptor: NDArray, learn: bool = True) -> Result:
         """Present one descriptor; learn=False recognises only and changes nothing.

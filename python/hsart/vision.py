@@ -56,8 +56,8 @@ def image_view(img: NDArray, pixel_format: str) -> Tuple[Image, NDArray]:
     if height > MAX_SIDE or width > MAX_SIDE:
         raise ValueError(f"img sides must be at most {MAX_SIDE}, got shape {img.shape}")
     packed = img.strides[1] == pixel_bytes and (img.ndim == 2 or img.strides[2] == 1)
-    if not packed or img.strides[0] < width * pixel_bytes:
-        img = np.ascontiguousarray(img)
+    if not packed or img.strides[0] < width * pixel_bytes or not img.flags.aligned:
+        img = np.require(img, requirements=("C", "A"))  # C reads RGB565 as aligned uint16_t words
     view = Image(img.ctypes.data, width, height, img.strides[0], fmt)
     return view, img
 

@@ -136,3 +136,19 @@ def test_load_refuses_and_keeps():
     assert other.save() == before
     other.load(blob)
     assert other.save() == blob and other.frame == 1
+
+
+def test_misaligned_descriptors_are_copied_aligned():
+    """A descriptor that starts at an odd address (as numpy arrays unpickled from a byte buffer may) gives the
+    decisions of an aligned one: the shim hands the C library aligned uint16_t elements only."""
+    rng = np.random.default_rng(8)
+    places = rng.integers(0, 65536, (30, 16)).astype(np.uint16)
+    raw = bytearray(1 + places.nbytes)
+    raw[1:] = places.tobytes()
+    odd = np.frombuffer(bytes(raw), dtype=np.uint16, offset=1).reshape(places.shape)
+    assert not odd.flags.aligned
+    a, b = hsart.Tracker(16, capacity=64, vigilance=0.9), hsart.Tracker(16, capacity=64, vigilance=0.9)
+    assert [a.process_descriptor(p) for p in np.concatenate([places, places])] == \
+        [b.process_descriptor(p) for p in np.concatenate([odd, odd])]
+    mem = hsart.VisualMemory(16, 64, vigilance=0.9)
+    assert mem.present(odd[0]).is_new and mem.present(np.ascontiguousarray(places[0])).cell == 0
