@@ -111,7 +111,7 @@ static uint32_t slot_address(const hsart_flash_t *flash, uint32_t k)
     return flash->base + k * flash->slot_size;
 }
 
-/* Offset of the blob and of the commit marker within a slot, for a blob of length bytes. */
+/* Offset of the blob within a slot: the record header padded to the unit. */
 static uint32_t blob_offset(const hsart_flash_t *flash)
 {
     return align_up(RECORD_BYTES, unit_of(flash));
@@ -124,23 +124,26 @@ static uint64_t commit_offset(const hsart_flash_t *flash, uint32_t length)
     return blob_offset(flash) + ((uint64_t)length + u - 1u) / u * u;
 }
 
-static uint32_t marker_offset(const hsart_flash_t *flash, uint32_t length)
+/* Bytes a slot image of a blob of length bytes takes: header, blob and marker, each padded to the unit. */
+static uint64_t image_bytes(const hsart_flash_t *flash, uint32_t length)
 {
-    return (uint32_t)commit_offset(flash, length) + align_up(COMMIT_BYTES, unit_of(flash)) - COMMIT_BYTES;
+    return commit_offset(flash, length) + align_up(COMMIT_BYTES, unit_of(flash));
 }
 
-/* A blob of length bytes fits a slot of this flash: header, blob and marker, each padded to the unit. */
+static uint32_t marker_offset(const hsart_flash_t *flash, uint32_t length)
+{
+    return (uint32_t)(image_bytes(flash, length) - COMMIT_BYTES);
+}
+
+/* A blob of length bytes fits a slot of this flash. */
 static int fits(const hsart_flash_t *flash, uint64_t length)
 {
-    const uint32_t u = unit_of(flash);
-    return length <= UINT32_MAX && length >= CRC_BYTES &&
-           commit_offset(flash, (uint32_t)length) + align_up(COMMIT_BYTES, u) <= flash->slot_size;
+    return length <= UINT32_MAX && length >= CRC_BYTES && image_bytes(flash, (uint32_t)length) <= flash->slot_size;
 }
 
 hsart_status_t hsart_journal_slot_size(const hsart_flash_t *flash, size_t blob_size, uint32_t *slot_size)
 {
     uint64_t bytes;
-    uint32_t u;
     if (flash == NULL || slot_size == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
@@ -150,8 +153,7 @@ hsart_status_t hsart_journal_slot_size(const hsart_flash_t *flash, size_t blob_s
     if (blob_size > UINT32_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
-    u = unit_of(flash);
-    bytes = commit_offset(flash, (uint32_t)blob_size) + align_up(COMMIT_BYTES, u);
+    bytes = image_bytes(flash, (uint32_t)blob_size);
     bytes = (bytes + flash->sector_size - 1u) / flash->sector_size * flash->sector_size;
     if (bytes > UINT32_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;
@@ -460,7 +462,7 @@ static hsart_status_t write_step(hsart_journal_saver_t *s)
     hsart_status_t status;
 
     if (s->phase == ERASE) {
-        const uint64_t end = (uint64_t)commit_offset(flash, s->blob) + align_up(COMMIT_BYTES, unit_of(flash));
+        const uint64_t end = image_bytes(flash, s->blob);
         if (flash->erase(flash->context, slot + s->at) != 0) {
             return HSART_ERR_FLASH;
         }
