@@ -15,6 +15,11 @@ LOG=build/bootstrap.log
 SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
 apt_updated=0
 
+# logged COMMAND...: run it with its output in the log; on failure show the log's end and stop.
+logged() {
+  "$@" >>"$LOG" 2>&1 || { tail -30 "$LOG"; exit 1; }
+}
+
 # apt_need WHY PACKAGE...: install the packages not yet installed, in one line of output.
 apt_need() {
   local why=$1; shift
@@ -27,11 +32,11 @@ apt_need() {
   [ ${#missing[@]} -eq 0 ] && return 0
   echo "bootstrap: apt-get install ${missing[*]} ($why)"
   if [ $apt_updated = 0 ]; then
-    $SUDO apt-get update -q >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+    logged $SUDO apt-get update -q
     apt_updated=1
   fi
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${missing[@]}" >>"$LOG" 2>&1 ||
-    { tail -20 "$LOG"; exit 1; }
+  # env, not a prefix assignment: sudo would drop the variable.
+  logged $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q "${missing[@]}"
 }
 
 # pip_need WHY MODULE SPEC...: pip-install the specs into .venv unless MODULE imports.
@@ -39,7 +44,7 @@ pip_need() {
   local why=$1 module=$2; shift 2
   .venv/bin/python -I -c "import $module" 2>/dev/null && return 0
   echo "bootstrap: pip install $* ($why)"
-  .venv/bin/pip install -q --disable-pip-version-check "$@" >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+  logged .venv/bin/pip install -q --disable-pip-version-check "$@"
 }
 
 # --- The main job: build the library, evaluate recordings. -----------------------------
@@ -56,7 +61,7 @@ want_version=$(sed -n 's/^__version__ = "\(.*\)"$/\1/p' python/hsart/__init__.py
 have_version=$(.venv/bin/pip show hsart 2>/dev/null | sed -n 's/^Version: //p' || true)
 if [ "$have_version" != "$want_version" ]; then
   echo "bootstrap: pip install -e python (the hsart shim, editable)"
-  .venv/bin/pip install -q --disable-pip-version-check -e python >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+  logged .venv/bin/pip install -q --disable-pip-version-check -e python
 fi
 
 # --- The test command: checkers, cross compilers, emulators, test-only Python packages. ---
@@ -89,11 +94,11 @@ fi
 # --- Build. The unit tests need cmocka: the test profile enables them. -------------------
 if [ ! -f build/build.ninja ]; then
   echo "bootstrap: meson setup build"
-  meson setup build >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+  logged meson setup build
 fi
 if [ "$profile" = test ] && ! grep -q '"name": "tests", "value": "enabled"' build/meson-info/intro-buildoptions.json 2>/dev/null; then
   echo "bootstrap: meson configure build -Dtests=enabled -Dopencv=enabled (the unit tests and the CLI)"
-  meson configure build -Dtests=enabled -Dopencv=enabled >>"$LOG" 2>&1 || { tail -20 "$LOG"; exit 1; }
+  logged meson configure build -Dtests=enabled -Dopencv=enabled
 fi
 echo "bootstrap: ninja -C build (libhsart$([ "$profile" = test ] && echo ", the tests and the CLI"))"
-ninja -C build >>"$LOG" 2>&1 || { tail -30 "$LOG"; exit 1; }
+logged ninja -C build
