@@ -136,7 +136,7 @@ if not meson.is_cross_build()
   test('firmware_mps2_an385', python3,
     args : cross_probe_args + ['--host', firmware_host, '--cc', 'arm-none-eabi-gcc',
             '--run', 'qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -semihosting-config enable=on,target=native -kernel',
-            '--program', 'examples/firmware/main.c', '--extra', 'examples/firmware/startup_mps2.c',
+            '--program', 'examples/firmware/main.c', '--extra', 'examples/minimal/startup.c',
             '--include', 'examples/firmware',
             '--cflags', '-Os -mcpu=cortex-m3 -mthumb --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0'],
     suite : 'cross', timeout : 600)
@@ -165,7 +165,7 @@ if not meson.is_cross_build()
       args : cross_probe_args + ['--host', bench_host, '--cc', 'arm-none-eabi-gcc', '--tag', name,
               '--run', 'qemu-system-arm -M ' + target[1] + ' -nographic -semihosting-config enable=on,target=native' +
                        ' -icount shift=0 -kernel',
-              '--program', 'examples/firmware/bench_main.c', '--extra', 'examples/firmware/startup_mps2.c',
+              '--program', 'examples/firmware/bench_main.c', '--extra', 'examples/minimal/startup.c',
               '--cflags', '-Os ' + target[0] + ' --specs=nano.specs --specs=rdimon.specs -Wl,--section-start=.vectors=0x0',
               '--timeout', '500'] + bench_counts,
       suite : 'cross', timeout : 600)

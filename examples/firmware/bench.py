@@ -56,7 +56,7 @@ def build_target(name, out):
     exe = out / f"bench-{name}.elf"
     subprocess.run(["arm-none-eabi-gcc", *CFLAGS, *flags.split(), "--specs=nano.specs", "--specs=rdimon.specs",
                     "-Wl,--section-start=.vectors=0x0", f"-I{ROOT / 'include'}", *sources(),
-                    str(ROOT / "examples" / "firmware" / "startup_mps2.c"), "-o", str(exe)], check=True)
+                    str(ROOT / "examples" / "minimal" / "startup.c"), "-o", str(exe)], check=True)
     return exe
 
 

@@ -13,8 +13,8 @@
  * host, where tests/cross_probe.py builds the same file and compares the
  * digests). Exit status 0 when every call returned HSART_OK.
  *
- * Built for QEMU's mps2-an385 board (Cortex-M3) with startup_mps2.c; see
- * the README's firmware section.
+ * Built for QEMU's mps2-an385 board (Cortex-M3) with examples/minimal/startup.c; see
+ * docs/firmware.md.
  */
 #include <stdint.h>
 #include <stdio.h>
