@@ -1,5 +1,6 @@
 project('hsart', 'c',
-  version : '0.3.0',
+  # The version is written once, in include/hsart/version.h.
+  version : run_command('python3', files('tools/version.py'), check : true).stdout().strip(),
   license : 'MIT',
   meson_version : '>= 1.0.0',
   default_options : [

@@ -55,13 +55,17 @@ if [ ! -x .venv/bin/python ]; then
   echo "bootstrap: python3 -m venv --system-site-packages .venv (the repository's own Python environment)"
   /usr/bin/python3 -m venv --system-site-packages .venv
 fi
-# The shim installed editable (it loads build/src/libhsart.so); again when hsart.__version__ moved,
-# since the editable install's metadata is a copy.
-want_version=$(sed -n 's/^__version__ = "\(.*\)"$/\1/p' python/hsart/__init__.py)
-have_version=$(.venv/bin/pip show hsart 2>/dev/null | sed -n 's/^Version: //p' || true)
-if [ "$have_version" != "$want_version" ]; then
-  echo "bootstrap: pip install -e python (the hsart shim, editable)"
-  logged .venv/bin/pip install -q --disable-pip-version-check -e python
+# The shim of the repository's python/ folder (it loads build/src/libhsart.so) on the venv's path, through
+# a path file: no installed copy whose metadata could fall behind. An editable install of older
+# checkouts goes first.
+pth="$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/hsart-dev.pth"
+if [ "$(cat "$pth" 2>/dev/null)" != "$PWD/python" ]; then
+  if .venv/bin/python -m pip show -q hsart >/dev/null 2>&1; then
+    echo "bootstrap: pip uninstall hsart (an editable install, replaced by a path file)"
+    logged .venv/bin/pip uninstall -q -y hsart
+  fi
+  echo "bootstrap: $pth (puts the hsart shim of python/ on the venv's path)"
+  echo "$PWD/python" >"$pth"
 fi
 
 # --- The test command: checkers, cross compilers, emulators, test-only Python packages. ---

@@ -13,14 +13,22 @@
 extern "C" {
 #endif
 
+/* The one place the version number is written: meson.build reads these three
+ * lines (tools/version.py), and the Python package takes its version from
+ * meson and from this library. */
 /** Major version: changes that break a caller. */
 #define HSART_VERSION_MAJOR 0
 /** Minor version. */
 #define HSART_VERSION_MINOR 3
 /** Patch version. */
 #define HSART_VERSION_PATCH 0
-/** The version as text, "MAJOR.MINOR.PATCH". */
-#define HSART_VERSION_STRING "0.3.0"
+/** @cond */
+#define HSART_VERSION_TEXT_(x) #x
+#define HSART_VERSION_TEXT(x) HSART_VERSION_TEXT_(x)
+/** @endcond */
+/** The version as text, "MAJOR.MINOR.PATCH", made from the three numbers above. */
+#define HSART_VERSION_STRING \
+    HSART_VERSION_TEXT(HSART_VERSION_MAJOR) "." HSART_VERSION_TEXT(HSART_VERSION_MINOR) "." HSART_VERSION_TEXT(HSART_VERSION_PATCH)
 
 /**
  * ABI version: bumped whenever a public struct layout, a function signature

@@ -17,7 +17,9 @@ from .vision import Describer, describe, hs_quantize
 __all__ = ["ABI_VERSION", "HsartError", "LibraryNotFound", "Describer", "describe", "hs_quantize", "Result",
            "VisualMemory", "Decision", "LoopDetector", "Pipeline", "SequenceMatcher", "Tracker", "library_path",
            "library_version"]
-__version__ = "0.3.0"
+# The version of the C library loaded, written once in include/hsart/version.h; an installed package's
+# metadata says the same (meson-python takes it from meson.build, which reads the header).
+__version__: str = _lib.hsart_version_string().decode("ascii")
 
 
 def library_path() -> str:

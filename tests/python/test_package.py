@@ -1,5 +1,5 @@
 """The package as a caller gets it: what `import hsart` loads, where its library comes from, its version,
-its type hints. The same tests run against the development shim (python/, editable) and, in the wheel
+its type hints. The same tests run against the development shim (python/ on the path) and, in the wheel
 stage of tools/test.sh, against the wheel installed in a clean virtual environment."""
 import importlib
 import importlib.metadata
@@ -47,15 +47,36 @@ def test_harness_modules_stay_importable():
         assert importlib.import_module(name).__name__ == name
 
 
-def test_version_is_meson_builds():
-    """One version: meson.build's project version, which the wheel's metadata takes; hsart.__version__ and the
-    C library's HSART_VERSION_STRING must say the same."""
-    meson = re.search(r"project\('hsart'.*?version\s*:\s*'([^']+)'", (REPO / "meson.build").read_text(), re.S)
-    assert meson, "no project version in meson.build"
-    version = meson.group(1)
-    assert hsart.__version__ == version
+def test_version_is_written_once():
+    """One version, HSART_VERSION_MAJOR/_MINOR/_PATCH of include/hsart/version.h: meson.build's project version
+    (tools/version.py), the C library's HSART_VERSION_STRING, hsart.__version__ and, for an installed package,
+    its metadata."""
+    header = (REPO / "include" / "hsart" / "version.h").read_text()
+    numbers = [re.search(rf"^#define HSART_VERSION_{p} (\d+)$", header, re.M) for p in ("MAJOR", "MINOR", "PATCH")]
+    assert all(numbers), "version.h lost a HSART_VERSION_MAJOR/_MINOR/_PATCH line"
+    version = ".".join(n.group(1) for n in numbers)
+    p = subprocess.run([sys.executable, str(REPO / "tools" / "version.py")], capture_output=True, text=True)
+    assert p.returncode == 0 and p.stdout.strip() == version, p.stderr
+    assert "version : run_command('python3', files('tools/version.py')" in (REPO / "meson.build").read_text()
     assert hsart.library_version() == version
-    assert importlib.metadata.version("hsart") == version
+    assert hsart.__version__ == version
+    if REPO not in PACKAGE.parents:  # installed: the wheel's metadata is meson's project version
+        assert importlib.metadata.version("hsart") == version
+    written = [str(f.relative_to(REPO)) for f in (REPO / "python").rglob("*.py")
+               if re.search(r"""__version__\s*=\s*["']\d""", f.read_text())]
+    assert not written, f"a version number written outside version.h: {written}"
+
+
+def test_version_script_names_a_broken_header(tmp_path):
+    sys.path.insert(0, str(REPO / "tools"))
+    try:
+        import version as version_script
+    finally:
+        sys.path.pop(0)
+    broken = tmp_path / "version.h"
+    broken.write_text("#define HSART_VERSION_MAJOR 1\n#define HSART_VERSION_MINOR 2\n")
+    with pytest.raises(ValueError, match="HSART_VERSION_PATCH"):
+        version_script.version(broken)
 
 
 def test_library_is_the_packages_own_unless_overridden():
