@@ -88,6 +88,7 @@ if [ "$profile" = test ]; then
   done
   apt_need "cmocka for arm64 and armhf, for the suites under qemu-user" libcmocka-dev:arm64 libcmocka-dev:armhf
   pip_need "the Python test runner" pytest "pytest>=7"
+  pip_need "pytest's runner over both CPUs" xdist "pytest-xdist>=3"
   pip_need "Dask jobs of python -m hsart.eval and their two-worker test" distributed "distributed>=2023.1"
   pip_need "the PEP 517 front end of the wheel stage" build "build>=1"
   if [ "${HSART_WITH_ARTLIB:-0}" = 1 ]; then

@@ -21,20 +21,41 @@ fi
 out=build-fuzz
 mkdir -p "$out/artifacts"
 flags=(-std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -Iinclude)
-for t in "${targets[@]}"; do
-  "$CLANG" "${flags[@]}" src/*.c "tests/fuzz/fuzz_$t.c" -o "$out/fuzz_$t"
-  mkdir -p "$out/corpus/$t"
-  seeds=("tests/fuzz/corpus/${t%_load}" "tests/fuzz/crashes/$t")
+
+# fuzz_one TARGET: build the target, fuzz it for $seconds, leave its exit status in $out/TARGET.rc.
+fuzz_one() {
+  local t=$1 rc=0
+  local seeds=("tests/fuzz/corpus/${t%_load}" "tests/fuzz/crashes/$t")
   [ "$t" = persist_load ] && seeds+=(tests/data)
+  mkdir -p "$out/corpus/$t"
+  if "$CLANG" "${flags[@]}" src/*.c "tests/fuzz/fuzz_$t.c" -o "$out/fuzz_$t" >"$out/$t.log" 2>&1; then
+    "$out/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$out/artifacts/$t-" "$out/corpus/$t" "${seeds[@]}" >>"$out/$t.log" 2>&1 || rc=$?
+  else
+    rc=$?
+  fi
+  echo "$rc" >"$out/$t.rc"
+}
+
+# One target per CPU at a time: each gets a whole CPU for its seconds.
+cpus=$(nproc 2>/dev/null || echo 1)
+for t in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$cpus" ]; do wait -n || true; done
   echo "fuzz: $t for ${seconds}s"
-  rc=0
-  "$out/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$out/artifacts/$t-" "$out/corpus/$t" "${seeds[@]}" >"$out/$t.log" 2>&1 || rc=$?
+  rm -f "$out/$t.rc"
+  fuzz_one "$t" &
+done
+wait
+failed=0
+for t in "${targets[@]}"; do
+  echo "fuzz: $t"
   grep -E "^(INFO: seed corpus|stat::number_of_executed_units|stat::peak_rss|==[0-9]+==ERROR|SUMMARY)" "$out/$t.log" || true
-  if [ "$rc" -ne 0 ]; then
+  rc=$(cat "$out/$t.rc" 2>/dev/null || echo "no status")
+  if [ "$rc" != 0 ]; then
     tail -n 30 "$out/$t.log" >&2
     echo "fuzz: $t failed (exit $rc); inputs in $out/artifacts/, log in $out/$t.log" >&2
-    exit 1
+    failed=1
   fi
 done
+[ "$failed" = 0 ] || exit 1
 echo "fuzz: no crash in ${targets[*]}"

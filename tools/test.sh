@@ -23,19 +23,31 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${CI:-}" = true ]; then export HSART_WITH_ARTLIB=1; fi
+# took STAGE: note the wall time since $started; the times are printed once every stage has passed.
+timings=()
+took() { timings+=("$1 $((SECONDS - started)) s"); }
+started=$SECONDS
 tools/bootstrap.sh test
+took bootstrap
 stages=${HSART_STAGES:-unit python wheel qemu guide docs sanitize valgrind footprint lint fuzz}
 want() { [[ " $stages " == *" $1 "* ]]; }
+# pytest shares the tests out over the CPUs (pytest-xdist); the valgrind stage runs one process.
+parallel=(-n auto)
 
 if want unit; then
+  started=$SECONDS
   echo "== C tests (meson test)"
   meson test -C build --print-errorlogs
+  took unit
 fi
 if want python; then
+  started=$SECONDS
   echo "== Python tests (pytest)"
-  .venv/bin/python -m pytest tests/python -q -rs "$@"
+  .venv/bin/python -m pytest tests/python -q -rs "${parallel[@]}" "$@"
+  took python
 fi
 if want wheel; then
+  started=$SECONDS
   echo "== the package as pip installs it: sdist, wheel, clean venv, pytest outside the repository"
   wheel_dir=$(mktemp -d "${TMPDIR:-/tmp}/hsart-wheel.XXXXXX")
   trap 'rm -rf "$wheel_dir"' EXIT
@@ -46,15 +58,17 @@ if want wheel; then
   echo "built $(basename "$wheel") from $(basename "$(ls "$wheel_dir"/dist/hsart-*.tar.gz)")"
   # Debian's numpy and OpenCV (as in .venv), nothing of the repository: hsart comes from the wheel alone.
   /usr/bin/python3 -m venv --system-site-packages "$wheel_dir/venv"
-  "$wheel_dir/venv/bin/pip" install -q --disable-pip-version-check "$wheel[dask,test]"
+  "$wheel_dir/venv/bin/pip" install -q --disable-pip-version-check "$wheel[dask,test]" "pytest-xdist>=3"
   repo=$PWD
   (cd "$wheel_dir" && env -u HSART_LIBRARY -u PYTHONPATH "$wheel_dir/venv/bin/python" -c \
     'import hsart; print("hsart", hsart.__version__, "from", hsart.__file__, "library", hsart.library_path())')
   (cd "$wheel_dir" && env -u HSART_LIBRARY -u PYTHONPATH "$wheel_dir/venv/bin/python" -m pytest \
-    "$repo/tests/python" -q -rs -p no:cacheprovider "$@")
+    "$repo/tests/python" -q -rs -p no:cacheprovider "${parallel[@]}" "$@")
   rm -rf "$wheel_dir"; trap - EXIT
+  took wheel
 fi
 if want qemu; then
+  started=$SECONDS
   for arch in arm64:aarch64-linux-gnu armhf:arm-linux-gnueabihf; do
     name=${arch%%:*}; triplet=${arch#*:}
     echo "== C tests for $name under qemu-user (meson test)"
@@ -63,16 +77,22 @@ if want qemu; then
     ninja -C "build-$name" >/dev/null
     meson test -C "build-$name" --print-errorlogs
   done
+  took qemu
 fi
 if want guide; then
+  started=$SECONDS
   echo "== the firmware guide, run as written (tools/check_guide.py docs/firmware.md)"
   .venv/bin/python tools/check_guide.py docs/firmware.md
+  took guide
 fi
 if want docs; then
+  started=$SECONDS
   echo "== the API reference (Doxygen, warnings are errors: tools/docs.sh)"
   tools/docs.sh
+  took docs
 fi
 if want sanitize; then
+  started=$SECONDS
   echo "== C tests with AddressSanitizer and UndefinedBehaviorSanitizer (meson test)"
   [ -f build-asan/build.ninja ] ||
     meson setup build-asan -Db_sanitize=address,undefined -Db_lundef=false -Doptimization=1 \
@@ -83,9 +103,11 @@ if want sanitize; then
   LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     HSART_LIBRARY="$PWD/build-asan/src/libhsart.so" HSART_CLI="$PWD/build-asan/tools/cli/hsart" \
-    .venv/bin/python -m pytest tests/python -q -rs -p no:cacheprovider "$@"
+    .venv/bin/python -m pytest tests/python -q -rs -p no:cacheprovider "${parallel[@]}" "$@"
+  took sanitize
 fi
 if want valgrind; then
+  started=$SECONDS
   echo "== C tests under valgrind (meson test)"
   meson test -C build --print-errorlogs --no-suite cross --no-suite generated --no-suite static \
     --wrapper "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --quiet"
@@ -94,17 +116,25 @@ if want valgrind; then
     --suppressions=tools/lint/valgrind-python.supp .venv/bin/python -m pytest -q -p no:cacheprovider \
     tests/python/test_bad_inputs.py tests/python/test_persist.py tests/python/test_sequence.py \
     tests/python/test_loop.py tests/python/test_memory.py -k "not artlib"
+  took valgrind
 fi
 if want footprint; then
+  started=$SECONDS
   echo "== firmware footprint (tools/footprint.py, -Os)"
   .venv/bin/python tools/footprint.py --check --builddir build/footprint
+  took footprint
 fi
 if want lint; then
+  started=$SECONDS
   echo "== static analysis (cppcheck, clang-tidy)"
   tools/lint/lint.sh
+  took lint
 fi
 if want fuzz; then
+  started=$SECONDS
   echo "== fuzzing (libFuzzer, ${HSART_FUZZ_SECONDS:-60} s per target)"
   tools/fuzz.sh "${HSART_FUZZ_SECONDS:-60}"
+  took fuzz
 fi
 echo "== all stages passed: $stages"
+echo "== wall time per stage: $(IFS=,; echo "${timings[*]}" | sed 's/,/, /g')"

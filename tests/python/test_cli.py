@@ -125,14 +125,25 @@ def test_json_lines(tmp_path):
                              "candidate_score"}
 
 
-def test_save_then_load_resumes_exactly(tmp_path, rtabmap_frames):
-    """For every split point k: frames 0..k-1 with --save, the rest with --load: every column of every
-    row equals one uninterrupted run's. The snapshot's memory equals the shim's."""
-    files = image_files(dataset_path("rtabmap-samples"))
+SPLIT_GROUPS = 4  # the split points k = group, group + 4, ...: four tests a parallel runner can share out
+
+
+@pytest.fixture(scope="module")
+def uninterrupted_run():
+    """The rows of one run of the CLI over all of rtabmap-samples."""
     whole = rows(run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS).stdout)
     assert any(r["loop"] == "1" for r in whole)
+    return whole
+
+
+@pytest.mark.parametrize("group", range(SPLIT_GROUPS))
+def test_save_then_load_resumes_exactly(tmp_path, rtabmap_frames, uninterrupted_run, group):
+    """For every split point k (this group's share of them): frames 0..k-1 with --save, the rest with --load:
+    every column of every row equals one uninterrupted run's. The snapshot's memory equals the shim's."""
+    files = image_files(dataset_path("rtabmap-samples"))
+    whole = uninterrupted_run
     blob = tmp_path / "tracker.hsart"
-    for k in range(1, len(files)):
+    for k in range(1 + group, len(files), SPLIT_GROUPS):
         first, second = tmp_path / f"first{k}", tmp_path / f"second{k}"
         for part, chosen in ((first, files[:k]), (second, files[k:])):
             part.mkdir()
