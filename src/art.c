@@ -5,19 +5,21 @@
 #include "art_match.h"
 #include "div_internal.h"
 #include "hsart/art.h"
+#include "map_internal.h"
 
 #define UNORM16_ONE 65535u
 
 hsart_art_config_t hsart_art_config_default(void)
 {
-    hsart_art_config_t c;
-    memset(&c, 0, sizeof c);
-    c.dim = 128;
-    c.capacity = 1024;
-    c.vigilance = 64224;   /* floor(0.98 * 65535 + 0.5) */
-    c.choice = 66;         /* floor(0.001 * 65535 + 0.5) */
-    c.learning_rate = UNORM16_ONE;
-    return c;
+    /* A constant copied out: smaller in flash than the stores that would build it. */
+    static const hsart_art_config_t defaults = {
+        .dim = 128,
+        .capacity = 1024,
+        .vigilance = 64224, /* floor(0.98 * 65535 + 0.5) */
+        .choice = 66,       /* floor(0.001 * 65535 + 0.5) */
+        .learning_rate = UNORM16_ONE,
+    };
+    return defaults;
 }
 
 hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t *weights_len,
@@ -86,6 +88,9 @@ hsart_status_t hsart_art_reset(hsart_art_t *art)
     if (art->initialized != HSART_ART_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
+    if (art->map_blob != NULL) {
+        return hsart_map_restore(art);
+    }
     art->count = 0;
     art->frames = 0;
     return HSART_OK;
@@ -107,16 +112,27 @@ static uint32_t learn(const uint16_t *a, uint16_t *w, uint32_t dim, uint32_t bet
     return sum;
 }
 
-/* The 2 * dim weights of cell j (j <= capacity, so the offset fits size_t). */
-static uint16_t *weights_of(const hsart_art_t *art, uint32_t j)
+/* The 2 * dim weights of a learned cell j (map_cells <= j <= capacity, so the offset fits size_t). */
+static uint16_t *learned_weights(const hsart_art_t *art, uint32_t j)
 {
-    return art->weights + (size_t)j * 2u * art->config.dim;
+    return art->weights + (size_t)(j - art->map_cells) * 2u * art->config.dim;
+}
+
+/* The 2 * dim weights of any cell j: in the map below map_cells, else in the weights buffer. */
+static const uint16_t *weights_of(const hsart_art_t *art, uint32_t j)
+{
+    const uint16_t *segment = art->map;
+    if (j >= art->map_cells) {
+        segment = art->weights;
+        j -= art->map_cells;
+    }
+    return segment + (size_t)j * 2u * art->config.dim;
 }
 
 static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
 {
     const uint32_t dim = art->config.dim;
-    uint16_t *w = weights_of(art, art->count);
+    uint16_t *w = learned_weights(art, art->count);
     hsart_cell_t *cell = &art->cells[art->count];
     uint32_t i;
     for (i = 0; i < dim; i++) {
@@ -170,8 +186,16 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
          * rules cell by cell; backward, the blocks and the cells in each
          * run from the top down. */
         const uint32_t left = art->count - done; /* >= 1 */
-        uint32_t first;
-        n = left > ART_MATCH_BLOCK ? ART_MATCH_BLOCK : left;
+        uint32_t first, in_segment = left;
+        /* A block never straddles the map's end (map.h): its weights are in one buffer. */
+        if (backward) {
+            if (left > art->map_cells) {
+                in_segment = left - art->map_cells;
+            }
+        } else if (done < art->map_cells) {
+            in_segment = art->map_cells - done;
+        }
+        n = in_segment > ART_MATCH_BLOCK ? ART_MATCH_BLOCK : in_segment;
         first = backward ? left - n : done;
         art_match_sums(&matcher, weights_of(art, first), n, sums);
         /* cppcheck 2.10 takes left for 0 when ART_MATCH_BLOCK is 1 and calls this loop dead. */
@@ -211,7 +235,10 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
         result->previous_frame = cell->last_frame;
         result->first_frame = cell->first_frame;
         if (learn_now) {
-            cell->weight_sum = learn(descriptor, weights_of(art, (uint32_t)best), dim, art->config.learning_rate);
+            if ((uint32_t)best >= art->map_cells) { /* a map's cells keep their weights as taught */
+                cell->weight_sum = learn(descriptor, learned_weights(art, (uint32_t)best), dim,
+                                         art->config.learning_rate);
+            }
             cell->activations += cell->activations < UINT32_MAX;
             cell->last_frame = art->frames;
             art->frames++;

@@ -8,6 +8,7 @@ hsart_sources = files(
   'hs_quantize.c',
   'hs_describe.c',
   'art.c',
+  'map.c',
   'loop.c',
   'seq.c',
   'tracker.c',

@@ -122,7 +122,7 @@ hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t
     uint8_t h[HSART_PERSIST_HEADER_LENGTH], crc[CRC_BYTES];
     hsart_writer_t w;
     uint32_t j;
-    size_t i, n;
+    size_t i, n, in_map;
 
     hsart_writer_start(&w, sink, context, window);
     header_write(art, h);
@@ -132,9 +132,11 @@ hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t
         hsart_writer_u32(&w, art->cells[j].first_frame);
         hsart_writer_u32(&w, art->cells[j].last_frame);
     }
+    /* The map's cells' weights (map.h), then the learned cells'. */
     n = (size_t)art->count * 2u * art->config.dim;
+    in_map = (size_t)art->map_cells * 2u * art->config.dim;
     for (i = hsart_writer_skip(&w, 2u, n); i < n && hsart_writer_open(&w); i++) {
-        hsart_writer_u16(&w, art->weights[i]);
+        hsart_writer_u16(&w, i < in_map ? art->map[i] : art->weights[i - in_map]);
     }
     hsart_writer_flush(&w);
     hsart_le32_put(crc, w.crc);
@@ -264,6 +266,9 @@ hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t so
     }
     if (dest == NULL) {
         return HSART_OK; /* a check only */
+    }
+    if (dest->map != NULL) {
+        return HSART_ERR_MAP; /* its weights buffer holds only the cells learned after the map */
     }
     if (header.config.dim != dest->config.dim) {
         return HSART_ERR_DIMENSION;

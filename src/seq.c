@@ -8,24 +8,20 @@
 #include "simd.h"
 
 /* The default slopes: 0.8 to 1.25 reference frames per query frame, 1.0 among them. */
-static const uint16_t default_slopes[] = {205, 228, 256, 288, 320};
-
 hsart_seq_config_t hsart_seq_config_default(void)
 {
-    hsart_seq_config_t c;
-    uint32_t i;
-    memset(&c, 0, sizeof c);
-    c.length = 12;
-    c.exclusion_frames = 10;
-    c.min_score = 1536; /* 6.0 mean absolute deviations above the candidates' mean */
-    c.cell_mean_window = 256;
-    c.min_candidates = 22;
-    c.peak_drop = 26; /* 0.1 */
-    c.slope_count = (uint32_t)(sizeof default_slopes / sizeof default_slopes[0]);
-    for (i = 0; i < c.slope_count; i++) {
-        c.slopes[i] = default_slopes[i];
-    }
-    return c;
+    /* A constant copied out: smaller in flash than the stores that would build it. */
+    static const hsart_seq_config_t defaults = {
+        .length = 12,
+        .exclusion_frames = 10,
+        .min_score = 1536, /* 6.0 mean absolute deviations above the candidates' mean */
+        .cell_mean_window = 256,
+        .min_candidates = 22,
+        .peak_drop = 26, /* 0.1 */
+        .slope_count = 5,
+        .slopes = {205, 228, 256, 288, 320}, /* 0.8 .. 1.25 */
+    };
+    return defaults;
 }
 
 static bool config_is_valid(const hsart_seq_config_t *c)

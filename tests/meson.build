@@ -16,13 +16,13 @@ if host_machine.cpu_family() in ['x86', 'x86_64']
     include_directories : hsart_inc,
     c_args : hsart_c_args + ['-DHSART_NO_AVX2'])
 endif
-sse2_tests = ['hs_quantize', 'hs_describe', 'art', 'loop', 'seq', 'tracker']
+sse2_tests = ['hs_quantize', 'hs_describe', 'art', 'map', 'loop', 'seq', 'tracker']
 
 # name: arguments (test data the program reads).
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [],
               'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : [],
-              'journal_tracker' : []}
+              'journal_tracker' : [], 'map' : []}
 foreach name, test_args : unit_tests
   variants = test_variants
   if name in sse2_tests and is_variable('hsart_sse2')

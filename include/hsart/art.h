@@ -14,6 +14,13 @@
  *   |I| = dim * 65535 for every input.
  * - Cell j's weights w_j are 2 * dim elements at weights + j * 2 * dim: the
  *   first dim pair with a, the next dim with 65535 - a.
+ *
+ * A memory may start from a taught map (map.h): its first map_cells cells
+ * keep their weights in read-only memory (a memory blob in flash, used in
+ * place) and the cells learned since are in the weights buffer, cell j at
+ * weights + (j - map_cells) * 2 * dim. Map cells recognise and win like any
+ * cell (their metadata is in the cells buffer and advances) but never
+ * learn: their weights stay as taught.
  */
 #ifndef HSART_ART_H
 #define HSART_ART_H
@@ -77,11 +84,15 @@ typedef struct hsart_cell {
  */
 typedef struct hsart_art {
     hsart_art_config_t config; /**< as validated by hsart_art_init */
-    uint16_t *weights;         /**< caller buffer, HSART_ART_WEIGHTS_LENGTH(dim, capacity) elements */
+    uint16_t *weights;         /**< caller buffer, HSART_ART_WEIGHTS_LENGTH(dim, capacity - map_cells) elements:
+                                    the cells from map_cells on */
     hsart_cell_t *cells;       /**< caller buffer, capacity elements */
-    uint32_t count;            /**< committed cells, 0..capacity */
+    uint32_t count;            /**< committed cells, map_cells..capacity */
     uint32_t frames;           /**< presentations with learning so far: the next frame's index */
     uint32_t initialized;      /**< HSART_ART_INITIALIZED once hsart_art_init succeeded */
+    const uint16_t *map;       /**< weights of cells 0..map_cells - 1, read-only (map.h); NULL without a map */
+    const uint8_t *map_blob;   /**< the memory blob the map was taken from (map.h); NULL without a map */
+    uint32_t map_cells;        /**< cells of the map, which never learn; 0 without a map */
 } hsart_art_t;
 
 /** hsart_art_t.initialized after a successful init. */
@@ -136,6 +147,8 @@ HSART_API hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config
 
 /**
  * @brief Forget every cell and the frame count; the buffers stay bound.
+ *        A memory with a map goes back to the map as it was attached
+ *        (hsart_art_init_map): its cells, metadata and frame count.
  * @param art an initialized memory
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED
  */
@@ -153,7 +166,7 @@ HSART_API hsart_status_t hsart_art_reset(hsart_art_t *art);
  * exactly as S_a * (alpha_q + |w_b|) > S_b * (alpha_q + |w_a|) in 64 bits,
  * ties to the lowest index.
  *
- * With learn: the winner learns,
+ * With learn: the winner learns (unless it is a cell of a map, see above),
  * w_J <- floor((beta_q * min(I, w_J) + (65535 - beta_q) * w_J + 32767) / 65535)
  * (32-bit: at most 65535^2 + 32767 < 2^32), and its metadata and the frame
  * count advance; with no winner a new cell w = I is committed at index

@@ -6,6 +6,7 @@
  * - status.h: status codes and hsart_status_str();
  * - hs.h: the vision module (HS binning and the descriptor);
  * - art.h: the visual memory (Fuzzy ART view cells);
+ * - map.h: a taught map in flash, used in place under a memory that learns;
  * - loop.h: single-frame loop candidates and a consistency-chain filter;
  * - seq.h: sequence matching over the view cells (the temporal filter);
  * - tracker.h: the whole per-frame pipeline, one call per camera frame;
@@ -25,6 +26,7 @@
 #include "hsart/version.h"
 #include "hsart/hs.h"
 #include "hsart/art.h"
+#include "hsart/map.h"
 #include "hsart/loop.h"
 #include "hsart/seq.h"
 #include "hsart/tracker.h"

@@ -53,6 +53,8 @@ typedef enum hsart_status {
     HSART_ERR_DESCRIPTOR_LENGTH = -34, /**< descriptor length differs from the memory's dimension */
     HSART_ERR_NOT_INITIALIZED = -35,   /**< the instance was not set up by its init function */
     HSART_ERR_CAPACITY = -36,          /**< capacity above HSART_ART_MAX_CAPACITY */
+    HSART_ERR_MAP = -37,               /**< a map cannot be read in place (a big-endian host, an odd address),
+                                            or a load would overwrite a memory's map (map.h) */
     /* Loop-closure detection (loop.h). */
     HSART_ERR_LOOP_CONFIG = -40, /**< a loop-detector parameter is out of its documented range */
     HSART_ERR_FRAME_ORDER = -41, /**< a frame that does not follow the previous one (loop.h, seq.h) */

@@ -92,7 +92,8 @@ class Art(ctypes.Structure):
     """hsart_art_t"""
     _fields_ = [("config", ArtConfig), ("weights", ctypes.POINTER(ctypes.c_uint16)),
                 ("cells", ctypes.POINTER(Cell)), ("count", ctypes.c_uint32), ("frames", ctypes.c_uint32),
-                ("initialized", ctypes.c_uint32)]
+                ("initialized", ctypes.c_uint32), ("map", ctypes.POINTER(ctypes.c_uint16)),
+                ("map_blob", ctypes.c_void_p), ("map_cells", ctypes.c_uint32)]
 
 
 class ArtResult(ctypes.Structure):
@@ -217,6 +218,8 @@ _SIGNATURES = {
     "hsart_art_init": (_c.c_int, [_c.POINTER(Art), _c.POINTER(ArtConfig), _u16p, _c.c_size_t,
                                   _c.POINTER(Cell), _c.c_size_t]),
     "hsart_art_reset": (_c.c_int, [_c.POINTER(Art)]),
+    "hsart_art_init_map": (_c.c_int, [_c.POINTER(Art), _c.POINTER(ArtConfig), _c.c_void_p, _c.c_size_t, _u16p,
+                                      _c.c_size_t, _c.POINTER(Cell), _c.c_size_t]),
     "hsart_art_present": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult)]),
     "hsart_art_cell_weights": (_u16p, [_c.POINTER(Art), _c.c_uint32]),
     "hsart_art_present_scores": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult),

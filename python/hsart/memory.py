@@ -116,6 +116,43 @@ class VisualMemory:
         check(lib.hsart_persist_load(ctypes.byref(memory._art), data, len(data)), "from_bytes")
         return memory
 
+    @classmethod
+    def from_map(cls, blob: Union[bytes, bytearray, memoryview], capacity: Optional[int] = None) -> VisualMemory:
+        """A memory whose first cells are a taught map (include/hsart/map.h): the blob of to_bytes, kept
+        read-only and used in place, as a firmware uses one in flash; the cells learned after it go to a
+        buffer of capacity - map cells (capacity: the saved one by default). The map's cells recognise and
+        win but never learn.
+
+        Raises TypeError for a non-bytes argument, and HsartError naming the status for a bad blob.
+        """
+        if not isinstance(blob, (bytes, bytearray, memoryview)):
+            raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
+        data = bytes(blob)
+        config, count = ArtConfig(), ctypes.c_uint32()
+        check(lib.hsart_persist_check(data, len(data)), "from_map")
+        check(lib.hsart_persist_peek(data, len(data), ctypes.byref(config), ctypes.byref(count)), "from_map")
+        if capacity is not None:
+            config.capacity = _args.integer("capacity", capacity, count.value, MAX_CAPACITY)
+        memory = cls.__new__(cls)
+        memory.dim, memory.capacity = config.dim, config.capacity
+        # The map: a read-only array the C memory reads in place (numpy's buffers are aligned).
+        memory._map = np.frombuffer(data, dtype=np.uint8).copy()
+        memory._map.flags.writeable = False
+        memory._weights = np.zeros((config.capacity - count.value, 2 * config.dim), dtype=np.uint16)
+        memory._cells = np.zeros(config.capacity, dtype=CELL_DTYPE)
+        memory._art = Art()
+        check(lib.hsart_art_init_map(ctypes.byref(memory._art), ctypes.byref(config), memory._map.ctypes.data,
+                                     memory._map.size, pointer(memory._weights, ctypes.c_uint16),
+                                     memory._weights.size, memory._cells.ctypes.data_as(ctypes.POINTER(Cell)),
+                                     memory._cells.size), "from_map")
+        memory._result = ArtResult()
+        return memory
+
+    @property
+    def map_cells(self) -> int:
+        """Cells of the taught map (from_map), which never learn; 0 without a map."""
+        return self._art.map_cells
+
     def save(self, path: Union[str, os.PathLike]) -> None:
         """Write to_bytes() to path atomically: a temporary file in the same folder, then a rename."""
         path = pathlib.Path(path)
@@ -161,8 +198,14 @@ class VisualMemory:
 
     @property
     def weights(self) -> NDArray:
-        """Read-only uint16 view [cells, 2 * dim] of the committed weights."""
-        return _readonly(self._weights[: self._art.count])
+        """Read-only uint16 [cells, 2 * dim] of the committed weights: a view, or with a map a copy of the
+        map's weights followed by the learned cells'."""
+        if self._art.map_cells == 0:
+            return _readonly(self._weights[: self._art.count])
+        n, per_cell = self._art.map_cells, 2 * self.dim
+        start = 40 + 12 * n  # the weights of a version-1 blob (persist.h)
+        taught = self._map[start:start + 2 * per_cell * n].view("<u2").reshape(n, per_cell)
+        return _readonly(np.concatenate([taught, self._weights[: self._art.count - n]]))
 
     @property
     def cells(self) -> NDArray:
@@ -220,5 +263,5 @@ class VisualMemory:
                       r.first_frame)
 
     def reset(self) -> None:
-        """Forget every cell and the frame count."""
+        """Forget every cell and the frame count; with a map, go back to the map as it was attached."""
         check(lib.hsart_art_reset(ctypes.byref(self._art)), "reset")

@@ -60,10 +60,12 @@ def describe(rgb, nh=8, ns=4, grid=(2, 2), roi=None, horizon=None, step=1, norm=
 class FuzzyArt:
     """docs/contract.md section 4 in plain integers (one cell at a time, Python ints)."""
 
-    def __init__(self, dim, capacity, rho_q, alpha_q, beta_q):
+    def __init__(self, dim, capacity, rho_q, alpha_q, beta_q, frozen=0):
+        """frozen: the first cells never learn (a taught map, include/hsart/map.h)."""
         self.dim, self.capacity = dim, capacity
         self.rho_q, self.alpha_q, self.beta_q = rho_q, alpha_q, beta_q
         self.weights = np.zeros((0, 2 * dim), dtype=np.int64)
+        self.frozen = frozen
 
     def present(self, a, learn=True):
         a = np.asarray(a, dtype=np.int64)
@@ -78,7 +80,7 @@ class FuzzyArt:
             if best < 0 or s * (self.alpha_q + best_w) > best_s * (self.alpha_q + wj):
                 best, best_s, best_w = j, s, wj
         if best >= 0:
-            if learn:
+            if learn and best >= self.frozen:
                 w = self.weights[best]
                 self.weights[best] = (self.beta_q * np.minimum(inp, w) + (65535 - self.beta_q) * w + 32767) // 65535
             return best, False, best_s

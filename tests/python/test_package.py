@@ -17,7 +17,7 @@ from data_paths import REPO
 
 PACKAGE = pathlib.Path(hsart.__file__).resolve().parent
 HARNESS = ("hsart.eval", "hsart.dataset", "hsart.metrics", "hsart.synth", "hsart.seqslam", "hsart.jobs",
-           "hsart.compare", "hsart.report")
+           "hsart.compare", "hsart.report", "hsart.flashmap")
 
 
 def run_python(code, tmp_path, **env):

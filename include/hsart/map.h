@@ -1,0 +1,90 @@
+/**
+ * @file map.h
+ * @brief A taught map: a memory blob in read-only memory (memory-mapped
+ *        flash, a const array), used in place, under a memory that learns
+ *        on top of it.
+ *
+ * A robot taught a route carries its memory as a blob (persist.h, format
+ * version 1) in flash. hsart_art_init_map makes a memory whose first cells
+ * are the blob's: their weights are read from the blob where it lies, with
+ * no copy, and only their metadata (16 bytes a cell, hsart_cell_t) is in
+ * RAM. The cells learned after them go to the caller's weights buffer. At
+ * dim 128 a map cell costs 524 bytes of flash and 16 of RAM; a learned cell
+ * 512 + 16 bytes of RAM.
+ *
+ * The map's cells never learn: a presentation they win advances their
+ * metadata (activations, last_frame) and the frame count as for any cell,
+ * but their weights stay as taught (flash is not rewritten per frame). Every
+ * result, and every cell's match (hsart_art_present_scores), is otherwise
+ * that of one memory holding all the cells, in the same order
+ * (tests/test_map.c checks it frame by frame). hsart_persist_save and
+ * hsart_persist_write save the whole memory, map and learned cells, as one
+ * blob: the next map, for instance.
+ *
+ * Using the blob in place needs a little-endian host (the blob's u16 weights
+ * are little-endian) and weights aligned to 2 bytes: the blob itself at an
+ * even address (its weights start at the even offset 40 + 12 * count). The
+ * blob must stay where it is, unchanged, while the memory is in use.
+ * `python -m hsart.flashmap` writes a blob as a C array to link into a
+ * firmware (docs/firmware.md).
+ */
+#ifndef HSART_MAP_H
+#define HSART_MAP_H
+
+#include "hsart/api.h"
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hsart/art.h"
+#include "hsart/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * Elements (uint16_t) of the weights buffer of a memory of capacity cells
+ * whose first map_cells come from a map: the learned cells' weights, 0 when
+ * none can be learned or the arguments are out of range.
+ */
+#define HSART_MAP_WEIGHTS_LENGTH(dim, capacity, map_cells) \
+    ((capacity) > (map_cells) ? HSART_ART_WEIGHTS_LENGTH(dim, (capacity) - (map_cells)) : (size_t)0)
+
+/**
+ * @brief Bind a memory to a map and to buffers for the cells learned after
+ *        it. The memory starts as the map was saved: its cells, their
+ *        metadata, its frame count and its vigilance, choice and learning
+ *        rate (as hsart_persist_load sets them); config gives dim, which must
+ *        be the map's, and capacity, the cells in all, map included.
+ *
+ * Cost: the checks of hsart_persist_check (one pass over the blob, CRC
+ * included) and one sum of each map cell's weights.
+ *
+ * @param art         the instance (marked uninitialized on error)
+ * @param config      dim and capacity (>= the map's cells); the rest is the map's
+ * @param map         the blob, at an even address, in read-only memory; it
+ *                    must outlive the memory, unchanged
+ * @param map_size    its bytes
+ * @param weights     HSART_MAP_WEIGHTS_LENGTH(dim, capacity, map cells) elements
+ *                    (NULL allowed when that is 0)
+ * @param weights_len elements at weights
+ * @param cells       capacity elements (the map's cells' metadata too)
+ * @param cells_len   elements at cells
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; any status of
+ *         hsart_persist_check for a blob that is not a valid memory;
+ *         HSART_ERR_DIMENSION (config's dim out of range or not the map's);
+ *         HSART_ERR_CAPACITY (capacity above HSART_ART_MAX_CAPACITY or below
+ *         the map's cells); HSART_ERR_SIZE_OVERFLOW; HSART_ERR_MAP (a
+ *         big-endian host, or the blob at an odd address);
+ *         HSART_ERR_BUFFER_TOO_SMALL.
+ */
+HSART_API hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_config_t *config, const uint8_t *map,
+                                            size_t map_size, uint16_t *weights, size_t weights_len,
+                                            hsart_cell_t *cells, size_t cells_len);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HSART_MAP_H */

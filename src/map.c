@@ -1,0 +1,102 @@
+/* A taught map: a memory blob used in place as the first cells of a memory (include/hsart/map.h). */
+#include <stdint.h>
+#include <string.h>
+
+#include "hsart/map.h"
+#include "hsart/persist.h"
+#include "map_internal.h"
+#include "persist_internal.h"
+
+/* Offsets in a version-1 blob (persist.h). */
+#define FRAMES_AT 28u
+#define CELLS_AT HSART_PERSIST_HEADER_LENGTH
+#define CELL_BYTES 12u
+
+/* The blob's u16 weights can be read in place: a little-endian host and an even address. */
+static int usable_in_place(const uint16_t *weights)
+{
+    const uint16_t probe = 1u;
+    uint8_t low;
+    memcpy(&low, &probe, 1);
+    return low == 1u && ((uintptr_t)(const void *)weights & 1u) == 0u;
+}
+
+hsart_status_t hsart_map_restore(hsart_art_t *art)
+{
+    const uint32_t per_cell = 2u * art->config.dim;
+    const uint8_t *meta = art->map_blob + CELLS_AT;
+    uint32_t j, i;
+
+    for (j = 0; j < art->map_cells; j++, meta += CELL_BYTES) {
+        const uint16_t *w = art->map + (size_t)j * per_cell;
+        uint32_t sum = 0; /* < 2 * 32768 * 65536 = 2^32 */
+        for (i = 0; i < per_cell; i++) {
+            sum += w[i];
+        }
+        art->cells[j].weight_sum = sum;
+        art->cells[j].activations = hsart_le32_get(meta);
+        art->cells[j].first_frame = hsart_le32_get(meta + 4);
+        art->cells[j].last_frame = hsart_le32_get(meta + 8);
+    }
+    art->count = art->map_cells;
+    art->frames = hsart_le32_get(art->map_blob + FRAMES_AT);
+    return HSART_OK;
+}
+
+hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_config_t *config, const uint8_t *map,
+                                  size_t map_size, uint16_t *weights, size_t weights_len, hsart_cell_t *cells,
+                                  size_t cells_len)
+{
+    hsart_art_config_t taught;
+    size_t need_weights, need_cells;
+    uint32_t map_cells;
+    const uint16_t *map_weights;
+    hsart_status_t status;
+
+    if (art == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    memset(art, 0, sizeof *art);
+    if (config == NULL || map == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    status = hsart_persist_check(map, map_size);
+    if (status == HSART_OK) {
+        status = hsart_persist_peek(map, map_size, &taught, &map_cells);
+    }
+    if (status == HSART_OK) {
+        status = hsart_art_buffer_lengths(config, &need_weights, &need_cells);
+    }
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (taught.dim != config->dim) {
+        return HSART_ERR_DIMENSION;
+    }
+    if (map_cells > config->capacity) {
+        return HSART_ERR_CAPACITY;
+    }
+    /* The weights start at the even offset 40 + 12 * count. */
+    map_weights = (const uint16_t *)(const void *)(map + CELLS_AT + (size_t)map_cells * CELL_BYTES);
+    if (!usable_in_place(map_weights)) {
+        return HSART_ERR_MAP;
+    }
+    need_weights -= (size_t)map_cells * 2u * config->dim; /* the learned cells only */
+    if ((need_weights > 0 && weights == NULL) || (need_cells > 0 && cells == NULL)) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (weights_len < need_weights || cells_len < need_cells) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    art->config = *config;
+    art->config.vigilance = taught.vigilance;
+    art->config.choice = taught.choice;
+    art->config.learning_rate = taught.learning_rate;
+    art->weights = weights;
+    art->cells = cells;
+    art->map = map_weights;
+    art->map_blob = map;
+    art->map_cells = map_cells;
+    art->initialized = HSART_ART_INITIALIZED;
+    return hsart_map_restore(art);
+}
