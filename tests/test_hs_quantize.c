@@ -3,6 +3,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -10,15 +11,26 @@
 #include "hsart/hs.h"
 #include "ref_hs.h"
 
+/* Every colour_stride()-th colour of the sweeps: 1 (all 2^24) unless HSART_TEST_COLOUR_STRIDE says
+ * otherwise. The valgrind stage of tools/test.sh sets 251: it checks memory, not arithmetic, and the
+ * whole sweep runs in every other stage. */
+static uint32_t colour_stride(void)
+{
+    const char *text = getenv("HSART_TEST_COLOUR_STRIDE");
+    long stride = text != NULL ? strtol(text, NULL, 10) : 1;
+    return stride >= 1 && stride <= 65535 ? (uint32_t)stride : 1u;
+}
+
 /* All 2^24 colours, for every bin-count pair that stresses the limits. */
 static void every_colour_matches_division(void **state)
 {
     static const uint32_t pairs[][2] = {{8, 4}, {32, 16}, {1, 1}, {7, 3}, {32, 1}, {1, 16}, {12, 5}};
+    const uint32_t stride = colour_stride();
     size_t p;
     (void)state;
     for (p = 0; p < sizeof pairs / sizeof pairs[0]; p++) {
         uint32_t nh = pairs[p][0], ns = pairs[p][1], rgb;
-        for (rgb = 0; rgb < (1u << 24); rgb++) {
+        for (rgb = 0; rgb < (1u << 24); rgb += stride) {
             int r = (int)(rgb >> 16), g = (int)((rgb >> 8) & 0xFF), b = (int)(rgb & 0xFF);
             uint32_t got = hsart_hs_bin((uint8_t)r, (uint8_t)g, (uint8_t)b, nh, ns);
             if (got != ref_hs_bin(r, g, b, (int)nh, (int)ns)) {

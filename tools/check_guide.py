@@ -6,9 +6,13 @@
 Every ```sh block that follows a line `<!-- guide-test -->` runs in order,
 each in a fresh `bash -euo pipefail` from the top of a scratch copy of the
 repository (a temporary folder whose entries link to the repository's,
-with examples/ copied, so builds never touch the working tree). Exit 1, with
-the block and its output, at the first block that fails.
+build/ and .venv/ included, with examples/ copied, so builds never touch the
+working tree). HSART_DATASETS is set to the repository's
+../shared/datasets when it is not set, as a guide's reader beside the
+repository would find it. Exit 1, with the block and its output, at the first
+block that fails.
 """
+import os
 import pathlib
 import re
 import shutil
@@ -23,7 +27,7 @@ BLOCK = re.compile(r"<!-- guide-test -->\s*\n```sh\n(.*?)\n```", re.S)
 def scratch_copy(into):
     """Links to every top-level entry of the repository but examples/, which is copied (builds go there)."""
     for entry in ROOT.iterdir():
-        if entry.name in (".git", "examples") or entry.name.startswith(("build", ".venv", "out")):
+        if entry.name in (".git", "examples", "out") or (entry.name.startswith("build") and entry.name != "build"):
             continue
         (into / entry.name).symlink_to(entry)
     shutil.copytree(ROOT / "examples", into / "examples", symlinks=True,
@@ -40,9 +44,13 @@ def main():
     with tempfile.TemporaryDirectory(prefix="hsart-guide-") as tmp:
         root = pathlib.Path(tmp)
         scratch_copy(root)
+        env = dict(os.environ)
+        if "HSART_DATASETS" not in env and (ROOT.parent / "shared" / "datasets").is_dir():
+            env["HSART_DATASETS"] = str(ROOT.parent / "shared" / "datasets")
         for i, block in enumerate(blocks, 1):
             print(f"== {guide} block {i} of {len(blocks)}:\n{block}", flush=True)
-            p = subprocess.run(["bash", "-euo", "pipefail", "-c", block], cwd=root, capture_output=True, text=True)
+            p = subprocess.run(["bash", "-euo", "pipefail", "-c", block], cwd=root, env=env, capture_output=True,
+                               text=True)
             tail = "\n".join((p.stdout + p.stderr).splitlines()[-6:])
             print(tail)
             if p.returncode != 0:

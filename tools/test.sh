@@ -31,7 +31,7 @@ tools/bootstrap.sh test
 took bootstrap
 stages=${HSART_STAGES:-unit python wheel qemu guide docs sanitize valgrind footprint lint fuzz}
 want() { [[ " $stages " == *" $1 "* ]]; }
-# pytest shares the tests out over the CPUs (pytest-xdist); the valgrind stage runs one process.
+# pytest shares the tests out over the CPUs (pytest-xdist).
 parallel=(-n auto)
 
 if want unit; then
@@ -75,7 +75,9 @@ if want qemu; then
     [ -f "build-$name/build.ninja" ] ||
       meson setup "build-$name" --cross-file "tools/cross/$triplet.txt" -Dpython=disabled -Dopencv=disabled >/dev/null
     ninja -C "build-$name" >/dev/null
-    meson test -C "build-$name" --print-errorlogs
+    # Every 7th colour of test_hs_quantize's 2^24-colour sweeps (2.4 million a bin-count pair): the
+    # target's integer arithmetic, checked on all colours on the host, at a seventh of the emulator's time.
+    HSART_TEST_COLOUR_STRIDE=7 meson test -C "build-$name" --print-errorlogs
   done
   took qemu
 fi
@@ -109,13 +111,16 @@ fi
 if want valgrind; then
   started=$SECONDS
   echo "== C tests under valgrind (meson test)"
-  meson test -C build --print-errorlogs --no-suite cross --no-suite generated --no-suite static \
-    --wrapper "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --quiet"
+  # Memory checking, not arithmetic: the 2^24-colour sweeps of test_hs_quantize take every 251st colour
+  # here (the other stages run them whole).
+  HSART_TEST_COLOUR_STRIDE=251 meson test -C build --print-errorlogs --no-suite cross --no-suite generated \
+    --no-suite static --wrapper "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --quiet"
   echo "== Python tests of the shim under valgrind (pytest)"
-  PYTHONMALLOC=malloc valgrind --error-exitcode=99 --leak-check=no --quiet \
+  # Both CPUs: pytest-xdist's workers are children of the traced interpreter.
+  PYTHONMALLOC=malloc valgrind --trace-children=yes --error-exitcode=99 --leak-check=no --quiet \
     --suppressions=tools/lint/valgrind-python.supp .venv/bin/python -m pytest -q -p no:cacheprovider \
-    tests/python/test_bad_inputs.py tests/python/test_persist.py tests/python/test_sequence.py \
-    tests/python/test_loop.py tests/python/test_memory.py -k "not artlib"
+    "${parallel[@]}" tests/python/test_bad_inputs.py tests/python/test_persist.py tests/python/test_sequence.py \
+    tests/python/test_loop.py tests/python/test_memory.py tests/python/test_map.py -k "not artlib"
   took valgrind
 fi
 if want footprint; then
