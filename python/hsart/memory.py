@@ -56,6 +56,20 @@ def art_config(dim, capacity, vigilance, choice, learning_rate):
     return config
 
 
+def _checked_blob(blob, capacity, what):
+    """(bytes, hsart_art_config_t, cells) of a memory blob the library has checked whole, before its header
+    sizes any allocation; the configuration's capacity is `capacity` when given (at least the blob's cells)."""
+    if not isinstance(blob, (bytes, bytearray, memoryview)):
+        raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
+    data = bytes(blob)
+    config, count = ArtConfig(), ctypes.c_uint32()
+    check(lib.hsart_persist_check(data, len(data)), what)
+    check(lib.hsart_persist_peek(data, len(data), ctypes.byref(config), ctypes.byref(count)), what)
+    if capacity is not None:
+        config.capacity = _args.integer("capacity", capacity, count.value, MAX_CAPACITY)
+    return data, config, count.value
+
+
 class VisualMemory:
     """A Fuzzy ART memory of at most `capacity` view cells over descriptors of length `dim`.
 
@@ -102,15 +116,7 @@ class VisualMemory:
         Raises TypeError for a non-bytes argument, and HsartError naming the
         status (HSART_ERR_CRC_MISMATCH, HSART_ERR_TRUNCATED, ...) for a bad blob.
         """
-        if not isinstance(blob, (bytes, bytearray, memoryview)):
-            raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
-        data = bytes(blob)
-        config, count = ArtConfig(), ctypes.c_uint32()
-        # The whole blob is checked before its header sizes any allocation.
-        check(lib.hsart_persist_check(data, len(data)), "from_bytes")
-        check(lib.hsart_persist_peek(data, len(data), ctypes.byref(config), ctypes.byref(count)), "from_bytes")
-        if capacity is not None:
-            config.capacity = _args.integer("capacity", capacity, count.value, MAX_CAPACITY)
+        data, config, _ = _checked_blob(blob, capacity, "from_bytes")
         memory = cls.__new__(cls)
         memory._bind(config)
         check(lib.hsart_persist_load(ctypes.byref(memory._art), data, len(data)), "from_bytes")
@@ -125,20 +131,13 @@ class VisualMemory:
 
         Raises TypeError for a non-bytes argument, and HsartError naming the status for a bad blob.
         """
-        if not isinstance(blob, (bytes, bytearray, memoryview)):
-            raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
-        data = bytes(blob)
-        config, count = ArtConfig(), ctypes.c_uint32()
-        check(lib.hsart_persist_check(data, len(data)), "from_map")
-        check(lib.hsart_persist_peek(data, len(data), ctypes.byref(config), ctypes.byref(count)), "from_map")
-        if capacity is not None:
-            config.capacity = _args.integer("capacity", capacity, count.value, MAX_CAPACITY)
+        data, config, count = _checked_blob(blob, capacity, "from_map")
         memory = cls.__new__(cls)
         memory.dim, memory.capacity = config.dim, config.capacity
         # The map: a read-only array the C memory reads in place (numpy's buffers are aligned).
         memory._map = np.frombuffer(data, dtype=np.uint8).copy()
         memory._map.flags.writeable = False
-        memory._weights = np.zeros((config.capacity - count.value, 2 * config.dim), dtype=np.uint16)
+        memory._weights = np.zeros((config.capacity - count, 2 * config.dim), dtype=np.uint16)
         memory._cells = np.zeros(config.capacity, dtype=CELL_DTYPE)
         memory._art = Art()
         check(lib.hsart_art_init_map(ctypes.byref(memory._art), ctypes.byref(config), memory._map.ctypes.data,
