@@ -13,17 +13,18 @@ typedef struct roi {
 
 hsart_describe_config_t hsart_describe_config_default(void)
 {
-    hsart_describe_config_t c;
-    memset(&c, 0, sizeof c);
-    c.hue_bins = 8;
-    c.sat_bins = 4;
-    c.grid_cols = 2;
-    c.grid_rows = 2;
-    c.step = 1;
-    c.norm = HSART_NORM_SUM;
-    c.use_roi = false;
-    c.horizon = HSART_HORIZON_AUTO;
-    return c;
+    /* A constant copied out: smaller in flash than the stores that would build it. */
+    static const hsart_describe_config_t defaults = {
+        .hue_bins = 8,
+        .sat_bins = 4,
+        .grid_cols = 2,
+        .grid_rows = 2,
+        .step = 1,
+        .norm = HSART_NORM_SUM,
+        .use_roi = false,
+        .horizon = HSART_HORIZON_AUTO,
+    };
+    return defaults;
 }
 
 static bool bins_valid(const hsart_describe_config_t *c)

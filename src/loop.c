@@ -9,14 +9,15 @@
 
 hsart_loop_config_t hsart_loop_config_default(void)
 {
-    hsart_loop_config_t c;
-    memset(&c, 0, sizeof c);
-    c.exclusion_frames = 10;
-    c.consistency = 3;
-    c.tolerance = 2;
-    c.min_match = 0;
-    c.max_gap = 1;
-    return c;
+    /* A constant copied out: smaller in flash than the stores that would build it. */
+    static const hsart_loop_config_t defaults = {
+        .exclusion_frames = 10,
+        .consistency = 3,
+        .tolerance = 2,
+        .min_match = 0,
+        .max_gap = 1,
+    };
+    return defaults;
 }
 
 hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,

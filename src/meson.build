@@ -13,6 +13,7 @@ hsart_sources = files(
   'seq.c',
   'tracker.c',
   'tracker_ram.c',
+  'tracker_map.c',
   'snapshot.c',
   'stream.c',
   'persist.c',

@@ -461,6 +461,9 @@ hsart_status_t hsart_snapshot_decode(hsart_tracker_t *tracker, hsart_persist_sou
     if (h.length != tracker->sequence.config.length) {
         return HSART_ERR_LOOP_CONFIG;
     }
+    if (tracker->memory.map != NULL) {
+        return HSART_ERR_MAP; /* the arena holds only the cells learned after the map (map.h) */
+    }
     if (!load) {
         return HSART_OK;
     }

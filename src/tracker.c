@@ -110,31 +110,37 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
     if (arena_words < l.total) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
-    tracker->config = *config;
     memory = config->memory;
     memory.dim = (uint32_t)l.dim;
     /* The arena is uint32_t words: every buffer starts on a 4-byte boundary,
      * enough for each element type (at most 4 bytes wide). */
     status = hsart_art_init(&tracker->memory, &memory, (uint16_t *)(void *)(arena + l.weights), l.weights_len,
                             (hsart_cell_t *)(void *)(arena + l.cells), l.cells_len);
+    /* On error the memory is zeroed by its init, and so is the rest of the tracker still. */
+    return status == HSART_OK ? hsart_tracker_bind(tracker, config, &l, arena) : status;
+}
+
+hsart_status_t hsart_tracker_bind(hsart_tracker_t *tracker, const hsart_tracker_config_t *config,
+                                  const hsart_tracker_layout_t *l, uint32_t *arena)
+{
+    const uint32_t capacity = tracker->memory.config.capacity;
+    hsart_status_t status = hsart_loop_init(&tracker->candidate, &config->candidate,
+                                            (hsart_loop_cell_t *)(void *)(arena + l->runs), capacity);
     if (status == HSART_OK) {
-        status = hsart_loop_init(&tracker->candidate, &config->candidate,
-                                 (hsart_loop_cell_t *)(void *)(arena + l.runs), memory.capacity);
-    }
-    if (status == HSART_OK) {
-        status = hsart_seq_init(&tracker->sequence, &config->sequence, memory.capacity, config->history,
-                                (int16_t *)(void *)(arena + l.rows), l.rows_len,
-                                (hsart_seq_cell_t *)(void *)(arena + l.means), l.cells_len, arena + l.history,
-                                l.history_words, (int32_t *)(void *)(arena + l.candidates), config->history);
+        status = hsart_seq_init(&tracker->sequence, &config->sequence, capacity, config->history,
+                                (int16_t *)(void *)(arena + l->rows), l->rows_len,
+                                (hsart_seq_cell_t *)(void *)(arena + l->means), l->cells_len, arena + l->history,
+                                l->history_words, (int32_t *)(void *)(arena + l->candidates), config->history);
     }
     if (status != HSART_OK) {
         memset(tracker, 0, sizeof *tracker);
         return status;
     }
-    tracker->scores = (uint16_t *)(void *)(arena + l.scores);
-    tracker->descriptor = (uint16_t *)(void *)(arena + l.descriptor);
-    tracker->scratch = arena + l.scratch;
-    tracker->scratch_len = l.scratch_len;
+    tracker->config = *config;
+    tracker->scores = (uint16_t *)(void *)(arena + l->scores);
+    tracker->descriptor = (uint16_t *)(void *)(arena + l->descriptor);
+    tracker->scratch = arena + l->scratch;
+    tracker->scratch_len = l->scratch_len;
     tracker->initialized = HSART_TRACKER_INITIALIZED;
     return HSART_OK;
 }

@@ -14,6 +14,12 @@ typedef struct hsart_tracker_layout {
 /* The arena's layout for a configuration, every size checked (tracker.c). */
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l);
 
+/* The rest of an init once tracker->memory is set up (the rest of *tracker zeroed): the candidate layer
+ * and the sequence matcher in their buffers of l, the configuration, the scratch pointers. On error the
+ * tracker is zeroed. */
+hsart_status_t hsart_tracker_bind(hsart_tracker_t *tracker, const hsart_tracker_config_t *config,
+                                  const hsart_tracker_layout_t *l, uint32_t *arena);
+
 /* Forget the frames, the candidates and the sequences; keep the memory (an initialized tracker). */
 hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker);
 

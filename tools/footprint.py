@@ -49,7 +49,7 @@ PER_FRAME = ["hsart_describe", "hsart_hs_quantize", "hsart_art_present", "hsart_
 STORAGE = ["hsart_persist_save", "hsart_persist_load", "hsart_persist_write", "hsart_persist_read",
            "hsart_snapshot_save", "hsart_snapshot_load", "hsart_snapshot_write", "hsart_snapshot_read",
            "hsart_journal_save", "hsart_journal_load", "hsart_journal_save_tracker", "hsart_journal_load_tracker",
-           "hsart_journal_step", "hsart_art_init_map"]
+           "hsart_journal_step", "hsart_art_init_map", "hsart_tracker_init_map"]
 ENTRY_POINTS = PER_FRAME + STORAGE
 STACK_LIMIT = 512          # per-frame entry points
 STORAGE_STACK_LIMIT = 1024  # saves and loads
@@ -81,9 +81,10 @@ def build(target, variant, builddir):
     return out
 
 
-# Outside the per-frame core: the storage modules, the taught map's loader (map.c), and the RAM queries
+# Outside the per-frame core: the storage modules, the taught map's loaders (map.c, tracker_map.c), and the RAM queries
 # (tracker_ram.c), which a firmware that sizes its arena with HSART_TRACKER_ARENA_WORDS does not link.
-STORAGE_OBJECTS = ("persist.c.o", "journal.c.o", "snapshot.c.o", "stream.c.o", "map.c.o", "tracker_ram.c.o")
+STORAGE_OBJECTS = ("persist.c.o", "journal.c.o", "snapshot.c.o", "stream.c.o", "map.c.o", "tracker_map.c.o",
+                   "tracker_ram.c.o")
 
 
 def sizes(prefix, lib):

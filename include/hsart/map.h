@@ -38,6 +38,7 @@
 
 #include "hsart/art.h"
 #include "hsart/status.h"
+#include "hsart/tracker.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -82,6 +83,46 @@ extern "C" {
 HSART_API hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_config_t *config, const uint8_t *map,
                                             size_t map_size, uint16_t *weights, size_t weights_len,
                                             hsart_cell_t *cells, size_t cells_len);
+
+/**
+ * Words (uint32_t) of the arena of a tracker over a map of map_cells cells
+ * (hsart_tracker_init_map): HSART_TRACKER_ARENA_WORDS less the map's
+ * weights, dim words a cell. Evaluates its arguments more than once.
+ */
+#define HSART_TRACKER_MAP_ARENA_WORDS(dim, capacity, map_cells, length, history) \
+    (HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) - (size_t)(dim) * (size_t)(map_cells))
+
+/**
+ * @brief hsart_tracker_init whose memory starts from a map
+ *        (hsart_art_init_map): the map's weights stay in place, and the
+ *        arena holds everything else, the learned cells' weights included.
+ *
+ * config->memory.capacity counts every cell, the map's included; the map's
+ * dim must be the tracker's descriptor length (or config->memory.dim).
+ * The tracker starts at frame 0 with no sequence and no candidate run: as
+ * after loading a memory blob into a tracker, the map's cells are places
+ * already known, and the frames and sequences start again. A reset goes
+ * back to the map. Snapshots of the tracker (snapshot.h, journal.h) save
+ * the map's cells with the rest; loading one into a tracker over a map is
+ * refused (HSART_ERR_MAP).
+ *
+ * @param tracker     the instance (zeroed on error)
+ * @param config      the configuration, copied
+ * @param map         a memory blob at an even address, unchanged while the tracker runs
+ * @param map_size    its bytes
+ * @param arena       arena_words words, caller memory
+ * @param arena_words at least HSART_TRACKER_MAP_ARENA_WORDS(dim, capacity,
+ *                    map cells, length, history)
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; the statuses of
+ *         hsart_tracker_init; HSART_ERR_DIMENSION (the map's dim is not the
+ *         tracker's); HSART_ERR_CAPACITY (more map cells than the capacity);
+ *         HSART_ERR_BUFFER_TOO_SMALL; then those of hsart_art_init_map (the
+ *         blob's checks, HSART_ERR_MAP). The map's header is read before
+ *         the arena's size is checked, the whole blob after.
+ */
+HSART_API hsart_status_t hsart_tracker_init_map(hsart_tracker_t *tracker, const hsart_tracker_config_t *config,
+                                                const uint8_t *map, size_t map_size, uint32_t *arena,
+                                                size_t arena_words);
 
 #ifdef __cplusplus
 }

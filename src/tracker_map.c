@@ -1,0 +1,62 @@
+/* A tracker whose memory starts from a taught map (hsart_tracker_init_map, include/hsart/map.h). */
+#include <stdint.h>
+#include <string.h>
+
+#include "hsart/map.h"
+#include "hsart/persist.h"
+#include "tracker_internal.h"
+
+/* The arena of l without the map's weights: every buffer after them moves back by `saved` words. */
+static void drop_map_weights(hsart_tracker_layout_t *l, size_t saved, uint32_t map_cells)
+{
+    size_t *const after[] = {&l->cells,      &l->runs,       &l->scores,  &l->rows,    &l->means,
+                             &l->history,    &l->candidates, &l->descriptor, &l->scratch, &l->total};
+    size_t i;
+    for (i = 0; i < sizeof after / sizeof after[0]; i++) {
+        *after[i] -= saved;
+    }
+    l->weights_len -= (size_t)map_cells * 2u * l->dim;
+}
+
+hsart_status_t hsart_tracker_init_map(hsart_tracker_t *tracker, const hsart_tracker_config_t *config,
+                                      const uint8_t *map, size_t map_size, uint32_t *arena, size_t arena_words)
+{
+    hsart_tracker_layout_t l;
+    hsart_art_config_t memory, taught;
+    uint32_t map_cells = 0;
+    hsart_status_t status;
+
+    if (tracker == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    memset(tracker, 0, sizeof *tracker);
+    if (config == NULL || map == NULL || arena == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (config->learn > 1) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
+    status = hsart_tracker_plan(config, &l);
+    if (status == HSART_OK) {
+        status = hsart_persist_peek(map, map_size, &taught, &map_cells); /* the header; all of it below */
+    }
+    if (status != HSART_OK) {
+        return status;
+    }
+    if (taught.dim != l.dim) {
+        return HSART_ERR_DIMENSION;
+    }
+    if (map_cells > l.cells_len) {
+        return HSART_ERR_CAPACITY;
+    }
+    /* 2 * dim uint16_t a cell: dim words (l.dim <= HSART_ART_MAX_DIM, map_cells <= capacity). */
+    drop_map_weights(&l, l.dim * map_cells, map_cells);
+    if (arena_words < l.total) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    memory = config->memory;
+    memory.dim = (uint32_t)l.dim;
+    status = hsart_art_init_map(&tracker->memory, &memory, map, map_size, (uint16_t *)(void *)(arena + l.weights),
+                                l.weights_len, (hsart_cell_t *)(void *)(arena + l.cells), l.cells_len);
+    return status == HSART_OK ? hsart_tracker_bind(tracker, config, &l, arena) : status;
+}
