@@ -1,0 +1,32 @@
+"""tools/capacity.py: cells per frame from the evaluation's metrics, and the tracker's own byte counts."""
+import ctypes
+import json
+import subprocess
+import sys
+
+import hsart
+from data_paths import REPO
+from hsart._lib import TrackerState
+
+
+def test_capacity_table_uses_the_trackers_own_sizes(tmp_path):
+    (tmp_path / "route").mkdir()
+    (tmp_path / "route" / "metrics.json").write_text(json.dumps({"dataset": "route", "frames": 100, "cells": 50}))
+    p = subprocess.run([sys.executable, str(REPO / "tools" / "capacity.py"), "--results", str(tmp_path),
+                        "--minutes", "1", "--fps", "1"], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    row = [line for line in p.stdout.splitlines() if line.startswith("| route |")]
+    assert row, p.stdout
+    # 60 frames at 0.5 cells a frame: 30 cells, a history of 60 frames.
+    tracker = hsart.Tracker(128, capacity=30, history=60)
+    in_ram = 4 * tracker._arena.size + ctypes.sizeof(TrackerState)
+    over_map = in_ram - 30 * 4 * 128
+    flash = 40 + 30 * (12 + 4 * 128) + 4
+    assert row[0].endswith(f"| 0.50 | 30: {in_ram / 1024:,.0f} KiB / {over_map / 1024:,.0f} KiB, "
+                           f"{flash / 1024:,.0f} KiB |"), row[0]
+
+
+def test_capacity_without_results_says_what_to_run(tmp_path):
+    p = subprocess.run([sys.executable, str(REPO / "tools" / "capacity.py"), "--results", str(tmp_path)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "run tools/results.sh first" in p.stderr

@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""Capacity planning: view cells per frame on each recording, and the RAM and flash of a tracker for a
+drive of N minutes at F frames per second, with every cell in RAM or with the cells in a taught map
+(include/hsart/map.h: a tracker over a map keeps only the map cells' metadata and loop state in RAM).
+
+    tools/results.sh                      # writes out/results/<recording>/metrics.json
+    python3 tools/capacity.py [--results out/results] [--minutes 10 60] [--fps 5] [--length 12]
+
+A recording's rate is its cells over its frames at the defaults (capacity = frames, so the memory never
+fills). A drive of N minutes at F frames/s then needs rate * N * 60 * F cells (rounded up), and its history
+holds the whole drive (every frame can be matched, 6 bytes a frame). The byte counts are the C library's
+own (hsart_tracker_arena_words, sizeof(hsart_tracker_t), HSART_PERSIST_BLOB_SIZE), at dim 128 and 16-bit
+weights, the only width hsart has.
+"""
+import argparse
+import ctypes
+import json
+import math
+import pathlib
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "python"))
+from hsart._lib import TrackerConfig, TrackerState, check, lib  # noqa: E402
+
+DIM = 128
+
+
+def recordings(results):
+    """(name, frames, cells) of every metrics.json under results, by name."""
+    rows = []
+    for path in sorted(pathlib.Path(results).glob("*/metrics.json")):
+        m = json.loads(path.read_text())
+        rows.append((m["dataset"], int(m["frames"]), int(m["cells"])))
+    return rows
+
+
+def tracker_bytes(cells, history, length):
+    """(RAM with every cell in RAM, RAM over a map holding every cell, the map's flash) in bytes."""
+    cfg = lib.hsart_tracker_config_default()
+    cfg.memory.capacity = cells
+    cfg.sequence.length = length
+    cfg.history = history
+    words = ctypes.c_size_t()
+    check(lib.hsart_tracker_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "capacity")
+    in_ram = 4 * words.value + ctypes.sizeof(TrackerState)
+    over_map = in_ram - 4 * DIM * cells  # HSART_TRACKER_MAP_ARENA_WORDS: the map's weights stay in flash
+    flash = 40 + cells * (12 + 4 * DIM) + 4  # HSART_PERSIST_BLOB_SIZE(dim, cells)
+    return in_ram, over_map, flash
+
+
+def kib(n):
+    return f"{n / 1024:,.0f} KiB" if n < 10 * 1024 * 1024 else f"{n / 1024 / 1024:,.1f} MiB"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--results", type=pathlib.Path, default=ROOT / "out" / "results",
+                        help="the folder tools/results.sh writes (default out/results)")
+    parser.add_argument("--minutes", type=float, nargs="+", default=[10, 60], help="drive lengths (default 10 60)")
+    parser.add_argument("--fps", type=float, default=5, help="frames per second (default 5)")
+    parser.add_argument("--length", type=int, default=12, help="sequence length (default 12)")
+    args = parser.parse_args(argv)
+    rows = recordings(args.results)
+    if not rows:
+        parser.exit(2, f"capacity: no */metrics.json under {args.results}: run tools/results.sh first\n")
+    if args.fps <= 0 or any(m <= 0 for m in args.minutes) or not 1 <= args.length <= 64:
+        parser.error("--fps and --minutes must be positive, --length in 1..64")
+    print(f"tracker of dim {DIM}, 16-bit weights, sequences of {args.length}, {args.fps:g} frames/s; "
+          "history: the whole drive")
+    print("| recording | frames | cells | cells per frame | " + " | ".join(
+        f"{m:g} min: cells, RAM all in RAM / over a map, map flash" for m in args.minutes) + " |")
+    print("|---|---|---|---|" + "---|" * len(args.minutes))
+    for name, frames, cells in rows:
+        rate = cells / frames
+        cols = []
+        for minutes in args.minutes:
+            drive = math.ceil(minutes * 60 * args.fps)
+            need = math.ceil(rate * drive)
+            in_ram, over_map, flash = tracker_bytes(need, drive, args.length)
+            cols.append(f"{need:,}: {kib(in_ram)} / {kib(over_map)}, {kib(flash)}")
+        print(f"| {name} | {frames:,} | {cells:,} | {rate:.2f} | " + " | ".join(cols) + " |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
