@@ -11,9 +11,9 @@
 #include "hsart/hs.h"
 #include "ref_hs.h"
 
-/* Every colour_stride()-th colour of the sweeps: 1 (all 2^24) unless HSART_TEST_COLOUR_STRIDE says
- * otherwise. The valgrind stage of tools/test.sh sets 251: it checks memory, not arithmetic, and the
- * whole sweep runs in every other stage. */
+/* Every colour_stride()-th colour (or row of 4096 colours) of the 2^24-colour sweeps: 1 (all of them)
+ * unless HSART_TEST_COLOUR_STRIDE says otherwise. tools/test.sh sets 251 under valgrind (it checks
+ * memory, not arithmetic) and 7 under qemu-user; the other stages run the whole sweeps. */
 static uint32_t colour_stride(void)
 {
     const char *text = getenv("HSART_TEST_COLOUR_STRIDE");
@@ -113,6 +113,7 @@ static void every_colour_through_quantize(void **state)
                    {HSART_PIXEL_BGRA8888, 4, 2, 1, 0, 7}};
     static uint8_t row[4096 * 4];
     static uint16_t bins[4096];
+    const uint32_t stride = colour_stride();
     size_t l, p;
     uint32_t y, x;
     (void)state;
@@ -120,7 +121,7 @@ static void every_colour_through_quantize(void **state)
         const hsart_image_t img = {row, 4096, 1, 4096 * layouts[l].size, layouts[l].format};
         for (p = 0; p < layouts[l].pairs; p++) {
             const uint32_t nh = pairs[p][0], ns = pairs[p][1];
-            for (y = 0; y < 4096; y++) {
+            for (y = 0; y < 4096; y += stride) {
                 for (x = 0; x < 4096; x++) {
                     uint8_t *px = row + x * layouts[l].size;
                     const uint32_t rgb = y * 4096 + x;

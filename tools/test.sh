@@ -75,8 +75,9 @@ if want qemu; then
     [ -f "build-$name/build.ninja" ] ||
       meson setup "build-$name" --cross-file "tools/cross/$triplet.txt" -Dpython=disabled -Dopencv=disabled >/dev/null
     ninja -C "build-$name" >/dev/null
-    # Every 7th colour of test_hs_quantize's 2^24-colour sweeps (2.4 million a bin-count pair): the
-    # target's integer arithmetic, checked on all colours on the host, at a seventh of the emulator's time.
+    # Every 7th colour (and row of 4096 colours) of test_hs_quantize's 2^24-colour sweeps, 2.4 million a
+    # bin-count pair: the target's integer arithmetic, checked on all colours on the host, at a seventh
+    # of the emulator's time.
     HSART_TEST_COLOUR_STRIDE=7 meson test -C "build-$name" --print-errorlogs
   done
   took qemu
@@ -112,7 +113,7 @@ if want valgrind; then
   started=$SECONDS
   echo "== C tests under valgrind (meson test)"
   # Memory checking, not arithmetic: the 2^24-colour sweeps of test_hs_quantize take every 251st colour
-  # here (the other stages run them whole).
+  # (and row of 4096 colours) here; the other stages run them whole.
   HSART_TEST_COLOUR_STRIDE=251 meson test -C build --print-errorlogs --no-suite cross --no-suite generated \
     --no-suite static --wrapper "valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --quiet"
   echo "== Python tests of the shim under valgrind (pytest)"
