@@ -101,19 +101,25 @@ def test_full_memory_and_recognise_only():
         repeat.load("map")
 
 
+SPLIT_GROUPS = 4  # split points k = group, group + 4, ...: tests a parallel runner can share out
+
+
+@pytest.mark.parametrize("group", range(SPLIT_GROUPS))
 @pytest.mark.parametrize("name", ["rtabmap-samples", "corridor"])
-def test_every_split_point_resumes_exactly(dataset_descriptors_of, name):
+def test_every_split_point_resumes_exactly(dataset_descriptors_of, name, group):
     """Run frames 0..k-1, save, load into a fresh tracker, run the rest: every decision of every frame
-    equals the uninterrupted run's, for every k."""
+    equals the uninterrupted run's, for every k (this group's share of them)."""
     descriptors = dataset_descriptors_of(name)
     options = dict(capacity=len(descriptors), exclusion_frames=10, history=len(descriptors))
     straight = hsart.Tracker(descriptors.shape[1], **options)
     want = [straight.process_descriptor(d) for d in descriptors]
     assert sum(d.best_frame >= 0 for d in want) > len(want) // 2
+    first = hsart.Tracker(descriptors.shape[1], **options)  # frames 0..k-1 before each save
     for k in range(len(descriptors) + 1):
-        first = hsart.Tracker(descriptors.shape[1], **options)
-        for d in descriptors[:k]:
-            first.process_descriptor(d)
+        if k > 0:
+            first.process_descriptor(descriptors[k - 1])
+        if k % SPLIT_GROUPS != group:
+            continue
         resumed = hsart.Tracker(descriptors.shape[1], **options)
         resumed.load(first.save())
         assert resumed.frame == k
