@@ -9,8 +9,8 @@ import numpy as np
 
 from . import _args
 from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_CELL_MEAN_WINDOW, SEQ_MAX_LENGTH, SEQ_MAX_SLOPE, SEQ_MAX_SLOPES,
-                   ArtResult, Loop, LoopCell, LoopDecision, Seq, SeqCell, SeqDecision, TrackerDecision, TrackerState,
-                   check, lib, pointer)
+                   ArtConfig, ArtResult, Loop, LoopCell, LoopDecision, Seq, SeqCell, SeqDecision, TrackerDecision,
+                   TrackerState, check, lib, pointer)
 from .memory import art_config
 from .vision import Describer, image_view
 
@@ -227,7 +227,9 @@ class Tracker:
     filter="chain": loops from the single-frame candidates' consistency chain (consistency,
     tolerance, max_gap, min_match). The single-frame candidate (the paper's method) is reported
     either way. learn=False: recognise only against the memory as it is, which never changes (load a
-    map with load()). save() and load() keep the whole tracker across a power cycle.
+    map with load()). taught_map=blob: a tracker over a taught map (a memory blob, include/hsart/map.h), whose
+    cells stay in the blob, recognise and never learn; capacity counts them too. save() and load() keep
+    the whole tracker across a power cycle.
     Frames are counted by the tracker, one per call, whatever the memory did: a full
     memory files frames under their best cell and loop detection goes on.
     """
@@ -237,7 +239,8 @@ class Tracker:
                  exclusion_frames: Optional[int] = None, consistency: Optional[int] = None,
                  tolerance: Optional[int] = None, min_match: Optional[float] = None, max_gap: Optional[int] = None,
                  filter: str = "sequence", history: Optional[int] = None, learn: bool = True,
-                 describe_config: Optional[DescribeConfig] = None, **sequence: Any) -> None:
+                 describe_config: Optional[DescribeConfig] = None, taught_map: Optional[bytes] = None,
+                 **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -270,12 +273,38 @@ class Tracker:
         self.config = cfg
         words = ctypes.c_size_t()
         check(lib.hsart_tracker_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "Tracker")
-        self._arena = np.zeros(words.value, np.uint32)
         self._state = TrackerState()
-        check(lib.hsart_tracker_init(ctypes.byref(self._state), ctypes.byref(cfg),
-                                     pointer(self._arena, ctypes.c_uint32), self._arena.size), "Tracker")
+        if taught_map is None:
+            self._arena = np.zeros(words.value, np.uint32)
+            check(lib.hsart_tracker_init(ctypes.byref(self._state), ctypes.byref(cfg),
+                                         pointer(self._arena, ctypes.c_uint32), self._arena.size), "Tracker")
+        else:
+            self._map_over(taught_map, cfg, words.value)
         self._decision = TrackerDecision()
         self.dim = dim
+
+    def _map_over(self, blob, cfg, words):
+        """hsart_tracker_init_map: the memory starts from the taught map blob (include/hsart/map.h), kept
+        read-only here as a firmware keeps it in flash; the arena holds everything but its weights."""
+        if not isinstance(blob, (bytes, bytearray, memoryview)):
+            raise TypeError(f"taught_map must be bytes, not {type(blob).__name__}")
+        data = bytes(blob)
+        self._map = np.frombuffer(data, dtype=np.uint8).copy()
+        self._map.flags.writeable = False
+        taught, count = ArtConfig(), ctypes.c_uint32()
+        check(lib.hsart_persist_peek(data, len(data), ctypes.byref(taught), ctypes.byref(count)), "Tracker")
+        # HSART_TRACKER_MAP_ARENA_WORDS: dim words of weights a map cell stay in the map (at least the arena
+        # of a map that fills the capacity; init_map refuses a bigger map).
+        saved = taught.dim * min(count.value, cfg.memory.capacity)
+        self._arena = np.zeros(max(1, words - saved), np.uint32)
+        check(lib.hsart_tracker_init_map(ctypes.byref(self._state), ctypes.byref(cfg), self._map.ctypes.data,
+                                         self._map.size, pointer(self._arena, ctypes.c_uint32), self._arena.size),
+              "Tracker")
+
+    @property
+    def map_cells(self) -> int:
+        """Cells of the taught map the tracker was made over (taught_map=...), which never learn; 0 without one."""
+        return int(self._state.memory.map_cells)
 
     @property
     def cells(self) -> int:

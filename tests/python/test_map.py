@@ -85,3 +85,42 @@ def test_a_bad_map_is_named(dataset_descriptors_of):
     with pytest.raises(HsartError, match="HSART_ERR_MEMORY_FULL"):
         full.present(np.full(128, 65535 // 128, np.uint16))
     assert hsart.VisualMemory.from_bytes(full.to_bytes()).weights.shape == full.weights.shape
+
+
+@pytest.mark.parametrize("name", RECORDINGS)
+def test_tracker_over_a_map_decides_as_a_tracker_holding_it(dataset_descriptors_of, name):
+    """Recognising only, a tracker over the map decides every frame as a tracker that loaded the same blob
+    into RAM (hsart_tracker_init_map against hsart_snapshot_load of a memory blob)."""
+    descriptors = dataset_descriptors_of(name)
+    blob = taught_map(descriptors)
+    options = dict(capacity=len(descriptors), history=len(descriptors), learn=False)
+    over = hsart.Tracker(128, taught_map=blob, **options)
+    held = hsart.Tracker(128, **options)
+    held.load(blob)
+    assert over.map_cells == over.cells == held.cells > 0
+    second = descriptors[len(descriptors) // 2:]
+    decisions = [over.process_descriptor(d) for d in second]
+    assert decisions == [held.process_descriptor(d) for d in second]
+    assert any(d.best_frame >= 0 for d in decisions)
+
+
+def test_tracker_over_a_map_learns_on_top(dataset_descriptors_of):
+    descriptors = dataset_descriptors_of("corridor")
+    blob = taught_map(descriptors)
+    parsed = parse_blob_v1(blob)
+    tracker = hsart.Tracker(128, capacity=len(descriptors), history=len(descriptors), taught_map=blob)
+    for d in descriptors[len(descriptors) // 2:]:
+        tracker.process_descriptor(d)
+    assert tracker.cells > tracker.map_cells == parsed["count"]
+    saved = parse_blob_v1(tracker.memory_blob())
+    np.testing.assert_array_equal(saved["weights"][: parsed["count"]], parsed["weights"])  # never learned
+    snapshot = tracker.save()
+    plain = hsart.Tracker(128, capacity=len(descriptors), history=len(descriptors))
+    plain.load(snapshot)
+    assert plain.cells == tracker.cells and plain.frame == tracker.frame
+    with pytest.raises(HsartError, match="HSART_ERR_MAP"):
+        tracker.load(snapshot)
+    with pytest.raises(TypeError, match="taught_map must be bytes"):
+        hsart.Tracker(128, taught_map="map.hsart")
+    with pytest.raises(HsartError, match="HSART_ERR_CAPACITY"):
+        hsart.Tracker(128, capacity=parsed["count"] - 1, taught_map=blob)
