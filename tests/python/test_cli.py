@@ -35,17 +35,17 @@ def rows(text):
     return list(csv.DictReader(io.StringIO(text)))
 
 
-def shim_rows(frames, filter="sequence"):
+def cli_row(d):
+    """A shim Decision formatted as the CLI prints it."""
+    return {"frame": str(d.frame), "cell": str(d.cell), "new": str(int(d.is_new)), "loop": str(int(d.loop)),
+            "matched_frame": str(d.matched_frame), "score": f"{d.score:.6f}",
+            "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}"}
+
+
+def shim_rows(frames, filter="sequence", **options):
     """What the shim decides for RGB frames, formatted as the CLI prints it."""
-    pipe = None
-    out = []
-    for img in frames:
-        pipe = pipe or hsart.Pipeline(img.shape, filter=filter, **PARAMS)
-        d = pipe.process(img)
-        out.append({"frame": str(d.frame), "cell": str(d.cell), "new": str(int(d.is_new)), "loop": str(int(d.loop)),
-                    "matched_frame": str(d.matched_frame), "score": f"{d.score:.6f}",
-                    "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}"})
-    return out
+    pipe = hsart.Pipeline(frames[0].shape, filter=filter, **PARAMS, **options)
+    return [cli_row(pipe.process(img)) for img in frames]
 
 
 def read_rgb(folder):
@@ -251,3 +251,31 @@ def test_help_states_c_s_defaults():
         step = 1 / 256 if name in ("peak-drop", "min-score") else 1 / 65535  # Q8 and unorm16 steps
         assert float(stated[name].split()[0]) == pytest.approx(value, rel=2e-3, abs=step), name
     assert [float(v) for v in stated["slopes"].split(",")] == pytest.approx(list(s["slopes"]), rel=5e-3)
+
+
+def test_run_over_a_taught_map_equals_the_shim(tmp_path, rtabmap_frames):
+    """--map: the first pass taught (--save), the rest run over its memory read in place, row for row as
+    the shim's Pipeline(taught_map=...); a memory blob and the snapshot holding it give the same rows."""
+    from hsart.flashmap import memory_blob
+    files = image_files(dataset_path("rtabmap-samples"))
+    first, second = tmp_path / "first", tmp_path / "second"
+    for part, chosen in ((first, files[:40]), (second, files[40:])):
+        part.mkdir()
+        for f in chosen:
+            (part / f.name).symlink_to(f.resolve())
+    snapshot = tmp_path / "taught.hsart"
+    run("run", first, *CLI_PARAMS, "--save", snapshot)
+    got = rows(run("run", second, *CLI_PARAMS, "--map", snapshot).stdout)
+    blob = memory_blob(snapshot.read_bytes())
+    (tmp_path / "map.bin").write_bytes(blob)
+    assert rows(run("run", second, *CLI_PARAMS, "--map", tmp_path / "map.bin").stdout) == got
+    want = shim_rows(rtabmap_frames[40:], taught_map=blob)
+    assert got == want and len(got) == len(files) - 40
+    map_cells = hsart.VisualMemory.from_map(blob).map_cells
+    assert any(0 <= int(r["cell"]) < map_cells for r in got)  # frames won by the map's cells
+    p = run("run", second, "--map", tmp_path / "missing.hsart", check_exit=EXIT["memory_file"])
+    assert "--map" in p.stderr and "cannot read the file" in p.stderr
+    p = run("run", second, "--map", snapshot, "--load", snapshot, check_exit=EXIT["usage"])
+    assert "not both" in p.stderr
+    p = run("run", second, *CLI_PARAMS, "--capacity", "3", "--map", snapshot, check_exit=EXIT["memory_file"])
+    assert "do not fit --capacity 3" in p.stderr

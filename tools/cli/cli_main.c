@@ -118,20 +118,20 @@ static int command_describe(const cli_options_t *o)
 
 /* --- the memory file --------------------------------------------------------- */
 
-/* The whole file at path, malloc'ed; NULL with a message on failure. */
-static uint8_t *read_file(const char *path, size_t *size)
+/* The whole file at path, malloc'ed; NULL with a message naming the option on failure. */
+static uint8_t *read_file(const char *option, const char *path, size_t *size)
 {
     FILE *f = fopen(path, "rb");
     uint8_t *data = NULL;
     long n;
     if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
-        fprintf(stderr, "hsart: --load %s: cannot read the file\n", path);
+        fprintf(stderr, "hsart: %s %s: cannot read the file\n", option, path);
         if (f) fclose(f);
         return NULL;
     }
     data = malloc(n > 0 ? (size_t)n : 1);
     if (data == NULL || fread(data, 1, (size_t)n, f) != (size_t)n) {
-        fprintf(stderr, "hsart: --load %s: cannot read the file\n", path);
+        fprintf(stderr, "hsart: %s %s: cannot read the file\n", option, path);
         free(data);
         data = NULL;
     }
@@ -163,10 +163,72 @@ static int write_file_atomically(const char *path, const uint8_t *data, size_t s
 }
 
 /*
- * The tracker over a malloc'd arena: fresh, or from --load (a snapshot, or a
- * version-1 memory). On EXIT_OK *arena must be freed by the caller.
+ * The tracker over a taught map (--map): the memory blob of FILE (or of the
+ * snapshot FILE is), read in place from *map_blob, which the caller frees
+ * after the tracker. Its vigilance, choice and learning rate are the map's;
+ * the capacity is --capacity or the map's saved one.
  */
-static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **arena)
+static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *config, hsart_tracker_t *t,
+                            uint32_t **arena, uint8_t **map_blob)
+{
+    hsart_art_config_t taught;
+    size_t size = 0, words = 0;
+    const uint8_t *memory;
+    uint32_t count = 0;
+    hsart_status_t status;
+
+    if ((*map_blob = read_file("--map", o->map, &size)) == NULL) {
+        return EXIT_MEMORY_FILE;
+    }
+    memory = *map_blob;
+    /* A snapshot (format version 2) holds a memory blob at offset 32, its length at 8 (storage-format.md). */
+    if (size >= 32 && memory[0] == 'H' && memory[1] == 'S' && memory[2] == 'A' && memory[3] == 'M' &&
+        memory[4] == 2 && memory[5] == 0) {
+        const size_t inner = (size_t)memory[8] | ((size_t)memory[9] << 8) | ((size_t)memory[10] << 16) |
+                             ((size_t)memory[11] << 24);
+        memory += 32;
+        size = inner <= size - 32 ? inner : size - 32;
+    }
+    status = hsart_persist_check(memory, size);
+    if (status == HSART_OK) {
+        status = hsart_persist_peek(memory, size, &taught, &count);
+    }
+    if (status != HSART_OK) {
+        fprintf(stderr, "hsart: --map %s: not a valid memory: %s\n", o->map, hsart_status_str(status));
+        return EXIT_MEMORY_FILE;
+    }
+    if (taught.dim != o->memory.dim) {
+        fprintf(stderr, "hsart: --map %s: the map holds descriptors of length %u, these options make %u\n", o->map,
+                (unsigned)taught.dim, (unsigned)o->memory.dim);
+        return EXIT_MEMORY_FILE;
+    }
+    config->memory = taught;
+    if (o->capacity_set) {
+        config->memory.capacity = o->memory.capacity;
+    }
+    if (count > config->memory.capacity) {
+        fprintf(stderr, "hsart: --map %s: %u cells do not fit --capacity %u\n", o->map, (unsigned)count,
+                (unsigned)config->memory.capacity);
+        return EXIT_MEMORY_FILE;
+    }
+    status = hsart_tracker_arena_words(config, &words);
+    words -= (size_t)taught.dim * count; /* HSART_TRACKER_MAP_ARENA_WORDS: the map's weights stay in the blob */
+    if (status == HSART_OK && (*arena = malloc((words ? words : 1) * sizeof **arena)) == NULL) {
+        fprintf(stderr, "hsart: out of memory for %u cells\n", (unsigned)config->memory.capacity);
+        return EXIT_LIBRARY;
+    }
+    if (status == HSART_OK) {
+        status = hsart_tracker_init_map(t, config, memory, size, *arena, words);
+    }
+    return status == HSART_OK ? EXIT_OK : library_error("tracker", NULL, status);
+}
+
+/*
+ * The tracker over a malloc'd arena: fresh, from --load (a snapshot, or a
+ * version-1 memory), or over --map. The caller frees *arena and *map_blob
+ * (NULL without --map) after the tracker, whatever the result.
+ */
+static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **arena, uint8_t **map_blob)
 {
     hsart_tracker_config_t config = hsart_tracker_config_default();
     uint8_t *blob = NULL;
@@ -175,15 +237,19 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
     hsart_status_t status = HSART_OK;
 
     *arena = NULL;
+    *map_blob = NULL;
     config.describe = o->describe;
     config.memory = o->memory;
     config.candidate = o->loop;
     config.sequence = o->seq;
     config.history = o->history;
+    if (o->map != NULL) {
+        return tracker_over_map(o, &config, t, arena, map_blob);
+    }
     if (o->load != NULL) {
         hsart_art_config_t saved;
         uint32_t length = 0, history = 0; /* 0: a version-1 memory, which saves no sequences */
-        if ((blob = read_file(o->load, &blob_size)) == NULL) {
+        if ((blob = read_file("--load", o->load, &blob_size)) == NULL) {
             return EXIT_MEMORY_FILE;
         }
         status = hsart_snapshot_peek(blob, blob_size, &saved, &count, &length, &history);
@@ -301,6 +367,7 @@ static int command_run(const cli_options_t *o)
     hsart_cv_frame_t frame;
     hsart_tracker_t tracker;
     uint32_t *arena = NULL;
+    uint8_t *map_blob = NULL; /* --map: read in place by the tracker, freed after it */
     char error[600];
     unsigned long frames = 0, skipped = 0, loops = 0;
     double decode_s = 0, pipeline_s = 0, t0;
@@ -312,9 +379,10 @@ static int command_run(const cli_options_t *o)
         fprintf(stderr, "hsart: %s\n", error);
         return cv == HSART_CV_ERR_EMPTY ? EXIT_EMPTY : cv == HSART_CV_ERR_OPEN ? EXIT_OPEN : EXIT_LIBRARY;
     }
-    if ((result = tracker_setup(o, &tracker, &arena)) != EXIT_OK) {
+    if ((result = tracker_setup(o, &tracker, &arena, &map_blob)) != EXIT_OK) {
         hsart_cv_close(source);
         free(arena);
+        free(map_blob);
         return result;
     }
     if (o->format == CLI_CSV) {
@@ -375,6 +443,7 @@ static int command_run(const cli_options_t *o)
                 (double)frames / (pipeline_s + 1e-12));
     }
     free(arena);
+    free(map_blob);
     return result;
 }
 

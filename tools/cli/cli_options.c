@@ -64,6 +64,10 @@ static const char usage_more[] =
     "                        if the run had not stopped; it keeps its vigilance, choice, learning\n"
     "                        rate, sequence length and history, and its capacity unless --capacity\n"
     "                        is given), or start from a version-1 memory blob (a map)\n"
+    "  --map FILE            run over a taught map read in place, whose cells never learn\n"
+    "                        (include/hsart/map.h): a memory blob, or the memory of a snapshot;\n"
+    "                        its vigilance, choice and learning rate, and its capacity unless\n"
+    "                        --capacity is given (which counts the map's cells too)\n"
     "  --save FILE           save a snapshot of the whole tracker at the end (format version 2;\n"
     "                        atomically: a temporary file, then rename)\n"
     "  --on-error skip|stop  an undecodable frame is reported on stderr, then skipped (default)\n"
@@ -74,13 +78,13 @@ static const char usage_more[] =
     "exit status: 0 done; 1 library error (its status named on stderr);\n"
     "2 bad command line; 3 input missing or unopenable; 4 no frame (a folder without images,\n"
     "a video without a readable frame);\n"
-    "5 undecodable frame (describe: any; run: with --on-error stop); 6 --load/--save failed.\n";
+    "5 undecodable frame (describe: any; run: with --on-error stop); 6 --load/--map/--save failed.\n";
 
 enum {
     OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
-    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES
+    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP
 };
 
 static const struct option long_options[] = {
@@ -93,6 +97,7 @@ static const struct option long_options[] = {
     {"consistency", required_argument, NULL, OPT_CONSISTENCY}, {"tolerance", required_argument, NULL, OPT_TOLERANCE},
     {"min-match", required_argument, NULL, OPT_MIN_MATCH}, {"max-gap", required_argument, NULL, OPT_MAX_GAP},
     {"format", required_argument, NULL, OPT_FORMAT}, {"load", required_argument, NULL, OPT_LOAD},
+    {"map", required_argument, NULL, OPT_MAP},
     {"save", required_argument, NULL, OPT_SAVE}, {"on-error", required_argument, NULL, OPT_ON_ERROR},
     {"stats", no_argument, NULL, OPT_STATS}, {"help", no_argument, NULL, OPT_HELP},
     {"filter", required_argument, NULL, OPT_FILTER}, {"length", required_argument, NULL, OPT_LENGTH},
@@ -310,6 +315,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             else r = bad("format", optarg, "expected csv or json");
             break;
         case OPT_LOAD: o->load = optarg; break;
+        case OPT_MAP: o->map = optarg; break;
         case OPT_SAVE: o->save = optarg; break;
         case OPT_ON_ERROR:
             if (strcmp(optarg, "skip") == 0) o->stop_on_error = false;
@@ -334,6 +340,11 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
     o->input_count = argc - optind;
     if (o->command == CLI_DESCRIBE && o->input_count < 1) {
         fprintf(stderr, "hsart describe: give at least one IMAGE\n");
+        return EXIT_USAGE;
+    }
+    if (o->load != NULL && o->map != NULL) {
+        fprintf(stderr, "hsart run: give --load or --map, not both (a snapshot resumes a tracker; a map is "
+                        "read in place)\n");
         return EXIT_USAGE;
     }
     if (o->command == CLI_RUN && o->input_count != 1) {

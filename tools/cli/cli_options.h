@@ -19,7 +19,7 @@ enum cli_exit {
     EXIT_OPEN = 3,       /**< an input does not exist or cannot be opened */
     EXIT_EMPTY = 4,      /**< the input holds no frame: a folder without images, a video without a readable frame */
     EXIT_DECODE = 5,     /**< a frame or image could not be decoded (run stops with --on-error stop) */
-    EXIT_MEMORY_FILE = 6 /**< --load or --save failed (bad blob, unwritable file) */
+    EXIT_MEMORY_FILE = 6 /**< --load, --map or --save failed (bad blob, unwritable file) */
 };
 
 typedef enum cli_command { CLI_DESCRIBE, CLI_RUN } cli_command_t;
@@ -37,6 +37,7 @@ typedef struct cli_options {
     bool stop_on_error; /**< --on-error stop (default skip) */
     bool stats;         /**< timing summary on stderr */
     const char *load;   /**< --load FILE or NULL */
+    const char *map;    /**< --map FILE or NULL: a taught map (include/hsart/map.h) */
     const char *save;   /**< --save FILE or NULL */
     bool capacity_set;  /**< --capacity given (else the loaded blob's, or the default) */
     char **inputs;      /**< IMAGE... or SOURCE */
