@@ -5,7 +5,6 @@
 #include "art_match.h"
 #include "div_internal.h"
 #include "hsart/art.h"
-#include "map_internal.h"
 
 #define UNORM16_ONE 65535u
 
@@ -88,8 +87,8 @@ hsart_status_t hsart_art_reset(hsart_art_t *art)
     if (art->initialized != HSART_ART_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
-    if (art->map_blob != NULL) {
-        return hsart_map_restore(art);
+    if (art->restore_map != NULL) {
+        return art->restore_map(art); /* map.c, linked only by a firmware that uses a map */
     }
     art->count = 0;
     art->frames = 0;

@@ -97,6 +97,7 @@ hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_config_t *co
     art->map = map_weights;
     art->map_blob = map;
     art->map_cells = map_cells;
+    art->restore_map = hsart_map_restore;
     art->initialized = HSART_ART_INITIALIZED;
     return hsart_map_restore(art);
 }

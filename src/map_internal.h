@@ -1,4 +1,4 @@
-/* The map's part of hsart_art_reset (art.c), defined with the map in map.c. */
+/* The map's part of hsart_art_reset (art.c calls it through hsart_art_t.restore_map), in map.c. */
 #ifndef HSART_MAP_INTERNAL_H
 #define HSART_MAP_INTERNAL_H
 

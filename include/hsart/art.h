@@ -93,6 +93,9 @@ typedef struct hsart_art {
     const uint16_t *map;       /**< weights of cells 0..map_cells - 1, read-only (map.h); NULL without a map */
     const uint8_t *map_blob;   /**< the memory blob the map was taken from (map.h); NULL without a map */
     uint32_t map_cells;        /**< cells of the map, which never learn; 0 without a map */
+    /** hsart_art_reset's part for a map, set by hsart_art_init_map (NULL without a map): through a
+     *  pointer, so that a firmware without a map links none of the map's code. */
+    hsart_status_t (*restore_map)(struct hsart_art *art);
 } hsart_art_t;
 
 /** hsart_art_t.initialized after a successful init. */

@@ -86,7 +86,7 @@ extern "C" {
 /**
  * Bytes of RAM of a tracker for (dim, capacity, length, history): the arena
  * (HSART_TRACKER_ARENA_WORDS words) and the hsart_tracker_t itself; the
- * stack comes on top (the README's footprint table).
+ * stack comes on top (docs/performance.md, "Footprint on firmware targets").
  */
 #define HSART_TRACKER_RAM_BYTES(dim, capacity, length, history) \
     (4u * HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) + sizeof(hsart_tracker_t))

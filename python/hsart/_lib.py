@@ -93,7 +93,7 @@ class Art(ctypes.Structure):
     _fields_ = [("config", ArtConfig), ("weights", ctypes.POINTER(ctypes.c_uint16)),
                 ("cells", ctypes.POINTER(Cell)), ("count", ctypes.c_uint32), ("frames", ctypes.c_uint32),
                 ("initialized", ctypes.c_uint32), ("map", ctypes.POINTER(ctypes.c_uint16)),
-                ("map_blob", ctypes.c_void_p), ("map_cells", ctypes.c_uint32)]
+                ("map_blob", ctypes.c_void_p), ("map_cells", ctypes.c_uint32), ("restore_map", ctypes.c_void_p)]
 
 
 class ArtResult(ctypes.Structure):

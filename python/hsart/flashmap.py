@@ -24,8 +24,7 @@ import struct
 import sys
 
 from ._lib import ArtConfig, HsartError, check, lib
-
-HEADER_V2 = 32  # a tracker snapshot's header; its memory blob follows (docs/storage-format.md section 3)
+from .memory import SNAPSHOT_HEADER, memory_of
 
 
 def memory_blob(data: bytes) -> bytes:
@@ -34,15 +33,11 @@ def memory_blob(data: bytes) -> bytes:
     if len(data) < 8 or data[:4] != b"HSAM":
         raise ValueError("not an hsart blob (no HSAM magic)")
     version = struct.unpack_from("<H", data, 4)[0]
-    if version == 2:
-        if len(data) < HEADER_V2:
-            raise ValueError("a truncated tracker snapshot (shorter than its 32-byte header)")
-        size = struct.unpack_from("<I", data, 8)[0]
-        blob = data[HEADER_V2:HEADER_V2 + size]
-    elif version == 1:
-        blob = data
-    else:
+    if version == 2 and len(data) < SNAPSHOT_HEADER:
+        raise ValueError("a truncated tracker snapshot (shorter than its 32-byte header)")
+    if version not in (1, 2):
         raise ValueError(f"format version {version}: neither a memory (1) nor a tracker snapshot (2)")
+    blob = memory_of(data)
     check(lib.hsart_persist_check(blob, len(blob)), "flashmap")
     return blob
 

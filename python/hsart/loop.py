@@ -11,7 +11,7 @@ from . import _args
 from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_CELL_MEAN_WINDOW, SEQ_MAX_LENGTH, SEQ_MAX_SLOPE, SEQ_MAX_SLOPES,
                    ArtConfig, ArtResult, Loop, LoopCell, LoopDecision, Seq, SeqCell, SeqDecision, TrackerDecision,
                    TrackerState, check, lib, pointer)
-from .memory import art_config
+from .memory import art_config, memory_of
 from .vision import Describer, image_view
 
 if TYPE_CHECKING:
@@ -227,7 +227,8 @@ class Tracker:
     filter="chain": loops from the single-frame candidates' consistency chain (consistency,
     tolerance, max_gap, min_match). The single-frame candidate (the paper's method) is reported
     either way. learn=False: recognise only against the memory as it is, which never changes (load a
-    map with load()). taught_map=blob: a tracker over a taught map (a memory blob, include/hsart/map.h), whose
+    map with load()). taught_map=blob: a tracker over a taught map (a memory blob or the memory of a
+    snapshot, include/hsart/map.h), whose
     cells stay in the blob, recognise and never learn; capacity counts them too. save() and load() keep
     the whole tracker across a power cycle.
     Frames are counted by the tracker, one per call, whatever the memory did: a full
@@ -288,7 +289,7 @@ class Tracker:
         read-only here as a firmware keeps it in flash; the arena holds everything but its weights."""
         if not isinstance(blob, (bytes, bytearray, memoryview)):
             raise TypeError(f"taught_map must be bytes, not {type(blob).__name__}")
-        data = bytes(blob)
+        data = memory_of(bytes(blob))
         self._map = np.frombuffer(data, dtype=np.uint8).copy()
         self._map.flags.writeable = False
         taught, count = ArtConfig(), ctypes.c_uint32()

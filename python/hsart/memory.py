@@ -56,6 +56,17 @@ def art_config(dim, capacity, vigilance, choice, learning_rate):
     return config
 
 
+SNAPSHOT_HEADER = 32  # a tracker snapshot's header; its memory blob follows (docs/storage-format.md section 3)
+
+
+def memory_of(data: bytes) -> bytes:
+    """The version-1 memory blob in data: data itself, or the memory a version-2 tracker snapshot holds
+    (its length at offset 8, the blob at 32). Anything else is returned as it is, for the library to name."""
+    if len(data) >= SNAPSHOT_HEADER and data[:4] == b"HSAM" and data[4:6] == b"\x02\x00":
+        return data[SNAPSHOT_HEADER:SNAPSHOT_HEADER + int.from_bytes(data[8:12], "little")]
+    return data
+
+
 def _checked_blob(blob, capacity, what):
     """(bytes, hsart_art_config_t, cells) of a memory blob the library has checked whole, before its header
     sizes any allocation; the configuration's capacity is `capacity` when given (at least the blob's cells)."""
@@ -124,14 +135,17 @@ class VisualMemory:
 
     @classmethod
     def from_map(cls, blob: Union[bytes, bytearray, memoryview], capacity: Optional[int] = None) -> VisualMemory:
-        """A memory whose first cells are a taught map (include/hsart/map.h): the blob of to_bytes, kept
+        """A memory whose first cells are a taught map (include/hsart/map.h): the blob of to_bytes (or the
+        memory of a tracker snapshot, Tracker.save or hsart run --save), kept
         read-only and used in place, as a firmware uses one in flash; the cells learned after it go to a
         buffer of capacity - map cells (capacity: the saved one by default). The map's cells recognise and
         win but never learn.
 
         Raises TypeError for a non-bytes argument, and HsartError naming the status for a bad blob.
         """
-        data, config, count = _checked_blob(blob, capacity, "from_map")
+        if not isinstance(blob, (bytes, bytearray, memoryview)):
+            raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
+        data, config, count = _checked_blob(memory_of(bytes(blob)), capacity, "from_map")
         memory = cls.__new__(cls)
         memory.dim, memory.capacity = config.dim, config.capacity
         # The map: a read-only array the C memory reads in place (numpy's buffers are aligned).

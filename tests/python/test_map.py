@@ -124,3 +124,14 @@ def test_tracker_over_a_map_learns_on_top(dataset_descriptors_of):
         hsart.Tracker(128, taught_map="map.hsart")
     with pytest.raises(HsartError, match="HSART_ERR_CAPACITY"):
         hsart.Tracker(128, capacity=parsed["count"] - 1, taught_map=blob)
+
+
+def test_a_snapshot_gives_its_memory_as_the_map(dataset_descriptors_of):
+    descriptors = dataset_descriptors_of("rtabmap-samples")
+    tracker = hsart.Tracker(128, capacity=len(descriptors), history=len(descriptors))
+    for d in descriptors[: len(descriptors) // 2]:
+        tracker.process_descriptor(d)
+    from_snapshot = VisualMemory.from_map(tracker.save())
+    np.testing.assert_array_equal(from_snapshot.weights, VisualMemory.from_map(tracker.memory_blob()).weights)
+    over = hsart.Tracker(128, capacity=len(descriptors), taught_map=tracker.save())
+    assert over.map_cells == from_snapshot.map_cells == tracker.cells
