@@ -301,7 +301,7 @@ def sweep(recordings, cfg, grid, runner):
 
 def write_frames_csv(path, decisions):
     with open(path, "w", newline="") as f:
-        w = csv.writer(f)
+        w = csv.writer(f, lineterminator="\n")  # LF, as hsart run prints its rows
         w.writerow(["frame", "cell", "new", "loop", "matched_frame", "score", "candidate_frame", "candidate_score"])
         for d in decisions:
             w.writerow([d.frame, d.cell, int(d.is_new), int(d.loop), d.matched_frame, f"{d.score:.6f}",

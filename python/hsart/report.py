@@ -45,7 +45,7 @@ def write_summary_tables(out, summary):
                   + markdown(HEADERS, [[r[c] for c in COLUMNS] for r in rows]))
     path = out / "summary.csv"
     with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
         w.writeheader()
         w.writerows(rows)
     return [md, path]

@@ -33,5 +33,6 @@ def test_metrics_do_not_regress(name, tmp_path):
         assert op["recall"] >= want_op["recall"] - 0.02, f"{name} {method}: recall at the threshold fell"
     assert metrics["operating_point"] == metrics["methods"]["temporal"]["operating_point"]
     out = tmp_path / (name + "-out")
+    assert b"\r" not in (out / "frames.csv").read_bytes()  # LF lines, as the CLI prints them
     rows = (out / "frames.csv").read_text().splitlines()
     assert rows[0].startswith("frame,cell,new,loop,matched_frame,score") and len(rows) == metrics["frames"] + 1
