@@ -476,9 +476,10 @@ def evaluate_recording(ds, run, describe_s, shape, cfg, args, out):
           f"{'precision':>9} {'recall':>6}")
     for name, r in results.items():
         op = r["operating_point"]
+        # No loop reported: no precision to show (metrics.json keeps 1.0, no false loop, for the gate).
+        precision = f"{op['precision']:>9.3f}" if op["loops"] else f"{'-':>9}"
         print(f"{name:<26} {r['recall_at_100_precision']:>7.3f} {r['average_precision']:>7.3f} {r['detections']:>10} "
-              f"{op['loops']:>6} {op['true_loops']:>5} {op['false_loops']:>5} {op['precision']:>9.3f} "
-              f"{op['recall']:>6.3f}")
+              f"{op['loops']:>6} {op['true_loops']:>5} {op['false_loops']:>5} {precision} {op['recall']:>6.3f}")
     print(f"wrote {out / 'metrics.json'}, {out / 'frames.csv'}" + "".join(f", {out / p}" for p in plots))
     return metrics
 
