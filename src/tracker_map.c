@@ -6,16 +6,43 @@
 #include "hsart/persist.h"
 #include "tracker_internal.h"
 
-/* The arena of l without the map's weights: every buffer after them moves back by `saved` words. */
-static void drop_map_weights(hsart_tracker_layout_t *l, size_t saved, uint32_t map_cells)
+/*
+ * The arena of l without the weights of a map of map_cells cells: every buffer after the weights moves
+ * back by dim words a map cell. HSART_ERR_CAPACITY when the map has more cells than the capacity.
+ */
+static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, uint32_t map_cells)
 {
-    size_t *const after[] = {&l->cells,      &l->runs,       &l->scores,  &l->rows,    &l->means,
+    size_t *const after[] = {&l->cells,      &l->runs,       &l->scores,     &l->rows,    &l->means,
                              &l->history,    &l->candidates, &l->descriptor, &l->scratch, &l->total};
+    /* 2 * dim uint16_t a cell: dim words (l->dim <= HSART_ART_MAX_DIM, map_cells <= capacity). */
+    const size_t saved = l->dim * map_cells;
     size_t i;
+    if (map_cells > l->cells_len) {
+        return HSART_ERR_CAPACITY;
+    }
     for (i = 0; i < sizeof after / sizeof after[0]; i++) {
         *after[i] -= saved;
     }
     l->weights_len -= (size_t)map_cells * 2u * l->dim;
+    return HSART_OK;
+}
+
+hsart_status_t hsart_tracker_map_arena_words(const hsart_tracker_config_t *config, uint32_t map_cells,
+                                             size_t *words)
+{
+    hsart_tracker_layout_t l;
+    hsart_status_t status;
+    if (config == NULL || words == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    status = hsart_tracker_plan(config, &l);
+    if (status == HSART_OK) {
+        status = drop_map_weights(&l, map_cells);
+    }
+    if (status == HSART_OK) {
+        *words = l.total;
+    }
+    return status;
 }
 
 hsart_status_t hsart_tracker_init_map(hsart_tracker_t *tracker, const hsart_tracker_config_t *config,
@@ -46,11 +73,10 @@ hsart_status_t hsart_tracker_init_map(hsart_tracker_t *tracker, const hsart_trac
     if (taught.dim != l.dim) {
         return HSART_ERR_DIMENSION;
     }
-    if (map_cells > l.cells_len) {
-        return HSART_ERR_CAPACITY;
+    status = drop_map_weights(&l, map_cells);
+    if (status != HSART_OK) {
+        return status;
     }
-    /* 2 * dim uint16_t a cell: dim words (l.dim <= HSART_ART_MAX_DIM, map_cells <= capacity). */
-    drop_map_weights(&l, l.dim * map_cells, map_cells);
     if (arena_words < l.total) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }

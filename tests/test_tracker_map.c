@@ -47,14 +47,16 @@ static void descriptor(uint32_t f, uint16_t *d)
     }
 }
 
-/* The exact arena: hsart_tracker_arena_words less the map's weights (the macro is a bound: it counts
- * describe scratch, which a tracker of descriptors of another length does not need). */
+/* The exact arena, hsart_tracker_map_arena_words: hsart_tracker_arena_words less the map's weights (the
+ * macro is a bound: it counts describe scratch, which a tracker of descriptors of another length does not
+ * need). */
 static size_t map_words(void)
 {
     hsart_tracker_config_t c = config();
-    size_t words = 0;
-    assert_int_equal(hsart_tracker_arena_words(&c, &words), HSART_OK);
-    words -= (size_t)DIM * taught_cells;
+    size_t words = 0, whole = 0;
+    assert_int_equal(hsart_tracker_map_arena_words(&c, taught_cells, &words), HSART_OK);
+    assert_int_equal(hsart_tracker_arena_words(&c, &whole), HSART_OK);
+    assert_int_equal(words, whole - (size_t)DIM * taught_cells);
     assert_true(words <= HSART_TRACKER_MAP_ARENA_WORDS(DIM, CAPACITY, taught_cells, LENGTH, HISTORY));
     return words;
 }
@@ -162,6 +164,13 @@ static void bad_inputs(void **state)
     (void)state;
     assert_int_equal(init_map(&t, map_words() - 1u), HSART_ERR_BUFFER_TOO_SMALL);
     assert_int_equal(t.initialized, 0);
+    {
+        size_t words = 0;
+        assert_int_equal(hsart_tracker_map_arena_words(NULL, taught_cells, &words), HSART_ERR_NULL_POINTER);
+        assert_int_equal(hsart_tracker_map_arena_words(&c, taught_cells, NULL), HSART_ERR_NULL_POINTER);
+        assert_int_equal(hsart_tracker_map_arena_words(&c, CAPACITY + 1u, &words), HSART_ERR_CAPACITY);
+        assert_int_equal(hsart_tracker_map_arena_words(&c, CAPACITY, &words), HSART_OK); /* a full map */
+    }
     assert_int_equal(hsart_tracker_init_map(NULL, &c, blob, blob_size, map_arena, map_words()),
                      HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_tracker_init_map(&t, NULL, blob, blob_size, map_arena, map_words()),

@@ -9,8 +9,8 @@ drive of N minutes at F frames per second, with every cell in RAM or with the ce
 A recording's rate is its cells over its frames at the defaults (capacity = frames, so the memory never
 fills). A drive of N minutes at F frames/s then needs rate * N * 60 * F cells (rounded up), and its history
 holds the whole drive (every frame can be matched, 6 bytes a frame). The byte counts are the C library's
-own (hsart_tracker_arena_words, sizeof(hsart_tracker_t), HSART_PERSIST_BLOB_SIZE), at dim 128 and 16-bit
-weights, the only width hsart has.
+own (hsart_tracker_arena_words, hsart_tracker_map_arena_words, sizeof(hsart_tracker_t), the blob size of
+HSART_PERSIST_BLOB_SIZE), at dim 128 and 16-bit weights, the only width hsart has.
 """
 import argparse
 import ctypes
@@ -41,10 +41,12 @@ def tracker_bytes(cells, history, length):
     cfg.memory.capacity = cells
     cfg.sequence.length = length
     cfg.history = history
-    words = ctypes.c_size_t()
+    words, map_words = ctypes.c_size_t(), ctypes.c_size_t()
     check(lib.hsart_tracker_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "capacity")
+    # Every cell in the map: its weights stay in flash.
+    check(lib.hsart_tracker_map_arena_words(ctypes.byref(cfg), cells, ctypes.byref(map_words)), "capacity")
     in_ram = 4 * words.value + ctypes.sizeof(TrackerState)
-    over_map = in_ram - 4 * DIM * cells  # HSART_TRACKER_MAP_ARENA_WORDS: the map's weights stay in flash
+    over_map = 4 * map_words.value + ctypes.sizeof(TrackerState)
     flash = 40 + cells * (12 + 4 * DIM) + 4  # HSART_PERSIST_BLOB_SIZE(dim, cells)
     return in_ram, over_map, flash
 

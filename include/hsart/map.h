@@ -93,6 +93,19 @@ HSART_API hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_co
     (HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) - (size_t)(dim) * (size_t)(map_cells))
 
 /**
+ * @brief uint32_t words of the arena of a tracker over a map of map_cells
+ *        cells (hsart_tracker_init_map): hsart_tracker_arena_words less the
+ *        map's weights, dim words a cell.
+ * @param config    the configuration (memory.capacity counts the map's cells too)
+ * @param map_cells the map's cells (hsart_persist_peek gives them)
+ * @param words     out: the arena's length in uint32_t words
+ * @return HSART_OK; the statuses of hsart_tracker_arena_words;
+ *         HSART_ERR_CAPACITY when map_cells is above the capacity.
+ */
+HSART_API hsart_status_t hsart_tracker_map_arena_words(const hsart_tracker_config_t *config, uint32_t map_cells,
+                                                       size_t *words);
+
+/**
  * @brief hsart_tracker_init whose memory starts from a map
  *        (hsart_art_init_map): the map's weights stay in place, and the
  *        arena holds everything else, the learned cells' weights included.
@@ -111,8 +124,9 @@ HSART_API hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_co
  * @param map         a memory blob at an even address, unchanged while the tracker runs
  * @param map_size    its bytes
  * @param arena       arena_words words, caller memory
- * @param arena_words at least HSART_TRACKER_MAP_ARENA_WORDS(dim, capacity,
- *                    map cells, length, history)
+ * @param arena_words at least hsart_tracker_map_arena_words (bounded by
+ *                    HSART_TRACKER_MAP_ARENA_WORDS(dim, capacity, map cells,
+ *                    length, history))
  * @return HSART_OK; HSART_ERR_NULL_POINTER; the statuses of
  *         hsart_tracker_init; HSART_ERR_DIMENSION (the map's dim is not the
  *         tracker's); HSART_ERR_CAPACITY (more map cells than the capacity);

@@ -243,6 +243,7 @@ _SIGNATURES = {
     "hsart_tracker_config_default": (TrackerConfig, []),
     "hsart_tracker_arena_words": (_c.c_int, [_c.POINTER(TrackerConfig), _c.POINTER(_c.c_size_t)]),
     "hsart_tracker_init": (_c.c_int, [_c.POINTER(TrackerState), _c.POINTER(TrackerConfig), _u32p, _c.c_size_t]),
+    "hsart_tracker_map_arena_words": (_c.c_int, [_c.POINTER(TrackerConfig), _c.c_uint32, _c.POINTER(_c.c_size_t)]),
     "hsart_tracker_init_map": (_c.c_int, [_c.POINTER(TrackerState), _c.POINTER(TrackerConfig), _c.c_void_p,
                                           _c.c_size_t, _u32p, _c.c_size_t]),
     "hsart_tracker_reset": (_c.c_int, [_c.POINTER(TrackerState)]),

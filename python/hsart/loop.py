@@ -11,7 +11,7 @@ from . import _args
 from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_CELL_MEAN_WINDOW, SEQ_MAX_LENGTH, SEQ_MAX_SLOPE, SEQ_MAX_SLOPES,
                    ArtConfig, ArtResult, Loop, LoopCell, LoopDecision, Seq, SeqCell, SeqDecision, TrackerDecision,
                    TrackerState, check, lib, pointer)
-from .memory import art_config, memory_of
+from .memory import art_config, as_bytes, in_place, memory_of
 from .vision import Describer, image_view
 
 if TYPE_CHECKING:
@@ -272,32 +272,27 @@ class Tracker:
         cfg.history = self.history
         cfg.learn = int(learn)
         self.config = cfg
-        words = ctypes.c_size_t()
-        check(lib.hsart_tracker_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "Tracker")
         self._state = TrackerState()
         if taught_map is None:
+            words = ctypes.c_size_t()
+            check(lib.hsart_tracker_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "Tracker")
             self._arena = np.zeros(words.value, np.uint32)
             check(lib.hsart_tracker_init(ctypes.byref(self._state), ctypes.byref(cfg),
                                          pointer(self._arena, ctypes.c_uint32), self._arena.size), "Tracker")
         else:
-            self._map_over(taught_map, cfg, words.value)
+            self._map_over(taught_map, cfg)
         self._decision = TrackerDecision()
         self.dim = dim
 
-    def _map_over(self, blob, cfg, words):
+    def _map_over(self, blob, cfg):
         """hsart_tracker_init_map: the memory starts from the taught map blob (include/hsart/map.h), kept
         read-only here as a firmware keeps it in flash; the arena holds everything but its weights."""
-        if not isinstance(blob, (bytes, bytearray, memoryview)):
-            raise TypeError(f"taught_map must be bytes, not {type(blob).__name__}")
-        data = memory_of(bytes(blob))
-        self._map = np.frombuffer(data, dtype=np.uint8).copy()
-        self._map.flags.writeable = False
-        taught, count = ArtConfig(), ctypes.c_uint32()
+        data = memory_of(as_bytes(blob, "taught_map"))
+        self._map = in_place(data)
+        taught, count, words = ArtConfig(), ctypes.c_uint32(), ctypes.c_size_t()
         check(lib.hsart_persist_peek(data, len(data), ctypes.byref(taught), ctypes.byref(count)), "Tracker")
-        # HSART_TRACKER_MAP_ARENA_WORDS: dim words of weights a map cell stay in the map (at least the arena
-        # of a map that fills the capacity; init_map refuses a bigger map).
-        saved = taught.dim * min(count.value, cfg.memory.capacity)
-        self._arena = np.zeros(max(1, words - saved), np.uint32)
+        check(lib.hsart_tracker_map_arena_words(ctypes.byref(cfg), count, ctypes.byref(words)), "Tracker")
+        self._arena = np.zeros(max(1, words.value), np.uint32)
         check(lib.hsart_tracker_init_map(ctypes.byref(self._state), ctypes.byref(cfg), self._map.ctypes.data,
                                          self._map.size, pointer(self._arena, ctypes.c_uint32), self._arena.size),
               "Tracker")

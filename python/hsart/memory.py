@@ -67,12 +67,24 @@ def memory_of(data: bytes) -> bytes:
     return data
 
 
-def _checked_blob(blob, capacity, what):
-    """(bytes, hsart_art_config_t, cells) of a memory blob the library has checked whole, before its header
-    sizes any allocation; the configuration's capacity is `capacity` when given (at least the blob's cells)."""
+def as_bytes(blob, name: str = "blob") -> bytes:
+    """bytes of a bytes-like argument; TypeError naming it otherwise."""
     if not isinstance(blob, (bytes, bytearray, memoryview)):
-        raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
-    data = bytes(blob)
+        raise TypeError(f"{name} must be bytes, not {type(blob).__name__}")
+    return bytes(blob)
+
+
+def in_place(data: bytes) -> NDArray:
+    """A read-only, aligned copy of data that the C library reads in place, as a firmware reads a map in
+    flash (numpy's buffers are aligned)."""
+    array = np.frombuffer(data, dtype=np.uint8).copy()
+    array.flags.writeable = False
+    return array
+
+
+def _checked_blob(data, capacity, what):
+    """(data, hsart_art_config_t, cells) of a memory blob the library has checked whole, before its header
+    sizes any allocation; the configuration's capacity is `capacity` when given (at least the blob's cells)."""
     config, count = ArtConfig(), ctypes.c_uint32()
     check(lib.hsart_persist_check(data, len(data)), what)
     check(lib.hsart_persist_peek(data, len(data), ctypes.byref(config), ctypes.byref(count)), what)
@@ -127,7 +139,7 @@ class VisualMemory:
         Raises TypeError for a non-bytes argument, and HsartError naming the
         status (HSART_ERR_CRC_MISMATCH, HSART_ERR_TRUNCATED, ...) for a bad blob.
         """
-        data, config, _ = _checked_blob(blob, capacity, "from_bytes")
+        data, config, _ = _checked_blob(as_bytes(blob), capacity, "from_bytes")
         memory = cls.__new__(cls)
         memory._bind(config)
         check(lib.hsart_persist_load(ctypes.byref(memory._art), data, len(data)), "from_bytes")
@@ -143,14 +155,10 @@ class VisualMemory:
 
         Raises TypeError for a non-bytes argument, and HsartError naming the status for a bad blob.
         """
-        if not isinstance(blob, (bytes, bytearray, memoryview)):
-            raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
-        data, config, count = _checked_blob(memory_of(bytes(blob)), capacity, "from_map")
+        data, config, count = _checked_blob(memory_of(as_bytes(blob)), capacity, "from_map")
         memory = cls.__new__(cls)
         memory.dim, memory.capacity = config.dim, config.capacity
-        # The map: a read-only array the C memory reads in place (numpy's buffers are aligned).
-        memory._map = np.frombuffer(data, dtype=np.uint8).copy()
-        memory._map.flags.writeable = False
+        memory._map = in_place(data)
         memory._weights = np.zeros((config.capacity - count, 2 * config.dim), dtype=np.uint16)
         memory._cells = np.zeros(config.capacity, dtype=CELL_DTYPE)
         memory._art = Art()
@@ -215,9 +223,8 @@ class VisualMemory:
         map's weights followed by the learned cells'."""
         if self._art.map_cells == 0:
             return _readonly(self._weights[: self._art.count])
-        n, per_cell = self._art.map_cells, 2 * self.dim
-        start = 40 + 12 * n  # the weights of a version-1 blob (persist.h)
-        taught = self._map[start:start + 2 * per_cell * n].view("<u2").reshape(n, per_cell)
+        n = self._art.map_cells
+        taught = np.ctypeslib.as_array(self._art.map, shape=(n, 2 * self.dim))  # where C reads them, in self._map
         return _readonly(np.concatenate([taught, self._weights[: self._art.count - n]]))
 
     @property

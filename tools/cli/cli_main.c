@@ -211,8 +211,7 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
                 (unsigned)config->memory.capacity);
         return EXIT_MEMORY_FILE;
     }
-    status = hsart_tracker_arena_words(config, &words);
-    words -= (size_t)taught.dim * count; /* HSART_TRACKER_MAP_ARENA_WORDS: the map's weights stay in the blob */
+    status = hsart_tracker_map_arena_words(config, count, &words); /* the map's weights stay in the blob */
     if (status == HSART_OK && (*arena = malloc((words ? words : 1) * sizeof **arena)) == NULL) {
         fprintf(stderr, "hsart: out of memory for %u cells\n", (unsigned)config->memory.capacity);
         return EXIT_LIBRARY;
