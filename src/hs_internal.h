@@ -9,20 +9,20 @@
 
 #include "hsart/hs.h"
 
-/* Shifts of the reciprocal table; tools/gen/gen_recip_table.py proves them. */
-#define HSART_RECIP_SAT_SHIFT 20
-#define HSART_RECIP_HUE_SHIFT 27
+/* Shift of the reciprocal table; tools/gen/gen_recip_table.py proves it. */
+#define HSART_RECIP_SHIFT 27
 
 #ifndef HSART_NO_RECIP_TABLE
-extern const uint32_t hsart_recip_value[256];      /* ceil(2^20 / V), V = 1..255 */
-extern const uint32_t hsart_recip_six_chroma[256]; /* ceil(2^27 / (6 C)), C = 1..255 */
+/* ceil(2^27 / (6 d)), d = 1..255; entry 0 is 0. One table serves both divisions. */
+extern const uint32_t hsart_recip_six[256];
 #endif
 
-/* floor(a / v) for 1 <= v <= 255 and a <= 16 * v. */
+/* floor(a / v) for 1 <= v <= 255 and a <= 16 * v: floor(6 a / (6 v)), and 6 a <= 96 v lies within the
+ * table's proven numerators (up to 32 * (6 v - 1)). */
 static inline uint32_t hs_div_value(uint32_t a, uint32_t v)
 {
 #ifndef HSART_NO_RECIP_TABLE
-    return (a * hsart_recip_value[v]) >> HSART_RECIP_SAT_SHIFT;
+    return (6u * a * hsart_recip_six[v]) >> HSART_RECIP_SHIFT;
 #else
     return a / v;
 #endif
@@ -32,7 +32,7 @@ static inline uint32_t hs_div_value(uint32_t a, uint32_t v)
 static inline uint32_t hs_div_six_chroma(uint32_t a, uint32_t c)
 {
 #ifndef HSART_NO_RECIP_TABLE
-    return (a * hsart_recip_six_chroma[c]) >> HSART_RECIP_HUE_SHIFT;
+    return (a * hsart_recip_six[c]) >> HSART_RECIP_SHIFT;
 #else
     return a / (6u * c);
 #endif

@@ -2,65 +2,19 @@
 /*
  * Exact reciprocals for the HS binning, proven by the generator for every
  * numerator the binning produces (hue bins <= 32, saturation bins <= 16):
- *   floor(a / V)       == (a * hsart_recip_value[V]) >> HSART_RECIP_SAT_SHIFT
- *   floor(a / (6 * C)) == (a * hsart_recip_six_chroma[C]) >> HSART_RECIP_HUE_SHIFT
- * Index 0 is unused (the binning never divides by 0).
+ *   floor(a / (6 * C)) == (a * hsart_recip_six[C]) >> HSART_RECIP_SHIFT  (hue)
+ *   floor(a / V)       == (6 * a * hsart_recip_six[V]) >> HSART_RECIP_SHIFT  (saturation)
+ * Entry 0 is 0: a grey pixel (C == 0) gets h = 0 and s = 0 with no branch.
  */
 #include "hs_internal.h"
 
 #ifndef HSART_NO_RECIP_TABLE
 
-#if HSART_RECIP_SAT_SHIFT != 20 || HSART_RECIP_HUE_SHIFT != 27
-#error "hs_internal.h shifts differ from tools/gen/gen_recip_table.py"
+#if HSART_RECIP_SHIFT != 27
+#error "hs_internal.h's shift differs from tools/gen/gen_recip_table.py"
 #endif
 
-const uint32_t hsart_recip_value[256] = {
-    0u, 1048576u, 524288u, 349526u, 262144u, 209716u,
-    174763u, 149797u, 131072u, 116509u, 104858u, 95326u,
-    87382u, 80660u, 74899u, 69906u, 65536u, 61681u,
-    58255u, 55189u, 52429u, 49933u, 47663u, 45591u,
-    43691u, 41944u, 40330u, 38837u, 37450u, 36158u,
-    34953u, 33826u, 32768u, 31776u, 30841u, 29960u,
-    29128u, 28340u, 27595u, 26887u, 26215u, 25576u,
-    24967u, 24386u, 23832u, 23302u, 22796u, 22311u,
-    21846u, 21400u, 20972u, 20561u, 20165u, 19785u,
-    19419u, 19066u, 18725u, 18397u, 18079u, 17773u,
-    17477u, 17190u, 16913u, 16645u, 16384u, 16132u,
-    15888u, 15651u, 15421u, 15197u, 14980u, 14769u,
-    14564u, 14365u, 14170u, 13982u, 13798u, 13618u,
-    13444u, 13274u, 13108u, 12946u, 12788u, 12634u,
-    12484u, 12337u, 12193u, 12053u, 11916u, 11782u,
-    11651u, 11523u, 11398u, 11276u, 11156u, 11038u,
-    10923u, 10811u, 10700u, 10592u, 10486u, 10382u,
-    10281u, 10181u, 10083u, 9987u, 9893u, 9800u,
-    9710u, 9620u, 9533u, 9447u, 9363u, 9280u,
-    9199u, 9119u, 9040u, 8963u, 8887u, 8812u,
-    8739u, 8666u, 8595u, 8526u, 8457u, 8389u,
-    8323u, 8257u, 8192u, 8129u, 8066u, 8005u,
-    7944u, 7885u, 7826u, 7768u, 7711u, 7654u,
-    7599u, 7544u, 7490u, 7437u, 7385u, 7333u,
-    7282u, 7232u, 7183u, 7134u, 7085u, 7038u,
-    6991u, 6945u, 6899u, 6854u, 6809u, 6766u,
-    6722u, 6679u, 6637u, 6595u, 6554u, 6513u,
-    6473u, 6433u, 6394u, 6356u, 6317u, 6279u,
-    6242u, 6205u, 6169u, 6133u, 6097u, 6062u,
-    6027u, 5992u, 5958u, 5925u, 5891u, 5858u,
-    5826u, 5794u, 5762u, 5730u, 5699u, 5668u,
-    5638u, 5608u, 5578u, 5549u, 5519u, 5490u,
-    5462u, 5434u, 5406u, 5378u, 5350u, 5323u,
-    5296u, 5270u, 5243u, 5217u, 5191u, 5166u,
-    5141u, 5116u, 5091u, 5066u, 5042u, 5018u,
-    4994u, 4970u, 4947u, 4923u, 4900u, 4878u,
-    4855u, 4833u, 4810u, 4789u, 4767u, 4745u,
-    4724u, 4703u, 4682u, 4661u, 4640u, 4620u,
-    4600u, 4579u, 4560u, 4540u, 4520u, 4501u,
-    4482u, 4463u, 4444u, 4425u, 4406u, 4388u,
-    4370u, 4351u, 4333u, 4316u, 4298u, 4280u,
-    4263u, 4246u, 4229u, 4212u, 4195u, 4178u,
-    4162u, 4145u, 4129u, 4113u,
-};
-
-const uint32_t hsart_recip_six_chroma[256] = {
+const uint32_t hsart_recip_six[256] = {
     0u, 22369622u, 11184811u, 7456541u, 5592406u, 4473925u,
     3728271u, 3195661u, 2796203u, 2485514u, 2236963u, 2033602u,
     1864136u, 1720741u, 1597831u, 1491309u, 1398102u, 1315861u,

@@ -5,10 +5,13 @@ The HS binning (docs/contract.md section 2) needs two integer divisions per pixe
     s = floor(NS * C / V)        with V in 1..255 and NS * C <= 16 * V
     h = floor(NH * num / (6 C))  with C in 1..255 and NH * num <= 32 * (6 C - 1)
 Each is replaced by a 32-bit multiply and shift, floor(a * m[d] >> k), with
-m[d] = ceil(2^k / d). This script proves, for every divisor and every
-numerator the binning can produce (hue bins <= 32, saturation bins <= 16),
-that the product fits in 32 bits and that the quotient is exact, and refuses
-to write the table otherwise. Run it from anywhere; it writes next to itself.
+m[d] = ceil(2^k / (6 d)), one table for both: the saturation's quotient is
+floor(6 NS C / (6 V)), and its numerator 6 NS C <= 96 V is within the hue's
+range 32 * (6 V - 1) for every V >= 1 (one 1 KiB table instead of two). This
+script proves, for every divisor and every numerator the binning can produce
+(hue bins <= 32, saturation bins <= 16), that the product fits in 32 bits and
+that the quotient is exact, and refuses to write the table otherwise. Run it
+from anywhere; it writes next to itself.
 
     python3 tools/gen/gen_recip_table.py [--check]
 
@@ -18,8 +21,7 @@ they differ), so the test suite can prove the table is current.
 import pathlib
 import sys
 
-SAT_SHIFT = 20   # floor(a / V) for a <= 16 * V
-HUE_SHIFT = 27   # floor(a / (6 C)) for a <= 32 * (6 C - 1)
+HUE_SHIFT = 27   # floor(a / (6 d)) for a <= 32 * (6 d - 1)
 MAX_SAT_BINS = 16
 MAX_HUE_BINS = 32
 
@@ -40,9 +42,11 @@ def prove(shift, divisor, largest_numerator):
 
 
 def render():
-    sat = [0] + [prove(SAT_SHIFT, v, MAX_SAT_BINS * v) for v in range(1, 256)]
-    hue = [0] + [prove(HUE_SHIFT, 6 * c, MAX_HUE_BINS * (6 * c - 1))
-                 for c in range(1, 256)]
+    for d in range(1, 256):  # the saturation's numerators lie inside the hue's proven range
+        if 6 * MAX_SAT_BINS * d > MAX_HUE_BINS * (6 * d - 1):
+            raise SystemExit(f"saturation numerator out of range: divisor {d}")
+    table = [0] + [prove(HUE_SHIFT, 6 * d, MAX_HUE_BINS * (6 * d - 1))
+                   for d in range(1, 256)]
 
     def rows(values):
         out = []
@@ -54,24 +58,20 @@ def render():
 /*
  * Exact reciprocals for the HS binning, proven by the generator for every
  * numerator the binning produces (hue bins <= {MAX_HUE_BINS}, saturation bins <= {MAX_SAT_BINS}):
- *   floor(a / V)       == (a * hsart_recip_value[V]) >> HSART_RECIP_SAT_SHIFT
- *   floor(a / (6 * C)) == (a * hsart_recip_six_chroma[C]) >> HSART_RECIP_HUE_SHIFT
- * Index 0 is unused (the binning never divides by 0).
+ *   floor(a / (6 * C)) == (a * hsart_recip_six[C]) >> HSART_RECIP_SHIFT  (hue)
+ *   floor(a / V)       == (6 * a * hsart_recip_six[V]) >> HSART_RECIP_SHIFT  (saturation)
+ * Entry 0 is 0: a grey pixel (C == 0) gets h = 0 and s = 0 with no branch.
  */
 #include "hs_internal.h"
 
 #ifndef HSART_NO_RECIP_TABLE
 
-#if HSART_RECIP_SAT_SHIFT != {SAT_SHIFT} || HSART_RECIP_HUE_SHIFT != {HUE_SHIFT}
-#error "hs_internal.h shifts differ from tools/gen/gen_recip_table.py"
+#if HSART_RECIP_SHIFT != {HUE_SHIFT}
+#error "hs_internal.h's shift differs from tools/gen/gen_recip_table.py"
 #endif
 
-const uint32_t hsart_recip_value[256] = {{
-{rows(sat)}
-}};
-
-const uint32_t hsart_recip_six_chroma[256] = {{
-{rows(hue)}
+const uint32_t hsart_recip_six[256] = {{
+{rows(table)}
 }};
 
 #else
