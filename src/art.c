@@ -7,6 +7,7 @@
 #include "hsart/art.h"
 
 #define UNORM16_ONE 65535u
+#define UNORM8_SCALE 257u /* 65535 / 255: an 8-bit value in unorm16 units */
 
 hsart_art_config_t hsart_art_config_default(void)
 {
@@ -19,6 +20,12 @@ hsart_art_config_t hsart_art_config_default(void)
         .learning_rate = UNORM16_ONE,
     };
     return defaults;
+}
+
+/* The config's weight format is 8-bit (weight_bits 8, section 4.6 of the contract). */
+static int is_narrow(const hsart_art_config_t *config)
+{
+    return config->weight_bits == 8u;
 }
 
 hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t *weights_len,
@@ -35,7 +42,11 @@ hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t
     if (config->capacity > HSART_ART_MAX_CAPACITY) {
         return HSART_ERR_CAPACITY;
     }
-    per_cell = 2u * (size_t)config->dim; /* <= 65536: no overflow */
+    if (config->weight_bits != 0u && config->weight_bits != 8u && config->weight_bits != 16u) {
+        return HSART_ERR_WEIGHT_BITS;
+    }
+    /* uint16_t elements a cell: 2 * dim weights, or 2 * dim bytes with 8-bit weights (<= 65536). */
+    per_cell = (is_narrow(config) ? 1u : 2u) * (size_t)config->dim;
     /* Byte counts in 64 bits (capacity < 2^31, so they fit) against size_t. */
     if ((uint64_t)config->capacity * per_cell * sizeof(uint16_t) > SIZE_MAX ||
         (uint64_t)config->capacity * sizeof(hsart_cell_t) > SIZE_MAX) {
@@ -73,6 +84,7 @@ hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config_t *config
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     art->config = *config;
+    art->config.weight_bits = is_narrow(config) ? 8u : 16u; /* 0 is 16 */
     art->weights = weights;
     art->cells = cells;
     art->initialized = HSART_ART_INITIALIZED;
@@ -95,48 +107,78 @@ hsart_status_t hsart_art_reset(hsart_art_t *art)
     return HSART_OK;
 }
 
-/* Learn: w <- floor((beta * min(I, w) + (65535 - beta) * w + 32767) / 65535); returns the new |w|. */
-static uint32_t learn(const uint16_t *a, uint16_t *w, uint32_t dim, uint32_t beta)
+/* Element i of a buffer of unorm8 (narrow) or unorm16 values. */
+static uint32_t element(const void *values, size_t i, int narrow)
 {
+    return narrow ? ((const uint8_t *)values)[i] : ((const uint16_t *)values)[i];
+}
+
+static void set_element(void *values, size_t i, uint32_t v, int narrow)
+{
+    if (narrow) {
+        ((uint8_t *)values)[i] = (uint8_t)v;
+    } else {
+        ((uint16_t *)values)[i] = (uint16_t)v;
+    }
+}
+
+/*
+ * Learn: w <- floor((beta * min(I, w) + (65535 - beta) * w + 32767) / 65535), in unorm16 or unorm8
+ * (I = (a, one - a), one = 65535 or 255); returns the new |w| in unorm16 units (257 |w| for unorm8).
+ */
+static uint32_t learn(const hsart_art_t *art, const void *a, void *w)
+{
+    const int narrow = is_narrow(&art->config);
+    const uint32_t dim = art->config.dim, beta = art->config.learning_rate, one = narrow ? 255u : UNORM16_ONE;
     uint32_t sum = 0, i;
     for (i = 0; i < 2u * dim; i++) {
-        uint32_t x = i < dim ? a[i] : UNORM16_ONE - a[i - dim];
-        uint32_t old = w[i];
+        uint32_t x = i < dim ? element(a, i, narrow) : one - element(a, i - dim, narrow);
+        uint32_t old = element(w, i, narrow);
         uint32_t lo = x < old ? x : old;
         /* <= 65535 * 65535 + 32767 < 2^32; the quotient is <= old. */
         uint32_t updated = (beta * lo + (UNORM16_ONE - beta) * old + 32767u) / UNORM16_ONE;
-        w[i] = (uint16_t)updated;
+        set_element(w, i, updated, narrow);
         sum += updated;
     }
-    return sum;
+    /* 8-bit: sum <= 2 * 32768 * 255, times 257 below 2^32. */
+    return narrow ? sum * UNORM8_SCALE : sum;
+}
+
+/* The bytes of one cell's 2 * dim weights: 2 or 1 a weight. */
+static size_t cell_bytes(const hsart_art_t *art)
+{
+    return (size_t)art->config.dim * (is_narrow(&art->config) ? 2u : 4u);
 }
 
 /* The 2 * dim weights of a learned cell j (map_cells <= j <= capacity, so the offset fits size_t). */
-static uint16_t *learned_weights(const hsart_art_t *art, uint32_t j)
+static void *learned_weights(const hsart_art_t *art, uint32_t j)
 {
-    return art->weights + (size_t)(j - art->map_cells) * 2u * art->config.dim;
+    return (uint8_t *)(void *)art->weights + (size_t)(j - art->map_cells) * cell_bytes(art);
 }
 
 /* The 2 * dim weights of any cell j: in the map below map_cells, else in the weights buffer. */
-static const uint16_t *weights_of(const hsart_art_t *art, uint32_t j)
+static const void *weights_of(const hsart_art_t *art, uint32_t j)
 {
-    const uint16_t *segment = art->map;
+    const uint8_t *segment = (const uint8_t *)art->map;
     if (j >= art->map_cells) {
-        segment = art->weights;
+        segment = (const uint8_t *)(const void *)art->weights;
         j -= art->map_cells;
     }
-    return segment + (size_t)j * 2u * art->config.dim;
+    return segment + (size_t)j * cell_bytes(art);
 }
 
-static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
+/* A new cell w = I at index count; |w| = dim * 65535 in unorm16 units for either format. */
+static void commit(hsart_art_t *art, const void *a, uint32_t frame)
 {
-    const uint32_t dim = art->config.dim;
-    uint16_t *w = learned_weights(art, art->count);
+    const int narrow = is_narrow(&art->config);
+    const uint32_t dim = art->config.dim, one = narrow ? 255u : UNORM16_ONE;
+    void *w = learned_weights(art, art->count);
     hsart_cell_t *cell = &art->cells[art->count];
     uint32_t i;
     for (i = 0; i < dim; i++) {
-        w[i] = a[i];
-        w[dim + i] = (uint16_t)(UNORM16_ONE - a[i]);
+        const uint32_t x = element(a, i, narrow);
+        set_element(w, i, x, narrow);
+        set_element(w, dim + i, one - x, narrow);
     }
     cell->weight_sum = dim * UNORM16_ONE;
     cell->activations = 1;
@@ -145,11 +187,14 @@ static void commit(hsart_art_t *art, const uint16_t *a, uint32_t frame)
     art->count++;
 }
 
-/* present, and with scores != NULL the match of every cell (hsart_art_present_scores). */
-static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
+/*
+ * present, and with scores != NULL the match of every cell (hsart_art_present_scores). narrow: the
+ * descriptor is unorm8 (hsart_art_present8), which must be the memory's weight format.
+ */
+static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narrow, size_t length, bool learn_now,
                               hsart_art_result_t *result, uint16_t *scores)
 {
-    uint32_t dim, done, n, k, threshold, best_s = 0, best_w = 0, alpha, input_norm, match = 0;
+    uint32_t dim, done, n, k, threshold, best_s = 0, best_w = 0, alpha, input_norm, match = 0, scale;
     uint32_t sums[ART_MATCH_BLOCK] = {0}; /* zeroed only to quiet -Wmaybe-uninitialized */
     int32_t best = HSART_ART_NO_CELL;
     bool backward;
@@ -165,6 +210,9 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
     if (dim == 0 || dim > HSART_ART_MAX_DIM) {
         return HSART_ERR_NOT_INITIALIZED; /* a damaged instance: never divide by |I| = 0 */
     }
+    if (narrow != is_narrow(&art->config)) {
+        return HSART_ERR_WEIGHT_BITS;
+    }
     if (length != dim) {
         return HSART_ERR_DESCRIPTOR_LENGTH;
     }
@@ -174,7 +222,13 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
     /* S * 65535 >= rho * dim * 65535  <=>  S >= rho * dim  (< 2^31). */
     threshold = (uint32_t)art->config.vigilance * dim;
     alpha = art->config.choice;
-    art_match_init(&matcher, descriptor, dim);
+    /* An 8-bit sum S8 counts in 1/255 units: S = 257 * S8 puts it in the 16-bit format's (section 4.6). */
+    scale = narrow ? UNORM8_SCALE : 1u;
+    if (narrow) {
+        art_match_init8(&matcher, (const uint8_t *)descriptor, dim);
+    } else {
+        art_match_init(&matcher, (const uint16_t *)descriptor, dim);
+    }
     /* The pass runs forward on even frame counts and backward on odd ones:
      * a learning stream alternates, so each pass begins with the cells the
      * previous one read last, still in the data cache when the weights are
@@ -196,12 +250,16 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
         }
         n = in_segment > ART_MATCH_BLOCK ? ART_MATCH_BLOCK : in_segment;
         first = backward ? left - n : done;
-        art_match_sums(&matcher, weights_of(art, first), n, sums);
+        if (narrow) {
+            art_match8_sums(&matcher, (const uint8_t *)weights_of(art, first), n, sums);
+        } else {
+            art_match_sums(&matcher, (const uint16_t *)weights_of(art, first), n, sums);
+        }
         /* cppcheck 2.10 takes left for 0 when ART_MATCH_BLOCK is 1 and calls this loop dead. */
         /* cppcheck-suppress knownConditionTrueFalse */
         for (k = 0; k < n; k++) {
             const uint32_t at = backward ? n - 1u - k : k;
-            const uint32_t j = first + at, s = sums[at];
+            const uint32_t j = first + at, s = sums[at] * scale; /* <= dim * 65535 */
             const uint32_t wj = art->cells[j].weight_sum;
             uint64_t t_j, t_best;
             if (scores != NULL) {
@@ -235,8 +293,7 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
         result->first_frame = cell->first_frame;
         if (learn_now) {
             if ((uint32_t)best >= art->map_cells) { /* a map's cells keep their weights as taught */
-                cell->weight_sum = learn(descriptor, learned_weights(art, (uint32_t)best), dim,
-                                         art->config.learning_rate);
+                cell->weight_sum = learn(art, descriptor, learned_weights(art, (uint32_t)best));
             }
             cell->activations += cell->activations < UINT32_MAX;
             cell->last_frame = art->frames;
@@ -266,11 +323,19 @@ static hsart_status_t present(hsart_art_t *art, const uint16_t *descriptor, size
 hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
                                  hsart_art_result_t *result)
 {
-    return present(art, descriptor, length, learn_now, result, NULL);
+    return present(art, descriptor, 0, length, learn_now, result, NULL);
 }
 
-hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
-                                        hsart_art_result_t *result, uint16_t *scores, size_t scores_len)
+hsart_status_t hsart_art_present8(hsart_art_t *art, const uint8_t *descriptor, size_t length, bool learn_now,
+                                  hsart_art_result_t *result)
+{
+    return present(art, descriptor, 1, length, learn_now, result, NULL);
+}
+
+/* hsart_art_present_scores and its 8-bit form: the scores buffer checked, then present. */
+static hsart_status_t present_scores(hsart_art_t *art, const void *descriptor, int narrow, size_t length,
+                                     bool learn_now, hsart_art_result_t *result, uint16_t *scores,
+                                     size_t scores_len)
 {
     if (art == NULL || scores == NULL) {
         return HSART_ERR_NULL_POINTER;
@@ -278,13 +343,54 @@ hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16_t *descri
     if (art->initialized == HSART_ART_INITIALIZED && scores_len < art->config.capacity) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
-    return present(art, descriptor, length, learn_now, result, scores);
+    return present(art, descriptor, narrow, length, learn_now, result, scores);
+}
+
+hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
+                                        hsart_art_result_t *result, uint16_t *scores, size_t scores_len)
+{
+    return present_scores(art, descriptor, 0, length, learn_now, result, scores, scores_len);
+}
+
+hsart_status_t hsart_art_present_scores8(hsart_art_t *art, const uint8_t *descriptor, size_t length,
+                                         bool learn_now, hsart_art_result_t *result, uint16_t *scores,
+                                         size_t scores_len)
+{
+    return present_scores(art, descriptor, 1, length, learn_now, result, scores, scores_len);
+}
+
+/* Cell j's weights when the memory's format is the asked one (narrow: 8-bit), else NULL. */
+static const void *cell_weights(const hsart_art_t *art, uint32_t j, int narrow)
+{
+    if (art == NULL || art->initialized != HSART_ART_INITIALIZED || j >= art->count ||
+        is_narrow(&art->config) != narrow) {
+        return NULL;
+    }
+    return weights_of(art, j);
 }
 
 const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j)
 {
-    if (art == NULL || art->initialized != HSART_ART_INITIALIZED || j >= art->count) {
-        return NULL;
+    return (const uint16_t *)cell_weights(art, j, 0);
+}
+
+const uint8_t *hsart_art_cell_weights8(const hsart_art_t *art, uint32_t j)
+{
+    return (const uint8_t *)cell_weights(art, j, 1);
+}
+
+hsart_status_t hsart_art_narrow(const uint16_t *descriptor, size_t length, uint8_t *out)
+{
+    size_t i;
+    if (descriptor == NULL || out == NULL) {
+        return HSART_ERR_NULL_POINTER;
     }
-    return weights_of(art, j);
+    /* Forward: out[i] is written after element i (bytes 2i, 2i + 1 >= i) was read, so out may be the
+     * descriptor's own bytes. */
+    for (i = 0; i < length; i++) {
+        /* round(a * 255 / 65535) = floor((a + 128) / 257), computed without a divider. */
+        const uint32_t x = (uint32_t)descriptor[i] + 128u;
+        out[i] = (uint8_t)((x - (x >> 8)) >> 8);
+    }
+    return HSART_OK;
 }

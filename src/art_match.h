@@ -13,6 +13,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "art_match8.h"
 #include "simd.h"
 
 /*
@@ -22,7 +23,8 @@
 #define ART_MATCH_SIMD_MAX_DIM 256u
 
 typedef struct art_match {
-    const uint16_t *a; /* the descriptor, dim elements */
+    const uint16_t *a;  /* the descriptor, dim elements (a memory with 16-bit weights) */
+    const uint8_t *a8;  /* or the 8-bit descriptor (8-bit weights, art_match8.h); NULL otherwise */
     uint32_t dim;
 #if HSART_SIMD_AVX2
     bool avx2; /* the CPU has AVX2: art_match_sums_avx2, any dim */
@@ -189,6 +191,7 @@ __attribute__((target("avx2"))) static void art_match_sums_avx2(const uint16_t *
 static inline void art_match_init(art_match_t *m, const uint16_t *a, uint32_t dim)
 {
     m->a = a;
+    m->a8 = NULL;
     m->dim = dim;
 #if HSART_SIMD_AVX2
     m->avx2 = hsart_cpu_has_avx2();
@@ -221,6 +224,40 @@ static inline void art_match_init(art_match_t *m, const uint16_t *a, uint32_t di
 #else
 #define ART_MATCH_BLOCK 1u
 #endif
+
+/* Prepare the matcher for the 8-bit descriptor a8 of a memory with 8-bit weights. */
+static inline void art_match_init8(art_match_t *m, const uint8_t *a8, uint32_t dim)
+{
+    m->a = NULL;
+    m->a8 = a8;
+    m->dim = dim;
+#if HSART_SIMD_AVX2
+    m->avx2 = hsart_cpu_has_avx2();
+#endif
+#if HSART_SIMD_SSE2
+    m->simd = false; /* the 16-bit input; art_match8_sum_sse2 serves any dim */
+#endif
+}
+
+/* sums[k] = S8 of the count cells stored one after another from w (2 * dim bytes each). */
+static inline void art_match8_sums(const art_match_t *m, const uint8_t *w, uint32_t count, uint32_t *sums)
+{
+    uint32_t k;
+#if HSART_SIMD_AVX2
+    if (m->avx2) {
+        art_match8_sums_avx2(m->a8, w, m->dim, count, sums);
+        return;
+    }
+#endif
+    for (k = 0; k < count; k++) {
+        const uint8_t *wk = w + (size_t)k * 2u * m->dim;
+#if HSART_SIMD_SSE2
+        sums[k] = art_match8_sum_sse2(m->a8, wk, m->dim);
+#else
+        sums[k] = art_match8_sum_from(m->a8, wk, m->dim, 0);
+#endif
+    }
+}
 
 static inline void art_match_sums(const art_match_t *m, const uint16_t *w, uint32_t count, uint32_t *sums)
 {

@@ -230,7 +230,7 @@ hsart_status_t hsart_snapshot_save(const hsart_tracker_t *tracker, uint8_t *out,
 /* What the header and the embedded memory say, checked. */
 typedef struct header {
     uint32_t memory, section, frame, length, history;
-    uint32_t dim, count; /* of the embedded memory */
+    uint32_t dim, count, narrow; /* of the embedded memory; narrow: its weight format is 8-bit */
     size_t end; /* header + memory + section: where the CRC is */
 } header_t;
 
@@ -299,7 +299,7 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
 static hsart_status_t read_memory(hsart_persist_source_t source, void *context, header_t *h, hsart_art_t *dest,
                                   int load)
 {
-    uint8_t field[4];
+    uint8_t field[6];
     hsart_offset_stream_t inner;
     hsart_status_t status;
     inner.sink = NULL;
@@ -308,11 +308,12 @@ static hsart_status_t read_memory(hsart_persist_source_t source, void *context, 
     inner.offset = HSART_SNAPSHOT_HEADER_LENGTH;
     inner.crc = 0;
     status = hsart_persist_decode(dest, hsart_offset_source, &inner, h->memory, load);
-    /* persist.h's layout, checked by the decode: dim at 8, count at 24. */
+    /* persist.h's layout, checked by the decode: dim at 8, the weight format at 22, count at 24. */
     if (status == HSART_OK && (status = source(context, HSART_SNAPSHOT_HEADER_LENGTH + 8u, field, 4)) == HSART_OK) {
         h->dim = hsart_le32_get(field);
-        status = source(context, HSART_SNAPSHOT_HEADER_LENGTH + 24u, field, 4);
-        h->count = hsart_le32_get(field);
+        status = source(context, HSART_SNAPSHOT_HEADER_LENGTH + 22u, field, 6);
+        h->narrow = hsart_le16_get(field) != 0u;
+        h->count = hsart_le32_get(field + 2);
     }
     return status;
 }
@@ -454,6 +455,9 @@ hsart_status_t hsart_snapshot_decode(hsart_tracker_t *tracker, hsart_persist_sou
     }
     if (h.dim != tracker->memory.config.dim) {
         return HSART_ERR_DIMENSION;
+    }
+    if (h.narrow != (tracker->memory.config.weight_bits == 8u)) {
+        return HSART_ERR_WEIGHT_BITS;
     }
     if (h.count > tracker->memory.config.capacity || h.history != tracker->sequence.history_frames) {
         return HSART_ERR_CAPACITY;

@@ -183,12 +183,27 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
     return (int32_t)best;
 }
 
+/* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
+static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, bool learn,
+                              hsart_art_result_t *r)
+{
+    hsart_art_t *memory = &tracker->memory;
+    if (narrow) {
+        return hsart_art_present_scores8(memory, (const uint8_t *)input, length, learn, r, tracker->scores,
+                                         memory->config.capacity);
+    }
+    return hsart_art_present_scores(memory, (const uint16_t *)input, length, learn, r, tracker->scores,
+                                    memory->config.capacity);
+}
+
 hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t *descriptor, size_t length,
                                         hsart_tracker_decision_t *decision)
 {
     hsart_art_t *memory;
     hsart_art_result_t r;
     hsart_status_t status;
+    const void *input = descriptor;
+    int narrow;
     bool learn;
     if (tracker == NULL || descriptor == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
@@ -201,12 +216,20 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     }
     memory = &tracker->memory;
     learn = tracker->config.learn != 0;
-    status = hsart_art_present_scores(memory, descriptor, length, learn, &r, tracker->scores,
-                                      memory->config.capacity);
+    narrow = memory->config.weight_bits == 8u;
+    if (narrow) {
+        /* 8-bit weights take the 8-bit descriptor, rounded once into the descriptor buffer (dim elements:
+         * the length is checked first; in place when the descriptor is the buffer, from hsart_tracker_frame). */
+        if (length != memory->config.dim) {
+            return HSART_ERR_DESCRIPTOR_LENGTH;
+        }
+        (void)hsart_art_narrow(descriptor, length, (uint8_t *)(void *)tracker->descriptor);
+        input = tracker->descriptor;
+    }
+    status = present(tracker, input, narrow, length, learn, &r);
     if (status == HSART_ERR_MEMORY_FULL) { /* nothing changed: present again, recognising only */
         learn = false;
-        status = hsart_art_present_scores(memory, descriptor, length, false, &r, tracker->scores,
-                                          memory->config.capacity);
+        status = present(tracker, input, narrow, length, false, &r);
     }
     if (status != HSART_OK) {
         return status;

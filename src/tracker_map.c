@@ -8,22 +8,24 @@
 
 /*
  * The arena of l without the weights of a map of map_cells cells: every buffer after the weights moves
- * back by dim words a map cell. HSART_ERR_CAPACITY when the map has more cells than the capacity.
+ * back by the map's words. HSART_ERR_CAPACITY when the map has more cells than the capacity.
  */
 static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, uint32_t map_cells)
 {
     size_t *const after[] = {&l->cells,      &l->runs,       &l->scores,     &l->rows,    &l->means,
                              &l->history,    &l->candidates, &l->descriptor, &l->scratch, &l->total};
-    /* 2 * dim uint16_t a cell: dim words (l->dim <= HSART_ART_MAX_DIM, map_cells <= capacity). */
-    const size_t saved = l->dim * map_cells;
-    size_t i;
+    size_t learned, saved, i;
     if (map_cells > l->cells_len) {
         return HSART_ERR_CAPACITY;
     }
+    /* uint16_t elements of the learned cells: the weights' elements a cell (2 * dim, or dim with 8-bit
+     * weights) times the cells the map leaves; map_cells <= capacity, so no overflow. */
+    learned = map_cells == 0 ? l->weights_len : l->weights_len / l->cells_len * (l->cells_len - map_cells);
+    saved = HSART_TRACKER_HALF_WORDS(l->weights_len) - HSART_TRACKER_HALF_WORDS(learned);
     for (i = 0; i < sizeof after / sizeof after[0]; i++) {
         *after[i] -= saved;
     }
-    l->weights_len -= (size_t)map_cells * 2u * l->dim;
+    l->weights_len = learned;
     return HSART_OK;
 }
 
@@ -72,6 +74,9 @@ hsart_status_t hsart_tracker_init_map(hsart_tracker_t *tracker, const hsart_trac
     }
     if (taught.dim != l.dim) {
         return HSART_ERR_DIMENSION;
+    }
+    if ((taught.weight_bits == 8u) != (config->memory.weight_bits == 8u)) {
+        return HSART_ERR_WEIGHT_BITS;
     }
     status = drop_map_weights(&l, map_cells);
     if (status != HSART_OK) {

@@ -16,11 +16,11 @@ if host_machine.cpu_family() in ['x86', 'x86_64']
     include_directories : hsart_inc,
     c_args : hsart_c_args + ['-DHSART_NO_AVX2'])
 endif
-sse2_tests = ['hs_quantize', 'hs_describe', 'art', 'map', 'loop', 'seq', 'tracker']
+sse2_tests = ['hs_quantize', 'hs_describe', 'art', 'art8', 'map', 'loop', 'seq', 'tracker']
 
 # name: arguments (test data the program reads).
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
-unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [],
+unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [], 'art8' : [],
               'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : [],
               'journal_tracker' : [], 'map' : [], 'tracker_map' : []}
 foreach name, test_args : unit_tests

@@ -15,6 +15,16 @@
  * - Cell j's weights w_j are 2 * dim elements at weights + j * 2 * dim: the
  *   first dim pair with a, the next dim with 65535 - a.
  *
+ * Narrower weights: with weight_bits 8 the descriptors the memory takes and
+ * its weights are unorm8 (v stands for v / 255; hsart_art_narrow rounds a
+ * unorm16 descriptor to it), I = (a8, 255 - a8), and cell j's 2 * dim weights
+ * are bytes at (uint8_t *)weights + j * 2 * dim: half the RAM, flash and
+ * bytes read per cell. Every rule below then reads S_j = 257 * S8_j and
+ * |w_j| = 257 * |w8_j|, the 8-bit sums in unorm16 units, so the results,
+ * scores and thresholds keep their meaning and ranges
+ * (docs/contract.md section 4.6). Such a memory takes its descriptors through
+ * hsart_art_present8 and hsart_art_present_scores8.
+ *
  * A memory may start from a taught map (map.h): its first map_cells cells
  * keep their weights in read-only memory (a memory blob in flash, used in
  * place) and the cells learned since are in the weights buffer, cell j at
@@ -58,6 +68,11 @@ extern "C" {
       (size_t)(capacity) <= SIZE_MAX / 2u / sizeof(uint16_t) / (size_t)(dim))               \
          ? 2u * (size_t)(dim) * (size_t)(capacity)                                           \
          : (size_t)0)
+/**
+ * Elements (uint16_t) of the weight buffer of a memory with 8-bit weights:
+ * dim * capacity (2 * dim bytes a cell); 0 when out of range, as above.
+ */
+#define HSART_ART_WEIGHTS8_LENGTH(dim, capacity) (HSART_ART_WEIGHTS_LENGTH(dim, capacity) / 2u)
 /** Elements (hsart_cell_t) of the cell buffer: capacity. */
 #define HSART_ART_CELLS_LENGTH(capacity) ((size_t)(capacity))
 
@@ -68,11 +83,14 @@ typedef struct hsart_art_config {
     uint16_t vigilance;     /**< rho_q, unorm16, any value; default 64224 (0.98) */
     uint16_t choice;        /**< alpha_q, unorm16, >= 1; default 66 (0.001) */
     uint16_t learning_rate; /**< beta_q, unorm16, >= 1; default 65535 (1.0, fast learning) */
+    uint16_t weight_bits;   /**< 16: unorm16 weights and descriptors (default; 0 means 16 too),
+                                 8: unorm8 (docs/contract.md section 4.6); nothing else */
 } hsart_art_config_t;
 
 /** Per-cell metadata, kept beside the weights. 16 bytes. */
 typedef struct hsart_cell {
-    uint32_t weight_sum;  /**< |w_j|, kept current by learning (saves a sum per cell and frame) */
+    uint32_t weight_sum;  /**< |w_j| in unorm16 units (257 times the bytes' sum with 8-bit weights),
+                               kept current by learning (saves a sum per cell and frame) */
     uint32_t activations; /**< presentations the cell won with learning, its commit included */
     uint32_t first_frame; /**< frame index of its commit */
     uint32_t last_frame;  /**< frame index of its latest win with learning */
@@ -83,14 +101,16 @@ typedef struct hsart_cell {
  * Python shim); change them only through the functions below.
  */
 typedef struct hsart_art {
-    hsart_art_config_t config; /**< as validated by hsart_art_init */
-    uint16_t *weights;         /**< caller buffer, HSART_ART_WEIGHTS_LENGTH(dim, capacity - map_cells) elements:
-                                    the cells from map_cells on */
+    hsart_art_config_t config; /**< as validated by hsart_art_init; weight_bits 8 or 16 */
+    uint16_t *weights;         /**< caller buffer, HSART_ART_WEIGHTS_LENGTH (or, 8-bit, HSART_ART_WEIGHTS8_LENGTH)
+                                    (dim, capacity - map_cells) elements: the cells from map_cells on
+                                    (read as bytes with 8-bit weights) */
     hsart_cell_t *cells;       /**< caller buffer, capacity elements */
     uint32_t count;            /**< committed cells, map_cells..capacity */
     uint32_t frames;           /**< presentations with learning so far: the next frame's index */
     uint32_t initialized;      /**< HSART_ART_INITIALIZED once hsart_art_init succeeded */
-    const uint16_t *map;       /**< weights of cells 0..map_cells - 1, read-only (map.h); NULL without a map */
+    const void *map;           /**< weights of cells 0..map_cells - 1 (uint16_t, or uint8_t with 8-bit weights),
+                                    read-only (map.h); NULL without a map */
     const uint8_t *map_blob;   /**< the memory blob the map was taken from (map.h); NULL without a map */
     uint32_t map_cells;        /**< cells of the map, which never learn; 0 without a map */
     /** hsart_art_reset's part for a map, set by hsart_art_init_map (NULL without a map): through a
@@ -113,17 +133,19 @@ typedef struct hsart_art_result {
     uint32_t first_frame;    /**< the cell's first_frame (= frame when new) */
 } hsart_art_result_t;
 
-/** @brief dim 128, capacity 1024, vigilance 0.98, choice 0.001, learning rate 1. @return the defaults */
+/** @brief dim 128, capacity 1024, vigilance 0.98, choice 0.001, learning rate 1, 16-bit weights.
+ *  @return the defaults */
 HSART_API hsart_art_config_t hsart_art_config_default(void);
 
 /**
  * @brief Buffer lengths for a configuration, checked for overflow.
  * @param config      dim and capacity
- * @param weights_len out: uint16_t elements, 2 * dim * capacity
+ * @param weights_len out: uint16_t elements, 2 * dim * capacity (dim * capacity with 8-bit weights)
  * @param cells_len   out: hsart_cell_t elements, capacity
  * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_DIMENSION,
- *         HSART_ERR_CAPACITY, or HSART_ERR_SIZE_OVERFLOW when the weights'
- *         byte count does not fit in size_t.
+ *         HSART_ERR_CAPACITY, HSART_ERR_WEIGHT_BITS (weight_bits not 0, 8
+ *         or 16), or HSART_ERR_SIZE_OVERFLOW when the weights' byte count
+ *         does not fit in size_t.
  */
 HSART_API hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t *weights_len,
                                         size_t *cells_len);
@@ -137,11 +159,12 @@ HSART_API hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *conf
  * @param art         the instance
  * @param config      the parameters, copied
  * @param weights     weights_len elements, caller memory
- * @param weights_len at least 2 * dim * capacity (hsart_art_buffer_lengths)
+ * @param weights_len at least 2 * dim * capacity, dim * capacity with 8-bit
+ *                    weights (hsart_art_buffer_lengths)
  * @param cells       cells_len elements, caller memory
  * @param cells_len   at least capacity
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_DIMENSION;
- *         HSART_ERR_CAPACITY; HSART_ERR_CHOICE (alpha_q == 0);
+ *         HSART_ERR_CAPACITY; HSART_ERR_WEIGHT_BITS; HSART_ERR_CHOICE (alpha_q == 0);
  *         HSART_ERR_LEARNING_RATE (beta_q == 0); HSART_ERR_SIZE_OVERFLOW;
  *         HSART_ERR_BUFFER_TOO_SMALL. On error *art is marked uninitialized.
  */
@@ -178,13 +201,14 @@ HSART_API hsart_status_t hsart_art_reset(hsart_art_t *art);
  * Scaling and overflow: S_j and |w_j| are uint32 sums (see
  * HSART_ART_MAX_DIM); the choice products are uint64.
  *
- * @param art        an initialized memory
+ * @param art        an initialized memory with 16-bit weights
  * @param descriptor length elements, unorm16
  * @param length     must equal config.dim
  * @param learn      true to learn (and count the frame), false to recognise only
  * @param result     out, always written when the status is HSART_OK
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
- *         HSART_ERR_DESCRIPTOR_LENGTH; HSART_ERR_MEMORY_FULL when a new cell
+ *         HSART_ERR_WEIGHT_BITS for a memory with 8-bit weights
+ *         (hsart_art_present8); HSART_ERR_DESCRIPTOR_LENGTH; HSART_ERR_MEMORY_FULL when a new cell
  *         is needed and count == capacity (nothing changes);
  *         HSART_ERR_SIZE_OVERFLOW when the frame count would pass 2^32 - 1.
  */
@@ -221,12 +245,65 @@ HSART_API hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16
                                         hsart_art_result_t *result, uint16_t *scores, size_t scores_len);
 
 /**
+ * @brief hsart_art_present for a memory with 8-bit weights.
+ *
+ * The same rules over S_j = 257 * S8_j (docs/contract.md section 4.6);
+ * learning updates the 8-bit weights with the same formula. Cost: as
+ * hsart_art_present, with half the bytes read a cell.
+ * @param art        an initialized memory with weight_bits 8
+ * @param descriptor length elements, unorm8 (hsart_art_narrow)
+ * @param length     must equal config.dim
+ * @param learn      as hsart_art_present
+ * @param result     out, as hsart_art_present
+ * @return as hsart_art_present; HSART_ERR_WEIGHT_BITS for a memory with
+ *         16-bit weights.
+ */
+HSART_API hsart_status_t hsart_art_present8(hsart_art_t *art, const uint8_t *descriptor, size_t length, bool learn,
+                                  hsart_art_result_t *result);
+
+/**
+ * @brief hsart_art_present_scores for a memory with 8-bit weights:
+ *        scores[j] = floor(S_j / dim) with S_j = 257 * S8_j, unorm16.
+ * @param art        an initialized memory with weight_bits 8
+ * @param descriptor length elements, unorm8
+ * @param length     must equal config.dim
+ * @param learn      as hsart_art_present
+ * @param result     out, as hsart_art_present
+ * @param scores     out, scores_len elements
+ * @param scores_len at least config.capacity
+ * @return as hsart_art_present_scores; HSART_ERR_WEIGHT_BITS for a memory
+ *         with 16-bit weights.
+ */
+HSART_API hsart_status_t hsart_art_present_scores8(hsart_art_t *art, const uint8_t *descriptor, size_t length,
+                                         bool learn, hsart_art_result_t *result, uint16_t *scores,
+                                         size_t scores_len);
+
+/**
+ * @brief Round a unorm16 descriptor to unorm8: out[i] = round(a_i * 255 / 65535)
+ *        = floor((a_i + 128) / 257), in [0, 255].
+ * @param descriptor length elements, unorm16
+ * @param length     elements (any; 0 writes nothing)
+ * @param out        length bytes; may be the descriptor's own buffer (it is
+ *                   narrowed in place into its first length bytes)
+ * @return HSART_OK; HSART_ERR_NULL_POINTER
+ */
+HSART_API hsart_status_t hsart_art_narrow(const uint16_t *descriptor, size_t length, uint8_t *out);
+
+/**
  * @brief Weights of cell j: w then its complement part, 2 * dim unorm16.
- * @param art an initialized memory
+ * @param art an initialized memory with 16-bit weights
  * @param j   a cell index
- * @return the cell's weights, or NULL when j >= count
+ * @return the cell's weights, or NULL when j >= count or the weights are 8-bit
  */
 HSART_API const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_t j);
+
+/**
+ * @brief Weights of cell j of a memory with 8-bit weights: 2 * dim unorm8.
+ * @param art an initialized memory with weight_bits 8
+ * @param j   a cell index
+ * @return the cell's weights, or NULL when j >= count or the weights are 16-bit
+ */
+HSART_API const uint8_t *hsart_art_cell_weights8(const hsart_art_t *art, uint32_t j);
 
 #ifdef __cplusplus
 }

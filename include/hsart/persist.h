@@ -18,20 +18,21 @@
  *  16      2     vigilance rho_q (unorm16)
  *  18      2     choice alpha_q, >= 1
  *  20      2     learning rate beta_q, >= 1
- *  22      2     reserved, 0
+ *  22      2     weight format: 0 for unorm16 weights, 8 for unorm8 (art.h)
  *  24      4     count: committed cells, <= capacity
  *  28      4     frames: presentations with learning
- *  32      4     payload length P = count * (12 + 4 * dim)
+ *  32      4     payload length P = count * (12 + B * dim), B = 4 (unorm16) or 2 (unorm8)
  *  36      4     reserved, 0
  *  H       12*count  per cell j: activations, first_frame, last_frame (u32 each)
- *  H+12*count  4*dim*count  weights, cell by cell, 2 * dim u16 each
+ *  H+12*count  B*dim*count  weights, cell by cell, 2 * dim u16 (or u8) each
  *  H+P     4     CRC-32 of bytes [0, H + P): zlib.crc32, reflected 0xEDB88320
  *
  * Cell weight sums are not stored: loading recomputes them. Loading checks,
  * in this order and each with its own status: the length against the header
  * (HSART_ERR_TRUNCATED), magic (HSART_ERR_BAD_MAGIC), version
  * (HSART_ERR_UNSUPPORTED_VERSION), header length (HSART_ERR_HEADER_LENGTH),
- * the payload length against dim and count (HSART_ERR_CORRUPT), the total
+ * the weight format and the payload length against dim and count
+ * (HSART_ERR_CORRUPT), the total
  * against the given length (HSART_ERR_TRUNCATED when shorter,
  * HSART_ERR_CORRUPT when longer: trailing bytes are not part of a blob),
  * CRC (HSART_ERR_CRC_MISMATCH), then the range of every field
@@ -40,8 +41,9 @@
  * first_frame <= last_frame < frames, first frames increasing with the cell
  * index, activations <= last_frame - first_frame + 1, and the activations
  * summing to frames (each learning presentation activates one cell).
- * Last, the destination: dim must equal its dim (HSART_ERR_DIMENSION) and
- * count fit its capacity (HSART_ERR_CAPACITY). Nothing is read past the
+ * Last, the destination: dim must equal its dim (HSART_ERR_DIMENSION), the
+ * weight format its own (HSART_ERR_WEIGHT_BITS) and count fit its capacity
+ * (HSART_ERR_CAPACITY). Nothing is read past the
  * given length, and a failed load leaves the destination unchanged.
  *
  * Later format versions will keep reading version 1 (tests/data holds a
@@ -69,6 +71,8 @@ extern "C" {
 #define HSART_PERSIST_HEADER_LENGTH 40u
 /** Bytes per cell in the payload: 12 of metadata plus 4 per descriptor element. */
 #define HSART_PERSIST_CELL_BYTES(dim) (12u + 4u * (size_t)(dim))
+/** Bytes per cell with 8-bit weights: 12 of metadata plus 2 per descriptor element. */
+#define HSART_PERSIST_CELL8_BYTES(dim) (12u + 2u * (size_t)(dim))
 
 /**
  * Bytes of a version-1 blob of count cells of length dim, for static
@@ -79,6 +83,13 @@ extern "C" {
     (((dim) >= 1u && (dim) <= HSART_ART_MAX_DIM &&                                                 \
       (size_t)(count) <= (SIZE_MAX - HSART_PERSIST_HEADER_LENGTH - 4u) / HSART_PERSIST_CELL_BYTES(dim)) \
          ? HSART_PERSIST_HEADER_LENGTH + (size_t)(count) * HSART_PERSIST_CELL_BYTES(dim) + 4u           \
+         : (size_t)0)
+
+/** HSART_PERSIST_BLOB_SIZE for a memory with 8-bit weights (weight format 8 at offset 22). */
+#define HSART_PERSIST_BLOB8_SIZE(dim, count)                                                          \
+    (((dim) >= 1u && (dim) <= HSART_ART_MAX_DIM &&                                                  \
+      (size_t)(count) <= (SIZE_MAX - HSART_PERSIST_HEADER_LENGTH - 4u) / HSART_PERSIST_CELL8_BYTES(dim)) \
+         ? HSART_PERSIST_HEADER_LENGTH + (size_t)(count) * HSART_PERSIST_CELL8_BYTES(dim) + 4u           \
          : (size_t)0)
 
 /**
@@ -95,7 +106,8 @@ extern "C" {
 HSART_API uint32_t hsart_crc32(uint32_t crc, const uint8_t *data, size_t length);
 
 /**
- * @brief Bytes needed to save art: HSART_PERSIST_BLOB_SIZE(dim, count).
+ * @brief Bytes needed to save art: HSART_PERSIST_BLOB_SIZE(dim, count), or
+ *        HSART_PERSIST_BLOB8_SIZE with 8-bit weights.
  * @param art  an initialized memory
  * @param size out: the blob's bytes
  * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_NOT_INITIALIZED or
@@ -122,7 +134,8 @@ HSART_API hsart_status_t hsart_persist_save(const hsart_art_t *art, uint8_t *out
  * call hsart_persist_check first, since the CRC is not verified here.
  * @param data   the blob
  * @param length bytes at data
- * @param config out: dim, capacity, vigilance, choice, learning rate as saved
+ * @param config out: dim, capacity, vigilance, choice, learning rate and
+ *               weight_bits (16 or 8) as saved
  * @param count  out: committed cells; may be NULL
  * @return HSART_OK or the header statuses listed in the file comment.
  */

@@ -84,6 +84,15 @@ extern "C" {
      + (size_t)(dim))                                            /* describe scratch, NH * NS <= dim */
 
 /**
+ * HSART_TRACKER_ARENA_WORDS for a memory with 8-bit weights (memory.weight_bits
+ * 8): the weights take dim * capacity bytes less, half as many words.
+ * HSART_TRACKER_ARENA_WORDS is an upper bound of both.
+ */
+#define HSART_TRACKER_ARENA8_WORDS(dim, capacity, length, history)                          \
+    (HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) - (size_t)(dim) * (size_t)(capacity) + \
+     HSART_TRACKER_HALF_WORDS((size_t)(dim) * (size_t)(capacity)))
+
+/**
  * Bytes of RAM of a tracker for (dim, capacity, length, history): the arena
  * (HSART_TRACKER_ARENA_WORDS words) and the hsart_tracker_t itself; the
  * stack comes on top (docs/performance.md, "Footprint on firmware targets").
@@ -93,7 +102,7 @@ extern "C" {
 
 /** Bytes of each buffer of a tracker's arena (hsart_tracker_ram), in the arena's order. */
 typedef struct hsart_tracker_ram {
-    size_t weights;    /**< the memory's weights: 4 * dim per cell */
+    size_t weights;    /**< the memory's weights: 4 * dim per cell (2 * dim with 8-bit weights) */
     size_t cells;      /**< hsart_cell_t per cell */
     size_t runs;       /**< hsart_loop_cell_t per cell (the single-frame candidate) */
     size_t scores;     /**< the match of every cell, 2 per cell */
