@@ -79,7 +79,7 @@ class DescribeConfig(ctypes.Structure):
 class ArtConfig(ctypes.Structure):
     """hsart_art_config_t"""
     _fields_ = [("dim", ctypes.c_uint32), ("capacity", ctypes.c_uint32), ("vigilance", ctypes.c_uint16),
-                ("choice", ctypes.c_uint16), ("learning_rate", ctypes.c_uint16)]
+                ("choice", ctypes.c_uint16), ("learning_rate", ctypes.c_uint16), ("weight_bits", ctypes.c_uint16)]
 
 
 class Cell(ctypes.Structure):
@@ -92,7 +92,7 @@ class Art(ctypes.Structure):
     """hsart_art_t"""
     _fields_ = [("config", ArtConfig), ("weights", ctypes.POINTER(ctypes.c_uint16)),
                 ("cells", ctypes.POINTER(Cell)), ("count", ctypes.c_uint32), ("frames", ctypes.c_uint32),
-                ("initialized", ctypes.c_uint32), ("map", ctypes.POINTER(ctypes.c_uint16)),
+                ("initialized", ctypes.c_uint32), ("map", ctypes.c_void_p),
                 ("map_blob", ctypes.c_void_p), ("map_cells", ctypes.c_uint32), ("restore_map", ctypes.c_void_p)]
 
 
@@ -193,6 +193,7 @@ class TrackerDecision(ctypes.Structure):
                 ("sequence", SeqDecision)]
 
 
+_u8p = ctypes.POINTER(ctypes.c_uint8)
 _u16p = ctypes.POINTER(ctypes.c_uint16)
 _u32p = ctypes.POINTER(ctypes.c_uint32)
 _c = ctypes
@@ -224,6 +225,10 @@ _SIGNATURES = {
     "hsart_art_cell_weights": (_u16p, [_c.POINTER(Art), _c.c_uint32]),
     "hsart_art_present_scores": (_c.c_int, [_c.POINTER(Art), _u16p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult),
                                             _u16p, _c.c_size_t]),
+    "hsart_art_present8": (_c.c_int, [_c.POINTER(Art), _u8p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult)]),
+    "hsart_art_present_scores8": (_c.c_int, [_c.POINTER(Art), _u8p, _c.c_size_t, _c.c_bool, _c.POINTER(ArtResult),
+                                             _u16p, _c.c_size_t]),
+    "hsart_art_narrow": (_c.c_int, [_u16p, _c.c_size_t, _u8p]),
     "hsart_seq_config_default": (SeqConfig, []),
     "hsart_seq_init": (_c.c_int, [_c.POINTER(Seq), _c.POINTER(SeqConfig), _c.c_uint32, _c.c_uint32,
                                   _c.POINTER(_c.c_int16), _c.c_size_t, _c.POINTER(SeqCell), _c.c_size_t, _u32p,

@@ -11,7 +11,7 @@ from . import _args
 from ._lib import (LOOP_MAX_CONSISTENCY, SEQ_MAX_CELL_MEAN_WINDOW, SEQ_MAX_LENGTH, SEQ_MAX_SLOPE, SEQ_MAX_SLOPES,
                    ArtConfig, ArtResult, Loop, LoopCell, LoopDecision, Seq, SeqCell, SeqDecision, TrackerDecision,
                    TrackerState, check, lib, pointer)
-from .memory import art_config, as_bytes, in_place, memory_of
+from .memory import art_config, as_bytes, in_place, memory_of, weight_bits_arg
 from .vision import Describer, image_view
 
 if TYPE_CHECKING:
@@ -204,6 +204,13 @@ class SequenceMatcher:
 SEQUENCE_OPTIONS = ("length", "min_score", "cell_mean_window", "min_candidates", "peak_drop", "slopes")
 
 
+def _peek(data):
+    """(hsart_art_config_t, cells) of a memory blob's header (hsart_persist_peek); HsartError naming a bad one."""
+    taught, count = ArtConfig(), ctypes.c_uint32()
+    check(lib.hsart_persist_peek(data, len(data), ctypes.byref(taught), ctypes.byref(count)), "Tracker")
+    return taught, count
+
+
 def _or(value, default):
     return default if value is None else value
 
@@ -229,8 +236,9 @@ class Tracker:
     either way. learn=False: recognise only against the memory as it is, which never changes (load a
     map with load()). taught_map=blob: a tracker over a taught map (a memory blob or the memory of a
     snapshot, include/hsart/map.h), whose
-    cells stay in the blob, recognise and never learn; capacity counts them too. save() and load() keep
-    the whole tracker across a power cycle.
+    cells stay in the blob, recognise and never learn; capacity counts them too. weight_bits=8: the
+    memory's 8-bit weight format (docs/contract.md section 4.6; half the RAM a cell), 16 by default or the
+    taught map's. save() and load() keep the whole tracker across a power cycle.
     Frames are counted by the tracker, one per call, whatever the memory did: a full
     memory files frames under their best cell and loop detection goes on.
     """
@@ -241,7 +249,7 @@ class Tracker:
                  tolerance: Optional[int] = None, min_match: Optional[float] = None, max_gap: Optional[int] = None,
                  filter: str = "sequence", history: Optional[int] = None, learn: bool = True,
                  describe_config: Optional[DescribeConfig] = None, taught_map: Optional[bytes] = None,
-                 **sequence: Any) -> None:
+                 weight_bits: Optional[int] = None, **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -261,6 +269,9 @@ class Tracker:
         for unset, name in ((vigilance, "vigilance"), (choice, "choice"), (learning_rate, "learning_rate")):
             if unset is None:  # C's own unorm16, not a round trip through a float
                 setattr(memory, name, getattr(m, name))
+        if weight_bits is None and taught_map is not None:
+            weight_bits = _peek(memory_of(as_bytes(taught_map, "taught_map")))[0].weight_bits
+        memory.weight_bits = weight_bits_arg(16 if weight_bits is None else weight_bits)
         cfg.memory = memory
         c = cfg.candidate
         chain = LoopDetector(0, _or(exclusion_frames, c.exclusion_frames), _or(consistency, c.consistency),
@@ -289,8 +300,8 @@ class Tracker:
         read-only here as a firmware keeps it in flash; the arena holds everything but its weights."""
         data = memory_of(as_bytes(blob, "taught_map"))
         self._map = in_place(data)
-        taught, count, words = ArtConfig(), ctypes.c_uint32(), ctypes.c_size_t()
-        check(lib.hsart_persist_peek(data, len(data), ctypes.byref(taught), ctypes.byref(count)), "Tracker")
+        words = ctypes.c_size_t()
+        _, count = _peek(data)
         check(lib.hsart_tracker_map_arena_words(ctypes.byref(cfg), count, ctypes.byref(words)), "Tracker")
         self._arena = np.zeros(max(1, words.value), np.uint32)
         check(lib.hsart_tracker_init_map(ctypes.byref(self._state), ctypes.byref(cfg), self._map.ctypes.data,

@@ -45,7 +45,19 @@ def _readonly(array):
     return view
 
 
-def art_config(dim, capacity, vigilance, choice, learning_rate):
+WEIGHT_BITS = (16, 8)
+
+
+def weight_bits_arg(weight_bits) -> int:
+    """weight_bits checked: 16 or 8 (TypeError for a non-integer, ValueError otherwise)."""
+    if isinstance(weight_bits, bool) or not isinstance(weight_bits, (int, np.integer)):
+        raise TypeError(f"weight_bits must be an int, not {type(weight_bits).__name__}")
+    if int(weight_bits) not in WEIGHT_BITS:
+        raise ValueError(f"weight_bits must be 16 or 8, got {weight_bits}")
+    return int(weight_bits)
+
+
+def art_config(dim, capacity, vigilance, choice, learning_rate, weight_bits=16):
     """hsart_art_config_t from the shim's units, every argument checked (TypeError/ValueError naming it)."""
     config = lib.hsart_art_config_default()
     config.dim = _args.integer("dim", dim, 1, MAX_DIM)
@@ -53,7 +65,16 @@ def art_config(dim, capacity, vigilance, choice, learning_rate):
     config.vigilance = _args.fraction("vigilance", vigilance)
     config.choice = _args.fraction("choice", choice, low_open=True)
     config.learning_rate = _args.fraction("learning_rate", learning_rate, low_open=True)
+    config.weight_bits = weight_bits_arg(weight_bits)
     return config
+
+
+def narrow(descriptor: NDArray) -> NDArray:
+    """The 8-bit descriptor of a unorm16 one (hsart_art_narrow): round(a * 255 / 65535), uint8."""
+    a = np.require(descriptor, dtype=np.uint16, requirements=("C", "A"))
+    out = np.empty(a.shape, np.uint8)
+    check(lib.hsart_art_narrow(pointer(a, ctypes.c_uint16), a.size, pointer(out, ctypes.c_uint8)), "narrow")
+    return out
 
 
 SNAPSHOT_HEADER = 32  # a tracker snapshot's header; its memory blob follows (docs/storage-format.md section 3)
@@ -97,30 +118,37 @@ class VisualMemory:
     """A Fuzzy ART memory of at most `capacity` view cells over descriptors of length `dim`.
 
     dim in [1, 32768] (descriptor elements); capacity in [0, 2^31 - 1] cells,
-    each 4 * dim bytes of weights; vigilance in [0, 1], choice and
-    learning_rate in (0, 1]; each becomes the unorm16 floor(x * 65535 + 0.5)
-    of docs/contract.md section 4.
+    each 4 * dim bytes of weights (2 * dim with weight_bits=8); vigilance in
+    [0, 1], choice and learning_rate in (0, 1]; each becomes the unorm16
+    floor(x * 65535 + 0.5) of docs/contract.md section 4. weight_bits=8: 8-bit
+    weights and descriptors (section 4.6); descriptors are still given as
+    unorm16 (the library rounds them) or as their uint8 narrow().
     """
 
     def __init__(self, dim: int, capacity: int, vigilance: float, choice: float = 0.001,
-                 learning_rate: float = 1.0) -> None:
-        self._bind(art_config(dim, capacity, vigilance, choice, learning_rate))
+                 learning_rate: float = 1.0, weight_bits: int = 16) -> None:
+        self._bind(art_config(dim, capacity, vigilance, choice, learning_rate, weight_bits))
+
+    def _buffers(self, config, learned_cells):
+        """The weights (for learned_cells cells, uint16 or uint8 by the format) and cell arrays of config."""
+        self.dim, self.capacity, self.weight_bits = config.dim, config.capacity, config.weight_bits
+        dtype = np.uint8 if self.weight_bits == 8 else np.uint16
+        self._weights = np.zeros((learned_cells, 2 * self.dim), dtype=dtype)
+        self._cells = np.zeros(self.capacity, dtype=CELL_DTYPE)
+        self._art = Art()
+        self._result = ArtResult()
+        # The C library takes the weights as uint16_t elements whatever the format (art.h).
+        return pointer(self._weights, ctypes.c_uint16), self._weights.nbytes // 2
 
     def _bind(self, config):
         """Allocate the buffers for a validated hsart_art_config_t and init the C memory."""
-        self.dim = config.dim
-        self.capacity = config.capacity
         weights_len, cells_len = ctypes.c_size_t(), ctypes.c_size_t()
         check(lib.hsart_art_buffer_lengths(ctypes.byref(config), ctypes.byref(weights_len),
                                            ctypes.byref(cells_len)), "VisualMemory")
-        self._weights = np.zeros((self.capacity, 2 * self.dim), dtype=np.uint16)
-        self._cells = np.zeros(self.capacity, dtype=CELL_DTYPE)
-        self._art = Art()
-        check(lib.hsart_art_init(ctypes.byref(self._art), ctypes.byref(config),
-                                 pointer(self._weights, ctypes.c_uint16), self._weights.size,
+        weights, length = self._buffers(config, config.capacity)
+        check(lib.hsart_art_init(ctypes.byref(self._art), ctypes.byref(config), weights, length,
                                  self._cells.ctypes.data_as(ctypes.POINTER(Cell)), self._cells.size),
               "VisualMemory")
-        self._result = ArtResult()
 
     # --- persistence (include/hsart/persist.h) ---------------------------------------
 
@@ -157,16 +185,12 @@ class VisualMemory:
         """
         data, config, count = _checked_blob(memory_of(as_bytes(blob)), capacity, "from_map")
         memory = cls.__new__(cls)
-        memory.dim, memory.capacity = config.dim, config.capacity
         memory._map = in_place(data)
-        memory._weights = np.zeros((config.capacity - count, 2 * config.dim), dtype=np.uint16)
-        memory._cells = np.zeros(config.capacity, dtype=CELL_DTYPE)
-        memory._art = Art()
+        weights, length = memory._buffers(config, config.capacity - count)
         check(lib.hsart_art_init_map(ctypes.byref(memory._art), ctypes.byref(config), memory._map.ctypes.data,
-                                     memory._map.size, pointer(memory._weights, ctypes.c_uint16),
-                                     memory._weights.size, memory._cells.ctypes.data_as(ctypes.POINTER(Cell)),
-                                     memory._cells.size), "from_map")
-        memory._result = ArtResult()
+                                     memory._map.size, weights, length,
+                                     memory._cells.ctypes.data_as(ctypes.POINTER(Cell)), memory._cells.size),
+              "from_map")
         return memory
 
     @property
@@ -219,12 +243,14 @@ class VisualMemory:
 
     @property
     def weights(self) -> NDArray:
-        """Read-only uint16 [cells, 2 * dim] of the committed weights: a view, or with a map a copy of the
-        map's weights followed by the learned cells'."""
+        """Read-only [cells, 2 * dim] of the committed weights, uint16 (uint8 with weight_bits=8): a view, or
+        with a map a copy of the map's weights followed by the learned cells'."""
         if self._art.map_cells == 0:
             return _readonly(self._weights[: self._art.count])
         n = self._art.map_cells
-        taught = np.ctypeslib.as_array(self._art.map, shape=(n, 2 * self.dim))  # where C reads them, in self._map
+        ctype = ctypes.c_uint8 if self.weight_bits == 8 else ctypes.c_uint16
+        taught = np.ctypeslib.as_array(ctypes.cast(self._art.map, ctypes.POINTER(ctype)),  # where C reads them
+                                       shape=(n, 2 * self.dim))
         return _readonly(np.concatenate([taught, self._weights[: self._art.count - n]]))
 
     @property
@@ -233,16 +259,21 @@ class VisualMemory:
         return _readonly(self._cells[: self._art.count])
 
     def descriptor_array(self, descriptor: NDArray) -> NDArray:
-        """descriptor checked (a uint16 numpy array of shape (dim,)) and C-contiguous."""
+        """descriptor checked (a uint16 numpy array of shape (dim,), or uint8 for 8-bit weights) and
+        C-contiguous: what the memory takes, narrowed for 8-bit weights."""
         if not isinstance(descriptor, np.ndarray):
             raise TypeError(f"descriptor must be a numpy array, not {type(descriptor).__name__}")
+        if descriptor.dtype == np.uint8 and self.weight_bits == 8 and descriptor.shape == (self.dim,):
+            return np.require(descriptor, requirements=("C",))
         if descriptor.dtype != np.uint16:
-            raise TypeError(f"descriptor must be uint16 (unorm16), not {descriptor.dtype}")
+            accepted = "uint16 (unorm16) or uint8 (unorm8)" if self.weight_bits == 8 else "uint16 (unorm16)"
+            raise TypeError(f"descriptor must be {accepted}, not {descriptor.dtype}")
         if descriptor.shape != (self.dim,):
             raise ValueError(f"descriptor must have shape ({self.dim},), got {descriptor.shape}")
         # C-contiguous and aligned: an array unpickled from a byte buffer (Dask) may start at an odd address,
         # and the C library reads uint16_t elements.
-        return np.require(descriptor, requirements=("C", "A"))
+        a = np.require(descriptor, requirements=("C", "A"))
+        return narrow(a) if self.weight_bits == 8 else a
 
     def present(self, descriptor: NDArray, learn: bool = True) -> Result:
         """Present one descriptor; learn=False recognises only and changes nothing.
@@ -261,14 +292,16 @@ class VisualMemory:
         if not isinstance(learn, bool):
             raise TypeError(f"learn must be a bool, not {type(learn).__name__}")
         a = self.descriptor_array(descriptor)
+        eight = self.weight_bits == 8
+        data = pointer(a, ctypes.c_uint8 if eight else ctypes.c_uint16)
         if scores is None:
-            check(lib.hsart_art_present(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
-                                        ctypes.byref(self._result)), "present")
+            present = lib.hsart_art_present8 if eight else lib.hsart_art_present
+            check(present(ctypes.byref(self._art), data, a.size, learn, ctypes.byref(self._result)), "present")
         else:
             _args.uint16_buffer("scores", scores, self.capacity)
-            check(lib.hsart_art_present_scores(ctypes.byref(self._art), pointer(a, ctypes.c_uint16), a.size, learn,
-                                               ctypes.byref(self._result), pointer(scores, ctypes.c_uint16),
-                                               scores.size), "present")
+            present = lib.hsart_art_present_scores8 if eight else lib.hsart_art_present_scores
+            check(present(ctypes.byref(self._art), data, a.size, learn, ctypes.byref(self._result),
+                          pointer(scores, ctypes.c_uint16), scores.size), "present")
         return self._result
 
     def scores(self, descriptor: NDArray) -> NDArray:

@@ -57,24 +57,34 @@ def describe(rgb, nh=8, ns=4, grid=(2, 2), roi=None, horizon=None, step=1, norm=
     return np.concatenate(out).astype(np.uint16)
 
 
-class FuzzyArt:
-    """docs/contract.md section 4 in plain integers (one cell at a time, Python ints)."""
+def narrow(a):
+    """Section 4.6: a unorm16 descriptor rounded to unorm8, round(a * 255 / 65535)."""
+    return (np.asarray(a, dtype=np.int64) * 255 + 32767) // 65535
 
-    def __init__(self, dim, capacity, rho_q, alpha_q, beta_q, frozen=0):
+
+class FuzzyArt:
+    """docs/contract.md section 4 in plain integers (one cell at a time, Python ints).
+
+    weight_bits=8: section 4.6, the unorm16 descriptor narrowed to unorm8, 8-bit weights, and every
+    sum read in unorm16 units (257 times the 8-bit sum).
+    """
+
+    def __init__(self, dim, capacity, rho_q, alpha_q, beta_q, frozen=0, weight_bits=16):
         """frozen: the first cells never learn (a taught map, include/hsart/map.h)."""
         self.dim, self.capacity = dim, capacity
         self.rho_q, self.alpha_q, self.beta_q = rho_q, alpha_q, beta_q
         self.weights = np.zeros((0, 2 * dim), dtype=np.int64)
         self.frozen = frozen
+        self.one, self.scale = (255, 257) if weight_bits == 8 else (65535, 1)
 
     def present(self, a, learn=True):
-        a = np.asarray(a, dtype=np.int64)
-        inp = np.concatenate([a, 65535 - a])
+        a = narrow(a) if self.one == 255 else np.asarray(a, dtype=np.int64)
+        inp = np.concatenate([a, self.one - a])
         norm_i = self.dim * 65535
         best, best_s, best_w = -1, 0, 0
         for j, w in enumerate(self.weights):
-            s = int(np.minimum(inp, w).sum())
-            wj = int(w.sum())
+            s = self.scale * int(np.minimum(inp, w).sum())
+            wj = self.scale * int(w.sum())
             if s * 65535 < self.rho_q * norm_i:
                 continue
             if best < 0 or s * (self.alpha_q + best_w) > best_s * (self.alpha_q + wj):
@@ -93,20 +103,23 @@ class FuzzyArt:
 
 
 def parse_blob_v1(blob):
-    """An independent reader of the version-1 blob layout of include/hsart/persist.h."""
+    """An independent reader of the version-1 blob layout of include/hsart/persist.h (16- or 8-bit weights:
+    the weight format at offset 22, 0 or 8)."""
     import struct
     import zlib
-    magic, version, header_len, dim, capacity, vig, choice, rate, reserved, count, frames, payload, reserved2 = \
+    magic, version, header_len, dim, capacity, vig, choice, rate, fmt, count, frames, payload, reserved2 = \
         struct.unpack_from("<4sHHIIHHHHIIII", blob, 0)
-    assert (magic, version, header_len, reserved, reserved2) == (b"HSAM", 1, 40, 0, 0)
-    assert payload == count * (12 + 4 * dim) and len(blob) == 40 + payload + 4
+    assert (magic, version, header_len, reserved2) == (b"HSAM", 1, 40, 0) and fmt in (0, 8)
+    width = 1 if fmt == 8 else 2
+    assert payload == count * (12 + 2 * width * dim) and len(blob) == 40 + payload + 4
     (crc,) = struct.unpack_from("<I", blob, len(blob) - 4)
     assert crc == zlib.crc32(blob[:-4])
     meta = np.frombuffer(blob, dtype="<u4", count=3 * count, offset=40).reshape(count, 3)
-    weights = np.frombuffer(blob, dtype="<u2", count=2 * dim * count, offset=40 + 12 * count).reshape(count, 2 * dim)
+    weights = np.frombuffer(blob, dtype="<u2" if width == 2 else "u1", count=2 * dim * count,
+                            offset=40 + 12 * count).reshape(count, 2 * dim)
     return {"dim": dim, "capacity": capacity, "vigilance_q": vig, "choice_q": choice, "learning_rate_q": rate,
-            "count": count, "frames": frames, "activations": meta[:, 0], "first_frame": meta[:, 1],
-            "last_frame": meta[:, 2], "weights": weights}
+            "weight_bits": 8 if fmt == 8 else 16, "count": count, "frames": frames, "activations": meta[:, 0],
+            "first_frame": meta[:, 1], "last_frame": meta[:, 2], "weights": weights}
 
 
 def _trunc_div(a, b):

@@ -21,26 +21,28 @@ def random_stream(rng, n, dim, prototypes=6, noise=1500):
     return np.clip(noisy, 0, 65535).astype(np.uint16)
 
 
-def run_both(stream, vigilance, choice, rate, capacity=None):
+def run_both(stream, vigilance, choice, rate, capacity=None, weight_bits=16):
     dim = stream.shape[1]
     capacity = capacity or len(stream)
-    mem = hsart.VisualMemory(dim, capacity, vigilance, choice, rate)
-    model = ref.FuzzyArt(dim, capacity, q(vigilance), q(choice), q(rate))
+    mem = hsart.VisualMemory(dim, capacity, vigilance, choice, rate, weight_bits=weight_bits)
+    model = ref.FuzzyArt(dim, capacity, q(vigilance), q(choice), q(rate), weight_bits=weight_bits)
     for a in stream:
         got = mem.present(a)
         want = model.present(a)
         assert (got.cell, got.is_new) == want[:2]
         assert got.match == want[2] / (dim * 65535)
     np.testing.assert_array_equal(mem.weights, model.weights)
-    np.testing.assert_array_equal(mem.cells["weight_sum"], model.weights.sum(axis=1))
+    np.testing.assert_array_equal(mem.cells["weight_sum"], model.weights.sum(axis=1) * model.scale)
     return mem
 
 
+@pytest.mark.parametrize("weight_bits", [16, 8])
 @pytest.mark.parametrize("vigilance,choice,rate", TRIPLES)
-def test_random_streams_match_reference(vigilance, choice, rate):
+def test_random_streams_match_reference(vigilance, choice, rate, weight_bits):
     rng = np.random.default_rng(int(vigilance * 1000 + rate * 10))
     for dim in (1, 7, 128):
-        run_both(random_stream(rng, 120, dim, noise=3000 if dim > 1 else 20000), vigilance, choice, rate)
+        run_both(random_stream(rng, 120, dim, noise=3000 if dim > 1 else 20000), vigilance, choice, rate,
+                 weight_bits=weight_bits)
 
 
 @pytest.fixture(scope="module")
@@ -48,9 +50,10 @@ def dataset_descriptors(rtabmap_frames):
     return np.stack([hsart.describe(f) for f in rtabmap_frames])
 
 
+@pytest.mark.parametrize("weight_bits", [16, 8])
 @pytest.mark.parametrize("vigilance,choice,rate", [(0.98, 0.001, 1.0), (0.99, 0.001, 0.5), (0.975, 0.1, 0.25)])
-def test_dataset_descriptors_match_reference(dataset_descriptors, vigilance, choice, rate):
-    mem = run_both(dataset_descriptors, vigilance, choice, rate)
+def test_dataset_descriptors_match_reference(dataset_descriptors, vigilance, choice, rate, weight_bits):
+    mem = run_both(dataset_descriptors, vigilance, choice, rate, weight_bits=weight_bits)
     assert 1 < len(mem) < len(dataset_descriptors)  # some frames share a cell, some commit
 
 
