@@ -215,7 +215,8 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     (["run", "x", "--format", "xml"], "csv or json"), (["run", "x", "--bogus"], "unknown option"),
     (["run", "x", "--capacity"], "needs a value"), ([], "usage"), (["run", "x", "--filter", "best"], "sequence or chain"),
     (["run", "x", "--length", "65"], "[1, 64]"), (["run", "x", "--min-score", "inf"], "finite"),
-    (["run", "x", "--cell-mean-window", "65536"], "[0, 65535]"),
+    (["run", "x", "--cell-mean-window", "65536"], "[0, 65535]"), (["run", "x", "--weight-bits", "12"], "16 or 8"),
+    (["run", "x", "--weight-bits", "32"], "[8, 16]"),
 ])
 def test_bad_command_lines(args, word):
     p = run(*args, check_exit=EXIT["usage"])
@@ -227,7 +228,7 @@ def test_help_documents_every_option_and_exit_code():
     for option in ["--hue-bins", "--sat-bins", "--grid", "--step", "--norm", "--roi", "--horizon", "--vigilance",
                    "--choice", "--learning-rate", "--capacity", "--exclusion", "--consistency", "--tolerance",
                    "--min-match", "--max-gap", "--format", "--load", "--save", "--on-error", "--stats", "--filter",
-                   "--length", "--history", "--min-score", "--cell-mean-window"]:
+                   "--length", "--history", "--min-score", "--cell-mean-window", "--weight-bits"]:
         assert option in text
     for code in range(7):
         assert f"{code} " in text.split("exit status:")[1]
@@ -279,3 +280,24 @@ def test_run_over_a_taught_map_equals_the_shim(tmp_path, rtabmap_frames):
     assert "not both" in p.stderr
     p = run("run", second, *CLI_PARAMS, "--capacity", "3", "--map", snapshot, check_exit=EXIT["memory_file"])
     assert "do not fit --capacity 3" in p.stderr
+
+
+def test_run_with_8_bit_weights_equals_the_shim(tmp_path, rtabmap_frames):
+    """--weight-bits 8: row for row as Pipeline(weight_bits=8); its snapshot resumes with the format it
+    has, and contradicting it is named."""
+    got = rows(run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS, "--weight-bits", "8").stdout)
+    assert got == shim_rows(rtabmap_frames, weight_bits=8)
+    snapshot = tmp_path / "eight.hsart"
+    run("run", dataset_path("rtabmap-samples"), *CLI_PARAMS, "--weight-bits", "8", "--save", snapshot)
+    again = hsart.Tracker(128, capacity=200, history=4096, weight_bits=8)
+    again.load(snapshot.read_bytes())
+    assert again.cells == len({r["cell"] for r in got})
+    first = image_files(dataset_path("rtabmap-samples"))[:5]
+    seq = tmp_path / "five"
+    seq.mkdir()
+    for f in first:
+        (seq / f.name).symlink_to(f.resolve())
+    assert len(rows(run("run", seq, "--load", snapshot).stdout)) == 5  # the saved format, with no option
+    for option in ("--load", "--map"):
+        p = run("run", seq, option, snapshot, "--weight-bits", "16", check_exit=EXIT["memory_file"])
+        assert "the memory has 8-bit weights, --weight-bits 16" in p.stderr

@@ -162,6 +162,18 @@ static int write_file_atomically(const char *path, const uint8_t *data, size_t s
     return 1;
 }
 
+/* 1 when a blob's weight format (peeked: 16 or 8) contradicts --weight-bits, after naming both on stderr. */
+static int weight_bits_conflict(const cli_options_t *o, const char *option, const char *path,
+                                const hsart_art_config_t *saved)
+{
+    if (!o->weight_bits_set || saved->weight_bits == o->memory.weight_bits) {
+        return 0;
+    }
+    fprintf(stderr, "hsart: %s %s: the memory has %u-bit weights, --weight-bits %u asks for %u\n", option, path,
+            (unsigned)saved->weight_bits, (unsigned)o->memory.weight_bits, (unsigned)o->memory.weight_bits);
+    return 1;
+}
+
 /*
  * The tracker over a taught map (--map): the memory blob of FILE (or of the
  * snapshot FILE is), read in place from *map_blob, which the caller frees
@@ -200,6 +212,9 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
     if (taught.dim != o->memory.dim) {
         fprintf(stderr, "hsart: --map %s: the map holds descriptors of length %u, these options make %u\n", o->map,
                 (unsigned)taught.dim, (unsigned)o->memory.dim);
+        return EXIT_MEMORY_FILE;
+    }
+    if (weight_bits_conflict(o, "--map", o->map, &taught)) {
         return EXIT_MEMORY_FILE;
     }
     config->memory = taught;
@@ -264,6 +279,10 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
         }
         if (status != HSART_OK) {
             fprintf(stderr, "hsart: --load %s: not a valid memory: %s\n", o->load, hsart_status_str(status));
+            free(blob);
+            return EXIT_MEMORY_FILE;
+        }
+        if (weight_bits_conflict(o, "--load", o->load, &saved)) {
             free(blob);
             return EXIT_MEMORY_FILE;
         }

@@ -34,6 +34,8 @@ static const char usage[] =
     "  --learning-rate X     in (0, 1] (default 1)\n"
     "  --capacity N          most view cells (default 1024, or the loaded memory's); a full\n"
     "                        memory files each frame under its best cell and learns no more\n"
+    "  --weight-bits 16|8    weight format: 16 (default) or 8 bits, half the RAM a cell\n"
+    "                        (section 4.6); --load and --map keep the saved memory's\n"
     ;
 
 /* The rest of the text (one string literal may hold at most 4,095 characters in C99). */
@@ -84,7 +86,7 @@ enum {
     OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
-    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP
+    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS
 };
 
 static const struct option long_options[] = {
@@ -94,6 +96,7 @@ static const struct option long_options[] = {
     {"horizon", required_argument, NULL, OPT_HORIZON}, {"vigilance", required_argument, NULL, OPT_VIGILANCE},
     {"choice", required_argument, NULL, OPT_CHOICE}, {"learning-rate", required_argument, NULL, OPT_RATE},
     {"capacity", required_argument, NULL, OPT_CAPACITY}, {"exclusion", required_argument, NULL, OPT_EXCLUSION},
+    {"weight-bits", required_argument, NULL, OPT_WEIGHT_BITS},
     {"consistency", required_argument, NULL, OPT_CONSISTENCY}, {"tolerance", required_argument, NULL, OPT_TOLERANCE},
     {"min-match", required_argument, NULL, OPT_MIN_MATCH}, {"max-gap", required_argument, NULL, OPT_MAX_GAP},
     {"format", required_argument, NULL, OPT_FORMAT}, {"load", required_argument, NULL, OPT_LOAD},
@@ -277,6 +280,14 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             r = parse_uint("capacity", optarg, 1, 1u << 24, &o->memory.capacity);
             o->capacity_set = true;
             break;
+        case OPT_WEIGHT_BITS: {
+            uint32_t bits = 0;
+            r = parse_uint("weight-bits", optarg, 8, 16, &bits);
+            if (r == 0 && bits != 8 && bits != 16) r = bad("weight-bits", optarg, "expected 16 or 8");
+            o->memory.weight_bits = (uint16_t)bits;
+            o->weight_bits_set = true;
+            break;
+        }
         case OPT_EXCLUSION:
             r = parse_uint("exclusion", optarg, 0, 1ul << 31, &o->loop.exclusion_frames);
             o->seq.exclusion_frames = o->loop.exclusion_frames;
