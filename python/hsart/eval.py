@@ -115,7 +115,7 @@ def run_memory(descriptors, cfg, filter="sequence"):
                       choice=cfg["choice"], learning_rate=cfg["learning_rate"],
                       exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
                       tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter,
-                      history=max(1, len(descriptors)), **sequence)
+                      history=max(1, len(descriptors)), weight_bits=cfg.get("weight_bits", 16), **sequence)
     start = time.perf_counter()
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     return decisions, time.perf_counter() - start, tracker.cells
@@ -390,6 +390,8 @@ def build_parser():
     g.add_argument("--learning-rate", type=float, default=trk["learning_rate"],
                    help=f"learning rate beta in (0, 1] (default {trk['learning_rate']:.4g})")
     g.add_argument("--capacity", type=int, default=None, help="most cells (default: the number of frames)")
+    g.add_argument("--weight-bits", type=int, default=16, choices=(16, 8),
+                   help="weight format of the memory: 16 (default) or 8 bits (docs/contract.md section 4.6)")
     g = ap.add_argument_group("loop detection (temporal: sequence matching; chain: the consistency chain); "
                               "the sequence defaults are the C library's")
     g.add_argument("--exclusion", type=int, default=None,
@@ -535,7 +537,8 @@ def evaluate_all(recordings, args, runner):
     base = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
             "consistency": args.consistency, "tolerance": args.chain_tolerance, "max_gap": args.max_gap,
             "length": args.length, "min_score": args.min_score, "cell_mean_window": args.cell_mean_window,
-            "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes)}
+            "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
+            "weight_bits": args.weight_bits}
     if args.sweep:
         args.methods = ["temporal"]  # the sweep needs the joint descriptors only
     described = []

@@ -3,6 +3,8 @@
 
 For 100; 1,000; 10,000; 100,000 cells of length 128, in one process:
 - hsart recognise: present(learn=False), one pass over every cell;
+- 8-bit: the same pass over a memory with 8-bit weights (weight_bits=8, docs/contract.md section 4.6)
+  holding the same cells narrowed, the probe given as its 8-bit descriptor: half the bytes a cell;
 - hsart new cell: present(learn=True) of a sample that resonates with no
   cell, so it commits one, as partial_fit below does; the benchmark then drops
   the new cell again (count back to `cells`), so every call sees the same
@@ -20,7 +22,8 @@ For 100; 1,000; 10,000; 100,000 cells of length 128, in one process:
   artlib computes the choice of every cell, sorts, then tests vigilance in
   that order until one passes: the first sample tests all of them, the second
   only its own cell, so it takes about half the time.
-Prints ns per cell, the ratios, and bytes of weights read per second. numpy,
+Prints ns per cell, the ratios, and bytes of weights read per second ("8-bit x": the 16-bit pass's time
+over the 8-bit pass's; issue 19 asks for 1.6 at 10,000 cells). numpy,
 the plain sum and the fastest read are compared with the recognise-only pass,
 the pass alone; artlib, which learns, with the learning present of the same
 sample.
@@ -39,16 +42,24 @@ import time
 import numpy as np
 
 import hsart
+from hsart.memory import narrow
 
 DIM = 128
 
 
-def filled_memory(cells, rng):
-    """A memory holding `cells` random committed cells and room for one more, written directly (benchmark only)."""
-    mem = hsart.VisualMemory(DIM, cells + 1, 0.98)
-    a = rng.integers(0, 65536, (cells, DIM), dtype=np.uint16)
-    mem._weights[:cells] = np.hstack([a, 65535 - a])
-    mem._cells["weight_sum"][:cells] = mem._weights[:cells].sum(axis=1, dtype=np.uint64)
+def filled_memory(a, weight_bits=16):
+    """A memory holding the committed cells of descriptors a (len(a) of them) and room for one more, written
+    directly (benchmark only); with weight_bits=8 the cells of the narrowed descriptors."""
+    cells = len(a)
+    mem = hsart.VisualMemory(DIM, cells + 1, 0.98, weight_bits=weight_bits)
+    if weight_bits == 8:
+        a8 = narrow(a)
+        mem._weights[:cells] = np.hstack([a8, 255 - a8])
+        scale = 257  # weight sums in unorm16 units (art.h)
+    else:
+        mem._weights[:cells] = np.hstack([a, 65535 - a])
+        scale = 1
+    mem._cells["weight_sum"][:cells] = mem._weights[:cells].sum(axis=1, dtype=np.uint64) * scale
     mem._cells["activations"][:cells] = 1
     mem._art.count = cells
     return mem
@@ -109,15 +120,18 @@ def main():
     rng = np.random.default_rng(0)
     probe = rng.integers(0, 65536, DIM, dtype=np.uint16)
     coded = np.concatenate([probe, 65535 - probe]).astype(np.int64)
-    print(f"{'':>8} {'hsart ns/cell':>32} {'':>6} {'vs recognise':>28} {'artlib x':>17}")
-    print(f"{'cells':>8} {'recognise':>10} {'new cell':>10} {'resonant':>10} {'GB/s':>6} {'numpy x':>8} "
-          f"{'plain-sum x':>12} {'read x':>6} {'new cell':>8} {'resonant':>8}")
+    print(f"{'':>8} {'hsart ns/cell':>32} {'':>6} {'':>8} {'vs recognise':>28} {'artlib x':>17}")
+    print(f"{'cells':>8} {'recognise':>10} {'new cell':>10} {'resonant':>10} {'GB/s':>6} {'8-bit x':>8} "
+          f"{'numpy x':>8} {'plain-sum x':>12} {'read x':>6} {'new cell':>8} {'resonant':>8}")
+    probe8 = narrow(probe)
     for cells in (100, 1000, 10000, 100000):
-        mem = filled_memory(cells, rng)
+        a = rng.integers(0, 65536, (cells, DIM), dtype=np.uint16)
+        mem, mem8 = filled_memory(a), filled_memory(a, weight_bits=8)
         weights = mem._weights[:cells]
         words = weights.view(np.uint64)
         stored = weights[cells // 2, :DIM].copy()  # resonates with its own cell, which learning leaves as it is
         peers = [("recognise", lambda: mem.present(probe, learn=False), 0.1),
+                 ("8-bit", lambda: mem8.present(probe8, learn=False), 0.1),
                  ("new", lambda: learn_and_forget(mem, probe, cells), 0.1),
                  ("resonant", lambda: mem.present(stored, learn=True), 0.1),
                  ("numpy", lambda: np.minimum(coded, weights).sum(axis=1), 0.1),
@@ -137,7 +151,8 @@ def main():
         art_res = best["artlib resonant"] / best["resonant"] if "artlib resonant" in best else nan
         gbps = weights.nbytes / t_rec / 1e9
         print(f"{cells:>8} {t_rec / cells * 1e9:>10.2f} {best['new'] / cells * 1e9:>10.2f} "
-              f"{best['resonant'] / cells * 1e9:>10.2f} {gbps:>6.2f} {best['numpy'] / t_rec:>8.1f} "
+              f"{best['resonant'] / cells * 1e9:>10.2f} {gbps:>6.2f} {t_rec / best['8-bit']:>8.2f} "
+              f"{best['numpy'] / t_rec:>8.1f} "
               f"{best['sum'] / t_rec:>12.2f} {best['read'] / t_rec:>6.2f} {art_new:>8.1f} {art_res:>8.1f}")
     print("numpy x, artlib x: how many times hsart is faster; plain-sum x: sum time / hsart time "
           "(>= 0.5 meets 'within 2x'); read x: fastest-read time / hsart time (1 = at the bandwidth floor). "
