@@ -5,12 +5,14 @@ drive of N minutes at F frames per second, with every cell in RAM or with the ce
 
     tools/results.sh                      # writes out/results/<recording>/metrics.json
     python3 tools/capacity.py [--results out/results] [--minutes 10 60] [--fps 5] [--length 12]
+                              [--weight-bits 16 8]
 
 A recording's rate is its cells over its frames at the defaults (capacity = frames, so the memory never
 fills). A drive of N minutes at F frames/s then needs rate * N * 60 * F cells (rounded up), and its history
 holds the whole drive (every frame can be matched, 6 bytes a frame). The byte counts are the C library's
 own (hsart_tracker_arena_words, hsart_tracker_map_arena_words, sizeof(hsart_tracker_t), the blob size of
-HSART_PERSIST_BLOB_SIZE), at dim 128 and 16-bit weights, the only width hsart has.
+HSART_PERSIST_BLOB_SIZE and HSART_PERSIST_BLOB8_SIZE), at dim 128, one table for each weight format (16-
+and 8-bit weights, docs/contract.md section 4.6).
 """
 import argparse
 import ctypes
@@ -35,10 +37,11 @@ def recordings(results):
     return rows
 
 
-def tracker_bytes(cells, history, length):
+def tracker_bytes(cells, history, length, weight_bits=16):
     """(RAM with every cell in RAM, RAM over a map holding every cell, the map's flash) in bytes."""
     cfg = lib.hsart_tracker_config_default()
     cfg.memory.capacity = cells
+    cfg.memory.weight_bits = weight_bits
     cfg.sequence.length = length
     cfg.history = history
     words, map_words = ctypes.c_size_t(), ctypes.c_size_t()
@@ -47,7 +50,8 @@ def tracker_bytes(cells, history, length):
     check(lib.hsart_tracker_map_arena_words(ctypes.byref(cfg), cells, ctypes.byref(map_words)), "capacity")
     in_ram = 4 * words.value + ctypes.sizeof(TrackerState)
     over_map = 4 * map_words.value + ctypes.sizeof(TrackerState)
-    flash = 40 + cells * (12 + 4 * DIM) + 4  # HSART_PERSIST_BLOB_SIZE(dim, cells)
+    weight_bytes = 2 * DIM * (2 if weight_bits == 16 else 1)
+    flash = 40 + cells * (12 + weight_bytes) + 4  # HSART_PERSIST_BLOB_SIZE (BLOB8_SIZE for 8 bits)(dim, cells)
     return in_ram, over_map, flash
 
 
@@ -62,26 +66,30 @@ def main(argv=None):
     parser.add_argument("--minutes", type=float, nargs="+", default=[10, 60], help="drive lengths (default 10 60)")
     parser.add_argument("--fps", type=float, default=5, help="frames per second (default 5)")
     parser.add_argument("--length", type=int, default=12, help="sequence length (default 12)")
+    parser.add_argument("--weight-bits", type=int, nargs="+", default=[16, 8], choices=(16, 8),
+                        help="weight formats, one table each (default 16 8)")
     args = parser.parse_args(argv)
     rows = recordings(args.results)
     if not rows:
         parser.exit(2, f"capacity: no */metrics.json under {args.results}: run tools/results.sh first\n")
     if args.fps <= 0 or any(m <= 0 for m in args.minutes) or not 1 <= args.length <= 64:
         parser.error("--fps and --minutes must be positive, --length in 1..64")
-    print(f"tracker of dim {DIM}, 16-bit weights, sequences of {args.length}, {args.fps:g} frames/s; "
-          "history: the whole drive")
-    print("| recording | frames | cells | cells per frame | " + " | ".join(
-        f"{m:g} min: cells, RAM all in RAM / over a map, map flash" for m in args.minutes) + " |")
-    print("|---|---|---|---|" + "---|" * len(args.minutes))
-    for name, frames, cells in rows:
-        rate = cells / frames
-        cols = []
-        for minutes in args.minutes:
-            drive = math.ceil(minutes * 60 * args.fps)
-            need = math.ceil(rate * drive)
-            in_ram, over_map, flash = tracker_bytes(need, drive, args.length)
-            cols.append(f"{need:,}: {kib(in_ram)} / {kib(over_map)}, {kib(flash)}")
-        print(f"| {name} | {frames:,} | {cells:,} | {rate:.2f} | " + " | ".join(cols) + " |")
+    for bits in args.weight_bits:
+        print(f"tracker of dim {DIM}, {bits}-bit weights, sequences of {args.length}, {args.fps:g} frames/s; "
+              "history: the whole drive")
+        print("| recording | frames | cells | cells per frame | " + " | ".join(
+            f"{m:g} min: cells, RAM all in RAM / over a map, map flash" for m in args.minutes) + " |")
+        print("|---|---|---|---|" + "---|" * len(args.minutes))
+        for name, frames, cells in rows:
+            rate = cells / frames
+            cols = []
+            for minutes in args.minutes:
+                drive = math.ceil(minutes * 60 * args.fps)
+                need = math.ceil(rate * drive)
+                in_ram, over_map, flash = tracker_bytes(need, drive, args.length, bits)
+                cols.append(f"{need:,}: {kib(in_ram)} / {kib(over_map)}, {kib(flash)}")
+            print(f"| {name} | {frames:,} | {cells:,} | {rate:.2f} | " + " | ".join(cols) + " |")
+        print()
     return 0
 
 

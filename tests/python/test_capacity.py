@@ -15,15 +15,16 @@ def test_capacity_table_uses_the_trackers_own_sizes(tmp_path):
     p = subprocess.run([sys.executable, str(REPO / "tools" / "capacity.py"), "--results", str(tmp_path),
                         "--minutes", "1", "--fps", "1"], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
-    row = [line for line in p.stdout.splitlines() if line.startswith("| route |")]
-    assert row, p.stdout
+    rows = [line for line in p.stdout.splitlines() if line.startswith("| route |")]
+    assert len(rows) == 2, p.stdout  # 16 bits, then 8
     # 60 frames at 0.5 cells a frame: 30 cells, a history of 60 frames.
-    tracker = hsart.Tracker(128, capacity=30, history=60)
-    in_ram = 4 * tracker._arena.size + ctypes.sizeof(TrackerState)
-    over_map = in_ram - 30 * 4 * 128
-    flash = 40 + 30 * (12 + 4 * 128) + 4
-    assert row[0].endswith(f"| 0.50 | 30: {in_ram / 1024:,.0f} KiB / {over_map / 1024:,.0f} KiB, "
-                           f"{flash / 1024:,.0f} KiB |"), row[0]
+    for row, bits, weight_bytes in zip(rows, (16, 8), (4 * 128, 2 * 128)):
+        tracker = hsart.Tracker(128, capacity=30, history=60, weight_bits=bits)
+        in_ram = 4 * tracker._arena.size + ctypes.sizeof(TrackerState)
+        over_map = in_ram - 30 * weight_bytes
+        flash = 40 + 30 * (12 + weight_bytes) + 4
+        assert row.endswith(f"| 0.50 | 30: {in_ram / 1024:,.0f} KiB / {over_map / 1024:,.0f} KiB, "
+                            f"{flash / 1024:,.0f} KiB |"), row
 
 
 def test_capacity_without_results_says_what_to_run(tmp_path):

@@ -115,3 +115,19 @@ def test_tracker_with_8_bit_weights(dataset_descriptors_of):
     with pytest.raises(HsartError, match="HSART_ERR_WEIGHT_BITS"):
         hsart.Tracker(128, **options).load(snapshot)
     assert hsart.Tracker(128, **options)._arena.size - tracker._arena.size == 128 * len(descriptors) // 2
+
+
+def test_8_bits_hold_the_targets_on_the_shared_recordings(tmp_path):
+    """tools/weight_bits.py on every shared recording at the defaults: the 8-bit AP at least the 16-bit
+    AP less 0.02 and no false loop 16 bits do not make (its exit status), one row a recording."""
+    import subprocess
+    import sys
+    from conftest import dataset_path
+    from data_paths import REPO
+    pytest.importorskip("cv2")
+    recordings = [dataset_path(name) for name in RECORDINGS]
+    p = subprocess.run([sys.executable, str(REPO / "tools" / "weight_bits.py"), *map(str, recordings),
+                        "--out", str(tmp_path)], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert sorted(line.split()[0] for line in p.stdout.splitlines()[1:]) == sorted(RECORDINGS)
+    assert all(line.endswith("hold") for line in p.stdout.splitlines()[1:])
