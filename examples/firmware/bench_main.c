@@ -26,7 +26,8 @@
  *   describe      hsart_describe of one QQVGA frame (and of one QVGA frame:
  *                 two sizes give the cost per pixel);
  *   present       hsart_art_present_scores without learning over 128 and
- *                 256 cells (two counts give the cost per cell);
+ *                 256 cells (two counts give the cost per cell), and
+ *                 hsart_art_present_scores8 over 256 cells of 8-bit weights;
  *   seq           hsart_seq_update with 256 cells at 1,024 and 4,085
  *                 candidates (a history of 4,096 frames, exclusion 10:
  *                 filling it and full), which give the cost per candidate;
@@ -54,6 +55,9 @@ static uint16_t frame[BIG_WIDTH * BIG_HEIGHT];
 static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CELLS, 12, TRACKER_HISTORY)];
 static uint32_t scratch[DIM];
 static uint16_t descriptor[DIM];
+static uint8_t descriptor8[DIM];
+static uint16_t weights8[HSART_ART_WEIGHTS8_LENGTH(DIM, CELLS)];
+static hsart_cell_t cells8[CELLS];
 static uint16_t scores[CELLS];
 static int16_t rows[HSART_SEQ_ROWS_LENGTH(12, CELLS)];
 static hsart_seq_cell_t means[CELLS];
@@ -218,19 +222,23 @@ static uint64_t count_describe(uint32_t w, uint32_t h, uint32_t first, int *fail
     return total / REPEAT;
 }
 
-/* present without learning (nothing changes) of REPEAT frames' descriptors. */
+/* present without learning (nothing changes) of REPEAT frames' descriptors; narrowed first (not counted)
+ * for a memory of 8-bit weights. */
 static uint64_t count_present(hsart_art_t *memory, uint32_t first, int *failures)
 {
     const hsart_describe_config_t dc = hsart_describe_config_default();
     const hsart_image_t image = image_of(WIDTH, HEIGHT);
+    const int narrow = memory->config.weight_bits == 8u;
     hsart_art_result_t r;
     uint64_t total = 0;
     uint32_t f, i, t0;
     for (f = first; f < first + REPEAT; f++) {
         make_frame(frame, WIDTH, HEIGHT, f);
         *failures += hsart_describe(&image, &dc, scratch, DIM, descriptor, DIM) != HSART_OK;
+        *failures += hsart_art_narrow(descriptor, DIM, descriptor8) != HSART_OK;
         t0 = ticks();
-        *failures += hsart_art_present_scores(memory, descriptor, DIM, false, &r, scores, CELLS) != HSART_OK;
+        *failures += (narrow ? hsart_art_present_scores8(memory, descriptor8, DIM, false, &r, scores, CELLS)
+                             : hsart_art_present_scores(memory, descriptor, DIM, false, &r, scores, CELLS)) != HSART_OK;
         total += elapsed(t0);
         mix((uint32_t)r.cell);
         mix(r.match);
@@ -239,6 +247,27 @@ static uint64_t count_present(hsart_art_t *memory, uint32_t first, int *failures
         }
     }
     return total / REPEAT;
+}
+
+/* A memory of 8-bit weights committing a cell for each of the tracker's first CELLS frames (vigilance 1.0). */
+static void fill_memory8(hsart_art_t *memory, int *failures)
+{
+    const hsart_describe_config_t dc = hsart_describe_config_default();
+    const hsart_image_t image = image_of(WIDTH, HEIGHT);
+    hsart_art_config_t c = hsart_art_config_default();
+    hsart_art_result_t r;
+    uint32_t f;
+    c.capacity = CELLS;
+    c.vigilance = 65535u;
+    c.weight_bits = 8u;
+    *failures += hsart_art_init(memory, &c, weights8, sizeof weights8 / sizeof weights8[0], cells8, CELLS) != HSART_OK;
+    for (f = 0; f < CELLS && *failures == 0; f++) {
+        make_frame(frame, WIDTH, HEIGHT, f);
+        *failures += hsart_describe(&image, &dc, scratch, DIM, descriptor, DIM) != HSART_OK;
+        *failures += hsart_art_narrow(descriptor, DIM, descriptor8) != HSART_OK;
+        *failures += hsart_art_present8(memory, descriptor8, DIM, true, &r) != HSART_OK;
+    }
+    mix(memory->count);
 }
 
 /*
@@ -299,9 +328,10 @@ int main(void)
     static hsart_loop_cell_t loop_cells[CELLS];
     hsart_loop_decision_t ld;
     hsart_art_result_t lr;
+    hsart_art_t memory8;
     const hsart_image_t image = image_of(WIDTH, HEIGHT);
-    uint64_t describe_small, describe_big, present_half = 0, present_full, seq_filling, seq_full, tracker_full = 0,
-                                                                                          loop_cost = 0;
+    uint64_t describe_small, describe_big, present_half = 0, present_full, present8 = 0, seq_filling, seq_full,
+                                                                                     tracker_full = 0, loop_cost = 0;
     uint32_t f, t0;
     int failures = 0;
 
@@ -332,6 +362,10 @@ int main(void)
     }
     tracker_full /= REPEAT;
     present_full = count_present(&tracker.memory, 3000u, &failures); /* 256 cells */
+    fill_memory8(&memory8, &failures);
+    if (failures == 0) {
+        present8 = count_present(&memory8, 3000u, &failures); /* 256 cells of 8-bit weights */
+    }
 
     /* The single-frame candidate over a revisit of the first cells. */
     failures += hsart_loop_init(&loop, &cfg.candidate, loop_cells, CELLS) != HSART_OK;
@@ -355,6 +389,7 @@ int main(void)
     report("describe 320x240", describe_big, 1);
     report("present 128 cells", present_half, 1);
     report("present 256 cells", present_full, 1);
+    report("present 256 cells, 8-bit weights", present8, 1);
     report("seq 1024 candidates", seq_filling, 1);
     report("seq 4085 candidates", seq_full, 1);
     report("loop", loop_cost, 1);

@@ -204,10 +204,10 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  *
  * Cost: about c_px * P + c_0 instructions, P the counted pixels
  * (ceil(w / step) * ceil(h / step) of the ROI). At RGB565, 8 x 4 bins and
- * 2 x 2 patches, built with -Os: c_px = 84 (Cortex-M0+), 77 (Cortex-M3 and
+ * 2 x 2 patches, built with -Os: c_px = 91 (Cortex-M0+), 78 (Cortex-M3 and
  * M4F); c_0 = 60,000 (M0+, which divides in software: the normalization's
- * divisions) and 31,000 (M3, M4F). 160 x 120 (P = 9,600): 0.87 M
- * instructions on the M0+, 0.77 M on the M3 and M4F. Instructions, not
+ * divisions) and 31,000 (M3, M4F). 160 x 120 (P = 9,600): 0.94 M
+ * instructions on the M0+, 0.78 M on the M3 and M4F. Instructions, not
  * cycles, counted under QEMU (examples/firmware/bench.py, docs/performance.md).
  *
  * @param image       the image (any format and stride, see hsart_image_t)
