@@ -12,8 +12,9 @@ hsart_persist_check) and written as:
 - --c MAP.c: the same bytes as a C array to link into a firmware, aligned to 4
   bytes, with MAP.h beside it declaring `NAME` (the bytes) and `NAME_size`.
 
-The map's weights are read in place, so the firmware must be little-endian
-(every Cortex-M and RISC-V core hsart targets is). Prints the map's cells,
+The map's 16-bit weights are read in place, so the firmware must be little-endian
+(every Cortex-M and RISC-V core hsart targets is) and the blob at an even
+address; 8-bit weights (a memory of weight_bits 8) are bytes, read anywhere. Prints the map's cells,
 bytes and the RAM its cells then need (16 bytes each).
 """
 import argparse
@@ -53,7 +54,7 @@ def c_source(blob: bytes, name: str, source: str, header_name: str) -> tuple:
               f"extern const uint8_t *const {name};\nextern const size_t {name}_size;\n\n#endif\n")
     body = (f"/* A taught hsart map: the memory blob of {source} (python -m hsart.flashmap). */\n"
             f"#include \"{header_name}\"\n\n"
-            f"/* A union aligns the bytes (hsart_art_init_map reads the u16 weights in place). */\n"
+            f"/* A union aligns the bytes (hsart_art_init_map reads 16-bit weights in place). */\n"
             f"static const union {{\n    uint32_t align;\n    uint8_t bytes[{len(blob)}];\n}} {name}_blob = "
             "{.bytes = {\n    " + ",\n    ".join(rows) + "\n}};\n\n"
             f"const uint8_t *const {name} = {name}_blob.bytes;\nconst size_t {name}_size = {len(blob)};\n")
