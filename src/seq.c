@@ -160,42 +160,78 @@ static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
 }
 
 /*
- * Q(t, m) for the candidate m, whose history slot is slot_m: the best over
- * the slopes of the sum along the trajectory (seq.h). The row of frame
- * t - i is stepped back, not divided for, and the reference's slot is found
- * by one conditional add: the loop runs history x length x slopes times per
- * frame, and a Cortex-M0 has no divider.
+ * Q(t, m) of the n <= SEQ_BLOCK candidates m0 .. m0 + n - 1 (m0's history slot slot_m) into out: for each
+ * slope the sum along the trajectory (seq.h), then the best over the slopes. Term by term over the block:
+ * at term i the candidates' reference frames m0 + j - off_v(i) are consecutive, so the inner loop walks
+ * the history ring and one row of z, with the block's sums in a small array a Cortex-M0+ keeps in reach.
+ * The row of frame t - i is stepped back, the ring's slot found by conditional adds, never divided for:
+ * the loop runs history x length x slopes times per frame, and a Cortex-M0 has no divider.
  */
-static int32_t candidate_score(const hsart_seq_t *seq, uint32_t t, uint32_t m, uint32_t lowest, uint32_t slot,
-                               uint32_t slot_m)
+#define SEQ_BLOCK 16u
+
+static void block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t m0, uint32_t n, uint32_t lowest,
+                         uint32_t slot, uint32_t slot_m, int32_t *out)
 {
-    const uint32_t k = seq->config.length;
-    const uint32_t back = m - lowest; /* the reference may go back at most this far */
-    const uint32_t queries = t - seq->start; /* ... and the query at most this far */
-    int32_t best = INT32_MIN;
-    uint32_t v;
+    const uint32_t k = seq->config.length, frames = seq->history_frames;
+    const uint32_t back = m0 - lowest;        /* candidate j's reference may go back at most back + j */
+    const uint32_t queries = t - seq->start; /* the query at most this far */
+    const int wide = seq->history_width != 2u; /* the ring's entries (seq_internal.h) */
+    const uint32_t *history32 = seq->history;
+    const uint16_t *history16 = (const uint16_t *)(const void *)seq->history;
+    int32_t q[SEQ_BLOCK];                    /* |q| <= 64 * 32768 = 2^21 */
+    uint32_t v, j;
+    for (j = 0; j < n; j++) {
+        out[j] = INT32_MIN;
+    }
     for (v = 0; v < seq->config.slope_count; v++) {
         const uint32_t slope = seq->config.slopes[v];
-        int32_t q = 0; /* |q| <= 64 * 32768 = 2^21 */
         uint32_t row = slot, i, step = 128; /* step = slope * i + 128: off(i) = step >> 8 */
+        memset(q, 0, sizeof q);
         for (i = 0; i < k && i <= queries; i++, step += slope) {
             const uint32_t off = step >> 8;
-            uint32_t h, cell;
-            if (off > back) {
-                break; /* older than the history: this term and the later ones are 0 */
+            const int16_t *z = seq->rows + (size_t)row * seq->capacity;
+            const uint32_t scored = seq->scored[row];
+            /* Candidates before `first` reach past the history at this term (and at the later ones). */
+            uint32_t h, first = off > back ? off - back : 0;
+            if (first >= n) {
+                break;
             }
-            h = slot_m >= off ? slot_m - off : slot_m + seq->history_frames - off;
-            cell = hsart_seq_history_get(seq, h); /* the cell of frame m - off, row of frame t - i */
-            if (cell < seq->scored[row]) {
-                q += seq->rows[(size_t)row * seq->capacity + cell];
+            /* The slot of frame m0 + first - off: slot_m + first - off, within [0, frames). */
+            h = slot_m + first;
+            while (h >= frames) {
+                h -= frames;
+            }
+            h = h >= off ? h - off : h + frames - off; /* off <= back + first < frames */
+            if (wide) {
+                for (j = first; j < n; j++) {
+                    const uint32_t cell = history32[h]; /* the cell of frame m0 + j - off */
+                    if (cell < scored) {
+                        q[j] += z[cell];
+                    }
+                    h = h + 1u == frames ? 0 : h + 1u;
+                }
+            } else {
+                const uint16_t *at = history16 + h, *end = history16 + frames;
+                int32_t *sum = q + first;
+                while (sum < q + n) {
+                    const uint32_t cell = *at++;
+                    if (cell < scored) {
+                        *sum += z[cell];
+                    }
+                    sum++;
+                    if (at == end) {
+                        at = history16;
+                    }
+                }
             }
             row = row == 0 ? k - 1u : row - 1u;
         }
-        if (q > best) {
-            best = q;
+        for (j = 0; j < n; j++) {
+            if (q[j] > out[j]) {
+                out[j] = q[j];
+            }
         }
     }
-    return best;
 }
 
 #if HSART_SIMD_AVX2
@@ -529,9 +565,13 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     }
 #endif
     slot_m = lowest % seq->history_frames;
-    for (m = 0; m < n; m++) {
-        seq->candidate_scores[m] = candidate_score(seq, t, lowest + m, lowest, slot, slot_m);
-        slot_m = slot_m + 1u == seq->history_frames ? 0 : slot_m + 1u;
+    for (m = 0; m < n; m += SEQ_BLOCK) {
+        const uint32_t block = n - m < SEQ_BLOCK ? n - m : SEQ_BLOCK;
+        block_scores(seq, t, lowest + m, block, lowest, slot, slot_m, seq->candidate_scores + m);
+        slot_m += block;
+        while (slot_m >= seq->history_frames) {
+            slot_m -= seq->history_frames;
+        }
     }
     decide(seq, seq->candidate_scores, n, lowest, decision);
     return HSART_OK;
