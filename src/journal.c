@@ -177,7 +177,7 @@ static hsart_status_t decode(const destination_t *dest, flash_stream_t *stream, 
 static int valid_but_unfit(hsart_status_t status)
 {
     return status == HSART_ERR_DIMENSION || status == HSART_ERR_CAPACITY || status == HSART_ERR_LOOP_CONFIG ||
-           status == HSART_ERR_UNSUPPORTED_VERSION;
+           status == HSART_ERR_UNSUPPORTED_VERSION || status == HSART_ERR_WEIGHT_BITS || status == HSART_ERR_MAP;
 }
 
 /*

@@ -1,7 +1,7 @@
 /*
  * The 8-bit weight format (art.h, docs/contract.md section 4.6): narrowing,
  * sizes and checks, the min-sum loops, the rules against the 16-bit memory,
- * slow learning, storage, a map and a tracker.
+ * slow learning, storage, a map, a tracker and the flash journal.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -12,7 +12,9 @@
 #include <cmocka.h>
 
 #include "../src/art_match.h" /* private: the 8-bit min-sum loops */
+#include "flash_sim.h"
 #include "hsart/art.h"
+#include "hsart/journal.h"
 #include "hsart/map.h"
 #include "hsart/persist.h"
 #include "hsart/snapshot.h"
@@ -425,6 +427,62 @@ static void tracker_same_decisions(void **state)
     }
 }
 
+/* A small 8-bit tracker through the flash journal: it resumes exactly, and only as an 8-bit tracker. */
+static void journal_keeps_the_format(void **state)
+{
+    enum { D = 8, C = 14, L = 4, H = 24, N = 60 };
+    static sim_t sim;
+    static uint32_t a1[HSART_TRACKER_ARENA_WORDS(D, C, L, H)], a2[HSART_TRACKER_ARENA_WORDS(D, C, L, H)];
+    static uint16_t frames[N][D];
+    hsart_tracker_config_t c = hsart_tracker_config_default();
+    hsart_tracker_t t, resumed;
+    hsart_flash_t flash;
+    uint32_t seed = 3, f, i;
+    (void)state;
+    c.memory.dim = D;
+    c.memory.capacity = C;
+    c.memory.vigilance = 58982;
+    c.memory.weight_bits = 8;
+    c.sequence.length = L;
+    c.sequence.min_candidates = 4;
+    c.sequence.exclusion_frames = c.candidate.exclusion_frames = 4;
+    c.history = H;
+    for (f = 0; f < N; f++) {
+        for (i = 0; i < D; i++) {
+            frames[f][i] = (uint16_t)(next_byte(&seed) * 257u + (f % 12 == 0 ? 0 : next(&seed) % 200u));
+        }
+    }
+    memset(&flash, 0, sizeof flash);
+    sim_erased_with_unit(&sim, 1);
+    flash.context = &sim;
+    flash.read = sim_read;
+    flash.write = sim_write;
+    flash.erase = sim_erase;
+    flash.sector_size = SECTOR;
+    flash.program_unit = 1;
+    assert_int_equal(hsart_journal_slot_size(&flash, HSART_SNAPSHOT_MAX_SIZE(D, C, L, H), &flash.slot_size), HSART_OK);
+    assert_true(2u * flash.slot_size <= FLASH_BYTES);
+    assert_int_equal(hsart_tracker_init(&t, &c, a1, sizeof a1 / 4), HSART_OK);
+    for (f = 0; f < N / 2; f++) {
+        hsart_tracker_decision_t d;
+        assert_int_equal(hsart_tracker_descriptor(&t, frames[f], D, &d), HSART_OK);
+    }
+    assert_int_equal(hsart_journal_save_tracker(&flash, &t, NULL), HSART_OK);
+    c.memory.weight_bits = 16;
+    assert_int_equal(hsart_tracker_init(&resumed, &c, a2, sizeof a2 / 4), HSART_OK);
+    assert_int_equal(hsart_journal_load_tracker(&flash, &resumed, NULL), HSART_ERR_WEIGHT_BITS);
+    c.memory.weight_bits = 8;
+    assert_int_equal(hsart_tracker_init(&resumed, &c, a2, sizeof a2 / 4), HSART_OK);
+    assert_int_equal(hsart_journal_load_tracker(&flash, &resumed, NULL), HSART_OK);
+    for (f = N / 2; f < N; f++) {
+        hsart_tracker_decision_t d1, d2;
+        assert_int_equal(hsart_tracker_descriptor(&t, frames[f], D, &d1), HSART_OK);
+        assert_int_equal(hsart_tracker_descriptor(&resumed, frames[f], D, &d2), HSART_OK);
+        assert_memory_equal(&d1, &d2, sizeof d1);
+    }
+    assert_int_equal(sim.overwrites + sim.misaligned, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -436,6 +494,7 @@ int main(void)
         cmocka_unit_test(storage),
         cmocka_unit_test(map_in_place),
         cmocka_unit_test(tracker_same_decisions),
+        cmocka_unit_test(journal_keeps_the_format),
     };
     return cmocka_run_group_tests_name("art8", tests, NULL, NULL);
 }

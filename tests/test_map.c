@@ -7,7 +7,9 @@
 
 #include <cmocka.h>
 
+#include "flash_sim.h"
 #include "hsart/art.h"
+#include "hsart/journal.h"
 #include "hsart/map.h"
 #include "hsart/persist.h"
 
@@ -267,6 +269,34 @@ static void bad_inputs(void **state)
     assert_int_equal(map.count, taught);
 }
 
+/* The journal's load into a memory with a map is refused as the blob's load is: HSART_ERR_MAP, unchanged. */
+static void journal_load_refused(void **state)
+{
+    static sim_t sim;
+    hsart_flash_t flash;
+    hsart_art_t map, plain;
+    hsart_art_config_t c = config();
+    uint32_t taught;
+    (void)state;
+    memset(&flash, 0, sizeof flash);
+    sim_erased_with_unit(&sim, 1);
+    flash.context = &sim;
+    flash.read = sim_read;
+    flash.write = sim_write;
+    flash.erase = sim_erase;
+    flash.sector_size = SECTOR;
+    flash.program_unit = 1;
+    assert_int_equal(hsart_journal_slot_size(&flash, blob_size, &flash.slot_size), HSART_OK);
+    assert_true(2u * flash.slot_size <= FLASH_BYTES);
+    assert_int_equal(hsart_art_init(&plain, &c, ref_weights, sizeof ref_weights / 2, ref_cells, CAP), HSART_OK);
+    assert_int_equal(hsart_persist_load(&plain, blob(), blob_size), HSART_OK);
+    assert_int_equal(hsart_journal_save(&flash, &plain, NULL), HSART_OK);
+    assert_int_equal(init_map(&map), HSART_OK);
+    taught = map.count;
+    assert_int_equal(hsart_journal_load(&flash, &map, NULL), HSART_ERR_MAP);
+    assert_int_equal(map.count, taught);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -275,6 +305,7 @@ int main(void)
         cmocka_unit_test(save_writes_map_and_learned_cells),
         cmocka_unit_test(reset_goes_back_to_the_map),
         cmocka_unit_test(bad_inputs),
+        cmocka_unit_test(journal_load_refused),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -186,8 +186,8 @@ HSART_API hsart_status_t hsart_journal_save_tracker(const hsart_flash_t *flash, 
  *         HSART_ERR_FLASH_LAYOUT; HSART_ERR_FLASH; HSART_ERR_NO_SNAPSHOT
  *         when no slot holds a complete valid snapshot; or the load status
  *         of snapshot.h (HSART_ERR_DIMENSION, HSART_ERR_CAPACITY,
- *         HSART_ERR_LOOP_CONFIG) when the newest valid snapshot does not fit
- *         the tracker. On error the tracker is unchanged, except when a read
+ *         HSART_ERR_LOOP_CONFIG, HSART_ERR_WEIGHT_BITS, HSART_ERR_MAP) when
+ *         the newest valid snapshot does not fit the tracker. On error the tracker is unchanged, except when a read
  *         fails, or the flash changes, between the check and the copy: the
  *         tracker is then reset (empty, frame 0), never half-loaded.
  */
@@ -212,7 +212,8 @@ HSART_API hsart_status_t hsart_journal_save(const hsart_flash_t *flash, const hs
  * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
  *         HSART_ERR_FLASH_LAYOUT; HSART_ERR_FLASH; HSART_ERR_NO_SNAPSHOT;
  *         the load status of persist.h (HSART_ERR_DIMENSION,
- *         HSART_ERR_CAPACITY) when the newest valid blob does not fit art;
+ *         HSART_ERR_CAPACITY, HSART_ERR_WEIGHT_BITS, HSART_ERR_MAP) when the
+ *         newest valid blob does not fit art;
  *         HSART_ERR_UNSUPPORTED_VERSION when it is a tracker's snapshot
  *         (load it with hsart_journal_load_tracker). On error art is
  *         unchanged, except when a read fails, or the flash changes, between
