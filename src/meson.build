@@ -18,6 +18,7 @@ hsart_sources = files(
   'stream.c',
   'persist.c',
   'journal.c',
+  'wm.c',
 )
 
 # Static library for firmware; shared library (same sources) for the Python shim.

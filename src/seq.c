@@ -449,11 +449,28 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
 }
 #endif
 
+/* A candidate whose own frame's cell is away (its history entry is the capacity, wm.h): no score. */
+#define ABSENT INT32_MIN
+
+/* Mark the candidates whose own frame's cell is away (ABSENT in q); the number of the others. */
+static uint32_t drop_absent(const hsart_seq_t *seq, int32_t *q, uint32_t n, uint32_t slot_m)
+{
+    uint32_t m, known = n;
+    for (m = 0; m < n; m++) {
+        if (hsart_seq_history_get(seq, slot_m) == seq->capacity) {
+            q[m] = ABSENT;
+            known--;
+        }
+        slot_m = slot_m + 1u == seq->history_frames ? 0 : slot_m + 1u;
+    }
+    return known;
+}
+
 /*
- * The decision over the n candidate scores Q (seq.h): the best, its scale
- * against the others, and the middle of its peak.
+ * The decision over the n candidate scores Q (seq.h), of which `known` are not ABSENT: the best, its
+ * scale against the others, and the middle of its peak (which ABSENT candidates end, being below it).
  */
-static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t lowest,
+static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t known, uint32_t lowest,
                    hsart_seq_decision_t *decision)
 {
     const uint32_t k = seq->config.length;
@@ -462,22 +479,27 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     uint64_t dev = 0;
     int32_t mean, mad, limit;
     uint32_t score;
-    if (n == 0 || k == 0) {
-        return; /* not reached: n >= min_candidates >= 2 and 1 <= length (config_is_valid) */
+    if (known == 0 || k == 0) {
+        return; /* not reached: known >= min_candidates >= 2 and 1 <= length (config_is_valid) */
     }
     for (m = 0; m < n; m++) {
+        if (q[m] == ABSENT) {
+            continue;
+        }
         sum += q[m];
-        if (q[m] > q[best_m]) { /* ties: the earliest */
+        if (q[m] > q[best_m] || q[best_m] == ABSENT) { /* ties: the earliest */
             best_m = m;
         }
     }
-    /* mean = floor(sum / n), within the range of q */
-    mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, n, 24u)
-                    : -(int32_t)hsart_div_small((uint64_t)-sum + n - 1u, n, 24u);
+    /* mean = floor(sum / known), within the range of q */
+    mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, known, 24u)
+                    : -(int32_t)hsart_div_small((uint64_t)-sum + known - 1u, known, 24u);
     for (m = 0; m < n; m++) {
-        dev += (uint32_t)(q[m] >= mean ? q[m] - mean : mean - q[m]); /* < 2^22 */
+        if (q[m] != ABSENT) {
+            dev += (uint32_t)(q[m] >= mean ? q[m] - mean : mean - q[m]); /* < 2^22 */
+        }
     }
-    mad = (int32_t)hsart_div_small(dev, n, 24u); /* < 2^22: means and deviations of Q are below 2^23 */
+    mad = (int32_t)hsart_div_small(dev, known, 24u); /* < 2^22: means and deviations of Q are below 2^23 */
     if (mad == 0) {
         mad = 1;
     }
@@ -499,10 +521,22 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
 }
 
+/* The decision from the n candidates' scores: those whose frame's cell is away dropped, then decide. */
+static hsart_status_t conclude(const hsart_seq_t *seq, uint32_t n, uint32_t slot_m, uint32_t lowest,
+                               hsart_seq_decision_t *decision)
+{
+    const uint32_t known = drop_absent(seq, seq->candidate_scores, n, slot_m);
+    decision->candidates = known;
+    if (known >= seq->config.min_candidates) {
+        decide(seq, seq->candidate_scores, n, known, lowest, decision);
+    }
+    return HSART_OK;
+}
+
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
                                 uint32_t scored, hsart_seq_decision_t *decision)
 {
-    uint32_t t, m, n, lowest, reach, slot, slot_m;
+    uint32_t t, m, n, lowest, reach, slot, slot_m, h;
 
     if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
         return HSART_ERR_NULL_POINTER;
@@ -553,26 +587,24 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     if (n < seq->config.min_candidates) {
         return HSART_OK;
     }
+    slot_m = lowest % seq->history_frames;
 #if HSART_SIMD_AVX2
     if (seq->config.length > 1u && hsart_cpu_has_avx2()) {
         const uint32_t queries = t - seq->start, count = seq->config.length <= queries ? seq->config.length : queries + 1u;
         seq_plan_t plan;
         if (seq_plan(&seq->config, count, &plan)) {
-            seq_scores_avx2(seq, &plan, count, slot, lowest % seq->history_frames, reach, n, seq->candidate_scores);
-            decide(seq, seq->candidate_scores, n, lowest, decision);
-            return HSART_OK;
+            seq_scores_avx2(seq, &plan, count, slot, slot_m, reach, n, seq->candidate_scores);
+            return conclude(seq, n, slot_m, lowest, decision);
         }
     }
 #endif
-    slot_m = lowest % seq->history_frames;
-    for (m = 0; m < n; m += SEQ_BLOCK) {
+    for (m = 0, h = slot_m; m < n; m += SEQ_BLOCK) {
         const uint32_t block = n - m < SEQ_BLOCK ? n - m : SEQ_BLOCK;
-        block_scores(seq, t, lowest + m, block, lowest, slot, slot_m, seq->candidate_scores + m);
-        slot_m += block;
-        while (slot_m >= seq->history_frames) {
-            slot_m -= seq->history_frames;
+        block_scores(seq, t, lowest + m, block, lowest, slot, h, seq->candidate_scores + m);
+        h += block;
+        while (h >= seq->history_frames) {
+            h -= seq->history_frames;
         }
     }
-    decide(seq, seq->candidate_scores, n, lowest, decision);
-    return HSART_OK;
+    return conclude(seq, n, slot_m, lowest, decision);
 }

@@ -22,7 +22,7 @@ sse2_tests = ['hs_quantize', 'hs_describe', 'art', 'art8', 'map', 'loop', 'seq',
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [], 'art8' : [],
               'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : [],
-              'journal_tracker' : [], 'map' : [], 'tracker_map' : []}
+              'journal_tracker' : [], 'map' : [], 'tracker_map' : [], 'wm' : []}
 foreach name, test_args : unit_tests
   variants = test_variants
   if name in sse2_tests and is_variable('hsart_sse2')

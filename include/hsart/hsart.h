@@ -34,5 +34,6 @@
 #include "hsart/persist.h"
 #include "hsart/stream.h"
 #include "hsart/journal.h"
+#include "hsart/wm.h"
 
 #endif /* HSART_HSART_H */

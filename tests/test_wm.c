@@ -1,0 +1,331 @@
+/*
+ * wm.c: a working memory with room for every cell is the plain tracker; a small one keeps its
+ * bookkeeping consistent frame by frame, moves whole cells through the store, and still finds a
+ * revisit of cells that had left; bad inputs and failing stores.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "../src/seq_internal.h" /* private: the history ring's entries */
+#include "hsart/wm.h"
+
+enum { DIM = 16, LENGTH = 4, HISTORY = 600, PLACES = 120, FRAMES = 480, MAX_IDS = 512, SLOTS = 40 };
+enum { RECORD_MAX = 32 + 4 * DIM + 4 };
+
+/* The store: records by id, with injected failures. */
+typedef struct store {
+    uint8_t bytes[MAX_IDS][RECORD_MAX];
+    uint8_t held[MAX_IDS];
+    int fail_write, fail_read, corrupt_read;
+} store_t;
+
+static store_t store;
+
+static int store_write(void *context, uint32_t id, const uint8_t *record, size_t length)
+{
+    store_t *s = context;
+    if (s->fail_write || id >= MAX_IDS || length > RECORD_MAX) {
+        return -1;
+    }
+    memcpy(s->bytes[id], record, length);
+    s->held[id] = 1;
+    return 0;
+}
+
+static int store_read(void *context, uint32_t id, uint8_t *record, size_t length)
+{
+    store_t *s = context;
+    if (s->fail_read || id >= MAX_IDS || !s->held[id] || length > RECORD_MAX) {
+        return -1;
+    }
+    memcpy(record, s->bytes[id], length);
+    if (s->corrupt_read) {
+        record[length / 2] ^= 1u;
+    }
+    return 0;
+}
+
+static hsart_cell_store_t store_of(store_t *s)
+{
+    hsart_cell_store_t c;
+    memset(s, 0, sizeof *s);
+    c.context = s;
+    c.write = store_write;
+    c.read = store_read;
+    c.capacity = MAX_IDS;
+    return c;
+}
+
+static uint32_t rnd(uint32_t *s)
+{
+    *s = *s * 1664525u + 1013904223u;
+    return *s >> 8;
+}
+
+/* A route past PLACES places (3 frames each, with noise), then back past the first 40 again: frames
+ * 0..359 are new ground, 360..479 revisit frames 0..119. */
+static uint16_t route[FRAMES][DIM];
+
+static int setup(void **state)
+{
+    static uint16_t places[PLACES][DIM];
+    uint32_t seed = 5, p, f, j;
+    (void)state;
+    for (p = 0; p < PLACES; p++) {
+        for (j = 0; j < DIM; j++) {
+            places[p][j] = (uint16_t)(rnd(&seed) & 0xFFFFu);
+        }
+    }
+    for (f = 0; f < FRAMES; f++) {
+        p = f < 360u ? f / 3u : (f - 360u) / 3u;
+        for (j = 0; j < DIM; j++) {
+            const int32_t v = (int32_t)places[p % PLACES][j] + (int32_t)(rnd(&seed) % 801u) - 400;
+            route[f][j] = (uint16_t)(v < 0 ? 0 : v > 65535 ? 65535 : v);
+        }
+    }
+    return 0;
+}
+
+static hsart_tracker_config_t config(uint32_t capacity, uint16_t weight_bits)
+{
+    hsart_tracker_config_t c = hsart_tracker_config_default();
+    c.memory.dim = DIM;
+    c.memory.capacity = capacity;
+    c.memory.vigilance = 60000;
+    c.memory.weight_bits = weight_bits;
+    c.sequence.length = LENGTH;
+    c.sequence.min_candidates = 4;
+    c.sequence.exclusion_frames = c.candidate.exclusion_frames = 4;
+    c.history = HISTORY;
+    return c;
+}
+
+static uint32_t arena[1u << 16];
+static uint32_t plain_arena[1u << 16];
+
+static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
+{
+    const hsart_tracker_config_t c = config(slots, weight_bits);
+    const hsart_wm_config_t w = hsart_wm_config_default();
+    const hsart_cell_store_t s = store_of(&store);
+    size_t words = 0;
+    assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
+    assert_true(words <= sizeof arena / 4);
+    assert_int_equal(hsart_wm_init(wm, &c, &w, &s, arena, words), HSART_OK);
+}
+
+/* Every frame of the history points at the slot of its cell, or at the mark of a cell in the store. */
+static void assert_consistent(const hsart_wm_t *wm)
+{
+    const hsart_seq_t *seq = &wm->tracker.sequence;
+    const uint32_t count = wm->tracker.memory.count, slots = wm->tracker.memory.config.capacity;
+    uint32_t h, s, a;
+    assert_true(count < slots); /* a slot free for the next frame */
+    for (h = 0; h < seq->history_frames; h++) {
+        const uint32_t id = wm->frame_ids[h], e = hsart_seq_history_get(seq, h);
+        if (id == HSART_WM_NO_ID) {
+            continue;
+        }
+        if (e < count) {
+            assert_int_equal(wm->ids[e], id);
+        } else {
+            assert_int_equal(e, slots);
+            for (s = 0; s < count; s++) {
+                assert_true(wm->ids[s] != id);
+            }
+        }
+    }
+    for (a = 0; a < wm->next_id; a += wm->anchor_step) { /* every anchor is in a slot */
+        for (s = 0; s < count && wm->ids[s] != a; s++) {
+        }
+        assert_true(s < count);
+    }
+}
+
+/* With a slot for every cell the route commits (and the free one), nothing moves: the plain tracker. */
+static void room_for_every_cell_is_the_tracker(void **state)
+{
+    hsart_wm_t wm;
+    hsart_tracker_t plain;
+    const hsart_tracker_config_t c = config(MAX_IDS, 16);
+    uint32_t f, loops = 0;
+    (void)state;
+    wm_init(&wm, MAX_IDS, 16);
+    assert_int_equal(hsart_tracker_init(&plain, &c, plain_arena, sizeof plain_arena / 4), HSART_OK);
+    for (f = 0; f < FRAMES; f++) {
+        hsart_tracker_decision_t a, b;
+        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &a), HSART_OK);
+        assert_int_equal(hsart_tracker_descriptor(&plain, route[f], DIM, &b), HSART_OK);
+        assert_memory_equal(&a, &b, sizeof a);
+        loops += a.sequence.loop;
+    }
+    assert_int_equal(loops, 118); /* the figure small_memory_finds_the_revisit compares with */
+    assert_int_equal(wm.reads + wm.writes, 0);
+    assert_int_equal(wm.next_id, plain.memory.count);
+}
+
+/*
+ * SLOTS slots for a route of about 200 cells: cells leave for the store and come back. Frame by frame
+ * the bookkeeping is consistent; the revisit is found (loops matched into the first pass, none
+ * elsewhere), and every cell that came back holds the weights it left with.
+ */
+static void small_memory_finds_the_revisit(uint16_t weight_bits)
+{
+    hsart_wm_t wm;
+    uint32_t f, loops = 0, wrong = 0;
+    wm_init(&wm, SLOTS, weight_bits);
+    for (f = 0; f < FRAMES; f++) {
+        hsart_tracker_decision_t d;
+        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d), HSART_OK);
+        assert_consistent(&wm);
+        if (d.sequence.loop) {
+            const uint32_t m = d.sequence.matched_frame;
+            loops++;
+            wrong += !(f >= 360u && m + 360u + 12u >= f && m + 360u <= f + 12u);
+        }
+    }
+    assert_true(wm.next_id >= 3u * SLOTS); /* far more cells than slots */
+    assert_true(wm.writes > 0 && wm.reads > 0);
+    assert_true(wm.reads < FRAMES); /* fewer than one a frame */
+    /* The plain tracker finds 118 loops on this route, all right: at least 80 % of them, none wrong. */
+    assert_true(loops * 5u >= 118u * 4u);
+    assert_int_equal(wrong, 0);
+}
+
+static void small_memory_16_bits(void **state)
+{
+    (void)state;
+    small_memory_finds_the_revisit(16);
+}
+
+static void small_memory_8_bits(void **state)
+{
+    (void)state;
+    small_memory_finds_the_revisit(8);
+}
+
+/* A record written and read back restores the cell exactly: weights, metadata, runs. */
+static void records_round_trip(void **state)
+{
+    hsart_wm_t wm;
+    uint32_t f, checked = 0;
+    (void)state;
+    wm_init(&wm, SLOTS, 16);
+    for (f = 0; f < 360u; f++) {
+        hsart_tracker_decision_t d;
+        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d), HSART_OK);
+    }
+    /* Cells 0.. left long ago; the revisit brings them back: compare with their stored records. */
+    for (f = 360u; f < FRAMES; f++) {
+        hsart_tracker_decision_t d;
+        uint32_t s;
+        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d), HSART_OK);
+        for (s = 0; s < wm.tracker.memory.count; s++) {
+            const uint32_t id = wm.ids[s];
+            if (wm.dirty[s] == 0 && wm.touched[s] == f && store.held[id]) {
+                const uint8_t *r = store.bytes[id];
+                const uint16_t *w = hsart_art_cell_weights(&wm.tracker.memory, s);
+                uint32_t i;
+                for (i = 0; i < 2u * DIM; i++) {
+                    assert_int_equal(w[i], r[32 + 2 * i] | (r[33 + 2 * i] << 8));
+                }
+                assert_int_equal(wm.tracker.memory.cells[s].activations, r[4] | (r[5] << 8));
+                checked++;
+            }
+        }
+    }
+    assert_true(checked > 5);
+}
+
+static void bad_inputs_and_failing_stores(void **state)
+{
+    hsart_wm_t wm;
+    hsart_tracker_config_t c = config(SLOTS, 16);
+    hsart_wm_config_t w = hsart_wm_config_default();
+    hsart_cell_store_t s = store_of(&store);
+    hsart_tracker_decision_t d;
+    size_t words = 0, bytes = 0;
+    uint32_t f;
+    (void)state;
+    assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
+    assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
+    assert_int_equal(bytes, 32 + 4 * DIM + 4);
+    c.memory.weight_bits = 8;
+    assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
+    assert_int_equal(bytes, 32 + 2 * DIM + 4);
+    c.memory.weight_bits = 16;
+    assert_int_equal(hsart_wm_record_bytes(NULL, &bytes), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_wm_arena_words(&c, NULL), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_wm_init(NULL, &c, &w, &s, arena, words), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, NULL, arena, words), HSART_ERR_NULL_POINTER);
+    s.read = NULL;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_NULL_POINTER);
+    s = store_of(&store);
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words - 1), HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(wm.initialized, 0);
+    w.retrieve = 0;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_LOOP_CONFIG);
+    w.retrieve = 65;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_LOOP_CONFIG);
+    w = hsart_wm_config_default();
+    c.learn = 0;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.learn = 1;
+    w.anchors = SLOTS - 9; /* 8 neighbours and 2 slots no longer fit */
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_CAPACITY);
+    w.anchors = 0;
+    s.capacity = 0;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_CAPACITY);
+    s.capacity = MAX_IDS;
+    assert_int_equal(hsart_wm_descriptor(&wm, route[0], DIM, &d), HSART_ERR_NOT_INITIALIZED);
+    assert_int_equal(hsart_wm_descriptor(NULL, route[0], DIM, &d), HSART_ERR_NULL_POINTER);
+
+    /* A store that fails to write: the frame counts, the cell stays; it leaves once the store works. */
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_OK);
+    for (f = 0; f < 200u; f++) {
+        store.fail_write = f >= 100u && f < 110u;
+        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d),
+                         store.fail_write && wm.tracker.memory.count + 1u >= SLOTS ? HSART_ERR_FLASH : HSART_OK);
+        assert_int_equal(d.frame, f);
+        assert_true(wm.tracker.memory.count <= SLOTS);
+    }
+    assert_true(wm.tracker.memory.count < SLOTS);
+    /* A record that comes back damaged is refused: the cell stays in the store. */
+    store.corrupt_read = 1;
+    {
+        uint64_t reads = wm.reads;
+        hsart_status_t status = HSART_OK;
+        for (f = 360u; f < FRAMES && status == HSART_OK; f++) {
+            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
+        }
+        assert_int_equal(status, HSART_ERR_CRC_MISMATCH);
+        assert_true(wm.reads > reads);
+    }
+    store.corrupt_read = 0;
+    store.fail_read = 1;
+    {
+        hsart_status_t status = HSART_OK;
+        for (; f < FRAMES && status == HSART_OK; f++) {
+            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
+        }
+        assert_int_equal(status, HSART_ERR_FLASH);
+    }
+    store.fail_read = 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(room_for_every_cell_is_the_tracker),
+        cmocka_unit_test(small_memory_16_bits),
+        cmocka_unit_test(small_memory_8_bits),
+        cmocka_unit_test(records_round_trip),
+        cmocka_unit_test(bad_inputs_and_failing_stores),
+    };
+    return cmocka_run_group_tests_name("wm", tests, setup, NULL);
+}
