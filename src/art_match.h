@@ -49,10 +49,16 @@ static inline uint32_t art_match_element(uint32_t x, uint32_t u, uint32_t v)
 /*
  * Portable: blocks of ART_MATCH_LANES independent sums with a constant trip
  * count, so that compilers vectorize them even at -O2 (GCC's cheap cost
- * model); on a Cortex-M they stay a compare, a select and an add per element.
+ * model). On a Cortex-M, which has no vector unit for them, one sum: 96 bytes
+ * less code on the M0+ and 21 to 36 % fewer instructions a cell
+ * (examples/firmware/bench.py).
  * Each lane sums at most 2 * 32768 / ART_MATCH_LANES values below 2^16.
  */
+#if defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M'
+#define ART_MATCH_LANES 1u /* Cortex-M: no vector unit to feed; one sum is smaller code */
+#else
 #define ART_MATCH_LANES 16u
+#endif
 
 static inline uint32_t art_match_sum_portable(const uint16_t *a, const uint16_t *w, uint32_t dim)
 {

@@ -451,45 +451,34 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
 
 /* A candidate whose own frame's cell is away (its history entry is the capacity, wm.h): no score. */
 #define ABSENT INT32_MIN
-
-/* Mark the candidates whose own frame's cell is away (ABSENT in q); the number of the others. */
-static uint32_t drop_absent(const hsart_seq_t *seq, int32_t *q, uint32_t n, uint32_t slot_m)
-{
-    uint32_t m, known = n;
-    for (m = 0; m < n; m++) {
-        if (hsart_seq_history_get(seq, slot_m) == seq->capacity) {
-            q[m] = ABSENT;
-            known--;
-        }
-        slot_m = slot_m + 1u == seq->history_frames ? 0 : slot_m + 1u;
-    }
-    return known;
-}
-
 /*
- * The decision over the n candidate scores Q (seq.h), of which `known` are not ABSENT: the best, its
- * scale against the others, and the middle of its peak (which ABSENT candidates end, being below it).
+ * The decision over the n candidate scores Q (seq.h), the first candidate's history slot h: the
+ * candidates whose own frame's cell is away are marked ABSENT and not compared; over the others, the best,
+ * its scale against them, and the middle of its peak (which ABSENT candidates end, being below it).
  */
-static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t known, uint32_t lowest,
+static void decide(const hsart_seq_t *seq, int32_t *q, uint32_t n, uint32_t h, uint32_t lowest,
                    hsart_seq_decision_t *decision)
 {
     const uint32_t k = seq->config.length;
-    uint32_t m, best_m = 0, lo, hi;
+    uint32_t m, best_m = n, lo, hi, known = 0;
     int64_t sum = 0;
     uint64_t dev = 0;
     int32_t mean, mad, limit;
     uint32_t score;
-    if (known == 0 || k == 0) {
-        return; /* not reached: known >= min_candidates >= 2 and 1 <= length (config_is_valid) */
-    }
-    for (m = 0; m < n; m++) {
-        if (q[m] == ABSENT) {
+    for (m = 0; m < n; m++, h = h + 1u == seq->history_frames ? 0 : h + 1u) {
+        if (hsart_seq_history_get(seq, h) == seq->capacity) {
+            q[m] = ABSENT;
             continue;
         }
+        known++;
         sum += q[m];
-        if (q[m] > q[best_m] || q[best_m] == ABSENT) { /* ties: the earliest */
+        if (best_m == n || q[m] > q[best_m]) { /* ties: the earliest */
             best_m = m;
         }
+    }
+    decision->candidates = known;
+    if (known < seq->config.min_candidates || known == 0 || k == 0) {
+        return; /* no decision; known >= min_candidates >= 2 and 1 <= length otherwise (config_is_valid) */
     }
     /* mean = floor(sum / known), within the range of q */
     mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, known, 24u)
@@ -519,18 +508,6 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     decision->sequence_score = floor_div(q[best_m], (int32_t)k);
     decision->loop = decision->best_score >= seq->config.min_score;
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
-}
-
-/* The decision from the n candidates' scores: those whose frame's cell is away dropped, then decide. */
-static hsart_status_t conclude(const hsart_seq_t *seq, uint32_t n, uint32_t slot_m, uint32_t lowest,
-                               hsart_seq_decision_t *decision)
-{
-    const uint32_t known = drop_absent(seq, seq->candidate_scores, n, slot_m);
-    decision->candidates = known;
-    if (known >= seq->config.min_candidates) {
-        decide(seq, seq->candidate_scores, n, known, lowest, decision);
-    }
-    return HSART_OK;
 }
 
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
@@ -594,7 +571,8 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         seq_plan_t plan;
         if (seq_plan(&seq->config, count, &plan)) {
             seq_scores_avx2(seq, &plan, count, slot, slot_m, reach, n, seq->candidate_scores);
-            return conclude(seq, n, slot_m, lowest, decision);
+            decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
+            return HSART_OK;
         }
     }
 #endif
@@ -606,5 +584,6 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
             h -= seq->history_frames;
         }
     }
-    return conclude(seq, n, slot_m, lowest, decision);
+    decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
+    return HSART_OK;
 }

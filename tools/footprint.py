@@ -45,7 +45,7 @@ TARGETS = {  # name: (cross file, binutils prefix)
 }
 VARIANTS = {"default": [], "minimal": ["-Dno_errmsg=true", "-Dno_recip_table=true"]}
 PER_FRAME = ["hsart_describe", "hsart_hs_quantize", "hsart_art_present", "hsart_art_present_scores",
-             "hsart_loop_update", "hsart_seq_update", "hsart_tracker_frame"]
+             "hsart_loop_update", "hsart_seq_update", "hsart_tracker_frame", "hsart_wm_frame"]
 STORAGE = ["hsart_persist_save", "hsart_persist_load", "hsart_persist_write", "hsart_persist_read",
            "hsart_snapshot_save", "hsart_snapshot_load", "hsart_snapshot_write", "hsart_snapshot_read",
            "hsart_journal_save", "hsart_journal_load", "hsart_journal_save_tracker", "hsart_journal_load_tracker",
@@ -81,10 +81,11 @@ def build(target, variant, builddir):
     return out
 
 
-# Outside the per-frame core: the storage modules, the taught map's loaders (map.c, tracker_map.c), and the RAM queries
-# (tracker_ram.c), which a firmware that sizes its arena with HSART_TRACKER_ARENA_WORDS does not link.
+# Outside the per-frame core: the storage modules, the taught map's loaders (map.c, tracker_map.c), the RAM queries
+# (tracker_ram.c), which a firmware that sizes its arena with HSART_TRACKER_ARENA_WORDS does not link, and the
+# working memory (wm.c), which only a firmware that calls hsart_wm_* links.
 STORAGE_OBJECTS = ("persist.c.o", "journal.c.o", "snapshot.c.o", "stream.c.o", "map.c.o", "tracker_map.c.o",
-                   "tracker_ram.c.o")
+                   "tracker_ram.c.o", "wm.c.o")
 
 
 def sizes(prefix, lib):
