@@ -449,25 +449,29 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
 }
 #endif
 
-/* A candidate whose own frame's cell is away (its history entry is the capacity, wm.h): no score. */
-#define ABSENT INT32_MIN
+/* 1 when the frame in history slot h is filed under a cell that is away (its entry is the capacity, wm.h). */
+static int away(const hsart_seq_t *seq, uint32_t h)
+{
+    return hsart_seq_history_get(seq, h) == seq->capacity;
+}
+
 /*
- * The decision over the n candidate scores Q (seq.h), the first candidate's history slot h: the
- * candidates whose own frame's cell is away are marked ABSENT and not compared; over the others, the best,
- * its scale against them, and the middle of its peak (which ABSENT candidates end, being below it).
+ * The decision over the n candidate scores Q (seq.h), the first candidate's history slot first: the
+ * candidates whose own frame's cell is away are not compared (not in the mean, the deviation or the
+ * best); over the others, the best and its scale against them; then the middle of its peak, over every
+ * candidate's Q, as scored.
  */
-static void decide(const hsart_seq_t *seq, int32_t *q, uint32_t n, uint32_t h, uint32_t lowest,
+static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t first, uint32_t lowest,
                    hsart_seq_decision_t *decision)
 {
     const uint32_t k = seq->config.length;
-    uint32_t m, best_m = n, lo, hi, known = 0;
+    uint32_t m, h, best_m = n, lo, hi, known = 0;
     int64_t sum = 0;
     uint64_t dev = 0;
     int32_t mean, mad, limit;
     uint32_t score;
-    for (m = 0; m < n; m++, h = h + 1u == seq->history_frames ? 0 : h + 1u) {
-        if (hsart_seq_history_get(seq, h) == seq->capacity) {
-            q[m] = ABSENT;
+    for (m = 0, h = first; m < n; m++, h = h + 1u == seq->history_frames ? 0 : h + 1u) {
+        if (away(seq, h)) {
             continue;
         }
         known++;
@@ -483,8 +487,8 @@ static void decide(const hsart_seq_t *seq, int32_t *q, uint32_t n, uint32_t h, u
     /* mean = floor(sum / known), within the range of q */
     mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, known, 24u)
                     : -(int32_t)hsart_div_small((uint64_t)-sum + known - 1u, known, 24u);
-    for (m = 0; m < n; m++) {
-        if (q[m] != ABSENT) {
+    for (m = 0, h = first; m < n; m++, h = h + 1u == seq->history_frames ? 0 : h + 1u) {
+        if (!away(seq, h)) {
             dev += (uint32_t)(q[m] >= mean ? q[m] - mean : mean - q[m]); /* < 2^22 */
         }
     }

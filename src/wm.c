@@ -15,7 +15,7 @@
 hsart_wm_config_t hsart_wm_config_default(void)
 {
     hsart_wm_config_t c;
-    c.retrieve = 8;
+    c.retrieve = 24;
     c.anchors = 0;
     return c;
 }

@@ -111,9 +111,10 @@ static uint32_t plain_arena[1u << 16];
 static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
 {
     const hsart_tracker_config_t c = config(slots, weight_bits);
-    const hsart_wm_config_t w = hsart_wm_config_default();
+    hsart_wm_config_t w = hsart_wm_config_default();
     const hsart_cell_store_t s = store_of(&store);
     size_t words = 0;
+    w.retrieve = 8; /* for SLOTS slots: the default 24 suits hundreds */
     assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
     assert_true(words <= sizeof arena / 4);
     assert_int_equal(hsart_wm_init(wm, &c, &w, &s, arena, words), HSART_OK);
@@ -252,6 +253,9 @@ static void bad_inputs_and_failing_stores(void **state)
     size_t words = 0, bytes = 0;
     uint32_t f;
     (void)state;
+    assert_int_equal(w.retrieve, 24);
+    assert_int_equal(w.anchors, 0);
+    w.retrieve = 8;
     assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
     assert_int_equal(bytes, 32 + 4 * DIM + 4);
@@ -272,7 +276,7 @@ static void bad_inputs_and_failing_stores(void **state)
     assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_LOOP_CONFIG);
     w.retrieve = 65;
     assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_LOOP_CONFIG);
-    w = hsart_wm_config_default();
+    w.retrieve = 8;
     c.learn = 0;
     assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_LOOP_CONFIG);
     c.learn = 1;

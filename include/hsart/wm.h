@@ -79,7 +79,7 @@ typedef struct hsart_cell_store {
 
 /** Working-memory parameters; start from hsart_wm_config_default(). */
 typedef struct hsart_wm_config {
-    uint32_t retrieve; /**< neighbours brought back after a frame filed under an older cell, 1..64; default 8 */
+    uint32_t retrieve; /**< neighbours brought back after a frame filed under an older cell, 1..64; default 24 */
     uint32_t anchors;  /**< most anchors in the slots, 1..; 0 (default): a quarter of the capacity */
 } hsart_wm_config_t;
 
@@ -105,7 +105,7 @@ typedef struct hsart_wm {
 /** hsart_wm_t.frame_ids entry of a frame with no cell, or not yet seen. */
 #define HSART_WM_NO_ID UINT32_MAX
 
-/** @brief retrieve 8, anchors 0 (a quarter of the capacity). @return the defaults */
+/** @brief retrieve 24, anchors 0 (a quarter of the capacity). @return the defaults */
 HSART_API hsart_wm_config_t hsart_wm_config_default(void);
 
 /**

@@ -193,6 +193,34 @@ class TrackerDecision(ctypes.Structure):
                 ("sequence", SeqDecision)]
 
 
+# The working memory's store callbacks (include/hsart/wm.h): (context, id, record, length) -> 0 on success.
+STORE_WRITE = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_uint32, ctypes.POINTER(ctypes.c_uint8),
+                               ctypes.c_size_t)
+STORE_READ = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_uint32, ctypes.POINTER(ctypes.c_uint8),
+                              ctypes.c_size_t)
+
+
+class CellStore(ctypes.Structure):
+    """hsart_cell_store_t"""
+    _fields_ = [("context", ctypes.c_void_p), ("write", STORE_WRITE), ("read", STORE_READ),
+                ("capacity", ctypes.c_uint32)]
+
+
+class WmConfig(ctypes.Structure):
+    """hsart_wm_config_t"""
+    _fields_ = [("retrieve", ctypes.c_uint32), ("anchors", ctypes.c_uint32)]
+
+
+class Wm(ctypes.Structure):
+    """hsart_wm_t"""
+    _fields_ = [("tracker", TrackerState), ("config", WmConfig), ("store", CellStore),
+                ("ids", ctypes.POINTER(ctypes.c_uint32)), ("touched", ctypes.POINTER(ctypes.c_uint32)),
+                ("dirty", ctypes.POINTER(ctypes.c_uint8)), ("frame_ids", ctypes.POINTER(ctypes.c_uint32)),
+                ("record", ctypes.POINTER(ctypes.c_uint8)), ("next_id", ctypes.c_uint32),
+                ("anchor_step", ctypes.c_uint32), ("reads", ctypes.c_uint64), ("writes", ctypes.c_uint64),
+                ("initialized", ctypes.c_uint32)]
+
+
 _u8p = ctypes.POINTER(ctypes.c_uint8)
 _u16p = ctypes.POINTER(ctypes.c_uint16)
 _u32p = ctypes.POINTER(ctypes.c_uint32)
@@ -258,6 +286,12 @@ _SIGNATURES = {
     "hsart_snapshot_size": (_c.c_int, [_c.POINTER(TrackerState), _c.POINTER(_c.c_size_t)]),
     "hsart_snapshot_save": (_c.c_int, [_c.POINTER(TrackerState), _c.c_char_p, _c.c_size_t, _c.POINTER(_c.c_size_t)]),
     "hsart_snapshot_load": (_c.c_int, [_c.POINTER(TrackerState), _c.c_char_p, _c.c_size_t]),
+    "hsart_wm_config_default": (WmConfig, []),
+    "hsart_wm_record_bytes": (_c.c_int, [_c.POINTER(TrackerConfig), _c.POINTER(_c.c_size_t)]),
+    "hsart_wm_arena_words": (_c.c_int, [_c.POINTER(TrackerConfig), _c.POINTER(_c.c_size_t)]),
+    "hsart_wm_init": (_c.c_int, [_c.POINTER(Wm), _c.POINTER(TrackerConfig), _c.POINTER(WmConfig),
+                                 _c.POINTER(CellStore), _u32p, _c.c_size_t]),
+    "hsart_wm_descriptor": (_c.c_int, [_c.POINTER(Wm), _u16p, _c.c_size_t, _c.POINTER(TrackerDecision)]),
 }
 
 

@@ -283,6 +283,12 @@ class Tracker:
         cfg.history = self.history
         cfg.learn = int(learn)
         self.config = cfg
+        self._start(cfg, taught_map)
+        self._decision = TrackerDecision()
+        self.dim = dim
+
+    def _start(self, cfg, taught_map):
+        """The C tracker of cfg in an arena of its own (hsart_tracker_init), or over a taught map."""
         self._state = TrackerState()
         if taught_map is None:
             words = ctypes.c_size_t()
@@ -292,8 +298,6 @@ class Tracker:
                                          pointer(self._arena, ctypes.c_uint32), self._arena.size), "Tracker")
         else:
             self._map_over(taught_map, cfg)
-        self._decision = TrackerDecision()
-        self.dim = dim
 
     def _map_over(self, blob, cfg):
         """hsart_tracker_init_map: the memory starts from the taught map blob (include/hsart/map.h), kept
@@ -365,11 +369,16 @@ class Tracker:
                         best, s.sequence_score / SEQ_ONE if best >= 0 else 0.0, int(s.candidates),
                         learned=bool(d.learned))
 
-    def process_descriptor(self, descriptor: NDArray) -> Decision:
-        """Decide for one frame given its descriptor (uint16 [dim], unorm16), the next frame of the tracker."""
-        a = np.require(descriptor, requirements=("C", "A"))  # contiguous and aligned for C's uint16_t reads
+    def descriptor_array(self, descriptor: NDArray) -> NDArray:
+        """descriptor checked (uint16 [dim]), contiguous and aligned for C's uint16_t reads."""
+        a = np.require(descriptor, requirements=("C", "A"))
         if a.dtype != np.uint16 or a.shape != (self.dim,):
             raise ValueError(f"descriptor must be a uint16 array of {self.dim} elements")
+        return a
+
+    def process_descriptor(self, descriptor: NDArray) -> Decision:
+        """Decide for one frame given its descriptor (uint16 [dim], unorm16), the next frame of the tracker."""
+        a = self.descriptor_array(descriptor)
         check(lib.hsart_tracker_descriptor(ctypes.byref(self._state), pointer(a, ctypes.c_uint16), a.size,
                                            ctypes.byref(self._decision)), "tracker")
         return self._decide()

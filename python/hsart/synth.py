@@ -2,7 +2,7 @@
 
     python -m hsart.synth --out DIR [--frames N] [--seed S] [--width W --height H]
         [--revisit-speed F] [--lighting-change F] [--colour-cast F]
-        [--partial-revisit F] [--aliasing] [--no-revisit]
+        [--partial-revisit F] [--aliasing] [--no-revisit] [--blocks N]
 
 The robot drives laps of a rectangular block circuit (160 m x 100 m, a lap is
 520 m of driving), each lap at its own speed (1.5, 1.3, 1.7, 1.4 m per frame,
@@ -42,9 +42,16 @@ bit for bit). A "pass after the first" is every frame from the second lap on.
                        buildings that never returns: the ground truth is
                        empty, every reported loop is false. Combines with
                        --aliasing only.
+  --blocks N           a tour of N blocks, each its own circuit of new
+                       buildings 1 km from the next: every lap drives one
+                       block, chosen in a pseudo-random order from the seed
+                       (each block first in turn, then any), so revisits come
+                       after gaps of any length, spread over the whole route
+                       (the long route of the working memory, wm.h); N in
+                       2..64. Not with --partial-revisit or --no-revisit.
 
 dataset.json records each option given (revisit_speed, lighting_change,
-colour_cast, partial_revisit, aliasing, no_revisit) and the name says which
+colour_cast, partial_revisit, aliasing, no_revisit, blocks) and the name says which
 ones made the route, e.g. synthetic-route-seed7-speed0.8-light0.6.
 """
 import argparse
@@ -67,6 +74,10 @@ CAMERA_HEIGHT_M = 1.5
 # multiple of the lap length, so --aliasing places its copies alike there).
 NEW_STREET_ORIGIN = (0.0, -10_000.0)
 NEW_STREET_ADDRESS = 100 * 2 * (BLOCK_W + BLOCK_H)
+# --blocks: block k's façades have addresses from k * 1000 laps on (after the new streets' 100), and its
+# circuit lies k km along +x.
+BLOCK_ADDRESS = 1000 * 2 * (BLOCK_W + BLOCK_H)
+BLOCK_SPACING_M = 1000.0
 # --aliasing: façade addresses [286, 396) m of every lap show [22, 132) m (whole buildings 2-11).
 ALIAS_SOURCE = (22.0, 132.0)
 ALIAS_SHIFT = 264.0
@@ -116,7 +127,7 @@ def _hsv_to_rgb(h, s, v):
 
 
 def check_options(revisit_speed=None, lighting_change=None, colour_cast=None, partial_revisit=None,
-                  aliasing=False, no_revisit=False):
+                  aliasing=False, no_revisit=False, blocks=None):
     """Raise ValueError, naming the command-line option, if an option is out of range (None: off)."""
     def within(name, value, low, high, low_open=False):
         if value is None:
@@ -127,6 +138,11 @@ def check_options(revisit_speed=None, lighting_change=None, colour_cast=None, pa
     within("--lighting-change", lighting_change, 0.1, 2.0)
     within("--colour-cast", colour_cast, 0.0, 1.0, low_open=True)
     within("--partial-revisit", partial_revisit, 0.0, 1.0, low_open=True)
+    if blocks is not None:
+        if isinstance(blocks, bool) or not isinstance(blocks, int) or not 2 <= blocks <= 64:
+            raise ValueError(f"--blocks must be a whole number in [2, 64], got {blocks}")
+        if partial_revisit is not None or no_revisit:
+            raise ValueError("--blocks tours circuits: it cannot be combined with --partial-revisit or --no-revisit")
     if no_revisit:
         given = [name for name, value in (("--revisit-speed", revisit_speed), ("--lighting-change", lighting_change),
                                           ("--colour-cast", colour_cast), ("--partial-revisit", partial_revisit))
@@ -141,8 +157,9 @@ class Route:
     The keyword options are those of the command line (module docstring); None or False is off."""
 
     def __init__(self, frames=1200, seed=7, width=320, height=240, revisit_speed=None, lighting_change=None,
-                 colour_cast=None, partial_revisit=None, aliasing=False, no_revisit=False):
-        check_options(revisit_speed, lighting_change, colour_cast, partial_revisit, aliasing, no_revisit)
+                 colour_cast=None, partial_revisit=None, aliasing=False, no_revisit=False, blocks=None):
+        check_options(revisit_speed, lighting_change, colour_cast, partial_revisit, aliasing, no_revisit, blocks)
+        self.blocks = blocks
         self.frames, self.seed, self.width, self.height = frames, seed, width, height
         self.revisit_speed, self.lighting_change, self.colour_cast = revisit_speed, lighting_change, colour_cast
         self.partial_revisit, self.aliasing, self.no_revisit = partial_revisit, bool(aliasing), bool(no_revisit)
@@ -161,14 +178,18 @@ class Route:
         self._pos = np.zeros((frames, 2))     # world position, metres
         self._lap = np.zeros(frames, dtype=int)
         a, lap = 0.0, 0                       # driven distance, metres; lap: every lap_length() of driving
+        fastest = max(max(LAP_SPEEDS), (revisit_speed or 0.0) * LAP_SPEEDS[0])   # metres a frame
+        tour = self.tour(int(frames * fastest / lap_length()) + 2)
         for t in range(frames):
             if a >= new_from:
                 s = a - new_from              # metres along the new streets
                 self._view[t] = NEW_STREET_ADDRESS + s
                 self._pos[t] = NEW_STREET_ORIGIN[0] + s, NEW_STREET_ORIGIN[1]
             else:
-                self._view[t] = a % lap_length()   # world-anchored: the same façades every lap
-                self._pos[t] = position(a)
+                block = tour[lap]
+                self._view[t] = block * BLOCK_ADDRESS + a % lap_length()   # world-anchored: the same façades
+                x, y = position(a)                                          # every lap of a block
+                self._pos[t] = x + block * BLOCK_SPACING_M, y
             self._lap[t] = lap
             if lap >= 1 and revisit_speed is not None:
                 a += revisit_speed * LAP_SPEEDS[0]
@@ -177,17 +198,27 @@ class Route:
             if a >= (lap + 1) * lap_length():
                 lap += 1
 
+    def tour(self, laps):
+        """The block each lap drives: all 0 without --blocks; with it, each block first in turn (from the
+        seed's order), then blocks drawn from the seed, so that the gaps between visits vary."""
+        if self.blocks is None:
+            return [0] * laps
+        rng = np.random.default_rng(self.seed + 10_000)
+        first = [int(b) for b in rng.permutation(self.blocks)]
+        return (first + [int(b) for b in rng.integers(0, self.blocks, max(0, laps - self.blocks))])[:max(laps, 1)]
+
     def options(self):
         """The options that are on, as dataset.json records them (empty for the default route)."""
         given = {"revisit_speed": self.revisit_speed, "lighting_change": self.lighting_change,
                  "colour_cast": self.colour_cast, "partial_revisit": self.partial_revisit,
-                 "aliasing": self.aliasing or None, "no_revisit": self.no_revisit or None}
+                 "aliasing": self.aliasing or None, "no_revisit": self.no_revisit or None, "blocks": self.blocks}
         return {k: v for k, v in given.items() if v is not None}
 
     def name(self):
         """synthetic-route-seed7, with a tag per option that is on (-speed0.8-light0.6-...)."""
         tags = {"revisit_speed": "speed{:g}", "lighting_change": "light{:g}", "colour_cast": "cast{:g}",
-                "partial_revisit": "partial{:g}", "aliasing": "aliasing", "no_revisit": "norevisit"}
+                "partial_revisit": "partial{:g}", "aliasing": "aliasing", "no_revisit": "norevisit",
+                "blocks": "blocks{:d}"}
         return "-".join([f"synthetic-route-seed{self.seed}"] + [tags[k].format(v) for k, v in self.options().items()])
 
     def positions(self):
@@ -323,11 +354,13 @@ def main(argv=None):
                     help="façades at 286-396 m of the circuit repeat those at 22-132 m (100 m away)")
     ap.add_argument("--no-revisit", action="store_true",
                     help="one straight street of new buildings, never returning: empty ground truth")
+    ap.add_argument("--blocks", type=int, metavar="N",
+                    help="a tour of N blocks in a pseudo-random order, N in [2, 64] (default: one block)")
     args = ap.parse_args(argv)
     if args.frames < 1 or args.width < 8 or args.height < 8:
         ap.error("--frames must be >= 1 and --width, --height >= 8")
     options = {k: getattr(args, k) for k in ("revisit_speed", "lighting_change", "colour_cast", "partial_revisit",
-                                             "aliasing", "no_revisit")}
+                                             "aliasing", "no_revisit", "blocks")}
     try:
         check_options(**options)
     except ValueError as exc:

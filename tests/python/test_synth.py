@@ -161,3 +161,32 @@ def test_the_python_api_checks_the_options_too(tmp_path):
     with pytest.raises(ValueError, match="--lighting-change"):
         synth.write_dataset(tmp_path / "never", frames=3, no_revisit=True, lighting_change=0.5)
     assert not (tmp_path / "never").exists()
+
+
+def test_blocks_tour_circuits_of_their_own():
+    """--blocks: each lap drives one block of its own buildings, 1 km from the next; every block comes in
+    the first laps and again later, after gaps of several lengths."""
+    route = synth.Route(frames=6000, width=64, height=48, blocks=4)
+    pos = route.positions()
+    block_of = np.round(pos[:, 0] / synth.BLOCK_SPACING_M).astype(int)
+    laps = route._lap
+    per_lap = [int(block_of[laps == lap][0]) for lap in range(laps.max() + 1)]
+    assert sorted(per_lap[:4]) == [0, 1, 2, 3]
+    gaps = {b: np.diff([i for i, x in enumerate(per_lap) if x == b]) for b in range(4)}
+    assert len({int(g) for b in gaps for g in gaps[b]}) >= 3  # revisits after gaps of many lengths
+    # Different blocks look different; the same block looks the same a lap later.
+    first = {b: per_lap.index(b) for b in range(4)}
+    frame_of = {b: int(np.flatnonzero(laps == first[b])[0]) for b in range(4)}
+    a, b = route.frame(frame_of[0]), route.frame(frame_of[1])
+    assert np.abs(a.astype(int) - b.astype(int)).mean() > 10
+    assert route.name() == "synthetic-route-seed7-blocks4" and route.options() == {"blocks": 4}
+    default = synth.Route(frames=50, width=16, height=12)
+    np.testing.assert_array_equal(synth.Route(frames=50, width=16, height=12, blocks=None).frame(7), default.frame(7))
+
+
+@pytest.mark.parametrize("blocks,message", [(1, "--blocks must be"), (65, "--blocks must be"), (2.5, "--blocks must be")])
+def test_bad_blocks_are_refused(blocks, message):
+    with pytest.raises(ValueError, match=message):
+        synth.Route(frames=10, blocks=blocks)
+    with pytest.raises(ValueError, match="cannot be combined"):
+        synth.Route(frames=10, blocks=3, no_revisit=True)
