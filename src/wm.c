@@ -15,7 +15,7 @@
 hsart_wm_config_t hsart_wm_config_default(void)
 {
     hsart_wm_config_t c;
-    c.retrieve = 24;
+    c.retrieve = 16;
     c.anchors = 0;
     return c;
 }
@@ -115,11 +115,12 @@ hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *track
     }
     slots = tracker->memory.capacity;
     if (c.anchors == 0) {
-        c.anchors = slots / 4u > 0 ? slots / 4u : 1u;
+        c.anchors = slots / 2u > 0 ? slots / 2u : 1u;
     }
     /* The anchors, this frame's cell and its neighbours, and the free slot must fit; slot numbers fit the
      * history's 16-bit entries with room for the mark of a cell in the store. */
-    if (slots >= 65536u || store->capacity == 0 || c.anchors > slots || slots - c.anchors < c.retrieve + 2u) {
+    if (slots >= 65536u || store->capacity == 0 || store->capacity > (uint32_t)INT32_MAX || c.anchors > slots ||
+        slots - c.anchors < c.retrieve + 2u) {
         return HSART_ERR_CAPACITY;
     }
     status = plan(tracker, &l);
@@ -343,8 +344,9 @@ static int resident(const hsart_wm_t *wm, uint32_t id)
     return 0;
 }
 
-/* The bookkeeping of the frame just decided, then the neighbours back and a free slot (wm.h). */
-static hsart_status_t after_frame(hsart_wm_t *wm, const hsart_tracker_decision_t *d)
+/* The bookkeeping of the frame just decided, then the neighbours back and a free slot (wm.h); the
+ * decision's cell becomes its id, which moves do not change. */
+static hsart_status_t after_frame(hsart_wm_t *wm, hsart_tracker_decision_t *d)
 {
     hsart_art_t *memory = &wm->tracker.memory;
     const uint32_t now = d->frame, ring = now % wm->tracker.sequence.history_frames;
@@ -370,6 +372,7 @@ static hsart_status_t after_frame(hsart_wm_t *wm, const hsart_tracker_decision_t
     wm->touched[d->cell] = now;
     g = wm->ids[d->cell];
     wm->frame_ids[ring] = g;
+    d->cell = (int32_t)g; /* < 2^31 - 1: hsart_wm_descriptor refuses a frame before next_id gets there */
     last = g + wm->config.retrieve;
     for (id = g + 1u; status == HSART_OK && last < wm->next_id && id <= last; id++) {
         if (!resident(wm, id)) {
@@ -397,6 +400,9 @@ hsart_status_t hsart_wm_descriptor(hsart_wm_t *wm, const uint16_t *descriptor, s
     }
     if (wm->initialized != HSART_WM_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
+    }
+    if (wm->next_id >= (uint32_t)INT32_MAX) {
+        return HSART_ERR_SIZE_OVERFLOW; /* ids are the decisions' int32 cells */
     }
     status = hsart_tracker_descriptor(&wm->tracker, descriptor, length, decision);
     return status == HSART_OK ? after_frame(wm, decision) : status;

@@ -70,6 +70,11 @@ test('recip_table_current', python3,
   args : [meson.project_source_root() / 'tools' / 'gen' / 'gen_recip_table.py', '--check'],
   suite : 'generated')
 
+# Every public header is installed and in hsart.h.
+test('installed_headers', python3,
+  args : [meson.current_source_dir() / 'check_installed_headers.py', meson.project_source_root() / 'include'],
+  suite : 'static')
+
 # The core calls no allocator and includes no stdio.
 test('core_no_malloc', python3,
   args : [meson.current_source_dir() / 'check_core_sources.py', meson.project_source_root() / 'src'],

@@ -21,7 +21,7 @@ enum { RECORD_MAX = 32 + 4 * DIM + 4 };
 typedef struct store {
     uint8_t bytes[MAX_IDS][RECORD_MAX];
     uint8_t held[MAX_IDS];
-    int fail_write, fail_read, corrupt_read;
+    int fail_write, fail_read, corrupt_read, other_read;
 } store_t;
 
 static store_t store;
@@ -40,6 +40,10 @@ static int store_write(void *context, uint32_t id, const uint8_t *record, size_t
 static int store_read(void *context, uint32_t id, uint8_t *record, size_t length)
 {
     store_t *s = context;
+    if (s->other_read) { /* another cell's record, intact */
+        for (id = 0; id < MAX_IDS && !(s->held[id] && id != (uint32_t)s->other_read - 1u); id++) {
+        }
+    }
     if (s->fail_read || id >= MAX_IDS || !s->held[id] || length > RECORD_MAX) {
         return -1;
     }
@@ -114,9 +118,10 @@ static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
     hsart_wm_config_t w = hsart_wm_config_default();
     const hsart_cell_store_t s = store_of(&store);
     size_t words = 0;
-    w.retrieve = 8; /* for SLOTS slots: the default 24 suits hundreds */
+    w.retrieve = 8; /* for SLOTS slots: the default 16 suits hundreds */
     assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
     assert_true(words <= sizeof arena / 4);
+    assert_true(words <= HSART_WM_ARENA_WORDS(DIM, slots, LENGTH, HISTORY)); /* the macro bounds it */
     assert_int_equal(hsart_wm_init(wm, &c, &w, &s, arena, words), HSART_OK);
 }
 
@@ -253,7 +258,7 @@ static void bad_inputs_and_failing_stores(void **state)
     size_t words = 0, bytes = 0;
     uint32_t f;
     (void)state;
-    assert_int_equal(w.retrieve, 24);
+    assert_int_equal(w.retrieve, 16);
     assert_int_equal(w.anchors, 0);
     w.retrieve = 8;
     assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
@@ -311,6 +316,15 @@ static void bad_inputs_and_failing_stores(void **state)
         assert_true(wm.reads > reads);
     }
     store.corrupt_read = 0;
+    store.other_read = 1; /* cell 0's record is never asked for here: it is an anchor */
+    {
+        hsart_status_t status = HSART_OK;
+        for (; f < FRAMES && status == HSART_OK; f++) {
+            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
+        }
+        assert_int_equal(status, HSART_ERR_CORRUPT);
+    }
+    store.other_read = 0;
     store.fail_read = 1;
     {
         hsart_status_t status = HSART_OK;
@@ -320,6 +334,18 @@ static void bad_inputs_and_failing_stores(void **state)
         assert_int_equal(status, HSART_ERR_FLASH);
     }
     store.fail_read = 0;
+
+    /* A store for 50 cells on a route of 120: the 51st new cell is refused a place in it and stays. */
+    s.capacity = 50;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_OK);
+    {
+        hsart_status_t status = HSART_OK;
+        for (f = 0; f < 360u && status == HSART_OK; f++) {
+            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
+        }
+        assert_int_equal(status, HSART_ERR_CAPACITY);
+        assert_int_equal(wm.next_id, 51);
+    }
 }
 
 int main(void)

@@ -74,13 +74,13 @@ typedef struct hsart_cell_store {
     void *context; /**< passed to both callbacks */
     int (*write)(void *context, uint32_t id, const uint8_t *record, size_t length); /**< store one cell */
     int (*read)(void *context, uint32_t id, uint8_t *record, size_t length);        /**< read one back */
-    uint32_t capacity; /**< ids the store can hold: the most cells the tracker will ever commit, >= 1 */
+    uint32_t capacity; /**< ids the store can hold: the most cells the tracker will ever commit, 1..2^31 - 1 */
 } hsart_cell_store_t;
 
 /** Working-memory parameters; start from hsart_wm_config_default(). */
 typedef struct hsart_wm_config {
-    uint32_t retrieve; /**< neighbours brought back after a frame filed under an older cell, 1..64; default 24 */
-    uint32_t anchors;  /**< most anchors in the slots, 1..; 0 (default): a quarter of the capacity */
+    uint32_t retrieve; /**< neighbours brought back after a frame filed under an older cell, 1..64; default 16 */
+    uint32_t anchors;  /**< most anchors in the slots, 1..; 0 (default): half the capacity */
 } hsart_wm_config_t;
 
 /** A working-memory tracker. Fields are public for reading; change them through the functions below. */
@@ -100,12 +100,21 @@ typedef struct hsart_wm {
     uint32_t initialized;     /**< HSART_WM_INITIALIZED after init */
 } hsart_wm_t;
 
+/**
+ * uint32_t words of the arena of a working-memory tracker of (dim, capacity slots, length, history), for
+ * a static array: an upper bound of hsart_wm_arena_words() (the tracker's HSART_TRACKER_ARENA_WORDS, two
+ * words and a byte a slot, a word a frame of history, one 16-bit record). Constant arguments.
+ */
+#define HSART_WM_ARENA_WORDS(dim, capacity, length, history)                                         \
+    (HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) + 2u * (size_t)(capacity) +         \
+     ((size_t)(capacity) + 3u) / 4u + (size_t)(history) + (36u + 4u * (size_t)(dim) + 3u) / 4u)
+
 /** hsart_wm_t.initialized after init. */
 #define HSART_WM_INITIALIZED 0x4853574Du /* "HSWM" */
 /** hsart_wm_t.frame_ids entry of a frame with no cell, or not yet seen. */
 #define HSART_WM_NO_ID UINT32_MAX
 
-/** @brief retrieve 24, anchors 0 (a quarter of the capacity). @return the defaults */
+/** @brief retrieve 16, anchors 0 (half the capacity). @return the defaults */
 HSART_API hsart_wm_config_t hsart_wm_config_default(void);
 
 /**
@@ -140,7 +149,8 @@ HSART_API hsart_status_t hsart_wm_arena_words(const hsart_tracker_config_t *trac
  * @return HSART_OK; HSART_ERR_NULL_POINTER; the tracker's statuses;
  *         HSART_ERR_LOOP_CONFIG (learn 0, retrieve 0 or above 64);
  *         HSART_ERR_CAPACITY (too few slots for the anchors and the
- *         neighbours, 65,536 or more, or a store of capacity 0);
+ *         neighbours, 65,536 or more, or a store of capacity 0 or above
+ *         2^31 - 1);
  *         HSART_ERR_BUFFER_TOO_SMALL. On error *wm is zeroed.
  */
 HSART_API hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *tracker,
@@ -149,12 +159,14 @@ HSART_API hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_confi
 
 /**
  * @brief One frame's descriptor, as hsart_tracker_descriptor, then the
- *        policy's moves (above).
+ *        policy's moves (above). The decision's `cell` is the cell's id
+ *        (its slot changes when cells move; with no move, ids are slots).
  * @param wm         an initialized working-memory tracker
  * @param descriptor length elements, unorm16
  * @param length     the tracker's dim
  * @param decision   out, the tracker's decision
- * @return the tracker's statuses (nothing moved); HSART_ERR_CAPACITY when
+ * @return the tracker's statuses (nothing moved); HSART_ERR_SIZE_OVERFLOW
+ *         after 2^31 - 1 cells (the frame is refused); HSART_ERR_CAPACITY when
  *         the store is full (the new cell stays, the frame counts, the
  *         next frame may find the memory full); HSART_ERR_FLASH when a store
  *         callback failed (the frame counts and its decision is written;

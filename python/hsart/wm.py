@@ -39,8 +39,8 @@ class CellStore:
 class WorkingMemoryTracker(Tracker):
     """Tracker (every keyword of it) over `slots` view cells in RAM, the other cells in `store`
     (CellStore, or any object with write(id, bytes), read(id) -> bytes and capacity). retrieve: the
-    neighbours in time brought back after a frame filed under an older cell (1 to 64, default 24);
-    anchors: the most cells kept for good, a sparse trace of the whole route (default a quarter of the
+    neighbours in time brought back after a frame filed under an older cell (1 to 64, default 16);
+    anchors: the most cells kept for good, a sparse trace of the whole route (default half the
     slots). Decisions equal Tracker's while every cell fits; save(), load() and reset() are not offered."""
 
     def __init__(self, dim: int, slots: int, store: Any, retrieve: Optional[int] = None,
