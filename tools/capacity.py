@@ -12,7 +12,9 @@ fills). A drive of N minutes at F frames/s then needs rate * N * 60 * F cells (r
 holds the whole drive (every frame can be matched, 6 bytes a frame). The byte counts are the C library's
 own (hsart_tracker_arena_words, hsart_tracker_map_arena_words, sizeof(hsart_tracker_t), the blob size of
 HSART_PERSIST_BLOB_SIZE and HSART_PERSIST_BLOB8_SIZE), at dim 128, one table for each weight format (16-
-and 8-bit weights, docs/contract.md section 4.6).
+and 8-bit weights, docs/contract.md section 4.6); then, for each format, a working memory of --slots slots
+(include/hsart/wm.h, hsart_wm_arena_words, hsart_wm_record_bytes): its RAM, fixed but for the history, and
+the store's bytes for the drive's cells.
 """
 import argparse
 import ctypes
@@ -23,7 +25,7 @@ import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "python"))
-from hsart._lib import TrackerConfig, TrackerState, check, lib  # noqa: E402
+from hsart._lib import TrackerConfig, TrackerState, Wm, check, lib  # noqa: E402
 
 DIM = 128
 
@@ -55,6 +57,19 @@ def tracker_bytes(cells, history, length, weight_bits=16):
     return in_ram, over_map, flash
 
 
+def working_memory_bytes(slots, cells, history, length, weight_bits=16):
+    """(RAM of a working-memory tracker of `slots` slots, its store for `cells` cells) in bytes (wm.h)."""
+    cfg = lib.hsart_tracker_config_default()
+    cfg.memory.capacity = slots
+    cfg.memory.weight_bits = weight_bits
+    cfg.sequence.length = length
+    cfg.history = history
+    words, record = ctypes.c_size_t(), ctypes.c_size_t()
+    check(lib.hsart_wm_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "capacity")
+    check(lib.hsart_wm_record_bytes(ctypes.byref(cfg), ctypes.byref(record)), "capacity")
+    return 4 * words.value + ctypes.sizeof(Wm), cells * record.value
+
+
 def kib(n):
     return f"{n / 1024:,.0f} KiB" if n < 10 * 1024 * 1024 else f"{n / 1024 / 1024:,.1f} MiB"
 
@@ -68,6 +83,8 @@ def main(argv=None):
     parser.add_argument("--length", type=int, default=12, help="sequence length (default 12)")
     parser.add_argument("--weight-bits", type=int, nargs="+", default=[16, 8], choices=(16, 8),
                         help="weight formats, one table each (default 16 8)")
+    parser.add_argument("--slots", type=int, default=256,
+                        help="the working memory of the bounded tables (include/hsart/wm.h; default 256)")
     args = parser.parse_args(argv)
     rows = recordings(args.results)
     if not rows:
@@ -89,6 +106,22 @@ def main(argv=None):
                 in_ram, over_map, flash = tracker_bytes(need, drive, args.length, bits)
                 cols.append(f"{need:,}: {kib(in_ram)} / {kib(over_map)}, {kib(flash)}")
             print(f"| {name} | {frames:,} | {cells:,} | {rate:.2f} | " + " | ".join(cols) + " |")
+        print()
+    for bits in args.weight_bits:
+        print(f"working memory of {args.slots} slots (wm.h), {bits}-bit weights, sequences of {args.length}, "
+              f"{args.fps:g} frames/s; history: the whole drive")
+        print("| recording | cells per frame | " + " | ".join(
+            f"{m:g} min: cells, RAM, store" for m in args.minutes) + " |")
+        print("|---|---|" + "---|" * len(args.minutes))
+        for name, frames, cells in rows:
+            rate = cells / frames
+            cols = []
+            for minutes in args.minutes:
+                drive = math.ceil(minutes * 60 * args.fps)
+                need = math.ceil(rate * drive)
+                ram, store = working_memory_bytes(args.slots, need, drive, args.length, bits)
+                cols.append(f"{need:,}: {kib(ram)}, {kib(store)}")
+            print(f"| {name} | {rate:.2f} | " + " | ".join(cols) + " |")
         print()
     return 0
 

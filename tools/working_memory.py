@@ -3,6 +3,7 @@
 RAM and with working memories of a few sizes, on the same frames.
 
     python3 tools/working_memory.py [--frames 20000] [--blocks 8] [--slots 64 256 1024] [--markdown]
+                                    [--retrieve N] [--anchors N]
 
 The route is python -m hsart.synth's tour of --blocks blocks (160 x 120 frames, seed 7): each lap drives
 one block, in a pseudo-random order, so revisits come after gaps of any length, spread over the whole
@@ -72,6 +73,8 @@ def main(argv=None):
     ap.add_argument("--blocks", type=int, default=8, help="blocks the route tours; 1: the one circuit (default 8)")
     ap.add_argument("--slots", type=int, nargs="+", default=[64, 256, 1024], help="working memories (default 64 256 1024)")
     ap.add_argument("--markdown", action="store_true", help="a Markdown table (docs/performance.md)")
+    ap.add_argument("--retrieve", type=int, default=None, help="neighbours brought back (default: the library's)")
+    ap.add_argument("--anchors", type=int, default=None, help="most anchors (default: the library's, half the slots)")
     args = ap.parse_args(argv)
     route = synth.Route(args.frames, SEED, WIDTH, HEIGHT, blocks=args.blocks if args.blocks != 1 else None)
     stream = descriptors(route, ROOT / "out" / "working-memory" / f"{route.name()}-{args.frames}.npy")
@@ -85,7 +88,8 @@ def main(argv=None):
     rows.append(("all in RAM", unbounded.cells, loops, true, false, base_recall, 1.0, None, None, seconds))
     holds = True
     for slots in args.slots:
-        tracker = WorkingMemoryTracker(stream.shape[1], slots, CellStore(args.frames), **options)
+        tracker = WorkingMemoryTracker(stream.shape[1], slots, CellStore(args.frames), retrieve=args.retrieve,
+                                       anchors=args.anchors, **options)
         loops, true, false, seconds = run(tracker, stream, pos)
         recall = true / max(positives, 1)
         ratio = recall / base_recall if base_recall > 0 else 0.0
