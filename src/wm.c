@@ -284,7 +284,8 @@ static hsart_status_t retrieve(hsart_wm_t *wm, uint32_t id, uint32_t now)
     const uint8_t *r = wm->record;
     hsart_cell_t *cell = &t->memory.cells[slot];
     uint8_t *w = slot_weights(wm, slot);
-    uint32_t sum = 0, h, i;
+    uint32_t sum = 0, h;
+    size_t i;
     if (wm->store.read(wm->store.context, id, wm->record, bytes) != 0) {
         return HSART_ERR_FLASH;
     }
