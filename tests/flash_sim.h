@@ -13,6 +13,8 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "hsart/journal.h"
+
 enum { SECTOR = 256, FLASH_BYTES = 16384 };
 
 /* The alignment of uint64_t: journal.h promises it for the data of every write. */
@@ -107,6 +109,25 @@ static int sim_erase(void *context, uint32_t offset)
     }
     memset(s->bytes + offset, 0xFF, SECTOR);
     return 0;
+}
+
+/* An erased flash of program unit `unit`, no cut, no failure. */
+static void sim_erased_with_unit(sim_t *s, uint32_t unit);
+
+/* The journal's view of an erased simulated flash of program unit 1 from offset 0: its callbacks and
+ * sectors; the caller sizes the slots (hsart_journal_slot_size). */
+static inline hsart_flash_t sim_flash(sim_t *s)
+{
+    hsart_flash_t flash;
+    memset(&flash, 0, sizeof flash);
+    sim_erased_with_unit(s, 1);
+    flash.context = s;
+    flash.read = sim_read;
+    flash.write = sim_write;
+    flash.erase = sim_erase;
+    flash.sector_size = SECTOR;
+    flash.program_unit = 1;
+    return flash;
 }
 
 /* An erased flash of program unit `unit`, no cut, no failure. */

@@ -452,14 +452,7 @@ static void journal_keeps_the_format(void **state)
             frames[f][i] = (uint16_t)(next_byte(&seed) * 257u + (f % 12 == 0 ? 0 : next(&seed) % 200u));
         }
     }
-    memset(&flash, 0, sizeof flash);
-    sim_erased_with_unit(&sim, 1);
-    flash.context = &sim;
-    flash.read = sim_read;
-    flash.write = sim_write;
-    flash.erase = sim_erase;
-    flash.sector_size = SECTOR;
-    flash.program_unit = 1;
+    flash = sim_flash(&sim);
     assert_int_equal(hsart_journal_slot_size(&flash, HSART_SNAPSHOT_MAX_SIZE(D, C, L, H), &flash.slot_size), HSART_OK);
     assert_true(2u * flash.slot_size <= FLASH_BYTES);
     assert_int_equal(hsart_tracker_init(&t, &c, a1, sizeof a1 / 4), HSART_OK);

@@ -278,14 +278,7 @@ static void journal_load_refused(void **state)
     hsart_art_config_t c = config();
     uint32_t taught;
     (void)state;
-    memset(&flash, 0, sizeof flash);
-    sim_erased_with_unit(&sim, 1);
-    flash.context = &sim;
-    flash.read = sim_read;
-    flash.write = sim_write;
-    flash.erase = sim_erase;
-    flash.sector_size = SECTOR;
-    flash.program_unit = 1;
+    flash = sim_flash(&sim);
     assert_int_equal(hsart_journal_slot_size(&flash, blob_size, &flash.slot_size), HSART_OK);
     assert_true(2u * flash.slot_size <= FLASH_BYTES);
     assert_int_equal(hsart_art_init(&plain, &c, ref_weights, sizeof ref_weights / 2, ref_cells, CAP), HSART_OK);

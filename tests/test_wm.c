@@ -248,6 +248,17 @@ static void records_round_trip(void **state)
     assert_true(checked > 5);
 }
 
+/* Frames from *f on, until one fails (or `to`): that frame's status; *f is the frame after it. */
+static hsart_status_t run_until_failure(hsart_wm_t *wm, uint32_t *f, uint32_t to)
+{
+    hsart_tracker_decision_t d;
+    hsart_status_t status = HSART_OK;
+    for (; *f < to && status == HSART_OK; (*f)++) {
+        status = hsart_wm_descriptor(wm, route[*f], DIM, &d);
+    }
+    return status;
+}
+
 static void bad_inputs_and_failing_stores(void **state)
 {
     hsart_wm_t wm;
@@ -307,45 +318,25 @@ static void bad_inputs_and_failing_stores(void **state)
     /* A record that comes back damaged is refused: the cell stays in the store. */
     store.corrupt_read = 1;
     {
-        uint64_t reads = wm.reads;
-        hsart_status_t status = HSART_OK;
-        for (f = 360u; f < FRAMES && status == HSART_OK; f++) {
-            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
-        }
-        assert_int_equal(status, HSART_ERR_CRC_MISMATCH);
+        const uint64_t reads = wm.reads;
+        f = 360u;
+        assert_int_equal(run_until_failure(&wm, &f, FRAMES), HSART_ERR_CRC_MISMATCH);
         assert_true(wm.reads > reads);
     }
     store.corrupt_read = 0;
     store.other_read = 1; /* cell 0's record is never asked for here: it is an anchor */
-    {
-        hsart_status_t status = HSART_OK;
-        for (; f < FRAMES && status == HSART_OK; f++) {
-            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
-        }
-        assert_int_equal(status, HSART_ERR_CORRUPT);
-    }
+    assert_int_equal(run_until_failure(&wm, &f, FRAMES), HSART_ERR_CORRUPT);
     store.other_read = 0;
     store.fail_read = 1;
-    {
-        hsart_status_t status = HSART_OK;
-        for (; f < FRAMES && status == HSART_OK; f++) {
-            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
-        }
-        assert_int_equal(status, HSART_ERR_FLASH);
-    }
+    assert_int_equal(run_until_failure(&wm, &f, FRAMES), HSART_ERR_FLASH);
     store.fail_read = 0;
 
     /* A store for 50 cells on a route of 120: the 51st new cell is refused a place in it and stays. */
     s.capacity = 50;
     assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_OK);
-    {
-        hsart_status_t status = HSART_OK;
-        for (f = 0; f < 360u && status == HSART_OK; f++) {
-            status = hsart_wm_descriptor(&wm, route[f], DIM, &d);
-        }
-        assert_int_equal(status, HSART_ERR_CAPACITY);
-        assert_int_equal(wm.next_id, 51);
-    }
+    f = 0;
+    assert_int_equal(run_until_failure(&wm, &f, 360u), HSART_ERR_CAPACITY);
+    assert_int_equal(wm.next_id, 51);
 }
 
 int main(void)

@@ -70,6 +70,24 @@ def working_memory_bytes(slots, cells, history, length, weight_bits=16):
     return 4 * words.value + ctypes.sizeof(Wm), cells * record.value
 
 
+def print_table(title, what, rows, args, cell, with_counts=False):
+    """One Markdown table: a row a recording, a column a drive length, cell(cells, drive frames) its text."""
+    print(f"{title}, sequences of {args.length}, {args.fps:g} frames/s; history: the whole drive")
+    counts = "frames | cells | " if with_counts else ""
+    print(f"| recording | {counts}cells per frame | " + " | ".join(f"{m:g} min: {what}" for m in args.minutes) + " |")
+    print("|---|" + "---|" * (3 if with_counts else 1) + "---|" * len(args.minutes))
+    for name, frames, cells in rows:
+        rate = cells / frames
+        cols = []
+        for minutes in args.minutes:
+            drive = math.ceil(minutes * 60 * args.fps)
+            need = math.ceil(rate * drive)
+            cols.append(f"{need:,}: {cell(need, drive)}")
+        known = f"{frames:,} | {cells:,} | " if with_counts else ""
+        print(f"| {name} | {known}{rate:.2f} | " + " | ".join(cols) + " |")
+    print()
+
+
 def kib(n):
     return f"{n / 1024:,.0f} KiB" if n < 10 * 1024 * 1024 else f"{n / 1024 / 1024:,.1f} MiB"
 
@@ -92,37 +110,13 @@ def main(argv=None):
     if args.fps <= 0 or any(m <= 0 for m in args.minutes) or not 1 <= args.length <= 64:
         parser.error("--fps and --minutes must be positive, --length in 1..64")
     for bits in args.weight_bits:
-        print(f"tracker of dim {DIM}, {bits}-bit weights, sequences of {args.length}, {args.fps:g} frames/s; "
-              "history: the whole drive")
-        print("| recording | frames | cells | cells per frame | " + " | ".join(
-            f"{m:g} min: cells, RAM all in RAM / over a map, map flash" for m in args.minutes) + " |")
-        print("|---|---|---|---|" + "---|" * len(args.minutes))
-        for name, frames, cells in rows:
-            rate = cells / frames
-            cols = []
-            for minutes in args.minutes:
-                drive = math.ceil(minutes * 60 * args.fps)
-                need = math.ceil(rate * drive)
-                in_ram, over_map, flash = tracker_bytes(need, drive, args.length, bits)
-                cols.append(f"{need:,}: {kib(in_ram)} / {kib(over_map)}, {kib(flash)}")
-            print(f"| {name} | {frames:,} | {cells:,} | {rate:.2f} | " + " | ".join(cols) + " |")
-        print()
+        print_table(f"tracker of dim {DIM}, {bits}-bit weights", "cells, RAM all in RAM / over a map, map flash",
+                    rows, args, lambda cells, drive, b=bits: "{} / {}, {}".format(
+                        *map(kib, tracker_bytes(cells, drive, args.length, b))), with_counts=True)
     for bits in args.weight_bits:
-        print(f"working memory of {args.slots} slots (wm.h), {bits}-bit weights, sequences of {args.length}, "
-              f"{args.fps:g} frames/s; history: the whole drive")
-        print("| recording | cells per frame | " + " | ".join(
-            f"{m:g} min: cells, RAM, store" for m in args.minutes) + " |")
-        print("|---|---|" + "---|" * len(args.minutes))
-        for name, frames, cells in rows:
-            rate = cells / frames
-            cols = []
-            for minutes in args.minutes:
-                drive = math.ceil(minutes * 60 * args.fps)
-                need = math.ceil(rate * drive)
-                ram, store = working_memory_bytes(args.slots, need, drive, args.length, bits)
-                cols.append(f"{need:,}: {kib(ram)}, {kib(store)}")
-            print(f"| {name} | {rate:.2f} | " + " | ".join(cols) + " |")
-        print()
+        print_table(f"working memory of {args.slots} slots (wm.h), {bits}-bit weights", "cells, RAM, store", rows,
+                    args, lambda cells, drive, b=bits: "{}, {}".format(
+                        *map(kib, working_memory_bytes(args.slots, cells, drive, args.length, b))))
     return 0
 
 
