@@ -121,7 +121,9 @@ static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
     w.retrieve = 8; /* for SLOTS slots: the default 16 suits hundreds */
     assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
     assert_true(words <= sizeof arena / 4);
-    assert_true(words <= HSART_WM_ARENA_WORDS(DIM, slots, LENGTH, HISTORY)); /* the macro bounds it */
+    /* The macros bound it. */
+    assert_true(words <= (weight_bits == 8 ? HSART_WM_ARENA8_WORDS(DIM, slots, LENGTH, HISTORY)
+                                           : HSART_WM_ARENA_WORDS(DIM, slots, LENGTH, HISTORY)));
     assert_int_equal(hsart_wm_init(wm, &c, &w, &s, arena, words), HSART_OK);
 }
 
@@ -298,8 +300,12 @@ static void bad_inputs_and_failing_stores(void **state)
     c.learn = 1;
     w.anchors = SLOTS - 9; /* 8 neighbours and 2 slots no longer fit */
     assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_CAPACITY);
+    w.anchors = SLOTS + 1;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_CAPACITY);
     w.anchors = 0;
     s.capacity = 0;
+    assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_CAPACITY);
+    s.capacity = 0x80000000u;
     assert_int_equal(hsart_wm_init(&wm, &c, &w, &s, arena, words), HSART_ERR_CAPACITY);
     s.capacity = MAX_IDS;
     assert_int_equal(hsart_wm_descriptor(&wm, route[0], DIM, &d), HSART_ERR_NOT_INITIALIZED);

@@ -7,8 +7,8 @@ RAM and with working memories of a few sizes, on the same frames.
 
 The route is python -m hsart.synth's tour of --blocks blocks (160 x 120 frames, seed 7): each lap drives
 one block, in a pseudo-random order, so revisits come after gaps of any length, spread over the whole
-route; --blocks 1 is the one circuit, lap after lap. Its descriptors are cached in out/working-memory/. Every tracker runs at the library's defaults
-but for the exclusion (the synthetic route's 50 frames, as hsart.eval uses) and a history of the whole
+route; --blocks 1 is the one circuit, lap after lap. Its descriptors are cached in out/working-memory/.
+Every tracker runs at the library's defaults but for the exclusion (the synthetic route's 50 frames, as hsart.eval uses) and a history of the whole
 route (every revisit can be matched). A loop (t, m) is true when m < t - 50 and frames t and m are within
 the route's ground-truth radius (4 m); recall is the true loops over the frames that have an earlier
 frame within the radius (docs/contract.md section 9). Per working memory: the cells committed, the
@@ -71,7 +71,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--frames", type=int, default=20000, help="frames of the route (default 20000)")
     ap.add_argument("--blocks", type=int, default=8, help="blocks the route tours; 1: the one circuit (default 8)")
-    ap.add_argument("--slots", type=int, nargs="+", default=[64, 256, 1024], help="working memories (default 64 256 1024)")
+    ap.add_argument("--slots", type=int, nargs="+", default=[64, 256, 1024],
+                    help="working memories (default 64 256 1024)")
     ap.add_argument("--markdown", action="store_true", help="a Markdown table (docs/performance.md)")
     ap.add_argument("--retrieve", type=int, default=None, help="neighbours brought back (default: the library's)")
     ap.add_argument("--anchors", type=int, default=None, help="most anchors (default: the library's, half the slots)")

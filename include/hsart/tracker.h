@@ -86,7 +86,7 @@ extern "C" {
 
 /**
  * HSART_TRACKER_ARENA_WORDS for a memory with 8-bit weights (memory.weight_bits
- * 8): the weights take dim * capacity bytes less, half as many words.
+ * 8): the weights take 2 * dim bytes a cell instead of 4 * dim, half as many words.
  * HSART_TRACKER_ARENA_WORDS is an upper bound of both.
  */
 #define HSART_TRACKER_ARENA8_WORDS(dim, capacity, length, history)                          \

@@ -11,23 +11,23 @@
  * Cells get ids 0, 1, 2, ... in the order they are committed, so ids that
  * follow one another are cells that followed one another along the route.
  *
- * The policy (docs/contract.md section 7.5), after each frame:
+ * The policy (docs/contract.md section 7.3), after each frame:
  *
  * - **Neighbours come back.** When the frame is filed under a cell g that
  *   is not one of the `retrieve` newest, the cells g + 1 .. g + retrieve
  *   that are in the store are read back: the robot is driving a stretch it
  *   drove before, and those cells are what it will see next.
  * - **Anchors stay.** The cells whose id is a multiple of `anchor_step`
- *   never leave: a sparse trace of the whole route, so that a stretch whose
- *   other cells are all in the store can still be recognised and its
- *   neighbours brought back. anchor_step starts at 1 and doubles whenever
+ *   do not leave while they are anchors: a sparse trace of the whole
+ *   route, so that a stretch whose other cells are all in the store can
+ *   still be recognised and its neighbours brought back. anchor_step starts at 1 and doubles whenever
  *   the anchors would be more than config.anchors (every other anchor then
  *   becomes an ordinary cell).
  * - **The least recently used leaves.** One slot is always kept free for
  *   the next frame's new cell: when none is, the cell that was filed or
- *   brought back least recently, not an anchor and not touched by this
- *   frame, is written to the store (only if it changed since it was last
- *   read) and its slot is reused.
+ *   brought back least recently, not an anchor, not touched by this frame
+ *   and with an id the store can hold, is written to the store (only if it
+ *   changed since it was last read) and its slot is reused.
  *
  * The sequence matcher keeps working across moves: each frame of its
  * history remembers the id of its cell, so when a cell comes back every
@@ -109,6 +109,11 @@ typedef struct hsart_wm {
     (HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) + 2u * (size_t)(capacity) +         \
      ((size_t)(capacity) + 3u) / 4u + (size_t)(history) + (36u + 4u * (size_t)(dim) + 3u) / 4u)
 
+/** HSART_WM_ARENA_WORDS for 8-bit weights (memory.weight_bits 8): an upper bound of hsart_wm_arena_words(). */
+#define HSART_WM_ARENA8_WORDS(dim, capacity, length, history)                                        \
+    (HSART_TRACKER_ARENA8_WORDS(dim, capacity, length, history) + 2u * (size_t)(capacity) +        \
+     ((size_t)(capacity) + 3u) / 4u + (size_t)(history) + (36u + 2u * (size_t)(dim) + 3u) / 4u)
+
 /** hsart_wm_t.initialized after init. */
 #define HSART_WM_INITIALIZED 0x4853574Du /* "HSWM" */
 /** hsart_wm_t.frame_ids entry of a frame with no cell, or not yet seen. */
@@ -141,7 +146,9 @@ HSART_API hsart_status_t hsart_wm_arena_words(const hsart_tracker_config_t *trac
  * @brief Set up a working-memory tracker in the caller's arena.
  * @param wm          the instance
  * @param tracker     the tracker's configuration (learn 1); memory.capacity
- *                    slots, at least anchors + retrieve + 2, below 65,536
+ *                    slots, at least anchors + retrieve + 2 (with the
+ *                    defaults, half the slots as anchors and 16 neighbours:
+ *                    36 slots or more), below 65,536
  * @param config      the policy's parameters, copied
  * @param store       the long-term store, copied; its callbacks must stay valid
  * @param arena       hsart_wm_arena_words words
@@ -165,14 +172,18 @@ HSART_API hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_confi
  * @param descriptor length elements, unorm16
  * @param length     the tracker's dim
  * @param decision   out, the tracker's decision
- * @return the tracker's statuses (nothing moved); HSART_ERR_SIZE_OVERFLOW
- *         after 2^31 - 1 cells (the frame is refused); HSART_ERR_CAPACITY when
- *         the store is full (the new cell stays, the frame counts, the
- *         next frame may find the memory full); HSART_ERR_FLASH when a store
- *         callback failed (the frame counts and its decision is written;
- *         the move that failed did not happen); HSART_ERR_CRC_MISMATCH or
- *         HSART_ERR_CORRUPT when a record read back is not the one written
- *         (the cell stays in the store).
+ * @return the tracker's statuses (the frame is refused, nothing moved);
+ *         HSART_ERR_SIZE_OVERFLOW after 2^31 - 1 cells (refused too). The
+ *         other statuses come after the frame was decided: it counts and
+ *         *decision is written, and only a move failed. HSART_ERR_CAPACITY
+ *         when the store is full (the new cell stays in its slot for good);
+ *         HSART_ERR_FLASH when a store callback failed (the move did not
+ *         happen: a cell that could not leave stays, and when no slot is
+ *         free the next frame is filed without learning, as a full
+ *         tracker's, until a later frame frees one); HSART_ERR_CRC_MISMATCH
+ *         or HSART_ERR_CORRUPT when a record read back is not the one
+ *         written (the cell stays in the store). Never present a frame
+ *         again after these: it was counted.
  */
 HSART_API hsart_status_t hsart_wm_descriptor(hsart_wm_t *wm, const uint16_t *descriptor, size_t length,
                                              hsart_tracker_decision_t *decision);

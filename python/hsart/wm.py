@@ -15,7 +15,7 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from . import _args
-from ._lib import STORE_READ, STORE_WRITE, CellStore as _CStore, Wm, check, lib, pointer
+from ._lib import STORE_READ, STORE_WRITE, CellStore as _CStore, HsartError, Wm, check, lib, pointer
 from .loop import Tracker
 
 
@@ -24,7 +24,7 @@ class CellStore:
     `capacity` ids at most. A firmware's store writes the same records to flash or SD (wm.h)."""
 
     def __init__(self, capacity: int = 2**31 - 1) -> None:
-        self.capacity = _args.integer("capacity", capacity, 1, 2**32 - 1)
+        self.capacity = _args.integer("capacity", capacity, 1, 2**31 - 1)
         self.records: Dict[int, bytes] = {}
 
     def write(self, cell_id: int, record: bytes) -> None:
@@ -40,8 +40,9 @@ class WorkingMemoryTracker(Tracker):
     """Tracker (every keyword of it) over `slots` view cells in RAM, the other cells in `store`
     (CellStore, or any object with write(id, bytes), read(id) -> bytes and capacity). retrieve: the
     neighbours in time brought back after a frame filed under an older cell (1 to 64, default 16);
-    anchors: the most cells kept for good, a sparse trace of the whole route (default half the
-    slots). Decisions equal Tracker's while every cell fits; save(), load() and reset() are not offered."""
+    anchors: the most cells kept while they are anchors, a sparse trace of the whole route (default half
+    the slots; slots must be at least anchors + retrieve + 2). Decisions equal Tracker's while every
+    cell fits, and a decision's cell is the cell's id; save(), load() and reset() are not offered."""
 
     def __init__(self, dim: int, slots: int, store: Any, retrieve: Optional[int] = None,
                  anchors: Optional[int] = None, **options: Any) -> None:
@@ -55,7 +56,7 @@ class WorkingMemoryTracker(Tracker):
         if retrieve is not None:
             self._wm_config.retrieve = _args.integer("retrieve", retrieve, 1, 64)
         if anchors is not None:
-            self._wm_config.anchors = _args.integer("anchors", anchors, 1, 2**32 - 1)
+            self._wm_config.anchors = _args.integer("anchors", anchors, 1, slots)
         self.store = store
         self._problem: Optional[BaseException] = None
         super().__init__(dim, capacity=slots, **options)
@@ -64,7 +65,8 @@ class WorkingMemoryTracker(Tracker):
         """hsart_wm_init over the store's callbacks, in an arena of its own."""
         self._write = STORE_WRITE(self._store_write)  # kept: C holds these pointers
         self._read = STORE_READ(self._store_read)
-        c_store = _CStore(None, self._write, self._read, min(int(self.store.capacity), 2**32 - 1))
+        c_store = _CStore(None, self._write, self._read, _args.integer("store.capacity", self.store.capacity, 1,
+                                                                       2**31 - 1))
         words = ctypes.c_size_t()
         check(lib.hsart_wm_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "WorkingMemoryTracker")
         self._arena = np.zeros(words.value, np.uint32)
@@ -126,15 +128,19 @@ class WorkingMemoryTracker(Tracker):
         return size.value
 
     def process_descriptor(self, descriptor):
-        """As Tracker.process_descriptor, then the working memory's moves (wm.h). A store that raised makes
-        this raise HsartError(HSART_ERR_FLASH), chained to the store's exception."""
+        """As Tracker.process_descriptor, then the working memory's moves (wm.h). When a move fails
+        (HSART_ERR_FLASH: a store that raised, chained to its exception; HSART_ERR_CRC_MISMATCH,
+        HSART_ERR_CORRUPT, HSART_ERR_CAPACITY) the frame was decided and counted all the same: the
+        HsartError raised carries that Decision as .decision; do not present the frame again."""
         a = self.descriptor_array(descriptor)
         self._problem = None
+        frame = self.frame
         status = lib.hsart_wm_descriptor(ctypes.byref(self._wm), pointer(a, ctypes.c_uint16), a.size,
                                          ctypes.byref(self._decision))
         try:
             check(status, "working memory")
-        except Exception as exc:
+        except HsartError as exc:
+            exc.decision = self._decide() if self.frame == frame + 1 else None
             raise exc from self._problem
         return self._decide()
 

@@ -60,6 +60,7 @@ def test_a_failing_store_is_named():
         for d in route():
             wm.process_descriptor(d)
     assert isinstance(caught.value.__cause__, OSError)
+    assert caught.value.decision.frame == wm.frame - 1  # the frame was decided and counted
 
 
 def test_bad_arguments_are_named():
@@ -67,6 +68,10 @@ def test_bad_arguments_are_named():
         WorkingMemoryTracker(16, 40, {}, **OPTIONS)
     with pytest.raises(ValueError, match="retrieve"):
         WorkingMemoryTracker(16, 40, CellStore(), retrieve=0, **OPTIONS)
+    with pytest.raises(ValueError, match="anchors"):
+        WorkingMemoryTracker(16, 40, CellStore(), anchors=41, **OPTIONS)
+    with pytest.raises(ValueError, match="capacity"):
+        CellStore(2**31)
     with pytest.raises(ValueError, match="no taught_map"):
         WorkingMemoryTracker(16, 40, CellStore(), learn=False, **OPTIONS)
     with pytest.raises(HsartError, match="HSART_ERR_CAPACITY"):
