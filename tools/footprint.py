@@ -183,7 +183,7 @@ def report(target, variant, builddir):
           f"{text - core_text:4d} B)  .data {data} B  .bss {bss} B   "
           f"stack: " + ", ".join(f"{e.removeprefix('hsart_')} {s}" for e, s in stacks.items()))
     print(f"{'':24s}undefined: {' '.join(symbols)}")
-    print(f"{'':24s}64-bit division reached from describe, present, loop, seq or tracker_frame: "
+    print(f"{'':24s}64-bit division reached from describe, present, loop, seq, tracker_frame or wm_frame: "
           f"{div64 or 'none'}")
     return text, core_text, problems, {"stacks": stacks, "data": data, "bss": bss}
 
