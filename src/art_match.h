@@ -259,6 +259,8 @@ static inline void art_match8_sums(const art_match_t *m, const uint8_t *w, uint3
         const uint8_t *wk = w + (size_t)k * 2u * m->dim;
 #if HSART_SIMD_SSE2
         sums[k] = art_match8_sum_sse2(m->a8, wk, m->dim);
+#elif HSART_SIMD_ARM32
+        sums[k] = art_match8_sum_sad(m->a8, wk, m->dim);
 #else
         sums[k] = art_match8_sum_from(m->a8, wk, m->dim, 0);
 #endif

@@ -2,8 +2,10 @@
  * Private to art.c: the min-sum of a memory with 8-bit weights
  * (docs/contract.md section 4.6), S8 = |min(I8, w)| over the 2 * dim unorm8
  * weights of a cell, with I8 = (a8, 255 - a8) complement coded from the
- * 8-bit descriptor a8. Portable C, SSE2 and AVX2 give the same sums; the
- * test suite runs the memory's suites on each.
+ * 8-bit descriptor a8. Portable C, SSE2, AVX2 and Arm's USADA8 give the
+ * same sums; the test suite runs the memory's suites on each (USADA8 on
+ * armhf under QEMU, and on Cortex-M4F in the benchmark firmware, whose
+ * digest must equal the host's).
  *
  * Range: one element contributes min(x, u) + min(255 - x, v) <= 255, so
  * S8 <= 255 * dim < 2^23 and, in a vector lane, the two minima of an
@@ -14,6 +16,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "simd.h"
 
@@ -33,6 +36,31 @@ static inline uint32_t art_match8_sum_from(const uint8_t *a, const uint8_t *w, u
     }
     return total;
 }
+
+#if HSART_SIMD_ARM32
+/*
+ * Arm cores with the 32-bit SIMD instructions (Cortex-M4, M7, M33 with DSP; ARMv7-A): four bytes a step
+ * with USADA8 (a sum of absolute differences), from min(x, y) = (x + y - |x - y|) / 2:
+ *     2 S8 = sum (x + (255 - x)) + sum (u + v) - sum |x - u| - sum |(255 - x) - v|,
+ * exact (each pair's x + y - |x - y| is even). Every sum is below 2 * 32768 * 255 < 2^24.
+ */
+static inline uint32_t art_match8_sum_sad(const uint8_t *a, const uint8_t *w, uint32_t dim)
+{
+    const uint8_t *wc = w + dim;
+    uint32_t distance = 0, weights = 0, i;
+    for (i = 0; i + 4u <= dim; i += 4u) {
+        uint32_t x, u, v;
+        memcpy(&x, a + i, 4); /* one load each: the cores that have USADA8 read unaligned words */
+        memcpy(&u, w + i, 4);
+        memcpy(&v, wc + i, 4);
+        distance = __usada8(x, u, distance);
+        distance = __usada8(~x, v, distance);
+        weights = __usada8(u, 0u, weights);
+        weights = __usada8(v, 0u, weights);
+    }
+    return (255u * i + weights - distance) / 2u + art_match8_sum_from(a, w, dim, i);
+}
+#endif
 
 #if HSART_SIMD_SSE2
 /*

@@ -4,7 +4,9 @@
  * SSE2 is part of every x86-64 processor, so on x86-64 (and 32-bit x86
  * built with -msse2) the hot loops use it without any runtime detection.
  * Every other target (Cortex-M, RISC-V, Arm Linux) compiles the portable C
- * loops, which are bit-identical: the test suite runs every unit test with
+ * loops, but for the 8-bit min-sum on Arm cores with the 32-bit SIMD
+ * instructions (__ARM_FEATURE_SIMD32: Cortex-M4, M7, ARMv7-A; art_match8.h),
+ * which are all bit-identical: the test suite runs every unit test with
  * HSART_NO_SIMD as well, and the qemu stage runs the portable loops on Arm.
  * A build without vector registers (-mgeneral-regs-only, the kernel's
  * -mno-sse) has no __SSE2__ and gets the portable loops too.
@@ -42,6 +44,15 @@
 #endif
 #else
 #define HSART_SIMD_AVX2 0
+#endif
+
+/* Arm's 32-bit SIMD instructions (USADA8 and kin: Cortex-M4, M7, M33 with DSP, ARMv7-A), used by the
+ * 8-bit min-sum (art_match8.h); every core that has them has them, no runtime check. */
+#if !HSART_SIMD_SSE2 && defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32 && !defined(HSART_NO_SIMD)
+#define HSART_SIMD_ARM32 1
+#include <arm_acle.h>
+#else
+#define HSART_SIMD_ARM32 0
 #endif
 
 #endif /* HSART_SIMD_H */

@@ -15,7 +15,7 @@ FORBIDDEN = [
 ALLOWED_HEADERS = {"stdint.h", "stddef.h", "stdbool.h", "string.h"}
 # The host's vector intrinsics, in the one file that guards them by the
 # compiler's own target macro (__SSE2__), HSART_NO_SIMD and HSART_NO_AVX2.
-ALLOWED_ELSEWHERE = {"simd.h": {"emmintrin.h", "immintrin.h"}}
+ALLOWED_ELSEWHERE = {"simd.h": {"emmintrin.h", "immintrin.h", "arm_acle.h"}}
 
 
 def strip_comments(text):

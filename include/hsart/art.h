@@ -250,9 +250,9 @@ HSART_API hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16
  * The same rules over S_j = 257 * S8_j (docs/contract.md section 4.6);
  * learning updates the 8-bit weights with the same formula. Cost: as
  * hsart_art_present_scores with half the bytes read a cell: at dim 128,
- * -Os, c_cell about 2,380 (Cortex-M0+) and 2,225 (Cortex-M3, M4F), 0.57 M
- * to 0.61 M instructions over 256 cells (docs/performance.md): on these
- * cores about the 16-bit pass's time.
+ * -Os, c_cell about 2,380 (Cortex-M0+), 2,225 (Cortex-M3) and 714
+ * (Cortex-M4F, four bytes a step with USADA8): 0.61 M, 0.57 M and 0.18 M
+ * instructions over 256 cells (docs/performance.md).
  * @param art        an initialized memory with weight_bits 8
  * @param descriptor length elements, unorm8 (hsart_art_narrow)
  * @param length     must equal config.dim

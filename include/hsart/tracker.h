@@ -43,7 +43,7 @@
  * with -Os: 0.94 M + 0.64 M + 6.5 M instructions on a Cortex-M0+, 0.78 M
  * + 0.60 M + 6.2 M on a Cortex-M3, 0.78 M + 0.60 M + 6.2 M on a
  * Cortex-M4F (docs/performance.md): the history is most of it. With 8-bit
- * weights the memory's pass is 0.57 M to 0.61 M.
+ * weights the memory's pass is 0.61 M (M0+), 0.57 M (M3) and 0.18 M (M4F).
  */
 #ifndef HSART_TRACKER_H
 #define HSART_TRACKER_H
