@@ -2,12 +2,12 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "art_internal.h"
 #include "art_match.h"
 #include "div_internal.h"
 #include "hsart/art.h"
 
 #define UNORM16_ONE 65535u
-#define UNORM8_SCALE 257u /* 65535 / 255: an 8-bit value in unorm16 units */
 
 hsart_art_config_t hsart_art_config_default(void)
 {
@@ -20,12 +20,6 @@ hsart_art_config_t hsart_art_config_default(void)
         .learning_rate = UNORM16_ONE,
     };
     return defaults;
-}
-
-/* The config's weight format is 8-bit (weight_bits 8, section 4.6 of the contract). */
-static int is_narrow(const hsart_art_config_t *config)
-{
-    return config->weight_bits == 8u;
 }
 
 hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t *weights_len,
@@ -46,7 +40,7 @@ hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t
         return HSART_ERR_WEIGHT_BITS;
     }
     /* uint16_t elements a cell: 2 * dim weights, or 2 * dim bytes with 8-bit weights (<= 65536). */
-    per_cell = (is_narrow(config) ? 1u : 2u) * (size_t)config->dim;
+    per_cell = (hsart_art_is_narrow(config) ? 1u : 2u) * (size_t)config->dim;
     /* Byte counts in 64 bits (capacity < 2^31, so they fit) against size_t. */
     if ((uint64_t)config->capacity * per_cell * sizeof(uint16_t) > SIZE_MAX ||
         (uint64_t)config->capacity * sizeof(hsart_cell_t) > SIZE_MAX) {
@@ -84,7 +78,7 @@ hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config_t *config
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     art->config = *config;
-    art->config.weight_bits = is_narrow(config) ? 8u : 16u; /* 0 is 16 */
+    art->config.weight_bits = hsart_art_is_narrow(config) ? 8u : 16u; /* 0 is 16 */
     art->weights = weights;
     art->cells = cells;
     art->initialized = HSART_ART_INITIALIZED;
@@ -128,7 +122,7 @@ static void set_element(void *values, size_t i, uint32_t v, int narrow)
  */
 static uint32_t learn(const hsart_art_t *art, const void *a, void *w)
 {
-    const int narrow = is_narrow(&art->config);
+    const int narrow = hsart_art_is_narrow(&art->config);
     const uint32_t dim = art->config.dim, beta = art->config.learning_rate, one = narrow ? 255u : UNORM16_ONE;
     uint32_t sum = 0, i;
     for (i = 0; i < 2u * dim; i++) {
@@ -141,19 +135,13 @@ static uint32_t learn(const hsart_art_t *art, const void *a, void *w)
         sum += updated;
     }
     /* 8-bit: sum <= 2 * 32768 * 255, times 257 below 2^32. */
-    return narrow ? sum * UNORM8_SCALE : sum;
-}
-
-/* The bytes of one cell's 2 * dim weights: 2 or 1 a weight. */
-static size_t cell_bytes(const hsart_art_t *art)
-{
-    return (size_t)art->config.dim * (is_narrow(&art->config) ? 2u : 4u);
+    return narrow ? sum * HSART_UNORM8_SCALE : sum;
 }
 
 /* The 2 * dim weights of a learned cell j (map_cells <= j <= capacity, so the offset fits size_t). */
 static void *learned_weights(const hsart_art_t *art, uint32_t j)
 {
-    return (uint8_t *)(void *)art->weights + (size_t)(j - art->map_cells) * cell_bytes(art);
+    return (uint8_t *)(void *)art->weights + (size_t)(j - art->map_cells) * hsart_art_cell_bytes(&art->config);
 }
 
 /* The 2 * dim weights of any cell j: in the map below map_cells, else in the weights buffer. */
@@ -164,13 +152,13 @@ static const void *weights_of(const hsart_art_t *art, uint32_t j)
         segment = (const uint8_t *)(const void *)art->weights;
         j -= art->map_cells;
     }
-    return segment + (size_t)j * cell_bytes(art);
+    return segment + (size_t)j * hsart_art_cell_bytes(&art->config);
 }
 
 /* A new cell w = I at index count; |w| = dim * 65535 in unorm16 units for either format. */
 static void commit(hsart_art_t *art, const void *a, uint32_t frame)
 {
-    const int narrow = is_narrow(&art->config);
+    const int narrow = hsart_art_is_narrow(&art->config);
     const uint32_t dim = art->config.dim, one = narrow ? 255u : UNORM16_ONE;
     void *w = learned_weights(art, art->count);
     hsart_cell_t *cell = &art->cells[art->count];
@@ -210,7 +198,7 @@ static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narr
     if (dim == 0 || dim > HSART_ART_MAX_DIM) {
         return HSART_ERR_NOT_INITIALIZED; /* a damaged instance: never divide by |I| = 0 */
     }
-    if (narrow != is_narrow(&art->config)) {
+    if (narrow != hsart_art_is_narrow(&art->config)) {
         return HSART_ERR_WEIGHT_BITS;
     }
     if (length != dim) {
@@ -223,7 +211,7 @@ static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narr
     threshold = (uint32_t)art->config.vigilance * dim;
     alpha = art->config.choice;
     /* An 8-bit sum S8 counts in 1/255 units: S = 257 * S8 puts it in the 16-bit format's (section 4.6). */
-    scale = narrow ? UNORM8_SCALE : 1u;
+    scale = narrow ? HSART_UNORM8_SCALE : 1u;
     if (narrow) {
         art_match_init8(&matcher, (const uint8_t *)descriptor, dim);
     } else {
@@ -363,7 +351,7 @@ hsart_status_t hsart_art_present_scores8(hsart_art_t *art, const uint8_t *descri
 static const void *cell_weights(const hsart_art_t *art, uint32_t j, int narrow)
 {
     if (art == NULL || art->initialized != HSART_ART_INITIALIZED || j >= art->count ||
-        is_narrow(&art->config) != narrow) {
+        hsart_art_is_narrow(&art->config) != narrow) {
         return NULL;
     }
     return weights_of(art, j);

@@ -4,6 +4,7 @@
 
 #include "hsart/map.h"
 #include "hsart/persist.h"
+#include "art_internal.h"
 #include "map_internal.h"
 #include "persist_internal.h"
 
@@ -23,19 +24,13 @@ static int usable_in_place(const uint8_t *weights)
 
 hsart_status_t hsart_map_restore(hsart_art_t *art)
 {
-    const uint32_t per_cell = 2u * art->config.dim;
-    const int narrow = art->config.weight_bits == 8u;
+    const size_t cell_bytes = hsart_art_cell_bytes(&art->config);
     const uint8_t *meta = art->map_blob + CELLS_AT;
-    uint32_t j, i;
+    uint32_t j;
 
     for (j = 0; j < art->map_cells; j++, meta += CELL_BYTES) {
-        const size_t first = (size_t)j * per_cell;
-        uint32_t sum = 0; /* < 2 * 32768 * 65536 = 2^32 */
-        for (i = 0; i < per_cell; i++) {
-            sum += narrow ? ((const uint8_t *)art->map)[first + i] : ((const uint16_t *)art->map)[first + i];
-        }
-        /* In unorm16 units (art.h): 257 times an 8-bit sum, below 2^32. */
-        art->cells[j].weight_sum = narrow ? sum * 257u : sum;
+        art->cells[j].weight_sum =
+            hsart_art_weight_sum(&art->config, (const uint8_t *)art->map + (size_t)j * cell_bytes);
         art->cells[j].activations = hsart_le32_get(meta);
         art->cells[j].first_frame = hsart_le32_get(meta + 4);
         art->cells[j].last_frame = hsart_le32_get(meta + 8);
@@ -75,7 +70,7 @@ hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_config_t *co
     if (taught.dim != config->dim) {
         return HSART_ERR_DIMENSION;
     }
-    if ((taught.weight_bits == 8u) != (config->weight_bits == 8u)) {
+    if (hsart_art_is_narrow(&taught) != hsart_art_is_narrow(config)) {
         return HSART_ERR_WEIGHT_BITS;
     }
     if (map_cells > config->capacity) {
@@ -83,11 +78,10 @@ hsart_status_t hsart_art_init_map(hsart_art_t *art, const hsart_art_config_t *co
     }
     /* The weights start at the even offset 40 + 12 * count; 8-bit ones are bytes, usable anywhere. */
     map_weights = map + CELLS_AT + (size_t)map_cells * CELL_BYTES;
-    if (taught.weight_bits != 8u && !usable_in_place(map_weights)) {
+    if (!hsart_art_is_narrow(&taught) && !usable_in_place(map_weights)) {
         return HSART_ERR_MAP;
     }
-    /* The learned cells only: 2 * dim uint16_t elements a map cell, dim with 8-bit weights. */
-    need_weights -= (size_t)map_cells * (taught.weight_bits == 8u ? 1u : 2u) * config->dim;
+    need_weights -= (size_t)map_cells * hsart_art_cell_bytes(&taught) / 2u; /* the learned cells only: uint16_t */
     if ((need_weights > 0 && weights == NULL) || (need_cells > 0 && cells == NULL)) {
         return HSART_ERR_NULL_POINTER;
     }

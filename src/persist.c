@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/persist.h"
+#include "art_internal.h"
 #include "persist_internal.h"
 #include "stream_internal.h"
 
@@ -44,10 +45,7 @@ static size_t blob_size(uint32_t dim, uint32_t count, int narrow)
     return narrow ? HSART_PERSIST_BLOB8_SIZE(dim, count) : HSART_PERSIST_BLOB_SIZE(dim, count);
 }
 
-static int is_narrow(const hsart_art_config_t *config)
-{
-    return config->weight_bits == 8u;
-}
+
 
 static void header_write(const hsart_art_t *art, uint8_t *h)
 {
@@ -60,12 +58,12 @@ static void header_write(const hsart_art_t *art, uint8_t *h)
     hsart_le16_put(h + 16, art->config.vigilance);
     hsart_le16_put(h + 18, art->config.choice);
     hsart_le16_put(h + 20, art->config.learning_rate);
-    hsart_le16_put(h + FORMAT_AT, is_narrow(&art->config) ? FORMAT_UNORM8 : 0u);
+    hsart_le16_put(h + FORMAT_AT, hsart_art_is_narrow(&art->config) ? FORMAT_UNORM8 : 0u);
     hsart_le32_put(h + 24, art->count);
     hsart_le32_put(h + 28, art->frames);
     /* count <= capacity and the buffers exist, so the payload fits; the
      * size query checked that it fits 32 bits. */
-    hsart_le32_put(h + 32, (uint32_t)(blob_size(art->config.dim, art->count, is_narrow(&art->config)) -
+    hsart_le32_put(h + 32, (uint32_t)(blob_size(art->config.dim, art->count, hsart_art_is_narrow(&art->config)) -
                                       HSART_PERSIST_HEADER_LENGTH - CRC_BYTES));
 }
 
@@ -106,7 +104,7 @@ static hsart_status_t header_read(const uint8_t *h, size_t avail, size_t length,
     out->frames = hsart_le32_get(h + 28);
     out->payload = hsart_le32_get(h + 32);
     /* The payload length must follow from dim, count and the weight format, which locate the CRC. */
-    out->total = blob_size(out->config.dim, out->count, is_narrow(&out->config));
+    out->total = blob_size(out->config.dim, out->count, hsart_art_is_narrow(&out->config));
     if ((hsart_le16_get(h + FORMAT_AT) != 0u && hsart_le16_get(h + FORMAT_AT) != FORMAT_UNORM8) || out->total == 0 || out->total - HSART_PERSIST_HEADER_LENGTH - CRC_BYTES != out->payload) {
         return HSART_ERR_CORRUPT;
     }
@@ -148,7 +146,7 @@ hsart_status_t hsart_persist_encode(const hsart_art_t *art, hsart_persist_sink_t
     /* The map's cells' weights (map.h), then the learned cells', 2 or 1 bytes each. */
     n = (size_t)art->count * 2u * art->config.dim;
     in_map = (size_t)art->map_cells * 2u * art->config.dim;
-    if (is_narrow(&art->config)) {
+    if (hsart_art_is_narrow(&art->config)) {
         const uint8_t *map = (const uint8_t *)art->map, *learned = (const uint8_t *)(const void *)art->weights;
         for (i = hsart_writer_skip(&w, 1u, n); i < n && hsart_writer_open(&w); i++) {
             hsart_writer_put(&w, i < in_map ? map + i : learned + (i - in_map), 1u);
@@ -188,7 +186,7 @@ static hsart_status_t payload_check(hsart_reader_t *r, const header_t *h, uint32
         activations_sum += activations;
         previous_first = first;
     }
-    weights = (size_t)h->count * 2u * h->config.dim * (is_narrow(&h->config) ? 1u : 2u); /* bytes */
+    weights = (size_t)h->count * 2u * h->config.dim * (hsart_art_is_narrow(&h->config) ? 1u : 2u); /* bytes */
     for (i = 0; i < weights; i++) {
         uint8_t byte;
         hsart_reader_get(r, &byte, 1u);
@@ -224,22 +222,15 @@ static hsart_status_t payload_copy(hsart_reader_t *r, const header_t *h, uint32_
         dest->cells[j].last_frame = hsart_reader_u32(r);
     }
     for (j = 0; j < h->count; j++) {
-        uint32_t sum = 0; /* < 2 * 32768 * 65536 = 2^32 */
-        if (is_narrow(&h->config)) {
-            uint8_t *w = (uint8_t *)(void *)dest->weights + (size_t)j * 2u * dim;
+        uint8_t *w = (uint8_t *)(void *)dest->weights + (size_t)j * hsart_art_cell_bytes(&h->config);
+        if (hsart_art_is_narrow(&h->config)) {
             hsart_reader_get(r, w, 2u * (size_t)dim);
-            for (i = 0; i < 2u * (size_t)dim; i++) {
-                sum += w[i];
-            }
-            sum *= 257u; /* unorm16 units (art.h); 2 * 32768 * 255 * 257 < 2^32 */
         } else {
-            uint16_t *w = dest->weights + (size_t)j * 2u * dim;
             for (i = 0; i < 2u * (size_t)dim; i++) {
-                w[i] = hsart_reader_u16(r);
-                sum += w[i];
+                ((uint16_t *)(void *)w)[i] = hsart_reader_u16(r);
             }
         }
-        dest->cells[j].weight_sum = sum;
+        dest->cells[j].weight_sum = hsart_art_weight_sum(&h->config, w);
     }
     if (r->status != HSART_OK || r->crc != expected_crc) {
         /* The source changed or failed between the passes: leave a
@@ -304,7 +295,7 @@ hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t so
     if (header.config.dim != dest->config.dim) {
         return HSART_ERR_DIMENSION;
     }
-    if (is_narrow(&header.config) != is_narrow(&dest->config)) {
+    if (hsart_art_is_narrow(&header.config) != hsart_art_is_narrow(&dest->config)) {
         return HSART_ERR_WEIGHT_BITS;
     }
     if (header.count > dest->config.capacity) {
@@ -330,7 +321,7 @@ hsart_status_t hsart_persist_size(const hsart_art_t *art, size_t *size)
     if (size == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    bytes = blob_size(art->config.dim, art->count, is_narrow(&art->config));
+    bytes = blob_size(art->config.dim, art->count, hsart_art_is_narrow(&art->config));
     /* The payload length is a u32 field. */
     if (bytes == 0 || (uint64_t)bytes - HSART_PERSIST_HEADER_LENGTH - CRC_BYTES > UINT32_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;

@@ -452,7 +452,7 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
 /* 1 when the frame in history slot h is filed under a cell that is away (its entry is the capacity, wm.h). */
 static int away(const hsart_seq_t *seq, uint32_t h)
 {
-    return hsart_seq_history_get(seq, h) == seq->capacity;
+    return hsart_seq_history_get(seq, h) == hsart_seq_away_mark(seq);
 }
 
 /*
@@ -488,7 +488,7 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, known, 24u)
                     : -(int32_t)hsart_div_small((uint64_t)-sum + known - 1u, known, 24u);
     for (m = 0, h = first; m < n; m++, h = h + 1u == seq->history_frames ? 0 : h + 1u) {
-        if (!away(seq, h)) {
+        if (known == n || !away(seq, h)) { /* no frame away (every plain tracker): no history read */
             dev += (uint32_t)(q[m] >= mean ? q[m] - mean : mean - q[m]); /* < 2^22 */
         }
     }

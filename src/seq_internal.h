@@ -22,4 +22,10 @@ static inline void hsart_seq_history_set(hsart_seq_t *seq, uint32_t h, uint32_t 
     }
 }
 
+/* The history entry of a frame whose cell is away (wm.h): the capacity, which no row ever scores. */
+static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
+{
+    return seq->capacity;
+}
+
 #endif /* HSART_SEQ_INTERNAL_H */

@@ -7,6 +7,7 @@
 #include "persist_internal.h"
 #include "stream_internal.h"
 #include "seq_internal.h"
+#include "art_internal.h"
 #include "tracker_internal.h"
 
 #define CHAIN_ENTRY_BYTES 12u
@@ -456,7 +457,7 @@ hsart_status_t hsart_snapshot_decode(hsart_tracker_t *tracker, hsart_persist_sou
     if (h.dim != tracker->memory.config.dim) {
         return HSART_ERR_DIMENSION;
     }
-    if (h.narrow != (tracker->memory.config.weight_bits == 8u)) {
+    if (h.narrow != (uint32_t)hsart_art_is_narrow(&tracker->memory.config)) {
         return HSART_ERR_WEIGHT_BITS;
     }
     if (h.count > tracker->memory.config.capacity || h.history != tracker->sequence.history_frames) {

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/tracker.h"
+#include "art_internal.h"
 #include "tracker_internal.h"
 
 hsart_tracker_config_t hsart_tracker_config_default(void)
@@ -216,7 +217,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     }
     memory = &tracker->memory;
     learn = tracker->config.learn != 0;
-    narrow = memory->config.weight_bits == 8u;
+    narrow = hsart_art_is_narrow(&memory->config);
     if (narrow) {
         /* 8-bit weights take the 8-bit descriptor, rounded once into the descriptor buffer (dim elements:
          * the length is checked first; in place when the descriptor is the buffer, from hsart_tracker_frame). */

@@ -4,13 +4,15 @@
 
 #include "hsart/map.h"
 #include "hsart/persist.h"
+#include "art_internal.h"
 #include "tracker_internal.h"
 
 /*
  * The arena of l without the weights of a map of map_cells cells: every buffer after the weights moves
  * back by the map's words. HSART_ERR_CAPACITY when the map has more cells than the capacity.
  */
-static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, uint32_t map_cells)
+static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, const hsart_art_config_t *memory,
+                                       uint32_t map_cells)
 {
     size_t *const after[] = {&l->cells,      &l->runs,       &l->scores,     &l->rows,    &l->means,
                              &l->history,    &l->candidates, &l->descriptor, &l->scratch, &l->total};
@@ -18,9 +20,9 @@ static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, uint32_t map_c
     if (map_cells > l->cells_len) {
         return HSART_ERR_CAPACITY;
     }
-    /* uint16_t elements of the learned cells: the weights' elements a cell (2 * dim, or dim with 8-bit
-     * weights) times the cells the map leaves; map_cells <= capacity, so no overflow. */
-    learned = map_cells == 0 ? l->weights_len : l->weights_len / l->cells_len * (l->cells_len - map_cells);
+    /* uint16_t elements of the cells the map leaves, at l's dim (the configuration's may be 0: the
+     * descriptor's); map_cells <= capacity, so no overflow. */
+    learned = (l->cells_len - map_cells) * l->dim * (hsart_art_is_narrow(memory) ? 1u : 2u);
     saved = HSART_TRACKER_HALF_WORDS(l->weights_len) - HSART_TRACKER_HALF_WORDS(learned);
     for (i = 0; i < sizeof after / sizeof after[0]; i++) {
         *after[i] -= saved;
@@ -39,7 +41,7 @@ hsart_status_t hsart_tracker_map_arena_words(const hsart_tracker_config_t *confi
     }
     status = hsart_tracker_plan(config, &l);
     if (status == HSART_OK) {
-        status = drop_map_weights(&l, map_cells);
+        status = drop_map_weights(&l, &config->memory, map_cells);
     }
     if (status == HSART_OK) {
         *words = l.total;
@@ -75,10 +77,10 @@ hsart_status_t hsart_tracker_init_map(hsart_tracker_t *tracker, const hsart_trac
     if (taught.dim != l.dim) {
         return HSART_ERR_DIMENSION;
     }
-    if ((taught.weight_bits == 8u) != (config->memory.weight_bits == 8u)) {
+    if (hsart_art_is_narrow(&taught) != hsart_art_is_narrow(&config->memory)) {
         return HSART_ERR_WEIGHT_BITS;
     }
-    status = drop_map_weights(&l, map_cells);
+    status = drop_map_weights(&l, &config->memory, map_cells);
     if (status != HSART_OK) {
         return status;
     }

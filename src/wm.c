@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/persist.h"
+#include "art_internal.h"
 #include "hsart/wm.h"
 #include "persist_internal.h"
 #include "seq_internal.h"
@@ -18,12 +19,6 @@ hsart_wm_config_t hsart_wm_config_default(void)
     c.retrieve = 16;
     c.anchors = 0;
     return c;
-}
-
-/* Bytes of one cell's weights (2 * dim, 2 or 1 bytes each). */
-static size_t weight_bytes(const hsart_art_config_t *memory)
-{
-    return (size_t)memory->dim * (memory->weight_bits == 8u ? 2u : 4u);
 }
 
 /* The arena after the tracker's: words of each buffer, in order. */
@@ -43,7 +38,7 @@ static hsart_status_t plan(const hsart_tracker_config_t *t, layout_t *l)
     memory = t->memory;
     memory.dim = (uint32_t)tl.dim;
     slots = tl.cells_len;
-    l->record_bytes = RECORD_HEADER + weight_bytes(&memory) + CRC_BYTES;
+    l->record_bytes = RECORD_HEADER + hsart_art_cell_bytes(&memory) + CRC_BYTES;
     l->tracker = tl.total;
     /* ids, touched: a word a slot; dirty: a byte a slot; frame ids: a word a frame; one record. */
     words[0] = slots;
@@ -150,12 +145,6 @@ hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *track
     return HSART_OK;
 }
 
-/* The slot number history entries take while their cell is in the store: no row ever scores it. */
-static uint32_t in_store(const hsart_wm_t *wm)
-{
-    return wm->tracker.memory.config.capacity;
-}
-
 static int is_anchor(const hsart_wm_t *wm, uint32_t id)
 {
     return (id & (wm->anchor_step - 1u)) == 0u;
@@ -163,10 +152,10 @@ static int is_anchor(const hsart_wm_t *wm, uint32_t id)
 
 static uint8_t *slot_weights(const hsart_wm_t *wm, uint32_t slot)
 {
-    return (uint8_t *)(void *)wm->tracker.memory.weights + (size_t)slot * weight_bytes(&wm->tracker.memory.config);
+    return (uint8_t *)(void *)wm->tracker.memory.weights + (size_t)slot * hsart_art_cell_bytes(&wm->tracker.memory.config);
 }
 
-/* Every history entry of slot `from` becomes `to` (in_store(): the cell left). */
+/* Every history entry of slot `from` becomes `to` (hsart_seq_away_mark: the cell left). */
 static void relabel(hsart_wm_t *wm, uint32_t from, uint32_t to)
 {
     hsart_seq_t *seq = &wm->tracker.sequence;
@@ -184,7 +173,7 @@ static size_t encode(const hsart_wm_t *wm, uint32_t slot)
     const hsart_tracker_t *t = &wm->tracker;
     const hsart_cell_t *cell = &t->memory.cells[slot];
     const hsart_loop_cell_t *runs = &t->candidate.cells[slot];
-    const size_t n = weight_bytes(&t->memory.config);
+    const size_t n = hsart_art_cell_bytes(&t->memory.config);
     const uint8_t *w = slot_weights(wm, slot);
     uint8_t *r = wm->record;
     size_t i;
@@ -196,7 +185,7 @@ static size_t encode(const hsart_wm_t *wm, uint32_t slot)
     hsart_le32_put(r + 20, runs->run_last);
     hsart_le32_put(r + 24, runs->old_first);
     hsart_le32_put(r + 28, runs->old_last);
-    if (t->memory.config.weight_bits == 8u) {
+    if (hsart_art_is_narrow(&t->memory.config)) {
         memcpy(r + RECORD_HEADER, w, n);
     } else {
         const uint16_t *w16 = (const uint16_t *)(const void *)w;
@@ -214,7 +203,7 @@ static void move_slot(hsart_wm_t *wm, uint32_t from, uint32_t to)
     hsart_tracker_t *t = &wm->tracker;
     hsart_seq_t *seq = &t->sequence;
     uint32_t r;
-    memcpy(slot_weights(wm, to), slot_weights(wm, from), weight_bytes(&t->memory.config));
+    memcpy(slot_weights(wm, to), slot_weights(wm, from), hsart_art_cell_bytes(&t->memory.config));
     t->memory.cells[to] = t->memory.cells[from];
     t->candidate.cells[to] = t->candidate.cells[from];
     seq->cell_means[to] = seq->cell_means[from];
@@ -259,7 +248,7 @@ static hsart_status_t evict(hsart_wm_t *wm, uint32_t now)
         }
         wm->writes++;
     }
-    relabel(wm, s, in_store(wm));
+    relabel(wm, s, hsart_seq_away_mark(&wm->tracker.sequence));
     if (s != last) {
         move_slot(wm, last, s);
     }
@@ -280,11 +269,11 @@ static hsart_status_t retrieve(hsart_wm_t *wm, uint32_t id, uint32_t now)
     hsart_tracker_t *t = &wm->tracker;
     hsart_seq_t *seq = &t->sequence;
     const uint32_t slot = t->memory.count;
-    const size_t n = weight_bytes(&t->memory.config), bytes = RECORD_HEADER + n + CRC_BYTES;
+    const size_t n = hsart_art_cell_bytes(&t->memory.config), bytes = RECORD_HEADER + n + CRC_BYTES;
     const uint8_t *r = wm->record;
     hsart_cell_t *cell = &t->memory.cells[slot];
     uint8_t *w = slot_weights(wm, slot);
-    uint32_t sum = 0, h;
+    uint32_t h;
     size_t i;
     if (wm->store.read(wm->store.context, id, wm->record, bytes) != 0) {
         return HSART_ERR_FLASH;
@@ -297,20 +286,14 @@ static hsart_status_t retrieve(hsart_wm_t *wm, uint32_t id, uint32_t now)
         hsart_le32_get(r + 12) >= t->memory.frames || hsart_le32_get(r + 4) == 0) {
         return HSART_ERR_CORRUPT; /* another cell's record, or frames this memory has not seen */
     }
-    if (t->memory.config.weight_bits == 8u) {
+    if (hsart_art_is_narrow(&t->memory.config)) {
         memcpy(w, r + RECORD_HEADER, n);
-        for (i = 0; i < n; i++) {
-            sum += w[i];
-        }
-        sum *= 257u; /* unorm16 units (art.h) */
     } else {
-        uint16_t *w16 = (uint16_t *)(void *)w;
         for (i = 0; i < n / 2u; i++) {
-            w16[i] = hsart_le16_get(r + RECORD_HEADER + 2u * i);
-            sum += w16[i];
+            ((uint16_t *)(void *)w)[i] = hsart_le16_get(r + RECORD_HEADER + 2u * i);
         }
     }
-    cell->weight_sum = sum;
+    cell->weight_sum = hsart_art_weight_sum(&t->memory.config, w);
     cell->activations = hsart_le32_get(r + 4);
     cell->first_frame = hsart_le32_get(r + 8);
     cell->last_frame = hsart_le32_get(r + 12);

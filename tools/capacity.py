@@ -39,13 +39,19 @@ def recordings(results):
     return rows
 
 
-def tracker_bytes(cells, history, length, weight_bits=16):
-    """(RAM with every cell in RAM, RAM over a map holding every cell, the map's flash) in bytes."""
+def tracker_config(capacity, history, length, weight_bits):
+    """The library's default tracker configuration with these four values."""
     cfg = lib.hsart_tracker_config_default()
-    cfg.memory.capacity = cells
+    cfg.memory.capacity = capacity
     cfg.memory.weight_bits = weight_bits
     cfg.sequence.length = length
     cfg.history = history
+    return cfg
+
+
+def tracker_bytes(cells, history, length, weight_bits=16):
+    """(RAM with every cell in RAM, RAM over a map holding every cell, the map's flash) in bytes."""
+    cfg = tracker_config(cells, history, length, weight_bits)
     words, map_words = ctypes.c_size_t(), ctypes.c_size_t()
     check(lib.hsart_tracker_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "capacity")
     # Every cell in the map: its weights stay in flash.
@@ -59,11 +65,7 @@ def tracker_bytes(cells, history, length, weight_bits=16):
 
 def working_memory_bytes(slots, cells, history, length, weight_bits=16):
     """(RAM of a working-memory tracker of `slots` slots, its store for `cells` cells) in bytes (wm.h)."""
-    cfg = lib.hsart_tracker_config_default()
-    cfg.memory.capacity = slots
-    cfg.memory.weight_bits = weight_bits
-    cfg.sequence.length = length
-    cfg.history = history
+    cfg = tracker_config(slots, history, length, weight_bits)
     words, record = ctypes.c_size_t(), ctypes.c_size_t()
     check(lib.hsart_wm_arena_words(ctypes.byref(cfg), ctypes.byref(words)), "capacity")
     check(lib.hsart_wm_record_bytes(ctypes.byref(cfg), ctypes.byref(record)), "capacity")

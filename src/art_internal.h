@@ -1,0 +1,46 @@
+/*
+ * Internals of the memory's two weight formats (include/hsart/art.h, docs/contract.md section 4.6),
+ * shared by art.c, map.c, persist.c, tracker.c, tracker_map.c, snapshot.c and wm.c.
+ */
+#ifndef HSART_ART_INTERNAL_H
+#define HSART_ART_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hsart/art.h"
+
+#define HSART_UNORM8_SCALE 257u /* 65535 / 255: an 8-bit value in unorm16 units */
+
+/* The configuration's weights are unorm8 (weight_bits 8). */
+static inline int hsart_art_is_narrow(const hsart_art_config_t *config)
+{
+    return config->weight_bits == 8u;
+}
+
+/* Bytes of one cell's 2 * dim weights: 2 or 1 a weight. */
+static inline size_t hsart_art_cell_bytes(const hsart_art_config_t *config)
+{
+    return (size_t)config->dim * (hsart_art_is_narrow(config) ? 2u : 4u);
+}
+
+/* |w| of one cell's 2 * dim weights in unorm16 units (257 times the bytes' sum with 8-bit weights):
+ * below 2 * 32768 * 65536 = 2^32 either way. */
+static inline uint32_t hsart_art_weight_sum(const hsart_art_config_t *config, const void *weights)
+{
+    const size_t n = 2u * (size_t)config->dim;
+    uint32_t sum = 0;
+    size_t i;
+    if (hsart_art_is_narrow(config)) {
+        for (i = 0; i < n; i++) {
+            sum += ((const uint8_t *)weights)[i];
+        }
+        return sum * HSART_UNORM8_SCALE;
+    }
+    for (i = 0; i < n; i++) {
+        sum += ((const uint16_t *)weights)[i];
+    }
+    return sum;
+}
+
+#endif /* HSART_ART_INTERNAL_H */
