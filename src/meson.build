@@ -18,6 +18,7 @@ hsart_sources = files(
   'stream.c',
   'persist.c',
   'journal.c',
+  'seq_away.c',
   'wm.c',
 )
 

@@ -4,6 +4,7 @@
 
 #include "hsart/seq.h"
 #include "div_internal.h"
+#include "seq_block.h"
 #include "seq_internal.h"
 #include "simd.h"
 
@@ -156,81 +157,6 @@ static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
         cell->frames = frames;
         cell->mean = mean + (z * 256 - mean) / (int32_t)frames;
         row[j] = clamp_int16(centred);
-    }
-}
-
-/*
- * Q(t, m) of the n <= SEQ_BLOCK candidates m0 .. m0 + n - 1 (m0's history slot slot_m) into out: for each
- * slope the sum along the trajectory (seq.h), then the best over the slopes. Term by term over the block:
- * at term i the candidates' reference frames m0 + j - off_v(i) are consecutive, so the inner loop walks
- * the history ring and one row of z, with the block's sums in a small array a Cortex-M0+ keeps in reach.
- * The row of frame t - i is stepped back, the ring's slot found by conditional adds, never divided for:
- * the loop runs history x length x slopes times per frame, and a Cortex-M0 has no divider.
- */
-#define SEQ_BLOCK 16u
-
-static void block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t m0, uint32_t n, uint32_t lowest,
-                         uint32_t slot, uint32_t slot_m, int32_t *out)
-{
-    const uint32_t k = seq->config.length, frames = seq->history_frames;
-    const uint32_t back = m0 - lowest;        /* candidate j's reference may go back at most back + j */
-    const uint32_t queries = t - seq->start; /* the query at most this far */
-    const int wide = seq->history_width != 2u; /* the ring's entries (seq_internal.h) */
-    const uint32_t *history32 = seq->history;
-    const uint16_t *history16 = (const uint16_t *)(const void *)seq->history;
-    int32_t q[SEQ_BLOCK];                    /* |q| <= 64 * 32768 = 2^21 */
-    uint32_t v, j;
-    for (j = 0; j < n; j++) {
-        out[j] = INT32_MIN;
-    }
-    for (v = 0; v < seq->config.slope_count; v++) {
-        const uint32_t slope = seq->config.slopes[v];
-        uint32_t row = slot, i, step = 128; /* step = slope * i + 128: off(i) = step >> 8 */
-        memset(q, 0, sizeof q);
-        for (i = 0; i < k && i <= queries; i++, step += slope) {
-            const uint32_t off = step >> 8;
-            const int16_t *z = seq->rows + (size_t)row * seq->capacity;
-            const uint32_t scored = seq->scored[row];
-            /* Candidates before `first` reach past the history at this term (and at the later ones). */
-            uint32_t h, first = off > back ? off - back : 0;
-            if (first >= n) {
-                break;
-            }
-            /* The slot of frame m0 + first - off: slot_m + first - off, within [0, frames). */
-            h = slot_m + first;
-            while (h >= frames) {
-                h -= frames;
-            }
-            h = h >= off ? h - off : h + frames - off; /* off <= back + first < frames */
-            if (wide) {
-                for (j = first; j < n; j++) {
-                    const uint32_t cell = history32[h]; /* the cell of frame m0 + j - off */
-                    if (cell < scored) {
-                        q[j] += z[cell];
-                    }
-                    h = h + 1u == frames ? 0 : h + 1u;
-                }
-            } else {
-                const uint16_t *at = history16 + h, *end = history16 + frames;
-                int32_t *sum = q + first;
-                while (sum < q + n) {
-                    const uint32_t cell = *at++;
-                    if (cell < scored) {
-                        *sum += z[cell];
-                    }
-                    sum++;
-                    if (at == end) {
-                        at = history16;
-                    }
-                }
-            }
-            row = row == 0 ? k - 1u : row - 1u;
-        }
-        for (j = 0; j < n; j++) {
-            if (q[j] > out[j]) {
-                out[j] = q[j];
-            }
-        }
     }
 }
 
@@ -517,7 +443,7 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
                                 uint32_t scored, hsart_seq_decision_t *decision)
 {
-    uint32_t t, m, n, lowest, reach, slot, slot_m, h;
+    uint32_t t, n, lowest, reach, slot, slot_m;
 
     if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
         return HSART_ERR_NULL_POINTER;
@@ -570,7 +496,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     }
     slot_m = lowest % seq->history_frames;
 #if HSART_SIMD_AVX2
-    if (seq->config.length > 1u && hsart_cpu_has_avx2()) {
+    if (seq->config.length > 1u && seq->score_candidates == NULL && hsart_cpu_has_avx2()) {
         const uint32_t queries = t - seq->start, count = seq->config.length <= queries ? seq->config.length : queries + 1u;
         seq_plan_t plan;
         if (seq_plan(&seq->config, count, &plan)) {
@@ -580,13 +506,10 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         }
     }
 #endif
-    for (m = 0, h = slot_m; m < n; m += SEQ_BLOCK) {
-        const uint32_t block = n - m < SEQ_BLOCK ? n - m : SEQ_BLOCK;
-        block_scores(seq, t, lowest + m, block, lowest, slot, h, seq->candidate_scores + m);
-        h += block;
-        while (h >= seq->history_frames) {
-            h -= seq->history_frames;
-        }
+    if (seq->score_candidates != NULL) { /* a working memory's (wm.h) */
+        seq->score_candidates(seq, t, n, seq->candidate_scores);
+    } else {
+        seq_all_scores(seq, t, n, lowest, slot, slot_m, seq->candidate_scores, 0);
     }
     decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
     return HSART_OK;

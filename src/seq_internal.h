@@ -28,4 +28,8 @@ static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
     return seq->capacity;
 }
 
+/* A working memory's hsart_seq_t.score_candidates (seq_away.c): the n candidates' Q with the terms of frames
+ * away imputed (docs/contract.md section 7.3). */
+void hsart_seq_scores_away(const hsart_seq_t *seq, uint32_t t, uint32_t n, int32_t *out);
+
 #endif /* HSART_SEQ_INTERNAL_H */

@@ -10,7 +10,8 @@
 #include "tracker_internal.h"
 
 #define MAX_RETRIEVE 64u
-#define RECORD_HEADER 32u /* id, activations, first and last frame, the candidate's runs (4): u32 each */
+#define RECORD_HEADER 40u /* id, activations, first and last frame, the candidate's runs (4), the cell's mean
+                            * match (i32, Q16) and its frames (u32): 4 bytes each */
 #define CRC_BYTES 4u
 
 hsart_wm_config_t hsart_wm_config_default(void)
@@ -130,6 +131,7 @@ hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *track
         memset(wm, 0, sizeof *wm);
         return status;
     }
+    wm->tracker.sequence.score_candidates = hsart_seq_scores_away; /* the terms of frames away imputed */
     wm->config = c;
     wm->store = *store;
     wm->ids = arena + l.ids;
@@ -185,6 +187,8 @@ static size_t encode(const hsart_wm_t *wm, uint32_t slot)
     hsart_le32_put(r + 20, runs->run_last);
     hsart_le32_put(r + 24, runs->old_first);
     hsart_le32_put(r + 28, runs->old_last);
+    hsart_le32_put(r + 32, (uint32_t)t->sequence.cell_means[slot].mean);
+    hsart_le32_put(r + 36, t->sequence.cell_means[slot].frames);
     if (hsart_art_is_narrow(&t->memory.config)) {
         memcpy(r + RECORD_HEADER, w, n);
     } else {
@@ -283,8 +287,10 @@ static hsart_status_t retrieve(hsart_wm_t *wm, uint32_t id, uint32_t now)
         return HSART_ERR_CRC_MISMATCH;
     }
     if (hsart_le32_get(r) != id || hsart_le32_get(r + 8) > hsart_le32_get(r + 12) ||
-        hsart_le32_get(r + 12) >= t->memory.frames || hsart_le32_get(r + 4) == 0) {
-        return HSART_ERR_CORRUPT; /* another cell's record, or frames this memory has not seen */
+        hsart_le32_get(r + 12) >= t->memory.frames || hsart_le32_get(r + 4) == 0 ||
+        hsart_le32_get(r + 36) > seq->config.cell_mean_window ||
+        hsart_le32_get(r + 32) + (1u << 23) > (1u << 24)) { /* |mean| <= 2^23 (seq.h) */
+        return HSART_ERR_CORRUPT; /* another cell's record, frames this memory has not seen, a mean out of range */
     }
     if (hsart_art_is_narrow(&t->memory.config)) {
         memcpy(w, r + RECORD_HEADER, n);
@@ -301,15 +307,16 @@ static hsart_status_t retrieve(hsart_wm_t *wm, uint32_t id, uint32_t now)
     t->candidate.cells[slot].run_last = hsart_le32_get(r + 20);
     t->candidate.cells[slot].old_first = hsart_le32_get(r + 24);
     t->candidate.cells[slot].old_last = hsart_le32_get(r + 28);
-    seq->cell_means[slot].mean = 0; /* its mean starts again (its column of matches is 0: evict) */
-    seq->cell_means[slot].frames = 0;
+    /* Its mean as it was last written: a cell that leaves unchanged keeps the mean of its last write. */
+    seq->cell_means[slot].mean = (int32_t)hsart_le32_get(r + 32);
+    seq->cell_means[slot].frames = hsart_le32_get(r + 36);
     for (h = 0; h < seq->history_frames; h++) { /* the frames filed under it point at it again */
         if (wm->frame_ids[h] == id) {
             hsart_seq_history_set(seq, h, slot);
         }
     }
     t->memory.count = slot + 1u;
-    seq->cells_seen = slot + 1u; /* its mean is set up, at 0 */
+    seq->cells_seen = slot + 1u; /* its mean is set up */
     wm->ids[slot] = id;
     wm->touched[slot] = now;
     wm->dirty[slot] = 0;

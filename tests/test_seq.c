@@ -7,6 +7,7 @@
 
 #include <cmocka.h>
 
+#include "../src/seq_internal.h" /* private: the history ring, a working memory's scoring */
 #include "hsart/seq.h"
 
 enum { CELLS = 6, FRAMES = 80, LEN = 5 };
@@ -23,6 +24,8 @@ static hsart_seq_cell_t wide_means[WIDE];
 /* The whole run, kept in full, for the direct computation. */
 static uint16_t all_scores[FRAMES][CELLS];
 static uint32_t all_scored[FRAMES], all_cells[FRAMES];
+/* Frames whose cell is away (a working memory's history entries, wm.h): 1 from the frame they left on. */
+static uint8_t all_away[FRAMES];
 
 static uint32_t rnd(uint32_t *s)
 {
@@ -89,13 +92,17 @@ static int64_t floor_div(int64_t a, int64_t b)
 /*
  * The decision for query t with a history of `keep` frames, straight from
  * seq.h: every candidate's Q over every slope, then the mean, deviation,
- * best and peak. Frames start at 0 here.
+ * best and peak. Frames start at 0 here. With frames away (all_away, the
+ * working memory's matcher of docs/contract.md 7.3): a slope's sum over the
+ * other terms, scaled by e / (e - a) when a of its e terms are away and
+ * 0 < 2a <= e; candidates whose own frame is away left out of the mean, the
+ * deviation and the best.
  */
 static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint32_t keep)
 {
     static int64_t q[FRAMES];
     hsart_seq_decision_t d;
-    uint32_t lowest = t + 1 > keep ? t + 1 - keep : 0, n = 0, m, i, v, best = 0, lo, hi;
+    uint32_t lowest = t + 1 > keep ? t + 1 - keep : 0, n = 0, m, i, v, best = 0, lo, hi, known;
     int64_t sum = 0, dev = 0, mean, mad, limit;
     memset(&d, 0, sizeof d);
     d.frame = t;
@@ -104,13 +111,21 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
     for (m = lowest; m + c->exclusion_frames < t; m++) {
         int64_t top = INT64_MIN;
         for (v = 0; v < c->slope_count; v++) {
-            int64_t sum_v = 0;
+            int64_t sum_v = 0, terms = 0, away = 0;
             for (i = 0; i < c->length && i <= t; i++) {
                 uint32_t off = (c->slopes[v] * i + 128u) / 256u;
                 if (off > m - lowest) {
                     break;
                 }
-                sum_v += centred_of(t - i, all_cells[m - off], c->cell_mean_window);
+                terms++;
+                if (all_away[m - off]) {
+                    away++;
+                } else {
+                    sum_v += centred_of(t - i, all_cells[m - off], c->cell_mean_window);
+                }
+            }
+            if (away > 0 && 2 * away <= terms) {
+                sum_v = floor_div(sum_v * terms, terms - away);
             }
             top = sum_v > top ? sum_v : top;
         }
@@ -120,15 +135,24 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
     if (n < c->min_candidates) {
         return d;
     }
-    for (m = 0; m < n; m++) {
-        sum += q[m];
-        best = q[m] > q[best] ? m : best;
+    for (m = 0, known = 0; m < n; m++) {
+        if (!all_away[lowest + m]) {
+            sum += q[m];
+            best = known == 0 || q[m] > q[best] ? m : best;
+            known++;
+        }
     }
-    mean = floor_div(sum, n);
-    for (m = 0; m < n; m++) {
-        dev += q[m] > mean ? q[m] - mean : mean - q[m];
+    d.candidates = known;
+    if (known < c->min_candidates) {
+        return d;
     }
-    mad = dev / n ? dev / n : 1;
+    mean = floor_div(sum, known);
+    for (m = 0; m < n; m++) {
+        if (!all_away[lowest + m]) {
+            dev += q[m] > mean ? q[m] - mean : mean - q[m];
+        }
+    }
+    mad = dev / known ? dev / known : 1;
     limit = q[best] - (q[best] - mean) * c->peak_drop / 256;
     for (lo = best; lo > 0 && best - lo < c->length && q[lo - 1] >= limit; lo--) {
     }
@@ -143,11 +167,12 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
 }
 
 /* The matcher over capacity cells (CELLS, or WIDE for 32-bit history entries) against the direct computation. */
-static void run_on(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint32_t capacity)
+static void run_on_away(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint32_t capacity, uint32_t away_every)
 {
     hsart_seq_t seq;
     hsart_seq_decision_t d;
     uint32_t t, j, s = seed, count = 0, found = 0;
+    memset(all_away, 0, sizeof all_away);
     if (capacity == WIDE) {
         assert_true(c.length <= WIDE_LEN);
         assert_int_equal(hsart_seq_init(&seq, &c, WIDE, keep, wide_rows, sizeof wide_rows / sizeof wide_rows[0],
@@ -159,6 +184,9 @@ static void run_on(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint32_t 
                                         history, HSART_SEQ_HISTORY_WORDS(CELLS, keep), candidates, keep),
                          HSART_OK);
         assert_int_equal(seq.history_width, 2);
+    }
+    if (away_every > 0) {
+        seq.score_candidates = hsart_seq_scores_away; /* as hsart_wm_init sets it */
     }
     for (t = 0; t < FRAMES; t++) {
         hsart_art_result_t r;
@@ -173,6 +201,17 @@ static void run_on(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint32_t 
         all_scored[t] = count;
         for (j = 0; j < count; j++) {
             all_scores[t][j] = (uint16_t)(j == cell ? 60000 + rnd(&s) % 5000 : 20000 + rnd(&s) % 30000);
+        }
+        if (away_every > 0 && t > 0 && rnd(&s) % away_every == 0) {
+            /* A frame of the history leaves, as a working memory marks it (wm.h): its entry is the away
+             * mark; the one after it too, now and then, so that runs of frames away are scored. */
+            const uint32_t reach = t < keep ? t : keep, f = t - 1u - rnd(&s) % reach;
+            all_away[f] = 1;
+            hsart_seq_history_set(&seq, f % keep, hsart_seq_away_mark(&seq));
+            if (f + 1u < t && rnd(&s) % 2u == 0) {
+                all_away[f + 1u] = 1;
+                hsart_seq_history_set(&seq, (f + 1u) % keep, hsart_seq_away_mark(&seq));
+            }
         }
         r = result_at(t, cell);
         assert_int_equal(hsart_seq_update(&seq, &r, all_scores[t], count, &d), HSART_OK);
@@ -190,6 +229,11 @@ static void run_on(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint32_t 
         found += d.loop;
     }
     assert_true(found > 0);
+}
+
+static void run_on(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint32_t capacity)
+{
+    run_on_away(c, keep, seed, capacity, 0);
 }
 
 static void run_with(hsart_seq_config_t c, uint32_t keep, uint32_t seed)
@@ -282,6 +326,30 @@ static void history_of_either_width(void **state)
     run_on(c, 30, 52, CELLS);
     assert_int_equal(HSART_SEQ_HISTORY_WORDS(65536u, 5u), 3);
     assert_int_equal(HSART_SEQ_HISTORY_WORDS(65537u, 5u), 5);
+}
+
+/*
+ * A working memory's matcher (score_candidates set, wm.h): with frames of the history away, the terms of
+ * frames away are imputed and candidates away left out, against the direct computation; with the
+ * default slopes, one slope, a short length and the ring wrapping, and either history width.
+ */
+static void frames_away_are_imputed(void **state)
+{
+    hsart_seq_config_t c = hsart_seq_config_default();
+    (void)state;
+    c.exclusion_frames = 4;
+    c.min_candidates = 8;
+    c.min_score = 300;
+    c.length = LEN;
+    run_on_away(c, FRAMES, 61, CELLS, 3);
+    run_on_away(c, 30, 62, CELLS, 2); /* the ring wraps: many frames away at once */
+    run_on_away(c, FRAMES, 63, WIDE, 3);
+    c.length = 12;
+    c.cell_mean_window = 0;
+    run_on_away(c, FRAMES, 64, CELLS, 5);
+    c.slope_count = 1;
+    c.slopes[0] = 320;
+    run_on_away(c, FRAMES, 65, CELLS, 4);
 }
 
 static void bad_input(void **state)
@@ -440,6 +508,7 @@ int main(void)
         cmocka_unit_test(history_ring_bounds_the_reach),
         cmocka_unit_test(slopes_and_decision_match_the_direct_computation),
         cmocka_unit_test(history_of_either_width),
+        cmocka_unit_test(frames_away_are_imputed),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(one_cell_every_frame),
     };

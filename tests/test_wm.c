@@ -12,16 +12,17 @@
 #include <cmocka.h>
 
 #include "../src/seq_internal.h" /* private: the history ring's entries */
+#include "hsart/persist.h" /* hsart_crc32, to forge a record whose CRC holds */
 #include "hsart/wm.h"
 
 enum { DIM = 16, LENGTH = 4, HISTORY = 600, PLACES = 120, FRAMES = 480, MAX_IDS = 512, SLOTS = 40 };
-enum { RECORD_MAX = 32 + 4 * DIM + 4 };
+enum { RECORD_MAX = 40 + 4 * DIM + 4 };
 
 /* The store: records by id, with injected failures. */
 typedef struct store {
     uint8_t bytes[MAX_IDS][RECORD_MAX];
     uint8_t held[MAX_IDS];
-    int fail_write, fail_read, corrupt_read, other_read;
+    int fail_write, fail_read, corrupt_read, other_read, bad_mean;
 } store_t;
 
 static store_t store;
@@ -50,6 +51,15 @@ static int store_read(void *context, uint32_t id, uint8_t *record, size_t length
     memcpy(record, s->bytes[id], length);
     if (s->corrupt_read) {
         record[length / 2] ^= 1u;
+    }
+    if (s->bad_mean) { /* a mean of more frames than the window, under a CRC that holds */
+        uint32_t c;
+        record[36] = record[37] = 0xFF;
+        c = hsart_crc32(0, record, length - 4u);
+        record[length - 4u] = (uint8_t)c;
+        record[length - 3u] = (uint8_t)(c >> 8);
+        record[length - 2u] = (uint8_t)(c >> 16);
+        record[length - 1u] = (uint8_t)(c >> 24);
     }
     return 0;
 }
@@ -240,9 +250,13 @@ static void records_round_trip(void **state)
                 const uint16_t *w = hsart_art_cell_weights(&wm.tracker.memory, s);
                 uint32_t i;
                 for (i = 0; i < 2u * DIM; i++) {
-                    assert_int_equal(w[i], r[32 + 2 * i] | (r[33 + 2 * i] << 8));
+                    assert_int_equal(w[i], r[40 + 2 * i] | (r[41 + 2 * i] << 8));
                 }
                 assert_int_equal(wm.tracker.memory.cells[s].activations, r[4] | (r[5] << 8));
+                /* Its mean match comes back with it (the centring of docs/contract.md 7.3). */
+                assert_int_equal((uint32_t)wm.tracker.sequence.cell_means[s].mean,
+                                 r[32] | (r[33] << 8) | (r[34] << 16) | ((uint32_t)r[35] << 24));
+                assert_int_equal(wm.tracker.sequence.cell_means[s].frames, r[36] | (r[37] << 8));
                 checked++;
             }
         }
@@ -276,10 +290,10 @@ static void bad_inputs_and_failing_stores(void **state)
     w.retrieve = 8;
     assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
-    assert_int_equal(bytes, 32 + 4 * DIM + 4);
+    assert_int_equal(bytes, 40 + 4 * DIM + 4);
     c.memory.weight_bits = 8;
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
-    assert_int_equal(bytes, 32 + 2 * DIM + 4);
+    assert_int_equal(bytes, 40 + 2 * DIM + 4);
     c.memory.weight_bits = 16;
     assert_int_equal(hsart_wm_record_bytes(NULL, &bytes), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_wm_arena_words(&c, NULL), HSART_ERR_NULL_POINTER);
@@ -333,6 +347,9 @@ static void bad_inputs_and_failing_stores(void **state)
     store.other_read = 1; /* cell 0's record is never asked for here: it is an anchor */
     assert_int_equal(run_until_failure(&wm, &f, FRAMES), HSART_ERR_CORRUPT);
     store.other_read = 0;
+    store.bad_mean = 1; /* a record whose CRC holds but whose mean does not fit the matcher */
+    assert_int_equal(run_until_failure(&wm, &f, FRAMES), HSART_ERR_CORRUPT);
+    store.bad_mean = 0;
     store.fail_read = 1;
     assert_int_equal(run_until_failure(&wm, &f, FRAMES), HSART_ERR_FLASH);
     store.fail_read = 0;

@@ -83,9 +83,9 @@ def build(target, variant, builddir):
 
 # Outside the per-frame core: the storage modules, the taught map's loaders (map.c, tracker_map.c), the RAM queries
 # (tracker_ram.c), which a firmware that sizes its arena with HSART_TRACKER_ARENA_WORDS does not link, and the
-# working memory (wm.c), which only a firmware that calls hsart_wm_* links.
+# working memory (wm.c, and its matcher's scoring in seq_away.c), which only a firmware that calls hsart_wm_* links.
 STORAGE_OBJECTS = ("persist.c.o", "journal.c.o", "snapshot.c.o", "stream.c.o", "map.c.o", "tracker_map.c.o",
-                   "tracker_ram.c.o", "wm.c.o")
+                   "tracker_ram.c.o", "wm.c.o", "seq_away.c.o")
 
 
 def sizes(prefix, lib):

@@ -157,6 +157,10 @@ typedef struct hsart_seq {
     uint32_t next;      /**< frame index expected next; start + frames seen */
     uint32_t seen;      /**< frames seen, saturating at UINT32_MAX */
     uint32_t initialized; /**< HSART_SEQ_INITIALIZED after init */
+    /** The scoring of query frame t's n candidates into out, set by a working memory (wm.h: the terms of
+     *  frames whose cell is away imputed) and NULL otherwise (every plain matcher): through a pointer, so
+     *  that a firmware without a working memory links none of it. */
+    void (*score_candidates)(const struct hsart_seq *seq, uint32_t t, uint32_t n, int32_t *out);
 } hsart_seq_t;
 
 /** hsart_seq_t.initialized after init. */

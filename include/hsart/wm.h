@@ -31,10 +31,14 @@
  *
  * The sequence matcher keeps working across moves: each frame of its
  * history remembers the id of its cell, so when a cell comes back every
- * earlier frame filed under it points at its new slot again; while it is in
- * the store those frames count as frames of no cell (their terms are 0). A
- * cell brought back has no normalized matches for the frames before its
- * return (0 there): its sequences build up over the next `length` frames.
+ * earlier frame filed under it points at its new slot again. While it is in
+ * the store the matcher cannot tell how well the last frames match it: a
+ * sequence's terms through those frames count as the mean of its other
+ * terms while at least half are known, else as 0 (docs/contract.md 7.3;
+ * hsart_seq_t.score_candidates, and none of the AVX2 scoring). A cell brought
+ * back keeps the mean of its matches it was written with, and has no
+ * normalized matches for the frames before its return (0 there): its
+ * sequences build up over the next `length` frames.
  *
  * With capacity at least the cells a route commits plus one, nothing moves
  * and every decision is the plain tracker's (tests/test_wm.c).
@@ -42,7 +46,10 @@
  * Cost per frame: the tracker's, plus a scan of the slots per neighbour
  * checked (retrieve x capacity comparisons, only when the frame's cell is
  * not among the newest), plus, per cell moved, one store call and one pass
- * over the history (history_frames entries).
+ * over the history (history_frames entries). Its sequence matcher counts
+ * the terms away as it sums (two more operations a term, in the portable
+ * loop of seq.h's cost: a working memory's matcher never takes the AVX2
+ * path).
  *
  * RAM: the tracker's arena for `capacity` cells, plus 9 bytes a slot, 4 a
  * frame of history and one record (hsart_wm_record_bytes), all in the
@@ -123,7 +130,7 @@ typedef struct hsart_wm {
 HSART_API hsart_wm_config_t hsart_wm_config_default(void);
 
 /**
- * @brief Bytes of one cell's record in the store: 32 + 2 * dim * (2, or 1
+ * @brief Bytes of one cell's record in the store: 40 + 2 * dim * (2, or 1
  *        with 8-bit weights) + 4 (docs/storage-format.md section 7).
  * @param tracker the tracker's configuration (its descriptor length and weight format)
  * @param bytes   out

@@ -162,7 +162,7 @@ class Seq(ctypes.Structure):
                 ("cell_means", ctypes.POINTER(SeqCell)), ("capacity", ctypes.c_uint32), ("cells_seen", ctypes.c_uint32),
                 ("history", ctypes.POINTER(ctypes.c_uint32)), ("history_width", ctypes.c_uint32),
                 ("candidate_scores", ctypes.POINTER(ctypes.c_int32)), ("history_frames", ctypes.c_uint32), ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
-                ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32)]
+                ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32), ("score_candidates", ctypes.c_void_p)]
 
 
 class SeqDecision(ctypes.Structure):

@@ -47,7 +47,7 @@ def test_a_small_memory_finds_the_revisit():
     assert plain_wrong == wrong == 0 and loops >= 0.8 * plain_loops > 0
     assert wm.cells >= 3 * wm.slots and wm.resident < wm.slots
     assert 0 < wm.reads < len(stream) and wm.writes >= len(store.records) > 0  # each id written at least once
-    assert {len(r) for r in store.records.values()} == {wm.record_bytes} and wm.record_bytes == 32 + 4 * 16 + 4
+    assert {len(r) for r in store.records.values()} == {wm.record_bytes} and wm.record_bytes == 40 + 4 * 16 + 4
 
 
 def test_a_failing_store_is_named():

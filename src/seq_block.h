@@ -1,0 +1,128 @@
+/*
+ * The sequence matcher's portable scoring of a block of candidates, shared by seq.c (frames away score 0)
+ * and seq_away.c (a working memory's matcher: the terms of frames away imputed, docs/contract.md 7.3).
+ * One definition, two instantiations: impute is a constant at each, so each keeps only its own loop.
+ */
+#ifndef HSART_SEQ_BLOCK_H
+#define HSART_SEQ_BLOCK_H
+
+#include <stdint.h>
+#include <string.h>
+
+#include "hsart/seq.h"
+#include "seq_internal.h"
+
+/*
+ * Q(t, m) of the n <= SEQ_BLOCK candidates m0 .. m0 + n - 1 (m0's history slot slot_m) into out: for each
+ * slope the sum along the trajectory (seq.h), then the best over the slopes. With impute (a working
+ * memory's matcher, wm.h), a slope's sum with a terms of frames away out of its e terms, 0 < 2a <= e,
+ * is scaled to floor(sum * e / (e - a)): the away terms count as the mean of the others. Term by term over the block:
+ * at term i the candidates' reference frames m0 + j - off_v(i) are consecutive, so the inner loop walks
+ * the history ring and one row of z, with the block's sums in a small array a Cortex-M0+ keeps in reach.
+ * The row of frame t - i is stepped back, the ring's slot found by conditional adds, never divided for:
+ * the loop runs history x length x slopes times per frame, and a Cortex-M0 has no divider.
+ */
+#define SEQ_BLOCK 16u
+
+static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t m0, uint32_t n, uint32_t lowest,
+                                    uint32_t slot, uint32_t slot_m, int32_t *out, const int impute)
+{
+    const uint32_t k = seq->config.length, frames = seq->history_frames;
+    const uint32_t back = m0 - lowest;        /* candidate j's reference may go back at most back + j */
+    const uint32_t queries = t - seq->start; /* the query at most this far */
+    const int wide = seq->history_width != 2u; /* the ring's entries (seq_internal.h) */
+    const uint32_t *history32 = seq->history;
+    const uint16_t *history16 = (const uint16_t *)(const void *)seq->history;
+    const uint32_t away = hsart_seq_away_mark(seq);
+    int32_t q[SEQ_BLOCK];                    /* |q| <= 64 * 32768 = 2^21 */
+    uint8_t terms[SEQ_BLOCK], aways[SEQ_BLOCK]; /* with impute: per candidate, terms and terms away (<= 64) */
+    uint32_t v, j;
+    for (j = 0; j < n; j++) {
+        out[j] = INT32_MIN;
+    }
+    for (v = 0; v < seq->config.slope_count; v++) {
+        const uint32_t slope = seq->config.slopes[v];
+        uint32_t row = slot, i, step = 128; /* step = slope * i + 128: off(i) = step >> 8 */
+        memset(q, 0, sizeof q);
+        if (impute) {
+            memset(terms, 0, sizeof terms);
+            memset(aways, 0, sizeof aways);
+        }
+        for (i = 0; i < k && i <= queries; i++, step += slope) {
+            const uint32_t off = step >> 8;
+            const int16_t *z = seq->rows + (size_t)row * seq->capacity;
+            const uint32_t scored = seq->scored[row];
+            /* Candidates before `first` reach past the history at this term (and at the later ones). */
+            uint32_t h, first = off > back ? off - back : 0;
+            if (first >= n) {
+                break;
+            }
+            /* The slot of frame m0 + first - off: slot_m + first - off, within [0, frames). */
+            h = slot_m + first;
+            while (h >= frames) {
+                h -= frames;
+            }
+            h = h >= off ? h - off : h + frames - off; /* off <= back + first < frames */
+            if (wide) {
+                for (j = first; j < n; j++) {
+                    const uint32_t cell = history32[h]; /* the cell of frame m0 + j - off */
+                    if (impute) {
+                        terms[j]++;
+                        aways[j] = (uint8_t)(aways[j] + (cell == away));
+                    }
+                    if (cell < scored) {
+                        q[j] += z[cell];
+                    }
+                    h = h + 1u == frames ? 0 : h + 1u;
+                }
+            } else {
+                const uint16_t *at = history16 + h, *end = history16 + frames;
+                int32_t *sum = q + first;
+                while (sum < q + n) {
+                    const uint32_t cell = *at++;
+                    if (impute) {
+                        terms[sum - q]++;
+                        aways[sum - q] = (uint8_t)(aways[sum - q] + (cell == away));
+                    }
+                    if (cell < scored) {
+                        *sum += z[cell];
+                    }
+                    sum++;
+                    if (at == end) {
+                        at = history16;
+                    }
+                }
+            }
+            row = row == 0 ? k - 1u : row - 1u;
+        }
+        for (j = 0; impute && j < n; j++) {
+            const int32_t e = terms[j], a = aways[j];
+            if (a > 0 && 2 * a <= e) { /* |q| * e <= 2^21 * 64 = 2^27; the quotient floored */
+                const int32_t p = q[j] * e, d = e - a;
+                q[j] = p >= 0 ? p / d : -((-p + d - 1) / d);
+            }
+        }
+        for (j = 0; j < n; j++) {
+            if (q[j] > out[j]) {
+                out[j] = q[j];
+            }
+        }
+    }
+}
+
+/* Q(t, m) of the n candidates from lowest (history slot slot_m) into out, a block at a time. */
+static inline void seq_all_scores(const hsart_seq_t *seq, uint32_t t, uint32_t n, uint32_t lowest, uint32_t slot,
+                                  uint32_t slot_m, int32_t *out, const int impute)
+{
+    uint32_t m, h;
+    for (m = 0, h = slot_m; m < n; m += SEQ_BLOCK) {
+        const uint32_t block = n - m < SEQ_BLOCK ? n - m : SEQ_BLOCK;
+        seq_block_scores(seq, t, lowest + m, block, lowest, slot, h, out + m, impute);
+        h += block;
+        while (h >= seq->history_frames) {
+            h -= seq->history_frames;
+        }
+    }
+}
+
+#endif /* HSART_SEQ_BLOCK_H */
