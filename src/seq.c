@@ -509,7 +509,15 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     if (seq->score_candidates != NULL) { /* a working memory's (wm.h) */
         seq->score_candidates(seq, t, n, seq->candidate_scores);
     } else {
-        seq_all_scores(seq, t, n, lowest, slot, slot_m, seq->candidate_scores, 0);
+        uint32_t m, h;
+        for (m = 0, h = slot_m; m < n; m += SEQ_BLOCK) {
+            const uint32_t block = n - m < SEQ_BLOCK ? n - m : SEQ_BLOCK;
+            seq_block_scores(seq, t, lowest + m, block, lowest, slot, h, seq->candidate_scores + m, 0);
+            h += block;
+            while (h >= seq->history_frames) {
+                h -= seq->history_frames;
+            }
+        }
     }
     decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
     return HSART_OK;

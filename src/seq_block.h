@@ -33,7 +33,6 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
     const int wide = seq->history_width != 2u; /* the ring's entries (seq_internal.h) */
     const uint32_t *history32 = seq->history;
     const uint16_t *history16 = (const uint16_t *)(const void *)seq->history;
-    const uint32_t away = hsart_seq_away_mark(seq);
     int32_t q[SEQ_BLOCK];                    /* |q| <= 64 * 32768 = 2^21 */
     uint8_t terms[SEQ_BLOCK], aways[SEQ_BLOCK]; /* with impute: per candidate, terms and terms away (<= 64) */
     uint32_t v, j;
@@ -68,7 +67,7 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
                     const uint32_t cell = history32[h]; /* the cell of frame m0 + j - off */
                     if (impute) {
                         terms[j]++;
-                        aways[j] = (uint8_t)(aways[j] + (cell == away));
+                        aways[j] = (uint8_t)(aways[j] + (cell == hsart_seq_away_mark(seq)));
                     }
                     if (cell < scored) {
                         q[j] += z[cell];
@@ -82,7 +81,7 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
                     const uint32_t cell = *at++;
                     if (impute) {
                         terms[sum - q]++;
-                        aways[sum - q] = (uint8_t)(aways[sum - q] + (cell == away));
+                        aways[sum - q] = (uint8_t)(aways[sum - q] + (cell == hsart_seq_away_mark(seq)));
                     }
                     if (cell < scored) {
                         *sum += z[cell];
