@@ -509,6 +509,8 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     if (seq->score_candidates != NULL) { /* a working memory's (wm.h) */
         seq->score_candidates(seq, t, n, seq->candidate_scores);
     } else {
+        /* seq_all_scores's loop (seq_block.h), written out: so built, GCC's Cortex-M code takes 1 to 2 % fewer
+         * instructions a candidate (examples/firmware/bench.py). */
         uint32_t m, h;
         for (m = 0, h = slot_m; m < n; m += SEQ_BLOCK) {
             const uint32_t block = n - m < SEQ_BLOCK ? n - m : SEQ_BLOCK;
