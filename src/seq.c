@@ -101,12 +101,6 @@ static int16_t clamp_int16(int32_t x)
     return (int16_t)(x > INT16_MAX ? INT16_MAX : x < INT16_MIN ? INT16_MIN : x);
 }
 
-/* floor(a / b) for b > 0, toward minus infinity. */
-static int32_t floor_div(int32_t a, int32_t b)
-{
-    return a >= 0 ? a / b : -(int32_t)(((0u - (uint32_t)a) + (uint32_t)b - 1u) / (uint32_t)b); /* 0u - a: |a| */
-}
-
 /* Row `row` <- the scores centred on their mean, over their mean absolute deviation, Q8. */
 static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
 {
@@ -150,10 +144,12 @@ static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
          * clamp only matters for a buffer changed by hand, and keeps the
          * arithmetic below inside int32 whatever it holds. */
         const uint32_t frames = cell->frames < window ? cell->frames + 1u : window;
-        const int32_t mean = cell->mean > (1 << 23) ? (1 << 23) : cell->mean < -(1 << 23) ? -(1 << 23) : cell->mean;
+        const int32_t mean = cell->mean > HSART_SEQ_CELL_MEAN_MAX    ? HSART_SEQ_CELL_MEAN_MAX
+                             : cell->mean < -HSART_SEQ_CELL_MEAN_MAX ? -HSART_SEQ_CELL_MEAN_MAX
+                                                                     : cell->mean;
         /* floor(mean / 256) by a shift of the mean made non-negative (C99's >>
          * of a negative value is implementation-defined): 2^23 / 256 = 32768. */
-        const int32_t centred = z - ((int32_t)((uint32_t)(mean + (1 << 23)) >> 8) - 32768);
+        const int32_t centred = z - ((int32_t)((uint32_t)(mean + HSART_SEQ_CELL_MEAN_MAX) >> 8) - 32768);
         cell->frames = frames;
         cell->mean = mean + (z * 256 - mean) / (int32_t)frames;
         row[j] = clamp_int16(centred);
@@ -435,7 +431,7 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     score = (uint32_t)(q[best_m] - mean) * (uint32_t)HSART_SEQ_ONE / (uint32_t)mad; /* < 2^30 */
     decision->best_frame = lowest + lo + (hi - lo) / 2;
     decision->best_score = (int32_t)score;
-    decision->sequence_score = floor_div(q[best_m], (int32_t)k);
+    decision->sequence_score = hsart_seq_floor_div(q[best_m], (int32_t)k);
     decision->loop = decision->best_score >= seq->config.min_score;
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
 }

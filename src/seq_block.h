@@ -96,9 +96,8 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
         }
         for (j = 0; impute && j < n; j++) {
             const int32_t e = terms[j], a = aways[j];
-            if (a > 0 && 2 * a <= e) { /* |q| * e <= 2^21 * 64 = 2^27; the quotient floored */
-                const int32_t p = q[j] * e, d = e - a;
-                q[j] = p >= 0 ? p / d : -((-p + d - 1) / d);
+            if (a > 0 && 2 * a <= e) { /* |q| * e <= 2^21 * 64 = 2^27 */
+                q[j] = hsart_seq_floor_div(q[j] * e, e - a);
             }
         }
         for (j = 0; j < n; j++) {

@@ -22,6 +22,16 @@ static inline void hsart_seq_history_set(hsart_seq_t *seq, uint32_t h, uint32_t 
     }
 }
 
+/* Bound of a cell's running mean match (hsart_seq_cell_t.mean, Q16): a mean of values |z * 256| <= 2^23
+ * stays within +-2^23 (seq.h, Formats). seq.c clamps to it; a working memory's record is checked against it. */
+#define HSART_SEQ_CELL_MEAN_MAX (1 << 23)
+
+/* floor(a / b) for b > 0, toward minus infinity. */
+static inline int32_t hsart_seq_floor_div(int32_t a, int32_t b)
+{
+    return a >= 0 ? a / b : -(int32_t)(((0u - (uint32_t)a) + (uint32_t)b - 1u) / (uint32_t)b); /* 0u - a: |a| */
+}
+
 /* The history entry of a frame whose cell is away (wm.h): the capacity, which no row ever scores. */
 static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
 {

@@ -289,7 +289,8 @@ static hsart_status_t retrieve(hsart_wm_t *wm, uint32_t id, uint32_t now)
     if (hsart_le32_get(r) != id || hsart_le32_get(r + 8) > hsart_le32_get(r + 12) ||
         hsart_le32_get(r + 12) >= t->memory.frames || hsart_le32_get(r + 4) == 0 ||
         hsart_le32_get(r + 36) > seq->config.cell_mean_window ||
-        hsart_le32_get(r + 32) + (1u << 23) > (1u << 24)) { /* |mean| <= 2^23 (seq.h) */
+        (int32_t)hsart_le32_get(r + 32) > HSART_SEQ_CELL_MEAN_MAX ||
+        (int32_t)hsart_le32_get(r + 32) < -HSART_SEQ_CELL_MEAN_MAX) {
         return HSART_ERR_CORRUPT; /* another cell's record, frames this memory has not seen, a mean out of range */
     }
     if (hsart_art_is_narrow(&t->memory.config)) {
