@@ -15,8 +15,9 @@
 /*
  * Q(t, m) of the n <= SEQ_BLOCK candidates m0 .. m0 + n - 1 (m0's history slot slot_m) into out: for each
  * slope the sum along the trajectory (seq.h), then the best over the slopes. With impute (a working
- * memory's matcher, wm.h), a slope's sum with a terms of frames away out of its e terms, 0 < 2a <= e,
- * is scaled to floor(sum * e / (e - a)): the away terms count as the mean of the others. Term by term over the block:
+ * memory's matcher, wm.h), a slope's sum S with a > 0 terms of frames away out of its e terms becomes
+ * floor(S * (e + a) / e): each away term counts as S / e, the mean term with the away ones at 0. Term by
+ * term over the block:
  * at term i the candidates' reference frames m0 + j - off_v(i) are consecutive, so the inner loop walks
  * the history ring and one row of z, with the block's sums in a small array a Cortex-M0+ keeps in reach.
  * The row of frame t - i is stepped back, the ring's slot found by conditional adds, never divided for:
@@ -96,8 +97,8 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
         }
         for (j = 0; impute && j < n; j++) {
             const int32_t e = terms[j], a = aways[j];
-            if (a > 0 && 2 * a <= e) { /* |q| * e <= 2^21 * 64 = 2^27 */
-                q[j] = hsart_seq_floor_div(q[j] * e, e - a);
+            if (a > 0) { /* |q| * (e + a) <= 2^21 * 128 = 2^28 */
+                q[j] = hsart_seq_floor_div(q[j] * (e + a), e);
             }
         }
         for (j = 0; j < n; j++) {

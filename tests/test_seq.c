@@ -94,8 +94,8 @@ static int64_t floor_div(int64_t a, int64_t b)
  * seq.h: every candidate's Q over every slope, then the mean, deviation,
  * best and peak. Frames start at 0 here. With frames away (all_away, the
  * working memory's matcher of docs/contract.md 7.3): a slope's sum over the
- * other terms, scaled by e / (e - a) when a of its e terms are away and
- * 0 < 2a <= e; candidates whose own frame is away left out of the mean, the
+ * other terms S, plus S / e for each of its a > 0 terms away out of e
+ * (floor(S (e + a) / e)); candidates whose own frame is away left out of the mean, the
  * deviation and the best.
  */
 static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint32_t keep)
@@ -124,8 +124,8 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
                     sum_v += centred_of(t - i, all_cells[m - off], c->cell_mean_window);
                 }
             }
-            if (away > 0 && 2 * away <= terms) {
-                sum_v = floor_div(sum_v * terms, terms - away);
+            if (away > 0) {
+                sum_v = floor_div(sum_v * (terms + away), terms);
             }
             top = sum_v > top ? sum_v : top;
         }
