@@ -7,18 +7,12 @@
 
 #include "hsart/art.h"
 #include "hsart/status.h"
+#include "compiler.h"
 #include "hsart/stream.h"
 
 /* Bytes moved per callback: the codec's only buffer, on the stack. */
 #define HSART_PERSIST_CHUNK HSART_STREAM_CHUNK
 
-/* Keeps a helper's buffers out of its caller's frame, where the caller then
- * calls deeper: the stack budget (512 B) is for the deepest path. */
-#if defined(__GNUC__)
-#define HSART_NOINLINE __attribute__((noinline))
-#else
-#define HSART_NOINLINE
-#endif
 
 /* The magic "HSAM" that starts every blob, version 1 (persist.h) and 2 (snapshot.h). */
 static inline void hsart_magic_put(uint8_t *p)

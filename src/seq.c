@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/seq.h"
+#include "compiler.h"
 #include "div_internal.h"
 #include "seq_block.h"
 #include "seq_internal.h"
@@ -370,6 +371,22 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
     }
 }
 #endif
+
+/*
+ * Out of line, so that its six values stay in registers: inlined into hsart_seq_update, GCC at -Os kept
+ * five of them on the stack and reloaded them at every entry, 18 instructions an entry on the Cortex-M3
+ * (examples/firmware/bench.py counts what it takes now).
+ */
+HSART_NOINLINE void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z,
+                                          uint32_t scored)
+{
+    do { /* sum < stop: the loop's test at its end, one branch an entry fewer */
+        const uint32_t cell = *at++;
+        if (cell < scored) {
+            *sum += z[cell];
+        }
+    } while (++sum < stop);
+}
 
 /* 1 when the frame in history slot h is filed under a cell that is away (its entry is the capacity, wm.h). */
 static int away(const hsart_seq_t *seq, uint32_t h)

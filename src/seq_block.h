@@ -23,7 +23,7 @@
  * The row of frame t - i is stepped back, the ring's slot found by conditional adds, never divided for:
  * the loop runs history x length x slopes times per frame, and a Cortex-M0 has no divider.
  */
-#define SEQ_BLOCK 16u
+#define SEQ_BLOCK 32u
 
 static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t m0, uint32_t n, uint32_t lowest,
                                     uint32_t slot, uint32_t slot_m, int32_t *out, const int impute)
@@ -37,9 +37,6 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
     int32_t q[SEQ_BLOCK];                    /* |q| <= 64 * 32768 = 2^21 */
     uint8_t terms[SEQ_BLOCK], aways[SEQ_BLOCK]; /* with impute: per candidate, terms and terms away (<= 64) */
     uint32_t v, j;
-    for (j = 0; j < n; j++) {
-        out[j] = INT32_MIN;
-    }
     for (v = 0; v < seq->config.slope_count; v++) {
         const uint32_t slope = seq->config.slopes[v];
         uint32_t row = slot, i, step = 128; /* step = slope * i + 128: off(i) = step >> 8 */
@@ -75,6 +72,12 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
                     }
                     h = h + 1u == frames ? 0 : h + 1u;
                 }
+            } else if (!impute) {
+                for (j = first; j < n; h = 0) { /* up to the ring's end, then from its start */
+                    const uint32_t run = frames - h < n - j ? frames - h : n - j; /* >= 1 */
+                    hsart_seq_add_terms16(q + j, q + j + run, history16 + h, z, scored);
+                    j += run;
+                }
             } else {
                 const uint16_t *at = history16 + h, *end = history16 + frames;
                 int32_t *sum = q + first;
@@ -101,8 +104,8 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
                 q[j] = hsart_seq_floor_div(q[j] * (e + a), e);
             }
         }
-        for (j = 0; j < n; j++) {
-            if (q[j] > out[j]) {
+        for (j = 0; j < n; j++) { /* slope_count >= 1 (config_is_valid) */
+            if (v == 0 || q[j] > out[j]) {
                 out[j] = q[j];
             }
         }

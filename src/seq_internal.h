@@ -38,6 +38,10 @@ static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
     return seq->capacity;
 }
 
+/* sum[j] += z[cell] for the 16-bit history entries at[j] of sum[0 .. stop - sum), sum < stop, where cell < scored: the
+ * inner loop of a plain matcher's scores (seq_block.h), over entries that do not wrap. Out of line (seq.c). */
+void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z, uint32_t scored);
+
 /* A working memory's hsart_seq_t.score_candidates (seq_away.c): the n candidates' Q with the terms of frames
  * away imputed (docs/contract.md section 7.3). */
 void hsart_seq_scores_away(const hsart_seq_t *seq, uint32_t t, uint32_t n, int32_t *out);
