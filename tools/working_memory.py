@@ -55,16 +55,22 @@ def revisiting(pos):
 
 
 def run(tracker, stream, pos):
-    """(loops, true loops, false loops) of the tracker over the descriptors, and seconds."""
+    """(loops, true loops, false loops, the false loops' distances in metres) of the tracker over the
+    descriptors, and seconds."""
     loops = true = 0
+    misses = []
     start = time.perf_counter()
     for t, d in enumerate(stream):
         decision = tracker.process_descriptor(d)
         if decision.loop:
             m = decision.matched_frame
             loops += 1
-            true += m < t - EXCLUSION and float(((pos[t] - pos[m]) ** 2).sum()) <= RADIUS_M ** 2
-    return loops, true, loops - true, time.perf_counter() - start
+            distance = float(np.sqrt(((pos[t] - pos[m]) ** 2).sum()))
+            if m < t - EXCLUSION and distance <= RADIUS_M:
+                true += 1
+            else:
+                misses.append(distance)
+    return loops, true, loops - true, misses, time.perf_counter() - start
 
 
 def main(argv=None):
@@ -84,19 +90,20 @@ def main(argv=None):
     options = dict(history=args.frames, exclusion_frames=EXCLUSION)
     rows = []
     unbounded = hsart.Tracker(stream.shape[1], capacity=args.frames, **options)
-    loops, true, false, seconds = run(unbounded, stream, pos)
+    loops, true, false, _, seconds = run(unbounded, stream, pos)
     base_recall = true / max(positives, 1)
     rows.append(("all in RAM", unbounded.cells, loops, true, false, base_recall, 1.0, None, None, seconds))
-    holds = True
+    holds, misses_256 = True, []
     for slots in args.slots:
         tracker = WorkingMemoryTracker(stream.shape[1], slots, CellStore(args.frames), retrieve=args.retrieve,
                                        anchors=args.anchors, **options)
-        loops, true, false, seconds = run(tracker, stream, pos)
+        loops, true, false, misses, seconds = run(tracker, stream, pos)
         recall = true / max(positives, 1)
         ratio = recall / base_recall if base_recall > 0 else 0.0
         reads, writes = tracker.reads / args.frames, tracker.writes / args.frames
         if slots == 256:
             holds = false == 0 and ratio >= 0.8 and reads <= 1.0
+            misses_256 = misses
         rows.append((f"{slots} slots", tracker.cells, loops, true, false, recall, ratio, reads, writes, seconds))
     print(f"{route.name()}, {args.frames:,} frames, {positives:,} frames revisit an earlier one "
           f"(exclusion {EXCLUSION}, radius {RADIUS_M:g} m); history {args.frames:,}, the library's defaults")
@@ -114,6 +121,9 @@ def main(argv=None):
         for line in [head, *lines]:
             print("  ".join(v.ljust(w) if i == 0 else v.rjust(w) for i, (v, w) in enumerate(zip(line, widths))))
     if 256 in args.slots:
+        if misses_256:
+            print(f"false loops at 256 slots: the matched frame {min(misses_256):.1f} to {max(misses_256):.1f} m "
+                  f"from the query frame (radius {RADIUS_M:g} m)")
         print(f"targets at 256 slots (no false loop, recall >= 0.8 of all in RAM, <= 1 read a frame): "
               f"{'hold' if holds else 'MISSED'}")
     return 0 if holds else 1
