@@ -7,12 +7,11 @@
 
 #include "hsart/art.h"
 #include "hsart/status.h"
-#include "compiler.h"
 #include "hsart/stream.h"
+#include "compiler.h"
 
 /* Bytes moved per callback: the codec's only buffer, on the stack. */
 #define HSART_PERSIST_CHUNK HSART_STREAM_CHUNK
-
 
 /* The magic "HSAM" that starts every blob, version 1 (persist.h) and 2 (snapshot.h). */
 static inline void hsart_magic_put(uint8_t *p)

@@ -78,15 +78,13 @@ static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t
                     hsart_seq_add_terms16(q + j, q + j + run, history16 + h, z, scored);
                     j += run;
                 }
-            } else {
+            } else { /* a working memory's: count the terms and those away too */
                 const uint16_t *at = history16 + h, *end = history16 + frames;
                 int32_t *sum = q + first;
                 while (sum < q + n) {
                     const uint32_t cell = *at++;
-                    if (impute) {
-                        terms[sum - q]++;
-                        aways[sum - q] = (uint8_t)(aways[sum - q] + (cell == hsart_seq_away_mark(seq)));
-                    }
+                    terms[sum - q]++;
+                    aways[sum - q] = (uint8_t)(aways[sum - q] + (cell == hsart_seq_away_mark(seq)));
                     if (cell < scored) {
                         *sum += z[cell];
                     }

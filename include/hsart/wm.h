@@ -32,9 +32,9 @@
  * The sequence matcher keeps working across moves: each frame of its
  * history remembers the id of its cell, so when a cell comes back every
  * earlier frame filed under it points at its new slot again. While it is in
- * the store the matcher cannot tell how well the last frames match it: a
- * sequence's terms through those frames count as the sum of its known
- * terms over all its terms, each (docs/contract.md 7.3;
+ * the store the matcher cannot tell how well the last frames match it: each
+ * of a sequence's terms through those frames counts as its known terms'
+ * sum divided by the count of all its terms (docs/contract.md 7.3;
  * hsart_seq_t.score_candidates, and none of the AVX2 scoring). A cell brought
  * back keeps the mean of its matches it was written with, and has no
  * normalized matches for the frames before its return (0 there): its
