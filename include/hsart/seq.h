@@ -62,7 +62,8 @@
  * docs/performance.md). On x86 with AVX2 the terms the slopes have in
  * common are added once (src/seq.c): about 5 ns a candidate with the
  * default slopes instead of 90 (0.02 ms an update at 4,096 frames, 0.35 ms
- * at 65,536, on the machine of docs/performance.md).
+ * at 65,536, on the machine of docs/performance.md:
+ * tools/bench/bench_cli.py --history 4096 16384 65536).
  * RAM: per frame of history 2 bytes (its cell, 16 bits up to 65,536 cells;
  * 4 above) + 4 bytes (its candidate score); per cell 2 x length + 8 bytes.
  *

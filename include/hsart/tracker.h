@@ -37,7 +37,7 @@
  * Cost per frame: hsart_describe (every counted pixel once) +
  * hsart_art_present_scores (one pass over the cells; a second when the
  * frame needs a new cell and the memory is full) + hsart_loop_update
- * (110 to 150 instructions) + hsart_seq_update (history x length x slopes
+ * (about 110 to 150 instructions) + hsart_seq_update (history x length x slopes
  * terms); each header gives its formula and constants. At 160 x 120 RGB565,
  * 256 cells, length 12, 5 slopes and a full history of 4,096 frames, built
  * with -Os: 0.94 M + 0.64 M + 4.4 M instructions on a Cortex-M0+, 0.78 M

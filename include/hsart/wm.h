@@ -36,7 +36,7 @@
  * of a sequence's terms through those frames counts as its known terms'
  * sum divided by the count of all its terms (docs/contract.md 7.3;
  * hsart_seq_t.score_candidates, and none of the AVX2 scoring). A cell brought
- * back keeps the mean of its matches it was written with, and has no
+ * back keeps the running mean of its matches stored in its record, and has no
  * normalized matches for the frames before its return (0 there): its
  * sequences build up over the next `length` frames.
  *
@@ -47,9 +47,9 @@
  * checked (retrieve x capacity comparisons, only when the frame's cell is
  * not among the newest), plus, per cell moved, one store call and one pass
  * over the history (history_frames entries). Its sequence matcher counts
- * the terms away as it sums (two more operations a term, in the portable
- * loop of seq.h's cost: a working memory's matcher never takes the AVX2
- * path).
+ * the terms and those away as it sums (a count and a comparison more a
+ * term, in the portable loop of seq.h's cost, without the plain matcher's
+ * out-of-line loop: a working memory's matcher never takes the AVX2 path).
  *
  * RAM: the tracker's arena for `capacity` cells, plus 9 bytes a slot, 4 a
  * frame of history and one record (hsart_wm_record_bytes), all in the
