@@ -3,15 +3,18 @@
  *
  * I = (a, 65535 - a) is complement-coded from the descriptor a once per
  * call (art_match_init); art_match_sums then reads the 2 * dim weights of
- * each cell of a block once. Three implementations give identical sums:
- * portable C, SSE2 on x86 hosts, and AVX2 where the x86 CPU has it (simd.h
- * says when). The test suite runs the memory's suites on each.
+ * each cell of a block once. Four implementations give identical sums:
+ * portable C, SSE2 on x86 hosts, AVX2 where the x86 CPU has it, and two
+ * elements a step on Arm cores with the 32-bit SIMD instructions (simd.h
+ * says when). The test suite runs the memory's suites on each (the Arm one
+ * under qemu-user's armhf, and in the Cortex-M4F firmware's digest).
  */
 #ifndef HSART_ART_MATCH_H
 #define HSART_ART_MATCH_H
 
 #include <stdbool.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "art_match8.h"
 #include "simd.h"
@@ -78,6 +81,37 @@ static inline uint32_t art_match_sum_portable(const uint16_t *a, const uint16_t 
     }
     return total;
 }
+
+#if HSART_SIMD_ARM32
+/*
+ * Arm cores with the 32-bit SIMD instructions (Cortex-M4, M7, M33 with DSP; ARMv7-A): two elements a step.
+ * USUB16 sets each halfword's GE flags where x >= u, and SEL then takes u there and x
+ * elsewhere: min(x, u) in both halfwords; 65535 - x of a halfword is its bitwise not. A halfword's
+ * min(x, u) + min(65535 - x, v) <= 65535 (art_match_element), so UADD16 adds the two minima with no carry
+ * between the halfwords. The same sums as the portable loop.
+ */
+static inline uint32_t art_match_sum_arm32(const uint16_t *a, const uint16_t *w, uint32_t dim)
+{
+    const uint16_t *wc = w + dim;
+    uint32_t total = 0, i;
+    for (i = 0; i + 2u <= dim; i += 2u) {
+        uint32_t x, u, v, low, high, both;
+        memcpy(&x, a + i, 4); /* one load each: the cores that have these instructions read unaligned words */
+        memcpy(&u, w + i, 4);
+        memcpy(&v, wc + i, 4);
+        (void)__usub16(x, u); /* the GE flags, for SEL */
+        low = __sel(u, x);
+        (void)__usub16(~x, v);
+        high = __sel(v, ~x);
+        both = __uadd16(low, high);
+        total += (both & 0xFFFFu) + (both >> 16);
+    }
+    for (; i < dim; i++) {
+        total += art_match_element(a[i], w[i], wc[i]);
+    }
+    return total;
+}
+#endif
 
 #if HSART_SIMD_SSE2
 /*
@@ -284,7 +318,11 @@ static inline void art_match_sums(const art_match_t *m, const uint16_t *w, uint3
             continue;
         }
 #endif
+#if HSART_SIMD_ARM32
+        sums[k] = art_match_sum_arm32(m->a, wk, m->dim);
+#else
         sums[k] = art_match_sum_portable(m->a, wk, m->dim);
+#endif
     }
 }
 
