@@ -85,25 +85,25 @@ static inline uint32_t art_match_sum_portable(const uint16_t *a, const uint16_t 
 #if HSART_SIMD_ARM32
 /*
  * Arm cores with the 32-bit SIMD instructions (Cortex-M4, M7, M33 with DSP; ARMv7-A): two elements a step.
- * USUB16 sets each halfword's GE flags where x >= u, and SEL then takes u there and x
- * elsewhere: min(x, u) in both halfwords; 65535 - x of a halfword is its bitwise not. A halfword's
- * min(x, u) + min(65535 - x, v) <= 65535 (art_match_element), so UADD16 adds the two minima with no carry
- * between the halfwords. The same sums as the portable loop.
+ * USUB16 sets each halfword's GE flags where x >= u, and SEL then takes u there and x elsewhere: min(x, u)
+ * in both halfwords; 65535 - x of a halfword is its bitwise not. A halfword's min(x, u) + min(65535 - x, v)
+ * <= 65535 (art_match_element), so UADD16 adds the two minima with no carry between the halfwords. The
+ * same sums as the portable loop.
  */
 static inline uint32_t art_match_sum_arm32(const uint16_t *a, const uint16_t *w, uint32_t dim)
 {
     const uint16_t *wc = w + dim;
     uint32_t total = 0, i;
     for (i = 0; i + 2u <= dim; i += 2u) {
-        uint32_t x, u, v, low, high, both;
+        uint32_t x, u, v, min_u, min_v, both;
         memcpy(&x, a + i, 4); /* one load each: the cores that have these instructions read unaligned words */
         memcpy(&u, w + i, 4);
         memcpy(&v, wc + i, 4);
         (void)__usub16(x, u); /* the GE flags, for SEL */
-        low = __sel(u, x);
+        min_u = __sel(u, x);   /* min(x, u), each halfword */
         (void)__usub16(~x, v);
-        high = __sel(v, ~x);
-        both = __uadd16(low, high);
+        min_v = __sel(v, ~x);  /* min(65535 - x, v) */
+        both = __uadd16(min_u, min_v);
         total += (both & 0xFFFFu) + (both >> 16);
     }
     for (; i < dim; i++) {
