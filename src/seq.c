@@ -102,8 +102,12 @@ static int16_t clamp_int16(int32_t x)
     return (int16_t)(x > INT16_MAX ? INT16_MAX : x < INT16_MIN ? INT16_MIN : x);
 }
 
-/* Row `row` <- the scores centred on their mean, over their mean absolute deviation, Q8. */
-static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
+/*
+ * Row `row` <- the scores centred on their mean, over their mean absolute deviation, Q8; with
+ * HSART_SEQ_ZERO_TAILS its cells from n to the capacity, which the frame did not score, 0 (what 6.3 counts
+ * for them: the plain matcher's inner loop adds them without a test).
+ */
+static void normalize(int16_t *row, const uint16_t *scores, uint32_t n, uint32_t capacity)
 {
     uint64_t sum = 0, dev = 0;
     uint32_t j, mean, mad;
@@ -123,6 +127,11 @@ static void normalize(int16_t *row, const uint16_t *scores, uint32_t n)
         int32_t z = (((int32_t)scores[j] - (int32_t)mean) * HSART_SEQ_ONE) / (int32_t)mad;
         row[j] = clamp_int16(z);
     }
+#if HSART_SEQ_ZERO_TAILS
+    memset(row + n, 0, (size_t)(capacity - n) * sizeof *row);
+#else
+    (void)capacity;
+#endif
 }
 
 /*
@@ -373,18 +382,24 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
 #endif
 
 /*
- * Out of line, so that its six values stay in registers: inlined into hsart_seq_update, GCC at -Os kept
- * five of them on the stack and reloaded them at every entry, 18 instructions an entry on the Cortex-M3
- * (examples/firmware/bench.py counts what it takes now).
+ * Out of line, so that its values stay in registers: inlined into hsart_seq_update, GCC at -Os kept five of
+ * them on the stack and reloaded them at every entry, 18 instructions an entry on the Cortex-M3
+ * (examples/firmware/bench.py counts what it takes now). With HSART_SEQ_ZERO_TAILS no test of the cell: a
+ * plain matcher's history holds cells below the capacity, and a row's cells it did not score are 0.
  */
 HSART_NOINLINE void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z,
                                           uint32_t scored)
 {
     do { /* sum < stop: the loop's test at its end, one branch an entry fewer */
         const uint32_t cell = *at++;
+#if HSART_SEQ_ZERO_TAILS
+        (void)scored;
+        *sum += z[cell];
+#else
         if (cell < scored) {
             *sum += z[cell];
         }
+#endif
     } while (++sum < stop);
 }
 
@@ -483,7 +498,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     }
 
     slot = t % seq->config.length;
-    normalize(seq->rows + (size_t)slot * seq->capacity, scores, scored);
+    normalize(seq->rows + (size_t)slot * seq->capacity, scores, scored, seq->capacity);
     if (seq->config.cell_mean_window > 0) {
         centre_on_cells(seq, seq->rows + (size_t)slot * seq->capacity, scored);
     }

@@ -38,8 +38,23 @@ static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
     return seq->capacity;
 }
 
-/* sum[j] += z[cell] for the 16-bit history entries at[j] of sum[0 .. stop - sum), sum < stop, where cell < scored: the
- * inner loop of a plain matcher's scores (seq_block.h), over entries that do not wrap. Out of line (seq.c). */
+/*
+ * 1 when every row of normalized matches holds 0 for the cells its frame did not score (from its scored
+ * count to the capacity: seq.c's normalize writes them, snapshot.c restores them), so that the plain
+ * matcher's inner loop adds a row's value for any cell below the capacity without testing it against the
+ * row's count: 7 instructions an entry instead of 10 on a Cortex-M3. 0 on ARMv6-M (Cortex-M0, M0+),
+ * whose core keeps the test and stays within its 8 KiB goal with the size options (tools/footprint.py):
+ * the zeroing costs more code there than the test. The same values either way.
+ */
+#if defined(__ARM_ARCH_6M__)
+#define HSART_SEQ_ZERO_TAILS 0
+#else
+#define HSART_SEQ_ZERO_TAILS 1
+#endif
+
+/* sum[j] += z[cell] for the 16-bit history entries cell = at[j] of sum[0 .. stop - sum), sum < stop, where
+ * cell < scored (with HSART_SEQ_ZERO_TAILS, for every cell below the capacity): the inner loop of a plain
+ * matcher's scores (seq_block.h), over entries that do not wrap. Out of line (seq.c). */
 void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z, uint32_t scored);
 
 /* A working memory's hsart_seq_t.score_candidates (seq_away.c): the n candidates' Q with the terms of frames

@@ -396,6 +396,10 @@ static int read_section(hsart_persist_source_t source, void *context, const head
                 apply->sequence.rows[(size_t)slot * apply->sequence.capacity + j] = z;
             }
         }
+        if (apply != NULL && ok && scored <= apply->sequence.capacity) { /* the cells the row did not score: 0 (seq.c) */
+            memset(apply->sequence.rows + (size_t)slot * apply->sequence.capacity + scored, 0,
+                   (size_t)(apply->sequence.capacity - scored) * sizeof(int16_t));
+        }
     }
     for (j = 0; j < cells_seen && ok && r.status == HSART_OK; j++) {
         const int32_t mean = (int32_t)hsart_reader_u32(&r);

@@ -173,6 +173,9 @@ static void run_on_away(hsart_seq_config_t c, uint32_t keep, uint32_t seed, uint
     hsart_seq_decision_t d;
     uint32_t t, j, s = seed, count = 0, found = 0;
     memset(all_away, 0, sizeof all_away);
+    /* The match buffers as a caller's memory may hold them: what a row did not score must count as 0. */
+    memset(rows, 0x5A, sizeof rows);
+    memset(wide_rows, 0x5A, sizeof wide_rows);
     if (capacity == WIDE) {
         assert_true(c.length <= WIDE_LEN);
         assert_int_equal(hsart_seq_init(&seq, &c, WIDE, keep, wide_rows, sizeof wide_rows / sizeof wide_rows[0],
@@ -311,6 +314,29 @@ static void slopes_and_decision_match_the_direct_computation(void **state)
     }
     c.length = 12;
     run_with(c, FRAMES, 40);
+}
+
+/*
+ * Reference frames newer than the query frame they are scored against (no exclusion, a slope of 1/256:
+ * every term reads the candidate's own frame), so that their cells, created after that query frame, are
+ * cells its row did not score: they count 0, whatever the caller's buffer held there (run_on_away poisons
+ * it), on every path.
+ */
+static void cells_a_row_did_not_score_count_zero(void **state)
+{
+    hsart_seq_config_t c = hsart_seq_config_default();
+    (void)state;
+    c.exclusion_frames = 0;
+    c.length = 12;
+    c.slope_count = 1;
+    c.slopes[0] = 1;
+    c.min_candidates = 2;
+    c.min_score = 0;
+    c.cell_mean_window = 0;
+    run_with(c, FRAMES, 60);
+    run_with(c, 20, 61); /* with the ring wrapping */
+    c.cell_mean_window = 256;
+    run_with(c, FRAMES, 62);
 }
 
 /* 16-bit and 32-bit history entries decide alike, as the direct computation does. */
@@ -509,6 +535,7 @@ int main(void)
         cmocka_unit_test(slopes_and_decision_match_the_direct_computation),
         cmocka_unit_test(history_of_either_width),
         cmocka_unit_test(frames_away_are_imputed),
+        cmocka_unit_test(cells_a_row_did_not_score_count_zero),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(one_cell_every_frame),
     };

@@ -114,6 +114,42 @@ static void every_split_point_resumes_exactly(void **state)
     }
 }
 
+/*
+ * With no exclusion and a slope of 1/256 a sequence reads frames newer than the query frames it is matched
+ * against, so cells that a query frame's row did not score: loaded over a tracker that has scored more
+ * cells in every row, they count 0 as in the uninterrupted run (snapshot.c clears them).
+ */
+static void cells_a_row_did_not_score_resume_as_zero(void **state)
+{
+    static hsart_tracker_decision_t want[FRAMES], got[FRAMES];
+    hsart_tracker_config_t c = config();
+    hsart_tracker_t a, b;
+    size_t n = 0;
+    uint32_t k, f, loops = 0;
+    (void)state;
+    c.sequence.exclusion_frames = 0;
+    c.sequence.slope_count = 1;
+    c.sequence.slopes[0] = 1;
+    assert_int_equal(hsart_tracker_init(&a, &c, arena_a, sizeof arena_a / 4), HSART_OK);
+    run(&a, 0, FRAMES, want);
+    for (f = 0; f < FRAMES; f++) {
+        loops += want[f].sequence.loop;
+    }
+    assert_true(loops > 0);
+    for (k = 1; k < FRAMES; k += 6) {
+        assert_int_equal(hsart_tracker_init(&a, &c, arena_a, sizeof arena_a / 4), HSART_OK);
+        run(&a, 0, k, got);
+        assert_int_equal(hsart_snapshot_save(&a, blob, sizeof blob, &n), HSART_OK);
+        assert_int_equal(hsart_tracker_init(&b, &c, arena_b, sizeof arena_b / 4), HSART_OK);
+        run(&b, 0, FRAMES, scratch); /* every row scored every cell */
+        assert_int_equal(hsart_snapshot_load(&b, blob, n), HSART_OK);
+        run(&b, k, FRAMES, got);
+        for (f = k; f < FRAMES; f++) {
+            assert_memory_equal(&got[f], &want[f], sizeof got[f]);
+        }
+    }
+}
+
 /* Every single damaged byte is refused, and the destination keeps what it had. */
 static void damaged_bytes_change_nothing(void **state)
 {
@@ -375,6 +411,7 @@ int main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_split_point_resumes_exactly),
+        cmocka_unit_test(cells_a_row_did_not_score_resume_as_zero),
         cmocka_unit_test(damaged_bytes_change_nothing),
         cmocka_unit_test(fields_out_of_range),
         cmocka_unit_test(foreign_destinations),
