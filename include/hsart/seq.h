@@ -54,10 +54,10 @@
  * centring, a division each (32-bit: the means and deviations divide by
  * long division, no 64-bit division helper). About c_cand * n + c_cell *
  * scored instructions: at length 12 and 5 slopes, built with -Os,
- * c_cand = 1,074 (Cortex-M0+), 854 and 856 (Cortex-M3, M4F), 14 to 18 a term (a
+ * c_cand = 1,074 (Cortex-M0+), 674 and 676 (Cortex-M3, M4F), 11 to 18 a term (a
  * block of 32 candidates is scored term by term: their reference frames are
- * consecutive), and c_cell about 230 (M0+, which divides in software) or 50
- * (M3, M4F): 4.4 M, 3.5 M and 3.5 M instructions with a full history of
+ * consecutive), and c_cell about 230 (M0+, which divides in software) or 60
+ * (M3, M4F): 4.4 M, 2.8 M and 2.8 M instructions with a full history of
  * 4,096 frames and 256 cells, counted under QEMU (examples/firmware/bench.py,
  * docs/performance.md). On x86 with AVX2 the terms the slopes have in
  * common are added once (src/seq.c): about 5 ns a candidate with the
