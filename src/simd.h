@@ -4,10 +4,11 @@
  * SSE2 is part of every x86-64 processor, so on x86-64 (and 32-bit x86
  * built with -msse2) the hot loops use it without any runtime detection.
  * Every other target (Cortex-M, RISC-V, Arm Linux) compiles the portable C
- * loops, but for the 8-bit min-sum on Arm cores with the 32-bit SIMD
- * instructions (__ARM_FEATURE_SIMD32: Cortex-M4, M7, ARMv7-A; art_match8.h),
- * which are all bit-identical: the test suite runs every unit test with
- * HSART_NO_SIMD as well, and the qemu stage runs the portable loops on Arm.
+ * loops, but for the memory's min-sums on Arm cores with the 32-bit SIMD
+ * instructions (__ARM_FEATURE_SIMD32: Cortex-M4, M7, ARMv7-A; art_match.h,
+ * art_match8.h), which are all bit-identical: the test suite runs every unit
+ * test with HSART_NO_SIMD as well, and the qemu stage runs the Arm loops
+ * (armhf) and the portable ones (arm64).
  * A build without vector registers (-mgeneral-regs-only, the kernel's
  * -mno-sse) has no __SSE2__ and gets the portable loops too.
  *
@@ -46,8 +47,9 @@
 #define HSART_SIMD_AVX2 0
 #endif
 
-/* Arm's 32-bit SIMD instructions (USADA8 and kin: Cortex-M4, M7, M33 with DSP, ARMv7-A), used by the
- * 8-bit min-sum (art_match8.h); every core that has them has them, no runtime check. */
+/* Arm's 32-bit SIMD instructions (USADA8, USUB16, SEL and kin: Cortex-M4, M7, M33 with DSP, ARMv7-A), used
+ * by the 16- and 8-bit min-sums (art_match.h, art_match8.h); every core that has them has them, no runtime
+ * check. */
 #if !HSART_SIMD_SSE2 && defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32 && !defined(HSART_NO_SIMD)
 #define HSART_SIMD_ARM32 1
 #include <arm_acle.h>
