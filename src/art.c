@@ -367,6 +367,31 @@ const uint8_t *hsart_art_cell_weights8(const hsart_art_t *art, uint32_t j)
     return (const uint8_t *)cell_weights(art, j, 1);
 }
 
+uint32_t hsart_art_cells_match(const hsart_art_t *art, uint32_t a, uint32_t b)
+{
+    const uint32_t dim = art != NULL ? art->config.dim : 0u, n = 2u * dim;
+    const int narrow = art != NULL && hsart_art_is_narrow(&art->config);
+    const void *wa = cell_weights(art, a, narrow), *wb = cell_weights(art, b, narrow);
+    uint32_t k, sum = 0;
+    if (wa == NULL || wb == NULL || dim == 0) {
+        return 0;
+    }
+    /* sum <= 2 * dim * 65535 < 2^32 (dim <= HSART_ART_MAX_DIM); for 8-bit weights, 257 * sum likewise. */
+    if (narrow) {
+        const uint8_t *x = (const uint8_t *)wa, *y = (const uint8_t *)wb;
+        for (k = 0; k < n; k++) {
+            sum += x[k] < y[k] ? x[k] : y[k];
+        }
+        sum *= 257u;
+    } else {
+        const uint16_t *x = (const uint16_t *)wa, *y = (const uint16_t *)wb;
+        for (k = 0; k < n; k++) {
+            sum += x[k] < y[k] ? x[k] : y[k];
+        }
+    }
+    return sum / dim;
+}
+
 hsart_status_t hsart_art_narrow(const uint16_t *descriptor, size_t length, uint8_t *out)
 {
     size_t i;

@@ -4,6 +4,7 @@
 
 #include "hsart/tracker.h"
 #include "art_internal.h"
+#include "seq_internal.h"
 #include "tracker_internal.h"
 
 hsart_tracker_config_t hsart_tracker_config_default(void)
@@ -18,6 +19,7 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     c.memory.dim = 0; /* the descriptor's length */
     c.history = 4096;
     c.learn = 1;
+    c.min_trajectory_match = HSART_TRACKER_MIN_TRAJECTORY_MATCH;
     return c;
 }
 
@@ -101,7 +103,7 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
     if (config == NULL || arena == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (config->learn > 1) {
+    if (config->learn > 1 || config->min_trajectory_match > 65535u) {
         return HSART_ERR_LOOP_CONFIG;
     }
     status = hsart_tracker_plan(config, &l);
@@ -185,6 +187,29 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
 }
 
 /* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
+/*
+ * The decision's trajectory_match (tracker.h): frame t's last `length` frames t - i against the diagonal
+ * from the best frame, best - i, while the query frame is seen (i <= t - start) and the reference frame is
+ * still in the history; a pair whose cell is away (a working memory's mark, not below the count) is
+ * skipped. The diagonal, not the best slope's trajectory: at the default slopes they part by at most 3
+ * frames over 12, about one cell.
+ */
+static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
+{
+    const hsart_seq_t *seq = &tracker->sequence;
+    const uint32_t count = tracker->memory.count, h = seq->history_frames;
+    const uint32_t reach = seq->seen < h ? seq->seen : h, lowest = t + 1u - reach;
+    uint32_t i, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
+    for (i = 0; i < seq->config.length && i <= t - seq->start && i <= best - lowest; i++) {
+        const uint32_t a = hsart_seq_history_get(seq, (t - i) % h), b = hsart_seq_history_get(seq, (best - i) % h);
+        if (a < count && b < count) {
+            sum += hsart_art_cells_match(&tracker->memory, a, b);
+            pairs++;
+        }
+    }
+    return pairs ? sum / pairs : 0;
+}
+
 static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, bool learn,
                               hsart_art_result_t *r)
 {
@@ -255,7 +280,15 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     decision->cell = r.cell;
     decision->match_q = r.match_q;
     if (status == HSART_OK && r.cell >= 0) {
-        status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, &decision->sequence);
+        hsart_seq_decision_t *d = &decision->sequence;
+        status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, d);
+        if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
+            decision->trajectory_match = trajectory_match(tracker, d->frame, d->best_frame);
+            if (decision->trajectory_match < tracker->config.min_trajectory_match) {
+                d->loop = false;
+                d->matched_frame = HSART_SEQ_NO_FRAME;
+            }
+        }
     } else if (status == HSART_OK) {
         /* No cell to file under: the sequences break here and start again at the next frame. */
         status = hsart_seq_reset(&tracker->sequence);

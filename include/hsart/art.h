@@ -309,6 +309,20 @@ HSART_API const uint16_t *hsart_art_cell_weights(const hsart_art_t *art, uint32_
  */
 HSART_API const uint8_t *hsart_art_cell_weights8(const hsart_art_t *art, uint32_t j);
 
+/**
+ * @brief How well two cells' weights match: floor(|w_a AND w_b| / dim), the
+ *        element-wise minimum of their 2 * dim weights summed (8-bit weights
+ *        counted as 257 times their value), unorm16. A cell matches itself
+ *        with |w_a| / dim: 65535 for a cell that learned one descriptor only,
+ *        less for one that generalized. Cost: 2 * dim minima and adds.
+ * @param art an initialized memory
+ * @param a   a cell index
+ * @param b   a cell index
+ * @return the match, 0 .. 65535; 0 when either index is not below the count
+ *         (or art is NULL or not initialized)
+ */
+HSART_API uint32_t hsart_art_cells_match(const hsart_art_t *art, uint32_t a, uint32_t b);
+
 #ifdef __cplusplus
 }
 #endif

@@ -127,6 +127,9 @@ typedef struct hsart_tracker_config {
     hsart_seq_config_t sequence;      /**< the loop decision */
     uint32_t history;                 /**< frames a loop can reach back, >= 1; default 4096 */
     uint32_t learn;                   /**< 1: learn (default); 0: recognise only, the memory never changes */
+    uint32_t min_trajectory_match;    /**< unorm16, 0..65535: a loop also needs the best trajectory's
+                                           trajectory_match (hsart_tracker_decision_t) at least this; 0 turns
+                                           the test off; default 0 (off) */
 } hsart_tracker_config_t;
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
@@ -143,6 +146,9 @@ typedef struct hsart_tracker {
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
 
+/** Default min_trajectory_match: 0, no such test (docs/results.md measures 0.96 with min_score 4.0). */
+#define HSART_TRACKER_MIN_TRAJECTORY_MATCH 0u
+
 /** hsart_tracker_t.initialized after init. */
 #define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
 
@@ -155,6 +161,13 @@ typedef struct hsart_tracker_decision {
     uint16_t match_q;   /**< the memory's match of that cell, unorm16 */
     hsart_loop_decision_t candidate; /**< the paper's single-frame candidate (frames are the tracker's) */
     hsart_seq_decision_t sequence;   /**< the loop decision: sequence.loop, sequence.matched_frame */
+    /** unorm16: how well the cells of the last `length` frames match the cells of the frames the best
+     *  candidate's diagonal pairs them with (the mean of hsart_art_cells_match(cell(t - i),
+     *  cell(best_frame - i)) over the pairs whose frames are seen and both cells in RAM; 0 without a best
+     *  frame or such a pair). An absolute similarity beside the sequence score's relative one: a look-alike
+     *  stretch may stand out from the other candidates, but its colours differ more from the query's than
+     *  a revisited place's do. sequence.loop needs it at least config.min_trajectory_match. */
+    uint32_t trajectory_match;
 } hsart_tracker_decision_t;
 
 /**
@@ -194,7 +207,7 @@ HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config,
  * @param arena_words at least hsart_tracker_arena_words()
  * @return HSART_OK; the statuses of hsart_tracker_arena_words,
  *         hsart_art_init, hsart_loop_init and hsart_seq_init;
- *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1).
+ *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1, min_trajectory_match above 65535).
  *         On error the tracker is marked uninitialized.
  */
 HSART_API hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,

@@ -51,6 +51,7 @@ it needs, never images; the results equal the serial run's (hsart.jobs).
 import argparse
 import csv
 import json
+import math
 import pathlib
 import sys
 import time
@@ -115,7 +116,8 @@ def run_memory(descriptors, cfg, filter="sequence"):
                       choice=cfg["choice"], learning_rate=cfg["learning_rate"],
                       exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
                       tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter,
-                      history=max(1, len(descriptors)), weight_bits=cfg.get("weight_bits", 16), **sequence)
+                      history=max(1, len(descriptors)), weight_bits=cfg.get("weight_bits", 16),
+                      min_trajectory_match=cfg.get("min_trajectory_match"), **sequence)
     start = time.perf_counter()
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     return decisions, time.perf_counter() - start, tracker.cells
@@ -137,16 +139,25 @@ def nearest_neighbour(descriptors, exclusion):
     return out
 
 
-def detections_of(decisions, kind):
+def passes_gate(decision, min_trajectory_match):
+    """Whether a decided frame's trajectory_match reaches the tracker's min_trajectory_match (both in [0, 1],
+    compared as the unorm16 values C compares)."""
+    return round(decision.trajectory_match * 65535) >= math.floor(min_trajectory_match * 65535 + 0.5)
+
+
+def detections_of(decisions, kind, min_trajectory_match=0.0):
     """paper: single-frame candidates; temporal: the sequence filter's best frame, scored (the
-    threshold is the curve's); sequence_score: the same ranked by its sequence score; chain: the
-    loops the chain filter accepts."""
+    threshold is the curve's), among the frames whose trajectory_match passes min_trajectory_match (the
+    gate is part of the method: what it cannot report is not on its curve); sequence_score: the same
+    ranked by its sequence score; chain: the loops the chain filter accepts."""
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
-        return [(d.frame, d.best_frame, d.score) for d in decisions if d.best_frame >= 0]
+        return [(d.frame, d.best_frame, d.score) for d in decisions
+                if d.best_frame >= 0 and passes_gate(d, min_trajectory_match)]
     if kind == "sequence_score":
-        return [(d.frame, d.best_frame, d.sequence_score) for d in decisions if d.best_frame >= 0]
+        return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
+                if d.best_frame >= 0 and passes_gate(d, min_trajectory_match)]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]
 
 
@@ -174,18 +185,19 @@ def run_all(gt, joint, separate, grey, cfg, methods):
     {name: summary}, {name: (curve, detections)}, the temporal run's decisions, seconds and cells. One
     recording's job."""
     results, curves = {}, {}
+    gate = cfg["min_trajectory_match"]
     decisions, seconds, cells = run_memory(joint, cfg)
     runs = {}  # name: (detections, loops at the threshold in use)
     if "paper" in methods:
         det = detections_of(decisions, "paper")
         runs["paper"] = (det, det)
     if "temporal" in methods:
-        runs["temporal"] = (detections_of(decisions, "temporal"), loops_of(decisions))
+        runs["temporal"] = (detections_of(decisions, "temporal", gate), loops_of(decisions))
     if "temporal_by_sequence_score" in methods:
-        runs["temporal_by_sequence_score"] = (detections_of(decisions, "sequence_score"), loops_of(decisions))
+        runs["temporal_by_sequence_score"] = (detections_of(decisions, "sequence_score", gate), loops_of(decisions))
     if "temporal_uncentred" in methods:
         plain, _, _ = run_memory(joint, dict(cfg, cell_mean_window=0))
-        runs["temporal_uncentred"] = (detections_of(plain, "temporal"), loops_of(plain))
+        runs["temporal_uncentred"] = (detections_of(plain, "temporal", gate), loops_of(plain))
     if "chain" in methods:
         chain, _, _ = run_memory(joint, cfg, filter="chain")
         det = detections_of(chain, "chain")
@@ -195,7 +207,7 @@ def run_all(gt, joint, separate, grey, cfg, methods):
         runs["nearest_neighbour"] = (det, det)
     if "separate_hs" in methods and separate is not None:
         sep, _, _ = run_memory(separate, cfg)
-        runs["separate_hs"] = (detections_of(sep, "temporal"), loops_of(sep))
+        runs["separate_hs"] = (detections_of(sep, "temporal", gate), loops_of(sep))
     if "seqslam" in methods and grey is not None:
         det = seqslam.detect_preprocessed(grey, cfg["exclusion_frames"])
         runs["seqslam"] = (det, det)
@@ -209,6 +221,8 @@ def run_all(gt, joint, separate, grey, cfg, methods):
 SWEEP_LENGTH = (8, 12, 16, 24)
 SWEEP_CELL_MEAN_WINDOW = (0, 256)
 THRESHOLD_STEP = 0.25  # min_score is chosen on a grid of quarter deviations
+# min_trajectory_match is chosen on this grid (0: no gate), strictest first so that ties keep the strictest
+MATCH_GRID = tuple(round(0.99 - 0.002 * i, 3) for i in range(26)) + (0.0,)
 
 
 def sweep_grid(vigilances, lengths=SWEEP_LENGTH, windows=SWEEP_CELL_MEAN_WINDOW):
@@ -217,14 +231,22 @@ def sweep_grid(vigilances, lengths=SWEEP_LENGTH, windows=SWEEP_CELL_MEAN_WINDOW)
 
 
 def sweep_job(recording, cfg, key):
-    """One recording at one configuration of the grid: the (score, is_true) of every decided frame of the
-    temporal method, its R@100P and AP. recording: (joint descriptors, gt)."""
+    """One recording at one configuration of the grid: the (score, trajectory_match, is_true) of every
+    decided frame of the temporal method (run with no gate), its R@100P and AP with no gate.
+    recording: (joint descriptors, gt)."""
     joint, gt = recording
     v, k, w = key
-    decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w))
+    decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w, min_trajectory_match=0.0))
     det = detections_of(decisions, "temporal")
     curve = evaluate(det, gt)
-    return [(s, bool(gt[t, m])) for t, m, s in det], curve.recall_at_100_precision, curve.average_precision
+    scored = [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame])) for d in decisions if d.best_frame >= 0]
+    return scored, curve.recall_at_100_precision, curve.average_precision
+
+
+def gated(scored, match):
+    """The (score, is_true) of the decided frames whose trajectory_match passes match."""
+    q = math.floor(match * 65535 + 0.5)
+    return [(s, ok) for s, m, ok in scored if round(m * 65535) >= q]
 
 
 def lowest_clean_threshold(scored_lists):
@@ -233,22 +255,40 @@ def lowest_clean_threshold(scored_lists):
     return (np.floor(worst / THRESHOLD_STEP) + 1) * THRESHOLD_STEP
 
 
+def evaluate_scored(scored, positives):
+    """(R@100P, AP) of (score, is_true) pairs in frame order, over `positives` positive queries (each
+    pair's frame is one query; the positives it does not reach count as missed)."""
+    hits = sum(1 for _, ok in scored if ok)
+    size = len(scored) + max(0, positives - hits)
+    gt = np.zeros((max(1, size), max(1, size)), dtype=bool)
+    for i, (_, ok) in enumerate(scored):
+        gt[i, i] = ok
+    for i in range(len(scored), size):  # the positives no pair reaches
+        gt[i, i] = True
+    curve = evaluate([(i, i, s) for i, (s, _) in enumerate(scored)], gt)
+    return curve.recall_at_100_precision, curve.average_precision
+
+
 def recall_at(scored, threshold, positives):
     return sum(1 for s, ok in scored if ok and s >= threshold) / positives if positives else 0.0
 
 
 def choose(results, names, positives):
-    """The configuration and threshold chosen on the recordings `names`: the threshold is the lowest with no
-    false loop on any of them, the configuration the best mean recall there (ties: the mean AP)."""
+    """The configuration, min_trajectory_match and min_score chosen on the recordings `names`: for each
+    configuration and match on MATCH_GRID, min_score is the lowest with no false loop on any of them among
+    the frames the match lets through; the choice is the best mean recall there (ties: the mean AP of the
+    ungated curves, then the strictest match). Returns (key, recall, ap, min_score, match)."""
     best = None
+    with_positives = [n for n in names if positives[n]]
     for key in results[names[0]]:
-        threshold = lowest_clean_threshold([results[n][key][0] for n in names])
-        with_positives = [n for n in names if positives[n]]
-        recall = float(np.mean([recall_at(results[n][key][0], threshold, positives[n]) for n in with_positives])) \
-            if with_positives else 0.0
         ap = float(np.mean([results[n][key][2] for n in with_positives])) if with_positives else 0.0
-        if best is None or (recall, ap) > (best[1], best[2]):
-            best = (key, recall, ap, threshold)
+        for match in MATCH_GRID:
+            lists = {n: gated(results[n][key][0], match) for n in names}
+            threshold = lowest_clean_threshold(list(lists.values()))
+            recall = float(np.mean([recall_at(lists[n], threshold, positives[n]) for n in with_positives])) \
+                if with_positives else 0.0
+            if best is None or (round(recall, 3), ap) > (round(best[1], 3), best[2]):
+                best = (key, recall, ap, threshold, match)
     return best
 
 
@@ -274,27 +314,32 @@ def sweep(recordings, cfg, grid, runner):
                              "recall_at_100_precision": round(r100, 6), "average_precision": round(ap, 6)}
                             for (v, k, w), (_, r100, ap) in results[n].items()] for n in names}, "transfer": []}
     print("\nleave one out: chosen on the others, measured on the one left out")
-    print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'min_score':>9} {'loops':>6} "
+    print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'match':>6} {'min_score':>9} {'loops':>6} "
           f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6}")
     for held in names:
         others = [n for n in names if n != held]
         if not others:
             break
-        (v, k, w), _, _, threshold = choose(results, others, positives)
-        scored, r100, ap_held = results[held][(v, k, w)]
+        (v, k, w), _, _, threshold, match = choose(results, others, positives)
+        scored = gated(results[held][(v, k, w)][0], match)
+        curve = evaluate_scored(scored, positives[held])
+        r100, ap_held = curve
         loops = [ok for s, ok in scored if s >= threshold]
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
+               "min_trajectory_match": match,
                "loops": len(loops), "false_loops": loops.count(False),
                "recall": round(recall_at(scored, threshold, positives[held]), 6),
                "recall_at_100_precision": round(r100, 6), "average_precision": round(ap_held, 6)}
         report["transfer"].append(row)
-        print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {threshold:>9.2f} {row['loops']:>6d} "
+        print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {threshold:>9.2f} {row['loops']:>6d} "
               f"{row['false_loops']:>6d} {row['recall']:>7.3f} {row['recall_at_100_precision']:>7.3f} "
               f"{row['average_precision']:>6.3f}")
-    (v, k, w), recall, ap, threshold = choose(results, names, positives)
+    (v, k, w), recall, ap, threshold, match = choose(results, names, positives)
     report["chosen_on_all"] = {"vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
+                               "min_trajectory_match": match,
                                "mean_recall": round(recall, 6), "mean_average_precision": round(ap, 6)}
-    print(f"chosen on all {len(names)}: vigilance {v:.4g}, length {k}, cell_mean_window {w}, min_score {threshold} "
+    print(f"chosen on all {len(names)}: vigilance {v:.4g}, length {k}, cell_mean_window {w}, "
+          f"min_trajectory_match {match}, min_score {threshold} "
           f"(mean recall {recall:.3f}, mean AP {ap:.3f})")
     return report
 
@@ -402,6 +447,10 @@ def build_parser():
                    help="temporal: how far the best candidate must stand above the frame's other candidates, in "
                         f"their mean absolute deviations, for a loop (default {seq['min_score']}); the curves "
                         "sweep it")
+    g.add_argument("--min-trajectory-match", type=float, default=tracker_defaults()["min_trajectory_match"],
+                   metavar="X", help="temporal: how well, in [0, 1], the cells of the last length frames must "
+                   "match those of the best candidate's stretch for a loop (0: no such test; default "
+                   f"{tracker_defaults()['min_trajectory_match']:.4f}); the curves rank the frames that pass it")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
                         f"aliasing; 0 turns it off (default {seq['cell_mean_window']})")
@@ -497,6 +546,8 @@ def check_args(args):
         return "give --workers N (a local cluster) or --scheduler ADDRESS (an existing one), not both"
     if args.workers is not None and args.workers < 1:
         return f"--workers must be at least 1, got {args.workers}"
+    if not 0.0 <= args.min_trajectory_match <= 1.0:
+        return f"--min-trajectory-match must be in [0, 1], got {args.min_trajectory_match}"
     for name in ("sweep_length", "sweep_cell_mean_window"):
         values = getattr(args, name)
         if len(set(values)) != len(values):
@@ -537,6 +588,7 @@ def evaluate_all(recordings, args, runner):
     base = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
             "consistency": args.consistency, "tolerance": args.chain_tolerance, "max_gap": args.max_gap,
             "length": args.length, "min_score": args.min_score, "cell_mean_window": args.cell_mean_window,
+            "min_trajectory_match": args.min_trajectory_match,
             "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
             "weight_bits": args.weight_bits}
     if args.sweep:

@@ -34,7 +34,10 @@ class Decision:
     loop / matched_frame: accepted by the filter; score: the filter's score of best_frame
     (sequence: how far it stands above the frame's other candidates, in their mean absolute
     deviations, see seq.h; chain: in [0, 1]); sequence_score: the mean normalized match along
-    the best trajectory; candidates: the frames it was compared with (sequence only).
+    the best trajectory; candidates: the frames it was compared with (sequence only);
+    trajectory_match: in [0, 1], how well the cells of the last `length` frames match those of the
+    frames the best candidate's diagonal pairs them with (tracker.h; a loop needs it at least
+    min_trajectory_match).
     Frames are -1 for none.
     """
     frame: int
@@ -51,6 +54,7 @@ class Decision:
     sequence_score: float = 0.0
     candidates: int = 0
     learned: bool = True
+    trajectory_match: float = 0.0
 
 
 def _check_result(art_result):
@@ -217,12 +221,14 @@ def _or(value, default):
 
 def tracker_defaults() -> dict:
     """The tracker's defaults, read from C (hsart_tracker_config_default): capacity, vigilance, choice,
-    learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap and history."""
+    learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap, history and
+    min_trajectory_match (in [0, 1])."""
     c = lib.hsart_tracker_config_default()
     return {"capacity": c.memory.capacity, "vigilance": c.memory.vigilance / 65535, "choice": c.memory.choice / 65535,
             "learning_rate": c.memory.learning_rate / 65535, "exclusion_frames": c.sequence.exclusion_frames,
             "consistency": c.candidate.consistency, "tolerance": c.candidate.tolerance,
-            "min_match": c.candidate.min_match / 65535, "max_gap": c.candidate.max_gap, "history": c.history}
+            "min_match": c.candidate.min_match / 65535, "max_gap": c.candidate.max_gap, "history": c.history,
+            "min_trajectory_match": c.min_trajectory_match / 65535}
 
 
 class Tracker:
@@ -249,7 +255,8 @@ class Tracker:
                  tolerance: Optional[int] = None, min_match: Optional[float] = None, max_gap: Optional[int] = None,
                  filter: str = "sequence", history: Optional[int] = None, learn: bool = True,
                  describe_config: Optional[DescribeConfig] = None, taught_map: Optional[bytes] = None,
-                 weight_bits: Optional[int] = None, **sequence: Any) -> None:
+                 weight_bits: Optional[int] = None, min_trajectory_match: Optional[float] = None,
+                 **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -282,6 +289,8 @@ class Tracker:
         cfg.sequence = matcher.config
         cfg.history = self.history
         cfg.learn = int(learn)
+        if min_trajectory_match is not None:
+            cfg.min_trajectory_match = _args.fraction("min_trajectory_match", min_trajectory_match)
         self.config = cfg
         self._start(cfg, taught_map)
         self._decision = TrackerDecision()
@@ -367,7 +376,7 @@ class Tracker:
         best = _frame(s.best_frame)
         return Decision(*common, bool(s.loop), _frame(s.matched_frame), s.best_score / SEQ_ONE if best >= 0 else 0.0,
                         best, s.sequence_score / SEQ_ONE if best >= 0 else 0.0, int(s.candidates),
-                        learned=bool(d.learned))
+                        learned=bool(d.learned), trajectory_match=d.trajectory_match / 65535)
 
     def descriptor_array(self, descriptor: NDArray) -> NDArray:
         """descriptor checked (uint16 [dim]), contiguous and aligned for C's uint16_t reads."""
