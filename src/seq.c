@@ -16,8 +16,8 @@ hsart_seq_config_t hsart_seq_config_default(void)
     static const hsart_seq_config_t defaults = {
         .length = 12,
         .exclusion_frames = 10,
-        .min_score = 1536, /* 6.0 mean absolute deviations above the candidates' mean */
-        .cell_mean_window = 256,
+        .min_score = 1024, /* 4.0 mean absolute deviations above the candidates' mean */
+        .cell_mean_window = 0, /* no centring: the leave-one-out choice (docs/results.md) */
         .min_candidates = 22,
         .peak_drop = 26, /* 0.1 */
         .slope_count = 5,

@@ -4,6 +4,7 @@
 
 #include "hsart/tracker.h"
 #include "art_internal.h"
+#include "compiler.h"
 #include "seq_internal.h"
 #include "tracker_internal.h"
 
@@ -103,7 +104,7 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
     if (config == NULL || arena == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (config->learn > 1 || config->min_trajectory_match > 65535u) {
+    if (!hsart_tracker_options_valid(config)) {
         return HSART_ERR_LOOP_CONFIG;
     }
     status = hsart_tracker_plan(config, &l);
@@ -194,7 +195,7 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
  * skipped. The diagonal, not the best slope's trajectory: at the default slopes they part by at most 3
  * frames over 12, about one cell.
  */
-static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
+HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
 {
     const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t count = tracker->memory.count, h = seq->history_frames;

@@ -11,6 +11,12 @@ typedef struct hsart_tracker_layout {
     size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
 } hsart_tracker_layout_t;
 
+/* The tracker's own options in range (learn 0 or 1, min_trajectory_match unorm16): checked by both inits. */
+static inline int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
+{
+    return c->learn <= 1u && c->min_trajectory_match <= 65535u;
+}
+
 /* The arena's layout for a configuration, every size checked (tracker.c). */
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l);
 

@@ -64,7 +64,7 @@ hsart_status_t hsart_tracker_init_map(hsart_tracker_t *tracker, const hsart_trac
     if (config == NULL || map == NULL || arena == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (config->learn > 1) {
+    if (!hsart_tracker_options_valid(config)) {
         return HSART_ERR_LOOP_CONFIG;
     }
     status = hsart_tracker_plan(config, &l);

@@ -187,8 +187,10 @@ static size_t encode(const hsart_wm_t *wm, uint32_t slot)
     hsart_le32_put(r + 20, runs->run_last);
     hsart_le32_put(r + 24, runs->old_first);
     hsart_le32_put(r + 28, runs->old_last);
-    hsart_le32_put(r + 32, (uint32_t)t->sequence.cell_means[slot].mean);
-    hsart_le32_put(r + 36, t->sequence.cell_means[slot].frames);
+    /* A cell the centring has not set up (none is without centring) has an empty mean: its buffer entry
+     * was never written. */
+    hsart_le32_put(r + 32, slot < t->sequence.cells_seen ? (uint32_t)t->sequence.cell_means[slot].mean : 0u);
+    hsart_le32_put(r + 36, slot < t->sequence.cells_seen ? t->sequence.cell_means[slot].frames : 0u);
     if (hsart_art_is_narrow(&t->memory.config)) {
         memcpy(r + RECORD_HEADER, w, n);
     } else {

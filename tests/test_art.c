@@ -314,6 +314,28 @@ static void scores_of_every_cell(void **state)
     assert_int_equal(hsart_art_present_scores(NULL, a, DIM, true, &r, scores, CAP), HSART_ERR_NULL_POINTER);
 }
 
+/* Two cells' match: floor(|w_a AND w_b| / dim), symmetric, |w| / dim for a cell and itself, 0 for a cell not
+ * committed or no memory. */
+static void match_of_two_cells(void **state)
+{
+    hsart_art_t art;
+    hsart_art_config_t c = config(65535);
+    hsart_art_result_t r;
+    const uint16_t a[DIM] = {60000, 0, 30000, 65535}, b[DIM] = {50000, 1000, 30000, 65535};
+    (void)state;
+    assert_int_equal(hsart_art_init(&art, &c, weights, sizeof weights / 2, cells, CAP), HSART_OK);
+    assert_int_equal(hsart_art_present(&art, a, DIM, true, &r), HSART_OK);
+    assert_int_equal(hsart_art_present(&art, b, DIM, true, &r), HSART_OK);
+    assert_int_equal(art.count, 2);
+    /* w_0 = (a, 1 - a), w_1 = (b, 1 - b): the minima 50000 0 30000 65535, 5535 64535 35535 0. */
+    assert_int_equal(hsart_art_cells_match(&art, 0, 1), (50000u + 0 + 30000 + 65535 + 5535 + 64535 + 35535 + 0) / DIM);
+    assert_int_equal(hsart_art_cells_match(&art, 1, 0), hsart_art_cells_match(&art, 0, 1));
+    assert_int_equal(hsart_art_cells_match(&art, 0, 0), 65535); /* one descriptor learned: |w| = dim * 65535 */
+    assert_int_equal(hsart_art_cells_match(&art, 0, 2), 0);     /* not committed */
+    assert_int_equal(hsart_art_cells_match(&art, 2, 0), 0);
+    assert_int_equal(hsart_art_cells_match(NULL, 0, 0), 0);
+}
+
 /* S = |min(I, w)| written out: I = (a, 65535 - a), w the 2 * dim weights of one cell. */
 static uint32_t reference_match(const uint16_t *a, const uint16_t *w, uint32_t dim)
 {
@@ -418,6 +440,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(scores_of_every_cell),
+        cmocka_unit_test(match_of_two_cells),
         cmocka_unit_test(sizes),
         cmocka_unit_test(init_checks),
         cmocka_unit_test(present_rules),

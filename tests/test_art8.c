@@ -210,6 +210,10 @@ static void same_as_sixteen_bits_with_fast_learning(void **state)
             for (i = 0; i < 2 * DIM; i++) {
                 assert_int_equal(x[i], y[i] * 257u);
             }
+            /* Two cells' match counts 8-bit weights as 257 times their value: the 16-bit memory's. */
+            for (i = 0; i < wide.count; i++) {
+                assert_int_equal(hsart_art_cells_match(&narrow, j, i), hsart_art_cells_match(&wide, j, i));
+            }
         }
     }
 }

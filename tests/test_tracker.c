@@ -9,6 +9,7 @@
 
 #include "hsart/persist.h"
 #include "hsart/tracker.h"
+#include "trajectory_ref.h"
 
 enum { DIM = 32, CAPACITY = 64, LENGTH = 6, HISTORY = 200, PLACES = 40, FRAMES = 2 * PLACES + 20 };
 
@@ -115,7 +116,9 @@ static void assert_same_decision(const hsart_tracker_decision_t *a, const hsart_
     assert_int_equal(a->match_q, b->match_q);
     assert_memory_equal(&a->candidate, &b->candidate, sizeof a->candidate);
     assert_memory_equal(&a->sequence, &b->sequence, sizeof a->sequence);
+    assert_int_equal(a->trajectory_match, b->trajectory_match);
 }
+
 
 /*
  * The tracker against the memory, the candidate layer and the sequence
@@ -137,7 +140,8 @@ static void equals_its_parts(void **state)
     hsart_art_t art;
     hsart_loop_t loop;
     hsart_seq_t seq;
-    uint32_t t, loops = 0;
+    static int32_t cell_of[FRAMES];
+    uint32_t t, loops = 0, gated = 0;
     (void)state;
     make_stream(1);
     mc.dim = DIM;
@@ -161,11 +165,22 @@ static void equals_its_parts(void **state)
         want.is_new = r.is_new;
         want.learned = 1;
         want.match_q = r.match_q;
+        cell_of[t] = r.cell;
+        if (want.sequence.best_frame != HSART_SEQ_NO_FRAME) {
+            want.trajectory_match = direct_trajectory_match(&art, cell_of, c.sequence.length, c.history, t,
+                                                            want.sequence.best_frame);
+            if (want.sequence.loop && want.trajectory_match < c.min_trajectory_match) {
+                want.sequence.loop = false; /* the gate takes the loop back */
+                want.sequence.matched_frame = HSART_SEQ_NO_FRAME;
+                gated++;
+            }
+        }
         assert_same_decision(&got, &want);
         loops += got.sequence.loop;
     }
     assert_int_equal(tracker.frame, FRAMES);
     assert_true(loops > PLACES / 2); /* the second pass is found */
+    assert_true(gated > 0);          /* and the gate took back a loop the sequence matcher alone reports */
 }
 
 /*
@@ -299,6 +314,11 @@ static void bad_input(void **state)
     assert_int_equal(tracker.initialized, 0);
     c.learn = 2;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c = small_config();
+    c.min_trajectory_match = 65536;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.min_trajectory_match = 65535; /* the largest: only a pair of identical single-descriptor cells passes */
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
     c = small_config();
     c.memory.choice = 0;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_CHOICE);

@@ -12,6 +12,7 @@
 #include "hsart/persist.h"
 #include "hsart/snapshot.h"
 #include "hsart/tracker.h"
+#include "trajectory_ref.h"
 
 enum { DIM = 32, CAPACITY = 96, LENGTH = 6, HISTORY = 300, PLACES = 50, TAUGHT = 120, LATER = 200 };
 
@@ -33,6 +34,9 @@ static hsart_tracker_config_t config(void)
     c.sequence.min_candidates = 8;
     c.sequence.min_score = 512; /* 2.0 */
     c.history = HISTORY;
+    /* No gate: same_decisions_as_one_tracker's reference learns a taught cell within the frame, so its
+     * trajectory_match may differ from the map's there (checked directly instead). */
+    c.min_trajectory_match = 0;
     return c;
 }
 
@@ -96,6 +100,7 @@ static void same_decisions_as_one_tracker(void **state)
     hsart_tracker_decision_t dm, dr;
     uint16_t a[DIM];
     uint32_t f, loops = 0, map_wins = 0;
+    static int32_t cell_of[LATER];
     (void)state;
     assert_true(taught_cells > 16 && taught_cells < CAPACITY);
     assert_int_equal(init_map(&map, map_words()), HSART_OK);
@@ -109,6 +114,16 @@ static void same_decisions_as_one_tracker(void **state)
         descriptor(f, a);
         assert_int_equal(hsart_tracker_descriptor(&map, a, DIM, &dm), HSART_OK);
         assert_int_equal(hsart_tracker_descriptor(&ref, a, DIM, &dr), HSART_OK);
+        cell_of[dm.frame] = dm.cell;
+        if (dr.cell >= 0 && (uint32_t)dr.cell < taught_cells) {
+            /* The reference's taught cell learned from this frame (its weights are put back below), the
+             * map's did not: the map's trajectory_match, from its own weights, is the one to check. */
+            if (dm.sequence.best_frame != HSART_SEQ_NO_FRAME) {
+                assert_int_equal(dm.trajectory_match, direct_trajectory_match(&map.memory, cell_of, LENGTH, HISTORY,
+                                                                              dm.frame, dm.sequence.best_frame));
+            }
+            dr.trajectory_match = dm.trajectory_match;
+        }
         assert_memory_equal(&dm, &dr, sizeof dm);
         if (dr.cell >= 0 && (uint32_t)dr.cell < taught_cells) {
             memcpy(ref.memory.weights + (size_t)dr.cell * 2u * DIM,
@@ -181,6 +196,10 @@ static void bad_inputs(void **state)
     assert_int_equal(hsart_tracker_init_map(&t, &c, blob, blob_size - 1u, map_arena, map_words()),
                      HSART_ERR_TRUNCATED);
     c.learn = 2;
+    assert_int_equal(hsart_tracker_init_map(&t, &c, blob, blob_size, map_arena, map_words()),
+                     HSART_ERR_LOOP_CONFIG);
+    c = config();
+    c.min_trajectory_match = 65536;
     assert_int_equal(hsart_tracker_init_map(&t, &c, blob, blob_size, map_arena, map_words()),
                      HSART_ERR_LOOP_CONFIG);
     c = config();

@@ -182,7 +182,7 @@ static void room_for_every_cell_is_the_tracker(void **state)
         assert_memory_equal(&a, &b, sizeof a);
         loops += a.sequence.loop;
     }
-    assert_int_equal(loops, 118); /* the figure small_memory_finds_the_revisit compares with */
+    assert_int_equal(loops, 119); /* the figure small_memory_finds_the_revisit compares with */
     assert_int_equal(wm.reads + wm.writes, 0);
     assert_int_equal(wm.next_id, plain.memory.count);
 }
@@ -210,8 +210,8 @@ static void small_memory_finds_the_revisit(uint16_t weight_bits)
     assert_true(wm.next_id >= 3u * SLOTS); /* far more cells than slots */
     assert_true(wm.writes > 0 && wm.reads > 0);
     assert_true(wm.reads < FRAMES); /* fewer than one a frame */
-    /* The plain tracker finds 118 loops on this route, all right: at least 80 % of them, none wrong. */
-    assert_true(loops * 5u >= 118u * 4u);
+    /* The plain tracker finds 119 loops on this route, all right: at least 80 % of them, none wrong. */
+    assert_true(loops * 5u >= 119u * 4u);
     assert_int_equal(wrong, 0);
 }
 

@@ -129,7 +129,7 @@ typedef struct hsart_tracker_config {
     uint32_t learn;                   /**< 1: learn (default); 0: recognise only, the memory never changes */
     uint32_t min_trajectory_match;    /**< unorm16, 0..65535: a loop also needs the best trajectory's
                                            trajectory_match (hsart_tracker_decision_t) at least this; 0 turns
-                                           the test off; default 0 (off) */
+                                           the test off; default 62914 (0.96, docs/results.md) */
 } hsart_tracker_config_t;
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
@@ -146,8 +146,8 @@ typedef struct hsart_tracker {
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
 
-/** Default min_trajectory_match: 0, no such test (docs/results.md measures 0.96 with min_score 4.0). */
-#define HSART_TRACKER_MIN_TRAJECTORY_MATCH 0u
+/** Default min_trajectory_match, unorm16 (0.96): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_TRAJECTORY_MATCH 62914u
 
 /** hsart_tracker_t.initialized after init. */
 #define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
