@@ -57,6 +57,11 @@ static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
  * matcher's scores (seq_block.h), over entries that do not wrap. Out of line (seq.c). */
 void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z, uint32_t scored);
 
+/* The index in config.slopes of the slope whose trajectory from candidate m scores best for query frame t
+ * (Q_v(t, m) of docs/contract.md 6.3, the terms of frames away counted 0; ties: the first), for frames
+ * lowest <= m < t of the last update. length x slope_count terms. */
+uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m);
+
 /* A working memory's hsart_seq_t.score_candidates (seq_away.c): the n candidates' Q with the terms of frames
  * away imputed (docs/contract.md section 7.3). */
 void hsart_seq_scores_away(const hsart_seq_t *seq, uint32_t t, uint32_t n, int32_t *out);

@@ -189,20 +189,26 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
 
 /* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
 /*
- * The decision's trajectory_match (tracker.h): frame t's last `length` frames t - i against the diagonal
- * from the best frame, best - i, while the query frame is seen (i <= t - start) and the reference frame is
- * still in the history; a pair whose cell is away (a working memory's mark, not below the count) is
- * skipped. The diagonal, not the best slope's trajectory: at the default slopes they part by at most 3
- * frames over 12, about one cell.
+ * The decision's trajectory_match (tracker.h): frame t's last `length` frames t - i against the frames
+ * best - off_v(i) of the best frame's own best slope v, while the query frame is seen (i <= t - start) and
+ * the reference frame is still in the history; a pair whose cell is away (a working memory's mark, not
+ * below the count) is skipped.
  */
 HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
 {
     const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t count = tracker->memory.count, h = seq->history_frames;
     const uint32_t reach = seq->seen < h ? seq->seen : h, lowest = t + 1u - reach;
+    const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, t, best)];
     uint32_t i, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
-    for (i = 0; i < seq->config.length && i <= t - seq->start && i <= best - lowest; i++) {
-        const uint32_t a = hsart_seq_history_get(seq, (t - i) % h), b = hsart_seq_history_get(seq, (best - i) % h);
+    for (i = 0; i < seq->config.length && i <= t - seq->start; i++) {
+        const uint32_t off = (slope * i + 128u) >> 8;
+        uint32_t a, b;
+        if (off > best - lowest) {
+            break;
+        }
+        a = hsart_seq_history_get(seq, (t - i) % h);
+        b = hsart_seq_history_get(seq, (best - off) % h);
         if (a < count && b < count) {
             sum += hsart_art_cells_match(&tracker->memory, a, b);
             pairs++;

@@ -130,6 +130,7 @@ static void cells_a_row_did_not_score_resume_as_zero(void **state)
     c.sequence.exclusion_frames = 0;
     c.sequence.slope_count = 1;
     c.sequence.slopes[0] = 1;
+    c.min_trajectory_match = 0; /* its trajectories stay on one reference frame: the loops are the matcher's */
     assert_int_equal(hsart_tracker_init(&a, &c, arena_a, sizeof arena_a / 4), HSART_OK);
     run(&a, 0, FRAMES, want);
     for (f = 0; f < FRAMES; f++) {

@@ -167,8 +167,7 @@ static void equals_its_parts(void **state)
         want.match_q = r.match_q;
         cell_of[t] = r.cell;
         if (want.sequence.best_frame != HSART_SEQ_NO_FRAME) {
-            want.trajectory_match = direct_trajectory_match(&art, cell_of, c.sequence.length, c.history, t,
-                                                            want.sequence.best_frame);
+            want.trajectory_match = direct_trajectory_match(&art, &seq, cell_of, t, want.sequence.best_frame);
             if (want.sequence.loop && want.trajectory_match < c.min_trajectory_match) {
                 want.sequence.loop = false; /* the gate takes the loop back */
                 want.sequence.matched_frame = HSART_SEQ_NO_FRAME;

@@ -5,19 +5,40 @@
 #include <stdint.h>
 
 #include "hsart/art.h"
+#include "hsart/seq.h"
+
+/* off_v(i) of docs/contract.md 6.3. */
+static inline uint32_t ref_offset(uint32_t slope, uint32_t i)
+{
+    return (slope * i + 128u) / 256u;
+}
 
 /*
- * tracker.h's trajectory_match, computed directly: the mean over i < length of the match of the cells of
- * frames t - i and best - i, for the pairs whose query frame is seen (frames start at 0 here) and whose
- * reference frame is still in the history (cells: every frame's cell, by frame).
+ * tracker.h's trajectory_match, computed directly for a tracker whose frames start at 0 (cells: every
+ * frame's cell, by frame; seq: its sequence matcher after frame t, for the rows): the slope whose Q_v(t, best)
+ * is the largest (the first of equals), then the mean over i < length of the match of the cells of frames
+ * t - i and best - off_v(i), while the query frame is seen and the reference frame is in the history.
  */
-static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const int32_t *cells, uint32_t length,
-                                               uint32_t history, uint32_t t, uint32_t best)
+static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsart_seq_t *seq, const int32_t *cells,
+                                               uint32_t t, uint32_t best)
 {
+    const uint32_t length = seq->config.length, history = seq->history_frames;
     const uint32_t lowest = t + 1u > history ? t + 1u - history : 0u;
-    uint32_t i, sum = 0, pairs = 0;
-    for (i = 0; i < length && i <= t && best >= lowest + i; i++) {
-        const uint32_t a = (uint32_t)cells[t - i], b = (uint32_t)cells[best - i];
+    uint32_t v, i, slope = 0, sum = 0, pairs = 0;
+    int64_t best_q = INT64_MIN;
+    for (v = 0; v < seq->config.slope_count; v++) {
+        int64_t q = 0;
+        for (i = 0; i < length && i <= t && ref_offset(seq->config.slopes[v], i) + lowest <= best; i++) {
+            const uint32_t row = (t - i) % length, cell = (uint32_t)cells[best - ref_offset(seq->config.slopes[v], i)];
+            q += cell < seq->scored[row] ? seq->rows[(size_t)row * seq->capacity + cell] : 0;
+        }
+        if (q > best_q) {
+            best_q = q;
+            slope = seq->config.slopes[v];
+        }
+    }
+    for (i = 0; i < length && i <= t && ref_offset(slope, i) + lowest <= best; i++) {
+        const uint32_t a = (uint32_t)cells[t - i], b = (uint32_t)cells[best - ref_offset(slope, i)];
         const uint16_t *wa = hsart_art_cell_weights(art, a), *wb = hsart_art_cell_weights(art, b);
         uint32_t k, both = 0;
         for (k = 0; k < 2u * art->config.dim; k++) {

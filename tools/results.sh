@@ -15,15 +15,26 @@ done
 # name: options of python -m hsart.synth
 routes=("synthetic:" "synthetic-norevisit:--frames 600 --width 160 --height 120 --no-revisit --seed 11"
         "synthetic-speed0.8:--frames 900 --width 160 --height 120 --revisit-speed 0.8 --seed 3"
-        "synthetic-light0.6:--frames 900 --width 160 --height 120 --lighting-change 0.6 --seed 5")
-for route in "${routes[@]}"; do
-  name=${route%%:*}; opts=${route#*:}
+        "synthetic-light0.6:--frames 900 --width 160 --height 120 --lighting-change 0.6 --seed 5"
+        "synthetic-speed1.25:--frames 900 --width 160 --height 120 --revisit-speed 1.25 --seed 21"
+        "synthetic-cast0.8:--frames 900 --width 160 --height 120 --colour-cast 0.8 --seed 17"
+        "synthetic-partial0.5:--frames 900 --width 160 --height 120 --partial-revisit 0.5 --seed 9"
+        "synthetic-norevisit41:--frames 900 --width 160 --height 120 --no-revisit --seed 41")
+# Evaluated at the defaults but kept out of the sweep: its look-alikes are copies of one another, pixel for
+# pixel but for passing cars, which no appearance cue tells apart (hsart.synth --aliasing).
+stress=("synthetic-aliasing:--frames 900 --width 160 --height 120 --aliasing --seed 13")
+generate() {
+  local name=${1%%:*} opts=${1#*:}
   if [ ! -f "out/$name/dataset.json" ]; then
     echo "generating out/$name (python -m hsart.synth $opts)"
     # shellcheck disable=SC2086
     "$PY" -m hsart.synth --out "out/$name" $opts
   fi
-  recordings+=("out/$name")
+}
+for route in "${routes[@]}"; do
+  generate "$route"
+  recordings+=("out/${route%%:*}")
 done
-"$PY" -m hsart.eval "${recordings[@]}" --out out/results --no-plots --quiet
+generate "${stress[0]}"
+"$PY" -m hsart.eval "${recordings[@]}" "out/${stress[0]%%:*}" --out out/results --no-plots --quiet
 "$PY" -m hsart.eval "${recordings[@]}" --out out/sweep --sweep --quiet --methods temporal | sed -n '/leave one out/,$p'

@@ -132,8 +132,8 @@ typedef struct hsart_seq_cell {
 typedef struct hsart_seq_config {
     uint32_t length;           /**< frames per sequence, 1..HSART_SEQ_MAX_LENGTH; default 12 */
     uint32_t exclusion_frames; /**< a matched frame must be < t - exclusion_frames, <= 2^31; default 10 */
-    int32_t min_score;         /**< Q8, in mean absolute deviations of the frame's candidates; default 1024 (4.0) */
-    uint32_t cell_mean_window; /**< frames in each cell's mean, 0 (no centring) .. 65535; default 0 */
+    int32_t min_score;         /**< Q8, in mean absolute deviations of the frame's candidates; default 896 (3.5) */
+    uint32_t cell_mean_window; /**< frames in each cell's mean, 0 (no centring) .. 65535; default 256 */
     uint32_t min_candidates;   /**< candidates a decision needs, 2 .. 2^31; default 22 */
     uint32_t peak_drop;        /**< Q8 fraction of Q_best - mean that bounds the peak, 0..256; default 26 (0.1) */
     uint32_t slope_count;      /**< slopes searched, 1..HSART_SEQ_MAX_SLOPES; default 5 */
@@ -182,8 +182,8 @@ typedef struct hsart_seq_decision {
 } hsart_seq_decision_t;
 
 /**
- * @brief length 12, exclusion 10 frames, min_score 4.0 (Q8 1024),
- *        cell_mean_window 0, min_candidates 22, peak_drop 0.1 (Q8 26),
+ * @brief length 12, exclusion 10 frames, min_score 3.5 (Q8 896),
+ *        cell_mean_window 256, min_candidates 22, peak_drop 0.1 (Q8 26),
  *        slopes 0.8, 0.89, 1.0, 1.125, 1.25 (Q8 205 228 256 288 320).
  * @return the defaults
  */

@@ -129,7 +129,7 @@ typedef struct hsart_tracker_config {
     uint32_t learn;                   /**< 1: learn (default); 0: recognise only, the memory never changes */
     uint32_t min_trajectory_match;    /**< unorm16, 0..65535: a loop also needs the best trajectory's
                                            trajectory_match (hsart_tracker_decision_t) at least this; 0 turns
-                                           the test off; default 62914 (0.96, docs/results.md) */
+                                           the test off; default 63438 (0.968, docs/results.md) */
 } hsart_tracker_config_t;
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
@@ -146,8 +146,8 @@ typedef struct hsart_tracker {
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
 
-/** Default min_trajectory_match, unorm16 (0.96): chosen by leaving one recording out (docs/results.md). */
-#define HSART_TRACKER_MIN_TRAJECTORY_MATCH 62914u
+/** Default min_trajectory_match, unorm16 (0.968): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_TRAJECTORY_MATCH 63438u
 
 /** hsart_tracker_t.initialized after init. */
 #define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
@@ -166,7 +166,8 @@ typedef struct hsart_tracker_decision {
      *  cell(best_frame - i)) over the pairs whose frames are seen and both cells in RAM; 0 without a best
      *  frame or such a pair). An absolute similarity beside the sequence score's relative one: a look-alike
      *  stretch may stand out from the other candidates, but its colours differ more from the query's than
-     *  a revisited place's do. sequence.loop needs it at least config.min_trajectory_match. */
+     *  a revisited place's do. sequence.loop needs it at least config.min_trajectory_match, whose default
+     *  was chosen for the default descriptor: another binning or grid has matches of another scale. */
     uint32_t trajectory_match;
 } hsart_tracker_decision_t;
 

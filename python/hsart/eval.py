@@ -13,6 +13,9 @@ frames, and on the same frames the baselines:
                      the scale-free ranking costs or gains on the curve
   temporal_uncentred the same without centring each cell on its mean match
                      (--cell-mean-window 0): what that step adds
+  temporal_ungated   the same decisions without the trajectory test
+                     (--min-trajectory-match 0): what the test costs the curve
+                     and saves the operating point
   chain              the same memory with the simpler consistency-chain filter
                      (k consecutive candidates whose matched frames advance together)
   nearest_neighbour  brute force over all stored descriptors (best Fuzzy-ART
@@ -67,8 +70,8 @@ from .report import write_summary_tables, write_sweep_table
 from .vision import Describer, hs_quantize
 from . import seqslam
 
-METHODS = ("paper", "temporal", "temporal_by_sequence_score", "temporal_uncentred", "chain", "nearest_neighbour",
-           "separate_hs", "seqslam")
+METHODS = ("paper", "temporal", "temporal_by_sequence_score", "temporal_uncentred", "temporal_ungated", "chain",
+           "nearest_neighbour", "separate_hs", "seqslam")
 
 
 def separate_hs(bins, nh, ns, grid, horizon):
@@ -145,16 +148,29 @@ def passes_gate(decision, min_trajectory_match):
     return round(decision.trajectory_match * 65535) >= math.floor(min_trajectory_match * 65535 + 0.5)
 
 
-def detections_of(decisions, kind, min_trajectory_match=0.0):
+def two_test_score(score, trajectory_match, min_score, min_trajectory_match):
+    """The temporal curve's score of a decided frame when loops need both tests: min(score, min_score *
+    (1 - min_trajectory_match) / (1 - trajectory_match)), in deviations. A threshold x on it is the pair of
+    tests score >= x and 1 - trajectory_match <= (1 - min_trajectory_match) * min_score / x, so the curve
+    passes through the operating point at x = min_score and moves both tests together about it."""
+    gate = math.floor(min_trajectory_match * 65535 + 0.5)  # the values C compares: unorm16 and Q8
+    if gate <= 0:
+        return score
+    room = 65535 - round(trajectory_match * 65535)
+    bound = math.floor(min_score * 256 + 0.5) / 256 * (65535 - gate) / room if room > 0 else math.inf
+    return min(score, bound)
+
+
+def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None):
     """paper: single-frame candidates; temporal: the sequence filter's best frame, scored (the
-    threshold is the curve's), among the frames whose trajectory_match passes min_trajectory_match (the
-    gate is part of the method: what it cannot report is not on its curve); sequence_score: the same
-    ranked by its sequence score; chain: the loops the chain filter accepts."""
+    threshold is the curve's) by two_test_score when min_trajectory_match > 0, else by its deviation;
+    sequence_score: ranked by its sequence score, among the frames whose trajectory_match passes
+    min_trajectory_match; chain: the loops the chain filter accepts."""
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
-        return [(d.frame, d.best_frame, d.score) for d in decisions
-                if d.best_frame >= 0 and passes_gate(d, min_trajectory_match)]
+        return [(d.frame, d.best_frame, two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match))
+                for d in decisions if d.best_frame >= 0]
     if kind == "sequence_score":
         return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
                 if d.best_frame >= 0 and passes_gate(d, min_trajectory_match)]
@@ -192,12 +208,17 @@ def run_all(gt, joint, separate, grey, cfg, methods):
         det = detections_of(decisions, "paper")
         runs["paper"] = (det, det)
     if "temporal" in methods:
-        runs["temporal"] = (detections_of(decisions, "temporal", gate), loops_of(decisions))
+        runs["temporal"] = (detections_of(decisions, "temporal", gate, cfg["min_score"]), loops_of(decisions))
     if "temporal_by_sequence_score" in methods:
         runs["temporal_by_sequence_score"] = (detections_of(decisions, "sequence_score", gate), loops_of(decisions))
     if "temporal_uncentred" in methods:
         plain, _, _ = run_memory(joint, dict(cfg, cell_mean_window=0))
-        runs["temporal_uncentred"] = (detections_of(plain, "temporal", gate), loops_of(plain))
+        runs["temporal_uncentred"] = (detections_of(plain, "temporal", gate, cfg["min_score"]), loops_of(plain))
+    if "temporal_ungated" in methods:
+        # The test only takes loops back (tracker.h): the matcher's own loops are its decided frames at min_score.
+        det = detections_of(decisions, "temporal")
+        q8 = math.floor(cfg["min_score"] * 256 + 0.5)  # seq.h compares Q8 values
+        runs["temporal_ungated"] = (det, [x for x in det if round(x[2] * 256) >= q8])
     if "chain" in methods:
         chain, _, _ = run_memory(joint, cfg, filter="chain")
         det = detections_of(chain, "chain")
@@ -206,8 +227,9 @@ def run_all(gt, joint, separate, grey, cfg, methods):
         det = nearest_neighbour(joint, cfg["exclusion_frames"])
         runs["nearest_neighbour"] = (det, det)
     if "separate_hs" in methods and separate is not None:
-        sep, _, _ = run_memory(separate, cfg)
-        runs["separate_hs"] = (detections_of(sep, "temporal", gate), loops_of(sep))
+        # No trajectory test: its threshold is in the joint descriptor's units, not those of this one.
+        sep, _, _ = run_memory(separate, dict(cfg, min_trajectory_match=0.0))
+        runs["separate_hs"] = (detections_of(sep, "temporal"), loops_of(sep))
     if "seqslam" in methods and grey is not None:
         det = seqslam.detect_preprocessed(grey, cfg["exclusion_frames"])
         runs["seqslam"] = (det, det)
@@ -321,9 +343,10 @@ def sweep(recordings, cfg, grid, runner):
         if not others:
             break
         (v, k, w), _, _, threshold, match = choose(results, others, positives)
-        scored = gated(results[held][(v, k, w)][0], match)
-        curve = evaluate_scored(scored, positives[held])
-        r100, ap_held = curve
+        every = results[held][(v, k, w)][0]
+        scored = gated(every, match)
+        r100, ap_held = evaluate_scored([(two_test_score(s, m, threshold, match), ok) for s, m, ok in every],
+                                        positives[held])
         loops = [ok for s, ok in scored if s >= threshold]
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                "min_trajectory_match": match,

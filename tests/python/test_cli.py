@@ -247,9 +247,10 @@ def test_help_states_c_s_defaults():
                "consistency": t["consistency"], "tolerance": t["tolerance"], "max-gap": t["max_gap"],
                "min-match": t["min_match"], "length": s["length"], "min-score": s["min_score"],
                "min-candidates": s["min_candidates"], "peak-drop": s["peak_drop"],
-               "cell-mean-window": s["cell_mean_window"]}
+               "cell-mean-window": s["cell_mean_window"], "min-trajectory-match": t["min_trajectory_match"]}
     for name, value in numbers.items():
         step = 1 / 256 if name in ("peak-drop", "min-score") else 1 / 65535  # Q8 and unorm16 steps
+        step = 5e-4 if name == "min-trajectory-match" else step  # stated to three decimals
         assert float(stated[name].split()[0]) == pytest.approx(value, rel=2e-3, abs=step), name
     assert [float(v) for v in stated["slopes"].split(",")] == pytest.approx(list(s["slopes"]), rel=5e-3)
 

@@ -158,7 +158,10 @@ def test_defaults_are_read_from_c():
     assert (args.length, args.min_score, args.cell_mean_window, args.min_candidates, args.peak_drop,
             tuple(args.slopes)) == (defaults["length"], defaults["min_score"], defaults["cell_mean_window"],
                                     defaults["min_candidates"], defaults["peak_drop"], defaults["slopes"])
-    assert c.min_score == 1536 and c.slope_count == 5  # the documented defaults (seq.h)
+    assert c.min_score == 896 and c.slope_count == 5  # the documented defaults (seq.h)
+    assert lib.hsart_tracker_config_default().min_trajectory_match == 63438  # and tracker.h's
+    assert hsart.loop.tracker_defaults()["min_trajectory_match"] == 63438 / 65535
+    assert args.min_trajectory_match == 63438 / 65535
 
 
 @pytest.mark.parametrize("speed", [0.8, 1.25])
@@ -171,7 +174,10 @@ def test_revisit_at_another_speed(speed):
     stream = np.concatenate([places, places[second]])
 
     def run(**options):
-        tracker = hsart.Tracker(32, capacity=400, vigilance=0.9, exclusion_frames=10, **options)
+        # No trajectory test: these places are independent random descriptors, so a reference frame one
+        # off (the slopes round) matches nothing, as no place of a real route is unlike its neighbours.
+        tracker = hsart.Tracker(32, capacity=400, vigilance=0.9, exclusion_frames=10, min_trajectory_match=0.0,
+                                **options)
         return [tracker.process_descriptor(p) for p in stream][120 + 12:]
 
     searched, straight = run(), run(slopes=(1.0,))
@@ -182,3 +188,28 @@ def test_revisit_at_another_speed(speed):
     # One slope lines up only the last few frames of each sequence: lower scores, fewer loops.
     assert np.mean([d.score for d in straight]) < 0.8 * np.mean([d.score for d in searched])
     assert np.mean([abs(d.best_frame - m) <= 1 for d, m in zip(straight, truth)]) < np.mean(hits)
+
+
+def test_loops_need_the_trajectory_match():
+    """A loop needs its trajectory_match at least min_trajectory_match (tracker.h): at 1.0 none is left of a
+    route driven twice with noise (only identical cells that learned one descriptor each match 1.0); at the
+    default every loop's match reaches it."""
+    rng = np.random.default_rng(5)
+    places = rng.integers(2000, 63536, (80, 32))
+    again = places + rng.integers(-2000, 2001, places.shape)
+    stream = np.concatenate([places, again]).astype(np.uint16)
+
+    def run(**options):
+        tracker = hsart.Tracker(32, capacity=200, vigilance=0.9, exclusion_frames=10, **options)
+        return [tracker.process_descriptor(p) for p in stream]
+
+    off, strict, default = run(min_trajectory_match=0.0), run(min_trajectory_match=1.0), run()
+    assert sum(d.loop for d in off) > 40
+    assert not any(d.loop for d in strict)
+    gate = hsart.loop.tracker_defaults()["min_trajectory_match"]
+    assert any(d.loop for d in default)
+    assert all(d.trajectory_match >= gate for d in default if d.loop)
+    assert [d.best_frame for d in default] == [d.best_frame for d in off]  # the test decides, not the matcher
+    assert all(0.0 <= d.trajectory_match <= 1.0 for d in default)
+    with pytest.raises(ValueError, match="min_trajectory_match"):
+        hsart.Tracker(32, capacity=8, min_trajectory_match=1.5)

@@ -13,7 +13,8 @@ DATA = pathlib.Path(__file__).resolve().parent.parent / "data"
 def test_committed_v2_snapshot_resumes():
     blob = (DATA / "tracker_v2.bin").read_bytes()
     want = json.loads((DATA / "tracker_v2.json").read_text())
-    tracker = hsart.Tracker(want["dim"], **want["config"])
+    # Saved by a version without the trajectory test: its decisions are the ones with the test off.
+    tracker = hsart.Tracker(want["dim"], **{"min_trajectory_match": 0.0, **want["config"]})
     tracker.load(blob)
     assert tracker.frame == want["saved_at_frame"]
     assert tracker.cells == want["cells"]

@@ -48,7 +48,10 @@ static const char usage_more[] =
     "  --history N           sequence: frames a loop can reach back (default 4096; 6 bytes each;\n"
     "                        each frame costs history x length x slopes additions)\n"
     "  --min-score X         sequence: how far the best candidate must stand above the frame's\n"
-    "                        other candidates, in their mean absolute deviations (default 6.0)\n"
+    "                        other candidates, in their mean absolute deviations (default 3.5)\n"
+    "  --min-trajectory-match X  sequence: how well, in [0, 1], the cells of the last length frames\n"
+    "                        must match those of the best candidate's stretch (default 0.968;\n"
+    "                        0: no such test)\n"
     "  --min-candidates N    sequence: candidates a decision needs, 2..2^31 (default 22)\n"
     "  --peak-drop X         sequence: fraction of the best score's height that bounds its peak,\n"
     "                        whose middle is the matched frame, in [0, 1] (default 0.1)\n"
@@ -86,7 +89,7 @@ enum {
     OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
-    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS
+    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS, OPT_MIN_TRAJECTORY_MATCH
 };
 
 static const struct option long_options[] = {
@@ -105,6 +108,7 @@ static const struct option long_options[] = {
     {"stats", no_argument, NULL, OPT_STATS}, {"help", no_argument, NULL, OPT_HELP},
     {"filter", required_argument, NULL, OPT_FILTER}, {"length", required_argument, NULL, OPT_LENGTH},
     {"history", required_argument, NULL, OPT_HISTORY}, {"min-score", required_argument, NULL, OPT_MIN_SCORE},
+    {"min-trajectory-match", required_argument, NULL, OPT_MIN_TRAJECTORY_MATCH},
     {"cell-mean-window", required_argument, NULL, OPT_CELL_MEAN_WINDOW},
     {"min-candidates", required_argument, NULL, OPT_MIN_CANDIDATES},
     {"peak-drop", required_argument, NULL, OPT_PEAK_DROP}, {"slopes", required_argument, NULL, OPT_SLOPES},
@@ -233,6 +237,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         o->loop = t.candidate;
         o->seq = t.sequence;
         o->history = t.history;
+        o->min_trajectory_match = t.min_trajectory_match;
     }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         print_usage(argc < 2 ? stderr : stdout);
@@ -300,6 +305,12 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         case OPT_LENGTH: r = parse_uint("length", optarg, 1, HSART_SEQ_MAX_LENGTH, &o->seq.length); break;
         case OPT_HISTORY: r = parse_uint("history", optarg, 1, 1ul << 28, &o->history); break;
         case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->seq.min_score); break;
+        case OPT_MIN_TRAJECTORY_MATCH: {
+            uint16_t q = 0;
+            r = parse_fraction("min-trajectory-match", optarg, false, &q);
+            o->min_trajectory_match = q;
+            break;
+        }
         case OPT_CELL_MEAN_WINDOW:
             r = parse_uint("cell-mean-window", optarg, 0, HSART_SEQ_MAX_CELL_MEAN_WINDOW, &o->seq.cell_mean_window);
             break;

@@ -49,7 +49,7 @@ def decision_fields(d):
 def main():
     args = committed.arguments(__doc__.splitlines()[0], "snapshot")
     stream = descriptors()
-    tracker = hsart.Tracker(16, **CONFIG)
+    tracker = hsart.Tracker(16, min_trajectory_match=0.0, **CONFIG)  # as the version that wrote it decided
     for d in stream[:SAVED_AT]:
         tracker.process_descriptor(d)
     blob = tracker.save()
