@@ -11,6 +11,7 @@ hsart_sources = files(
   'map.c',
   'loop.c',
   'seq.c',
+  'seq_slope.c',
   'tracker.c',
   'tracker_ram.c',
   'tracker_map.c',

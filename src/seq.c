@@ -403,34 +403,6 @@ HSART_NOINLINE void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, con
     } while (++sum < stop);
 }
 
-uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m)
-{
-    const hsart_seq_config_t *c = &seq->config;
-    const uint32_t reach = seq->seen < seq->history_frames ? seq->seen : seq->history_frames;
-    const uint32_t lowest = t + 1u - reach;
-    uint32_t v, i, best = 0;
-    int32_t best_q = INT32_MIN;
-    for (v = 0; v < c->slope_count; v++) {
-        int32_t q = 0;
-        for (i = 0; i < c->length && i <= t - seq->start; i++) {
-            const uint32_t off = (c->slopes[v] * i + 128u) >> 8, slot = (t - i) % c->length;
-            uint32_t cell;
-            if (off > m - lowest) {
-                break;
-            }
-            cell = hsart_seq_history_get(seq, (m - off) % seq->history_frames);
-            if (cell < seq->scored[slot]) { /* the away mark is the capacity: never scored */
-                q += seq->rows[(size_t)slot * seq->capacity + cell];
-            }
-        }
-        if (q > best_q) { /* ties: the first slope */
-            best_q = q;
-            best = v;
-        }
-    }
-    return best;
-}
-
 /* 1 when the frame in history slot h is filed under a cell that is away (its entry is the capacity, wm.h). */
 static int away(const hsart_seq_t *seq, uint32_t h)
 {

@@ -38,7 +38,10 @@
  * hsart_art_present_scores (one pass over the cells; a second when the
  * frame needs a new cell and the memory is full) + hsart_loop_update
  * (about 110 to 150 instructions) + hsart_seq_update (history x length x slopes
- * terms); each header gives its formula and constants. At 160 x 120 RGB565,
+ * terms) + when a best frame is found, the trajectory test (length x slopes
+ * terms and length cell matches of 2 x dim weights: about 2.9 k instructions
+ * a pair at dim 128 on a Cortex-M3 or M4F, 3.5 k on a Cortex-M0+, so 35 k to
+ * 42 k at length 12); each header gives its formula and constants. At 160 x 120 RGB565,
  * 256 cells, length 12, 5 slopes and a full history of 4,096 frames, built
  * with -Os: 0.94 M + 0.64 M + 4.4 M instructions on a Cortex-M0+, 0.78 M
  * + 0.60 M + 2.8 M on a Cortex-M3, 0.78 M + 0.31 M + 2.8 M on a
