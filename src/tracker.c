@@ -187,7 +187,6 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
     return (int32_t)best;
 }
 
-/* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
 /*
  * The decision's trajectory_match (tracker.h): frame t's last `length` frames t - i against the frames
  * best - off_v(i) of the best frame's own best slope v, while the query frame is seen (i <= t - start) and
@@ -217,6 +216,7 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
     return pairs ? sum / pairs : 0;
 }
 
+/* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
 static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, bool learn,
                               hsart_art_result_t *r)
 {
