@@ -33,7 +33,8 @@
  *
  * in mean absolute deviations of that frame's candidates (Q8), and the
  * frame is a loop closure when n >= min_candidates and best_score >=
- * min_score. With fewer than min_candidates candidates no decision is made
+ * min_score. A tracker (tracker.h) also needs its trajectory test: how
+ * alike, in absolute terms, the best stretch's cells are to the query's. With fewer than min_candidates candidates no decision is made
  * (best_frame is HSART_SEQ_NO_FRAME): a few candidates give no spread to
  * measure against. The matched frame is the middle of the peak around the
  * best candidate, not its first frame: the candidates next to it whose Q is
