@@ -14,6 +14,7 @@
 #include "../src/seq_internal.h" /* private: the history ring's entries */
 #include "hsart/persist.h" /* hsart_crc32, to forge a record whose CRC holds */
 #include "hsart/wm.h"
+#include "trajectory_ref.h"
 
 enum { DIM = 16, LENGTH = 4, HISTORY = 600, PLACES = 120, FRAMES = 480, MAX_IDS = 512, SLOTS = 40 };
 enum { RECORD_MAX = 40 + 4 * DIM + 4 };
@@ -195,12 +196,32 @@ static void room_for_every_cell_is_the_tracker(void **state)
 static void small_memory_finds_the_revisit(uint16_t weight_bits)
 {
     hsart_wm_t wm;
-    uint32_t f, loops = 0, wrong = 0;
+    static int32_t cell_of[FRAMES];
+    uint32_t f, loops = 0, wrong = 0, tested = 0, with_away = 0;
     wm_init(&wm, SLOTS, weight_bits);
     for (f = 0; f < FRAMES; f++) {
         hsart_tracker_decision_t d;
+        const uint32_t moves = wm.reads + wm.writes;
         assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d), HSART_OK);
         assert_consistent(&wm);
+        if (d.sequence.best_frame != HSART_SEQ_NO_FRAME && wm.reads + wm.writes == moves) {
+            /* The trajectory test over the slots, the cells away skipped, on a frame after which no cell
+             * moved (the test ran before the moves): the history (it does not wrap here) holds each frame's
+             * slot, or the capacity for a cell away. */
+            const uint16_t *history = (const uint16_t *)(const void *)wm.tracker.sequence.history;
+            uint32_t g, away = 0;
+            for (g = 0; g <= f; g++) {
+                cell_of[g] = history[g];
+                /* away among the frames the trajectory can pair: the last LENGTH, and the best frame's
+                 * last 2 x LENGTH (slopes up to 1.25) */
+                const uint32_t b = d.sequence.best_frame;
+                away += (g + LENGTH > f || (g <= b && g + 2u * LENGTH > b)) && history[g] >= wm.tracker.memory.count;
+            }
+            assert_int_equal(d.trajectory_match, direct_trajectory_match(&wm.tracker.memory, &wm.tracker.sequence,
+                                                                         cell_of, f, d.sequence.best_frame));
+            tested++;
+            with_away += away > 0;
+        }
         if (d.sequence.loop) {
             const uint32_t m = d.sequence.matched_frame;
             loops++;
@@ -213,6 +234,7 @@ static void small_memory_finds_the_revisit(uint16_t weight_bits)
     /* The plain tracker finds 119 loops on this route, all right: at least 80 % of them, none wrong. */
     assert_true(loops * 5u >= 119u * 4u);
     assert_int_equal(wrong, 0);
+    assert_true(tested > 300u && with_away > 50u); /* 355 and 96: through frames whose cells are away */
 }
 
 static void small_memory_16_bits(void **state)

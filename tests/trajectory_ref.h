@@ -17,7 +17,8 @@ static inline uint32_t ref_offset(uint32_t slope, uint32_t i)
  * tracker.h's trajectory_match, computed directly for a tracker whose frames start at 0 (cells: every
  * frame's cell, by frame; seq: its sequence matcher after frame t, for the rows): the slope whose Q_v(t, best)
  * is the largest (the first of equals), then the mean over i < length of the match of the cells of frames
- * t - i and best - off_v(i), while the query frame is seen and the reference frame is in the history.
+ * t - i and best - off_v(i), while the query frame is seen and the reference frame is in the history, but
+ * for the pairs with a cell not below the memory's count (a working memory's mark of a cell away).
  */
 static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsart_seq_t *seq, const int32_t *cells,
                                                uint32_t t, uint32_t best)
@@ -39,10 +40,20 @@ static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsa
     }
     for (i = 0; i < length && i <= t && ref_offset(slope, i) + lowest <= best; i++) {
         const uint32_t a = (uint32_t)cells[t - i], b = (uint32_t)cells[best - ref_offset(slope, i)];
-        const uint16_t *wa = hsart_art_cell_weights(art, a), *wb = hsart_art_cell_weights(art, b);
         uint32_t k, both = 0;
-        for (k = 0; k < 2u * art->config.dim; k++) {
-            both += wa[k] < wb[k] ? wa[k] : wb[k];
+        if (a >= art->count || b >= art->count) {
+            continue;
+        }
+        if (art->config.weight_bits == 8) {
+            const uint8_t *wa = hsart_art_cell_weights8(art, a), *wb = hsart_art_cell_weights8(art, b);
+            for (k = 0; k < 2u * art->config.dim; k++) {
+                both += 257u * (wa[k] < wb[k] ? wa[k] : wb[k]);
+            }
+        } else {
+            const uint16_t *wa = hsart_art_cell_weights(art, a), *wb = hsart_art_cell_weights(art, b);
+            for (k = 0; k < 2u * art->config.dim; k++) {
+                both += wa[k] < wb[k] ? wa[k] : wb[k];
+            }
         }
         sum += both / art->config.dim;
         pairs++;
