@@ -22,12 +22,15 @@ frames, and on the same frames the baselines:
                      match |min(I_t, I_r)| with r < t - exclusion), single frame
   separate_hs        the authors' earlier descriptor, separate H and S
                      histograms per patch, with our memory and temporal filter
+                     (no trajectory test: its threshold is the joint descriptor's)
   seqslam            the classic sequence matcher on downsampled, patch-normalised
                      grey images (hsart.seqslam), on the same frames
-Each method's detections are ranked by its score; the precision-recall curve
+Each method's detections are ranked by its score (the temporal filters': both
+tests together, docs/contract.md section 9.4); the precision-recall curve
 sweeps the threshold. The operating point is what the method decides at the
-threshold in use: the temporal filters' min_score, the chain's own rule; the
-paper's method, nearest neighbour and SeqSLAM call every detection a loop.
+thresholds in use: the temporal filters' min_score and min_trajectory_match,
+the chain's own rule; the paper's method, nearest neighbour and SeqSLAM call
+every detection a loop.
 Writes DIR/metrics.json (method `temporal` at the top level, every method
 under "methods"), DIR/frames.csv (the temporal method), and plots
 (precision-recall, detections against the ground truth, the trajectory where
