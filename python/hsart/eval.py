@@ -145,10 +145,20 @@ def nearest_neighbour(descriptors, exclusion):
     return out
 
 
-def passes_gate(decision, min_trajectory_match):
-    """Whether a decided frame's trajectory_match reaches the tracker's min_trajectory_match (both in [0, 1],
-    compared as the unorm16 values C compares)."""
-    return round(decision.trajectory_match * 65535) >= math.floor(min_trajectory_match * 65535 + 0.5)
+def unorm16(x):
+    """A fraction in [0, 1] as C holds a parameter: floor(x * 65535 + 0.5) (docs/contract.md section 1)."""
+    return math.floor(x * 65535 + 0.5)
+
+
+def q8(x):
+    """A score in deviations as C holds a parameter: floor(x * 256 + 0.5)."""
+    return math.floor(x * 256 + 0.5)
+
+
+def passes_gate(trajectory_match, min_trajectory_match):
+    """Whether a decided frame's trajectory_match reaches min_trajectory_match (both in [0, 1]), compared as
+    the unorm16 values C compares (the decision's value is one already)."""
+    return round(trajectory_match * 65535) >= unorm16(min_trajectory_match)
 
 
 def two_test_score(score, trajectory_match, min_score, min_trajectory_match):
@@ -156,11 +166,11 @@ def two_test_score(score, trajectory_match, min_score, min_trajectory_match):
     (1 - min_trajectory_match) / (1 - trajectory_match)), in deviations. A threshold x on it is the pair of
     tests score >= x and 1 - trajectory_match <= (1 - min_trajectory_match) * min_score / x, so the curve
     passes through the operating point at x = min_score and moves both tests together about it."""
-    gate = math.floor(min_trajectory_match * 65535 + 0.5)  # the values C compares: unorm16 and Q8
+    gate = unorm16(min_trajectory_match)  # the values C compares: unorm16 and Q8
     if gate <= 0:
         return score
     room = 65535 - round(trajectory_match * 65535)
-    bound = math.floor(min_score * 256 + 0.5) / 256 * (65535 - gate) / room if room > 0 else math.inf
+    bound = q8(min_score) / 256 * (65535 - gate) / room if room > 0 else math.inf
     return min(score, bound)
 
 
@@ -176,7 +186,7 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None):
                 for d in decisions if d.best_frame >= 0]
     if kind == "sequence_score":
         return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
-                if d.best_frame >= 0 and passes_gate(d, min_trajectory_match)]
+                if d.best_frame >= 0 and passes_gate(d.trajectory_match, min_trajectory_match)]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]
 
 
@@ -220,8 +230,7 @@ def run_all(gt, joint, separate, grey, cfg, methods):
     if "temporal_ungated" in methods:
         # The test only takes loops back (tracker.h): the matcher's own loops are its decided frames at min_score.
         det = detections_of(decisions, "temporal")
-        q8 = math.floor(cfg["min_score"] * 256 + 0.5)  # seq.h compares Q8 values
-        runs["temporal_ungated"] = (det, [x for x in det if round(x[2] * 256) >= q8])
+        runs["temporal_ungated"] = (det, [x for x in det if round(x[2] * 256) >= q8(cfg["min_score"])])
     if "chain" in methods:
         chain, _, _ = run_memory(joint, cfg, filter="chain")
         det = detections_of(chain, "chain")
@@ -261,7 +270,8 @@ def sweep_job(recording, cfg, key):
     recording: (joint descriptors, gt)."""
     joint, gt = recording
     v, k, w = key
-    decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w, min_trajectory_match=0.0))
+    decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w,
+                                             min_trajectory_match=0.0))
     det = detections_of(decisions, "temporal")
     curve = evaluate(det, gt)
     scored = [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame])) for d in decisions if d.best_frame >= 0]
@@ -270,8 +280,7 @@ def sweep_job(recording, cfg, key):
 
 def gated(scored, match):
     """The (score, is_true) of the decided frames whose trajectory_match passes match."""
-    q = math.floor(match * 65535 + 0.5)
-    return [(s, ok) for s, m, ok in scored if round(m * 65535) >= q]
+    return [(s, ok) for s, m, ok in scored if passes_gate(m, match)]
 
 
 def lowest_clean_threshold(scored_lists):
