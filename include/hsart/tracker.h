@@ -164,10 +164,10 @@ typedef struct hsart_tracker_decision {
     uint16_t match_q;   /**< the memory's match of that cell, unorm16 */
     hsart_loop_decision_t candidate; /**< the paper's single-frame candidate (frames are the tracker's) */
     hsart_seq_decision_t sequence;   /**< the loop decision: sequence.loop, sequence.matched_frame */
-    /** unorm16: how well the cells of the last `length` frames match the cells of the frames the best
-     *  candidate's diagonal pairs them with (the mean of hsart_art_cells_match(cell(t - i),
-     *  cell(best_frame - i)) over the pairs whose frames are seen and both cells in RAM; 0 without a best
-     *  frame or such a pair). An absolute similarity beside the sequence score's relative one: a look-alike
+    /** unorm16: how well the cells of the last `length` frames match the cells of the best frame's
+     *  trajectory at the slope v that scores best from it (the mean of hsart_art_cells_match(cell(t - i),
+     *  cell(best_frame - off_v(i))) over the pairs whose frames are seen and both cells in RAM, docs/
+     *  contract.md 7.2; 0 without a best frame or such a pair). An absolute similarity beside the sequence score's relative one: a look-alike
      *  stretch may stand out from the other candidates, but its colours differ more from the query's than
      *  a revisited place's do. sequence.loop needs it at least config.min_trajectory_match, whose default
      *  was chosen for the default descriptor: another binning or grid has matches of another scale. */

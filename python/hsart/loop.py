@@ -36,7 +36,7 @@ class Decision:
     deviations, see seq.h; chain: in [0, 1]); sequence_score: the mean normalized match along
     the best trajectory; candidates: the frames it was compared with (sequence only);
     trajectory_match: in [0, 1], how well the cells of the last `length` frames match those of the
-    frames the best candidate's diagonal pairs them with (tracker.h; a loop needs it at least
+    best frame's trajectory at its best slope (tracker.h; a loop needs it at least
     min_trajectory_match).
     Frames are -1 for none.
     """
