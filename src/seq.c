@@ -515,7 +515,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     decision->sequence_score = INT32_MIN;
 
     /* Frames still in the history: [lowest, t]. Candidates: [lowest, t - exclusion). */
-    reach = seq->seen < seq->history_frames ? seq->seen : seq->history_frames;
+    reach = hsart_seq_reach(seq);
     lowest = t + 1 - reach;
     n = t - lowest > seq->config.exclusion_frames ? t - lowest - seq->config.exclusion_frames : 0;
     decision->candidates = n;

@@ -5,7 +5,6 @@
 /* Query frame t's n candidates, from the oldest frame in the history (as hsart_seq_update finds them). */
 void hsart_seq_scores_away(const hsart_seq_t *seq, uint32_t t, uint32_t n, int32_t *out)
 {
-    const uint32_t reach = seq->seen < seq->history_frames ? seq->seen : seq->history_frames;
-    const uint32_t lowest = t + 1u - reach;
+    const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
     seq_all_scores(seq, t, n, lowest, t % seq->config.length, lowest % seq->history_frames, out, 1);
 }

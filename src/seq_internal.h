@@ -32,6 +32,13 @@ static inline int32_t hsart_seq_floor_div(int32_t a, int32_t b)
     return a >= 0 ? a / b : -(int32_t)(((0u - (uint32_t)a) + (uint32_t)b - 1u) / (uint32_t)b); /* 0u - a: |a| */
 }
 
+/* Frames still in the history after an update: min(seen, history_frames); they are [t + 1 - reach, t]
+ * for the frame t just filed (docs/contract.md 6.3, `lowest`). */
+static inline uint32_t hsart_seq_reach(const hsart_seq_t *seq)
+{
+    return seq->seen < seq->history_frames ? seq->seen : seq->history_frames;
+}
+
 /* The history entry of a frame whose cell is away (wm.h): the capacity, which no row ever scores. */
 static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
 {

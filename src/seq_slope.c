@@ -8,8 +8,7 @@
 uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m)
 {
     const hsart_seq_config_t *c = &seq->config;
-    const uint32_t reach = seq->seen < seq->history_frames ? seq->seen : seq->history_frames;
-    const uint32_t lowest = t + 1u - reach;
+    const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
     uint32_t v, i, best = 0;
     int32_t best_q = INT32_MIN;
     for (v = 0; v < c->slope_count; v++) {

@@ -197,7 +197,7 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
 {
     const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t count = tracker->memory.count, h = seq->history_frames;
-    const uint32_t reach = seq->seen < h ? seq->seen : h, lowest = t + 1u - reach;
+    const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
     const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, t, best)];
     uint32_t i, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
     for (i = 0; i < seq->config.length && i <= t - seq->start; i++) {

@@ -71,7 +71,7 @@ from .loop import SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
 from .metrics import evaluate, operating_point
 from .report import write_summary_tables, write_sweep_table
 from .vision import Describer, hs_quantize
-from . import seqslam
+from . import _args, seqslam
 
 METHODS = ("paper", "temporal", "temporal_by_sequence_score", "temporal_uncentred", "temporal_ungated", "chain",
            "nearest_neighbour", "separate_hs", "seqslam")
@@ -145,20 +145,10 @@ def nearest_neighbour(descriptors, exclusion):
     return out
 
 
-def unorm16(x):
-    """A fraction in [0, 1] as C holds a parameter: floor(x * 65535 + 0.5) (docs/contract.md section 1)."""
-    return math.floor(x * 65535 + 0.5)
-
-
-def q8(x):
-    """A score in deviations as C holds a parameter: floor(x * 256 + 0.5)."""
-    return math.floor(x * 256 + 0.5)
-
-
-def passes_gate(trajectory_match, min_trajectory_match):
-    """Whether a decided frame's trajectory_match reaches min_trajectory_match (both in [0, 1]), compared as
-    the unorm16 values C compares (the decision's value is one already)."""
-    return round(trajectory_match * 65535) >= unorm16(min_trajectory_match)
+def passes_gate(trajectory_match, gate):
+    """Whether a decided frame's trajectory_match (in [0, 1], a unorm16 value already) reaches gate, the
+    unorm16 min_trajectory_match C compares it with (_args.fraction)."""
+    return round(trajectory_match * 65535) >= gate
 
 
 def two_test_score(score, trajectory_match, min_score, min_trajectory_match):
@@ -166,11 +156,11 @@ def two_test_score(score, trajectory_match, min_score, min_trajectory_match):
     (1 - min_trajectory_match) / (1 - trajectory_match)), in deviations. A threshold x on it is the pair of
     tests score >= x and 1 - trajectory_match <= (1 - min_trajectory_match) * min_score / x, so the curve
     passes through the operating point at x = min_score and moves both tests together about it."""
-    gate = unorm16(min_trajectory_match)  # the values C compares: unorm16 and Q8
+    gate = _args.fraction("min_trajectory_match", min_trajectory_match)  # the values C compares: unorm16, Q8
     if gate <= 0:
         return score
     room = 65535 - round(trajectory_match * 65535)
-    bound = q8(min_score) / 256 * (65535 - gate) / room if room > 0 else math.inf
+    bound = _args.q8("min_score", min_score) / 256 * (65535 - gate) / room if room > 0 else math.inf
     return min(score, bound)
 
 
@@ -185,8 +175,9 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None):
         return [(d.frame, d.best_frame, two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match))
                 for d in decisions if d.best_frame >= 0]
     if kind == "sequence_score":
+        gate = _args.fraction("min_trajectory_match", min_trajectory_match)
         return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
-                if d.best_frame >= 0 and passes_gate(d.trajectory_match, min_trajectory_match)]
+                if d.best_frame >= 0 and passes_gate(d.trajectory_match, gate)]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]
 
 
@@ -230,7 +221,8 @@ def run_all(gt, joint, separate, grey, cfg, methods):
     if "temporal_ungated" in methods:
         # The test only takes loops back (tracker.h): the matcher's own loops are its decided frames at min_score.
         det = detections_of(decisions, "temporal")
-        runs["temporal_ungated"] = (det, [x for x in det if round(x[2] * 256) >= q8(cfg["min_score"])])
+        threshold = _args.q8("min_score", cfg["min_score"])
+        runs["temporal_ungated"] = (det, [x for x in det if round(x[2] * 256) >= threshold])
     if "chain" in methods:
         chain, _, _ = run_memory(joint, cfg, filter="chain")
         det = detections_of(chain, "chain")
@@ -280,7 +272,8 @@ def sweep_job(recording, cfg, key):
 
 def gated(scored, match):
     """The (score, is_true) of the decided frames whose trajectory_match passes match."""
-    return [(s, ok) for s, m, ok in scored if passes_gate(m, match)]
+    gate = _args.fraction("min_trajectory_match", match)
+    return [(s, ok) for s, m, ok in scored if passes_gate(m, gate)]
 
 
 def lowest_clean_threshold(scored_lists):
