@@ -12,6 +12,7 @@ hsart_sources = files(
   'loop.c',
   'seq.c',
   'seq_slope.c',
+  'seq_diag.c',
   'tracker.c',
   'tracker_ram.c',
   'tracker_map.c',

@@ -78,6 +78,7 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
     seq->history_width = HSART_SEQ_HISTORY_WIDTH(capacity);
     seq->candidate_scores = candidate_scores;
     seq->history_frames = history_frames;
+    hsart_seq_diag_plan(seq);
     seq->initialized = HSART_SEQ_INITIALIZED;
     return HSART_OK;
 }
@@ -107,7 +108,7 @@ static int16_t clamp_int16(int32_t x)
  * HSART_SEQ_ZERO_TAILS its cells from n to the capacity, which the frame did not score, 0 (what 6.3 counts
  * for them: the plain matcher's inner loop adds them without a test).
  */
-static void normalize(int16_t *row, const uint16_t *scores, uint32_t n, uint32_t capacity)
+HSART_NOINLINE static void normalize(int16_t *row, const uint16_t *scores, uint32_t n, uint32_t capacity)
 {
     uint64_t sum = 0, dev = 0;
     uint32_t j, mean, mad;
@@ -139,7 +140,7 @@ static void normalize(int16_t *row, const uint16_t *scores, uint32_t n, uint32_t
  * uncentred value into that mean (seq.h, Formats). Cells beyond cells_seen
  * appear here for the first time and start from an empty mean.
  */
-static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
+HSART_NOINLINE static void centre_on_cells(hsart_seq_t *seq, int16_t *row, uint32_t n)
 {
     const uint32_t window = seq->config.cell_mean_window;
     uint32_t j;
@@ -415,7 +416,7 @@ static int away(const hsart_seq_t *seq, uint32_t h)
  * best); over the others, the best and its scale against them; then the middle of its peak, over every
  * candidate's Q, as scored.
  */
-static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t first, uint32_t lowest,
+HSART_NOINLINE static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t first, uint32_t lowest,
                    hsart_seq_decision_t *decision)
 {
     const uint32_t k = seq->config.length;
@@ -466,6 +467,17 @@ static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_
     decision->sequence_score = hsart_seq_floor_div(q[best_m], (int32_t)k);
     decision->loop = decision->best_score >= seq->config.min_score;
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
+}
+
+/*
+ * The plain matcher's scores term by term (seq_block.h), where the diagonals (seq_diag.c) do not take the
+ * configuration or the history: out of line, so that its block's sums are not in hsart_seq_update's frame
+ * while the diagonals run (the stack budget is for the deepest path).
+ */
+HSART_NOINLINE static void block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t n, uint32_t lowest,
+                                        uint32_t slot, uint32_t slot_m)
+{
+    seq_all_scores(seq, t, n, lowest, slot, slot_m, seq->candidate_scores, 0);
 }
 
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
@@ -536,18 +548,10 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
 #endif
     if (seq->score_candidates != NULL) { /* a working memory's (wm.h) */
         seq->score_candidates(seq, t, n, seq->candidate_scores);
+    } else if (seq->diag.usable && seq->history_width == 2u && t - seq->start + 1u >= seq->config.length) {
+        hsart_seq_diag_scores(seq, n, reach, slot, slot_m);
     } else {
-        /* seq_all_scores's loop (seq_block.h), written out: so built, GCC's Cortex-M code takes 1 to 2 % fewer
-         * instructions a candidate (examples/firmware/bench.py). */
-        uint32_t m, h;
-        for (m = 0, h = slot_m; m < n; m += SEQ_BLOCK) {
-            const uint32_t block = n - m < SEQ_BLOCK ? n - m : SEQ_BLOCK;
-            seq_block_scores(seq, t, lowest + m, block, lowest, slot, h, seq->candidate_scores + m, 0);
-            h += block;
-            while (h >= seq->history_frames) {
-                h -= seq->history_frames;
-            }
-        }
+        block_scores(seq, t, n, lowest, slot, slot_m);
     }
     decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
     return HSART_OK;

@@ -1,4 +1,7 @@
 /* The sequence matcher's scoring for a working memory (wm.h): the terms of frames away imputed. */
+/* Blocks of 16 candidates, not 32: the block's sums and counts (6 bytes a candidate) are on the stack of
+ * hsart_wm_frame's deepest path, within its 512 B on a Cortex-M0+ (tools/footprint.py). */
+#define SEQ_BLOCK 16u
 #include "seq_block.h"
 #include "seq_internal.h"
 

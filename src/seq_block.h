@@ -23,7 +23,9 @@
  * The row of frame t - i is stepped back, the ring's slot found by conditional adds, never divided for:
  * the loop runs history x length x slopes times per frame, and a Cortex-M0 has no divider.
  */
+#ifndef SEQ_BLOCK /* candidates a block: an includer may take fewer (seq_away.c), for a smaller frame */
 #define SEQ_BLOCK 32u
+#endif
 
 static inline void seq_block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t m0, uint32_t n, uint32_t lowest,
                                     uint32_t slot, uint32_t slot_m, int32_t *out, const int impute)

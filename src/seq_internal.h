@@ -69,6 +69,15 @@ void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at
  * lowest <= m < t of the last update. length x slope_count terms. */
 uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m);
 
+/* The diagonal scorer's plan from seq->config (seq_diag.c): seq->diag.usable is 1 when the configuration
+ * fits its bounds (seq.h, HSART_SEQ_DIAG_*). */
+void hsart_seq_diag_plan(hsart_seq_t *seq);
+
+/* Q(t, m) of the n candidates from lowest (history slot slot_m; reach frames in the history; the row of
+ * frame t at slot) into seq->candidate_scores, for a plain matcher with 16-bit history entries, a usable plan and length
+ * rows: t - start >= length - 1 (seq_diag.c). The same values as seq_block.h's. */
+void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_t slot, uint32_t slot_m);
+
 /* A working memory's hsart_seq_t.score_candidates (seq_away.c): the n candidates' Q with the terms of frames
  * away imputed (docs/contract.md section 7.3). */
 void hsart_seq_scores_away(const hsart_seq_t *seq, uint32_t t, uint32_t n, int32_t *out);

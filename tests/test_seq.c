@@ -89,25 +89,10 @@ static int64_t floor_div(int64_t a, int64_t b)
     return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
 
-/*
- * The decision for query t with a history of `keep` frames, straight from
- * seq.h: every candidate's Q over every slope, then the mean, deviation,
- * best and peak. Frames start at 0 here. With frames away (all_away, the
- * working memory's matcher of docs/contract.md 7.3): a slope's sum over the
- * other terms S, plus S / e for each of its a > 0 terms away out of e
- * (floor(S (e + a) / e)); candidates whose own frame is away left out of the mean, the
- * deviation and the best.
- */
-static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint32_t keep)
+/* Q(t, m) of every candidate m = lowest + index into q, straight from seq.h; returns their count. */
+static uint32_t direct_scores(const hsart_seq_config_t *c, uint32_t t, uint32_t keep, int64_t *q)
 {
-    static int64_t q[FRAMES];
-    hsart_seq_decision_t d;
-    uint32_t lowest = t + 1 > keep ? t + 1 - keep : 0, n = 0, m, i, v, best = 0, lo, hi, known;
-    int64_t sum = 0, dev = 0, mean, mad, limit;
-    memset(&d, 0, sizeof d);
-    d.frame = t;
-    d.best_frame = d.matched_frame = HSART_SEQ_NO_FRAME;
-    d.best_score = d.sequence_score = INT32_MIN;
+    uint32_t lowest = t + 1 > keep ? t + 1 - keep : 0, n = 0, m, i, v;
     for (m = lowest; m + c->exclusion_frames < t; m++) {
         int64_t top = INT64_MIN;
         for (v = 0; v < c->slope_count; v++) {
@@ -131,6 +116,29 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
         }
         q[n++] = top;
     }
+    return n;
+}
+
+/*
+ * The decision for query t with a history of `keep` frames, straight from
+ * seq.h: every candidate's Q over every slope, then the mean, deviation,
+ * best and peak. Frames start at 0 here. With frames away (all_away, the
+ * working memory's matcher of docs/contract.md 7.3): a slope's sum over the
+ * other terms S, plus S / e for each of its a > 0 terms away out of e
+ * (floor(S (e + a) / e)); candidates whose own frame is away left out of the mean, the
+ * deviation and the best.
+ */
+static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint32_t keep)
+{
+    static int64_t q[FRAMES];
+    hsart_seq_decision_t d;
+    uint32_t lowest = t + 1 > keep ? t + 1 - keep : 0, n, m, best = 0, lo, hi, known;
+    int64_t sum = 0, dev = 0, mean, mad, limit;
+    memset(&d, 0, sizeof d);
+    d.frame = t;
+    d.best_frame = d.matched_frame = HSART_SEQ_NO_FRAME;
+    d.best_score = d.sequence_score = INT32_MIN;
+    n = direct_scores(c, t, keep, q);
     d.candidates = n;
     if (n < c->min_candidates) {
         return d;
@@ -339,6 +347,61 @@ static void cells_a_row_did_not_score_count_zero(void **state)
     run_with(c, FRAMES, 62);
 }
 
+/*
+ * Every candidate's score, not only the decision, against the direct computation, over random
+ * configurations: lengths 1 to 24, 1 to 8 slopes from 1/256 to 4, no exclusion to 12 frames, histories
+ * that wrap, centring on and off. Each path of seq.c (AVX2, the diagonals of seq_diag.c, the blocks of
+ * seq_block.h) takes some of them: the scores are the same integers on every one.
+ */
+static void random_configurations_score_every_candidate_alike(void **state)
+{
+    static int64_t want[FRAMES];
+    uint32_t s = 77, trial;
+    (void)state;
+    memset(all_away, 0, sizeof all_away);
+    for (trial = 0; trial < 60; trial++) {
+        hsart_seq_config_t c = hsart_seq_config_default();
+        hsart_seq_t seq;
+        hsart_seq_decision_t d;
+        uint32_t t, j, v, count = 0, keep = 2u + rnd(&s) % (FRAMES - 1u);
+        c.length = 1u + rnd(&s) % 24u;
+        c.exclusion_frames = rnd(&s) % 13u;
+        c.min_candidates = 2;
+        c.cell_mean_window = rnd(&s) % 2u ? 256u : 0u;
+        c.slope_count = 1u + rnd(&s) % 8u;
+        for (v = 0; v < c.slope_count; v++) {
+            c.slopes[v] = (uint16_t)(rnd(&s) % 4u == 0 ? 1u + rnd(&s) % HSART_SEQ_MAX_SLOPE : 192u + rnd(&s) % 160u);
+        }
+        memset(rows, 0x5A, sizeof rows);
+        assert_int_equal(hsart_seq_init(&seq, &c, CELLS, keep, rows, sizeof rows / sizeof rows[0], means, CELLS,
+                                        history, HSART_SEQ_HISTORY_WORDS(CELLS, keep), candidates, keep),
+                         HSART_OK);
+        for (t = 0; t < FRAMES; t++) {
+            hsart_art_result_t r;
+            uint32_t n, cell;
+            if (count < CELLS && (t < 2 || rnd(&s) % 4 == 0)) {
+                cell = count++;
+            } else {
+                cell = rnd(&s) % 3u == 0 ? rnd(&s) % count : (t / 3) % count;
+            }
+            all_cells[t] = cell;
+            all_scored[t] = count;
+            for (j = 0; j < count; j++) {
+                all_scores[t][j] = (uint16_t)(j == cell ? 55000 + rnd(&s) % 10000 : rnd(&s) % 50000);
+            }
+            r = result_at(t, cell);
+            assert_int_equal(hsart_seq_update(&seq, &r, all_scores[t], count, &d), HSART_OK);
+            n = direct_scores(&c, t, keep, want);
+            assert_int_equal(d.candidates, n);
+            if (n >= c.min_candidates) {
+                for (j = 0; j < n; j++) {
+                    assert_int_equal(candidates[j], want[j]);
+                }
+            }
+        }
+    }
+}
+
 /* 16-bit and 32-bit history entries decide alike, as the direct computation does. */
 static void history_of_either_width(void **state)
 {
@@ -533,6 +596,7 @@ int main(void)
         cmocka_unit_test(matches_the_direct_computation),
         cmocka_unit_test(history_ring_bounds_the_reach),
         cmocka_unit_test(slopes_and_decision_match_the_direct_computation),
+        cmocka_unit_test(random_configurations_score_every_candidate_alike),
         cmocka_unit_test(history_of_either_width),
         cmocka_unit_test(frames_away_are_imputed),
         cmocka_unit_test(cells_a_row_did_not_score_count_zero),

@@ -13,8 +13,9 @@ default options and with every size option on (-Dno_errmsg=true
   keep its memory leaves out at link time;
 - the worst-case stack of the entry points, from GCC's call graphs
   (-fcallgraph-info=su): the deepest path of static frames. Indirect calls in
-  the blob codec go to its own four stream functions; indirect calls to the
-  caller's flash callbacks are not counted (add your callbacks' stack);
+  the blob codec go to its own four stream functions, the sequence matcher's
+  to a working memory's scoring; indirect calls to the caller's flash
+  callbacks are not counted (add your callbacks' stack);
 - RAM per view cell: 4 bytes per descriptor element of weights plus the
   16-byte hsart_cell_t (and 16 bytes of hsart_loop_cell_t with loop detection);
 - the library's undefined symbols.
@@ -67,6 +68,7 @@ FLOAT_HELPER = re.compile(r"^(__aeabi_[fd]|__aeabi_[iu]?[fd]2|__.*[sdt]f[0-9]?$|
 # the offset streams that wrap one of them (a blob inside a blob or a slot).
 BASE_STREAMS = ("hsart_memory_sink", "hsart_memory_source", "window_sink", "flash_source")
 WRAPPER_STREAMS = ("hsart_offset_sink", "hsart_offset_source")
+SEQ_SCORERS = ("hsart_seq_scores_away",)  # what hsart_seq_t.score_candidates points to (wm.c sets it)
 
 
 def build(target, variant, builddir):
@@ -128,13 +130,17 @@ def worst_stack(name, nodes, edges, seen=()):
     deepest = 0
     for callee in edges.get(name, []):
         if callee == "__indirect_call":
-            # The chunked streams (stream.c) call the stream functions; the
-            # journal's stream functions call the user's flash callbacks (not counted).
-            if src != "stream":
+            # The chunked streams (stream.c) call the stream functions; the sequence matcher (seq.c)
+            # calls a working memory's scoring (hsart_seq_t.score_candidates); the journal's stream
+            # functions call the user's flash callbacks (not counted).
+            if src == "seq":
+                targets = [n for n in nodes if n.rsplit(":", 1)[-1] in SEQ_SCORERS]
+            elif src == "stream":
+                short = name.rsplit(":", 1)[-1]
+                streams = BASE_STREAMS if short in WRAPPER_STREAMS else BASE_STREAMS + WRAPPER_STREAMS
+                targets = [n for n in nodes if n.rsplit(":", 1)[-1] in streams]
+            else:
                 continue
-            short = name.rsplit(":", 1)[-1]
-            streams = BASE_STREAMS if short in WRAPPER_STREAMS else BASE_STREAMS + WRAPPER_STREAMS
-            targets = [n for n in nodes if n.rsplit(":", 1)[-1] in streams]
         else:
             targets = [callee]
         for t in targets:

@@ -123,6 +123,36 @@ extern "C" {
 /** Longest cell_mean_window. */
 #define HSART_SEQ_MAX_CELL_MEAN_WINDOW 65535u
 
+/** Longest sequence the diagonal scorer takes (seq_diag.c; longer ones are scored term by term, the same values). */
+#define HSART_SEQ_DIAG_LENGTH 16u
+/** Prefix sums the diagonal scorer keeps: 2 x (largest - smallest shift + 1) x (prefix lengths read) at most. */
+#define HSART_SEQ_DIAG_SUMS 96u
+/** Prefix sums the slopes of the diagonal scorer's plan read, added or subtracted, all slopes together. */
+#define HSART_SEQ_DIAG_TERMS 40u
+
+/**
+ * The diagonal scorer's plan and working sums (src/seq_diag.c), part of hsart_seq_t: derived from the
+ * configuration by hsart_seq_init, rewritten by each update. Private: read nothing here.
+ */
+typedef struct hsart_seq_diag {
+    uint8_t usable;   /**< 1 when the configuration fits the plan's bounds */
+    uint8_t width;    /**< shifts: largest - smallest + 1 */
+    uint8_t dmax;     /**< largest shift (>= 0) */
+    uint8_t kept;     /**< prefix lengths the slopes read: the diagonal's segments */
+    uint8_t length;   /**< the configuration's */
+    uint8_t terms[HSART_SEQ_DIAG_LENGTH]; /**< per segment: its terms (the kept lengths' differences, from 0) */
+    uint8_t kept_at[HSART_SEQ_DIAG_LENGTH]; /**< per term i: 1 when the prefix sum up to it (P_{i+1}) is kept */
+    uint8_t adds[HSART_SEQ_MAX_SLOPES];   /**< per slope: prefix sums it adds */
+    uint8_t subs[HSART_SEQ_MAX_SLOPES];   /**< per slope: prefix sums it subtracts */
+    uint8_t at[HSART_SEQ_DIAG_TERMS];     /**< per slope, its adds then its subs: where the sum is, from the
+                                               newest diagonal's row: (width - shift + smallest) x kept + index */
+    struct hsart_seq_diag_row {
+        const int16_t *z; /**< per update: the row of z of frame t - i */
+        uint32_t scored;  /**< its scored cells */
+    } row_of[HSART_SEQ_DIAG_LENGTH];
+    int32_t sums[HSART_SEQ_DIAG_SUMS];            /**< per update: the last `width` diagonals' prefix sums, twice */
+} hsart_seq_diag_t;
+
 /** The running mean of one cell's normalized matches (caller buffer, one per cell). */
 typedef struct hsart_seq_cell {
     int32_t mean;    /**< Q16 */
@@ -163,6 +193,7 @@ typedef struct hsart_seq {
      *  frames whose cell is away imputed) and NULL otherwise (every plain matcher): through a pointer, so
      *  that a firmware without a working memory links none of it. */
     void (*score_candidates)(const struct hsart_seq *seq, uint32_t t, uint32_t n, int32_t *out);
+    hsart_seq_diag_t diag; /**< private: the diagonal scorer's plan and sums (src/seq_diag.c) */
 } hsart_seq_t;
 
 /** hsart_seq_t.initialized after init. */

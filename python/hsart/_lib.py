@@ -156,13 +156,34 @@ class SeqCell(ctypes.Structure):
     _fields_ = [("mean", ctypes.c_int32), ("frames", ctypes.c_uint32)]
 
 
+SEQ_DIAG_LENGTH = 16
+SEQ_DIAG_SUMS = 96
+SEQ_DIAG_TERMS = 40
+
+
+class SeqDiagRow(ctypes.Structure):
+    _fields_ = [("z", ctypes.c_void_p), ("scored", ctypes.c_uint32)]
+
+
+class SeqDiag(ctypes.Structure):
+    """hsart_seq_diag_t (private to the C matcher; mirrored for the size of hsart_seq_t)"""
+    _fields_ = [("usable", ctypes.c_uint8), ("width", ctypes.c_uint8), ("dmax", ctypes.c_uint8),
+                ("kept", ctypes.c_uint8), ("length", ctypes.c_uint8), ("terms", ctypes.c_uint8 * SEQ_DIAG_LENGTH),
+                ("kept_at", ctypes.c_uint8 * SEQ_DIAG_LENGTH),
+                ("adds", ctypes.c_uint8 * SEQ_MAX_SLOPES), ("subs", ctypes.c_uint8 * SEQ_MAX_SLOPES),
+                ("at", ctypes.c_uint8 * SEQ_DIAG_TERMS),
+                ("row_of", SeqDiagRow * SEQ_DIAG_LENGTH),
+                ("sums", ctypes.c_int32 * SEQ_DIAG_SUMS)]
+
+
 class Seq(ctypes.Structure):
     """hsart_seq_t"""
     _fields_ = [("config", SeqConfig), ("rows", ctypes.POINTER(ctypes.c_int16)),
                 ("cell_means", ctypes.POINTER(SeqCell)), ("capacity", ctypes.c_uint32), ("cells_seen", ctypes.c_uint32),
                 ("history", ctypes.POINTER(ctypes.c_uint32)), ("history_width", ctypes.c_uint32),
                 ("candidate_scores", ctypes.POINTER(ctypes.c_int32)), ("history_frames", ctypes.c_uint32), ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
-                ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32), ("score_candidates", ctypes.c_void_p)]
+                ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32), ("score_candidates", ctypes.c_void_p),
+                ("diag", SeqDiag)]
 
 
 class SeqDecision(ctypes.Structure):

@@ -1,0 +1,215 @@
+/*
+ * The plain matcher's candidate scores Q(t, m) on targets without AVX2, read along diagonals: the same
+ * values as the term-by-term blocks of seq_block.h, in about a third of the instructions.
+ *
+ * Slope v's trajectory from candidate m reads frame t - i against frame m - off_v(i). Beside the diagonal
+ * (slope 1.0) from the same candidate it is shifted by d_v(i) = off_v(i) - i frames, which is constant over
+ * runs [a, b] of i. With P_j(x) the sum of the first j terms of the diagonal from frame x
+ * (P_j(x) = sum_{i<j} z_{t-i}[cell(x - i)], a term 0 where frame x - i is outside the history or its cell
+ * was not scored by row t - i),
+ *
+ *     Q_v(t, m) = sum over the runs [a, b] of slope v: P_{b+1}(m - d) - P_a(m - d)      (P_0 = 0)
+ *
+ * so each diagonal's terms are read once and each slope adds or subtracts a few prefix sums: with the
+ * default slopes (shifts -2 .. 3) 12 reads and 19 additions a candidate instead of 60 reads. The sums are
+ * exact integers (|P_j| <= 16 x 32768), so every Q is the same value, bit for bit.
+ *
+ * Candidate m needs diagonals m - dmax .. m - dmin. The diagonals are taken in order, each one's prefix
+ * sums at the lengths some slope reads (the plan's kept lengths) written into a ring of the last
+ * W = dmax - dmin + 1 diagonals, twice (at its row and W rows on), so that candidate m = x + dmin, complete
+ * once diagonal x is in, reads every sum it needs at a fixed offset from x's row: the plan's `at`. The plan
+ * is made once, at init.
+ */
+#include <stdint.h>
+#include <string.h>
+
+#include "compiler.h"
+#include "seq_internal.h"
+
+/* The shift of slope v's term i: off_v(i) - i (seq.h). */
+static int32_t shift_of(uint32_t slope, uint32_t i)
+{
+    return (int32_t)((slope * i + 128u) >> 8) - (int32_t)i;
+}
+
+/* Where slope `slope`'s prefix sums are, for its runs [a, b] of equal shift: P_{b + 1} (subtract 0) or P_a
+ * with a > 0 (subtract 1), appended to p->at; false when the plan's terms are full. */
+static int plan_slope(hsart_seq_diag_t *p, const uint8_t *index_of, uint32_t slope, uint32_t k, int32_t dmin,
+                      int subtract, uint32_t *count, uint8_t *terms)
+{
+    uint32_t a = 0, i;
+    for (i = 1; i <= k; i++) {
+        const int32_t d = shift_of(slope, a);
+        if (i < k && shift_of(slope, i) == d) {
+            continue;
+        }
+        /* the run [a, i - 1] */
+        if (!subtract || a > 0) {
+            if (*count == HSART_SEQ_DIAG_TERMS) {
+                return 0;
+            }
+            p->at[(*count)++] = (uint8_t)((p->width - (uint32_t)(d - dmin)) * p->kept + index_of[subtract ? a : i]);
+            (*terms)++;
+        }
+        a = i;
+    }
+    return 1;
+}
+
+void hsart_seq_diag_plan(hsart_seq_t *seq)
+{
+    hsart_seq_diag_t *p = &seq->diag;
+    const hsart_seq_config_t *c = &seq->config;
+    const uint32_t k = c->length, slopes = c->slope_count;
+    uint8_t index_of[HSART_SEQ_DIAG_LENGTH + 1u]; /* kept length j: its index among them */
+    uint32_t kept = 0, v, i, j, last = 0, count = 0;
+    int32_t dmin = 0, dmax = 0;
+    memset(p, 0, sizeof *p);
+    if (k > HSART_SEQ_DIAG_LENGTH) {
+        return;
+    }
+    /* the shifts' range, and the kept lengths: the ends b + 1 and the starts a > 0 of every slope's runs */
+    for (v = 0; v < slopes; v++) {
+        for (i = 0; i < k; i++) {
+            const int32_t d = shift_of(c->slopes[v], i);
+            dmin = d < dmin ? d : dmin;
+            dmax = d > dmax ? d : dmax;
+            if (i + 1u == k || shift_of(c->slopes[v], i + 1u) != d) {
+                kept |= 1u << (i + 1u); /* k <= 16: bits 1..16 */
+            }
+        }
+    }
+    p->length = (uint8_t)k;
+    for (j = 1; j <= k; j++) {
+        p->kept_at[j - 1u] = (uint8_t)(kept >> j & 1u);
+        if (kept >> j & 1u) {
+            index_of[j] = p->kept;
+            p->terms[p->kept++] = (uint8_t)(j - last);
+            last = j;
+        }
+    }
+    p->width = (uint8_t)(dmax - dmin + 1);
+    p->dmax = (uint8_t)dmax;
+    if (2u * p->width * p->kept > HSART_SEQ_DIAG_SUMS) {
+        memset(p, 0, sizeof *p);
+        return;
+    }
+    for (v = 0; v < slopes; v++) {
+        if (!plan_slope(p, index_of, c->slopes[v], k, dmin, 0, &count, &p->adds[v]) ||
+            !plan_slope(p, index_of, c->slopes[v], k, dmin, 1, &count, &p->subs[v])) {
+            memset(p, 0, sizeof *p);
+            return;
+        }
+    }
+    p->usable = 1;
+}
+
+/*
+ * Diagonal x's prefix sums at the kept lengths into sums and sums + twice (its row and the row W on), when
+ * its frames x - k + 1 .. x are all in the history, in the ring's slots before `top` without a wrap (top:
+ * the slot after frame x's). Out of line and counted down, so that GCC at -Os keeps its pointers in
+ * registers and steps them: the loop runs length times a candidate (examples/firmware/bench.py counts it).
+ */
+HSART_NOINLINE static void diagonal_fast(const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
+                                         const uint16_t *top)
+{
+    const struct hsart_seq_diag_row *row = p->row_of, *const end = p->row_of + p->length;
+    const uint8_t *kept = p->kept_at; /* one flag a term: one loop, no loop a segment for GCC to unwind */
+    int32_t sum = 0;
+    do {
+        const uint32_t cell = *--top;
+#if HSART_SEQ_ZERO_TAILS /* every history entry is a cell below the capacity; unscored cells read 0 */
+        sum += row->z[cell];
+#else
+        if (cell < row->scored) {
+            sum += row->z[cell];
+        }
+#endif
+        if (*kept++) {
+            sums[twice] = sum;
+            *sums++ = sum;
+        }
+    } while (++row < end);
+}
+
+/* The same for a diagonal some of whose frames are outside the history or across the ring's wrap: each
+ * term checked (frame x - i is at slot slot_m + x - i of the ring, modulo its length). */
+static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
+                             int32_t x, uint32_t reach, uint32_t slot_m)
+{
+    const uint16_t *history = (const uint16_t *)(const void *)seq->history;
+    const uint32_t frames = seq->history_frames;
+    uint32_t i = 0, j, stop = 0;
+    int32_t sum = 0;
+    for (j = 0; j < p->kept; j++) {
+        for (stop += p->terms[j]; i < stop; i++) {
+            const int32_t f = x - (int32_t)i;
+            uint32_t slot, cell;
+            if (f < 0 || (uint32_t)f >= reach) {
+                continue;
+            }
+            slot = slot_m + (uint32_t)f; /* slot_m < frames, f < reach <= frames */
+            cell = history[slot >= frames ? slot - frames : slot];
+            if (cell < p->row_of[i].scored) {
+                sum += p->row_of[i].z[cell];
+            }
+        }
+        sums[j] = sum;
+        sums[j + twice] = sum;
+    }
+}
+
+/* Q of the candidate whose newest diagonal's sums are at `sums`: the best slope's sum of its runs. */
+static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint32_t slopes)
+{
+    const uint8_t *at = p->at;
+    int32_t best = INT32_MIN;
+    uint32_t v, n;
+    for (v = 0; v < slopes; v++) {
+        int32_t q = 0;
+        for (n = p->adds[v]; n > 0; n--) {
+            q += sums[*at++];
+        }
+        for (n = p->subs[v]; n > 0; n--) {
+            q -= sums[*at++];
+        }
+        best = q > best ? q : best;
+    }
+    return best;
+}
+
+void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_t slot, uint32_t slot_m)
+{
+    int32_t *const out = seq->candidate_scores;
+    hsart_seq_diag_t *p = &seq->diag;
+    const uint32_t k = seq->config.length, slopes = seq->config.slope_count, w = p->width;
+    const uint32_t frames = seq->history_frames, twice = w * p->kept;
+    const uint16_t *history = (const uint16_t *)(const void *)seq->history;
+    const int32_t dmin = (int32_t)p->dmax - (int32_t)w + 1;
+    uint32_t i, row = slot, h = slot_m, r = 0; /* h: the ring's slot of frame x, once x >= 0; r: x's row */
+    int32_t x;
+    for (i = 0; i < k; i++) { /* the rows of z of frames t, t - 1, ..., t - k + 1 */
+        p->row_of[i].z = seq->rows + (size_t)row * seq->capacity;
+        p->row_of[i].scored = seq->scored[row];
+        row = row == 0 ? k - 1u : row - 1u;
+    }
+    for (x = -(int32_t)p->dmax;; x++) {
+        int32_t *sums = p->sums + r * p->kept;
+        const int32_t m = x + dmin;
+        if (x > 0) {
+            h = h + 1u == frames ? 0 : h + 1u;
+        }
+        if (x >= 0 && (uint32_t)x + 1u >= k && (uint32_t)x < reach && h + 1u >= k) {
+            diagonal_fast(p, sums, twice, history + h + 1u);
+        } else {
+            diagonal_checked(seq, p, sums, twice, x, reach, slot_m);
+        }
+        if (m >= 0) { /* m < n */
+            out[m] = candidate_q(p, sums, slopes);
+            if ((uint32_t)m + 1u == n) {
+                return;
+            }
+        }
+        r = r + 1u == w ? 0 : r + 1u;
+    }
+}
