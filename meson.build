@@ -34,6 +34,9 @@ endif
 if get_option('no_simd')
   hsart_option_args += '-DHSART_NO_SIMD'
 endif
+if get_option('no_seq_diag')
+  hsart_option_args += '-DHSART_NO_SEQ_DIAG'
+endif
 if get_option('no_avx2')
   hsart_option_args += '-DHSART_NO_AVX2'
 endif
@@ -73,6 +76,7 @@ summary({
   'no_errmsg' : get_option('no_errmsg'),
   'no_recip_table' : get_option('no_recip_table'),
   'no_simd' : get_option('no_simd'),
+  'no_seq_diag' : get_option('no_seq_diag'),
   'no_avx2' : get_option('no_avx2'),
   'python_package' : get_option('python_package'),
 }, section : 'hsart')

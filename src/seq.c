@@ -78,7 +78,9 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
     seq->history_width = HSART_SEQ_HISTORY_WIDTH(capacity);
     seq->candidate_scores = candidate_scores;
     seq->history_frames = history_frames;
+#ifndef HSART_NO_SEQ_DIAG
     hsart_seq_diag_plan(seq);
+#endif
     seq->initialized = HSART_SEQ_INITIALIZED;
     return HSART_OK;
 }
@@ -548,8 +550,10 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
 #endif
     if (seq->score_candidates != NULL) { /* a working memory's (wm.h) */
         seq->score_candidates(seq, t, n, seq->candidate_scores);
+#ifndef HSART_NO_SEQ_DIAG
     } else if (seq->diag.usable && seq->history_width == 2u && t - seq->start + 1u >= seq->config.length) {
         hsart_seq_diag_scores(seq, n, reach, slot, slot_m);
+#endif
     } else {
         block_scores(seq, t, n, lowest, slot, slot_m);
     }

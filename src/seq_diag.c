@@ -1,6 +1,7 @@
 /*
  * The plain matcher's candidate scores Q(t, m) on targets without AVX2, read along diagonals: the same
- * values as the term-by-term blocks of seq_block.h, in about a third of the instructions.
+ * values as the term-by-term blocks of seq_block.h, with 33 to 38 % fewer instructions a candidate on
+ * Cortex-M (examples/firmware/bench.py).
  *
  * Slope v's trajectory from candidate m reads frame t - i against frame m - off_v(i). Beside the diagonal
  * (slope 1.0) from the same candidate it is shifted by d_v(i) = off_v(i) - i frames, which is constant over
@@ -25,6 +26,8 @@
 
 #include "compiler.h"
 #include "seq_internal.h"
+
+#ifndef HSART_NO_SEQ_DIAG /* options.h: the term-by-term scorer only */
 
 /* The shift of slope v's term i: off_v(i) - i (seq.h). */
 static int32_t shift_of(uint32_t slope, uint32_t i)
@@ -213,3 +216,8 @@ void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_
         r = r + 1u == w ? 0 : r + 1u;
     }
 }
+
+#else
+/* ISO C wants a declaration in every translation unit. */
+typedef int hsart_seq_diag_left_out;
+#endif

@@ -6,7 +6,7 @@
 # sequence matcher's candidate scores) also
 # run against a library with SSE2 but not AVX2, so that each of their loops
 # (portable, SSE2, AVX2) is tested on an AVX2 machine.
-variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD']
+variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD', '-DHSART_NO_SEQ_DIAG']
 hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
   c_args : hsart_c_args + variant_args)

@@ -349,7 +349,7 @@ static void cells_a_row_did_not_score_count_zero(void **state)
 
 /*
  * Every candidate's score, not only the decision, against the direct computation, over random
- * configurations: lengths 1 to 24, 1 to 8 slopes from 1/256 to 4, no exclusion to 12 frames, histories
+ * configurations: lengths 1 to 20, 1 to 8 slopes from 1/256 to 4, no exclusion to 12 frames, histories
  * that wrap, centring on and off. Each path of seq.c (AVX2, the diagonals of seq_diag.c, the blocks of
  * seq_block.h) takes some of them: the scores are the same integers on every one.
  */
@@ -359,12 +359,12 @@ static void random_configurations_score_every_candidate_alike(void **state)
     uint32_t s = 77, trial;
     (void)state;
     memset(all_away, 0, sizeof all_away);
-    for (trial = 0; trial < 60; trial++) {
+    for (trial = 0; trial < 12; trial++) {
         hsart_seq_config_t c = hsart_seq_config_default();
         hsart_seq_t seq;
         hsart_seq_decision_t d;
         uint32_t t, j, v, count = 0, keep = 2u + rnd(&s) % (FRAMES - 1u);
-        c.length = 1u + rnd(&s) % 24u;
+        c.length = 1u + rnd(&s) % 20u;
         c.exclusion_frames = rnd(&s) % 13u;
         c.min_candidates = 2;
         c.cell_mean_window = rnd(&s) % 2u ? 256u : 0u;

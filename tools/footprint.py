@@ -44,7 +44,7 @@ TARGETS = {  # name: (cross file, binutils prefix)
     "cortex-m4f": ("arm-cortex-m4f.txt", "arm-none-eabi-"),
     "rv32imc": ("riscv32-rv32imc.txt", "riscv64-unknown-elf-"),
 }
-VARIANTS = {"default": [], "minimal": ["-Dno_errmsg=true", "-Dno_recip_table=true"]}
+VARIANTS = {"default": [], "minimal": ["-Dno_errmsg=true", "-Dno_recip_table=true", "-Dno_seq_diag=true"]}
 PER_FRAME = ["hsart_describe", "hsart_hs_quantize", "hsart_art_present", "hsart_art_present_scores",
              "hsart_loop_update", "hsart_seq_update", "hsart_tracker_frame", "hsart_wm_frame"]
 STORAGE = ["hsart_persist_save", "hsart_persist_load", "hsart_persist_write", "hsart_persist_read",

@@ -48,25 +48,35 @@
  * frames and each cell's mean.
  *
  * Cost per update: for each of the n candidates (history_frames -
- * exclusion_frames - 1 once the history is full) length x slopes terms,
- * each the read of a cell and of its z, an add, a shift and a compare; 3
- * passes over the candidates for the mean, the deviation and the best; at
- * most 2 x length for the peak; per scored cell a normalization and a
+ * exclusion_frames - 1 once the history is full) length x slopes terms;
+ * 3 passes over the candidates for the mean, the deviation and the best;
+ * at most 2 x length for the peak; per scored cell a normalization and a
  * centring, a division each (32-bit: the means and deviations divide by
- * long division, no 64-bit division helper). About c_cand * n + c_cell *
- * scored instructions: at length 12 and 5 slopes, built with -Os,
- * c_cand = 1,074 (Cortex-M0+), 674 and 676 (Cortex-M3, M4F), 11 to 18 a term (a
- * block of 32 candidates is scored term by term: their reference frames are
- * consecutive), and c_cell about 230 (M0+, which divides in software) or 60
- * (M3, M4F): 4.4 M, 2.8 M and 2.8 M instructions with a full history of
- * 4,096 frames and 256 cells, counted under QEMU (examples/firmware/bench.py,
- * docs/performance.md). On x86 with AVX2 the terms the slopes have in
- * common are added once (src/seq.c): about 5 ns a candidate with the
+ * long division, no 64-bit division helper). The terms are not read one by
+ * one: beside the diagonal (slope 1.0) a slope's trajectory is shifted by
+ * a constant over runs of terms, so each candidate's diagonal is read once
+ * (length reads of a cell and of its z) and each slope adds or subtracts a
+ * prefix sum of it per run (src/seq_diag.c; 12 reads and 19 additions a
+ * candidate with the default slopes, instead of 60 reads). About
+ * c_cand * n + c_cell * scored instructions: at length 12 and 5 slopes,
+ * built with -Os, c_cand = 720 (Cortex-M0+), 421 and 425 (Cortex-M3,
+ * M4F), and c_cell about 230 (M0+, which divides in software) or 60 (M3,
+ * M4F): 3.0 M, 1.7 M and 1.8 M instructions with a full history of 4,096
+ * frames and 256 cells, counted under QEMU (examples/firmware/bench.py,
+ * docs/performance.md). Configurations the diagonals do not take (length
+ * above HSART_SEQ_DIAG_LENGTH, slopes whose shifts span too many frames,
+ * more than 65,536 cells), the first length - 1 frames and a working
+ * memory's matcher read the terms one by one, a block of candidates at a
+ * time: 1,074, 674 and 676 instructions a candidate. The values are the
+ * same either way. On x86 with AVX2 the same decomposition runs eight
+ * candidates at a time (src/seq.c): about 5 ns a candidate with the
  * default slopes instead of 90 (0.02 ms an update at 4,096 frames, 0.35 ms
  * at 65,536, on the machine of docs/performance.md:
  * tools/bench/bench_cli.py --history 4096 16384 65536).
  * RAM: per frame of history 2 bytes (its cell, 16 bits up to 65,536 cells;
- * 4 above) + 4 bytes (its candidate score); per cell 2 x length + 8 bytes.
+ * 4 above) + 4 bytes (its candidate score); per cell 2 x length + 8 bytes;
+ * in hsart_seq_t the diagonals' plan and sums (hsart_seq_diag_t, 624 bytes
+ * on a 32-bit target).
  *
  * Formats
  * - z values are int16 in Q8 (z * 256), clamped to [-32768, 32767]:
