@@ -65,7 +65,7 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
     const hsart_seq_config_t *c = &seq->config;
     const uint32_t k = c->length, slopes = c->slope_count;
     uint8_t index_of[HSART_SEQ_DIAG_LENGTH + 1u]; /* kept length j: its index among them */
-    uint32_t kept = 0, v, i, j, last = 0, count = 0;
+    uint32_t kept = 0, v, i, j, count = 0;
     int32_t dmin = 0, dmax = 0;
     memset(p, 0, sizeof *p);
     if (k > HSART_SEQ_DIAG_LENGTH) {
@@ -86,9 +86,7 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
     for (j = 1; j <= k; j++) {
         p->kept_at[j - 1u] = (uint8_t)(kept >> j & 1u);
         if (kept >> j & 1u) {
-            index_of[j] = p->kept;
-            p->terms[p->kept++] = (uint8_t)(j - last);
-            last = j;
+            index_of[j] = p->kept++;
         }
     }
     p->width = (uint8_t)(dmax - dmin + 1);
@@ -110,14 +108,15 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
 /*
  * Diagonal x's prefix sums at the kept lengths into sums and sums + twice (its row and the row W on), when
  * its frames x - k + 1 .. x are all in the history, in the ring's slots before `top` without a wrap (top:
- * the slot after frame x's). Out of line and counted down, so that GCC at -Os keeps its pointers in
- * registers and steps them: the loop runs length times a candidate (examples/firmware/bench.py counts it).
+ * the slot after frame x's). Out of line, so that GCC at -Os keeps its pointers in registers, and one
+ * loop with a flag a term: as a loop for each kept length, GCC recomputed where its pointers end after
+ * each, 20 instructions a length (the loop runs length times a candidate; examples/firmware/bench.py).
  */
 HSART_NOINLINE static void diagonal_fast(const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
                                          const uint16_t *top)
 {
     const struct hsart_seq_diag_row *row = p->row_of, *const end = p->row_of + p->length;
-    const uint8_t *kept = p->kept_at; /* one flag a term: one loop, no loop a segment for GCC to unwind */
+    const uint8_t *kept = p->kept_at;
     int32_t sum = 0;
     do {
         const uint32_t cell = *--top;
@@ -142,23 +141,21 @@ static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, 
 {
     const uint16_t *history = (const uint16_t *)(const void *)seq->history;
     const uint32_t frames = seq->history_frames;
-    uint32_t i = 0, j, stop = 0;
+    uint32_t i;
     int32_t sum = 0;
-    for (j = 0; j < p->kept; j++) {
-        for (stop += p->terms[j]; i < stop; i++) {
-            const int32_t f = x - (int32_t)i;
-            uint32_t slot, cell;
-            if (f < 0 || (uint32_t)f >= reach) {
-                continue;
-            }
-            slot = slot_m + (uint32_t)f; /* slot_m < frames, f < reach <= frames */
-            cell = history[slot >= frames ? slot - frames : slot];
+    for (i = 0; i < p->length; i++) {
+        const int32_t f = x - (int32_t)i;
+        if (f >= 0 && (uint32_t)f < reach) {
+            const uint32_t slot = slot_m + (uint32_t)f; /* slot_m < frames, f < reach <= frames */
+            const uint32_t cell = history[slot >= frames ? slot - frames : slot];
             if (cell < p->row_of[i].scored) {
                 sum += p->row_of[i].z[cell];
             }
         }
-        sums[j] = sum;
-        sums[j + twice] = sum;
+        if (p->kept_at[i]) {
+            sums[twice] = sum;
+            *sums++ = sum;
+        }
     }
 }
 

@@ -75,7 +75,7 @@
  * tools/bench/bench_cli.py --history 4096 16384 65536).
  * RAM: per frame of history 2 bytes (its cell, 16 bits up to 65,536 cells;
  * 4 above) + 4 bytes (its candidate score); per cell 2 x length + 8 bytes;
- * in hsart_seq_t the diagonals' plan and sums (hsart_seq_diag_t, 624 bytes
+ * in hsart_seq_t the diagonals' plan and sums (hsart_seq_diag_t, 608 bytes
  * on a 32-bit target).
  *
  * Formats
@@ -148,9 +148,8 @@ typedef struct hsart_seq_diag {
     uint8_t usable;   /**< 1 when the configuration fits the plan's bounds */
     uint8_t width;    /**< shifts: largest - smallest + 1 */
     uint8_t dmax;     /**< largest shift (>= 0) */
-    uint8_t kept;     /**< prefix lengths the slopes read: the diagonal's segments */
+    uint8_t kept;     /**< prefix lengths the slopes read */
     uint8_t length;   /**< the configuration's */
-    uint8_t terms[HSART_SEQ_DIAG_LENGTH]; /**< per segment: its terms (the kept lengths' differences, from 0) */
     uint8_t kept_at[HSART_SEQ_DIAG_LENGTH]; /**< per term i: 1 when the prefix sum up to it (P_{i+1}) is kept */
     uint8_t adds[HSART_SEQ_MAX_SLOPES];   /**< per slope: prefix sums it adds */
     uint8_t subs[HSART_SEQ_MAX_SLOPES];   /**< per slope: prefix sums it subtracts */
