@@ -59,9 +59,9 @@
  * prefix sum of it per run (src/seq_diag.c; 12 reads and 19 additions a
  * candidate with the default slopes, instead of 60 reads). About
  * c_cand * n + c_cell * scored instructions: at length 12 and 5 slopes,
- * built with -Os, c_cand = 720 (Cortex-M0+), 421 and 425 (Cortex-M3,
+ * built with -Os, c_cand = 720 (Cortex-M0+), 419 and 423 (Cortex-M3,
  * M4F), and c_cell about 230 (M0+, which divides in software) or 60 (M3,
- * M4F): 3.0 M, 1.7 M and 1.8 M instructions with a full history of 4,096
+ * M4F): 3.0 M, 1.7 M and 1.7 M instructions with a full history of 4,096
  * frames and 256 cells, counted under QEMU (examples/firmware/bench.py,
  * docs/performance.md). Configurations the diagonals do not take (length
  * above HSART_SEQ_DIAG_LENGTH, slopes whose shifts span too many frames,
