@@ -134,6 +134,9 @@ static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_
     if (c->norm != HSART_NORM_SUM && c->norm != HSART_NORM_MAX) {
         return HSART_ERR_NORM;
     }
+    if (c->table565 != NULL && !hs_table565_is_for(c->table565, c->hue_bins, c->sat_bins)) {
+        return HSART_ERR_BIN_TABLE;
+    }
     status = resolve_roi(image, c, roi);
     if (status != HSART_OK) {
         return status;
@@ -393,6 +396,20 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
     }
 }
 
+/* RGB565 through the caller's bin table: one lookup a pixel. */
+static void count_565_table(const hsart_image_t *image, const patch_t *p, uint32_t step, const uint8_t *table,
+                            uint32_t *hist)
+{
+    uint32_t y, x;
+    for (y = 0; y < p->rows; y++) {
+        const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
+                            (size_t)p->x0 * 2u;
+        for (x = 0; x < p->columns; x++, px += (size_t)2u * step) {
+            hist[table[(uint32_t)px[0] | ((uint32_t)px[1] << 8)]]++;
+        }
+    }
+}
+
 static void count_patch(const hsart_image_t *image, const patch_t *p, const hsart_describe_config_t *c,
                         bool avx2, uint32_t *hist)
 {
@@ -418,7 +435,11 @@ static void count_patch(const hsart_image_t *image, const patch_t *p, const hsar
         count_888(image, p, step, 2, 1, 0, 4, nh, ns, hist);
         break;
     case HSART_PIXEL_RGB565:
-        count_565(image, p, step, nh, ns, hist);
+        if (c->table565 != NULL) {
+            count_565_table(image, p, step, c->table565, hist);
+        } else {
+            count_565(image, p, step, nh, ns, hist);
+        }
         break;
     }
 }

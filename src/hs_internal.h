@@ -81,6 +81,21 @@ static inline void hs_load_rgb565(const uint8_t *p, uint32_t *r, uint32_t *g, ui
     *b = (b5 << 3) | (b5 >> 2);
 }
 
+/* The 4 bytes after an RGB565 bin table's 65,536 bins (hs.h): its bin counts and "HT". */
+static inline void hs_table565_name(uint8_t *table, uint32_t nh, uint32_t ns)
+{
+    table[65536] = (uint8_t)nh;
+    table[65537] = (uint8_t)ns;
+    table[65538] = 'H';
+    table[65539] = 'T';
+}
+
+/* 1 when `table` names bin counts nh, ns (hs_table565_name). */
+static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t ns)
+{
+    return table[65536] == nh && table[65537] == ns && table[65538] == 'H' && table[65539] == 'T';
+}
+
 /*
  * Byte offsets of R, G and B inside a pixel of an 8-bit format; the RGB565
  * entry is unused. Indexed by hsart_pixel_format_t.

@@ -7,6 +7,7 @@ hsart_sources = files(
   'hs_recip_table.c',
   'hs_quantize.c',
   'hs_describe.c',
+  'hs_table565.c',
   'art.c',
   'map.c',
   'loop.c',

@@ -11,7 +11,7 @@
     X(HSART_ERR_NULL_POINTER) X(HSART_ERR_BUFFER_TOO_SMALL) X(HSART_ERR_SIZE_OVERFLOW)                        \
     X(HSART_ERR_PIXEL_FORMAT) X(HSART_ERR_IMAGE_SIZE) X(HSART_ERR_STRIDE) X(HSART_ERR_HUE_BINS)               \
     X(HSART_ERR_SAT_BINS) X(HSART_ERR_GRID) X(HSART_ERR_STEP) X(HSART_ERR_ROI) X(HSART_ERR_HORIZON)           \
-    X(HSART_ERR_EMPTY_PATCH) X(HSART_ERR_NORM)                                                                \
+    X(HSART_ERR_EMPTY_PATCH) X(HSART_ERR_NORM) X(HSART_ERR_BIN_TABLE)                                         \
     X(HSART_ERR_DIMENSION) X(HSART_ERR_CHOICE) X(HSART_ERR_LEARNING_RATE) X(HSART_ERR_MEMORY_FULL)            \
     X(HSART_ERR_DESCRIPTOR_LENGTH) X(HSART_ERR_NOT_INITIALIZED) X(HSART_ERR_CAPACITY) X(HSART_ERR_MAP)           \
     X(HSART_ERR_WEIGHT_BITS)                                                                                  \

@@ -157,7 +157,8 @@ if not meson.is_cross_build()
     link_with : hsart_static)
   bench_counts = []
   foreach stage : ['describe 160x120', 'describe 320x240', 'present 128 cells', 'present 256 cells',
-                   'seq 1024 candidates', 'seq 4085 candidates', 'loop', 'tracker 256 cells full, history 256']
+                   'seq 1024 candidates', 'seq 4085 candidates', 'loop', 'tracker 256 cells full, history 256',
+                   'describe 160x120, RGB565 table', 'RGB565 table, filled once']
     bench_counts += ['--expect-stderr', 'count ' + stage + ': [0-9]+ instructions']
   endforeach
   bench_targets = {

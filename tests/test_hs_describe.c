@@ -288,6 +288,89 @@ static void every_patch_width(void **state)
     }
 }
 
+/* Every RGB565 word's entry is the reference bin of its widened colour, for each pair of bin counts; the
+ * 4 bytes after them name the counts. */
+static void table565_bins_every_word(void **state)
+{
+    static uint8_t table[HSART_HS_TABLE565_BYTES];
+    static const uint32_t pairs[][2] = {{8, 4}, {1, 1}, {7, 3}, {16, 4}, {32, 8}, {16, 16}, {5, 16}};
+    uint32_t p, w;
+    (void)state;
+    for (p = 0; p < sizeof pairs / sizeof pairs[0]; p++) {
+        memset(table, 0xEE, sizeof table);
+        assert_int_equal(hsart_hs_table565(pairs[p][0], pairs[p][1], table, sizeof table), HSART_OK);
+        for (w = 0; w < 65536u; w++) {
+            const uint8_t word[2] = {(uint8_t)w, (uint8_t)(w >> 8)};
+            assert_int_equal(table[w], reference_bin(word, HSART_PIXEL_RGB565, pairs[p][0], pairs[p][1]));
+        }
+        assert_int_equal(table[65536], pairs[p][0]);
+        assert_int_equal(table[65537], pairs[p][1]);
+        assert_memory_equal(table + 65538, "HT", 2);
+    }
+}
+
+/* hsart_describe with a table equals it without, on random RGB565 images and every kind of configuration. */
+static void table565_describes_alike(void **state)
+{
+    enum { RW = 203, RH = 77 };
+    static uint8_t data[RH * RW * 2], table[HSART_HS_TABLE565_BYTES];
+    static uint16_t got[16 * 256], want[16 * 256];
+    static uint32_t scratch[256];
+    const hsart_image_t img = {data, RW, RH, RW * 2, HSART_PIXEL_RGB565};
+    uint32_t seed = 7, v, i;
+    (void)state;
+    for (i = 0; i < sizeof data; i++) {
+        seed = seed * 1664525u + 1013904223u;
+        data[i] = (uint8_t)((seed >> 28) < 4 ? 200 : seed >> 24);
+    }
+    for (v = 0; v < 5; v++) {
+        hsart_describe_config_t c = hsart_describe_config_default();
+        switch (v) {
+        case 1: c.hue_bins = 16, c.sat_bins = 16; break; /* 256 bins, the most a table holds */
+        case 2: c.hue_bins = 7, c.sat_bins = 3, c.grid_cols = 3, c.grid_rows = 5; break;
+        case 3: c.step = 2, c.norm = HSART_NORM_MAX; break;
+        case 4: c.use_roi = true, c.roi_x = 13, c.roi_y = 5, c.roi_width = 171, c.roi_height = 70; break;
+        default: break;
+        }
+        assert_int_equal(hsart_describe(&img, &c, scratch, 256, want, 16 * 256), HSART_OK);
+        assert_int_equal(hsart_hs_table565(c.hue_bins, c.sat_bins, table, sizeof table), HSART_OK);
+        c.table565 = table;
+        memset(got, 0xAB, sizeof got);
+        assert_int_equal(hsart_describe(&img, &c, scratch, 256, got, 16 * 256), HSART_OK);
+        assert_memory_equal(got, want, hsart_describe_length(&c) * sizeof got[0]);
+    }
+}
+
+/* A table for other bin counts, or not from hsart_hs_table565, is refused; so is a table hsart cannot make. */
+static void table565_bad_input(void **state)
+{
+    static uint8_t table[HSART_HS_TABLE565_BYTES];
+    static uint16_t out[128];
+    static uint32_t scratch[32];
+    hsart_describe_config_t c = hsart_describe_config_default();
+    (void)state;
+    assert_int_equal(hsart_hs_table565(8, 4, NULL, sizeof table), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_hs_table565(0, 4, table, sizeof table), HSART_ERR_HUE_BINS);
+    assert_int_equal(hsart_hs_table565(8, HSART_HS_MAX_SAT_BINS + 1u, table, sizeof table), HSART_ERR_SAT_BINS);
+    assert_int_equal(hsart_hs_table565(32, 16, table, sizeof table), HSART_ERR_BIN_TABLE); /* 512 bins */
+    memset(table, 0x5A, sizeof table);
+    assert_int_equal(hsart_hs_table565(8, 4, table, sizeof table - 1u), HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(table[0], 0x5A); /* nothing written */
+    assert_int_equal(hsart_hs_table565(8, 4, table, sizeof table), HSART_OK);
+    {
+        static uint8_t px[4 * 4 * 2];
+        const hsart_image_t img = {px, 4, 4, 8, HSART_PIXEL_RGB565};
+        c.table565 = table;
+        assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_OK);
+        c.sat_bins = 3; /* a table for 8 x 4 under 8 x 3 */
+        assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_ERR_BIN_TABLE);
+        assert_int_equal(hsart_describe_validate(&img, &c), HSART_ERR_BIN_TABLE);
+        c.sat_bins = 4;
+        table[65539] = 0; /* not a table of hsart_hs_table565 */
+        assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_ERR_BIN_TABLE);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -298,6 +381,9 @@ int main(void)
         cmocka_unit_test_setup(bad_buffers, setup),
         cmocka_unit_test(random_images_match_reference),
         cmocka_unit_test(every_patch_width),
+        cmocka_unit_test(table565_bins_every_word),
+        cmocka_unit_test(table565_describes_alike),
+        cmocka_unit_test(table565_bad_input),
     };
     return cmocka_run_group_tests_name("hs_describe", tests, NULL, NULL);
 }

@@ -74,11 +74,14 @@ def per_unit(c):
     """The constants of the headers' cost formulas, from two measurements each."""
     pixels = (320 * 120 - 160 * 60)  # counted pixels (the rows above the horizon) of QVGA minus QQVGA
     describe_pixel = (c["describe 320x240"] - c["describe 160x120"]) / pixels
+    table_pixel = (c["describe 320x240, RGB565 table"] - c["describe 160x120, RGB565 table"]) / pixels
     present_cell = (c["present 256 cells"] - c["present 128 cells"]) / 128
     seq_candidate = (c["seq 4085 candidates"] - c["seq 1024 candidates"]) / (4085 - 1024)
     return {
         "describe: per counted pixel": describe_pixel,
         "describe: fixed": c["describe 160x120"] - describe_pixel * 160 * 60,
+        "describe with the RGB565 table: per counted pixel": table_pixel,
+        "describe with the RGB565 table: fixed": c["describe 160x120, RGB565 table"] - table_pixel * 160 * 60,
         "present: per cell (dim 128)": present_cell,
         "present: fixed": c["present 256 cells"] - present_cell * 256,
         "sequence: per candidate (length 12, 5 slopes)": seq_candidate,
@@ -87,21 +90,34 @@ def per_unit(c):
     }
 
 
+# The frames of the table: (label, stages summed). The targets apply to each.
+FRAMES = [("**frame** (the three)", STAGES),
+          ("frame with the RGB565 table", ["describe 160x120, RGB565 table", "present 256 cells",
+                                           "seq 4085 candidates"]),
+          ("frame with the RGB565 table and 8-bit weights", ["describe 160x120, RGB565 table",
+                                                             "present 256 cells, 8-bit weights",
+                                                             "seq 4085 candidates"])]
+
+
 def table(results):
     names = list(results)
     out = ["| stage | " + " | ".join(LABELS[n] for n in names) + " |", "|---|" + "---:|" * len(names)]
     rows = [("describe, 160 x 120 RGB565 (hsart_describe)", "describe 160x120"),
+            ("describe, the same with the RGB565 table (table565)", "describe 160x120, RGB565 table"),
             ("present, 256 cells (hsart_art_present_scores)", "present 256 cells"),
+            ("present, 256 cells of 8-bit weights", "present 256 cells, 8-bit weights"),
             ("sequence matcher, 4,085 candidates (hsart_seq_update)", "seq 4085 candidates")]
     for label, key in rows:
         out.append(f"| {label} | " + " | ".join(f"{results[n][key]:,}" for n in names) + " |")
+    for label, stages in FRAMES:
+        frame = {n: sum(results[n][s] for s in stages) for n in names}
+        out.append(f"| {label} | " + " | ".join(f"{frame[n]:,}" for n in names) + " |")
+        out.append(f"| target for it | " + " | ".join(
+            f"{TARGET_FRAME[n]:,} ({'met' if frame[n] <= TARGET_FRAME[n] else 'over'})" if n in TARGET_FRAME else "-"
+            for n in names) + " |")
     frame = {n: sum(results[n][s] for s in STAGES) for n in names}
-    out.append("| **frame** (the three) | " + " | ".join(f"**{frame[n]:,}**" for n in names) + " |")
-    out.append("| target for the frame | " + " | ".join(
-        f"{TARGET_FRAME[n]:,} ({'met' if frame[n] <= TARGET_FRAME[n] else 'over'})" if n in TARGET_FRAME else "-"
-        for n in names) + " |")
     for mhz in (48, 120):
-        out.append(f"| frames/s at {mhz} MHz, 1 instruction a cycle | " +
+        out.append(f"| frames/s at {mhz} MHz, 1 instruction a cycle (the three) | " +
                    " | ".join(f"{mhz * 1e6 / frame[n]:.1f}" for n in names) + " |")
     out += ["", "| per-unit constant (instructions) | " + " | ".join(LABELS[n] for n in names) + " |",
             "|---|" + "---:|" * len(names)]

@@ -24,7 +24,9 @@
  * Stages (examples/firmware/bench.py builds this for Cortex-M0+, M3 and M4F,
  * runs it and prints the table of docs/performance.md):
  *   describe      hsart_describe of one QQVGA frame (and of one QVGA frame:
- *                 two sizes give the cost per pixel);
+ *                 two sizes give the cost per pixel), with the arithmetic
+ *                 binning and with an RGB565 bin table (hsart_hs_table565,
+ *                 whose filling is counted once);
  *   present       hsart_art_present_scores without learning over 128 and
  *                 256 cells (two counts give the cost per cell), and
  *                 hsart_art_present_scores8 over 256 cells of 8-bit weights;
@@ -54,6 +56,7 @@ enum {
 static uint16_t frame[BIG_WIDTH * BIG_HEIGHT];
 static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CELLS, 12, TRACKER_HISTORY)];
 static uint32_t scratch[DIM];
+static uint8_t table565[HSART_HS_TABLE565_BYTES]; /* RGB565 bins by lookup, filled at start (flash in a product) */
 static uint16_t descriptor[DIM];
 static uint8_t descriptor8[DIM];
 static uint16_t weights8[HSART_ART_WEIGHTS8_LENGTH(DIM, CELLS)];
@@ -203,13 +206,14 @@ static hsart_image_t image_of(uint32_t w, uint32_t h)
     return image;
 }
 
-/* describe of REPEAT frames from `first` at w x h: instructions per frame. */
-static uint64_t count_describe(uint32_t w, uint32_t h, uint32_t first, int *failures)
+/* describe of REPEAT frames from `first` at w x h, through `table` when not NULL: instructions per frame. */
+static uint64_t count_describe(uint32_t w, uint32_t h, uint32_t first, const uint8_t *table, int *failures)
 {
-    const hsart_describe_config_t dc = hsart_describe_config_default();
+    hsart_describe_config_t dc = hsart_describe_config_default();
     const hsart_image_t image = image_of(w, h);
     uint64_t total = 0;
     uint32_t f, i, t0;
+    dc.table565 = table;
     for (f = first; f < first + REPEAT; f++) {
         make_frame(frame, w, h, f);
         t0 = ticks();
@@ -330,14 +334,19 @@ int main(void)
     hsart_art_result_t lr;
     hsart_art_t memory8;
     const hsart_image_t image = image_of(WIDTH, HEIGHT);
-    uint64_t describe_small, describe_big, present_half = 0, present_full, present8 = 0, seq_filling, seq_full,
-                                                                                     tracker_full = 0, loop_cost = 0;
+    uint64_t describe_small, describe_big, table_small, table_big, table_fill, present_half = 0, present_full,
+        present8 = 0, seq_filling, seq_full, tracker_full = 0, loop_cost = 0;
     uint32_t f, t0;
     int failures = 0;
 
     counting_start();
-    describe_small = count_describe(WIDTH, HEIGHT, 1000u, &failures);
-    describe_big = count_describe(BIG_WIDTH, BIG_HEIGHT, 2000u, &failures);
+    describe_small = count_describe(WIDTH, HEIGHT, 1000u, NULL, &failures);
+    describe_big = count_describe(BIG_WIDTH, BIG_HEIGHT, 2000u, NULL, &failures);
+    t0 = ticks();
+    failures += hsart_hs_table565(8, 4, table565, sizeof table565) != HSART_OK;
+    table_fill = elapsed(t0);
+    table_small = count_describe(WIDTH, HEIGHT, 1000u, table565, &failures); /* the same frames, the same digest */
+    table_big = count_describe(BIG_WIDTH, BIG_HEIGHT, 2000u, table565, &failures);
 
     /* A tracker whose every frame commits a cell (vigilance 1.0): 256 cells after 256 frames. */
     cfg.memory.capacity = CELLS;
@@ -387,6 +396,9 @@ int main(void)
 
     report("describe 160x120", describe_small, 1);
     report("describe 320x240", describe_big, 1);
+    report("describe 160x120, RGB565 table", table_small, 1);
+    report("describe 320x240, RGB565 table", table_big, 1);
+    report("RGB565 table, filled once", table_fill, 1);
     report("present 128 cells", present_half, 1);
     report("present 256 cells", present_full, 1);
     report("present 256 cells, 8-bit weights", present8, 1);

@@ -118,6 +118,34 @@ HSART_API uint32_t hsart_hs_bin(uint8_t r, uint8_t g, uint8_t b, uint32_t hue_bi
 HSART_API hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t hue_bins, uint32_t sat_bins,
                                  uint16_t *bins, size_t bins_len);
 
+/** Bytes of an RGB565 bin table: a bin for each of the 65,536 words, then 4 bytes naming its bins. */
+#define HSART_HS_TABLE565_BYTES 65540u
+/** Most bins an RGB565 bin table holds: one byte a word. */
+#define HSART_HS_TABLE565_MAX_BINS 256u
+
+/**
+ * @brief The bin of every RGB565 word, for hsart_describe_config_t.table565.
+ *
+ * table[w] = hsart_hs_bin of word w widened to 8 bits a channel (as
+ * hsart_describe widens it), for w = 0 .. 65535; then table[65536] =
+ * hue_bins, table[65537] = sat_bins and table[65538 .. 65539] = "HT",
+ * which hsart_describe checks against its configuration. A table is a
+ * lookup of the binning, never another binning: with it, hsart_describe
+ * gives the same descriptor, at 12 to 18 instructions a counted RGB565
+ * pixel instead of 78 to 91 on Cortex-M (docs/performance.md), for 64 KiB
+ * of flash or RAM. Fill it once: at boot into RAM, or on a host into an array
+ * linked into flash (tools/table565.py writes one as C).
+ *
+ * @param hue_bins  NH, 1..HSART_HS_MAX_HUE_BINS
+ * @param sat_bins  NS, 1..HSART_HS_MAX_SAT_BINS, with NH * NS <= HSART_HS_TABLE565_MAX_BINS
+ * @param table     out: HSART_HS_TABLE565_BYTES bytes
+ * @param table_len bytes at table
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_HUE_BINS,
+ *         HSART_ERR_SAT_BINS; HSART_ERR_BIN_TABLE (NH * NS above 256);
+ *         HSART_ERR_BUFFER_TOO_SMALL. Nothing is written on error.
+ */
+HSART_API hsart_status_t hsart_hs_table565(uint32_t hue_bins, uint32_t sat_bins, uint8_t *table, size_t table_len);
+
 /** Normalization of one patch histogram. Values are part of the ABI. */
 typedef enum hsart_norm {
     HSART_NORM_SUM = 0, /**< d = round(c * 65535 / n_p): the patch's elements sum to about 65535 */
@@ -148,6 +176,9 @@ typedef struct hsart_describe_config {
     uint32_t roi_width; /**< columns, >= 1, roi_x + roi_width <= image width */
     uint32_t roi_height;/**< rows, >= 1, roi_y + roi_height <= image height */
     uint32_t horizon;   /**< rows above the horizon, 1..height, or HSART_HORIZON_AUTO (default) */
+    const uint8_t *table565; /**< NULL (default), or a table of HSART_HS_TABLE565_BYTES from hsart_hs_table565
+                                  for these bin counts: RGB565 pixels are then binned by one lookup each
+                                  (the same bins). Read only; may be in flash */
 } hsart_describe_config_t;
 
 /** @brief The default configuration: 8 x 4 bins, 2 x 2 grid, step 1, sum, horizon at H/2. @return it */
@@ -180,7 +211,9 @@ HSART_API size_t hsart_describe_scratch_length(const hsart_describe_config_t *co
  * Each bad combination has its own status, tested in this order:
  * the image (see hsart_image_validate), HSART_ERR_NULL_POINTER (config),
  * HSART_ERR_HUE_BINS, HSART_ERR_SAT_BINS, HSART_ERR_GRID, HSART_ERR_STEP,
- * HSART_ERR_NORM, HSART_ERR_ROI or HSART_ERR_HORIZON, HSART_ERR_EMPTY_PATCH.
+ * HSART_ERR_NORM, HSART_ERR_BIN_TABLE (table565 not a table of
+ * hsart_hs_table565 for these bin counts), HSART_ERR_ROI or
+ * HSART_ERR_HORIZON, HSART_ERR_EMPTY_PATCH.
  * @param image  the image
  * @param config the configuration
  * @return HSART_OK or the first of those statuses that applies
@@ -207,8 +240,10 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  * 2 x 2 patches, built with -Os: c_px = 91 (Cortex-M0+), 78 (Cortex-M3 and
  * M4F); c_0 = 60,000 (M0+, which divides in software: the normalization's
  * divisions) and 31,000 (M3, M4F). 160 x 120 (P = 9,600): 0.94 M
- * instructions on the M0+, 0.78 M on the M3 and M4F. Instructions, not
- * cycles, counted under QEMU (examples/firmware/bench.py, docs/performance.md).
+ * instructions on the M0+, 0.78 M on the M3 and M4F. With an RGB565 bin
+ * table (table565): c_px = 18 (M0+) and 12 (M3, M4F), the same c_0;
+ * 0.23 M and 0.15 M at 160 x 120. Instructions, not cycles, counted under
+ * QEMU (examples/firmware/bench.py, docs/performance.md).
  *
  * @param image       the image (any format and stride, see hsart_image_t)
  * @param config      the configuration

@@ -73,7 +73,7 @@ class DescribeConfig(ctypes.Structure):
                 ("step", ctypes.c_uint32), ("norm", ctypes.c_uint32), ("use_roi", ctypes.c_bool),
                 ("roi_x", ctypes.c_uint32), ("roi_y", ctypes.c_uint32),
                 ("roi_width", ctypes.c_uint32), ("roi_height", ctypes.c_uint32),
-                ("horizon", ctypes.c_uint32)]
+                ("horizon", ctypes.c_uint32), ("table565", ctypes.c_void_p)]
 
 
 class ArtConfig(ctypes.Structure):
@@ -137,6 +137,7 @@ class LoopDecision(ctypes.Structure):
                 ("score", ctypes.c_uint16)]
 
 
+HS_TABLE565_BYTES = 65540
 SEQ_MAX_LENGTH = 64
 SEQ_MAX_CELL_MEAN_WINDOW = 65535
 SEQ_MAX_SLOPES = 16
@@ -256,6 +257,7 @@ _SIGNATURES = {
     "hsart_image_validate": (_c.c_int, [_c.POINTER(Image)]),
     "hsart_hs_bin": (_c.c_uint32, [_c.c_uint8, _c.c_uint8, _c.c_uint8, _c.c_uint32, _c.c_uint32]),
     "hsart_hs_quantize": (_c.c_int, [_c.POINTER(Image), _c.c_uint32, _c.c_uint32, _u16p, _c.c_size_t]),
+    "hsart_hs_table565": (_c.c_int, [_c.c_uint32, _c.c_uint32, _c.POINTER(_c.c_uint8), _c.c_size_t]),
     "hsart_describe_config_default": (DescribeConfig, []),
     "hsart_describe_length": (_c.c_size_t, [_c.POINTER(DescribeConfig)]),
     "hsart_describe_scratch_length": (_c.c_size_t, [_c.POINTER(DescribeConfig)]),

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _args
-from ._lib import DescribeConfig, Image, check, lib, pointer
+from ._lib import HS_TABLE565_BYTES, DescribeConfig, Image, check, lib, pointer
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -106,6 +106,18 @@ def hs_quantize(img: NDArray, hue_bins: int = 8, sat_bins: int = 4, pixel_format
                                 out.size), "hs_quantize")
     del keep
     return out.astype(np.uint8) if hue_bins * sat_bins <= 256 else out
+
+
+def rgb565_table(hue_bins: int = 8, sat_bins: int = 4) -> bytes:
+    """The RGB565 bin table of hsart_hs_table565 (include/hsart/hs.h): HS_TABLE565_BYTES bytes, the bin of
+    each of the 65,536 RGB565 words, then 4 bytes naming the bin counts. A firmware points
+    hsart_describe_config_t.table565 at it (tools/table565.py writes it as a C array for flash) and bins
+    RGB565 pixels by lookup, to the same descriptor. hue_bins * sat_bins at most 256."""
+    hue_bins = _args.integer("hue_bins", hue_bins, 1, MAX_HUE_BINS)
+    sat_bins = _args.integer("sat_bins", sat_bins, 1, MAX_SAT_BINS)
+    out = (ctypes.c_uint8 * HS_TABLE565_BYTES)()
+    check(lib.hsart_hs_table565(hue_bins, sat_bins, out, HS_TABLE565_BYTES), "rgb565_table")
+    return bytes(out)
 
 
 class Describer:

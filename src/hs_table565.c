@@ -1,0 +1,32 @@
+/* The RGB565 bin table (include/hsart/hs.h, hsart_hs_table565): the binning of every word, looked up. */
+#include <stdint.h>
+
+#include "hs_internal.h"
+
+hsart_status_t hsart_hs_table565(uint32_t hue_bins, uint32_t sat_bins, uint8_t *table, size_t table_len)
+{
+    uint32_t w;
+    if (table == NULL) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (hue_bins == 0 || hue_bins > HSART_HS_MAX_HUE_BINS) {
+        return HSART_ERR_HUE_BINS;
+    }
+    if (sat_bins == 0 || sat_bins > HSART_HS_MAX_SAT_BINS) {
+        return HSART_ERR_SAT_BINS;
+    }
+    if (hue_bins * sat_bins > HSART_HS_TABLE565_MAX_BINS) {
+        return HSART_ERR_BIN_TABLE;
+    }
+    if (table_len < HSART_HS_TABLE565_BYTES) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    for (w = 0; w < 65536u; w++) {
+        const uint8_t word[2] = {(uint8_t)w, (uint8_t)(w >> 8)}; /* little-endian, as in an image */
+        uint32_t r, g, b;
+        hs_load_rgb565(word, &r, &g, &b);
+        table[w] = (uint8_t)hs_bin(r, g, b, hue_bins, sat_bins); /* below NH * NS <= 256 */
+    }
+    hs_table565_name(table, hue_bins, sat_bins);
+    return HSART_OK;
+}
