@@ -25,7 +25,8 @@ hsart_status_t hsart_hs_table565(uint32_t hue_bins, uint32_t sat_bins, uint8_t *
         const uint8_t word[2] = {(uint8_t)w, (uint8_t)(w >> 8)}; /* little-endian, as in an image */
         uint32_t r, g, b;
         hs_load_rgb565(word, &r, &g, &b);
-        table[w] = (uint8_t)hs_bin(r, g, b, hue_bins, sat_bins); /* below NH * NS <= 256 */
+        /* below NH * NS <= 256; the exported binning, not its inline copy: filled once, smaller code */
+        table[w] = (uint8_t)hsart_hs_bin((uint8_t)r, (uint8_t)g, (uint8_t)b, hue_bins, sat_bins);
     }
     hs_table565_name(table, hue_bins, sat_bins);
     return HSART_OK;

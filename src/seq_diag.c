@@ -29,6 +29,18 @@
 
 #ifndef HSART_NO_SEQ_DIAG /* options.h: the term-by-term scorer only */
 
+/* Term i of a diagonal whose frame at the ring's slot before `top` - i holds `cell` (seq_codelet.h). */
+#if HSART_SEQ_ZERO_TAILS /* every history entry is a cell below the capacity; unscored cells read 0 */
+#define SEQ_CODELET_TERM(p, i, cell) ((p)->row_of[i].z[cell])
+#else
+#define SEQ_CODELET_TERM(p, i, cell) codelet_term((p), (i), (cell))
+static inline int32_t codelet_term(const hsart_seq_diag_t *p, uint32_t i, uint32_t cell)
+{
+    return cell < p->row_of[i].scored ? p->row_of[i].z[cell] : 0;
+}
+#endif
+#include "seq_codelet.h"
+
 /* The shift of slope v's term i: off_v(i) - i (seq.h). */
 static int32_t shift_of(uint32_t slope, uint32_t i)
 {
@@ -57,6 +69,37 @@ static int plan_slope(hsart_seq_diag_t *p, const uint8_t *index_of, uint32_t slo
         a = i;
     }
     return 1;
+}
+
+/* 1 when the n bytes at a and b are equal (the core links no memcmp). */
+static int same_bytes(const uint8_t *a, const uint8_t *b, uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        if (a[i] != b[i]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* 1 when plan p of configuration c is the one src/seq_codelet.h is written for, entry by entry. */
+static uint8_t is_codelet(const hsart_seq_diag_t *p, const hsart_seq_config_t *c)
+{
+    uint32_t v, t = 0;
+    if (c->length != SEQ_CODELET_LENGTH || c->slope_count != SEQ_CODELET_SLOPES || p->width != SEQ_CODELET_WIDTH ||
+        p->dmax != SEQ_CODELET_DMAX || p->kept != SEQ_CODELET_KEPT ||
+        !same_bytes(p->kept_at, seq_codelet_kept_at, SEQ_CODELET_LENGTH)) {
+        return 0;
+    }
+    for (v = 0; v < SEQ_CODELET_SLOPES; v++) {
+        if (c->slopes[v] != seq_codelet_slopes[v] || p->adds[v] != seq_codelet_adds[v] ||
+            p->subs[v] != seq_codelet_subs[v]) {
+            return 0;
+        }
+        t += p->adds[v] + p->subs[v];
+    }
+    return t == SEQ_CODELET_TERMS && same_bytes(p->at, seq_codelet_at, SEQ_CODELET_TERMS);
 }
 
 void hsart_seq_diag_plan(hsart_seq_t *seq)
@@ -103,6 +146,7 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
         }
     }
     p->usable = 1;
+    p->codelet = is_codelet(p, c);
 }
 
 /*
@@ -115,7 +159,7 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
 HSART_NOINLINE static void diagonal_fast(const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
                                          const uint16_t *top)
 {
-    const struct hsart_seq_diag_row *row = p->row_of, *const end = p->row_of + p->length;
+    const hsart_seq_diag_row_t *row = p->row_of, *const end = p->row_of + p->length;
     const uint8_t *kept = p->kept_at;
     int32_t sum = 0;
     do {
@@ -178,21 +222,27 @@ static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint3
     return best;
 }
 
-void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_t slot, uint32_t slot_m)
+/* seq_codelet.h's diagonal, out of line as diagonal_fast is. */
+HSART_NOINLINE static void diagonal_codelet(const hsart_seq_diag_t *p, int32_t *sums, const uint16_t *top)
 {
-    int32_t *const out = seq->candidate_scores;
+    seq_codelet_diagonal(p, sums, top);
+}
+
+/*
+ * The candidates' scores, diagonal by diagonal; codelet (a constant at each call) takes seq_codelet.h's
+ * written-out loops for the default configuration, the plan's loops otherwise.
+ */
+static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_t slot_m,
+                                   const int codelet)
+{
     hsart_seq_diag_t *p = &seq->diag;
+    int32_t *const out = seq->candidate_scores;
     const uint32_t k = seq->config.length, slopes = seq->config.slope_count, w = p->width;
     const uint32_t frames = seq->history_frames, twice = w * p->kept;
     const uint16_t *history = (const uint16_t *)(const void *)seq->history;
     const int32_t dmin = (int32_t)p->dmax - (int32_t)w + 1;
-    uint32_t i, row = slot, h = slot_m, r = 0; /* h: the ring's slot of frame x, once x >= 0; r: x's row */
+    uint32_t h = slot_m, r = 0; /* h: the ring's slot of frame x, once x >= 0; r: x's row */
     int32_t x;
-    for (i = 0; i < k; i++) { /* the rows of z of frames t, t - 1, ..., t - k + 1 */
-        p->row_of[i].z = seq->rows + (size_t)row * seq->capacity;
-        p->row_of[i].scored = seq->scored[row];
-        row = row == 0 ? k - 1u : row - 1u;
-    }
     for (x = -(int32_t)p->dmax;; x++) {
         int32_t *sums = p->sums + r * p->kept;
         const int32_t m = x + dmin;
@@ -200,17 +250,38 @@ void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_
             h = h + 1u == frames ? 0 : h + 1u;
         }
         if (x >= 0 && (uint32_t)x + 1u >= k && (uint32_t)x < reach && h + 1u >= k) {
-            diagonal_fast(p, sums, twice, history + h + 1u);
+            if (codelet) {
+                diagonal_codelet(p, sums, history + h + 1u);
+            } else {
+                diagonal_fast(p, sums, twice, history + h + 1u);
+            }
         } else {
             diagonal_checked(seq, p, sums, twice, x, reach, slot_m);
         }
         if (m >= 0) { /* m < n */
-            out[m] = candidate_q(p, sums, slopes);
+            out[m] = codelet ? seq_codelet_q(sums) : candidate_q(p, sums, slopes);
             if ((uint32_t)m + 1u == n) {
                 return;
             }
         }
         r = r + 1u == w ? 0 : r + 1u;
+    }
+}
+
+void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_t slot, uint32_t slot_m)
+{
+    hsart_seq_diag_t *p = &seq->diag;
+    const uint32_t k = seq->config.length;
+    uint32_t i, row = slot;
+    for (i = 0; i < k; i++) { /* the rows of z of frames t, t - 1, ..., t - k + 1 */
+        p->row_of[i].z = seq->rows + (size_t)row * seq->capacity;
+        p->row_of[i].scored = seq->scored[row];
+        row = row == 0 ? k - 1u : row - 1u;
+    }
+    if (p->codelet) {
+        diagonal_scores(seq, n, reach, slot_m, 1);
+    } else {
+        diagonal_scores(seq, n, reach, slot_m, 0);
     }
 }
 

@@ -64,8 +64,11 @@ if host_machine.cpu_family() == 'x86_64' and cc.has_argument('-mgeneral-regs-onl
   test('outside_client_general_regs', outside_no_fp, suite : 'client')
 endif
 
-# The reciprocal table in src/ is what the committed generator writes.
+# The reciprocal table and the sequence codelet in src/ are what the committed generators write.
 python3 = find_program('python3')
+test('seq_codelet_current', python3,
+  args : [meson.project_source_root() / 'tools' / 'gen' / 'gen_seq_codelet.py', '--check'],
+  suite : 'generated')
 test('recip_table_current', python3,
   args : [meson.project_source_root() / 'tools' / 'gen' / 'gen_recip_table.py', '--check'],
   suite : 'generated')

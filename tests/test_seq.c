@@ -349,8 +349,9 @@ static void cells_a_row_did_not_score_count_zero(void **state)
 
 /*
  * Every candidate's score, not only the decision, against the direct computation, over random
- * configurations: lengths 1 to 20, 1 to 8 slopes from 1/256 to 4, no exclusion to 12 frames, histories
- * that wrap, centring on and off. Each path of seq.c (AVX2, the diagonals of seq_diag.c, the blocks of
+ * configurations: the default length and slopes (the written-out codelet of seq_codelet.h), then lengths 1
+ * to 20, 1 to 8 slopes from 1/256 to 4, no exclusion to 12 frames, histories that wrap, centring on and off.
+ * Each path of seq.c (AVX2, the diagonals of seq_diag.c with and without the codelet, the blocks of
  * seq_block.h) takes some of them: the scores are the same integers on every one.
  */
 static void random_configurations_score_every_candidate_alike(void **state)
@@ -364,18 +365,24 @@ static void random_configurations_score_every_candidate_alike(void **state)
         hsart_seq_t seq;
         hsart_seq_decision_t d;
         uint32_t t, j, v, count = 0, keep = 2u + rnd(&s) % (FRAMES - 1u);
-        c.length = 1u + rnd(&s) % 20u;
-        c.exclusion_frames = rnd(&s) % 13u;
         c.min_candidates = 2;
-        c.cell_mean_window = rnd(&s) % 2u ? 256u : 0u;
-        c.slope_count = 1u + rnd(&s) % 8u;
-        for (v = 0; v < c.slope_count; v++) {
-            c.slopes[v] = (uint16_t)(rnd(&s) % 4u == 0 ? 1u + rnd(&s) % HSART_SEQ_MAX_SLOPE : 192u + rnd(&s) % 160u);
+        if (trial > 0) { /* the first: the default length and slopes, which seq_codelet.h writes out */
+            c.length = 1u + rnd(&s) % 20u;
+            c.exclusion_frames = rnd(&s) % 13u;
+            c.cell_mean_window = rnd(&s) % 2u ? 256u : 0u;
+            c.slope_count = 1u + rnd(&s) % 8u;
+            for (v = 0; v < c.slope_count; v++) {
+                c.slopes[v] =
+                    (uint16_t)(rnd(&s) % 4u == 0 ? 1u + rnd(&s) % HSART_SEQ_MAX_SLOPE : 192u + rnd(&s) % 160u);
+            }
         }
         memset(rows, 0x5A, sizeof rows);
         assert_int_equal(hsart_seq_init(&seq, &c, CELLS, keep, rows, sizeof rows / sizeof rows[0], means, CELLS,
                                         history, HSART_SEQ_HISTORY_WORDS(CELLS, keep), candidates, keep),
                          HSART_OK);
+#ifndef HSART_NO_SEQ_DIAG
+        assert_int_equal(seq.diag.codelet, trial == 0); /* the defaults, and only they, take the codelet */
+#endif
         for (t = 0; t < FRAMES; t++) {
             hsart_art_result_t r;
             uint32_t n, cell;

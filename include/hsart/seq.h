@@ -140,6 +140,12 @@ extern "C" {
 /** Prefix sums the slopes of the diagonal scorer's plan read, added or subtracted, all slopes together. */
 #define HSART_SEQ_DIAG_TERMS 40u
 
+/** One row of normalized matches as the diagonal scorer reads it (private, hsart_seq_diag_t). */
+typedef struct hsart_seq_diag_row {
+    const int16_t *z; /**< the row of z of frame t - i */
+    uint32_t scored;  /**< its scored cells */
+} hsart_seq_diag_row_t;
+
 /**
  * The diagonal scorer's plan and working sums (src/seq_diag.c), part of hsart_seq_t: derived from the
  * configuration by hsart_seq_init, rewritten by each update. Private: read nothing here.
@@ -150,15 +156,13 @@ typedef struct hsart_seq_diag {
     uint8_t dmax;     /**< largest shift (>= 0) */
     uint8_t kept;     /**< prefix lengths the slopes read */
     uint8_t length;   /**< the configuration's */
+    uint8_t codelet;  /**< 1 when the plan is src/seq_codelet.h's, written out (the default configuration) */
     uint8_t kept_at[HSART_SEQ_DIAG_LENGTH]; /**< per term i: 1 when the prefix sum up to it (P_{i+1}) is kept */
     uint8_t adds[HSART_SEQ_MAX_SLOPES];   /**< per slope: prefix sums it adds */
     uint8_t subs[HSART_SEQ_MAX_SLOPES];   /**< per slope: prefix sums it subtracts */
     uint8_t at[HSART_SEQ_DIAG_TERMS];     /**< per slope, its adds then its subs: where the sum is, from the
                                                newest diagonal's row: (width - shift + smallest) x kept + index */
-    struct hsart_seq_diag_row {
-        const int16_t *z; /**< per update: the row of z of frame t - i */
-        uint32_t scored;  /**< its scored cells */
-    } row_of[HSART_SEQ_DIAG_LENGTH];
+    hsart_seq_diag_row_t row_of[HSART_SEQ_DIAG_LENGTH]; /**< per update: the rows of frames t - i */
     int32_t sums[HSART_SEQ_DIAG_SUMS];            /**< per update: the last `width` diagonals' prefix sums, twice */
 } hsart_seq_diag_t;
 

@@ -169,7 +169,8 @@ class SeqDiagRow(ctypes.Structure):
 class SeqDiag(ctypes.Structure):
     """hsart_seq_diag_t (private to the C matcher; mirrored for the size of hsart_seq_t)"""
     _fields_ = [("usable", ctypes.c_uint8), ("width", ctypes.c_uint8), ("dmax", ctypes.c_uint8),
-                ("kept", ctypes.c_uint8), ("length", ctypes.c_uint8), ("kept_at", ctypes.c_uint8 * SEQ_DIAG_LENGTH),
+                ("kept", ctypes.c_uint8), ("length", ctypes.c_uint8), ("codelet", ctypes.c_uint8),
+                ("kept_at", ctypes.c_uint8 * SEQ_DIAG_LENGTH),
                 ("adds", ctypes.c_uint8 * SEQ_MAX_SLOPES), ("subs", ctypes.c_uint8 * SEQ_MAX_SLOPES),
                 ("at", ctypes.c_uint8 * SEQ_DIAG_TERMS),
                 ("row_of", SeqDiagRow * SEQ_DIAG_LENGTH),
