@@ -15,10 +15,10 @@
  * - HSART_NO_SEQ_DIAG: the sequence matcher scores its candidates term by
  *   term, a block of candidates at a time (src/seq_block.h), instead of
  *   reading each candidate's diagonal once and combining its prefix sums
- *   (src/seq_diag.c, taken on every target without AVX2 for lengths up to
- *   16 and the default slopes): about 1.3 KiB less code on Cortex-M and
- *   1.5 times the instructions a candidate (seq.h). hsart_seq_t keeps its
- *   size.
+ *   (src/seq_diag.c and, for the default configuration, src/seq_codelet.h;
+ *   taken on every target without AVX2 for lengths up to 16): about
+ *   2.3 KiB less code on Cortex-M and 2.6 to 3.3 times the instructions a
+ *   candidate at the defaults (seq.h). hsart_seq_t keeps its size.
  * - HSART_NO_SIMD: no vector intrinsics on x86 hosts. By default, where the
  *   compiler targets SSE2 (every x86-64 build; never a microcontroller), the
  *   memory's min-sum uses SSE2 for descriptors of up to 256 elements, and the

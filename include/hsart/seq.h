@@ -58,19 +58,22 @@
  * (length reads of a cell and of its z) and each slope adds or subtracts a
  * prefix sum of it per run (src/seq_diag.c; 12 reads and 19 additions a
  * candidate with the default slopes, instead of 60 reads). About
- * c_cand * n + c_cell * scored instructions: at length 12 and 5 slopes,
- * built with -Os, c_cand = 720 (Cortex-M0+), 419 and 423 (Cortex-M3,
- * M4F), and c_cell about 230 (M0+, which divides in software) or 60 (M3,
- * M4F): 3.0 M, 1.7 M and 1.7 M instructions with a full history of 4,096
- * frames and 256 cells, counted under QEMU (examples/firmware/bench.py,
- * docs/performance.md). Configurations the diagonals do not take (length
- * above HSART_SEQ_DIAG_LENGTH, slopes whose shifts span too many frames,
- * more than 65,536 cells), the first length - 1 frames and a working
- * memory's matcher read the terms one by one, a block of candidates at a
- * time: 1,074, 674 and 676 instructions a candidate. The values are the
- * same either way. On x86 with AVX2 the same decomposition runs eight
- * candidates at a time (src/seq.c): about 5 ns a candidate with the
- * default slopes instead of 90 (0.02 ms an update at 4,096 frames, 0.35 ms
+ * c_cand * n + c_cell * scored instructions: at the default length 12 and
+ * slopes, built with -Os, whose loops are written out (src/seq_codelet.h),
+ * c_cand = 399 (Cortex-M0+), 202 and 206 (Cortex-M3, M4F), and c_cell
+ * about 230 (M0+, which divides in software) or 60 (M3, M4F): 1.7 M,
+ * 0.85 M and 0.86 M instructions with a full history of 4,096 frames and
+ * 256 cells, counted under QEMU (examples/firmware/bench.py,
+ * docs/performance.md). Other configurations the diagonals take (length
+ * up to HSART_SEQ_DIAG_LENGTH, slopes whose shifts fit its sums) run the
+ * plan's loops: c_cand = 720, 419 and 423 at length 12 and 5 slopes.
+ * Those they do not take, more than 65,536 cells, the first length - 1
+ * frames, a working memory's matcher and HSART_NO_SEQ_DIAG read the terms
+ * one by one, a block of candidates at a time: 1,074, 674 and 676. The
+ * values are the same on every path. On x86 with AVX2 the same
+ * decomposition runs eight candidates at a time (src/seq.c): about 5 ns a
+ * candidate with the default slopes instead of 90 (0.02 ms an update at
+ * 4,096 frames, 0.35 ms
  * at 65,536, on the machine of docs/performance.md:
  * tools/bench/bench_cli.py --history 4096 16384 65536).
  * RAM: per frame of history 2 bytes (its cell, 16 bits up to 65,536 cells;
