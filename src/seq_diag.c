@@ -244,7 +244,7 @@ static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach,
     uint32_t h = slot_m, r = 0; /* h: the ring's slot of frame x, once x >= 0; r: x's row */
     int32_t x;
     for (x = -(int32_t)p->dmax;; x++) {
-        int32_t *sums = p->sums + r * p->kept;
+        int32_t *sums = p->sums + (size_t)r * p->kept;
         const int32_t m = x + dmin;
         if (x > 0) {
             h = h + 1u == frames ? 0 : h + 1u;
