@@ -112,13 +112,11 @@ def table(results):
     for label, stages in FRAMES:
         frame = {n: sum(results[n][s] for s in stages) for n in names}
         out.append(f"| {label} | " + " | ".join(f"{frame[n]:,}" for n in names) + " |")
-        out.append(f"| target for it | " + " | ".join(
+        out.append("| target for it | " + " | ".join(
             f"{TARGET_FRAME[n]:,} ({'met' if frame[n] <= TARGET_FRAME[n] else 'over'})" if n in TARGET_FRAME else "-"
             for n in names) + " |")
-    frame = {n: sum(results[n][s] for s in STAGES) for n in names}
-    for mhz in (48, 120):
-        out.append(f"| frames/s at {mhz} MHz, 1 instruction a cycle (the three) | " +
-                   " | ".join(f"{mhz * 1e6 / frame[n]:.1f}" for n in names) + " |")
+        out.append("| frames/s at 48 / 120 MHz, 1 instruction a cycle | " +
+                   " | ".join(f"{48e6 / frame[n]:.1f} / {120e6 / frame[n]:.1f}" for n in names) + " |")
     out += ["", "| per-unit constant (instructions) | " + " | ".join(LABELS[n] for n in names) + " |",
             "|---|" + "---:|" * len(names)]
     units = {n: per_unit(results[n]) for n in names}
