@@ -1,7 +1,8 @@
 /*
  * The plain matcher's candidate scores Q(t, m) on targets without AVX2, read along diagonals: the same
- * values as the term-by-term blocks of seq_block.h, with 33 to 38 % fewer instructions a candidate on
- * Cortex-M (examples/firmware/bench.py).
+ * values as the term-by-term blocks of seq_block.h, with 63 to 70 % fewer instructions a candidate on
+ * Cortex-M at the default configuration, whose loops src/seq_codelet.h writes out, and 33 to 38 % fewer
+ * for the others (examples/firmware/bench.py).
  *
  * Slope v's trajectory from candidate m reads frame t - i against frame m - off_v(i). Beside the diagonal
  * (slope 1.0) from the same candidate it is shifted by d_v(i) = off_v(i) - i frames, which is constant over
@@ -19,7 +20,8 @@
  * sums at the lengths some slope reads (the plan's kept lengths) written into a ring of the last
  * W = dmax - dmin + 1 diagonals, twice (at its row and W rows on), so that candidate m = x + dmin, complete
  * once diagonal x is in, reads every sum it needs at a fixed offset from x's row: the plan's `at`. The plan
- * is made once, at init.
+ * is made once, at init; when it is the default configuration's, the loops that read it are replaced by
+ * seq_codelet.h's, the same plan written out as constants.
  */
 #include <stdint.h>
 #include <string.h>
