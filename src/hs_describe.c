@@ -396,28 +396,37 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
     }
 }
 
-/* RGB565 through the caller's bin table: one lookup a pixel. */
-static void count_565_table(const hsart_image_t *image, const patch_t *p, uint32_t step, const uint8_t *table,
-                            uint32_t *hist)
+/* RGB565 through the caller's bin table: one lookup a pixel. An entry at or above the bins (a table whose
+ * footer is intact but whose entries are not, say flash gone bad) is counted nowhere: false, and the caller
+ * reports it. */
+static bool count_565_table(const hsart_image_t *image, const patch_t *p, uint32_t step, const uint8_t *table,
+                            uint32_t bins, uint32_t *hist)
 {
-    uint32_t y, x;
+    uint32_t y, x, over = 0;
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * 2u;
         for (x = 0; x < p->columns; x++, px += (size_t)2u * step) {
-            hist[table[(uint32_t)px[0] | ((uint32_t)px[1] << 8)]]++;
+            const uint32_t bin = table[(uint32_t)px[0] | ((uint32_t)px[1] << 8)];
+            if (bin < bins) {
+                hist[bin]++;
+            } else {
+                over++;
+            }
         }
     }
+    return over == 0;
 }
 
-static void count_patch(const hsart_image_t *image, const patch_t *p, const hsart_describe_config_t *c,
+/* The bins of one patch into hist; false when an RGB565 bin table holds an entry beyond the bins. */
+static bool count_patch(const hsart_image_t *image, const patch_t *p, const hsart_describe_config_t *c,
                         bool avx2, uint32_t *hist)
 {
     const uint32_t nh = c->hue_bins, ns = c->sat_bins, step = c->step;
 #if HSART_SIMD_AVX2
-    if (avx2 && step == 1u) {
+    if (avx2 && step == 1u) { /* a table, if any, is not read: the same bins, sixteen pixels at a time */
         count_avx2(image, p, nh, ns, hist);
-        return;
+        return true;
     }
 #endif
     (void)avx2;
@@ -436,12 +445,12 @@ static void count_patch(const hsart_image_t *image, const patch_t *p, const hsar
         break;
     case HSART_PIXEL_RGB565:
         if (c->table565 != NULL) {
-            count_565_table(image, p, step, c->table565, hist);
-        } else {
-            count_565(image, p, step, nh, ns, hist);
+            return count_565_table(image, p, step, c->table565, nh * ns, hist);
         }
+        count_565(image, p, step, nh, ns, hist);
         break;
     }
+    return true;
 }
 
 /* out[k] = floor((hist[k] * 65535 + floor(n / 2)) / n), n >= 1; 64-bit, result <= 65535 when hist[k] <= n. */
@@ -492,7 +501,11 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
             p.rows = counted(top, bottom, step);
 
             memset(scratch, 0, bins * sizeof *scratch);
-            count_patch(image, &p, config, avx2, scratch);
+            if (!count_patch(image, &p, config, avx2, scratch)) {
+                /* A corrupted table, found only now: no descriptor, the patches done so far undone. */
+                memset(out, 0, hsart_describe_length(config) * sizeof *out);
+                return HSART_ERR_BIN_TABLE;
+            }
 
             n = p.columns * p.rows; /* <= 65535^2 < 2^32 */
             if (config->norm == HSART_NORM_MAX) {

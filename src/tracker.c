@@ -5,6 +5,7 @@
 #include "hsart/tracker.h"
 #include "art_internal.h"
 #include "compiler.h"
+#include "hs_internal.h"
 #include "seq_internal.h"
 #include "tracker_internal.h"
 
@@ -48,6 +49,10 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
         return c->describe.hue_bins == 0 || c->describe.hue_bins > HSART_HS_MAX_HUE_BINS ? HSART_ERR_HUE_BINS
                : c->describe.sat_bins == 0 || c->describe.sat_bins > HSART_HS_MAX_SAT_BINS ? HSART_ERR_SAT_BINS
                                                                                            : HSART_ERR_GRID;
+    }
+    if (c->describe.table565 != NULL &&
+        !hs_table565_is_for(c->describe.table565, c->describe.hue_bins, c->describe.sat_bins)) {
+        return HSART_ERR_BIN_TABLE; /* at init, not at the first frame */
     }
     if (c->memory.dim != 0 && c->memory.dim != l->dim) {
         /* Descriptors of another length: frames are refused, so no describe scratch. */

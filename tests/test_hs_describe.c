@@ -348,6 +348,7 @@ static void table565_bad_input(void **state)
     static uint16_t out[128];
     static uint32_t scratch[32];
     hsart_describe_config_t c = hsart_describe_config_default();
+    uint32_t i;
     (void)state;
     assert_int_equal(hsart_hs_table565(8, 4, NULL, sizeof table), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_hs_table565(0, 4, table, sizeof table), HSART_ERR_HUE_BINS);
@@ -368,6 +369,18 @@ static void table565_bad_input(void **state)
         c.sat_bins = 4;
         table[65539] = 0; /* not a table of hsart_hs_table565 */
         assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_ERR_BIN_TABLE);
+        table[65539] = 'T';
+        /* Its footer intact, one entry beyond the 32 bins (flash gone bad): refused while counting, no
+         * histogram written past the scratch (sanitizers check), out all zero. */
+        px[2 * 2] = 0x34, px[2 * 2 + 1] = 0x12; /* word 0x1234 at (2, 0): the second patch */
+        table[0x1234] = 200;
+        c.step = 2; /* the plain loops, on every host */
+        c.use_roi = true, c.roi_x = 0, c.roi_y = 0, c.roi_width = 4, c.roi_height = 4;
+        memset(out, 0xAB, sizeof out);
+        assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_ERR_BIN_TABLE);
+        for (i = 0; i < 128; i++) {
+            assert_int_equal(out[i], 0);
+        }
     }
 }
 

@@ -325,6 +325,17 @@ static void bad_input(void **state)
     c.sequence.min_candidates = 1;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
     assert_int_equal(tracker.initialized, 0);
+    {
+        /* An RGB565 bin table for other bins is refused at init, not at the first frame. */
+        static uint8_t table[HSART_HS_TABLE565_BYTES];
+        c = small_config();
+        assert_int_equal(hsart_hs_table565(8, 4, table, sizeof table), HSART_OK);
+        c.describe.table565 = table; /* the config's bins are 4 x 4 */
+        assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_BIN_TABLE);
+        assert_int_equal(tracker.initialized, 0);
+        assert_int_equal(hsart_hs_table565(4, 4, table, sizeof table), HSART_OK);
+        assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
+    }
     c = small_config();
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
     assert_int_equal(hsart_tracker_descriptor(&tracker, stream[0], DIM - 1, &d), HSART_ERR_DESCRIPTOR_LENGTH);

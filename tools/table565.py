@@ -2,7 +2,7 @@
 """An RGB565 bin table as a C source file, for a firmware that keeps it in flash (include/hsart/hs.h,
 hsart_hs_table565; docs/firmware.md, "RGB565 by lookup").
 
-    python3 tools/table565.py [--hue-bins 8] [--sat-bins 4] [--name hsart_table565] --out table565.c
+    .venv/bin/python tools/table565.py [--hue-bins 8] [--sat-bins 4] [--name hsart_table565] --out table565.c
 
 The table is made by the library itself (hsart.rgb565_table, which calls hsart_hs_table565): the bin of
 each of the 65,536 RGB565 words, then the 4 bytes that name its bin counts, 65,540 bytes in all. Point
@@ -38,6 +38,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if not a.name.isidentifier():
         ap.error(f"--name {a.name!r} is not a C identifier")
+    if a.hue_bins * a.sat_bins > 256:
+        ap.error(f"{a.hue_bins} x {a.sat_bins} = {a.hue_bins * a.sat_bins} bins: a table holds at most 256, one byte a word")
     try:
         table = hsart.rgb565_table(a.hue_bins, a.sat_bins)
     except (ValueError, hsart.HsartError) as e:

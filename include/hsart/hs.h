@@ -129,7 +129,9 @@ HSART_API hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t 
  * table[w] = hsart_hs_bin of word w widened to 8 bits a channel (as
  * hsart_describe widens it), for w = 0 .. 65535; then table[65536] =
  * hue_bins, table[65537] = sat_bins and table[65538 .. 65539] = "HT",
- * which hsart_describe checks against its configuration. A table is a
+ * which hsart_describe checks against its configuration (the footer: it
+ * does not read the 65,536 entries each frame, but refuses, while
+ * counting, an entry at or beyond NH * NS). A table is a
  * lookup of the binning, never another binning: with it, hsart_describe
  * gives the same descriptor, at 12 to 18 instructions a counted RGB565
  * pixel instead of 78 to 91 on Cortex-M (docs/performance.md), for 64 KiB
@@ -178,7 +180,8 @@ typedef struct hsart_describe_config {
     uint32_t horizon;   /**< rows above the horizon, 1..height, or HSART_HORIZON_AUTO (default) */
     const uint8_t *table565; /**< NULL (default), or a table of HSART_HS_TABLE565_BYTES from hsart_hs_table565
                                   for these bin counts: RGB565 pixels are then binned by one lookup each
-                                  (the same bins). Read only; may be in flash */
+                                  (the same bins; on x86 with AVX2 at step 1 the vector binning is faster
+                                  and the table is not read). Read only; may be in flash */
 } hsart_describe_config_t;
 
 /** @brief The default configuration: 8 x 4 bins, 2 x 2 grid, step 1, sum, horizon at H/2. @return it */
@@ -253,7 +256,10 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  * @param out_len     elements at out
  * @return HSART_OK; any status of hsart_describe_validate;
  *         HSART_ERR_NULL_POINTER or HSART_ERR_BUFFER_TOO_SMALL for scratch
- *         or out. Nothing is written to out on error.
+ *         or out. Nothing is written to out on error, but for
+ *         HSART_ERR_BIN_TABLE from a table entry at or beyond NH * NS found
+ *         while counting (a table whose footer is intact and whose entries
+ *         are not): out is then all zero.
  */
 HSART_API hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_config_t *config,
                               uint32_t *scratch, size_t scratch_len, uint16_t *out, size_t out_len);

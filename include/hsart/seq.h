@@ -69,8 +69,8 @@
  * plan's loops: c_cand = 720, 419 and 423 at length 12 and 5 slopes.
  * Those they do not take, more than 65,536 cells, the first length - 1
  * frames, a working memory's matcher and HSART_NO_SEQ_DIAG read the terms
- * one by one, a block of candidates at a time: 1,074, 674 and 676. The
- * values are the same on every path. On x86 with AVX2 the same
+ * one by one, a block of candidates at a time: 1,083, 659 and 663
+ * (measured with HSART_NO_SEQ_DIAG). The values are the same on every path. On x86 with AVX2 the same
  * decomposition runs eight candidates at a time (src/seq.c): about 5 ns a
  * candidate with the default slopes instead of 90 (0.02 ms an update at
  * 4,096 frames, 0.35 ms
