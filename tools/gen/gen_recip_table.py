@@ -21,6 +21,9 @@ they differ), so the test suite can prove the table is current.
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import generated  # noqa: E402  (tools/gen, beside this file)
+
 HUE_SHIFT = 27   # floor(a / (6 d)) for a <= 32 * (6 d - 1)
 MAX_SAT_BINS = 16
 MAX_HUE_BINS = 32
@@ -82,16 +85,7 @@ typedef int hsart_recip_table_disabled; /* ISO C forbids an empty file */
 
 def main():
     target = pathlib.Path(__file__).resolve().parents[2] / "src" / "hs_recip_table.c"
-    text = render()
-    if "--check" in sys.argv[1:]:
-        if target.read_text() != text:
-            print(f"{target} is out of date: run {sys.argv[0]}")
-            return 1
-        print(f"{target} is current")
-        return 0
-    target.write_text(text)
-    print(f"wrote {target}")
-    return 0
+    return generated.write_or_check(target, render(), sys.argv[1:])
 
 
 if __name__ == "__main__":

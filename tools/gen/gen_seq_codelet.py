@@ -17,6 +17,9 @@ another configuration.
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import generated  # noqa: E402  (tools/gen, beside this file)
+
 LENGTH = 12
 SLOPES = (205, 228, 256, 288, 320)  # hsart_seq_config_default()'s (include/hsart/seq.h)
 
@@ -122,16 +125,7 @@ static inline int32_t seq_codelet_q(const int32_t *s)
 
 def main():
     target = pathlib.Path(__file__).resolve().parents[2] / "src" / "seq_codelet.h"
-    text = render()
-    if "--check" in sys.argv[1:]:
-        if not target.exists() or target.read_text() != text:
-            print(f"{target} is out of date: run {sys.argv[0]}")
-            return 1
-        print(f"{target} is current")
-        return 0
-    target.write_text(text)
-    print(f"wrote {target}")
-    return 0
+    return generated.write_or_check(target, render(), sys.argv[1:])
 
 
 if __name__ == "__main__":
