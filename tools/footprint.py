@@ -74,20 +74,23 @@ SEQ_SCORERS = ("hsart_seq_scores_away",)  # what hsart_seq_t.score_candidates po
 def build(target, variant, builddir):
     cross, _ = TARGETS[target]
     out = builddir / f"{target}-{variant}"
-    if not (out / "build.ninja").exists():
-        subprocess.run(["meson", "setup", str(out), "--cross-file", str(ROOT / "tools" / "cross" / cross),
-                        "-Dtests=disabled", "-Dpython=disabled", "-Dopencv=disabled", "-Doptimization=s",
-                        "-Ddebug=false", "-Dstack_usage=true", *VARIANTS[variant]],
+    options = ["-Dtests=disabled", "-Dpython=disabled", "-Dopencv=disabled", "-Doptimization=s", "-Ddebug=false",
+               "-Dstack_usage=true", *VARIANTS[variant]]
+    if (out / "build.ninja").exists():  # a directory of an earlier run takes the variant's options as they are now
+        subprocess.run(["meson", "configure", str(out), *options], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    else:
+        subprocess.run(["meson", "setup", str(out), "--cross-file", str(ROOT / "tools" / "cross" / cross), *options],
                        cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
     subprocess.run(["ninja", "-C", str(out)], check=True, stdout=subprocess.DEVNULL)
     return out
 
 
 # Outside the per-frame core: the storage modules, the taught map's loaders (map.c, tracker_map.c), the RAM queries
-# (tracker_ram.c), which a firmware that sizes its arena with HSART_TRACKER_ARENA_WORDS does not link, and the
-# working memory (wm.c, and its matcher's scoring in seq_away.c), which only a firmware that calls hsart_wm_* links.
+# (tracker_ram.c), which a firmware that sizes its arena with HSART_TRACKER_ARENA_WORDS does not link, the
+# working memory (wm.c, and its matcher's scoring in seq_away.c), which only a firmware that calls hsart_wm_* links,
+# and the RGB565 table's filling (hs_table565.c), which a firmware with its table in flash does not call.
 STORAGE_OBJECTS = ("persist.c.o", "journal.c.o", "snapshot.c.o", "stream.c.o", "map.c.o", "tracker_map.c.o",
-                   "tracker_ram.c.o", "wm.c.o", "seq_away.c.o")
+                   "tracker_ram.c.o", "wm.c.o", "seq_away.c.o", "hs_table565.c.o")
 
 
 def sizes(prefix, lib):
