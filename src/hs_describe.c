@@ -29,8 +29,7 @@ hsart_describe_config_t hsart_describe_config_default(void)
 
 static bool bins_valid(const hsart_describe_config_t *c)
 {
-    return c->hue_bins >= 1 && c->hue_bins <= HSART_HS_MAX_HUE_BINS && c->sat_bins >= 1 &&
-           c->sat_bins <= HSART_HS_MAX_SAT_BINS;
+    return hs_bins_status(c->hue_bins, c->sat_bins) == HSART_OK;
 }
 
 static bool grid_valid(const hsart_describe_config_t *c)
@@ -119,11 +118,9 @@ static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_
     if (c == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (c->hue_bins == 0 || c->hue_bins > HSART_HS_MAX_HUE_BINS) {
-        return HSART_ERR_HUE_BINS;
-    }
-    if (c->sat_bins == 0 || c->sat_bins > HSART_HS_MAX_SAT_BINS) {
-        return HSART_ERR_SAT_BINS;
+    status = hs_bins_status(c->hue_bins, c->sat_bins);
+    if (status != HSART_OK) {
+        return status;
     }
     if (!grid_valid(c)) {
         return HSART_ERR_GRID;

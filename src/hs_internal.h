@@ -81,6 +81,15 @@ static inline void hs_load_rgb565(const uint8_t *p, uint32_t *r, uint32_t *g, ui
     *b = (b5 << 3) | (b5 >> 2);
 }
 
+/* HSART_OK when the bin counts are in range, else the status of the first that is not (hs.h). */
+static inline hsart_status_t hs_bins_status(uint32_t nh, uint32_t ns)
+{
+    if (nh == 0 || nh > HSART_HS_MAX_HUE_BINS) {
+        return HSART_ERR_HUE_BINS;
+    }
+    return ns == 0 || ns > HSART_HS_MAX_SAT_BINS ? HSART_ERR_SAT_BINS : HSART_OK;
+}
+
 /* The 4 bytes after an RGB565 bin table's 65,536 bins (hs.h): its bin counts and "HT". */
 static inline void hs_table565_name(uint8_t *table, uint32_t nh, uint32_t ns)
 {

@@ -19,11 +19,9 @@ hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t hue_bins, 
     if (status != HSART_OK) {
         return status;
     }
-    if (hue_bins == 0 || hue_bins > HSART_HS_MAX_HUE_BINS) {
-        return HSART_ERR_HUE_BINS;
-    }
-    if (sat_bins == 0 || sat_bins > HSART_HS_MAX_SAT_BINS) {
-        return HSART_ERR_SAT_BINS;
+    status = hs_bins_status(hue_bins, sat_bins);
+    if (status != HSART_OK) {
+        return status;
     }
     if (bins == NULL) {
         return HSART_ERR_NULL_POINTER;

@@ -5,15 +5,13 @@
 
 hsart_status_t hsart_hs_table565(uint32_t hue_bins, uint32_t sat_bins, uint8_t *table, size_t table_len)
 {
+    const hsart_status_t status = hs_bins_status(hue_bins, sat_bins);
     uint32_t w;
     if (table == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (hue_bins == 0 || hue_bins > HSART_HS_MAX_HUE_BINS) {
-        return HSART_ERR_HUE_BINS;
-    }
-    if (sat_bins == 0 || sat_bins > HSART_HS_MAX_SAT_BINS) {
-        return HSART_ERR_SAT_BINS;
+    if (status != HSART_OK) {
+        return status;
     }
     if (hue_bins * sat_bins > HSART_HS_TABLE565_MAX_BINS) {
         return HSART_ERR_BIN_TABLE;

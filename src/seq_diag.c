@@ -46,7 +46,7 @@ static inline int32_t codelet_term(const hsart_seq_diag_t *p, uint32_t i, uint32
 /* The shift of slope v's term i: off_v(i) - i (seq.h). */
 static int32_t shift_of(uint32_t slope, uint32_t i)
 {
-    return (int32_t)((slope * i + 128u) >> 8) - (int32_t)i;
+    return (int32_t)hsart_seq_off(slope, i) - (int32_t)i;
 }
 
 /* Where slope `slope`'s prefix sums are, for its runs [a, b] of equal shift: P_{b + 1} (subtract 0) or P_a

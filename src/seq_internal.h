@@ -26,6 +26,12 @@ static inline void hsart_seq_history_set(hsart_seq_t *seq, uint32_t h, uint32_t 
  * stays within +-2^23 (seq.h, Formats). seq.c clamps to it; a working memory's record is checked against it. */
 #define HSART_SEQ_CELL_MEAN_MAX (1 << 23)
 
+/* off_v(i) = floor((v * i + 128) / 256): the reference frames slope v (Q8) steps back at term i (seq.h). */
+static inline uint32_t hsart_seq_off(uint32_t slope, uint32_t i)
+{
+    return (slope * i + 128u) >> 8;
+}
+
 /* floor(a / b) for b > 0, toward minus infinity. */
 static inline int32_t hsart_seq_floor_div(int32_t a, int32_t b)
 {

@@ -14,7 +14,7 @@ uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m)
     for (v = 0; v < c->slope_count; v++) {
         int32_t q = 0;
         for (i = 0; i < c->length && i <= t - seq->start; i++) {
-            const uint32_t off = (c->slopes[v] * i + 128u) >> 8, slot = (t - i) % c->length;
+            const uint32_t off = hsart_seq_off(c->slopes[v], i), slot = (t - i) % c->length;
             uint32_t cell;
             if (off > m - lowest) {
                 break;

@@ -46,9 +46,8 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
     l->dim = hsart_describe_length(&c->describe);
     l->scratch_len = hsart_describe_scratch_length(&c->describe);
     if (l->dim == 0 || l->scratch_len == 0) {
-        return c->describe.hue_bins == 0 || c->describe.hue_bins > HSART_HS_MAX_HUE_BINS ? HSART_ERR_HUE_BINS
-               : c->describe.sat_bins == 0 || c->describe.sat_bins > HSART_HS_MAX_SAT_BINS ? HSART_ERR_SAT_BINS
-                                                                                           : HSART_ERR_GRID;
+        status = hs_bins_status(c->describe.hue_bins, c->describe.sat_bins);
+        return status != HSART_OK ? status : HSART_ERR_GRID;
     }
     if (c->describe.table565 != NULL &&
         !hs_table565_is_for(c->describe.table565, c->describe.hue_bins, c->describe.sat_bins)) {
@@ -206,7 +205,7 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
     const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, t, best)];
     uint32_t i, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
     for (i = 0; i < seq->config.length && i <= t - seq->start; i++) {
-        const uint32_t off = (slope * i + 128u) >> 8;
+        const uint32_t off = hsart_seq_off(slope, i);
         uint32_t a, b;
         if (off > best - lowest) {
             break;
