@@ -326,16 +326,13 @@ static hsart_status_t retrieve(hsart_wm_t *wm, uint32_t id, uint32_t now)
     return HSART_OK;
 }
 
-/* 1 when cell id is in a slot. */
-static int resident(const hsart_wm_t *wm, uint32_t id)
+/* The slot of cell id, or the count when it is away. */
+static uint32_t slot_of(const hsart_wm_t *wm, uint32_t id)
 {
     uint32_t s;
-    for (s = 0; s < wm->tracker.memory.count; s++) {
-        if (wm->ids[s] == id) {
-            return 1;
-        }
+    for (s = 0; s < wm->tracker.memory.count && wm->ids[s] != id; s++) {
     }
-    return 0;
+    return s;
 }
 
 /* The bookkeeping of the frame just decided, then the neighbours back and a free slot (wm.h); the
@@ -345,7 +342,7 @@ static hsart_status_t after_frame(hsart_wm_t *wm, hsart_tracker_decision_t *d)
     hsart_art_t *memory = &wm->tracker.memory;
     const uint32_t now = d->frame, ring = now % wm->tracker.sequence.history_frames;
     hsart_status_t status = HSART_OK;
-    uint32_t g, id, last;
+    uint32_t g, stretch, id, last;
     wm->frame_ids[ring] = HSART_WM_NO_ID;
     if (d->cell < 0) {
         return HSART_OK;
@@ -367,15 +364,25 @@ static hsart_status_t after_frame(hsart_wm_t *wm, hsart_tracker_decision_t *d)
     g = wm->ids[d->cell];
     wm->frame_ids[ring] = g;
     d->cell = (int32_t)g; /* < 2^31 - 1: hsart_wm_descriptor refuses a frame before next_id gets there */
-    last = g + wm->config.retrieve;
-    for (id = g + 1u; status == HSART_OK && last < wm->next_id && id <= last; id++) {
-        if (!resident(wm, id)) {
-            if (memory->count + 1u >= memory->config.capacity) {
-                status = evict(wm, now);
-            }
-            if (status == HSART_OK) {
-                status = retrieve(wm, id, now);
-            }
+    /* The stretch the robot is on: after a loop, its matched frame's. The frame's own cell may be a new
+     * one, or another lap's, while the matched frame's trajectory runs through cells that are away. */
+    stretch = g;
+    if (d->sequence.loop) {
+        const uint32_t matched = wm->frame_ids[d->sequence.matched_frame % wm->tracker.sequence.history_frames];
+        stretch = matched != HSART_WM_NO_ID ? matched : g;
+    }
+    last = stretch + wm->config.retrieve;
+    for (id = stretch + 1u; status == HSART_OK && last < wm->next_id && id <= last; id++) {
+        const uint32_t s = slot_of(wm, id);
+        if (s < memory->count) {
+            wm->touched[s] = now; /* in a slot already: not the next to leave */
+            continue;
+        }
+        if (memory->count + 1u >= memory->config.capacity) {
+            status = evict(wm, now);
+        }
+        if (status == HSART_OK) {
+            status = retrieve(wm, id, now);
         }
     }
     if (memory->count >= memory->config.capacity) {

@@ -85,6 +85,16 @@ static uint32_t rnd(uint32_t *s)
 /* A route past PLACES places (3 frames each, with noise), then back past the first 40 again: frames
  * 0..359 are new ground, 360..479 revisit frames 0..119. */
 static uint16_t route[FRAMES][DIM];
+/* The same route with the revisit's frames changed by up to +/-REVISIT_NOISE: too far from the first
+ * pass's cells to resonate with them (the revisit commits cells of its own), near enough to be matched. */
+enum { REVISIT_NOISE = 6000 };
+static uint16_t changed_route[FRAMES][DIM];
+
+static uint16_t noisy(uint16_t x, uint32_t noise, uint32_t *seed)
+{
+    const int32_t v = (int32_t)x + (int32_t)(rnd(seed) % (2u * noise + 1u)) - (int32_t)noise;
+    return (uint16_t)(v < 0 ? 0 : v > 65535 ? 65535 : v);
+}
 
 static int setup(void **state)
 {
@@ -99,8 +109,8 @@ static int setup(void **state)
     for (f = 0; f < FRAMES; f++) {
         p = f < 360u ? f / 3u : (f - 360u) / 3u;
         for (j = 0; j < DIM; j++) {
-            const int32_t v = (int32_t)places[p % PLACES][j] + (int32_t)(rnd(&seed) % 801u) - 400;
-            route[f][j] = (uint16_t)(v < 0 ? 0 : v > 65535 ? 65535 : v);
+            route[f][j] = noisy(places[p % PLACES][j], 400, &seed);
+            changed_route[f][j] = f < 360u ? route[f][j] : noisy(places[p % PLACES][j], REVISIT_NOISE, &seed);
         }
     }
     return 0;
@@ -123,9 +133,11 @@ static hsart_tracker_config_t config(uint32_t capacity, uint16_t weight_bits)
 static uint32_t arena[1u << 16];
 static uint32_t plain_arena[1u << 16];
 
-static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
+static void wm_start(hsart_wm_t *wm, const hsart_tracker_config_t *tracker)
 {
-    const hsart_tracker_config_t c = config(slots, weight_bits);
+    const hsart_tracker_config_t c = *tracker;
+    const uint32_t slots = c.memory.capacity;
+    const uint16_t weight_bits = c.memory.weight_bits;
     hsart_wm_config_t w = hsart_wm_config_default();
     const hsart_cell_store_t s = store_of(&store);
     size_t words = 0;
@@ -136,6 +148,12 @@ static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
     assert_true(words <= (weight_bits == 8 ? HSART_WM_ARENA8_WORDS(DIM, slots, LENGTH, HISTORY)
                                            : HSART_WM_ARENA_WORDS(DIM, slots, LENGTH, HISTORY)));
     assert_int_equal(hsart_wm_init(wm, &c, &w, &s, arena, words), HSART_OK);
+}
+
+static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
+{
+    const hsart_tracker_config_t c = config(slots, weight_bits);
+    wm_start(wm, &c);
 }
 
 /* Every frame of the history points at the slot of its cell, or at the mark of a cell in the store. */
@@ -249,6 +267,59 @@ static void small_memory_8_bits(void **state)
     small_memory_finds_the_revisit(8);
 }
 
+/* 1 when cell id is in one of the working memory's slots. */
+static int resident(const hsart_wm_t *wm, uint32_t id)
+{
+    uint32_t s;
+    for (s = 0; s < wm->tracker.memory.count; s++) {
+        if (wm->ids[s] == id) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/*
+ * After a loop, the cells that follow its matched frame's cell are in the slots: the stretch the robot is
+ * driving again comes back, whichever cell the frame itself was filed under (a new cell, or another
+ * pass's). Checked on every loop of the revisit; on some of them those cells were away before the frame
+ * and the frame's own cell was not the matched frame's, which only this rule brings back.
+ */
+static void a_loop_brings_its_stretch_back(void **state)
+{
+    hsart_wm_t wm;
+    hsart_tracker_config_t c = config(SLOTS, 16);
+    uint32_t f, loops = 0, only_by_the_loop = 0;
+    (void)state;
+    c.min_trajectory_match = 0; /* the sequence score alone: the revisit's cells are not the first pass's */
+    wm_start(&wm, &c);
+    for (f = 0; f < FRAMES; f++) {
+        hsart_tracker_decision_t d;
+        static uint8_t was_resident[MAX_IDS];
+        uint32_t id, matched, away_before = 0;
+        for (id = 0; id < wm.next_id; id++) {
+            was_resident[id] = (uint8_t)resident(&wm, id);
+        }
+        assert_int_equal(hsart_wm_descriptor(&wm, changed_route[f], DIM, &d), HSART_OK);
+        if (!d.sequence.loop) {
+            continue;
+        }
+        matched = wm.frame_ids[d.sequence.matched_frame % HISTORY];
+        assert_true(matched != HSART_WM_NO_ID);
+        if (matched + wm.config.retrieve >= wm.next_id) {
+            continue; /* among the newest cells: nothing to bring back */
+        }
+        loops++;
+        for (id = matched + 1u; id <= matched + wm.config.retrieve; id++) {
+            assert_true(resident(&wm, id));
+            away_before += id < MAX_IDS && !was_resident[id];
+        }
+        only_by_the_loop += away_before > 0 && (uint32_t)d.cell != matched;
+    }
+    assert_true(loops > 50u);
+    assert_true(only_by_the_loop > 0u);
+}
+
 /* A record written and read back restores the cell exactly: weights, metadata, runs. */
 static void records_round_trip(void **state)
 {
@@ -263,11 +334,15 @@ static void records_round_trip(void **state)
     /* Cells 0.. left long ago; the revisit brings them back: compare with their stored records. */
     for (f = 360u; f < FRAMES; f++) {
         hsart_tracker_decision_t d;
-        uint32_t s;
+        static uint8_t was_resident[MAX_IDS];
+        uint32_t s, id;
+        for (id = 0; id < wm.next_id; id++) {
+            was_resident[id] = (uint8_t)resident(&wm, id);
+        }
         assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d), HSART_OK);
         for (s = 0; s < wm.tracker.memory.count; s++) {
-            const uint32_t id = wm.ids[s];
-            if (wm.dirty[s] == 0 && wm.touched[s] == f && store.held[id]) {
+            id = wm.ids[s];
+            if (wm.dirty[s] == 0 && !was_resident[id] && store.held[id]) { /* read back at this frame */
                 const uint8_t *r = store.bytes[id];
                 const uint16_t *w = hsart_art_cell_weights(&wm.tracker.memory, s);
                 uint32_t i;
@@ -390,6 +465,7 @@ int main(void)
         cmocka_unit_test(room_for_every_cell_is_the_tracker),
         cmocka_unit_test(small_memory_16_bits),
         cmocka_unit_test(small_memory_8_bits),
+        cmocka_unit_test(a_loop_brings_its_stretch_back),
         cmocka_unit_test(records_round_trip),
         cmocka_unit_test(bad_inputs_and_failing_stores),
     };

@@ -13,10 +13,14 @@
  *
  * The policy (docs/contract.md section 7.3), after each frame:
  *
- * - **Neighbours come back.** When the frame is filed under a cell g that
- *   is not one of the `retrieve` newest, the cells g + 1 .. g + retrieve
- *   that are in the store are read back: the robot is driving a stretch it
- *   drove before, and those cells are what it will see next.
+ * - **Neighbours come back.** The frame's stretch is the cell g of its
+ *   loop's matched frame when the tracker decided a loop, else the cell g
+ *   the frame is filed under. When g is not one of the `retrieve` newest,
+ *   the cells g + 1 .. g + retrieve that are in the store are read back
+ *   (those in the slots are touched): the robot is driving a stretch it
+ *   drove before, and those cells are what it will see next. After a loop
+ *   the matched stretch decides, since the frame's own cell may be a new
+ *   one, or another pass's.
  * - **Anchors stay.** The cells whose id is a multiple of `anchor_step`
  *   do not leave while they are anchors: a sparse trace of the whole
  *   route, so that a stretch whose other cells are all in the store can
@@ -44,8 +48,8 @@
  * and every decision is the plain tracker's (tests/test_wm.c).
  *
  * Cost per frame: the tracker's, plus a scan of the slots per neighbour
- * checked (retrieve x capacity comparisons, only when the frame's cell is
- * not among the newest), plus, per cell moved, one store call and one pass
+ * checked (retrieve x capacity comparisons, only when the frame's stretch
+ * is not among the newest), plus, per cell moved, one store call and one pass
  * over the history (history_frames entries). Its sequence matcher counts
  * the terms and those away as it sums (a count and a comparison more a
  * term, in the portable loop of seq.h's cost, without the plain matcher's
@@ -86,7 +90,7 @@ typedef struct hsart_cell_store {
 
 /** Working-memory parameters; start from hsart_wm_config_default(). */
 typedef struct hsart_wm_config {
-    uint32_t retrieve; /**< neighbours brought back after a frame filed under an older cell, 1..64; default 16 */
+    uint32_t retrieve; /**< neighbours of the frame's stretch brought back (see above), 1..64; default 16 */
     uint32_t anchors;  /**< most anchors in the slots, 1..; 0 (default): half the capacity */
 } hsart_wm_config_t;
 
