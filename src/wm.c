@@ -372,17 +372,24 @@ static hsart_status_t after_frame(hsart_wm_t *wm, hsart_tracker_decision_t *d)
         stretch = matched != HSART_WM_NO_ID ? matched : g;
     }
     last = stretch + wm->config.retrieve;
-    for (id = stretch + 1u; status == HSART_OK && last < wm->next_id && id <= last; id++) {
-        const uint32_t s = slot_of(wm, id);
-        if (s < memory->count) {
-            wm->touched[s] = now; /* in a slot already: not the next to leave */
-            continue;
+    if (last < wm->next_id) {
+        /* Those in a slot are touched first, so that making room for the others never evicts one of them. */
+        for (id = stretch + 1u; id <= last; id++) {
+            const uint32_t s = slot_of(wm, id);
+            if (s < memory->count) {
+                wm->touched[s] = now;
+            }
         }
-        if (memory->count + 1u >= memory->config.capacity) {
-            status = evict(wm, now);
-        }
-        if (status == HSART_OK) {
-            status = retrieve(wm, id, now);
+        for (id = stretch + 1u; status == HSART_OK && id <= last; id++) {
+            if (slot_of(wm, id) < memory->count) {
+                continue;
+            }
+            if (memory->count + 1u >= memory->config.capacity) {
+                status = evict(wm, now);
+            }
+            if (status == HSART_OK) {
+                status = retrieve(wm, id, now);
+            }
         }
     }
     if (memory->count >= memory->config.capacity) {

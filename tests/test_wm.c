@@ -23,6 +23,7 @@ enum { RECORD_MAX = 40 + 4 * DIM + 4 };
 typedef struct store {
     uint8_t bytes[MAX_IDS][RECORD_MAX];
     uint8_t held[MAX_IDS];
+    uint32_t reads[MAX_IDS]; /* reads of each id */
     int fail_write, fail_read, corrupt_read, other_read, bad_mean;
 } store_t;
 
@@ -50,6 +51,7 @@ static int store_read(void *context, uint32_t id, uint8_t *record, size_t length
         return -1;
     }
     memcpy(record, s->bytes[id], length);
+    s->reads[id]++;
     if (s->corrupt_read) {
         record[length / 2] ^= 1u;
     }
@@ -280,10 +282,12 @@ static int resident(const hsart_wm_t *wm, uint32_t id)
 }
 
 /*
- * After a loop, the cells that follow its matched frame's cell are in the slots: the stretch the robot is
- * driving again comes back, whichever cell the frame itself was filed under (a new cell, or another
- * pass's). Checked on every loop of the revisit; on some of them those cells were away before the frame
- * and the frame's own cell was not the matched frame's, which only this rule brings back.
+ * After a loop, the cells that follow its matched frame's cell are in the slots and touched at this frame:
+ * the stretch the robot is driving again comes back, whichever cell the frame itself was filed under (a
+ * new cell, or another pass's). Checked on every loop; on some of them cells of that stretch were away
+ * before the frame and outside the neighbours of the frame's own cell, so that only this rule brings them
+ * back. On every frame, no cell that was in a slot when the frame came is read from the store during it
+ * (the neighbours in a slot are touched before room is made for the others).
  */
 static void a_loop_brings_its_stretch_back(void **state)
 {
@@ -296,25 +300,37 @@ static void a_loop_brings_its_stretch_back(void **state)
     for (f = 0; f < FRAMES; f++) {
         hsart_tracker_decision_t d;
         static uint8_t was_resident[MAX_IDS];
-        uint32_t id, matched, away_before = 0;
-        for (id = 0; id < wm.next_id; id++) {
+        static uint32_t reads_before[MAX_IDS];
+        const uint32_t ids_before = wm.next_id, r = wm.config.retrieve;
+        uint32_t id, matched, g;
+        for (id = 0; id < ids_before; id++) {
             was_resident[id] = (uint8_t)resident(&wm, id);
+            reads_before[id] = store.reads[id];
         }
         assert_int_equal(hsart_wm_descriptor(&wm, changed_route[f], DIM, &d), HSART_OK);
+        for (id = 0; id < ids_before; id++) {
+            assert_true(!was_resident[id] || store.reads[id] == reads_before[id]);
+        }
         if (!d.sequence.loop) {
             continue;
         }
         matched = wm.frame_ids[d.sequence.matched_frame % HISTORY];
         assert_true(matched != HSART_WM_NO_ID);
-        if (matched + wm.config.retrieve >= wm.next_id) {
+        if (matched + r >= wm.next_id) {
             continue; /* among the newest cells: nothing to bring back */
         }
         loops++;
-        for (id = matched + 1u; id <= matched + wm.config.retrieve; id++) {
-            assert_true(resident(&wm, id));
-            away_before += id < MAX_IDS && !was_resident[id];
+        g = (uint32_t)d.cell;
+        for (id = matched + 1u; id <= matched + r; id++) {
+            uint32_t s;
+            for (s = 0; s < wm.tracker.memory.count && wm.ids[s] != id; s++) {
+            }
+            assert_true(s < wm.tracker.memory.count);
+            assert_int_equal(wm.touched[s], f);
+            /* away before, and not one the frame's own cell would bring back (g + 1 .. g + r, when
+             * g + r < next_id) */
+            only_by_the_loop += id < ids_before && !was_resident[id] && (g + r >= wm.next_id || id <= g || id > g + r);
         }
-        only_by_the_loop += away_before > 0 && (uint32_t)d.cell != matched;
     }
     assert_true(loops > 50u);
     assert_true(only_by_the_loop > 0u);

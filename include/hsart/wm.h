@@ -16,11 +16,12 @@
  * - **Neighbours come back.** The frame's stretch is the cell g of its
  *   loop's matched frame when the tracker decided a loop, else the cell g
  *   the frame is filed under. When g is not one of the `retrieve` newest,
- *   the cells g + 1 .. g + retrieve that are in the store are read back
- *   (those in the slots are touched): the robot is driving a stretch it
+ *   the cells g + 1 .. g + retrieve that are in the slots are touched, then
+ *   those in the store are read back: the robot is driving a stretch it
  *   drove before, and those cells are what it will see next. After a loop
  *   the matched stretch decides, since the frame's own cell may be a new
- *   one, or another pass's.
+ *   one, or another pass's. The stretch's own cell is not among them: it
+ *   stays where it is (after a loop it may be in the store).
  * - **Anchors stay.** The cells whose id is a multiple of `anchor_step`
  *   do not leave while they are anchors: a sparse trace of the whole
  *   route, so that a stretch whose other cells are all in the store can
@@ -28,10 +29,11 @@
  *   the anchors would be more than config.anchors (every other anchor then
  *   becomes an ordinary cell).
  * - **The least recently used leaves.** One slot is always kept free for
- *   the next frame's new cell: when none is, the cell that was filed or
- *   brought back least recently, not an anchor, not touched by this frame
- *   and with an id the store can hold, is written to the store (only if it
- *   changed since it was last read) and its slot is reused.
+ *   the next frame's new cell: when none is, the cell that was filed,
+ *   brought back or touched as a neighbour least recently, not an anchor,
+ *   not touched by this frame and with an id the store can hold, is
+ *   written to the store (only if it changed since it was last read) and
+ *   its slot is reused.
  *
  * The sequence matcher keeps working across moves: each frame of its
  * history remembers the id of its cell, so when a cell comes back every
@@ -47,9 +49,9 @@
  * With capacity at least the cells a route commits plus one, nothing moves
  * and every decision is the plain tracker's (tests/test_wm.c).
  *
- * Cost per frame: the tracker's, plus a scan of the slots per neighbour
- * checked (retrieve x capacity comparisons, only when the frame's stretch
- * is not among the newest), plus, per cell moved, one store call and one pass
+ * Cost per frame: the tracker's, plus two scans of the slots per neighbour
+ * checked (2 x retrieve x capacity comparisons, only when the frame's
+ * stretch is not among the newest), plus, per cell moved, one store call and one pass
  * over the history (history_frames entries). Its sequence matcher counts
  * the terms and those away as it sums (a count and a comparison more a
  * term, in the portable loop of seq.h's cost, without the plain matcher's

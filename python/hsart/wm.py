@@ -38,9 +38,9 @@ class CellStore:
 
 class WorkingMemoryTracker(Tracker):
     """Tracker (every keyword of it) over `slots` view cells in RAM, the other cells in `store`
-    (CellStore, or any object with write(id, bytes), read(id) -> bytes and capacity). retrieve: the
-    neighbours in time brought back after a loop (those of its matched frame's cell) or a frame filed under
-    an older cell (1 to 64, default 16);
+    (CellStore, or any object with write(id, bytes), read(id) -> bytes and capacity). retrieve: how many
+    cells after the frame's stretch (after a loop, its matched frame's cell; else the frame's own) are read
+    back, or touched when in RAM, when that cell is not among the `retrieve` newest (1 to 64, default 16);
     anchors: the most cells kept while they are anchors, a sparse trace of the whole route (default half
     the slots; slots must be at least anchors + retrieve + 2). Decisions equal Tracker's while every
     cell fits, and a decision's cell is the cell's id; save(), load() and reset() are not offered."""
