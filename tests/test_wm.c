@@ -146,9 +146,18 @@ static void wm_start(hsart_wm_t *wm, const hsart_tracker_config_t *tracker)
     w.retrieve = 8; /* for SLOTS slots: the default 16 suits hundreds */
     assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
     assert_true(words <= sizeof arena / 4);
-    /* The macros bound it. */
-    assert_true(words <= (weight_bits == 8 ? HSART_WM_ARENA8_WORDS(DIM, slots, LENGTH, HISTORY)
-                                           : HSART_WM_ARENA_WORDS(DIM, slots, LENGTH, HISTORY)));
+    /* The macros bound it, and their own part (beyond the tracker's macro) bounds the working memory's part
+     * (beyond the tracker's arena): the slack of the tracker's bound does not cover for them. */
+    {
+        const size_t macro = weight_bits == 8 ? HSART_WM_ARENA8_WORDS(DIM, slots, LENGTH, HISTORY)
+                                              : HSART_WM_ARENA_WORDS(DIM, slots, LENGTH, HISTORY);
+        const size_t tracker_macro = weight_bits == 8 ? HSART_TRACKER_ARENA8_WORDS(DIM, slots, LENGTH, HISTORY)
+                                                      : HSART_TRACKER_ARENA_WORDS(DIM, slots, LENGTH, HISTORY);
+        size_t tracker_words = 0;
+        assert_int_equal(hsart_tracker_arena_words(&c, &tracker_words), HSART_OK);
+        assert_true(words <= macro);
+        assert_true(words - tracker_words <= macro - tracker_macro);
+    }
     assert_int_equal(hsart_wm_init(wm, &c, &w, &s, arena, words), HSART_OK);
 }
 
@@ -284,7 +293,8 @@ static int resident(const hsart_wm_t *wm, uint32_t id)
 /*
  * After a loop, the cells that follow its matched frame's cell are in the slots and touched at this frame:
  * the stretch the robot is driving again comes back, whichever cell the frame itself was filed under (a
- * new cell, or another pass's). Checked on every loop; on some of them cells of that stretch were away
+ * new cell, or another pass's). Checked on every loop whose stretch is not among the newest cells; on
+ * some of them cells of that stretch were away
  * before the frame and outside the neighbours of the frame's own cell, so that only this rule brings them
  * back. On every frame, no cell that was in a slot when the frame came is read from the store during it
  * (the neighbours in a slot are touched before room is made for the others).
@@ -336,7 +346,12 @@ static void a_loop_brings_its_stretch_back(void **state)
     assert_true(only_by_the_loop > 0u);
 }
 
-/* A record written and read back restores the cell exactly: weights, metadata, runs. */
+static uint32_t le32(const uint8_t *r)
+{
+    return r[0] | (r[1] << 8) | (r[2] << 16) | ((uint32_t)r[3] << 24);
+}
+
+/* A record written and read back restores the cell exactly: weights, metadata, runs, mean. */
 static void records_round_trip(void **state)
 {
     hsart_wm_t wm;
@@ -351,25 +366,32 @@ static void records_round_trip(void **state)
     for (f = 360u; f < FRAMES; f++) {
         hsart_tracker_decision_t d;
         static uint8_t was_resident[MAX_IDS];
+        const uint32_t ids_before = wm.next_id;
         uint32_t s, id;
-        for (id = 0; id < wm.next_id; id++) {
+        for (id = 0; id < ids_before; id++) {
             was_resident[id] = (uint8_t)resident(&wm, id);
         }
         assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d), HSART_OK);
         for (s = 0; s < wm.tracker.memory.count; s++) {
             id = wm.ids[s];
-            if (wm.dirty[s] == 0 && !was_resident[id] && store.held[id]) { /* read back at this frame */
+            if (id < ids_before && !was_resident[id] && wm.dirty[s] == 0 && store.held[id]) { /* read back now */
+                const hsart_loop_cell_t *runs = &wm.tracker.candidate.cells[s];
                 const uint8_t *r = store.bytes[id];
                 const uint16_t *w = hsart_art_cell_weights(&wm.tracker.memory, s);
                 uint32_t i;
                 for (i = 0; i < 2u * DIM; i++) {
                     assert_int_equal(w[i], r[40 + 2 * i] | (r[41 + 2 * i] << 8));
                 }
-                assert_int_equal(wm.tracker.memory.cells[s].activations, r[4] | (r[5] << 8));
+                assert_int_equal(wm.tracker.memory.cells[s].activations, le32(r + 4));
+                assert_int_equal(wm.tracker.memory.cells[s].first_frame, le32(r + 8));
+                assert_int_equal(wm.tracker.memory.cells[s].last_frame, le32(r + 12));
+                assert_int_equal(runs->run_first, le32(r + 16));
+                assert_int_equal(runs->run_last, le32(r + 20));
+                assert_int_equal(runs->old_first, le32(r + 24));
+                assert_int_equal(runs->old_last, le32(r + 28));
                 /* Its mean match comes back with it (the centring of docs/contract.md 7.3). */
-                assert_int_equal((uint32_t)wm.tracker.sequence.cell_means[s].mean,
-                                 r[32] | (r[33] << 8) | (r[34] << 16) | ((uint32_t)r[35] << 24));
-                assert_int_equal(wm.tracker.sequence.cell_means[s].frames, r[36] | (r[37] << 8));
+                assert_int_equal((uint32_t)wm.tracker.sequence.cell_means[s].mean, le32(r + 32));
+                assert_int_equal(wm.tracker.sequence.cell_means[s].frames, le32(r + 36));
                 checked++;
             }
         }

@@ -102,7 +102,8 @@ typedef struct hsart_wm {
     hsart_wm_config_t config; /**< as validated by init (anchors resolved) */
     hsart_cell_store_t store; /**< the caller's */
     uint32_t *ids;            /**< in the arena: the id of each slot's cell */
-    uint32_t *touched;        /**< in the arena: the frame each slot's cell was last filed under or brought back */
+    uint32_t *touched;        /**< in the arena: the frame each slot's cell was last filed under, brought back or
+                                   touched as a neighbour of the frame's stretch */
     uint8_t *dirty;           /**< in the arena: 1 when the slot's cell changed since it was last read */
     uint32_t *frame_ids;      /**< in the arena: the id of each frame's cell, ring of history frames */
     uint8_t *record;          /**< in the arena: one record's bytes */
@@ -116,16 +117,17 @@ typedef struct hsart_wm {
 /**
  * uint32_t words of the arena of a working-memory tracker of (dim, capacity slots, length, history), for
  * a static array: an upper bound of hsart_wm_arena_words() (the tracker's HSART_TRACKER_ARENA_WORDS, two
- * words and a byte a slot, a word a frame of history, one 16-bit record). Constant arguments.
+ * words and a byte a slot, a word a frame of history, one 16-bit record of 40 + 4 x dim + 4 bytes).
+ * Constant arguments.
  */
 #define HSART_WM_ARENA_WORDS(dim, capacity, length, history)                                         \
     (HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) + 2u * (size_t)(capacity) +         \
-     ((size_t)(capacity) + 3u) / 4u + (size_t)(history) + (36u + 4u * (size_t)(dim) + 3u) / 4u)
+     ((size_t)(capacity) + 3u) / 4u + (size_t)(history) + (44u + 4u * (size_t)(dim) + 3u) / 4u)
 
 /** HSART_WM_ARENA_WORDS for 8-bit weights (memory.weight_bits 8): an upper bound of hsart_wm_arena_words(). */
 #define HSART_WM_ARENA8_WORDS(dim, capacity, length, history)                                        \
     (HSART_TRACKER_ARENA8_WORDS(dim, capacity, length, history) + 2u * (size_t)(capacity) +        \
-     ((size_t)(capacity) + 3u) / 4u + (size_t)(history) + (36u + 2u * (size_t)(dim) + 3u) / 4u)
+     ((size_t)(capacity) + 3u) / 4u + (size_t)(history) + (44u + 2u * (size_t)(dim) + 3u) / 4u)
 
 /** hsart_wm_t.initialized after init. */
 #define HSART_WM_INITIALIZED 0x4853574Du /* "HSWM" */
