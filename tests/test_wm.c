@@ -167,12 +167,27 @@ static void wm_init(hsart_wm_t *wm, uint32_t slots, uint16_t weight_bits)
     wm_start(wm, &c);
 }
 
+/* The slot of cell id, or the count of cells in the slots when it is in the store. */
+static uint32_t slot_of(const hsart_wm_t *wm, uint32_t id)
+{
+    uint32_t s;
+    for (s = 0; s < wm->tracker.memory.count && wm->ids[s] != id; s++) {
+    }
+    return s;
+}
+
+/* 1 when cell id is in one of the working memory's slots. */
+static int resident(const hsart_wm_t *wm, uint32_t id)
+{
+    return slot_of(wm, id) < wm->tracker.memory.count;
+}
+
 /* Every frame of the history points at the slot of its cell, or at the mark of a cell in the store. */
 static void assert_consistent(const hsart_wm_t *wm)
 {
     const hsart_seq_t *seq = &wm->tracker.sequence;
     const uint32_t count = wm->tracker.memory.count, slots = wm->tracker.memory.config.capacity;
-    uint32_t h, s, a;
+    uint32_t h, a;
     assert_true(count < slots); /* a slot free for the next frame */
     for (h = 0; h < seq->history_frames; h++) {
         const uint32_t id = wm->frame_ids[h], e = hsart_seq_history_get(seq, h);
@@ -183,15 +198,11 @@ static void assert_consistent(const hsart_wm_t *wm)
             assert_int_equal(wm->ids[e], id);
         } else {
             assert_int_equal(e, slots);
-            for (s = 0; s < count; s++) {
-                assert_true(wm->ids[s] != id);
-            }
+            assert_false(resident(wm, id));
         }
     }
     for (a = 0; a < wm->next_id; a += wm->anchor_step) { /* every anchor is in a slot */
-        for (s = 0; s < count && wm->ids[s] != a; s++) {
-        }
-        assert_true(s < count);
+        assert_true(resident(wm, a));
     }
 }
 
@@ -278,18 +289,6 @@ static void small_memory_8_bits(void **state)
     small_memory_finds_the_revisit(8);
 }
 
-/* 1 when cell id is in one of the working memory's slots. */
-static int resident(const hsart_wm_t *wm, uint32_t id)
-{
-    uint32_t s;
-    for (s = 0; s < wm->tracker.memory.count; s++) {
-        if (wm->ids[s] == id) {
-            return 1;
-        }
-    }
-    return 0;
-}
-
 /*
  * After a loop, the cells that follow its matched frame's cell are in the slots and touched at this frame:
  * the stretch the robot is driving again comes back, whichever cell the frame itself was filed under (a
@@ -332,9 +331,7 @@ static void a_loop_brings_its_stretch_back(void **state)
         loops++;
         g = (uint32_t)d.cell;
         for (id = matched + 1u; id <= matched + r; id++) {
-            uint32_t s;
-            for (s = 0; s < wm.tracker.memory.count && wm.ids[s] != id; s++) {
-            }
+            const uint32_t s = slot_of(&wm, id);
             assert_true(s < wm.tracker.memory.count);
             assert_int_equal(wm.touched[s], f);
             /* away before, and not one the frame's own cell would bring back (g + 1 .. g + r, when
