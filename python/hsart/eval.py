@@ -256,18 +256,26 @@ def sweep_grid(vigilances, lengths=SWEEP_LENGTH, windows=SWEEP_CELL_MEAN_WINDOW)
     return [(v, k, w) for v in vigilances for k in lengths for w in windows]
 
 
+def other_weight_bits(bits):
+    """The weight format the sweep also runs, beside the one asked for: the defaults serve both (contract 4.6)."""
+    return 8 if bits == 16 else 16
+
+
 def sweep_job(recording, cfg, key):
     """One recording at one configuration of the grid: the (score, trajectory_match, is_true) of every
-    decided frame of the temporal method (run with no gate), its R@100P and AP with no gate.
-    recording: (joint descriptors, gt)."""
+    decided frame of the temporal method (run with no gate), its R@100P and AP with no gate, and the same
+    frames' (score, trajectory_match, is_true) with the other weight format (other_weight_bits), whose
+    loops the choice keeps clean too. recording: (joint descriptors, gt)."""
     joint, gt = recording
     v, k, w = key
-    decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w,
-                                             min_trajectory_match=0.0))
-    det = detections_of(decisions, "temporal")
-    curve = evaluate(det, gt)
-    scored = [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame])) for d in decisions if d.best_frame >= 0]
-    return scored, curve.recall_at_100_precision, curve.average_precision
+    runs = []
+    for bits in (cfg.get("weight_bits", 16), other_weight_bits(cfg.get("weight_bits", 16))):
+        decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w,
+                                                 min_trajectory_match=0.0, weight_bits=bits))
+        runs.append((decisions, [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]))
+                                 for d in decisions if d.best_frame >= 0]))
+    curve = evaluate(detections_of(runs[0][0], "temporal"), gt)
+    return runs[0][1], curve.recall_at_100_precision, curve.average_precision, runs[1][1]
 
 
 def gated(scored, match):
@@ -303,15 +311,18 @@ def recall_at(scored, threshold, positives):
 def choose(results, names, positives):
     """The configuration, min_trajectory_match and min_score chosen on the recordings `names`: for each
     configuration and match on MATCH_GRID, min_score is the lowest with no false loop on any of them among
-    the frames the match lets through; the choice is the best mean recall there (ties: the mean AP of the
-    ungated curves, then the strictest match). Returns (key, recall, ap, min_score, match)."""
+    the frames the match lets through, with either weight format (a result's fourth item, when there is one:
+    the other format's frames); the choice is the best mean recall there, with the format asked for (ties:
+    the mean AP of the ungated curves, then the strictest match). Returns (key, recall, ap, min_score,
+    match)."""
     best = None
     with_positives = [n for n in names if positives[n]]
     for key in results[names[0]]:
         ap = float(np.mean([results[n][key][2] for n in with_positives])) if with_positives else 0.0
         for match in MATCH_GRID:
             lists = {n: gated(results[n][key][0], match) for n in names}
-            threshold = lowest_clean_threshold(list(lists.values()))
+            guards = [gated(results[n][key][3], match) for n in names if len(results[n][key]) > 3]
+            threshold = lowest_clean_threshold(list(lists.values()) + guards)
             recall = float(np.mean([recall_at(lists[n], threshold, positives[n]) for n in with_positives])) \
                 if with_positives else 0.0
             if best is None or (round(recall, 3), ap) > (round(best[1], 3), best[2]):
@@ -335,14 +346,15 @@ def sweep(recordings, cfg, grid, runner):
     names = [r[0] for r in recordings]
     print(f"{'recording':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'R@100P':>7} {'AP':>6}")
     for name in names:
-        for (v, k, w), (_, r100, ap) in results[name].items():
+        for (v, k, w), (_, r100, ap, *_) in results[name].items():
             print(f"{name:<28} {v:>9.3f} {k:>6d} {w:>6d} {r100:>7.3f} {ap:>6.3f}")
     report = {"grid": {n: [{"vigilance": v, "length": k, "cell_mean_window": w,
                              "recall_at_100_precision": round(r100, 6), "average_precision": round(ap, 6)}
-                            for (v, k, w), (_, r100, ap) in results[n].items()] for n in names}, "transfer": []}
+                            for (v, k, w), (_, r100, ap, *_) in results[n].items()] for n in names}, "transfer": []}
     print("\nleave one out: chosen on the others, measured on the one left out")
+    other = other_weight_bits(cfg.get("weight_bits", 16))
     print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'match':>6} {'min_score':>9} {'loops':>6} "
-          f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6}")
+          f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6} {f'false {other}-bit':>12}")
     for held in names:
         others = [n for n in names if n != held]
         if not others:
@@ -353,15 +365,17 @@ def sweep(recordings, cfg, grid, runner):
         r100, ap_held = evaluate_scored([(two_test_score(s, m, threshold, match), ok) for s, m, ok in every],
                                         positives[held])
         loops = [ok for s, ok in scored if s >= threshold]
+        other_loops = [ok for s, ok in gated(results[held][(v, k, w)][3], match) if s >= threshold]
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                "min_trajectory_match": match,
                "loops": len(loops), "false_loops": loops.count(False),
+               "false_loops_other_weight_bits": other_loops.count(False),
                "recall": round(recall_at(scored, threshold, positives[held]), 6),
                "recall_at_100_precision": round(r100, 6), "average_precision": round(ap_held, 6)}
         report["transfer"].append(row)
         print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {threshold:>9.2f} {row['loops']:>6d} "
               f"{row['false_loops']:>6d} {row['recall']:>7.3f} {row['recall_at_100_precision']:>7.3f} "
-              f"{row['average_precision']:>6.3f}")
+              f"{row['average_precision']:>6.3f} {row['false_loops_other_weight_bits']:>12d}")
     (v, k, w), recall, ap, threshold, match = choose(results, names, positives)
     report["chosen_on_all"] = {"vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                                "min_trajectory_match": match,

@@ -50,3 +50,14 @@ def test_evaluate_scored_counts_the_positives_it_does_not_reach():
     assert r100 == pytest.approx(0.25)
     assert ap == pytest.approx(1 * 0.25 + 2 / 3 * 0.25)
     assert math.isfinite(hsart_eval.evaluate_scored([], 0)[1])
+
+
+def test_the_other_weight_format_keeps_its_loops_clean_too():
+    # The format asked for has no false frame above 3.0; the other format's run of the same recording has
+    # one at 3.1 (a result's fourth item), so min_score rises to the next step above it.
+    a = [(3.9, 0.99, True), (2.9, 0.99, False)]
+    other = [(3.8, 0.99, True), (3.1, 0.99, False)]
+    _, _, _, alone, _ = hsart_eval.choose({"a": {"k": (a, 0.0, 1.0)}}, ["a"], {"a": 1})
+    _, recall, _, both, _ = hsart_eval.choose({"a": {"k": (a, 0.0, 1.0, other)}}, ["a"], {"a": 1})
+    assert alone == pytest.approx(3.0)
+    assert both == pytest.approx(3.25) and recall == pytest.approx(1.0)
