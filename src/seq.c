@@ -16,7 +16,7 @@ hsart_seq_config_t hsart_seq_config_default(void)
     static const hsart_seq_config_t defaults = {
         .length = 12,
         .exclusion_frames = 10,
-        .min_score = 896, /* 3.5 mean absolute deviations above the candidates' mean (docs/results.md) */
+        .min_score = 832, /* 3.25 mean absolute deviations above the candidates' mean (docs/results.md) */
         .cell_mean_window = 256,
         .min_candidates = 22,
         .peak_drop = 26, /* 0.1 */
@@ -413,9 +413,29 @@ static int away(const hsart_seq_t *seq, uint32_t h)
 }
 
 /*
+ * The matched frame's index in the peak q[lo .. hi] whose bound is limit and whose top is q[top]
+ * (contract 6.4): the candidates' mean index weighted by the square of their height above the bound, each
+ * height in 256ths of the top's, rounded to the nearest (ties: the earlier). A flat peak gives its middle;
+ * a peak that rises to its best on one side leans toward it. Heights <= 256, so a weight <= 2^16, their
+ * sum over at most 2 L + 1 <= 129 candidates < 2^24, times offsets of at most 2 L < 2^31.
+ */
+static uint32_t peak_centre(const int32_t *q, uint32_t lo, uint32_t hi, uint32_t top, int32_t limit)
+{
+    const uint32_t height = (uint32_t)(q[top] - limit) + 1u; /* < 2^22 */
+    uint32_t m, w, sum = 0, moment = 0;
+    for (m = lo; m <= hi; m++) {
+        w = (uint32_t)(q[m] - limit + 1) * 256u / height; /* q[m] >= limit: 1 .. height, times 256 < 2^30 */
+        w *= w;
+        sum += w;
+        moment += (m - lo) * w;
+    }
+    return lo + (moment + (sum - 1u) / 2u) / sum; /* sum >= 2^16: the top weighs 256^2 */
+}
+
+/*
  * The decision over the n candidate scores Q (seq.h), the first candidate's history slot first: the
  * candidates whose own frame's cell is away are not compared (not in the mean, the deviation or the
- * best); over the others, the best and its scale against them; then the middle of its peak, over every
+ * best); over the others, the best and its scale against them; then the centre of its peak, over every
  * candidate's Q, as scored.
  */
 HSART_NOINLINE static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t first, uint32_t lowest,
@@ -464,7 +484,7 @@ HSART_NOINLINE static void decide(const hsart_seq_t *seq, const int32_t *q, uint
         hi++;
     }
     score = (uint32_t)(q[best_m] - mean) * (uint32_t)HSART_SEQ_ONE / (uint32_t)mad; /* < 2^30 */
-    decision->best_frame = lowest + lo + (hi - lo) / 2;
+    decision->best_frame = lowest + peak_centre(q, lo, hi, best_m, limit);
     decision->best_score = (int32_t)score;
     decision->sequence_score = hsart_seq_floor_div(q[best_m], (int32_t)k);
     decision->loop = decision->best_score >= seq->config.min_score;

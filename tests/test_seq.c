@@ -122,7 +122,7 @@ static uint32_t direct_scores(const hsart_seq_config_t *c, uint32_t t, uint32_t 
 /*
  * The decision for query t with a history of `keep` frames, straight from
  * seq.h: every candidate's Q over every slope, then the mean, deviation,
- * best and peak. Frames start at 0 here. With frames away (all_away, the
+ * best, peak and its centre. Frames start at 0 here. With frames away (all_away, the
  * working memory's matcher of docs/contract.md 7.3): a slope's sum over the
  * other terms S, plus S / e for each of its a > 0 terms away out of e
  * (floor(S (e + a) / e)); candidates whose own frame is away left out of the mean, the
@@ -166,7 +166,16 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
     }
     for (hi = best; hi + 1 < n && hi - best < c->length && q[hi + 1] >= limit; hi++) {
     }
-    d.best_frame = lowest + lo + (hi - lo) / 2;
+    {
+        /* the peak's centre: heights in 256ths of the best's, squared, their weighted mean to the nearest */
+        int64_t w, weights = 0, moment = 0;
+        for (m = lo; m <= hi; m++) {
+            w = (q[m] - limit + 1) * 256 / (q[best] - limit + 1);
+            weights += w * w;
+            moment += (int64_t)(m - lo) * w * w;
+        }
+        d.best_frame = lowest + lo + (uint32_t)((moment + (weights - 1) / 2) / weights);
+    }
     d.best_score = (int32_t)((q[best] - mean) * 256 / mad);
     d.sequence_score = (int32_t)floor_div(q[best], c->length);
     d.loop = d.best_score >= c->min_score;

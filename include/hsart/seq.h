@@ -36,11 +36,15 @@
  * min_score. A tracker (tracker.h) also needs its trajectory test: how
  * alike, in absolute terms, the best stretch's cells are to the query's. With fewer than min_candidates candidates no decision is made
  * (best_frame is HSART_SEQ_NO_FRAME): a few candidates give no spread to
- * measure against. The matched frame is the middle of the peak around the
- * best candidate, not its first frame: the candidates next to it whose Q is
- * at least Q_best - (Q_best - mean) * peak_drop / 256, at most `length`
- * frames to each side. A view cell covers two to three frames, so the peak
- * is broad and its first frame lands early.
+ * measure against. The matched frame is the centre of the peak around the
+ * best candidate, not its first frame: the peak is the candidates next to
+ * it whose Q is at least Q_best - (Q_best - mean) * peak_drop / 256, at
+ * most `length` frames to each side, and its centre their mean frame, each
+ * weighted by the square of its height above that bound. A view cell covers
+ * two to three frames, so the peak is broad and its first frame lands
+ * early. A lopsided peak (one that falls away steeply on one side of its
+ * best, for example where a working memory's frames are away) has its
+ * centre nearer its best than its middle is.
  *
  * No image and no descriptor is stored: only the cell of each frame and
  * each candidate's score (rings of `history` frames, which bound how far
@@ -50,7 +54,8 @@
  * Cost per update: for each of the n candidates (history_frames -
  * exclusion_frames - 1 once the history is full) length x slopes terms;
  * 3 passes over the candidates for the mean, the deviation and the best;
- * at most 2 x length for the peak; per scored cell a normalization and a
+ * at most 2 x length for the peak and 2 x length + 1 32-bit divisions for
+ * its centre; per scored cell a normalization and a
  * centring, a division each (32-bit: the means and deviations divide by
  * long division, no 64-bit division helper). The terms are not read one by
  * one: beside the diagonal (slope 1.0) a slope's trajectory is shifted by
@@ -99,7 +104,13 @@
  * - sequence_score = floor(Q_best / length), Q8: the mean normalized match
  *   along the best trajectory (the score of versions before 0.3).
  * - Ties: the earliest candidate among equal Q; among slopes, the maximum.
- *   The peak's middle is lo + floor((hi - lo) / 2).
+ * - The peak's centre: over its candidates lo .. hi, each height
+ *   h_m = floor((Q_m - limit + 1) * 256 / (Q_best - limit + 1)), 0 .. 256
+ *   (limit = Q_best - floor((Q_best - mean) * peak_drop / 256)), weighs
+ *   w_m = h_m^2; the centre is lo + floor((sum (m - lo) w_m +
+ *   floor((sum w_m - 1) / 2)) / sum w_m), the weighted mean rounded to the
+ *   nearest, ties to the earlier (32-bit sums). A flat peak's centre is its
+ *   middle, lo + floor((hi - lo) / 2).
  */
 #ifndef HSART_SEQ_H
 #define HSART_SEQ_H
@@ -179,7 +190,7 @@ typedef struct hsart_seq_cell {
 typedef struct hsart_seq_config {
     uint32_t length;           /**< frames per sequence, 1..HSART_SEQ_MAX_LENGTH; default 12 */
     uint32_t exclusion_frames; /**< a matched frame must be < t - exclusion_frames, <= 2^31; default 10 */
-    int32_t min_score;         /**< Q8, in mean absolute deviations of the frame's candidates; default 896 (3.5) */
+    int32_t min_score;         /**< Q8, in mean absolute deviations of the frame's candidates; default 832 (3.25) */
     uint32_t cell_mean_window; /**< frames in each cell's mean, 0 (no centring) .. 65535; default 256 */
     uint32_t min_candidates;   /**< candidates a decision needs, 2 .. 2^31; default 22 */
     uint32_t peak_drop;        /**< Q8 fraction of Q_best - mean that bounds the peak, 0..256; default 26 (0.1) */
@@ -220,8 +231,8 @@ typedef struct hsart_seq {
 /** The decision for one frame. */
 typedef struct hsart_seq_decision {
     uint32_t frame;         /**< the query frame */
-    uint32_t best_frame;    /**< the middle of the best peak, or HSART_SEQ_NO_FRAME with fewer than
-                                 min_candidates candidates */
+    uint32_t best_frame;    /**< the centre of the best peak (its frames weighted by the square of their
+                                 height), or HSART_SEQ_NO_FRAME with fewer than min_candidates candidates */
     int32_t best_score;     /**< (Q_best - mean) / mad, Q8 (INT32_MIN without a best frame) */
     int32_t sequence_score; /**< floor(Q_best / length), Q8 (INT32_MIN without a best frame) */
     uint32_t candidates;    /**< candidates compared: frames in [lowest, t - exclusion_frames) */
@@ -230,7 +241,7 @@ typedef struct hsart_seq_decision {
 } hsart_seq_decision_t;
 
 /**
- * @brief length 12, exclusion 10 frames, min_score 3.5 (Q8 896),
+ * @brief length 12, exclusion 10 frames, min_score 3.25 (Q8 832),
  *        cell_mean_window 256, min_candidates 22, peak_drop 0.1 (Q8 26),
  *        slopes 0.8, 0.89, 1.0, 1.125, 1.25 (Q8 205 228 256 288 320).
  * @return the defaults

@@ -128,11 +128,20 @@ def _trunc_div(a, b):
     return q if (a >= 0) == (b > 0) else -q
 
 
+def peak_centre(peak, top, limit):
+    """The offset of the peak's centre in the candidate scores `peak` (its first at 0), whose best is top
+    and bound limit: the mean offset weighted by the square of each height above the bound in 256ths of
+    the top's, rounded to the nearest, ties to the earlier (seq.h)."""
+    weights = [((x - limit + 1) * 256 // (top - limit + 1)) ** 2 for x in peak]
+    total = sum(weights)
+    return (sum(i * w for i, w in enumerate(weights)) + (total - 1) // 2) // total
+
+
 class SequenceMatcher:
     """include/hsart/seq.h in plain integers: MAD-normalized matches (Q8), centred on each cell's
     running mean (Q16, at most `window` frames; 0: not centred), summed along trajectories of every
     slope (Q8 reference frames per query frame), then the best candidate's deviation above the
-    frame's candidates and the middle of its peak."""
+    frame's candidates and the centre of its peak."""
 
     def __init__(self, length, exclusion_frames, min_score_q8, history, window=256, slopes_q8=(256,),
                  min_candidates=2, peak_drop_q8=26):
@@ -197,4 +206,5 @@ class SequenceMatcher:
         while hi + 1 < n and hi - best < self.k and q[hi + 1] >= limit:
             hi += 1
         score = (q[best] - mean) * 256 // mad
-        return lowest + lo + (hi - lo) // 2, score, q[best] // self.k, score >= self.min_score, n
+        return lowest + peak_centre(q[lo:hi + 1], q[best], limit) + lo, score, q[best] // self.k, \
+            score >= self.min_score, n

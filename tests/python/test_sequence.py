@@ -158,7 +158,7 @@ def test_defaults_are_read_from_c():
     assert (args.length, args.min_score, args.cell_mean_window, args.min_candidates, args.peak_drop,
             tuple(args.slopes)) == (defaults["length"], defaults["min_score"], defaults["cell_mean_window"],
                                     defaults["min_candidates"], defaults["peak_drop"], defaults["slopes"])
-    assert c.min_score == 896 and c.slope_count == 5  # the documented defaults (seq.h)
+    assert c.min_score == 832 and c.slope_count == 5  # the documented defaults (seq.h)
     assert lib.hsart_tracker_config_default().min_trajectory_match == 63438  # and tracker.h's
     assert hsart.loop.tracker_defaults()["min_trajectory_match"] == 63438 / 65535
     assert args.min_trajectory_match == 63438 / 65535

@@ -49,7 +49,7 @@ static const char usage_more[] =
     "  --history N           sequence: frames a loop can reach back (default 4096; 6 bytes each;\n"
     "                        each frame costs history x length x slopes additions)\n"
     "  --min-score X         sequence: how far the best candidate must stand above the frame's\n"
-    "                        other candidates, in their mean absolute deviations (default 3.5)\n"
+    "                        other candidates, in their mean absolute deviations (default 3.25)\n"
     "  --min-trajectory-match X  sequence: how well, in [0, 1], the cells of the last length frames\n"
     "                        must match those of the best candidate's stretch (default 0.968;\n"
     "                        0: no such test)\n"
