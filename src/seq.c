@@ -422,14 +422,16 @@ static int away(const hsart_seq_t *seq, uint32_t h)
 static uint32_t peak_centre(const int32_t *q, uint32_t lo, uint32_t hi, uint32_t top, int32_t limit)
 {
     const uint32_t height = (uint32_t)(q[top] - limit) + 1u; /* < 2^22 */
-    uint32_t m, w, sum = 0, moment = 0;
+    uint32_t m, w, sum = 256u * 256u, moment = (top - lo) * 256u * 256u; /* the top's height is 256 */
     for (m = lo; m <= hi; m++) {
-        w = (uint32_t)(q[m] - limit + 1) * 256u / height; /* q[m] >= limit: 1 .. height, times 256 < 2^30 */
-        w *= w;
-        sum += w;
-        moment += (m - lo) * w;
+        if (m != top) {
+            w = (uint32_t)(q[m] - limit + 1) * 256u / height; /* q[m] >= limit: 1 .. height, times 256 < 2^30 */
+            w *= w;
+            sum += w;
+            moment += (m - lo) * w;
+        }
     }
-    return lo + (moment + (sum - 1u) / 2u) / sum; /* sum >= 2^16: the top weighs 256^2 */
+    return lo + (moment + (sum - 1u) / 2u) / sum;
 }
 
 /*

@@ -65,9 +65,9 @@
  * candidate with the default slopes, instead of 60 reads). About
  * c_cand * n + c_cell * scored instructions: at the default length 12 and
  * slopes, built with -Os, whose loops are written out (src/seq_codelet.h),
- * c_cand = 399 (Cortex-M0+), 202 and 206 (Cortex-M3, M4F), and c_cell
+ * c_cand = 394 (Cortex-M0+), 202 (Cortex-M3 and M4F), and c_cell
  * about 230 (M0+, which divides in software) or 60 (M3, M4F): 1.7 M,
- * 0.85 M and 0.86 M instructions with a full history of 4,096 frames and
+ * 0.85 M and 0.85 M instructions with a full history of 4,096 frames and
  * 256 cells, counted under QEMU (examples/firmware/bench.py,
  * docs/performance.md). Other configurations the diagonals take (length
  * up to HSART_SEQ_DIAG_LENGTH, slopes whose shifts fit its sums) run the

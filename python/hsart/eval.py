@@ -499,7 +499,7 @@ def build_parser():
     g.add_argument("--min-candidates", type=int, default=seq["min_candidates"],
                    help=f"temporal: candidates a decision needs (default {seq['min_candidates']})")
     g.add_argument("--peak-drop", type=float, default=seq["peak_drop"],
-                   help="temporal: fraction of the best score's height that bounds its peak, whose middle is the "
+                   help="temporal: fraction of the best score's height that bounds its peak, whose centre is the "
                         f"matched frame (default {seq['peak_drop']:.3g})")
     g.add_argument("--slopes", type=float, nargs="+", default=list(seq["slopes"]),
                    help="temporal: reference frames per query frame searched (default "

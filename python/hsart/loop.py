@@ -146,7 +146,7 @@ class SequenceMatcher:
     from its match (against perceptual aliasing), 0 turns that off (0 to 65535);
     min_candidates: candidates a decision needs (>= 2); peak_drop: the fraction
     of the best score's height that bounds its peak, in [0, 1] (the matched
-    frame is the peak's middle); slopes: 1 to 16 values of reference frames
+    frame is the peak's centre); slopes: 1 to 16 values of reference frames
     per query frame searched, each in [1/256, 4].
     """
 

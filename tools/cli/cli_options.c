@@ -55,7 +55,7 @@ static const char usage_more[] =
     "                        0: no such test)\n"
     "  --min-candidates N    sequence: candidates a decision needs, 2..2^31 (default 22)\n"
     "  --peak-drop X         sequence: fraction of the best score's height that bounds its peak,\n"
-    "                        whose middle is the matched frame, in [0, 1] (default 0.1)\n"
+    "                        whose centre is the matched frame, in [0, 1] (default 0.1)\n"
     "  --slopes A,B,...      sequence: reference frames per query frame searched, 1 to 16 values\n"
     "                        in (0, 4] (default 0.8,0.89,1,1.125,1.25)\n"
     "  --cell-mean-window N  sequence: frames in each cell's mean match, which is subtracted\n"
