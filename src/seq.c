@@ -416,7 +416,7 @@ static int away(const hsart_seq_t *seq, uint32_t h)
  * The matched frame's index in the peak q[lo .. hi] whose bound is limit and whose top is q[top]
  * (contract 6.4): the candidates' mean index weighted by the square of their height above the bound, each
  * height in 256ths of the top's, rounded to the nearest (ties: the earlier). A flat peak gives its middle;
- * a peak that rises to its best on one side leans toward it. Heights <= 256, so a weight <= 2^16, their
+ * a lopsided peak's is nearer its best. Heights <= 256, so a weight <= 2^16, their
  * sum over at most 2 L + 1 <= 129 candidates < 2^24, times offsets of at most 2 L < 2^31.
  */
 static uint32_t peak_centre(const int32_t *q, uint32_t lo, uint32_t hi, uint32_t top, int32_t limit)
