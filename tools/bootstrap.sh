@@ -5,6 +5,7 @@
 #   tools/bootstrap.sh main   # the main job (tools/run.sh): compiler, Meson, numpy, OpenCV, matplotlib
 #   tools/bootstrap.sh test   # also everything the test command needs (tools/test.sh)
 #   HSART_WITH_ARTLIB=1 tools/bootstrap.sh test   # also the artlib reference (about 800 MB)
+#   HSART_JOBS=1 tools/bootstrap.sh ...            # build with that many jobs (default: ninja's own choice)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 profile=${1:-test}
@@ -106,4 +107,5 @@ if [ "$profile" = test ] && ! grep -q '"name": "tests", "value": "enabled"' buil
   logged meson configure build -Dtests=enabled -Dopencv=enabled
 fi
 echo "bootstrap: ninja -C build (libhsart$([ "$profile" = test ] && echo ", the tests and the CLI"))"
-logged ninja -C build
+case "${HSART_JOBS:-1}" in *[!0-9]* | 0 | "") echo "bootstrap: HSART_JOBS must be a positive number, got '$HSART_JOBS'" >&2; exit 2 ;; esac
+logged ninja -C build ${HSART_JOBS:+-j "$HSART_JOBS"}

@@ -74,7 +74,7 @@ if want qemu; then
     echo "== C tests for $name under qemu-user (meson test)"
     [ -f "build-$name/build.ninja" ] ||
       meson setup "build-$name" --cross-file "tools/cross/$triplet.txt" -Dpython=disabled -Dopencv=disabled >/dev/null
-    ninja -C "build-$name" >/dev/null
+    ninja -C "build-$name" ${HSART_JOBS:+-j "$HSART_JOBS"} >/dev/null
     # Every 7th colour (and row of 4096 colours) of test_hs_quantize's 2^24-colour sweeps, 2.4 million a
     # bin-count pair: the target's integer arithmetic, checked on all colours on the host, at a seventh
     # of the emulator's time.
@@ -100,7 +100,7 @@ if want sanitize; then
   [ -f build-asan/build.ninja ] ||
     meson setup build-asan -Db_sanitize=address,undefined -Db_lundef=false -Doptimization=1 \
       -Dc_args=-fno-sanitize-recover=all -Dcpp_args=-fno-sanitize-recover=all >/dev/null
-  ninja -C build-asan >/dev/null
+  ninja -C build-asan ${HSART_JOBS:+-j "$HSART_JOBS"} >/dev/null
   meson test -C build-asan --print-errorlogs --no-suite cross
   echo "== Python tests against the sanitized library (pytest)"
   LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \

@@ -162,8 +162,8 @@ HSART_API hsart_status_t hsart_wm_arena_words(const hsart_tracker_config_t *trac
  * @param wm          the instance
  * @param tracker     the tracker's configuration (learn 1); memory.capacity
  *                    slots, at least anchors + retrieve + 2 (with the
- *                    defaults, half the slots as anchors and 16 neighbours:
- *                    36 slots or more), below 65,536
+ *                    defaults, floor(slots / 2) anchors and 16 neighbours:
+ *                    35 slots or more), below 65,536
  * @param config      the policy's parameters, copied
  * @param store       the long-term store, copied; its callbacks must stay valid
  * @param arena       hsart_wm_arena_words words

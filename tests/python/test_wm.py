@@ -76,6 +76,9 @@ def test_bad_arguments_are_named():
         WorkingMemoryTracker(16, 40, CellStore(), learn=False, **OPTIONS)
     with pytest.raises(HsartError, match="HSART_ERR_CAPACITY"):
         WorkingMemoryTracker(16, 20, CellStore(), **OPTIONS)  # 10 anchors and 16 neighbours do not fit 20 slots
+    with pytest.raises(HsartError, match="HSART_ERR_CAPACITY"):
+        WorkingMemoryTracker(16, 34, CellStore(), **OPTIONS)  # 17 anchors leave 17 slots: 16 neighbours + 2 need 18
+    WorkingMemoryTracker(16, 35, CellStore(), **OPTIONS)  # the fewest with the defaults (wm.h): 17 anchors, 18 left
     wm = WorkingMemoryTracker(16, 40, CellStore(), retrieve=8, **OPTIONS)
     for call in (wm.save, wm.reset, wm.memory_blob):
         with pytest.raises(NotImplementedError):
