@@ -107,5 +107,5 @@ if [ "$profile" = test ] && ! grep -q '"name": "tests", "value": "enabled"' buil
   logged meson configure build -Dtests=enabled -Dopencv=enabled
 fi
 echo "bootstrap: ninja -C build (libhsart$([ "$profile" = test ] && echo ", the tests and the CLI"))"
-case "${HSART_JOBS:-1}" in *[!0-9]* | 0 | "") echo "bootstrap: HSART_JOBS must be a positive number, got '$HSART_JOBS'" >&2; exit 2 ;; esac
+case "${HSART_JOBS:-1}" in *[!0-9]* | 0) echo "bootstrap: HSART_JOBS must be a positive number, got '$HSART_JOBS'" >&2; exit 2 ;; esac
 logged ninja -C build ${HSART_JOBS:+-j "$HSART_JOBS"}

@@ -268,8 +268,9 @@ def sweep_job(recording, cfg, key):
     loops the choice keeps clean too. recording: (joint descriptors, gt)."""
     joint, gt = recording
     v, k, w = key
+    asked = cfg.get("weight_bits", 16)
     runs = []
-    for bits in (cfg.get("weight_bits", 16), other_weight_bits(cfg.get("weight_bits", 16))):
+    for bits in (asked, other_weight_bits(asked)):
         decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w,
                                                  min_trajectory_match=0.0, weight_bits=bits))
         runs.append((decisions, [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]))
