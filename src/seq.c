@@ -14,7 +14,7 @@ hsart_seq_config_t hsart_seq_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
     static const hsart_seq_config_t defaults = {
-        .length = 12,
+        .length = HSART_SEQ_DEFAULT_LENGTH,
         .exclusion_frames = 10,
         .min_score = 832, /* 3.25 mean absolute deviations above the candidates' mean (docs/results.md) */
         .cell_mean_window = 256,

@@ -22,6 +22,7 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     c.history = 4096;
     c.learn = 1;
     c.min_trajectory_match = HSART_TRACKER_MIN_TRAJECTORY_MATCH;
+    c.min_recognised = HSART_TRACKER_MIN_RECOGNISED;
     return c;
 }
 
@@ -220,6 +221,30 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
     return pairs ? sum / pairs : 0;
 }
 
+/*
+ * The decision's recognised (tracker.h): the last `length` frames t - i, while seen, filed under a cell in RAM
+ * whose first frame as the single-frame candidate knows it, the first of its two runs, is at least exclusion
+ * frames before t - i, or which that layer has not seen (held before frame 0).
+ */
+HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker, uint32_t t)
+{
+    const hsart_seq_t *seq = &tracker->sequence;
+    const uint32_t count = tracker->memory.count, h = seq->history_frames;
+    const uint32_t exclusion = seq->config.exclusion_frames;
+    uint32_t i, recognised = 0;
+    for (i = 0; i < seq->config.length && i <= t - seq->start; i++) {
+        const uint32_t cell = hsart_seq_history_get(seq, (t - i) % h);
+        if (cell < count) {
+            const hsart_loop_cell_t *runs = &tracker->candidate.cells[cell];
+            const uint32_t first = runs->old_first != HSART_LOOP_NO_FRAME ? runs->old_first : runs->run_first;
+            /* first <= t - i: the frame was filed under the cell, so the cell was seen by then (a working
+             * memory's slot may have taken another cell since) */
+            recognised += first == HSART_LOOP_NO_FRAME || (first <= t - i && t - i - first >= exclusion);
+        }
+    }
+    return recognised;
+}
+
 /* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
 static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, bool learn,
                               hsart_art_result_t *r)
@@ -294,8 +319,11 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         hsart_seq_decision_t *d = &decision->sequence;
         status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, d);
         if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
+            const uint32_t enough = tracker->config.min_recognised;
             decision->trajectory_match = trajectory_match(tracker, d->frame, d->best_frame);
-            if (decision->trajectory_match < tracker->config.min_trajectory_match) {
+            decision->recognised = recognised_frames(tracker, d->frame);
+            if (decision->trajectory_match < tracker->config.min_trajectory_match &&
+                (enough == 0 || decision->recognised < enough)) {
                 d->loop = false;
                 d->matched_frame = HSART_SEQ_NO_FRAME;
             }

@@ -303,6 +303,7 @@ static void version_1_loads_the_memory(void **state)
     c.memory = mc; /* its dim and capacity */
     assert_true(mc.dim == 16 && mc.capacity == 40);
     c.history = 64;
+    c.sequence.length = 12; /* the arena's */
     assert_int_equal(hsart_tracker_init(&t, &c, arena, sizeof arena / 4), HSART_OK);
     assert_int_equal(hsart_snapshot_load(&t, blob, n), HSART_OK);
     assert_int_equal(t.memory.count, count);

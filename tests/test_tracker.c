@@ -117,6 +117,7 @@ static void assert_same_decision(const hsart_tracker_decision_t *a, const hsart_
     assert_memory_equal(&a->candidate, &b->candidate, sizeof a->candidate);
     assert_memory_equal(&a->sequence, &b->sequence, sizeof a->sequence);
     assert_int_equal(a->trajectory_match, b->trajectory_match);
+    assert_int_equal(a->recognised, b->recognised);
 }
 
 
@@ -125,7 +126,7 @@ static void assert_same_decision(const hsart_tracker_decision_t *a, const hsart_
  * matcher called one by one, with their own buffers; the tracker's arena
  * full of garbage before init.
  */
-static void equals_its_parts(void **state)
+static void equals_its_parts_at(uint32_t min_recognised)
 {
     static uint16_t weights[HSART_ART_WEIGHTS_LENGTH(DIM, CAPACITY)], scores[CAPACITY];
     static hsart_cell_t cells[CAPACITY];
@@ -141,8 +142,8 @@ static void equals_its_parts(void **state)
     hsart_loop_t loop;
     hsart_seq_t seq;
     static int32_t cell_of[FRAMES];
-    uint32_t t, loops = 0, gated = 0;
-    (void)state;
+    uint32_t t, loops = 0, gated = 0, recognised = 0;
+    c.min_recognised = min_recognised;
     make_stream(1);
     mc.dim = DIM;
     memset(arena, 0xA5, sizeof arena);
@@ -168,10 +169,16 @@ static void equals_its_parts(void **state)
         cell_of[t] = r.cell;
         if (want.sequence.best_frame != HSART_SEQ_NO_FRAME) {
             want.trajectory_match = direct_trajectory_match(&art, &seq, cell_of, t, want.sequence.best_frame);
+            want.recognised = direct_recognised(cell_of, t, c.sequence.length, art.count,
+                                                c.candidate.exclusion_frames, c.sequence.exclusion_frames);
             if (want.sequence.loop && want.trajectory_match < c.min_trajectory_match) {
-                want.sequence.loop = false; /* the gate takes the loop back */
-                want.sequence.matched_frame = HSART_SEQ_NO_FRAME;
-                gated++;
+                if (min_recognised == 0 || want.recognised < min_recognised) {
+                    want.sequence.loop = false; /* the gate takes the loop back */
+                    want.sequence.matched_frame = HSART_SEQ_NO_FRAME;
+                    gated++;
+                } else {
+                    recognised++; /* the memory's cells pass it */
+                }
             }
         }
         assert_same_decision(&got, &want);
@@ -179,7 +186,20 @@ static void equals_its_parts(void **state)
     }
     assert_int_equal(tracker.frame, FRAMES);
     assert_true(loops > PLACES / 2); /* the second pass is found */
-    assert_true(gated > 0);          /* and the gate took back a loop the sequence matcher alone reports */
+    if (min_recognised == 0) {
+        assert_true(gated > 0); /* and the gate took back a loop the sequence matcher alone reports */
+        assert_int_equal(recognised, 0);
+    } else {
+        assert_true(recognised > 0); /* and recognised frames passed a loop the trajectory test would not */
+    }
+}
+
+static void equals_its_parts(void **state)
+{
+    (void)state;
+    equals_its_parts_at(0);
+    equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED);
+    equals_its_parts_at(1);
 }
 
 /*
@@ -317,6 +337,11 @@ static void bad_input(void **state)
     c.min_trajectory_match = 65536;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
     c.min_trajectory_match = 65535; /* the largest: only a pair of identical single-descriptor cells passes */
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
+    c = small_config();
+    c.min_recognised = HSART_SEQ_MAX_LENGTH + 1u;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.min_recognised = HSART_SEQ_MAX_LENGTH; /* above the length: never taken */
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
     c = small_config();
     c.memory.choice = 0;

@@ -203,6 +203,10 @@ static void bad_inputs(void **state)
     assert_int_equal(hsart_tracker_init_map(&t, &c, blob, blob_size, map_arena, map_words()),
                      HSART_ERR_LOOP_CONFIG);
     c = config();
+    c.min_recognised = HSART_SEQ_MAX_LENGTH + 1u;
+    assert_int_equal(hsart_tracker_init_map(&t, &c, blob, blob_size, map_arena, map_words()),
+                     HSART_ERR_LOOP_CONFIG);
+    c = config();
     c.memory.dim = DIM * 2u;
     assert_int_equal(hsart_tracker_init_map(&t, &c, blob, blob_size, map_arena, sizeof map_arena / 4),
                      HSART_ERR_DIMENSION);

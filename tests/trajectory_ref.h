@@ -61,4 +61,38 @@ static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsa
     return pairs ? sum / pairs : 0;
 }
 
+/*
+ * tracker.h's recognised, computed directly from every frame's cell (cells[u], frames from 0 to t, each
+ * learned): of the last `length` frames t - i (i <= t), those whose cell is below count and whose first
+ * frame is at least exclusion frames before t - i, a cell's first frame being the first frame of the run before
+ * its latest run, or of its only run (runs split where the cell is away more than run_gap frames, as the
+ * single-frame candidate's runs do).
+ */
+static inline uint32_t direct_recognised(const int32_t *cells, uint32_t t, uint32_t length, uint32_t count,
+                                         uint32_t run_gap, uint32_t exclusion)
+{
+    uint32_t i, recognised = 0;
+    for (i = 0; i < length && i <= t; i++) {
+        const int32_t cell = cells[t - i];
+        uint32_t u, last = 0, latest = 0, before = UINT32_MAX;
+        int seen = 0;
+        if (cell < 0 || (uint32_t)cell >= count) {
+            continue;
+        }
+        for (u = 0; u <= t; u++) {
+            if (cells[u] != cell) {
+                continue;
+            }
+            if (!seen || u - last > run_gap) { /* a run starts */
+                before = seen ? latest : UINT32_MAX;
+                latest = u;
+            }
+            seen = 1;
+            last = u;
+        }
+        recognised += t - i - (before != UINT32_MAX ? before : latest) >= exclusion;
+    }
+    return recognised;
+}
+
 #endif /* HSART_TESTS_TRAJECTORY_REF_H */

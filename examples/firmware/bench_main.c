@@ -54,7 +54,7 @@ enum {
 
 /* All state is static, as a firmware reserves it at link time. */
 static uint16_t frame[BIG_WIDTH * BIG_HEIGHT];
-static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CELLS, 12, TRACKER_HISTORY)];
+static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CELLS, HSART_SEQ_DEFAULT_LENGTH, TRACKER_HISTORY)];
 static uint32_t scratch[DIM];
 static uint8_t table565[HSART_HS_TABLE565_BYTES]; /* RGB565 bins by lookup, filled at start (flash in a product) */
 static uint16_t descriptor[DIM];
@@ -62,7 +62,7 @@ static uint8_t descriptor8[DIM];
 static uint16_t weights8[HSART_ART_WEIGHTS8_LENGTH(DIM, CELLS)];
 static hsart_cell_t cells8[CELLS];
 static uint16_t scores[CELLS];
-static int16_t rows[HSART_SEQ_ROWS_LENGTH(12, CELLS)];
+static int16_t rows[HSART_SEQ_ROWS_LENGTH(HSART_SEQ_DEFAULT_LENGTH, CELLS)];
 static hsart_seq_cell_t means[CELLS];
 static uint32_t history[HSART_SEQ_HISTORY_WORDS(CELLS, HISTORY)];
 static int32_t candidate_scores[HISTORY];

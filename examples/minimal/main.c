@@ -12,7 +12,7 @@
 #include "hsart/hsart.h"
 
 enum { WIDTH = 160, HEIGHT = 120, PLACES = 40, PASSES = 2 };
-enum { DIM = 128, CAPACITY = 48, LENGTH = 12, HISTORY = 128 }; /* the defaults' dim and length */
+enum { DIM = 128, CAPACITY = 48, LENGTH = HSART_SEQ_DEFAULT_LENGTH, HISTORY = 128 }; /* the defaults' dim and length */
 
 static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)];
 static uint16_t frame[WIDTH * HEIGHT]; /* the camera's buffer (RGB565) */

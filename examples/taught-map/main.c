@@ -25,7 +25,7 @@
 enum { DIM = 128, MAP_CELLS_MAX = 32, LEARNED = 16, CELLS = MAP_CELLS_MAX + LEARNED };
 /* What a tracker would add per cell (candidate runs, score, sequence rows, cell mean), with the sequence
  * matcher's default length: its arena's bytes for 2 cells less for none, halved, less the memory's own. */
-enum { LENGTH = 12 };
+enum { LENGTH = HSART_SEQ_DEFAULT_LENGTH };
 #define TRACKER_PER_CELL                                                                                        \
     (4u * (HSART_TRACKER_ARENA_WORDS(DIM, 2, LENGTH, 0) - HSART_TRACKER_ARENA_WORDS(DIM, 0, LENGTH, 0)) / 2u - \
      4u * DIM - sizeof(hsart_cell_t))

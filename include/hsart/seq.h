@@ -144,6 +144,8 @@ extern "C" {
 /** uint32_t words of the history ring of history_frames entries, for a memory of capacity cells. */
 #define HSART_SEQ_HISTORY_WORDS(capacity, history_frames) \
     ((capacity) <= 65536u ? ((size_t)(history_frames) + 1u) / 2u : (size_t)(history_frames))
+/** hsart_seq_config_default()'s length, for arrays sized at build time. */
+#define HSART_SEQ_DEFAULT_LENGTH 12u
 /** Longest cell_mean_window. */
 #define HSART_SEQ_MAX_CELL_MEAN_WINDOW 65535u
 

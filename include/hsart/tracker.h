@@ -135,6 +135,11 @@ typedef struct hsart_tracker_config {
     uint32_t min_trajectory_match;    /**< unorm16, 0..65535: a loop also needs the best trajectory's
                                            trajectory_match (hsart_tracker_decision_t) at least this; 0 turns
                                            the test off; default 63438 (0.968, docs/results.md) */
+    uint32_t min_recognised;          /**< frames, 0..HSART_SEQ_MAX_LENGTH: a loop that fails the
+                                           trajectory test passes it all the same when at least this many of
+                                           its last `length` frames are recognised (hsart_tracker_decision_t);
+                                           0 turns this way off, and above the sequence's length it is never
+                                           taken; default 3 (docs/results.md) */
 } hsart_tracker_config_t;
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
@@ -153,6 +158,9 @@ typedef struct hsart_tracker {
 
 /** Default min_trajectory_match, unorm16 (0.968): chosen by leaving one recording out (docs/results.md). */
 #define HSART_TRACKER_MIN_TRAJECTORY_MATCH 63438u
+
+/** Default min_recognised, frames (3 of the default 12): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_RECOGNISED 3u
 
 /** hsart_tracker_t.initialized after init. */
 #define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
@@ -174,6 +182,15 @@ typedef struct hsart_tracker_decision {
      *  a revisited place's do. sequence.loop needs it at least config.min_trajectory_match, whose default
      *  was chosen for the default descriptor: another binning or grid has matches of another scale. */
     uint32_t trajectory_match;
+    /** Frames, 0..length: of the last `length` frames t - i that are seen (i <= t - first frame seen), those
+     *  recognised: filed under a cell in RAM that the memory already held at frame t - exclusion_frames (the
+     *  sequence's), the newest frame a loop may match. A cell's first frame is the first of the two runs the
+     *  single-frame candidate keeps of it (loop.h), and a cell that layer has not seen (a loaded memory's,
+     *  or one seen only while recognising) was held before frame 0 (docs/contract.md 7.3). The memory's own
+     *  evidence of a revisit, the paper's: a look-alike stretch is filed under cells new to it. Counted
+     *  with a best frame only (0 otherwise). With at least config.min_recognised of them, a loop needs no
+     *  trajectory_match. */
+    uint32_t recognised;
 } hsart_tracker_decision_t;
 
 /**
@@ -214,7 +231,7 @@ HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config,
  * @param arena_words at least hsart_tracker_arena_words()
  * @return HSART_OK; the statuses of hsart_tracker_arena_words,
  *         hsart_art_init, hsart_loop_init and hsart_seq_init;
- *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1, min_trajectory_match above 65535).
+ *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1, min_trajectory_match above 65535, min_recognised above HSART_SEQ_MAX_LENGTH).
  *         On error the tracker is marked uninitialized.
  */
 HSART_API hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,

@@ -198,7 +198,7 @@ class TrackerConfig(ctypes.Structure):
     """hsart_tracker_config_t"""
     _fields_ = [("describe", DescribeConfig), ("memory", ArtConfig), ("candidate", LoopConfig),
                 ("sequence", SeqConfig), ("history", ctypes.c_uint32), ("learn", ctypes.c_uint32),
-                ("min_trajectory_match", ctypes.c_uint32)]
+                ("min_trajectory_match", ctypes.c_uint32), ("min_recognised", ctypes.c_uint32)]
 
 
 class TrackerState(ctypes.Structure):
@@ -213,7 +213,8 @@ class TrackerDecision(ctypes.Structure):
     """hsart_tracker_decision_t"""
     _fields_ = [("frame", ctypes.c_uint32), ("cell", ctypes.c_int32), ("is_new", ctypes.c_uint8),
                 ("learned", ctypes.c_uint8), ("match_q", ctypes.c_uint16), ("candidate", LoopDecision),
-                ("sequence", SeqDecision), ("trajectory_match", ctypes.c_uint32)]
+                ("sequence", SeqDecision), ("trajectory_match", ctypes.c_uint32),
+                ("recognised", ctypes.c_uint32)]
 
 
 # The working memory's store callbacks (include/hsart/wm.h): (context, id, record, length) -> 0 on success.

@@ -67,6 +67,7 @@ import numpy as np
 from .compare import compare
 from .dataset import Dataset, DatasetError
 from .jobs import JobsError, Progress, Runner
+from ._lib import SEQ_MAX_LENGTH
 from .loop import SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
 from .metrics import evaluate, operating_point
 from .report import write_summary_tables, write_sweep_table
@@ -123,7 +124,8 @@ def run_memory(descriptors, cfg, filter="sequence"):
                       exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
                       tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter,
                       history=max(1, len(descriptors)), weight_bits=cfg.get("weight_bits", 16),
-                      min_trajectory_match=cfg.get("min_trajectory_match"), **sequence)
+                      min_trajectory_match=cfg.get("min_trajectory_match"),
+                      min_recognised=cfg.get("min_recognised"), **sequence)
     start = time.perf_counter()
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     return decisions, time.perf_counter() - start, tracker.cells
@@ -151,20 +153,26 @@ def passes_gate(trajectory_match, gate):
     return round(trajectory_match * 65535) >= gate
 
 
-def two_test_score(score, trajectory_match, min_score, min_trajectory_match):
+def recognised_enough(recognised, min_recognised):
+    """Whether a decided frame's recognised frames pass its loop without the trajectory test (tracker.h)."""
+    return bool(min_recognised) and recognised >= min_recognised
+
+
+def two_test_score(score, trajectory_match, min_score, min_trajectory_match, recognised=0, min_recognised=0):
     """The temporal curve's score of a decided frame when loops need both tests: min(score, min_score *
     (1 - min_trajectory_match) / (1 - trajectory_match)), in deviations. A threshold x on it is the pair of
     tests score >= x and 1 - trajectory_match <= (1 - min_trajectory_match) * min_score / x, so the curve
-    passes through the operating point at x = min_score and moves both tests together about it."""
+    passes through the operating point at x = min_score and moves both tests together about it. A frame
+    with at least min_recognised recognised frames needs no trajectory test: its score alone."""
     gate = _args.fraction("min_trajectory_match", min_trajectory_match)  # the values C compares: unorm16, Q8
-    if gate <= 0:
+    if gate <= 0 or recognised_enough(recognised, min_recognised):
         return score
     room = 65535 - round(trajectory_match * 65535)
     bound = _args.q8("min_score", min_score) / 256 * (65535 - gate) / room if room > 0 else math.inf
     return min(score, bound)
 
 
-def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None):
+def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min_recognised=0):
     """paper: single-frame candidates; temporal: the sequence filter's best frame, scored (the
     threshold is the curve's) by two_test_score when min_trajectory_match > 0, else by its deviation;
     sequence_score: ranked by its sequence score, among the frames whose trajectory_match passes
@@ -172,12 +180,14 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None):
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
-        return [(d.frame, d.best_frame, two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match))
+        return [(d.frame, d.best_frame, two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match,
+                                                       d.recognised, min_recognised))
                 for d in decisions if d.best_frame >= 0]
     if kind == "sequence_score":
         gate = _args.fraction("min_trajectory_match", min_trajectory_match)
         return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
-                if d.best_frame >= 0 and passes_gate(d.trajectory_match, gate)]
+                if d.best_frame >= 0 and (passes_gate(d.trajectory_match, gate)
+                                          or recognised_enough(d.recognised, min_recognised))]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]
 
 
@@ -205,19 +215,21 @@ def run_all(gt, joint, separate, grey, cfg, methods):
     {name: summary}, {name: (curve, detections)}, the temporal run's decisions, seconds and cells. One
     recording's job."""
     results, curves = {}, {}
-    gate = cfg["min_trajectory_match"]
+    gate, enough = cfg["min_trajectory_match"], cfg["min_recognised"]
     decisions, seconds, cells = run_memory(joint, cfg)
     runs = {}  # name: (detections, loops at the threshold in use)
     if "paper" in methods:
         det = detections_of(decisions, "paper")
         runs["paper"] = (det, det)
     if "temporal" in methods:
-        runs["temporal"] = (detections_of(decisions, "temporal", gate, cfg["min_score"]), loops_of(decisions))
+        runs["temporal"] = (detections_of(decisions, "temporal", gate, cfg["min_score"], enough), loops_of(decisions))
     if "temporal_by_sequence_score" in methods:
-        runs["temporal_by_sequence_score"] = (detections_of(decisions, "sequence_score", gate), loops_of(decisions))
+        runs["temporal_by_sequence_score"] = (detections_of(decisions, "sequence_score", gate, min_recognised=enough),
+                                              loops_of(decisions))
     if "temporal_uncentred" in methods:
         plain, _, _ = run_memory(joint, dict(cfg, cell_mean_window=0))
-        runs["temporal_uncentred"] = (detections_of(plain, "temporal", gate, cfg["min_score"]), loops_of(plain))
+        runs["temporal_uncentred"] = (detections_of(plain, "temporal", gate, cfg["min_score"], enough),
+                                      loops_of(plain))
     if "temporal_ungated" in methods:
         # The test only takes loops back (tracker.h): the matcher's own loops are its decided frames at min_score.
         det = detections_of(decisions, "temporal")
@@ -249,6 +261,8 @@ SWEEP_CELL_MEAN_WINDOW = (0, 256)
 THRESHOLD_STEP = 0.25  # min_score is chosen on a grid of quarter deviations
 # min_trajectory_match is chosen on this grid (0: no gate), strictest first so that ties keep the strictest
 MATCH_GRID = tuple(round(0.99 - 0.002 * i, 3) for i in range(26)) + (0.0,)
+# min_recognised is chosen on this grid (0: loops always need the trajectory test), strictest first too
+RECOGNISED_GRID = (0, 6, 4, 3)
 
 
 def sweep_grid(vigilances, lengths=SWEEP_LENGTH, windows=SWEEP_CELL_MEAN_WINDOW):
@@ -262,10 +276,10 @@ def other_weight_bits(bits):
 
 
 def sweep_job(recording, cfg, key):
-    """One recording at one configuration of the grid: the (score, trajectory_match, is_true) of every
-    decided frame of the temporal method (run with no gate), its R@100P and AP with no gate, and the same
-    frames' (score, trajectory_match, is_true) with the other weight format (other_weight_bits), whose
-    loops the choice keeps clean too. recording: (joint descriptors, gt)."""
+    """One recording at one configuration of the grid: the (score, trajectory_match, is_true, recognised) of
+    every decided frame of the temporal method (run with no gate), its R@100P and AP with no gate, and the
+    same frames' 4-tuples with the other weight format (other_weight_bits), whose loops the choice keeps clean
+    too. recording: (joint descriptors, gt)."""
     joint, gt = recording
     v, k, w = key
     asked = cfg.get("weight_bits", 16)
@@ -273,16 +287,18 @@ def sweep_job(recording, cfg, key):
     for bits in (asked, other_weight_bits(asked)):
         decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w,
                                                  min_trajectory_match=0.0, weight_bits=bits))
-        runs.append((decisions, [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]))
+        runs.append((decisions, [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]), d.recognised)
                                  for d in decisions if d.best_frame >= 0]))
     curve = evaluate(detections_of(runs[0][0], "temporal"), gt)
     return runs[0][1], curve.recall_at_100_precision, curve.average_precision, runs[1][1]
 
 
-def gated(scored, match):
-    """The (score, is_true) of the decided frames whose trajectory_match passes match."""
+def gated(scored, match, min_recognised=0):
+    """The (score, is_true) of the decided frames, (score, trajectory_match, is_true[, recognised]), whose
+    trajectory_match passes match or, when there are, whose recognised frames reach min_recognised."""
     gate = _args.fraction("min_trajectory_match", match)
-    return [(s, ok) for s, m, ok in scored if passes_gate(m, gate)]
+    return [(s, ok) for s, m, ok, *rest in scored
+            if passes_gate(m, gate) or recognised_enough(rest[0] if rest else 0, min_recognised)]
 
 
 def lowest_clean_threshold(scored_lists):
@@ -309,26 +325,55 @@ def recall_at(scored, threshold, positives):
     return sum(1 for s, ok in scored if ok and s >= threshold) / positives if positives else 0.0
 
 
+def curve_at(every, threshold, match, enough, positives):
+    """(R@100P, AP) of the temporal curve (two_test_score) over a recording's decided frames, (score,
+    trajectory_match, is_true[, recognised])."""
+    return evaluate_scored([(two_test_score(s, m, threshold, match, r[0] if r else 0, enough), ok)
+                            for s, m, ok, *r in every], positives)
+
+
+# The AP the other weight format may lose against the one asked for, at the chosen tests (contract 4.6)
+OTHER_FORMAT_AP_LOSS = 0.02
+
+
+def formats_agree(results, names, positives, choice):
+    """Whether, at choice = (key, recall, ap, min_score, match, min_recognised), the other weight format's
+    curve (a result's fourth item) loses at most OTHER_FORMAT_AP_LOSS of AP on every recording of names
+    with revisits."""
+    key, _, _, threshold, match, enough = choice
+    for n in names:
+        result = results[n][key]
+        if positives[n] and len(result) > 3:
+            asked = curve_at(result[0], threshold, match, enough, positives[n])[1]
+            other = curve_at(result[3], threshold, match, enough, positives[n])[1]
+            if other < asked - OTHER_FORMAT_AP_LOSS:
+                return False
+    return True
+
+
 def choose(results, names, positives):
-    """The configuration, min_trajectory_match and min_score chosen on the recordings `names`: for each
-    configuration and match on MATCH_GRID, min_score is the lowest with no false loop on any of them among
-    the frames the match lets through, with either weight format (a result's fourth item, when there is one:
-    the other format's frames); the choice is the best mean recall there, with the format asked for (ties:
-    the mean AP of the ungated curves, then the strictest match). Returns (key, recall, ap, min_score,
-    match)."""
-    best = None
+    """The configuration, min_trajectory_match, min_recognised and min_score chosen on the recordings
+    `names`: for each configuration, match on MATCH_GRID and min_recognised on RECOGNISED_GRID, min_score is
+    the lowest with no false loop on any of them among the frames the two let through, with either weight
+    format (a result's fourth item, when there is one: the other format's frames); the choice is the best
+    mean recall there, with the format asked for (ties: the mean AP of the ungated curves, then the strictest
+    match, then the strictest min_recognised), among those where the other format's curve loses at most
+    OTHER_FORMAT_AP_LOSS of AP on every recording (formats_agree; the best of all when none does). Returns
+    (key, recall, ap, min_score, match, min_recognised)."""
+    found = []
     with_positives = [n for n in names if positives[n]]
     for key in results[names[0]]:
         ap = float(np.mean([results[n][key][2] for n in with_positives])) if with_positives else 0.0
         for match in MATCH_GRID:
-            lists = {n: gated(results[n][key][0], match) for n in names}
-            guards = [gated(results[n][key][3], match) for n in names if len(results[n][key]) > 3]
-            threshold = lowest_clean_threshold(list(lists.values()) + guards)
-            recall = float(np.mean([recall_at(lists[n], threshold, positives[n]) for n in with_positives])) \
-                if with_positives else 0.0
-            if best is None or (round(recall, 3), ap) > (round(best[1], 3), best[2]):
-                best = (key, recall, ap, threshold, match)
-    return best
+            for enough in RECOGNISED_GRID if match > 0 else (0,):  # no test to pass without
+                lists = {n: gated(results[n][key][0], match, enough) for n in names}
+                guards = [gated(results[n][key][3], match, enough) for n in names if len(results[n][key]) > 3]
+                threshold = lowest_clean_threshold(list(lists.values()) + guards)
+                recall = float(np.mean([recall_at(lists[n], threshold, positives[n]) for n in with_positives])) \
+                    if with_positives else 0.0
+                found.append((key, recall, ap, threshold, match, enough))
+    found.sort(key=lambda c: (round(c[1], 3), c[2]), reverse=True)  # stable: ties keep the strictest
+    return next((c for c in found if formats_agree(results, names, positives, c)), found[0])
 
 
 def sweep(recordings, cfg, grid, runner):
@@ -354,35 +399,35 @@ def sweep(recordings, cfg, grid, runner):
                             for (v, k, w), (_, r100, ap, *_) in results[n].items()] for n in names}, "transfer": []}
     print("\nleave one out: chosen on the others, measured on the one left out")
     other = other_weight_bits(cfg.get("weight_bits", 16))
-    print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'match':>6} {'min_score':>9} {'loops':>6} "
+    print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'match':>6} {'recog':>5} {'min_score':>9} "
+          f"{'loops':>6} "
           f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6} {f'false {other}-bit':>12}")
     for held in names:
         others = [n for n in names if n != held]
         if not others:
             break
-        (v, k, w), _, _, threshold, match = choose(results, others, positives)
+        (v, k, w), _, _, threshold, match, enough = choose(results, others, positives)
         every = results[held][(v, k, w)][0]
-        scored = gated(every, match)
-        r100, ap_held = evaluate_scored([(two_test_score(s, m, threshold, match), ok) for s, m, ok in every],
-                                        positives[held])
+        scored = gated(every, match, enough)
+        r100, ap_held = curve_at(every, threshold, match, enough, positives[held])
         loops = [ok for s, ok in scored if s >= threshold]
-        other_loops = [ok for s, ok in gated(results[held][(v, k, w)][3], match) if s >= threshold]
+        other_loops = [ok for s, ok in gated(results[held][(v, k, w)][3], match, enough) if s >= threshold]
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
-               "min_trajectory_match": match,
+               "min_trajectory_match": match, "min_recognised": enough,
                "loops": len(loops), "false_loops": loops.count(False),
                "false_loops_other_weight_bits": other_loops.count(False),
                "recall": round(recall_at(scored, threshold, positives[held]), 6),
                "recall_at_100_precision": round(r100, 6), "average_precision": round(ap_held, 6)}
         report["transfer"].append(row)
-        print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {threshold:>9.2f} {row['loops']:>6d} "
+        print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {enough:>5d} {threshold:>9.2f} {row['loops']:>6d} "
               f"{row['false_loops']:>6d} {row['recall']:>7.3f} {row['recall_at_100_precision']:>7.3f} "
               f"{row['average_precision']:>6.3f} {row['false_loops_other_weight_bits']:>12d}")
-    (v, k, w), recall, ap, threshold, match = choose(results, names, positives)
+    (v, k, w), recall, ap, threshold, match, enough = choose(results, names, positives)
     report["chosen_on_all"] = {"vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
-                               "min_trajectory_match": match,
+                               "min_trajectory_match": match, "min_recognised": enough,
                                "mean_recall": round(recall, 6), "mean_average_precision": round(ap, 6)}
     print(f"chosen on all {len(names)}: vigilance {v:.4g}, length {k}, cell_mean_window {w}, "
-          f"min_trajectory_match {match}, min_score {threshold} "
+          f"min_trajectory_match {match}, min_recognised {enough}, min_score {threshold} "
           f"(mean recall {recall:.3f}, mean AP {ap:.3f})")
     return report
 
@@ -494,6 +539,10 @@ def build_parser():
                    metavar="X", help="temporal: how well, in [0, 1], the cells of the last length frames must "
                    "match those of the best candidate's stretch for a loop (0: no such test; default "
                    f"{tracker_defaults()['min_trajectory_match']:.4f}); the curves rank the frames that pass it")
+    g.add_argument("--min-recognised", type=int, default=tracker_defaults()["min_recognised"], metavar="N",
+                   help="temporal: a loop that fails the trajectory test passes it when at least N of its last "
+                   "length frames are filed under cells the memory held at the newest frame it may match (0: "
+                   f"never; default {tracker_defaults()['min_recognised']})")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
                         f"aliasing; 0 turns it off (default {seq['cell_mean_window']})")
@@ -589,6 +638,8 @@ def check_args(args):
         return "give --workers N (a local cluster) or --scheduler ADDRESS (an existing one), not both"
     if args.workers is not None and args.workers < 1:
         return f"--workers must be at least 1, got {args.workers}"
+    if not 0 <= args.min_recognised <= SEQ_MAX_LENGTH:
+        return f"--min-recognised must be in [0, {SEQ_MAX_LENGTH}], got {args.min_recognised}"
     if not 0.0 <= args.min_trajectory_match <= 1.0:
         return f"--min-trajectory-match must be in [0, 1], got {args.min_trajectory_match}"
     for name in ("sweep_length", "sweep_cell_mean_window"):
@@ -631,7 +682,7 @@ def evaluate_all(recordings, args, runner):
     base = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
             "consistency": args.consistency, "tolerance": args.chain_tolerance, "max_gap": args.max_gap,
             "length": args.length, "min_score": args.min_score, "cell_mean_window": args.cell_mean_window,
-            "min_trajectory_match": args.min_trajectory_match,
+            "min_trajectory_match": args.min_trajectory_match, "min_recognised": args.min_recognised,
             "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
             "weight_bits": args.weight_bits}
     if args.sweep:

@@ -37,7 +37,9 @@ class Decision:
     the best trajectory; candidates: the frames it was compared with (sequence only);
     trajectory_match: in [0, 1], how well the cells of the last `length` frames match those of the
     best frame's trajectory at its best slope (tracker.h; a loop needs it at least
-    min_trajectory_match).
+    min_trajectory_match, unless at least min_recognised of those frames are recognised);
+    recognised: of the last `length` frames, those filed under a cell the memory held at the newest
+    frame a loop may match (tracker.h).
     Frames are -1 for none.
     """
     frame: int
@@ -55,6 +57,7 @@ class Decision:
     candidates: int = 0
     learned: bool = True
     trajectory_match: float = 0.0
+    recognised: int = 0
 
 
 def _check_result(art_result):
@@ -221,14 +224,14 @@ def _or(value, default):
 
 def tracker_defaults() -> dict:
     """The tracker's defaults, read from C (hsart_tracker_config_default): capacity, vigilance, choice,
-    learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap, history and
-    min_trajectory_match (in [0, 1])."""
+    learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap, history,
+    min_trajectory_match (in [0, 1]) and min_recognised (frames)."""
     c = lib.hsart_tracker_config_default()
     return {"capacity": c.memory.capacity, "vigilance": c.memory.vigilance / 65535, "choice": c.memory.choice / 65535,
             "learning_rate": c.memory.learning_rate / 65535, "exclusion_frames": c.sequence.exclusion_frames,
             "consistency": c.candidate.consistency, "tolerance": c.candidate.tolerance,
             "min_match": c.candidate.min_match / 65535, "max_gap": c.candidate.max_gap, "history": c.history,
-            "min_trajectory_match": c.min_trajectory_match / 65535}
+            "min_trajectory_match": c.min_trajectory_match / 65535, "min_recognised": c.min_recognised}
 
 
 class Tracker:
@@ -256,7 +259,7 @@ class Tracker:
                  filter: str = "sequence", history: Optional[int] = None, learn: bool = True,
                  describe_config: Optional[DescribeConfig] = None, taught_map: Optional[bytes] = None,
                  weight_bits: Optional[int] = None, min_trajectory_match: Optional[float] = None,
-                 **sequence: Any) -> None:
+                 min_recognised: Optional[int] = None, **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -291,6 +294,8 @@ class Tracker:
         cfg.learn = int(learn)
         if min_trajectory_match is not None:
             cfg.min_trajectory_match = _args.fraction("min_trajectory_match", min_trajectory_match)
+        if min_recognised is not None:
+            cfg.min_recognised = _args.integer("min_recognised", min_recognised, 0, SEQ_MAX_LENGTH)
         self.config = cfg
         self._start(cfg, taught_map)
         self._decision = TrackerDecision()
@@ -376,7 +381,8 @@ class Tracker:
         best = _frame(s.best_frame)
         return Decision(*common, bool(s.loop), _frame(s.matched_frame), s.best_score / SEQ_ONE if best >= 0 else 0.0,
                         best, s.sequence_score / SEQ_ONE if best >= 0 else 0.0, int(s.candidates),
-                        learned=bool(d.learned), trajectory_match=d.trajectory_match / 65535)
+                        learned=bool(d.learned), trajectory_match=d.trajectory_match / 65535,
+                        recognised=int(d.recognised))
 
     def descriptor_array(self, descriptor: NDArray) -> NDArray:
         """descriptor checked (uint16 [dim]), contiguous and aligned for C's uint16_t reads."""

@@ -247,7 +247,8 @@ def test_help_states_c_s_defaults():
                "consistency": t["consistency"], "tolerance": t["tolerance"], "max-gap": t["max_gap"],
                "min-match": t["min_match"], "length": s["length"], "min-score": s["min_score"],
                "min-candidates": s["min_candidates"], "peak-drop": s["peak_drop"],
-               "cell-mean-window": s["cell_mean_window"], "min-trajectory-match": t["min_trajectory_match"]}
+               "cell-mean-window": s["cell_mean_window"], "min-trajectory-match": t["min_trajectory_match"],
+               "min-recognised": t["min_recognised"]}
     for name, value in numbers.items():
         step = 1 / 256 if name in ("peak-drop", "min-score") else 1 / 65535  # Q8 and unorm16 steps
         step = 5e-4 if name == "min-trajectory-match" else step  # stated to three decimals

@@ -162,6 +162,8 @@ def test_defaults_are_read_from_c():
     assert lib.hsart_tracker_config_default().min_trajectory_match == 63438  # and tracker.h's
     assert hsart.loop.tracker_defaults()["min_trajectory_match"] == 63438 / 65535
     assert args.min_trajectory_match == 63438 / 65535
+    assert lib.hsart_tracker_config_default().min_recognised == 3  # tracker.h's HSART_TRACKER_MIN_RECOGNISED
+    assert hsart.loop.tracker_defaults()["min_recognised"] == args.min_recognised == 3
 
 
 @pytest.mark.parametrize("speed", [0.8, 1.25])
@@ -203,13 +205,23 @@ def test_loops_need_the_trajectory_match():
         tracker = hsart.Tracker(32, capacity=200, vigilance=0.9, exclusion_frames=10, **options)
         return [tracker.process_descriptor(p) for p in stream]
 
-    off, strict, default = run(min_trajectory_match=0.0), run(min_trajectory_match=1.0), run()
+    off, strict, default = run(min_trajectory_match=0.0), run(min_trajectory_match=1.0, min_recognised=0), run()
     assert sum(d.loop for d in off) > 40
     assert not any(d.loop for d in strict)
     gate = hsart.loop.tracker_defaults()["min_trajectory_match"]
+    enough = hsart.loop.tracker_defaults()["min_recognised"]
     assert any(d.loop for d in default)
-    assert all(d.trajectory_match >= gate for d in default if d.loop)
+    assert all(d.trajectory_match >= gate or d.recognised >= enough for d in default if d.loop)
+    # The second pass resonates with the first pass's cells: recognised frames pass loops the strict test
+    # takes back, and a strict test with them passes exactly those.
+    recognising = run(min_trajectory_match=1.0)
+    assert any(d.loop for d in recognising)
+    assert [d.loop for d in recognising] == [o.loop and o.recognised >= enough for o in off]
     assert [d.best_frame for d in default] == [d.best_frame for d in off]  # the test decides, not the matcher
     assert all(0.0 <= d.trajectory_match <= 1.0 for d in default)
     with pytest.raises(ValueError, match="min_trajectory_match"):
         hsart.Tracker(32, capacity=8, min_trajectory_match=1.5)
+    with pytest.raises(ValueError, match="min_recognised"):
+        hsart.Tracker(32, capacity=8, min_recognised=65)
+    with pytest.raises(TypeError, match="min_recognised"):
+        hsart.Tracker(32, capacity=8, min_recognised=2.5)

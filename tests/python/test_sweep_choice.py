@@ -13,7 +13,7 @@ def test_the_choice_takes_the_match_that_removes_look_alikes():
     a = [(6.0, 0.95, False), (4.0, 0.97, True), (5.0, 0.98, True)]
     b = [(4.5, 0.975, True), (3.0, 0.99, False)]
     results = {"a": {"k": (a, 0.0, 0.5)}, "b": {"k": (b, 0.0, 0.5)}}
-    key, recall, ap, threshold, match = hsart_eval.choose(results, ["a", "b"], {"a": 2, "b": 1})
+    key, recall, ap, threshold, match, enough = hsart_eval.choose(results, ["a", "b"], {"a": 2, "b": 1})
     assert key == "k"
     # Without a match test the lowest clean min_score is 6.25: no loop. A match above 0.95 removes the
     # look-alike; b's false frame (0.99) then sets min_score 3.25, and every true frame passes.
@@ -21,12 +21,13 @@ def test_the_choice_takes_the_match_that_removes_look_alikes():
     assert threshold == pytest.approx(3.25)
     assert 0.95 < match <= 0.97
     assert match == max(m for m in hsart_eval.MATCH_GRID if m <= 0.97)  # ties keep the strictest
+    assert enough == 0  # 3-tuples have no recognised frames: the strictest, none
 
 
 def test_no_match_test_when_none_helps():
     a = [(6.0, 0.99, False), (7.0, 0.99, True)]
     results = {"a": {"k": (a, 0.0, 1.0)}}
-    _, recall, _, threshold, match = hsart_eval.choose(results, ["a"], {"a": 1})
+    _, recall, _, threshold, match, _ = hsart_eval.choose(results, ["a"], {"a": 1})
     assert threshold == pytest.approx(6.25) and recall == pytest.approx(1.0)
     assert match == hsart_eval.MATCH_GRID[0] == 0.99  # the strictest that keeps the true frame
 
@@ -57,7 +58,43 @@ def test_the_other_weight_format_keeps_its_loops_clean_too():
     # one at 3.1 (a result's fourth item), so min_score rises to the next step above it.
     a = [(3.9, 0.99, True), (2.9, 0.99, False)]
     other = [(3.8, 0.99, True), (3.1, 0.99, False)]
-    _, _, _, alone, _ = hsart_eval.choose({"a": {"k": (a, 0.0, 1.0)}}, ["a"], {"a": 1})
-    _, recall, _, both, _ = hsart_eval.choose({"a": {"k": (a, 0.0, 1.0, other)}}, ["a"], {"a": 1})
+    _, _, _, alone, *_ = hsart_eval.choose({"a": {"k": (a, 0.0, 1.0)}}, ["a"], {"a": 1})
+    _, recall, _, both, *_ = hsart_eval.choose({"a": {"k": (a, 0.0, 1.0, other)}}, ["a"], {"a": 1})
     assert alone == pytest.approx(3.0)
     assert both == pytest.approx(3.25) and recall == pytest.approx(1.0)
+
+
+def test_recognised_frames_pass_a_true_loop_the_match_takes_back():
+    # (score, trajectory_match, is_true, recognised): a look-alike at 6 deviations with no recognised frame
+    # and a revisit whose stretch matches only 0.95 but whose frames resonate with old cells (5 of them).
+    # The match that removes the look-alike takes the revisit back too; min_recognised passes it again.
+    a = [(6.0, 0.95, False, 0), (4.0, 0.95, True, 5), (5.0, 0.98, True, 0)]
+    key, recall, _, threshold, match, enough = hsart_eval.choose({"a": {"k": (a, 0.0, 0.5)}}, ["a"], {"a": 2})
+    assert recall == pytest.approx(1.0) and threshold == pytest.approx(0.25)
+    assert match == 0.98  # the strictest that keeps the other true frame
+    assert enough == 4  # the strictest on the grid that still passes 5: ties keep the strictest
+    # With the look-alike's frames recognised as well, no min_recognised helps: the strictest, none.
+    b = [(6.0, 0.95, False, 5), (4.0, 0.95, True, 5), (5.0, 0.98, True, 0)]
+    _, recall, _, threshold, match, enough = hsart_eval.choose({"a": {"k": (b, 0.0, 0.5)}}, ["a"], {"a": 2})
+    assert enough == 0 and recall == pytest.approx(0.5)
+
+
+def test_two_test_score_of_a_recognised_frame_is_its_score():
+    assert hsart_eval.two_test_score(5.0, 0.5, 3.5, 0.968, recognised=3, min_recognised=3) == 5.0
+    assert hsart_eval.two_test_score(5.0, 0.5, 3.5, 0.968, recognised=2, min_recognised=3) < 3.5
+    assert hsart_eval.two_test_score(5.0, 0.5, 3.5, 0.968, recognised=12, min_recognised=0) < 3.5  # 0: never
+
+
+def test_the_choice_keeps_the_other_formats_curve_within_its_ap_loss():
+    # Two configurations with the same recall (every true frame above min_score): "long" has the better mean
+    # AP of the grid point, but with the other weight format its false frame ranks above a true one (AP
+    # 0.917 against 1.0); "short" ranks the two formats alike. The choice is "short": the other format would
+    # lose more than OTHER_FORMAT_AP_LOSS of AP with "long".
+    frames = [(5.0, 1.0, True, 0), (4.0, 1.0, True, 0), (2.0, 1.0, True, 0), (1.0, 1.0, False, 0)]
+    long_other = [(5.0, 1.0, True, 0), (4.0, 1.0, True, 0), (1.5, 1.0, False, 0), (1.2, 1.0, True, 0)]
+    results = {"a": {"long": (frames, 0.0, 0.9, long_other), "short": (frames, 0.0, 0.8, frames)}}
+    key, recall, *_ = hsart_eval.choose(results, ["a"], {"a": 3})
+    assert key == "short" and recall == pytest.approx(1.0)
+    # Without the other format's loss, the better AP of the grid point makes the choice.
+    results = {"a": {"long": (frames, 0.0, 0.9, frames), "short": (frames, 0.0, 0.8, frames)}}
+    assert hsart_eval.choose(results, ["a"], {"a": 3})[0] == "long"

@@ -258,6 +258,7 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
     config.sequence = o->seq;
     config.history = o->history;
     config.min_trajectory_match = o->min_trajectory_match;
+    config.min_recognised = o->min_recognised;
     if (o->map != NULL) {
         return tracker_over_map(o, &config, t, arena, map_blob);
     }

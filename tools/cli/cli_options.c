@@ -53,6 +53,9 @@ static const char usage_more[] =
     "  --min-trajectory-match X  sequence: how well, in [0, 1], the cells of the last length frames\n"
     "                        must match those of the best candidate's stretch (default 0.968;\n"
     "                        0: no such test)\n"
+    "  --min-recognised N    sequence: a loop needs no trajectory test when N of its last length\n"
+    "                        frames are filed under cells held before the newest frame it may\n"
+    "                        match, 0..64 (default 3; 0: always the test)\n"
     "  --min-candidates N    sequence: candidates a decision needs, 2..2^31 (default 22)\n"
     "  --peak-drop X         sequence: fraction of the best score's height that bounds its peak,\n"
     "                        whose centre is the matched frame, in [0, 1] (default 0.1)\n"
@@ -90,7 +93,8 @@ enum {
     OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
-    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS, OPT_MIN_TRAJECTORY_MATCH
+    OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS, OPT_MIN_TRAJECTORY_MATCH,
+    OPT_MIN_RECOGNISED
 };
 
 static const struct option long_options[] = {
@@ -110,6 +114,7 @@ static const struct option long_options[] = {
     {"filter", required_argument, NULL, OPT_FILTER}, {"length", required_argument, NULL, OPT_LENGTH},
     {"history", required_argument, NULL, OPT_HISTORY}, {"min-score", required_argument, NULL, OPT_MIN_SCORE},
     {"min-trajectory-match", required_argument, NULL, OPT_MIN_TRAJECTORY_MATCH},
+    {"min-recognised", required_argument, NULL, OPT_MIN_RECOGNISED},
     {"cell-mean-window", required_argument, NULL, OPT_CELL_MEAN_WINDOW},
     {"min-candidates", required_argument, NULL, OPT_MIN_CANDIDATES},
     {"peak-drop", required_argument, NULL, OPT_PEAK_DROP}, {"slopes", required_argument, NULL, OPT_SLOPES},
@@ -239,6 +244,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         o->seq = t.sequence;
         o->history = t.history;
         o->min_trajectory_match = t.min_trajectory_match;
+        o->min_recognised = t.min_recognised;
     }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         print_usage(argc < 2 ? stderr : stdout);
@@ -312,6 +318,9 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             o->min_trajectory_match = q;
             break;
         }
+        case OPT_MIN_RECOGNISED:
+            r = parse_uint("min-recognised", optarg, 0, HSART_SEQ_MAX_LENGTH, &o->min_recognised);
+            break;
         case OPT_CELL_MEAN_WINDOW:
             r = parse_uint("cell-mean-window", optarg, 0, HSART_SEQ_MAX_CELL_MEAN_WINDOW, &o->seq.cell_mean_window);
             break;

@@ -34,6 +34,7 @@ typedef struct cli_options {
     bool chain;         /**< --filter chain (default sequence) */
     uint32_t history;   /**< --history: frames a sequence loop can reach back */
     uint32_t min_trajectory_match; /**< --min-trajectory-match, unorm16 (hsart_tracker_config_t's) */
+    uint32_t min_recognised;       /**< --min-recognised, frames (hsart_tracker_config_t's) */
     cli_format_t format;
     bool stop_on_error; /**< --on-error stop (default skip) */
     bool stats;         /**< timing summary on stderr */

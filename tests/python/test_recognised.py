@@ -1,0 +1,86 @@
+"""The tracker's recognised frames (tracker.h, docs/contract.md 7.3) against a direct computation from the
+frames' cells, and the loop rule that uses them: a loop needs the trajectory test or min_recognised of them."""
+import numpy as np
+import pytest
+
+import hsart
+
+NO_FRAME = None
+
+
+def first_frames(decisions, run_gap):
+    """For every frame t, a function cell -> the cell's first frame as the single-frame candidate knows it
+    after frame t: the first frame of the run before its latest run, or of its only run (runs of the
+    frames that learned, split where the cell is away more than run_gap frames); None for a cell never seen."""
+    seen = {}  # cell: the first frames of its runs, and its last frame
+    for d in decisions:
+        if d.learned and d.cell >= 0:
+            runs, last = seen.get(d.cell, ([], None))
+            if d.is_new:
+                runs, last = [], None  # a cell committed now starts afresh
+            if last is None or d.frame - last > run_gap:
+                runs = runs + [d.frame]
+            seen[d.cell] = (runs, d.frame)
+        yield {c: (runs[-2] if len(runs) > 1 else runs[0]) for c, (runs, _) in seen.items()}
+
+
+def direct_recognised(decisions, length, exclusion, run_gap):
+    """Each decided frame's recognised: of its last `length` frames u, those filed under a cell whose first
+    frame is at least exclusion frames before u, or that the candidate layer has not seen."""
+    out = {}
+    for d, first in zip(decisions, first_frames(decisions, run_gap)):
+        if d.best_frame < 0:
+            continue
+        window = decisions[max(0, d.frame - length + 1): d.frame + 1]
+        out[d.frame] = sum(1 for w in window
+                           if w.cell >= 0 and (first.get(w.cell) is None or w.frame - first[w.cell] >= exclusion))
+    return out
+
+
+def run(descriptors, **options):
+    tracker = hsart.Tracker(descriptors.shape[1], capacity=options.pop("capacity", len(descriptors)), **options)
+    return [tracker.process_descriptor(d) for d in descriptors]
+
+
+@pytest.mark.parametrize("name, exclusion", [("rtabmap-samples", 10), ("corridor", 20)])
+def test_recognised_frames_on_the_recording(dataset_descriptors_of, name, exclusion):
+    descriptors = dataset_descriptors_of(name)
+    length = hsart.loop.sequence_defaults()["length"]
+    decisions = run(descriptors, exclusion_frames=exclusion)
+    want = direct_recognised(decisions, length, exclusion, exclusion)
+    got = {d.frame: d.recognised for d in decisions if d.best_frame >= 0}
+    assert got == want
+    assert 0 < max(got.values()) <= length
+    assert all(d.recognised == 0 for d in decisions if d.best_frame < 0)
+
+
+@pytest.mark.parametrize("name, exclusion", [("rtabmap-samples", 10), ("corridor", 20)])
+def test_a_loop_needs_the_trajectory_test_or_recognised_frames(dataset_descriptors_of, name, exclusion):
+    descriptors = dataset_descriptors_of(name)
+    defaults = hsart.loop.tracker_defaults()
+    gate, enough = round(defaults["min_trajectory_match"] * 65535), defaults["min_recognised"]
+    ungated = run(descriptors, exclusion_frames=exclusion, min_trajectory_match=0.0)
+    for k in (0, 1, enough, 12):
+        decided = run(descriptors, exclusion_frames=exclusion, min_recognised=k)
+        want = [u.loop and (round(u.trajectory_match * 65535) >= gate or (k > 0 and u.recognised >= k))
+                for u in ungated]
+        assert [d.loop for d in decided] == want, k
+        assert [d.recognised for d in decided] == [u.recognised for u in ungated]  # the rule decides, nothing else
+    if name == "rtabmap-samples":  # the revisit resonates with the first pass's cells: they pass loops
+        passed = [u for u in ungated if u.loop and round(u.trajectory_match * 65535) < gate and u.recognised >= enough]
+        assert len(passed) >= 5
+
+
+def test_a_loaded_memory_recognises_from_the_first_frame():
+    """Cells the tracker's candidate layer never saw committed (a loaded memory's) were held before frame 0."""
+    rng = np.random.default_rng(3)
+    places = rng.integers(0, 65536, (60, 32)).astype(np.uint16)
+    teacher = hsart.Tracker(32, capacity=100, vigilance=0.9)
+    for p in places:
+        teacher.process_descriptor(p)
+    robot = hsart.Tracker(32, capacity=100, vigilance=0.9, learn=False)
+    robot.load(teacher.memory_blob())
+    decisions = [robot.process_descriptor(p) for p in places]
+    decided = [d for d in decisions if d.best_frame >= 0]
+    length = hsart.loop.sequence_defaults()["length"]
+    assert decided and all(d.recognised == min(d.frame + 1, length) for d in decided)
