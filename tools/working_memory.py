@@ -3,7 +3,7 @@
 RAM and with working memories of a few sizes, on the same frames.
 
     python3 tools/working_memory.py [--frames 20000] [--blocks 8] [--slots 64 256 1024] [--markdown]
-                                    [--retrieve N] [--anchors N]
+                                    [--retrieve N] [--anchors N] [--min-recognised N]
 
 The route is python -m hsart.synth's tour of --blocks blocks (160 x 120 frames, seed 7): each lap drives
 one block, in a pseudo-random order, so revisits come after gaps of any length, spread over the whole
@@ -82,12 +82,15 @@ def main(argv=None):
     ap.add_argument("--markdown", action="store_true", help="a Markdown table (docs/performance.md)")
     ap.add_argument("--retrieve", type=int, default=None, help="neighbours brought back (default: the library's)")
     ap.add_argument("--anchors", type=int, default=None, help="most anchors (default: the library's, half the slots)")
+    ap.add_argument("--min-recognised", type=int, default=None,
+                    help="recognised frames that pass a loop without the trajectory test (default: the library's; "
+                         "0: never)")
     args = ap.parse_args(argv)
     route = synth.Route(args.frames, SEED, WIDTH, HEIGHT, blocks=args.blocks if args.blocks != 1 else None)
     stream = descriptors(route, ROOT / "out" / "working-memory" / f"{route.name()}-{args.frames}.npy")
     pos = route.positions()
     positives = int(revisiting(pos).sum())
-    options = dict(history=args.frames, exclusion_frames=EXCLUSION)
+    options = dict(history=args.frames, exclusion_frames=EXCLUSION, min_recognised=args.min_recognised)
     rows = []
     unbounded = hsart.Tracker(stream.shape[1], capacity=args.frames, **options)
     loops, true, false, _, seconds = run(unbounded, stream, pos)

@@ -186,9 +186,10 @@ typedef struct hsart_tracker_decision {
      *  recognised: filed under a cell in RAM that the memory already held at frame t - exclusion_frames (the
      *  sequence's), the newest frame a loop may match. A cell's first frame is the first of the two runs the
      *  single-frame candidate keeps of it (loop.h), and a cell that layer has not seen (a loaded memory's,
-     *  or one seen only while recognising) was held before frame 0 (docs/contract.md 7.3). The memory's own
+     *  or one seen only while recognising) was held before frame 0 (docs/contract.md 7.2). The memory's own
      *  evidence of a revisit, the paper's: a look-alike stretch is filed under cells new to it. Counted
-     *  with a best frame only (0 otherwise). With at least config.min_recognised of them, a loop needs no
+     *  with a best frame only (0 otherwise), at the cost of `length` reads of the history and of the
+     *  candidate layer's runs. With at least config.min_recognised of them, a loop needs no
      *  trajectory_match. */
     uint32_t recognised;
 } hsart_tracker_decision_t;

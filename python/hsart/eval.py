@@ -42,10 +42,12 @@ regression gate (exit 1, each regression named; hsart.compare).
 --sweep tries a grid of vigilance (--sweep-vigilance), sequence length
 (--sweep-length) and cell centring (--sweep-cell-mean-window) on
 every recording given and chooses by leaving one recording out: for each
-recording, the configuration and threshold are chosen on the others (the
-threshold: the lowest that makes no false loop on any of them; the
-configuration: the best mean recall at that threshold), then measured on the
-one left out. It prints the per-recording grid and the transfer table and
+recording, the configuration and thresholds are chosen on the others (the
+trajectory test's min_trajectory_match and min_recognised on their grids;
+min_score: the lowest that makes no false loop on any of them, with either
+weight format; the choice: the best mean recall at that threshold, among
+those where the other weight format loses at most 0.02 of AP), then
+measured on the one left out. It prints the per-recording grid and the transfer table and
 writes DIR/sweep.json and DIR/sweep.md.
 
 Recordings, and the configurations of a sweep, are independent jobs: by
