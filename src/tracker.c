@@ -222,24 +222,26 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
 }
 
 /*
- * The decision's recognised (tracker.h): the last `length` frames t - i, while seen, filed under a cell in RAM
- * whose first frame as the single-frame candidate knows it, the first of its two runs, is at least exclusion
- * frames before t - i, or which that layer has not seen (held before frame 0).
+ * The decision's recognised (tracker.h): the last `length` frames t - i, while seen and in the history,
+ * filed under a cell in RAM that the single-frame candidate saw at least exclusion frames before t - i, at
+ * the start of the older of the two runs it keeps of the cell (of its only run when it keeps one). A cell
+ * that layer has not seen (a loaded memory's or a map's, or any while recognising only) has no frame of
+ * this tracker to be revisited: it does not count.
  */
 HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker, uint32_t t)
 {
     const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t count = tracker->memory.count, h = seq->history_frames;
-    const uint32_t exclusion = seq->config.exclusion_frames;
+    const uint32_t exclusion = seq->config.exclusion_frames, reach = hsart_seq_reach(seq);
     uint32_t i, recognised = 0;
-    for (i = 0; i < seq->config.length && i <= t - seq->start; i++) {
+    for (i = 0; i < seq->config.length && i < reach; i++) {
         const uint32_t cell = hsart_seq_history_get(seq, (t - i) % h);
         if (cell < count) {
             const hsart_loop_cell_t *runs = &tracker->candidate.cells[cell];
             const uint32_t first = runs->old_first != HSART_LOOP_NO_FRAME ? runs->old_first : runs->run_first;
             /* first <= t - i: the frame was filed under the cell, so the cell was seen by then (a working
-             * memory's slot may have taken another cell since) */
-            recognised += first == HSART_LOOP_NO_FRAME || (first <= t - i && t - i - first >= exclusion);
+             * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it */
+            recognised += first <= t - i && t - i - first >= exclusion;
         }
     }
     return recognised;

@@ -182,11 +182,12 @@ typedef struct hsart_tracker_decision {
      *  a revisited place's do. sequence.loop needs it at least config.min_trajectory_match, whose default
      *  was chosen for the default descriptor: another binning or grid has matches of another scale. */
     uint32_t trajectory_match;
-    /** Frames, 0..length: of the last `length` frames u = t - i that are seen (i <= t - first frame seen),
-     *  those recognised: filed under a cell in RAM first seen at least exclusion_frames (the sequence's)
-     *  before u, as a loop's matched frame is before its frame. A cell's first frame is the first of the
-     *  two runs the single-frame candidate keeps of it (loop.h), and a cell that layer has not seen (a
-     *  loaded memory's, or one seen only while recognising) was held before frame 0 (docs/contract.md 7.2). The memory's own
+    /** Frames, 0..length: of the last `length` frames u = t - i that are seen and in the history, those
+     *  recognised: filed under a cell in RAM seen at least exclusion_frames (the sequence's) before u, as a
+     *  loop's matched frame is before its frame. The frame a cell was seen at is the first of the two runs
+     *  the single-frame candidate keeps of it (loop.h); a cell that layer has not seen (a loaded memory's or
+     *  a map's before a learning frame is filed under it, and every cell while learn is 0) does not count
+     *  (docs/contract.md 7.2). The memory's own
      *  evidence of a revisit, the paper's: a look-alike stretch is filed under cells new to it. Counted
      *  with a best frame only (0 otherwise), at the cost of `length` reads of the history and of the
      *  candidate layer's runs. With at least config.min_recognised of them, a loop needs no

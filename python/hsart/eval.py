@@ -543,7 +543,7 @@ def build_parser():
                    f"{tracker_defaults()['min_trajectory_match']:.4f}); the curves rank the frames that pass it")
     g.add_argument("--min-recognised", type=int, default=tracker_defaults()["min_recognised"], metavar="N",
                    help="temporal: a loop that fails the trajectory test passes it when at least N of its last "
-                   "length frames are filed under cells first seen at least exclusion frames before them (0: "
+                   "length frames are filed under cells already seen at least exclusion frames before them (0: "
                    f"never; default {tracker_defaults()['min_recognised']})")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "

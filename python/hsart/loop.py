@@ -38,7 +38,7 @@ class Decision:
     trajectory_match: in [0, 1], how well the cells of the last `length` frames match those of the
     best frame's trajectory at its best slope (tracker.h; a loop needs it at least
     min_trajectory_match, unless at least min_recognised of those frames are recognised);
-    recognised: of the last `length` frames, those filed under a cell first seen at least
+    recognised: of the last `length` frames, those filed under a cell already seen at least
     exclusion_frames before them (tracker.h).
     Frames are -1 for none.
     """

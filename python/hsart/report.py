@@ -57,14 +57,14 @@ def write_sweep_table(out, report):
              g["average_precision"]] for name, points in report["grid"].items() for g in points]
     transfer = [[t["left_out"], t["vigilance"], t["length"], t["cell_mean_window"], t["min_trajectory_match"],
                  t["min_recognised"], t["min_score"], t["loops"], t["false_loops"], t["recall"], t["recall_at_100_precision"],
-                 t["average_precision"]] for t in report["transfer"]]
+                 t["average_precision"], t["false_loops_other_weight_bits"]] for t in report["transfer"]]
     c = report["chosen_on_all"]
     text = ("# Sweep\n\n## The grid, per recording\n\n"
             + markdown(("recording", "vigilance", "length", "cell_mean_window", "R@100P", "AP"), grid)
             + "\n## Leave one out: chosen on the others, measured on the one left out\n\n"
             + markdown(("left out", "vigilance", "length", "cell_mean_window", "min_trajectory_match", "min_recognised",
                         "min_score",
-                        "loops", "false", "recall", "R@100P", "AP"), transfer)
+                        "loops", "false", "recall", "R@100P", "AP", "false, other weight format"), transfer)
             + f"\nChosen on all: vigilance {c['vigilance']:.4g}, length {c['length']}, cell_mean_window "
               f"{c['cell_mean_window']}, min_trajectory_match {c['min_trajectory_match']}, min_recognised "
               f"{c['min_recognised']}, min_score "

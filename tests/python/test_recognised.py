@@ -26,14 +26,14 @@ def first_frames(decisions, run_gap):
 
 def direct_recognised(decisions, length, exclusion, run_gap):
     """Each decided frame's recognised: of its last `length` frames u, those filed under a cell whose first
-    frame is at least exclusion frames before u, or that the candidate layer has not seen."""
+    frame is at least exclusion frames before u (a cell the candidate layer has not seen does not count)."""
     out = {}
     for d, first in zip(decisions, first_frames(decisions, run_gap)):
         if d.best_frame < 0:
             continue
         window = decisions[max(0, d.frame - length + 1): d.frame + 1]
         out[d.frame] = sum(1 for w in window
-                           if w.cell >= 0 and (first.get(w.cell) is None or w.frame - first[w.cell] >= exclusion))
+                           if w.cell >= 0 and first.get(w.cell) is not None and w.frame - first[w.cell] >= exclusion)
     return out
 
 
@@ -71,8 +71,9 @@ def test_a_loop_needs_the_trajectory_test_or_recognised_frames(dataset_descripto
         assert len(passed) >= 5
 
 
-def test_a_loaded_memory_recognises_from_the_first_frame():
-    """Cells the tracker's candidate layer never saw committed (a loaded memory's) were held before frame 0."""
+def test_recognise_only_has_no_recognised_frame():
+    """A tracker that recognises only records no run, so no cell of its (loaded) memory counts: a frame of
+    the taught route is not a revisit of this tracker's own frames, and every loop needs the trajectory test."""
     rng = np.random.default_rng(3)
     places = rng.integers(0, 65536, (60, 32)).astype(np.uint16)
     teacher = hsart.Tracker(32, capacity=100, vigilance=0.9)
@@ -80,7 +81,19 @@ def test_a_loaded_memory_recognises_from_the_first_frame():
         teacher.process_descriptor(p)
     robot = hsart.Tracker(32, capacity=100, vigilance=0.9, learn=False)
     robot.load(teacher.memory_blob())
-    decisions = [robot.process_descriptor(p) for p in places]
+    decisions = [robot.process_descriptor(p) for p in np.concatenate([places, places])]
     decided = [d for d in decisions if d.best_frame >= 0]
-    length = hsart.loop.sequence_defaults()["length"]
-    assert decided and all(d.recognised == min(d.frame + 1, length) for d in decided)
+    assert decided and all(d.recognised == 0 for d in decided)
+    gate = round(hsart.loop.tracker_defaults()["min_trajectory_match"] * 65535)
+    assert all(round(d.trajectory_match * 65535) >= gate for d in decisions if d.loop)
+
+
+def test_recognised_frames_stay_within_the_history():
+    """With a history shorter than the sequence, only the frames the history holds are counted."""
+    rng = np.random.default_rng(4)
+    places = rng.integers(0, 65536, (20, 16)).astype(np.uint16)
+    stream = np.concatenate([places, places, places])
+    tracker = hsart.Tracker(16, capacity=64, vigilance=0.9, history=3, length=12, exclusion_frames=0, min_candidates=2)
+    decisions = [tracker.process_descriptor(p) for p in stream]
+    assert any(d.best_frame >= 0 for d in decisions)
+    assert max(d.recognised for d in decisions) <= 3

@@ -54,7 +54,7 @@ static const char usage_more[] =
     "                        must match those of the best candidate's stretch (default 0.968;\n"
     "                        0: no such test)\n"
     "  --min-recognised N    sequence: a loop needs no trajectory test when N of its last length\n"
-    "                        frames are filed under cells first seen at least exclusion frames\n"
+    "                        frames are filed under cells already seen exclusion frames\n"
     "                        before them, 0..64 (default 3; 0: always the test)\n"
     "  --min-candidates N    sequence: candidates a decision needs, 2..2^31 (default 22)\n"
     "  --peak-drop X         sequence: fraction of the best score's height that bounds its peak,\n"
