@@ -282,7 +282,7 @@ static void version_1_loads_the_memory(void **state)
     hsart_art_config_t mc;
     hsart_tracker_t t;
     hsart_tracker_decision_t d;
-    static uint32_t arena[HSART_TRACKER_ARENA_WORDS(16, 40, 12, 64)];
+    static uint32_t arena[HSART_TRACKER_ARENA_WORDS(16, 40, HSART_SEQ_DEFAULT_LENGTH, 64)];
     size_t n;
     uint32_t count = 0;
     FILE *f = fopen(v1_path, "rb");
@@ -303,7 +303,6 @@ static void version_1_loads_the_memory(void **state)
     c.memory = mc; /* its dim and capacity */
     assert_true(mc.dim == 16 && mc.capacity == 40);
     c.history = 64;
-    c.sequence.length = 12; /* the arena's */
     assert_int_equal(hsart_tracker_init(&t, &c, arena, sizeof arena / 4), HSART_OK);
     assert_int_equal(hsart_snapshot_load(&t, blob, n), HSART_OK);
     assert_int_equal(t.memory.count, count);
