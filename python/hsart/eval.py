@@ -434,13 +434,20 @@ def sweep(recordings, cfg, grid, runner):
     return report
 
 
+# frames.csv's columns, those `hsart run` prints (tools/cli/cli_options.h CLI_RUN_COLUMNS): the decision, then why
+# the sequence filter decided it (its best candidate, the trajectory test's match, the recognised frames).
+FRAMES_COLUMNS = ["frame", "cell", "new", "loop", "matched_frame", "score", "candidate_frame", "candidate_score",
+                  "best_frame", "trajectory_match", "recognised"]
+
+
 def write_frames_csv(path, decisions):
     with open(path, "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")  # LF, as hsart run prints its rows
-        w.writerow(["frame", "cell", "new", "loop", "matched_frame", "score", "candidate_frame", "candidate_score"])
+        w.writerow(FRAMES_COLUMNS)
         for d in decisions:
             w.writerow([d.frame, d.cell, int(d.is_new), int(d.loop), d.matched_frame, f"{d.score:.6f}",
-                        d.candidate_frame, f"{d.candidate_score:.6f}"])
+                        d.candidate_frame, f"{d.candidate_score:.6f}", d.best_frame, f"{d.trajectory_match:.6f}",
+                        d.recognised])
 
 
 def plot(out, ds, curves, decisions):

@@ -39,7 +39,9 @@ def cli_row(d):
     """A shim Decision formatted as the CLI prints it."""
     return {"frame": str(d.frame), "cell": str(d.cell), "new": str(int(d.is_new)), "loop": str(int(d.loop)),
             "matched_frame": str(d.matched_frame), "score": f"{d.score:.6f}",
-            "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}"}
+            "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}",
+            "best_frame": str(d.best_frame), "trajectory_match": f"{d.trajectory_match:.6f}",
+            "recognised": str(d.recognised)}
 
 
 def shim_rows(frames, filter="sequence", **options):
@@ -50,6 +52,28 @@ def shim_rows(frames, filter="sequence", **options):
 
 def read_rgb(folder):
     return [cv2.cvtColor(cv2.imread(str(f)), cv2.COLOR_BGR2RGB) for f in image_files(folder)]
+
+
+@pytest.mark.parametrize("name, exclusion", [("rtabmap-samples", 10), ("corridor", 20)])
+def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name, exclusion):
+    """docs/cli.md: with the recording's exclusion_frames and no other option, `run` prints hsart.eval's
+    frames.csv byte for byte, the columns that say why a frame is a loop or not among them."""
+    import hsart.eval
+    path = dataset_path(name)
+    assert hsart.eval.main([str(path), "--out", str(tmp_path), "--methods", "temporal", "--no-plots",
+                            "--quiet"]) == 0
+    printed = run("run", path, "--exclusion", exclusion).stdout
+    assert printed == (tmp_path / "frames.csv").read_text()
+    assert printed.splitlines()[0].split(",") == hsart.eval.FRAMES_COLUMNS
+    decided = [r for r in rows(printed) if r["best_frame"] != "-1"]
+    # a frame the trajectory test and the recognised frames took back: a best candidate, but no loop
+    assert any(r["loop"] == "0" and float(r["score"]) >= hsart.loop.sequence_defaults()["min_score"]
+               for r in decided)
+    assert all(r["matched_frame"] in ("-1", r["best_frame"]) for r in decided)
+    if name == "rtabmap-samples":  # docs/cli.md quotes frame 67's row
+        guide = (REPO / "docs" / "cli.md").read_text()
+        quoted = guide.split("```text\n", 1)[1].split("\n", 1)[0]
+        assert quoted.startswith("67,") and quoted in printed.splitlines()
 
 
 @pytest.mark.parametrize("filter", ["sequence", "chain"])
@@ -122,7 +146,7 @@ def test_json_lines(tmp_path):
     assert [x["frame"] for x in lines] == [0, 1, 2]
     assert [x["name"] for x in lines] == [f.name for f in src]
     assert set(lines[0]) == {"frame", "name", "cell", "new", "loop", "matched_frame", "score", "candidate_frame",
-                             "candidate_score"}
+                             "candidate_score", "best_frame", "trajectory_match", "recognised"}
 
 
 SPLIT_GROUPS = 4  # the split points k = group, group + 4, ...: four tests a parallel runner can share out

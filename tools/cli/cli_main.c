@@ -346,6 +346,9 @@ typedef struct verdict {
     bool loop;
     long matched_frame;
     double score; /* sequence: mean absolute deviations above the candidates (Q8 / 256); chain: unorm16 / 65535 */
+    long best_frame;         /* sequence: the best candidate, a loop or not; chain: its matched frame */
+    double trajectory_match; /* sequence: unorm16 / 65535; chain: 0 */
+    unsigned recognised;     /* sequence: of the last `length` frames; chain: 0 */
 } verdict_t;
 
 static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision_t *d)
@@ -355,10 +358,16 @@ static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision
         v.loop = d->candidate.loop;
         v.matched_frame = frame_or_none(d->candidate.matched_frame);
         v.score = d->candidate.score / 65535.0;
+        v.best_frame = v.matched_frame;
+        v.trajectory_match = 0.0;
+        v.recognised = 0;
     } else {
         v.loop = d->sequence.loop;
         v.matched_frame = frame_or_none(d->sequence.matched_frame);
         v.score = d->sequence.best_frame == HSART_SEQ_NO_FRAME ? 0.0 : d->sequence.best_score / (double)HSART_SEQ_ONE;
+        v.best_frame = frame_or_none(d->sequence.best_frame);
+        v.trajectory_match = d->trajectory_match / 65535.0;
+        v.recognised = (unsigned)d->recognised;
     }
     return v;
 }
@@ -367,17 +376,19 @@ static void print_decision(const cli_options_t *o, const char *name, const hsart
 {
     const verdict_t v = verdict_of(o, d);
     if (o->format == CLI_CSV) {
-        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f\n", (unsigned)d->frame, (int)d->cell, (int)d->is_new, (int)v.loop,
-               v.matched_frame, v.score, frame_or_none(d->candidate.candidate_frame),
-               d->candidate.candidate_score / 65535.0);
+        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f,%ld,%.6f,%u\n", (unsigned)d->frame, (int)d->cell, (int)d->is_new,
+               (int)v.loop, v.matched_frame, v.score, frame_or_none(d->candidate.candidate_frame),
+               d->candidate.candidate_score / 65535.0, v.best_frame, v.trajectory_match, v.recognised);
         return;
     }
     printf("{\"frame\": %u, \"name\": ", (unsigned)d->frame);
     print_json_string(name);
     printf(", \"cell\": %d, \"new\": %s, \"loop\": %s, \"matched_frame\": %ld, \"score\": %.6f, "
-           "\"candidate_frame\": %ld, \"candidate_score\": %.6f}\n",
+           "\"candidate_frame\": %ld, \"candidate_score\": %.6f, \"best_frame\": %ld, \"trajectory_match\": %.6f, "
+           "\"recognised\": %u}\n",
            (int)d->cell, d->is_new ? "true" : "false", v.loop ? "true" : "false", v.matched_frame, v.score,
-           frame_or_none(d->candidate.candidate_frame), d->candidate.candidate_score / 65535.0);
+           frame_or_none(d->candidate.candidate_frame), d->candidate.candidate_score / 65535.0, v.best_frame,
+           v.trajectory_match, v.recognised);
 }
 
 static int command_run(const cli_options_t *o)
@@ -406,7 +417,7 @@ static int command_run(const cli_options_t *o)
         return result;
     }
     if (o->format == CLI_CSV) {
-        printf("frame,cell,new,loop,matched_frame,score,candidate_frame,candidate_score\n");
+        printf("%s\n", CLI_RUN_COLUMNS);
     }
     for (;;) {
         hsart_tracker_decision_t d;
