@@ -112,10 +112,15 @@ fuzz_seed_dirs = {
   'persist_load' : [fuzz_corpus / 'persist', meson.current_source_dir() / 'data', fuzz_crashes / 'persist_load'],
   'journal_load' : [fuzz_corpus / 'journal', fuzz_crashes / 'journal_load'],
   'describe' : [fuzz_corpus / 'describe', fuzz_crashes / 'describe'],
+  'dataset_meta' : [fuzz_corpus / 'dataset_meta', fuzz_crashes / 'dataset_meta'],
 }
+# What a target fuzzes beyond the library: hsart run's reading of dataset.json (tools/cli, plain C, no OpenCV).
+fuzz_extra_sources = {'dataset_meta' : [meson.project_source_root() / 'tools' / 'cli' / 'dataset_meta.c']}
+fuzz_extra_inc = include_directories('../tools/cli')
 foreach target, dirs : fuzz_seed_dirs
   replay = executable('fuzz_replay_' + target, 'fuzz/replay.c', 'fuzz/fuzz_' + target + '.c',
-    include_directories : hsart_inc,
+    fuzz_extra_sources.get(target, []),
+    include_directories : [hsart_inc, fuzz_extra_inc],
     link_with : hsart_static)
   test('fuzz_replay_' + target, replay, args : dirs, suite : 'fuzz')
 endforeach

@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(persist_load journal_load describe)
+[ ${#targets[@]} -gt 0 ] || targets=(persist_load journal_load describe dataset_meta)
 
 CLANG=$(command -v clang-14 || command -v clang || true)
 if [ -z "$CLANG" ]; then
@@ -25,10 +25,11 @@ flags=(-std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover
 # fuzz_one TARGET: build the target, fuzz it for $seconds, leave its exit status in $out/TARGET.rc.
 fuzz_one() {
   local t=$1 rc=0
-  local seeds=("tests/fuzz/corpus/${t%_load}" "tests/fuzz/crashes/$t")
+  local seeds=("tests/fuzz/corpus/${t%_load}" "tests/fuzz/crashes/$t") extra=()
   [ "$t" = persist_load ] && seeds+=(tests/data)
+  [ "$t" = dataset_meta ] && extra=(-Itools/cli tools/cli/dataset_meta.c)  # hsart run's dataset.json reader
   mkdir -p "$out/corpus/$t"
-  if "$CLANG" "${flags[@]}" src/*.c "tests/fuzz/fuzz_$t.c" -o "$out/fuzz_$t" >"$out/$t.log" 2>&1; then
+  if "$CLANG" "${flags[@]}" src/*.c "${extra[@]}" "tests/fuzz/fuzz_$t.c" -o "$out/fuzz_$t" >"$out/$t.log" 2>&1; then
     "$out/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$out/artifacts/$t-" "$out/corpus/$t" "${seeds[@]}" >>"$out/$t.log" 2>&1 || rc=$?
   else

@@ -38,16 +38,31 @@ def image_files(root):
     return files
 
 
+MAX_EXCLUSION = 2**31  # the tracker's bound on exclusion_frames (tools/cli/dataset_meta.h CLI_MAX_EXCLUSION)
+
+
 def read_meta(root):
     path = pathlib.Path(root) / "dataset.json"
     if not path.exists():
         return {}
     try:
-        meta = json.loads(path.read_text())
+        meta = json.loads(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise DatasetError(f"{path}: not UTF-8") from None
+    except RecursionError:
+        raise DatasetError(f"{path}: nested too deep") from None
     except json.JSONDecodeError as exc:
         raise DatasetError(f"{path}: not valid JSON ({exc})") from None
     if not isinstance(meta, dict):
         raise DatasetError(f"{path}: must hold a JSON object")
+    exclusion = meta.get("exclusion_frames", 0)
+    # an integer (not a bool, not 20.0), in the tracker's range; hsart run reads the file the same way
+    if isinstance(exclusion, bool) or not isinstance(exclusion, int) or not 0 <= exclusion <= MAX_EXCLUSION:
+        raise DatasetError(f"{path}: exclusion_frames must be an integer in [0, {MAX_EXCLUSION}], "
+                           f"got {json.dumps(exclusion)[:40]}")
+    radius = meta.get("gt_radius_m", 0.0)
+    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not math.isfinite(radius) or radius < 0:
+        raise DatasetError(f"{path}: gt_radius_m must be a finite number of metres >= 0, got {json.dumps(radius)[:40]}")
     return meta
 
 

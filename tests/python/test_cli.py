@@ -54,15 +54,16 @@ def read_rgb(folder):
     return [cv2.cvtColor(cv2.imread(str(f)), cv2.COLOR_BGR2RGB) for f in image_files(folder)]
 
 
-@pytest.mark.parametrize("name, exclusion", [("rtabmap-samples", 10), ("corridor", 20)])
-def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name, exclusion):
-    """docs/cli.md: with the recording's exclusion_frames and no other option, `run` prints hsart.eval's
-    frames.csv byte for byte, the columns that say why a frame is a loop or not among them."""
+@pytest.mark.parametrize("name", ["rtabmap-samples", "corridor"])
+def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name):
+    """docs/cli.md: with no option given, `run` over a dataset folder (taking its dataset.json's
+    exclusion_frames, 10 and 20 here) prints hsart.eval's frames.csv byte for byte, the columns that say why
+    a frame is a loop or not among them."""
     import hsart.eval
     path = dataset_path(name)
     assert hsart.eval.main([str(path), "--out", str(tmp_path), "--methods", "temporal", "--no-plots",
                             "--quiet"]) == 0
-    printed = run("run", path, "--exclusion", exclusion).stdout
+    printed = run("run", path).stdout
     assert printed == (tmp_path / "frames.csv").read_text()
     assert printed.splitlines()[0].split(",") == hsart.eval.FRAMES_COLUMNS
     decided = [r for r in rows(printed) if r["best_frame"] != "-1"]
@@ -72,8 +73,9 @@ def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name, e
     assert all(r["matched_frame"] in ("-1", r["best_frame"]) for r in decided)
     if name == "rtabmap-samples":  # docs/cli.md quotes frame 67's row
         guide = (REPO / "docs" / "cli.md").read_text()
-        quoted = guide.split("```text\n", 1)[1].split("\n", 1)[0]
-        assert quoted.startswith("67,") and quoted in printed.splitlines()
+        quoted = [line for block in guide.split("```text\n")[1:] for line in block.split("```")[0].splitlines()
+                  if line.startswith("67,")]
+        assert len(quoted) == 1 and quoted[0] in printed.splitlines()
 
 
 @pytest.mark.parametrize("filter", ["sequence", "chain"])

@@ -13,6 +13,7 @@
 
 #include "cli_options.h"
 #include "cv_adapter.h"
+#include "dataset_meta.h"
 #include "hsart/hsart.h"
 
 static double now_seconds(void)
@@ -478,6 +479,23 @@ static int command_run(const cli_options_t *o)
     return result;
 }
 
+/* A dataset folder's dataset.json, refused when bad as hsart.eval refuses it; without --exclusion, its
+ * exclusion_frames, as hsart.eval takes it. */
+static int dataset_exclusion(cli_options_t *o)
+{
+    char error[600];
+    uint32_t frames = 0;
+    const cli_meta_status_t found = cli_dataset_exclusion(o->inputs[0], &frames, error, sizeof error);
+    if (found == CLI_META_BAD) {
+        fprintf(stderr, "hsart: %s\n", error);
+        return EXIT_OPEN;
+    }
+    if (found == CLI_META_FOUND && !o->exclusion_set) {
+        o->loop.exclusion_frames = o->seq.exclusion_frames = frames;
+    }
+    return EXIT_OK;
+}
+
 int main(int argc, char **argv)
 {
     cli_options_t options;
@@ -488,6 +506,9 @@ int main(int argc, char **argv)
     if (options.memory.dim == 0) {
         fprintf(stderr, "hsart: the descriptor options give no valid length\n");
         return EXIT_USAGE;
+    }
+    if (options.command == CLI_RUN && (status = dataset_exclusion(&options)) != EXIT_OK) {
+        return status;
     }
     status = options.command == CLI_DESCRIBE ? command_describe(&options) : command_run(&options);
     if (fflush(stdout) != 0) {

@@ -47,7 +47,8 @@ static const char usage_more[] =
     "loop detection (run):\n"
     "  --filter sequence|chain  the temporal filter: sequence matching over the view cells\n"
     "                        (default), or the consistency chain of single-frame candidates\n"
-    "  --exclusion N         frames too recent to match (default 10)\n"
+    "  --exclusion N         frames too recent to match (default 10, or a dataset folder's\n"
+    "                        dataset.json exclusion_frames)\n"
     "  --length N            sequence: frames per sequence, 1..64 (default 12)\n"
     "  --history N           sequence: frames a loop can reach back (default 4096; 6 bytes each;\n"
     "                        each frame costs history x length x slopes additions)\n"
@@ -88,7 +89,8 @@ static const char usage_more[] =
     "  --help                this text\n"
     "\n"
     "exit status: 0 done; 1 library error (its status named on stderr);\n"
-    "2 bad command line; 3 input missing or unopenable; 4 no frame (a folder without images,\n"
+    "2 bad command line; 3 input missing or unopenable, or a dataset.json that is not valid\n"
+    "JSON or gives a bad exclusion_frames; 4 no frame (a folder without images,\n"
     "a video without a readable frame);\n"
     "5 undecodable frame (describe: any; run: with --on-error stop); 6 --load/--map/--save failed.\n";
 
@@ -306,6 +308,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         case OPT_EXCLUSION:
             r = parse_uint("exclusion", optarg, 0, 1ul << 31, &o->loop.exclusion_frames);
             o->seq.exclusion_frames = o->loop.exclusion_frames;
+            o->exclusion_set = true;
             break;
         case OPT_FILTER:
             if (strcmp(optarg, "sequence") == 0) o->chain = false;

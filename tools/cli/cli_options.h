@@ -46,6 +46,7 @@ typedef struct cli_options {
     const char *map;    /**< --map FILE or NULL: a taught map (include/hsart/map.h) */
     const char *save;   /**< --save FILE or NULL */
     bool capacity_set;  /**< --capacity given (else the loaded blob's, or the default) */
+    bool exclusion_set; /**< --exclusion given (else a dataset folder's dataset.json's, or the default) */
     bool weight_bits_set; /**< --weight-bits given: a --load or --map blob must have that format */
     char **inputs;      /**< IMAGE... or SOURCE */
     int input_count;

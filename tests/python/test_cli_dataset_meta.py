@@ -1,0 +1,112 @@
+"""`hsart run` over a dataset folder takes its dataset.json's exclusion_frames (tools/cli/dataset_meta.c), and
+reads that file as hsart.dataset.read_meta does: the same files are refused, the same value is taken."""
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+from conftest import dataset_path
+from data_paths import REPO
+from hsart.dataset import MAX_EXCLUSION, DatasetError, read_meta
+
+CLI = pathlib.Path(os.environ.get("HSART_CLI", REPO / "build" / "tools" / "cli" / "hsart"))
+needs_cli = pytest.mark.skipif(not CLI.exists(), reason=f"{CLI} not built (meson feature 'opencv')")
+
+# (dataset.json's bytes, the exclusion it gives; None: refused)
+CASES = [
+    (b'{"exclusion_frames": 20}', 20),
+    (b' \r\n\t{"name": "x", "exclusion_frames": 0}\n', 0),
+    (b'{"exclusion_frames": -0}', 0),
+    (b'{"exclusion_frames": 5, "exclusion_frames": 25}', 25),  # the last of a repeated key
+    (b'{"exclusion\\u005fframes": 15}', 15),
+    (b'{"fps": NaN, "scale": -Infinity, "exclusion_frames": 12, "list": [1, {"a": [true, false, null]}]}', 12),
+    (b'{"eval": {"exclusion_frames": 3}}', "default"),  # nested: not the dataset's
+    (b'{"name": "\\u00e9t\\u00e9 \xc3\xa9"}', "default"),
+    (b'{}', "default"),
+    (('{"exclusion_frames": %d}' % MAX_EXCLUSION).encode(), MAX_EXCLUSION),
+    (('{"exclusion_frames": %d}' % (MAX_EXCLUSION + 1)).encode(), None),
+    (b'{"exclusion_frames": 99999999999999999999999}', None),
+    (b'{"exclusion_frames": -1}', None),
+    (b'{"exclusion_frames": 20.0}', None),
+    (b'{"exclusion_frames": 2e1}', None),
+    (b'{"exclusion_frames": "20"}', None),
+    (b'{"exclusion_frames": true}', None),
+    (b'{"exclusion_frames": null}', None),
+    (b'{"exclusion_frames": [20]}', None),
+    (b'{"exclusion_frames": 020}', None),
+    (b'{"exclusion_frames": 20', None),
+    (b'{"exclusion_frames": 20} x', None),
+    (b'{"exclusion_frames": 20,}', None),
+    (b'{"name": "a\x01b"}', None),
+    (b'{"name": "\xff"}', None),
+    (b'{"name": "\\q"}', None),
+    (b'\xef\xbb\xbf{"exclusion_frames": 20}', None),
+    (b'[20]', None),
+    (b'', None),
+    (b'{"deep": ' + b'[' * 5000 + b']' * 5000 + b'}', None),
+]
+
+
+@pytest.fixture(scope="module")
+def frames():
+    return dataset_path("rtabmap-samples") / "images"
+
+
+def folder(tmp_path, frames, meta, name="ds"):
+    d = tmp_path / name
+    d.mkdir()
+    (d / "images").symlink_to(frames)
+    if meta is not None:
+        (d / "dataset.json").write_bytes(meta)
+    return d
+
+
+def run(*args):
+    return subprocess.run([str(CLI), "run", *map(str, args)], capture_output=True, text=True, timeout=300)
+
+
+@needs_cli
+@pytest.mark.parametrize("meta, exclusion", CASES, ids=range(len(CASES)))
+def test_run_reads_dataset_json_as_python_does(tmp_path, frames, meta, exclusion):
+    d = folder(tmp_path, frames, meta)
+    try:
+        got = read_meta(d).get("exclusion_frames", "default")
+    except DatasetError:
+        got = None
+    assert got == exclusion  # the case's verdict is Python's
+    p = run(d)
+    if exclusion is None:
+        assert p.returncode == 3 and p.stdout == ""
+        assert str(d / "dataset.json") in p.stderr, p.stderr
+        return
+    assert p.returncode == 0, p.stderr
+    given = run(d, "--exclusion", 10 if exclusion == "default" else exclusion)
+    assert given.returncode == 0 and p.stdout == given.stdout
+
+
+@needs_cli
+def test_the_dataset_exclusion_changes_the_run_and_the_option_wins(tmp_path, frames):
+    d = folder(tmp_path, frames, b'{"exclusion_frames": 20}')
+    taken, default = run(d).stdout, run(d, "--exclusion", "10").stdout
+    assert taken != default                       # exclusion 20 is not the library's 10
+    assert run(d, "--exclusion", "20").stdout == taken
+    assert run(folder(tmp_path, frames, None, "plain")).stdout == default  # no dataset.json: the library's 10
+
+
+@needs_cli
+def test_a_bad_exclusion_names_the_file_and_the_value(tmp_path, frames):
+    d = folder(tmp_path, frames, b'{"exclusion_frames": 20.5}')
+    p = run(d)
+    assert p.returncode == 3
+    assert "dataset.json: exclusion_frames must be an integer in [0, 2147483648], got 20.5" in p.stderr
+    assert run(d, "--exclusion", "20").returncode == 3  # a bad dataset is refused, as hsart.eval refuses it
+
+
+@pytest.mark.parametrize("radius", ['"4"', "-1", "true", "NaN", "Infinity", "[4]"])
+def test_a_bad_gt_radius_is_refused_by_name(tmp_path, radius):
+    (tmp_path / "dataset.json").write_text('{"gt_radius_m": %s}' % radius)
+    with pytest.raises(DatasetError, match=r"dataset.json: gt_radius_m must be a finite number"):
+        read_meta(tmp_path)
+    (tmp_path / "dataset.json").write_text('{"gt_radius_m": 4}')
+    assert read_meta(tmp_path)["gt_radius_m"] == 4
