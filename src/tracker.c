@@ -198,6 +198,17 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
  * the reference frame is still in the history; a pair whose cell is away (a working memory's mark, not
  * below the count) is skipped.
  */
+/*
+ * Whether frame u, filed under cell (below the count), was filed by resonance: not after the last learning
+ * frame of the cell's latest run (a learning frame extends it). A full memory files a frame that resonates
+ * with no cell under its best one without learning; so does a recognise-only tracker, whose cells a loaded
+ * memory's or a map's keep no run (run_last none: any frame passes, as the tracker has no other evidence).
+ */
+static int learned_into(const hsart_tracker_t *tracker, uint32_t cell, uint32_t u)
+{
+    return u <= tracker->candidate.cells[cell].run_last;
+}
+
 HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
 {
     const hsart_seq_t *seq = &tracker->sequence;
@@ -213,7 +224,7 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
         }
         a = hsart_seq_history_get(seq, (t - i) % h);
         b = hsart_seq_history_get(seq, (best - off) % h);
-        if (a < count && b < count) {
+        if (a < count && b < count && learned_into(tracker, a, t - i) && learned_into(tracker, b, best - off)) {
             sum += hsart_art_cells_match(&tracker->memory, a, b);
             pairs++;
         }
@@ -224,9 +235,12 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
 /*
  * The decision's recognised (tracker.h): the last `length` frames t - i, while seen and in the history,
  * filed under a cell in RAM that the single-frame candidate saw at least exclusion frames before t - i, at
- * the start of the older of the two runs it keeps of the cell (of its only run when it keeps one). A cell
- * that layer has not seen (a loaded memory's or a map's, or any while recognising only) has no frame of
- * this tracker to be revisited: it does not count.
+ * the start of the older of the two runs it keeps of the cell (of its only run when it keeps one), and
+ * filed by learning: not after the cell's latest run. A cell that layer has not seen (a loaded memory's or
+ * a map's, or any while recognising only) has no frame of this tracker to be revisited: it does not count.
+ * Nor does a frame filed after its cell's last learning frame: a full memory or a recognise-only tracker
+ * files a frame under its best cell, which it need not resemble (it did not resonate), so the filing is no
+ * evidence of a revisit.
  */
 HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker, uint32_t t)
 {
@@ -239,9 +253,10 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
         if (cell < count) {
             const hsart_loop_cell_t *runs = &tracker->candidate.cells[cell];
             const uint32_t first = runs->old_first != HSART_LOOP_NO_FRAME ? runs->old_first : runs->run_first;
-            /* first <= t - i: the frame was filed under the cell, so the cell was seen by then (a working
-             * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it */
-            recognised += first <= t - i && t - i - first >= exclusion;
+            const uint32_t u = t - i;
+            /* first <= u: the frame was filed under the cell, so the cell was seen by then (a working
+             * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it. */
+            recognised += first <= u && u - first >= exclusion && learned_into(tracker, cell, u);
         }
     }
     return recognised;

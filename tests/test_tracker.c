@@ -168,8 +168,8 @@ static void equals_its_parts_at(uint32_t min_recognised)
         want.match_q = r.match_q;
         cell_of[t] = r.cell;
         if (want.sequence.best_frame != HSART_SEQ_NO_FRAME) {
-            want.trajectory_match = direct_trajectory_match(&art, &seq, cell_of, t, want.sequence.best_frame);
-            want.recognised = direct_recognised(cell_of, t, c.sequence.length, art.count,
+            want.trajectory_match = direct_trajectory_match(&art, &seq, cell_of, NULL, t, want.sequence.best_frame);
+            want.recognised = direct_recognised(cell_of, NULL, t, c.sequence.length, art.count,
                                                 c.candidate.exclusion_frames, c.sequence.exclusion_frames);
             if (want.sequence.loop && want.trajectory_match < c.min_trajectory_match) {
                 if (min_recognised == 0 || want.recognised < min_recognised) {
@@ -205,13 +205,19 @@ static void equals_its_parts(void **state)
 /*
  * Capacity 30 for 60 places: once full, every frame is filed under a cell
  * without learning, the frame counter still counts every frame, and the
- * sequence matcher goes on deciding.
+ * sequence matcher goes on deciding. A frame filed without learning is no
+ * recognised frame, and takes no part in the trajectory test: the second
+ * pass, filed under the first pass's cells once the memory is full, counts
+ * only the frames that learned (each decision equals the direct
+ * computations, which leave the others out).
  */
 static void full_memory_keeps_deciding(void **state)
 {
+    static int32_t cell_of[FRAMES];
+    static int learned[FRAMES];
     hsart_tracker_config_t c = small_config();
     hsart_tracker_t tracker;
-    uint32_t t, decided_after_full = 0, full_frames = 0;
+    uint32_t t, decided_after_full = 0, full_frames = 0, filed_under_old = 0, unlearned_pairs = 0;
     (void)state;
     make_stream(2);
     c.memory.capacity = 30;
@@ -222,6 +228,25 @@ static void full_memory_keeps_deciding(void **state)
         assert_int_equal(d.frame, t);
         assert_int_equal(d.sequence.frame, t);
         assert_true(d.cell >= 0 && d.cell < 30);
+        cell_of[t] = d.cell;
+        learned[t] = d.learned;
+        if (d.sequence.best_frame != HSART_SEQ_NO_FRAME) {
+            const uint32_t all_pairs = direct_trajectory_match(&tracker.memory, &tracker.sequence, cell_of, NULL, t,
+                                                               d.sequence.best_frame);
+            assert_int_equal(d.trajectory_match, direct_trajectory_match(&tracker.memory, &tracker.sequence, cell_of,
+                                                                         learned, t, d.sequence.best_frame));
+            unlearned_pairs += all_pairs != d.trajectory_match; /* a pair filed without learning left out */
+            assert_int_equal(d.recognised, direct_recognised(cell_of, learned, t, c.sequence.length, 30,
+                                                             c.candidate.exclusion_frames,
+                                                             c.sequence.exclusion_frames));
+            /* without the rule, these would count: filed under a cell first seen long before */
+            filed_under_old += direct_recognised(cell_of, NULL, t, c.sequence.length, 30,
+                                                 c.candidate.exclusion_frames, c.sequence.exclusion_frames) >
+                               d.recognised;
+        }
+        if (t >= 2 * PLACES - 10 && !learned[t - c.sequence.length]) {
+            assert_int_equal(d.recognised, 0); /* the second pass, long after the memory filled */
+        }
         if (!d.learned) {
             uint32_t j;
             full_frames++;
@@ -236,6 +261,8 @@ static void full_memory_keeps_deciding(void **state)
     }
     assert_true(full_frames > 0);
     assert_true(decided_after_full > 0);
+    assert_true(filed_under_old > 0);
+    assert_true(unlearned_pairs > 0);
     assert_int_equal(tracker.frame, FRAMES);
 }
 

@@ -119,7 +119,7 @@ static void same_decisions_as_one_tracker(void **state)
             /* The reference's taught cell learned from this frame (its weights are put back below), the
              * map's did not: the map's trajectory_match, from its own weights, is the one to check. */
             if (dm.sequence.best_frame != HSART_SEQ_NO_FRAME) {
-                assert_int_equal(dm.trajectory_match, direct_trajectory_match(&map.memory, &map.sequence, cell_of,
+                assert_int_equal(dm.trajectory_match, direct_trajectory_match(&map.memory, &map.sequence, cell_of, NULL,
                                                                               dm.frame, dm.sequence.best_frame));
             }
             dr.trajectory_match = dm.trajectory_match;

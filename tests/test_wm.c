@@ -258,7 +258,7 @@ static void small_memory_finds_the_revisit(uint16_t weight_bits)
                 away += (g + LENGTH > f || (g <= b && g + 2u * LENGTH > b)) && history[g] >= wm.tracker.memory.count;
             }
             assert_int_equal(d.trajectory_match, direct_trajectory_match(&wm.tracker.memory, &wm.tracker.sequence,
-                                                                         cell_of, f, d.sequence.best_frame));
+                                                                         cell_of, NULL, f, d.sequence.best_frame));
             tested++;
             with_away += away > 0;
         }

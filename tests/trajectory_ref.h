@@ -18,10 +18,28 @@ static inline uint32_t ref_offset(uint32_t slope, uint32_t i)
  * frame's cell, by frame; seq: its sequence matcher after frame t, for the rows): the slope whose Q_v(t, best)
  * is the largest (the first of equals), then the mean over i < length of the match of the cells of frames
  * t - i and best - off_v(i), while the query frame is seen and the reference frame is in the history, but
- * for the pairs with a cell not below the memory's count (a working memory's mark of a cell away).
+ * for the pairs with a cell not below the memory's count (a working memory's mark of a cell away) and, with
+ * learned (whether each frame learned; NULL: every frame did), the pairs with a frame filed after the last
+ * frame up to t that learned into its cell (a cell no frame learned into passes: a loaded memory's).
  */
+static inline int ref_filed_by_learning(const int32_t *cells, const int *learned, uint32_t t, uint32_t u)
+{
+    uint32_t v;
+    int any = 0;
+    if (learned == NULL) {
+        return 1;
+    }
+    for (v = t + 1; v-- > 0;) {
+        if (cells[v] == cells[u] && learned[v]) {
+            return u <= v;
+        }
+        any |= cells[v] == cells[u];
+    }
+    return any; /* no learning frame: the cell is a loaded one */
+}
+
 static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsart_seq_t *seq, const int32_t *cells,
-                                               uint32_t t, uint32_t best)
+                                               const int *learned, uint32_t t, uint32_t best)
 {
     const uint32_t length = seq->config.length, history = seq->history_frames;
     const uint32_t lowest = t + 1u > history ? t + 1u - history : 0u;
@@ -41,7 +59,8 @@ static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsa
     for (i = 0; i < length && i <= t && ref_offset(slope, i) + lowest <= best; i++) {
         const uint32_t a = (uint32_t)cells[t - i], b = (uint32_t)cells[best - ref_offset(slope, i)];
         uint32_t k, both = 0;
-        if (a >= art->count || b >= art->count) {
+        if (a >= art->count || b >= art->count || !ref_filed_by_learning(cells, learned, t, t - i) ||
+            !ref_filed_by_learning(cells, learned, t, best - ref_offset(slope, i))) {
             continue;
         }
         if (art->config.weight_bits == 8) {
@@ -62,14 +81,15 @@ static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsa
 }
 
 /*
- * tracker.h's recognised, computed directly from every frame's cell (cells[u], frames from 0 to t, each
- * learned): of the last `length` frames t - i (i <= t), those whose cell is below count and whose first
- * frame is at least exclusion frames before t - i, a cell's first frame being the first frame of the run before
- * its latest run, or of its only run (runs split where the cell is away more than run_gap frames, as the
- * single-frame candidate's runs do).
+ * tracker.h's recognised, computed directly from every frame's cell (cells[u], frames from 0 to t) and
+ * whether it learned (learned[u]; NULL: every frame did): of the last `length` frames u = t - i (i <= t),
+ * those whose cell is below count, whose first frame is at least exclusion frames before u, and that are
+ * not after the cell's last learning frame up to t. A cell's first frame is the first frame of the run
+ * before its latest run, or of its only run, over its learning frames (runs split where the cell is away
+ * more than run_gap frames, as the single-frame candidate's runs do); a cell with no learning frame has none.
  */
-static inline uint32_t direct_recognised(const int32_t *cells, uint32_t t, uint32_t length, uint32_t count,
-                                         uint32_t run_gap, uint32_t exclusion)
+static inline uint32_t direct_recognised(const int32_t *cells, const int *learned, uint32_t t, uint32_t length,
+                                         uint32_t count, uint32_t run_gap, uint32_t exclusion)
 {
     uint32_t i, recognised = 0;
     for (i = 0; i < length && i <= t; i++) {
@@ -80,7 +100,7 @@ static inline uint32_t direct_recognised(const int32_t *cells, uint32_t t, uint3
             continue;
         }
         for (u = 0; u <= t; u++) {
-            if (cells[u] != cell) {
+            if (cells[u] != cell || (learned != NULL && !learned[u])) {
                 continue;
             }
             if (!seen || u - last > run_gap) { /* a run starts */
@@ -90,7 +110,7 @@ static inline uint32_t direct_recognised(const int32_t *cells, uint32_t t, uint3
             seen = 1;
             last = u;
         }
-        recognised += t - i - (before != UINT32_MAX ? before : latest) >= exclusion;
+        recognised += seen && t - i <= last && t - i - (before != UINT32_MAX ? before : latest) >= exclusion;
     }
     return recognised;
 }

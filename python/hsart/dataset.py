@@ -10,6 +10,7 @@ import json
 import math
 import pathlib
 import re
+import stat
 
 import numpy as np
 
@@ -39,29 +40,77 @@ def image_files(root):
 
 
 MAX_EXCLUSION = 2**31  # the tracker's bound on exclusion_frames (tools/cli/dataset_meta.h CLI_MAX_EXCLUSION)
+# How dataset.json is read, here and by hsart run (tools/cli/dataset_meta.h): a file of metadata, not data.
+MAX_META_BYTES = 1 << 20
+MAX_META_DEPTH = 64          # objects and arrays nested, the top object counted
+MAX_INTEGER_DIGITS = 4300    # Python's own default bound on an integer's digits (sys.get_int_max_str_digits)
+
+
+def _bounded_int(text):
+    if len(text.lstrip("-")) > MAX_INTEGER_DIGITS:
+        raise ValueError(f"an integer of more than {MAX_INTEGER_DIGITS} digits")
+    return int(text)
+
+
+def _finite(number):
+    """Whether an int or float is a finite float (an int too large for a float is not)."""
+    try:
+        return math.isfinite(float(number))
+    except OverflowError:
+        return False
+
+
+def _depth(value):
+    """How deep objects and arrays nest in a parsed JSON value (a scalar is 0), without recursion."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        v, d = stack.pop()
+        if isinstance(v, (dict, list)):
+            deepest = max(deepest, d)
+            stack.extend((x, d + 1) for x in (v.values() if isinstance(v, dict) else v))
+    return deepest
 
 
 def read_meta(root):
+    """The folder's dataset.json as a dict ({} when there is none); DatasetError naming the file and its
+    fault when it is not a regular file of at most MAX_META_BYTES, UTF-8, holding one JSON object nested at
+    most MAX_META_DEPTH deep whose exclusion_frames (an integer in [0, MAX_EXCLUSION]) and gt_radius_m (a
+    finite number >= 0) are valid. hsart run refuses the same files (tests/python/test_cli_dataset_meta.py)."""
     path = pathlib.Path(root) / "dataset.json"
-    if not path.exists():
-        return {}
     try:
-        meta = json.loads(path.read_text(encoding="utf-8"))
+        mode = path.stat().st_mode
+    except (FileNotFoundError, NotADirectoryError):
+        return {}
+    except OSError as exc:
+        raise DatasetError(f"{path}: {exc.strerror}") from None
+    if not stat.S_ISREG(mode):
+        raise DatasetError(f"{path}: not a regular file")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(MAX_META_BYTES + 1)
+    except OSError as exc:
+        raise DatasetError(f"{path}: {exc.strerror}") from None
+    if len(data) > MAX_META_BYTES:
+        raise DatasetError(f"{path}: larger than 1 MiB")
+    try:
+        meta = json.loads(data.decode("utf-8"), parse_int=_bounded_int)
     except UnicodeDecodeError:
         raise DatasetError(f"{path}: not UTF-8") from None
     except RecursionError:
         raise DatasetError(f"{path}: nested too deep") from None
-    except json.JSONDecodeError as exc:
+    except ValueError as exc:  # json.JSONDecodeError, and _bounded_int's
         raise DatasetError(f"{path}: not valid JSON ({exc})") from None
     if not isinstance(meta, dict):
         raise DatasetError(f"{path}: must hold a JSON object")
+    if _depth(meta) > MAX_META_DEPTH:
+        raise DatasetError(f"{path}: nested too deep")
     exclusion = meta.get("exclusion_frames", 0)
-    # an integer (not a bool, not 20.0), in the tracker's range; hsart run reads the file the same way
+    # an integer (not a bool, not 20.0), in the tracker's range
     if isinstance(exclusion, bool) or not isinstance(exclusion, int) or not 0 <= exclusion <= MAX_EXCLUSION:
         raise DatasetError(f"{path}: exclusion_frames must be an integer in [0, {MAX_EXCLUSION}], "
                            f"got {json.dumps(exclusion)[:40]}")
     radius = meta.get("gt_radius_m", 0.0)
-    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not math.isfinite(radius) or radius < 0:
+    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not _finite(radius) or radius < 0:
         raise DatasetError(f"{path}: gt_radius_m must be a finite number of metres >= 0, got {json.dumps(radius)[:40]}")
     return meta
 

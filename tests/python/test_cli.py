@@ -269,7 +269,7 @@ def test_help_states_c_s_defaults():
                                                             text.replace("\n                        ", " "))}
     t, s = hsart.loop.tracker_defaults(), hsart.loop.sequence_defaults()
     numbers = {"vigilance": t["vigilance"], "choice": t["choice"], "learning-rate": t["learning_rate"],
-               "capacity": t["capacity"], "exclusion": t["exclusion_frames"], "history": t["history"],
+               "capacity": 65536, "exclusion": t["exclusion_frames"], "history": t["history"],  # the tool's own
                "consistency": t["consistency"], "tolerance": t["tolerance"], "max-gap": t["max_gap"],
                "min-match": t["min_match"], "length": s["length"], "min-score": s["min_score"],
                "min-candidates": s["min_candidates"], "peak-drop": s["peak_drop"],

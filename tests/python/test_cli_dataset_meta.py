@@ -45,6 +45,24 @@ CASES = [
     (b'[20]', None),
     (b'', None),
     (b'{"deep": ' + b'[' * 5000 + b']' * 5000 + b'}', None),
+    (b'{"deep": ' + b'[' * 63 + b']' * 63 + b', "exclusion_frames": 7}', 7),  # 64 deep, the top object counted
+    (b'{"deep": ' + b'[' * 64 + b']' * 64 + b', "exclusion_frames": 7}', None),  # 65
+    (b'{"fps": 1' + b'0' * 4299 + b', "exclusion_frames": 8}', 8),  # an integer of 4300 digits
+    (b'{"fps": -1' + b'0' * 4300 + b', "exclusion_frames": 8}', None),  # of 4301, anywhere
+    (b'{"fps": 1' + b'0' * 4300 + b'.5, "exclusion_frames": 8}', 8),  # a float may have as many
+    (b'{"exclusion_frames": 9, "gt_radius_m": 4}', 9),
+    (b'{"exclusion_frames": 9, "gt_radius_m": -0.0}', 9),
+    (b'{"exclusion_frames": 9, "gt_radius_m": 1e308}', 9),
+    (b'{"exclusion_frames": 9, "gt_radius_m": 1e309}', None),  # infinite
+    (b'{"exclusion_frames": 9, "gt_radius_m": 1' + b'0' * 400 + b'}', None),  # too large for a float
+    (b'{"exclusion_frames": 9, "gt_radius_m": -1}', None),
+    (b'{"exclusion_frames": 9, "gt_radius_m": NaN}', None),
+    (b'{"exclusion_frames": 9, "gt_radius_m": Infinity}', None),
+    (b'{"exclusion_frames": 9, "gt_radius_m": "4"}', None),
+    (b'{"exclusion_frames": 9, "gt_radius_m": true}', None),
+    (b'{"gt_radius_m": -1}', None),
+    (b'{"name": "x"' + b' ' * (1 << 20) + b'}', None),  # larger than 1 MiB
+    (b'{"name": "x"' + b' ' * ((1 << 20) - 13) + b'}', "default"),  # exactly 1 MiB
 ]
 
 
@@ -110,3 +128,41 @@ def test_a_bad_gt_radius_is_refused_by_name(tmp_path, radius):
         read_meta(tmp_path)
     (tmp_path / "dataset.json").write_text('{"gt_radius_m": 4}')
     assert read_meta(tmp_path)["gt_radius_m"] == 4
+
+
+@needs_cli
+@pytest.mark.parametrize("make", ["directory", "loop", "fifo", "dangling"])
+def test_a_dataset_json_that_is_no_file(tmp_path, frames, make):
+    """A dataset.json that is a folder, a symbolic link to itself or a FIFO is refused by both readers (the
+    FIFO without waiting for a writer); a link to nothing is no file, as without one."""
+    d = folder(tmp_path, frames, None)
+    path = d / "dataset.json"
+    {"directory": lambda: path.mkdir(), "loop": lambda: path.symlink_to(path), "fifo": lambda: os.mkfifo(path),
+     "dangling": lambda: path.symlink_to(tmp_path / "nothing")}[make]()
+    p = run(d)
+    if make == "dangling":
+        assert read_meta(d) == {} and p.returncode == 0
+        return
+    with pytest.raises(DatasetError, match="dataset.json: "):
+        read_meta(d)
+    assert p.returncode == 3 and str(path) in p.stderr, p.stderr
+
+
+@needs_cli
+def test_only_a_dataset_folder_is_read(tmp_path, frames):
+    """A folder of images that is not a dataset folder (no images/) is run whatever dataset.json it holds:
+    hsart.dataset would not read it as a dataset either."""
+    plain = tmp_path / "plain"
+    plain.mkdir()
+    for f in sorted(frames.iterdir())[:30]:
+        (plain / f.name).symlink_to(f)
+    (plain / "dataset.json").write_bytes(b'{"exclusion_frames": 20.5}')
+    assert run(plain).returncode == 0
+
+
+@needs_cli
+def test_the_fault_is_placed_and_the_path_is_clean(tmp_path, frames):
+    d = folder(tmp_path, frames, b'{\n  "name": "x",\n  "fps": 10,\n}')
+    p = run(str(d) + "/")
+    assert p.returncode == 3
+    assert f"{d}/dataset.json: not valid JSON: a string expected at line 4 column 1" in p.stderr, p.stderr

@@ -1,5 +1,7 @@
 """The tracker's recognised frames (tracker.h, docs/contract.md 7.3) against a direct computation from the
 frames' cells, and the loop rule that uses them: a loop needs the trajectory test or min_recognised of them."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -9,9 +11,10 @@ NO_FRAME = None
 
 
 def first_frames(decisions, run_gap):
-    """For every frame t, a function cell -> the cell's first frame as the single-frame candidate knows it
-    after frame t: the first frame of the run before its latest run, or of its only run (runs of the
-    frames that learned, split where the cell is away more than run_gap frames); None for a cell never seen."""
+    """For every frame t, a function cell -> (the cell's first frame, its last learning frame) as the
+    single-frame candidate knows them after frame t: the first frame of the run before its latest run, or
+    of its only run (runs of the frames that learned, split where the cell is away more than run_gap
+    frames); a cell never seen has none."""
     seen = {}  # cell: the first frames of its runs, and its last frame
     for d in decisions:
         if d.learned and d.cell >= 0:
@@ -21,19 +24,20 @@ def first_frames(decisions, run_gap):
             if last is None or d.frame - last > run_gap:
                 runs = runs + [d.frame]
             seen[d.cell] = (runs, d.frame)
-        yield {c: (runs[-2] if len(runs) > 1 else runs[0]) for c, (runs, _) in seen.items()}
+        yield {c: (runs[-2] if len(runs) > 1 else runs[0], last) for c, (runs, last) in seen.items()}
 
 
 def direct_recognised(decisions, length, exclusion, run_gap):
     """Each decided frame's recognised: of its last `length` frames u, those filed under a cell whose first
-    frame is at least exclusion frames before u (a cell the candidate layer has not seen does not count)."""
+    frame is at least exclusion frames before u, and not after the cell's last learning frame (a cell the
+    candidate layer has not seen does not count, nor does a frame filed without learning)."""
     out = {}
-    for d, first in zip(decisions, first_frames(decisions, run_gap)):
+    for d, known in zip(decisions, first_frames(decisions, run_gap)):
         if d.best_frame < 0:
             continue
         window = decisions[max(0, d.frame - length + 1): d.frame + 1]
-        out[d.frame] = sum(1 for w in window
-                           if w.cell >= 0 and first.get(w.cell) is not None and w.frame - first[w.cell] >= exclusion)
+        out[d.frame] = sum(1 for w in window if w.cell in known and w.frame - known[w.cell][0] >= exclusion
+                           and w.frame <= known[w.cell][1])
     return out
 
 
@@ -86,6 +90,27 @@ def test_recognise_only_has_no_recognised_frame():
     assert decided and all(d.recognised == 0 for d in decided)
     gate = round(hsart.loop.tracker_defaults()["min_trajectory_match"] * 65535)
     assert all(round(d.trajectory_match * 65535) >= gate for d in decisions if d.loop)
+
+
+@pytest.mark.parametrize("name, exclusion", [("rtabmap-samples", 10), ("corridor", 20)])
+def test_a_frame_filed_without_learning_is_not_recognised(dataset_descriptors_of, name, exclusion):
+    """A memory that fills halfway files every later frame that would need a new cell under its best cell,
+    which it did not resonate with: those frames are no recognised frames, though their cells were seen
+    long before (a frame that resonates still learns, and counts; so does one filed before its cell's
+    last learning frame, which the candidate layer's runs cannot tell from a learning one)."""
+    descriptors = dataset_descriptors_of(name)
+    length = hsart.loop.sequence_defaults()["length"]
+    whole = run(descriptors, exclusion_frames=exclusion)
+    capacity = max(d.cell for d in whole[: len(whole) // 2]) + 1  # the cells of the first half
+    decisions = run(descriptors, exclusion_frames=exclusion, capacity=capacity)
+    full = [d.frame for d in decisions if not d.learned]
+    assert full and full[0] < len(decisions) * 3 // 4
+    got = {d.frame: d.recognised for d in decisions if d.best_frame >= 0}
+    assert got == direct_recognised(decisions, length, exclusion, exclusion)
+    # what counting every filed frame would give: the later frames' cells were seen long before
+    every_frame_learned = [dataclasses.replace(d, learned=True) for d in decisions]
+    assert any(n > 0 for f, n in direct_recognised(every_frame_learned, length, exclusion, exclusion).items()
+               if f >= full[0] + length)
 
 
 def test_recognised_frames_stay_within_the_history():

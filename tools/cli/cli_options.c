@@ -36,8 +36,10 @@ static const char usage[] =
     "  --vigilance X         in [0, 1] (default 0.98)\n"
     "  --choice X            in (0, 1] (default 0.001)\n"
     "  --learning-rate X     in (0, 1] (default 1)\n"
-    "  --capacity N          most view cells (default 1024, or the loaded memory's); a full\n"
-    "                        memory files each frame under its best cell and learns no more\n"
+    "  --capacity N          most view cells, 1..2^24 (default 65536, or the loaded memory's;\n"
+    "                        the RAM is reserved, and used as cells are made). A full memory\n"
+    "                        learns no new cell: a frame that resonates with none is filed\n"
+    "                        under its best cell, and its loops are less sure\n"
     "  --weight-bits 16|8    weight format: 16 (default) or 8 bits, half the RAM a cell\n"
     "                        (section 4.6); --load and --map keep the saved memory's\n"
     ;
@@ -241,10 +243,12 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
     uint32_t list[4] = {0, 0, 0, 0};
     memset(o, 0, sizeof *o);
     {
-        /* Every default is the tracker's (include/hsart/tracker.h), as the Python Tracker's. */
+        /* Every default is the tracker's (include/hsart/tracker.h), as the Python Tracker's, but the
+         * capacity: a host streams recordings of any length, whose cells a firmware's 1024 would not hold. */
         const hsart_tracker_config_t t = hsart_tracker_config_default();
         o->describe = t.describe;
         o->memory = t.memory;
+        o->memory.capacity = CLI_DEFAULT_CAPACITY;
         o->loop = t.candidate;
         o->seq = t.sequence;
         o->history = t.history;

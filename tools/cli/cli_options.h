@@ -22,6 +22,11 @@ enum cli_exit {
     EXIT_MEMORY_FILE = 6 /**< --load, --map or --save failed (bad blob, unwritable file) */
 };
 
+/** The tool's default capacity, in cells (the library's is 1024): 38 MB of arena at the default
+ *  descriptor, of which only the cells made are ever written, so a recording of about 100,000 frames or
+ *  more (some 3 frames a cell) fills it. */
+#define CLI_DEFAULT_CAPACITY 65536u
+
 /** The columns `hsart run` prints, one row per frame: those of hsart.eval's frames.csv. */
 #define CLI_RUN_COLUMNS \
     "frame,cell,new,loop,matched_frame,score,candidate_frame,candidate_score,best_frame,trajectory_match,recognised"

@@ -1,29 +1,42 @@
 /* A dataset folder's dataset.json, as far as `hsart run` needs it (dataset_meta.h). */
+#define _POSIX_C_SOURCE 200809L /* stat */
 #include "dataset_meta.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
-enum { MAX_DEPTH = 64 };
+enum { MAX_DEPTH = 64, MAX_INTEGER_DIGITS = 4300 };
 
-static const char KEY[] = "exclusion_frames";
+/* The top-level members read: their keys, and what each value was. */
+enum { EXCLUSION, RADIUS, KEYS };
+static const char *const KEY[KEYS] = {"exclusion_frames", "gt_radius_m"};
+
+typedef enum kind { ABSENT, INTEGER, NUMBER, OTHER } kind_t; /* NUMBER: with a fraction or exponent, or a word */
+
+typedef struct member {
+    kind_t kind;
+    const char *value; /* its bytes in the file */
+    size_t len;
+} member_t;
 
 /* A cursor over the file's bytes, and what the scan found. */
 typedef struct scan {
-    const char *p, *end;
-    const char *fault;    /* the first fault, or NULL */
-    const char *number;   /* the last top-level exclusion_frames' value, NULL if none */
-    size_t number_len;
-    bool number_is_integer;
+    const char *start, *p, *end;
+    const char *fault; /* the first fault, or NULL */
+    const char *at;    /* where it was found */
+    member_t member[KEYS];
 } scan_t;
 
 static bool fail(scan_t *s, const char *fault)
 {
     if (s->fault == NULL) {
         s->fault = fault;
+        s->at = s->p;
     }
     return false;
 }
@@ -39,7 +52,7 @@ static bool literal(scan_t *s, const char *word)
 {
     const size_t n = strlen(word);
     if ((size_t)(s->end - s->p) < n || memcmp(s->p, word, n) != 0) {
-        return fail(s, "not valid JSON");
+        return fail(s, "an unknown word");
     }
     s->p += n;
     return true;
@@ -55,113 +68,130 @@ static bool is_hex(char c)
     return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
 }
 
-/* A string; *is_key set when it reads as KEY (escapes of ASCII decoded). */
-static bool string(scan_t *s, bool *is_key)
+/* A string; *key set to the KEY it reads as (escapes of ASCII decoded), KEYS for none. */
+static bool string(scan_t *s, int *key)
 {
     size_t k = 0;
-    bool same = true;
+    bool same[KEYS] = {true, true};
+    int j;
     if (s->p >= s->end || *s->p != '"') {
-        return fail(s, "not valid JSON");
+        return fail(s, "a string expected");
     }
     s->p++;
     for (;;) {
         unsigned c;
         if (s->p >= s->end) {
-            return fail(s, "not valid JSON (a string does not end)");
+            return fail(s, "a string that does not end");
         }
         c = (unsigned char)*s->p++;
         if (c == '"') {
             break;
         }
         if (c < 0x20) {
-            return fail(s, "not valid JSON (a control character in a string)");
+            s->p--;
+            return fail(s, "a control character in a string");
         }
         if (c == '\\') {
             if (s->p >= s->end) {
-                return fail(s, "not valid JSON (a string does not end)");
+                return fail(s, "a string that does not end");
             }
             c = (unsigned char)*s->p++;
             if (c == 'u') {
                 unsigned v = 0, i;
                 if (s->end - s->p < 4) {
-                    return fail(s, "not valid JSON (a bad \\u escape)");
+                    return fail(s, "a bad \\u escape");
                 }
                 for (i = 0; i < 4; i++) {
                     const char h = s->p[i];
                     if (!is_hex(h)) {
-                        return fail(s, "not valid JSON (a bad \\u escape)");
+                        return fail(s, "a bad \\u escape");
                     }
                     v = v * 16u + (unsigned)(is_digit(h) ? h - '0' : (h | 0x20) - 'a' + 10);
                 }
                 s->p += 4;
-                c = v < 0x80 ? v : 0x100; /* beyond ASCII: not a character of KEY */
+                c = v < 0x80 ? v : 0x100; /* beyond ASCII: not a character of a KEY */
             } else if (strchr("\"\\/bfnrt", (int)c) == NULL) {
-                return fail(s, "not valid JSON (a bad escape)");
+                s->p -= 2;
+                return fail(s, "a bad escape");
             }
         }
-        same = same && k < sizeof KEY - 1 && c == (unsigned char)KEY[k];
+        for (j = 0; j < KEYS; j++) {
+            same[j] = same[j] && k < strlen(KEY[j]) && c == (unsigned char)KEY[j][k];
+        }
         k++;
     }
-    if (is_key != NULL) {
-        *is_key = same && k == sizeof KEY - 1;
+    if (key != NULL) {
+        *key = KEYS;
+        for (j = 0; j < KEYS; j++) {
+            if (same[j] && k == strlen(KEY[j])) {
+                *key = j;
+            }
+        }
     }
     return true;
 }
 
-/* A number (RFC 8259, or NaN, Infinity, -Infinity); *integer when it has no fraction, exponent or word. */
-static bool number(scan_t *s, bool *integer)
+static void digits(scan_t *s)
 {
-    *integer = false;
+    while (s->p < s->end && is_digit(*s->p)) {
+        s->p++;
+    }
+}
+
+/* A number (RFC 8259, or NaN, Infinity, -Infinity, as Python reads them); its kind. */
+static bool number(scan_t *s, kind_t *kind)
+{
+    const char *first;
+    *kind = NUMBER;
     if (s->p < s->end && *s->p == '-') {
         s->p++;
     }
     if (s->p < s->end && *s->p == 'I') {
         return literal(s, "Infinity");
     }
+    first = s->p;
     if (s->p < s->end && *s->p == '0') {
         s->p++;
     } else if (s->p < s->end && is_digit(*s->p)) {
-        while (s->p < s->end && is_digit(*s->p)) {
-            s->p++;
-        }
+        digits(s);
     } else {
-        return fail(s, "not valid JSON (a bad number)");
+        return fail(s, "a value expected");
     }
-    *integer = true;
+    *kind = INTEGER;
     if (s->p < s->end && *s->p == '.') {
-        *integer = false;
+        *kind = NUMBER;
         s->p++;
         if (s->p >= s->end || !is_digit(*s->p)) {
-            return fail(s, "not valid JSON (a bad number)");
+            return fail(s, "a bad number");
         }
-        while (s->p < s->end && is_digit(*s->p)) {
-            s->p++;
-        }
+        digits(s);
     }
     if (s->p < s->end && (*s->p == 'e' || *s->p == 'E')) {
-        *integer = false;
+        *kind = NUMBER;
         s->p++;
         if (s->p < s->end && (*s->p == '+' || *s->p == '-')) {
             s->p++;
         }
         if (s->p >= s->end || !is_digit(*s->p)) {
-            return fail(s, "not valid JSON (a bad number)");
+            return fail(s, "a bad number");
         }
-        while (s->p < s->end && is_digit(*s->p)) {
-            s->p++;
-        }
+        digits(s);
+    }
+    if (*kind == INTEGER && s->p - first > MAX_INTEGER_DIGITS) {
+        s->p = first;
+        return fail(s, "an integer of more than 4300 digits");
     }
     return true;
 }
 
-static bool value(scan_t *s, int depth, bool wanted);
+static bool value(scan_t *s, int depth, int key);
 
-/* An object or an array; at depth 0, the object's KEY member is kept. */
+/* An object or an array at `depth` (the top object's is 0): the top object's members of a KEY are kept. */
 static bool container(scan_t *s, int depth)
 {
     const char close = *s->p == '{' ? '}' : ']';
     if (depth >= MAX_DEPTH) {
-        return fail(s, "nested too deep");
+        return fail(s, "nested more than 64 deep");
     }
     s->p++;
     skip_space(s);
@@ -170,19 +200,19 @@ static bool container(scan_t *s, int depth)
         return true;
     }
     for (;;) {
-        bool is_key = false;
+        int key = KEYS;
         skip_space(s);
         if (close == '}') {
-            if (!string(s, &is_key)) {
+            if (!string(s, &key)) {
                 return false;
             }
             skip_space(s);
             if (s->p >= s->end || *s->p != ':') {
-                return fail(s, "not valid JSON (a member without ':')");
+                return fail(s, "':' expected");
             }
             s->p++;
         }
-        if (!value(s, depth + 1, depth == 0 && is_key)) {
+        if (!value(s, depth + 1, depth == 0 ? key : KEYS)) {
             return false;
         }
         skip_space(s);
@@ -194,18 +224,19 @@ static bool container(scan_t *s, int depth)
             s->p++;
             return true;
         }
-        return fail(s, "not valid JSON");
+        return fail(s, close == '}' ? "',' or '}' expected" : "',' or ']' expected");
     }
 }
 
-/* Any value; wanted: it is the top-level KEY's, so it is kept. */
-static bool value(scan_t *s, int depth, bool wanted)
+/* Any value, at `depth`; key: the top-level KEY it is the value of (KEYS for none), whose value is kept. */
+static bool value(scan_t *s, int depth, int key)
 {
     const char *start;
-    bool integer = false, ok;
+    kind_t kind = OTHER;
+    bool ok;
     skip_space(s);
     if (s->p >= s->end) {
-        return fail(s, "not valid JSON (it ends early)");
+        return fail(s, "a value expected");
     }
     start = s->p;
     switch (*s->p) {
@@ -226,22 +257,23 @@ static bool value(scan_t *s, int depth, bool wanted)
         ok = literal(s, "null");
         break;
     case 'N':
+        kind = NUMBER;
         ok = literal(s, "NaN");
         break;
     default:
-        ok = number(s, &integer);
+        ok = number(s, &kind);
         break;
     }
-    if (ok && wanted) {
-        s->number = start;
-        s->number_len = (size_t)(s->p - start);
-        s->number_is_integer = integer;
+    if (ok && key < KEYS) { /* a repeated key: the last one counts, as in Python */
+        s->member[key].kind = kind;
+        s->member[key].value = start;
+        s->member[key].len = (size_t)(s->p - start);
     }
     return ok;
 }
 
 /* Whether the bytes are UTF-8 (RFC 3629: no overlong form, no surrogate, nothing above U+10FFFF), as
- * Python reads the file before its json module does. */
+ * Python decodes the file before its json module reads it. */
 static bool is_utf8(const unsigned char *p, size_t n)
 {
     size_t i = 0;
@@ -287,7 +319,110 @@ static cli_meta_status_t bad(char *fault, size_t fault_len, const char *what)
     return CLI_META_BAD;
 }
 
-/* The file's bytes (malloc'ed, *len of them); NULL with errno, or with EFBIG when it is too large. */
+/* "NAME must be ..., got VALUE": the value's first 40 bytes, up to its first line break. */
+static cli_meta_status_t bad_member(char *fault, size_t fault_len, const char *must, const member_t *m)
+{
+    size_t shown = 0;
+    while (shown < m->len && shown < 40 && m->value[shown] != '\n' && m->value[shown] != '\r') {
+        shown++;
+    }
+    if (fault != NULL && fault_len > 0) {
+        snprintf(fault, fault_len, "%s, got %.*s%s", must, (int)shown, m->value, shown < m->len ? "..." : "");
+    }
+    return CLI_META_BAD;
+}
+
+/* The member's number as Python's float() reads it (strtod rounds correctly too); NAN when it is none. */
+static double member_number(const member_t *m)
+{
+    char *copy;
+    double v;
+    if (m->kind != INTEGER && m->kind != NUMBER) {
+        return NAN;
+    }
+    if ((copy = malloc(m->len + 1)) == NULL) {
+        return NAN;
+    }
+    memcpy(copy, m->value, m->len);
+    copy[m->len] = '\0';
+    v = strtod(copy, NULL); /* "NaN" and "Infinity" are strtod's NaN and infinity */
+    free(copy);
+    return v;
+}
+
+cli_meta_status_t cli_meta_exclusion(const char *data, size_t len, uint32_t *exclusion_frames, char *fault,
+                                     size_t fault_len)
+{
+    char where[240];
+    const member_t *ex, *radius;
+    unsigned long v = 0;
+    scan_t s;
+    if (!is_utf8((const unsigned char *)data, len)) {
+        return bad(fault, fault_len, "not UTF-8");
+    }
+    memset(&s, 0, sizeof s);
+    s.start = s.p = data;
+    s.end = data + len;
+    if (len >= 3 && memcmp(data, "\xEF\xBB\xBF", 3) == 0) {
+        return bad(fault, fault_len, "not valid JSON: it starts with a byte order mark");
+    }
+    skip_space(&s);
+    if (s.p >= s.end) {
+        return bad(fault, fault_len, "empty: a JSON object expected");
+    }
+    if (*s.p != '{') {
+        return bad(fault, fault_len, "must hold a JSON object");
+    }
+    if (value(&s, 0, KEYS)) {
+        skip_space(&s);
+        if (s.p != s.end) {
+            (void)fail(&s, "more after the object");
+        }
+    }
+    if (s.fault != NULL) {
+        /* line and column of the fault, as Python's json module counts them (from 1) */
+        unsigned long line = 1, column = 1;
+        const char *q;
+        for (q = s.start; q < s.at; q++) {
+            if (*q == '\n') {
+                line++, column = 1;
+            } else {
+                column++;
+            }
+        }
+        snprintf(where, sizeof where, "not valid JSON: %s at line %lu column %lu", s.fault, line, column);
+        return bad(fault, fault_len, where);
+    }
+    ex = &s.member[EXCLUSION];
+    radius = &s.member[RADIUS];
+    if (ex->kind == INTEGER) {
+        const bool negative = ex->value[0] == '-';
+        size_t i;
+        for (i = negative; i < ex->len && v <= CLI_MAX_EXCLUSION; i++) {
+            v = v * 10u + (unsigned long)(ex->value[i] - '0');
+        }
+        if (negative && v != 0) {
+            v = CLI_MAX_EXCLUSION + 1u; /* -0 is 0, as Python reads it; any other is out of range */
+        }
+    }
+    if (ex->kind != ABSENT && (ex->kind != INTEGER || v > CLI_MAX_EXCLUSION)) {
+        snprintf(where, sizeof where, "exclusion_frames must be an integer in [0, %lu]", CLI_MAX_EXCLUSION);
+        return bad_member(fault, fault_len, where, ex);
+    }
+    if (radius->kind != ABSENT) {
+        const double r = member_number(radius);
+        if (!isfinite(r) || r < 0) {
+            return bad_member(fault, fault_len, "gt_radius_m must be a finite number of metres >= 0", radius);
+        }
+    }
+    if (ex->kind == ABSENT) {
+        return CLI_META_ABSENT;
+    }
+    *exclusion_frames = (uint32_t)v;
+    return CLI_META_FOUND;
+}
+
+/* The file's bytes (malloc'ed, *len of them); NULL with errno, EFBIG when it is too large. */
 static char *read_file(FILE *f, size_t *len)
 {
     char *data = malloc(CLI_MAX_META_BYTES + 1);
@@ -296,8 +431,9 @@ static char *read_file(FILE *f, size_t *len)
     }
     *len = fread(data, 1, CLI_MAX_META_BYTES + 1, f);
     if (ferror(f)) {
+        const int e = errno;
         free(data);
-        errno = EIO;
+        errno = e != 0 ? e : EIO;
         return NULL;
     }
     if (*len > CLI_MAX_META_BYTES) {
@@ -308,73 +444,41 @@ static char *read_file(FILE *f, size_t *len)
     return data;
 }
 
-cli_meta_status_t cli_meta_exclusion(const char *data, size_t len, uint32_t *exclusion_frames, char *fault,
-                                     size_t fault_len)
+/* folder/name into path; false when it does not fit. */
+static bool join(char *path, size_t size, const char *folder, const char *name)
 {
-    unsigned long v = 0;
-    scan_t s;
-    if (!is_utf8((const unsigned char *)data, len)) {
-        return bad(fault, fault_len, "not UTF-8");
-    }
-    memset(&s, 0, sizeof s);
-    s.p = data;
-    s.end = data + len;
-    skip_space(&s);
-    if (s.p >= s.end || *s.p != '{') {
-        return bad(fault, fault_len, "must hold a JSON object");
-    }
-    if (value(&s, 0, false)) {
-        skip_space(&s);
-        if (s.p != s.end) {
-            (void)fail(&s, "not valid JSON (more after the object)");
-        }
-    }
-    if (s.fault != NULL) {
-        return bad(fault, fault_len, s.fault);
-    }
-    if (s.number == NULL) {
-        return CLI_META_ABSENT;
-    }
-    if (s.number_is_integer) {
-        const bool negative = s.number[0] == '-';
-        size_t i;
-        for (i = negative; i < s.number_len && v <= CLI_MAX_EXCLUSION; i++) {
-            v = v * 10u + (unsigned long)(s.number[i] - '0');
-        }
-        s.number_is_integer = !negative || v == 0; /* -0 is 0, as Python reads it */
-    }
-    if (!s.number_is_integer || v > CLI_MAX_EXCLUSION) {
-        size_t shown = 0;
-        while (shown < s.number_len && shown < 40 && s.number[shown] != '\n' && s.number[shown] != '\r') {
-            shown++;
-        }
-        if (fault != NULL && fault_len > 0) {
-            snprintf(fault, fault_len, "exclusion_frames must be an integer in [0, %lu], got %.*s%s",
-                     CLI_MAX_EXCLUSION, (int)shown, s.number, shown < s.number_len ? "..." : "");
-        }
-        return CLI_META_BAD;
-    }
-    *exclusion_frames = (uint32_t)v;
-    return CLI_META_FOUND;
+    const size_t n = strlen(folder);
+    const int w = snprintf(path, size, "%s%s%s", folder, n > 0 && folder[n - 1] == '/' ? "" : "/", name);
+    return w >= 0 && (size_t)w < size;
 }
 
 cli_meta_status_t cli_dataset_exclusion(const char *folder, uint32_t *exclusion_frames, char *error,
                                         size_t error_len)
 {
-    char path[4096], fault[200], *data;
+    char path[4096], fault[300], *data;
     size_t len;
     cli_meta_status_t status;
+    struct stat st;
     FILE *f;
-    const int n = snprintf(path, sizeof path, "%s/dataset.json", folder);
-    if (n < 0 || (size_t)n >= sizeof path) {
+    if (!join(path, sizeof path, folder, "images") || stat(path, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        return CLI_META_ABSENT; /* not a dataset folder */
+    }
+    if (!join(path, sizeof path, folder, "dataset.json")) {
         snprintf(error, error_len, "%s: path too long", folder);
         return CLI_META_BAD;
     }
-    f = fopen(path, "rb");
-    if (f == NULL) {
+    if (stat(path, &st) != 0) {
         if (errno == ENOENT || errno == ENOTDIR) {
             return CLI_META_ABSENT;
         }
+        snprintf(error, error_len, "%s: %s", path, strerror(errno));
+        return CLI_META_BAD;
+    }
+    if (!S_ISREG(st.st_mode)) { /* a folder, a FIFO (which would block), a device */
+        snprintf(error, error_len, "%s: not a regular file", path);
+        return CLI_META_BAD;
+    }
+    if ((f = fopen(path, "rb")) == NULL) {
         snprintf(error, error_len, "%s: %s", path, strerror(errno));
         return CLI_META_BAD;
     }

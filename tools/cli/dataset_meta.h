@@ -27,8 +27,11 @@ typedef enum cli_meta_status {
  * The exclusion_frames of a dataset.json's bytes.
  *
  * They must be UTF-8 and one JSON object (RFC 8259, and NaN, Infinity and -Infinity as numbers, as
- * Python's json module reads them), nested at most 64 deep. Its member exclusion_frames must be an
- * integer written without fraction or exponent; when a key repeats, the last one counts.
+ * Python's json module reads them), nested at most 64 deep, with no integer of more than 4300 digits
+ * (Python's own bound). Of its top-level members (when a key repeats, the last one counts),
+ * exclusion_frames must be an integer written without fraction or exponent, and gt_radius_m a finite
+ * number >= 0 (which hsart run does not use, but hsart.dataset refuses otherwise). A fault's message
+ * gives its line and column.
  *
  * @param data, len        the file's bytes (need not end in a NUL)
  * @param exclusion_frames set only on CLI_META_FOUND
@@ -39,10 +42,11 @@ cli_meta_status_t cli_meta_exclusion(const char *data, size_t len, uint32_t *exc
                                      size_t fault_len);
 
 /**
- * The exclusion_frames of folder/dataset.json (cli_meta_exclusion over the file, at most
- * CLI_MAX_META_BYTES; no file is CLI_META_ABSENT).
+ * The exclusion_frames of folder/dataset.json (cli_meta_exclusion over the file, which must be a regular
+ * file of at most CLI_MAX_META_BYTES). CLI_META_ABSENT when the folder holds no images/ folder (it is no
+ * dataset folder, as hsart.dataset requires images/) or no dataset.json.
  *
- * @param folder           a dataset folder (the one that holds images/)
+ * @param folder           any path; a dataset folder is one that holds images/
  * @param exclusion_frames set only on CLI_META_FOUND
  * @param error            receives the file's path and what is wrong on CLI_META_BAD
  * @param error_len        bytes of error, at least 1
