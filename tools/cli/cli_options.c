@@ -18,7 +18,8 @@ static const char usage[] =
     "          order; a video file; or a camera index such as 0) through the descriptor, the\n"
     "          visual memory and loop detection, and prints one line per frame:\n"
     "          " CLI_RUN_COLUMNS "\n"
-    "          (frames -1 for none; score in deviations above the frame's other candidates;\n"
+    "          (frames -1 for none; score in deviations above the frame's other candidates,\n"
+    "          with --filter chain the chain's, in [0, 1];\n"
     "          candidate_score and trajectory_match in [0, 1]; best_frame: the sequence\n"
     "          filter's best candidate, a loop or not; recognised: of the last --length\n"
     "          frames; with --filter chain, best_frame is the matched frame and the last two\n"
@@ -91,8 +92,8 @@ static const char usage_more[] =
     "  --help                this text\n"
     "\n"
     "exit status: 0 done; 1 library error (its status named on stderr);\n"
-    "2 bad command line; 3 input missing or unopenable, or a dataset.json that is not valid\n"
-    "JSON or gives a bad exclusion_frames; 4 no frame (a folder without images,\n"
+    "2 bad command line; 3 input missing or unopenable, or a dataset folder's dataset.json\n"
+    "that hsart.eval would refuse (docs/cli.md); 4 no frame (a folder without images,\n"
     "a video without a readable frame);\n"
     "5 undecodable frame (describe: any; run: with --on-error stop); 6 --load/--map/--save failed.\n";
 

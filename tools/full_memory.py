@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""What a full memory decides (docs/results.md, "The decision"): the default tracker over each recording
+with a memory of a few capacities, the loops it reports and how many are false.
+
+    .venv/bin/python tools/full_memory.py [RECORDING ...] [--capacity 48 256] [--markdown]
+
+Once the memory is full, a frame that resonates with no cell is filed under its best cell without learning.
+Such a frame is neither a recognised frame nor part of the trajectory test (tracker.h). A capacity of 0 stands
+for the recording's frames, a memory that never fills. With no recording: every recording in
+../shared/datasets (or $HSART_DATASETS) and the synthetic routes of tools/results.sh under out/ (run it
+first). Each recording's exclusion_frames is its dataset.json's.
+"""
+import argparse
+import os
+import pathlib
+import sys
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "python"))
+import hsart  # noqa: E402
+from hsart.dataset import Dataset  # noqa: E402
+
+
+def default_recordings():
+    shared = pathlib.Path(os.environ.get("HSART_DATASETS", ROOT.parent / "shared" / "datasets"))
+    found = sorted(d for d in shared.iterdir() if (d / "images").is_dir()) if shared.is_dir() else []
+    return found + sorted(d for d in (ROOT / "out").glob("synthetic*") if (d / "dataset.json").is_file())
+
+
+def operating_point(ds, descriptors, capacity):
+    """(loops, false loops, frames filed without learning) of the default tracker at that capacity."""
+    tracker = hsart.Tracker(descriptors.shape[1], capacity=capacity or len(descriptors),
+                            exclusion_frames=ds.exclusion_frames)
+    decisions = [tracker.process_descriptor(d) for d in descriptors]
+    loops = [d for d in decisions if d.loop]
+    return len(loops), sum(not ds.gt[d.frame, d.matched_frame] for d in loops), sum(not d.learned for d in decisions)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("recordings", nargs="*", type=pathlib.Path)
+    parser.add_argument("--capacity", type=int, nargs="+", default=[48, 256, 0], metavar="CELLS",
+                        help="capacities to run at, 0 for the recording's frames (default 48 256 0)")
+    parser.add_argument("--markdown", action="store_true", help="print a markdown table")
+    args = parser.parse_args(argv)
+    if any(c < 0 for c in args.capacity):
+        parser.error("--capacity: cells must be 0 (the recording's frames) or more")
+    head = ["recording", "frames"] + [f"{c or 'all'} cells: loops, false, unlearned frames" for c in args.capacity]
+    rows = []
+    for path in args.recordings or default_recordings():
+        ds = Dataset(path)
+        descriptors = np.stack([hsart.describe(img) for img in ds.frames()])
+        rows.append([ds.name, len(ds)] + [", ".join(map(str, operating_point(ds, descriptors, c)))
+                                          for c in args.capacity])
+    if args.markdown:
+        print("| " + " | ".join(head) + " |")
+        print("|" + "---|" * len(head))
+        for row in rows:
+            print("| " + " | ".join(str(x) for x in row) + " |")
+    else:
+        print("  ".join(head))
+        for row in rows:
+            print("  ".join(str(x) for x in row))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
