@@ -450,8 +450,9 @@ static int command_run(const cli_options_t *o)
             break;
         }
         if (!d.learned && !full_reported) {
-            fprintf(stderr, "hsart: %s: the memory is full (%u cells): from here on frames are filed under "
-                    "their best cell and nothing more is learned (raise --capacity)\n", frame.name,
+            fprintf(stderr, "hsart: %s: the memory is full (%u cells): from here on a frame that resonates "
+                    "with no cell is filed under its best cell without learning, and loops are fewer "
+                    "(raise --capacity)\n", frame.name,
                     (unsigned)tracker.memory.count);
             full_reported = true;
         }
