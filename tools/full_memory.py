@@ -11,7 +11,6 @@ for the recording's frames, a memory that never fills. With no recording: every 
 first). Each recording's exclusion_frames is its dataset.json's.
 """
 import argparse
-import os
 import pathlib
 import sys
 
@@ -21,12 +20,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
 from hsart.dataset import Dataset  # noqa: E402
-
-
-def default_recordings():
-    shared = pathlib.Path(os.environ.get("HSART_DATASETS", ROOT.parent / "shared" / "datasets"))
-    found = sorted(d for d in shared.iterdir() if (d / "images").is_dir()) if shared.is_dir() else []
-    return found + sorted(d for d in (ROOT / "out").glob("synthetic*") if (d / "dataset.json").is_file())
+from recordings import default_recordings, print_table  # noqa: E402
 
 
 def operating_point(ds, descriptors, capacity):
@@ -54,15 +48,7 @@ def main(argv=None):
         descriptors = np.stack([hsart.describe(img) for img in ds.frames()])
         rows.append([ds.name, len(ds)] + [", ".join(map(str, operating_point(ds, descriptors, c)))
                                           for c in args.capacity])
-    if args.markdown:
-        print("| " + " | ".join(head) + " |")
-        print("|" + "---|" * len(head))
-        for row in rows:
-            print("| " + " | ".join(str(x) for x in row) + " |")
-    else:
-        print("  ".join(head))
-        for row in rows:
-            print("  ".join(str(x) for x in row))
+    print_table(head, rows, args.markdown)
     return 0
 
 

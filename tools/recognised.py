@@ -10,7 +10,6 @@ With no recording: every recording in ../shared/datasets (or $HSART_DATASETS) an
 tools/results.sh under out/ (run it first). Each recording's exclusion_frames is its dataset.json's.
 """
 import argparse
-import os
 import pathlib
 import sys
 
@@ -21,12 +20,7 @@ sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
 from hsart.dataset import Dataset  # noqa: E402
 from hsart.eval import RECOGNISED_GRID  # noqa: E402
-
-
-def default_recordings():
-    shared = pathlib.Path(os.environ.get("HSART_DATASETS", ROOT.parent / "shared" / "datasets"))
-    found = sorted(d for d in shared.iterdir() if (d / "images").is_dir()) if shared.is_dir() else []
-    return found + sorted(d for d in (ROOT / "out").glob("synthetic*") if (d / "dataset.json").is_file())
+from recordings import default_recordings, print_table  # noqa: E402
 
 
 def decided_frames(path):
@@ -55,15 +49,7 @@ def main(argv=None):
         false = [r for s, r, ok in frames if not ok and s >= stand_out]
         rows.append([name, len(true)] + [sum(r >= k for r in true) for k in grid]
                     + [len(false)] + [sum(r >= k for r in false) for k in grid])
-    if args.markdown:
-        print("| " + " | ".join(head) + " |")
-        print("|" + "---|" * len(head))
-        for row in rows:
-            print("| " + " | ".join(str(x) for x in row) + " |")
-    else:
-        print("  ".join(head))
-        for row in rows:
-            print("  ".join(str(x) for x in row))
+    print_table(head, rows, args.markdown)
     return 0
 
 

@@ -15,22 +15,15 @@ import argparse
 import contextlib
 import io
 import json
-import os
 import pathlib
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "python"))
 from hsart import eval as evaluation  # noqa: E402
+from recordings import default_recordings  # noqa: E402
 
 AP_SLACK = 0.02
-
-
-def default_recordings():
-    """The shared recordings with images/, then the generated synthetic routes, as tools/results.sh lists them."""
-    shared = pathlib.Path(os.environ.get("HSART_DATASETS", ROOT.parent / "shared" / "datasets"))
-    found = sorted(d for d in shared.glob("*") if (d / "images").is_dir())
-    return found + sorted(d for d in (ROOT / "out").glob("synthetic*") if (d / "dataset.json").is_file())
 
 
 def evaluate(recordings, bits, out):
