@@ -193,22 +193,22 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
 }
 
 /*
+ * Whether frame u, filed under cell (below the count), is evidence of the place: in a learning tracker, not
+ * after the last frame of the cell's latest run (a learning frame extends it). A later one came when the
+ * memory was full and resonated with no cell, so it was filed under its best cell without learning. A
+ * recognise-only tracker files every frame without learning, resonating or not, and keeps them all.
+ */
+static int filed_by_learning(const hsart_tracker_t *tracker, uint32_t cell, uint32_t u)
+{
+    return tracker->config.learn == 0 || u <= tracker->candidate.cells[cell].run_last;
+}
+
+/*
  * The decision's trajectory_match (tracker.h): frame t's last `length` frames t - i against the frames
  * best - off_v(i) of the best frame's own best slope v, while the query frame is seen (i <= t - start) and
  * the reference frame is still in the history; a pair whose cell is away (a working memory's mark, not
- * below the count) is skipped.
+ * below the count) is skipped, and so is one with a frame a full memory filed without learning.
  */
-/*
- * Whether frame u, filed under cell (below the count), was filed by resonance: not after the last learning
- * frame of the cell's latest run (a learning frame extends it). A full memory files a frame that resonates
- * with no cell under its best one without learning; so does a recognise-only tracker, whose cells a loaded
- * memory's or a map's keep no run (run_last none: any frame passes, as the tracker has no other evidence).
- */
-static int learned_into(const hsart_tracker_t *tracker, uint32_t cell, uint32_t u)
-{
-    return u <= tracker->candidate.cells[cell].run_last;
-}
-
 HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
 {
     const hsart_seq_t *seq = &tracker->sequence;
@@ -224,7 +224,8 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
         }
         a = hsart_seq_history_get(seq, (t - i) % h);
         b = hsart_seq_history_get(seq, (best - off) % h);
-        if (a < count && b < count && learned_into(tracker, a, t - i) && learned_into(tracker, b, best - off)) {
+        if (a < count && b < count && filed_by_learning(tracker, a, t - i) &&
+            filed_by_learning(tracker, b, best - off)) {
             sum += hsart_art_cells_match(&tracker->memory, a, b);
             pairs++;
         }
@@ -235,12 +236,11 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
 /*
  * The decision's recognised (tracker.h): the last `length` frames t - i, while seen and in the history,
  * filed under a cell in RAM that the single-frame candidate saw at least exclusion frames before t - i, at
- * the start of the older of the two runs it keeps of the cell (of its only run when it keeps one), and
- * filed by learning: not after the cell's latest run. A cell that layer has not seen (a loaded memory's or
- * a map's, or any while recognising only) has no frame of this tracker to be revisited: it does not count.
- * Nor does a frame filed after its cell's last learning frame: a full memory or a recognise-only tracker
- * files a frame under its best cell, which it need not resemble (it did not resonate), so the filing is no
- * evidence of a revisit.
+ * the start of the older of the two runs it keeps of the cell (of its only run when it keeps one). A cell
+ * that layer has not seen (a loaded memory's or a map's, or any while recognising only) has no frame of
+ * this tracker to be revisited: it does not count. Nor does a frame a full memory filed under its best
+ * cell without learning (filed_by_learning): it need not resemble the cell, so it is no evidence of a
+ * revisit.
  */
 HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker, uint32_t t)
 {
@@ -256,7 +256,7 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
             const uint32_t u = t - i;
             /* first <= u: the frame was filed under the cell, so the cell was seen by then (a working
              * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it. */
-            recognised += first <= u && u - first >= exclusion && learned_into(tracker, cell, u);
+            recognised += first <= u && u - first >= exclusion && filed_by_learning(tracker, cell, u);
         }
     }
     return recognised;

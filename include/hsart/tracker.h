@@ -187,8 +187,9 @@ typedef struct hsart_tracker_decision {
      *  loop's matched frame is before its frame. The frame a cell was seen at is the first of the two runs
      *  the single-frame candidate keeps of it (loop.h); a cell that layer has not seen (a loaded memory's or
      *  a map's before a learning frame is filed under it, and every cell while learn is 0) does not count,
-     *  nor does a frame filed after its cell's last learning frame (a full memory's frame that resonated
-     *  with no cell, filed under its best: no resonance) (docs/contract.md 7.2). The memory's own
+     *  nor, in a learning tracker, does a frame filed after its cell's last learning frame (a full
+     *  memory's frame that resonated with no cell, filed under its best: no resonance; such frames take no
+     *  part in trajectory_match either) (docs/contract.md 7.2). The memory's own
      *  evidence of a revisit, the paper's: a look-alike stretch is filed under cells new to it. Counted
      *  with a best frame only (0 otherwise), at the cost of `length` reads of the history and of the
      *  candidate layer's runs. With at least config.min_recognised of them, a loop needs no

@@ -122,3 +122,20 @@ def test_recognised_frames_stay_within_the_history():
     decisions = [tracker.process_descriptor(p) for p in stream]
     assert any(d.best_frame >= 0 for d in decisions)
     assert max(d.recognised for d in decisions) <= 3
+
+
+def test_recognise_only_over_a_snapshot_keeps_its_tests(dataset_descriptors_of):
+    """A recognise-only tracker files every frame without learning, over a snapshot's cells and runs too:
+    it keeps every frame in both tests (only a learning tracker's full memory leaves frames out), so a
+    robot that resumes its taught corridor recognising only finds the second run."""
+    descriptors = dataset_descriptors_of("corridor")
+    teacher = hsart.Tracker(descriptors.shape[1], capacity=len(descriptors), exclusion_frames=20)
+    for d in descriptors[:111]:
+        teacher.process_descriptor(d)
+    robot = hsart.Tracker(descriptors.shape[1], capacity=len(descriptors), exclusion_frames=20, learn=False)
+    robot.load(teacher.save())
+    decisions = [robot.process_descriptor(d) for d in descriptors[111:]]
+    assert not any(d.learned for d in decisions)
+    loops = [d for d in decisions if d.loop]
+    assert len(loops) >= 30
+    assert max(d.recognised for d in decisions) == hsart.loop.sequence_defaults()["length"]
