@@ -484,7 +484,7 @@ static int command_run(const cli_options_t *o)
  * exclusion_frames, as hsart.eval takes it. */
 static int dataset_exclusion(cli_options_t *o)
 {
-    char error[600];
+    char error[4096 + 400]; /* a path, and its fault */
     uint32_t frames = 0;
     const cli_meta_status_t found = cli_dataset_exclusion(o->inputs[0], &frames, error, sizeof error);
     if (found == CLI_META_BAD) {
