@@ -193,14 +193,18 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
 }
 
 /*
- * Whether frame u, filed under cell (below the count), is evidence of the place: in a learning tracker, not
- * after the last frame of the cell's latest run (a learning frame extends it). A later one came when the
- * memory was full and resonated with no cell, so it was filed under its best cell without learning. A
- * recognise-only tracker files every frame without learning, resonating or not, and keeps them all.
+ * Whether frame u, filed under cell (below the count), is evidence of the place. In a learning tracker a
+ * frame that resonates (or commits a cell) extends the cell's latest run to it; a frame filed under a cell
+ * with no run, or after its latest run, came when the memory was full and resonated with no cell, so it
+ * was filed under its best cell without learning (a taught map's or a loaded memory's cell has no run
+ * until a frame resonates with it). A frame filed so before a later resonance with the same cell counts:
+ * the runs cannot tell it apart. A recognise-only tracker files every frame without learning and records
+ * no run: the trajectory test keeps all its frames (it has nothing else to go on).
  */
 static int filed_by_learning(const hsart_tracker_t *tracker, uint32_t cell, uint32_t u)
 {
-    return tracker->config.learn == 0 || u <= tracker->candidate.cells[cell].run_last;
+    const uint32_t last = tracker->candidate.cells[cell].run_last;
+    return tracker->config.learn == 0 || (last != HSART_LOOP_NO_FRAME && u <= last);
 }
 
 /*
@@ -237,17 +241,23 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
  * The decision's recognised (tracker.h): the last `length` frames t - i, while seen and in the history,
  * filed under a cell in RAM that the single-frame candidate saw at least exclusion frames before t - i, at
  * the start of the older of the two runs it keeps of the cell (of its only run when it keeps one). A cell
- * that layer has not seen (a loaded memory's or a map's, or any while recognising only) has no frame of
- * this tracker to be revisited: it does not count. Nor does a frame a full memory filed under its best
- * cell without learning (filed_by_learning): it need not resemble the cell, so it is no evidence of a
- * revisit.
+ * that layer has not seen (a loaded memory's or a map's) has no frame of this tracker to be revisited: it
+ * does not count. Nor does a frame a full memory filed under its best cell without learning
+ * (filed_by_learning): it need not resemble the cell. Nor does a cell first seen before the history's
+ * oldest frame: the stretch it revisits is out of the matcher's reach, so it cannot be the one matched. A
+ * recognise-only tracker counts none: it files frames by their best cell, and learns no run to tell which
+ * of them resonated.
  */
 HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker, uint32_t t)
 {
     const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t count = tracker->memory.count, h = seq->history_frames;
     const uint32_t exclusion = seq->config.exclusion_frames, reach = hsart_seq_reach(seq);
+    const uint32_t lowest = t + 1u - reach; /* the history's oldest frame */
     uint32_t i, recognised = 0;
+    if (tracker->config.learn == 0) {
+        return 0;
+    }
     for (i = 0; i < seq->config.length && i < reach; i++) {
         const uint32_t cell = hsart_seq_history_get(seq, (t - i) % h);
         if (cell < count) {
@@ -256,7 +266,8 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
             const uint32_t u = t - i;
             /* first <= u: the frame was filed under the cell, so the cell was seen by then (a working
              * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it. */
-            recognised += first <= u && u - first >= exclusion && filed_by_learning(tracker, cell, u);
+            recognised += first >= lowest && first <= u && u - first >= exclusion &&
+                          filed_by_learning(tracker, cell, u);
         }
     }
     return recognised;

@@ -266,6 +266,34 @@ static void full_memory_keeps_deciding(void **state)
     assert_int_equal(tracker.frame, FRAMES);
 }
 
+/*
+ * A history shorter than a lap: the second pass's frames are filed under the first pass's cells, but that
+ * pass is out of the matcher's reach, so no frame of the second pass is recognised (the cells were first
+ * seen before the history's oldest frame).
+ */
+static void a_short_history_recognises_nothing_out_of_reach(void **state)
+{
+    hsart_tracker_config_t c = small_config();
+    hsart_tracker_t tracker;
+    uint32_t t, filed_under_old = 0;
+    (void)state;
+    make_stream(1);
+    c.history = 30;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, sizeof arena / sizeof arena[0]), HSART_OK);
+    for (t = 0; t < FRAMES; t++) {
+        hsart_tracker_decision_t d;
+        assert_int_equal(hsart_tracker_descriptor(&tracker, stream[t], DIM, &d), HSART_OK);
+        if (t >= PLACES && !d.is_new && tracker.candidate.cells[d.cell].old_first != HSART_LOOP_NO_FRAME &&
+            tracker.candidate.cells[d.cell].old_first < PLACES) {
+            filed_under_old++; /* a first-pass cell, resonating again */
+        }
+        if (t >= PLACES + LENGTH && d.sequence.best_frame != HSART_SEQ_NO_FRAME) {
+            assert_int_equal(d.recognised, 0);
+        }
+    }
+    assert_true(filed_under_old > PLACES / 2);
+}
+
 /* A memory taught on the first pass, loaded into a recognise-only tracker: it never changes, and localises. */
 static void recognise_only_localises_against_a_map(void **state)
 {
@@ -403,6 +431,7 @@ int main(void)
         cmocka_unit_test(arena_sizes),
         cmocka_unit_test(equals_its_parts),
         cmocka_unit_test(full_memory_keeps_deciding),
+        cmocka_unit_test(a_short_history_recognises_nothing_out_of_reach),
         cmocka_unit_test(recognise_only_localises_against_a_map),
         cmocka_unit_test(frame_describes_then_decides),
         cmocka_unit_test(bad_input),

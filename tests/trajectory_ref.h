@@ -20,12 +20,11 @@ static inline uint32_t ref_offset(uint32_t slope, uint32_t i)
  * t - i and best - off_v(i), while the query frame is seen and the reference frame is in the history, but
  * for the pairs with a cell not below the memory's count (a working memory's mark of a cell away) and, with
  * learned (whether each frame learned; NULL: every frame did), the pairs with a frame filed after the last
- * frame up to t that learned into its cell (a cell no frame learned into passes: a loaded memory's).
+ * frame up to t that learned into its cell, or into a cell no frame learned into (a loaded memory's).
  */
 static inline int ref_filed_by_learning(const int32_t *cells, const int *learned, uint32_t t, uint32_t u)
 {
     uint32_t v;
-    int any = 0;
     if (learned == NULL) {
         return 1;
     }
@@ -33,9 +32,8 @@ static inline int ref_filed_by_learning(const int32_t *cells, const int *learned
         if (cells[v] == cells[u] && learned[v]) {
             return u <= v;
         }
-        any |= cells[v] == cells[u];
     }
-    return any; /* no learning frame: the cell is a loaded one */
+    return 0; /* no learning frame: a loaded cell, which the frame did not resonate with */
 }
 
 static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsart_seq_t *seq, const int32_t *cells,

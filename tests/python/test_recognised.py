@@ -1,6 +1,8 @@
 """The tracker's recognised frames (tracker.h, docs/contract.md 7.3) against a direct computation from the
 frames' cells, and the loop rule that uses them: a loop needs the trajectory test or min_recognised of them."""
 import dataclasses
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -124,10 +126,11 @@ def test_recognised_frames_stay_within_the_history():
     assert max(d.recognised for d in decisions) <= 3
 
 
-def test_recognise_only_over_a_snapshot_keeps_its_tests(dataset_descriptors_of):
+def test_recognise_only_over_a_snapshot_keeps_its_trajectory_test(dataset_descriptors_of):
     """A recognise-only tracker files every frame without learning, over a snapshot's cells and runs too:
-    it keeps every frame in both tests (only a learning tracker's full memory leaves frames out), so a
-    robot that resumes its taught corridor recognising only finds the second run."""
+    it counts no recognised frame (it cannot tell which frames resonated), and keeps every frame in the
+    trajectory test (only a learning tracker's full memory leaves frames out), so a robot that resumes its
+    taught corridor recognising only finds the second run."""
     descriptors = dataset_descriptors_of("corridor")
     teacher = hsart.Tracker(descriptors.shape[1], capacity=len(descriptors), exclusion_frames=20)
     for d in descriptors[:111]:
@@ -138,4 +141,22 @@ def test_recognise_only_over_a_snapshot_keeps_its_tests(dataset_descriptors_of):
     assert not any(d.learned for d in decisions)
     loops = [d for d in decisions if d.loop]
     assert len(loops) >= 30
-    assert max(d.recognised for d in decisions) == hsart.loop.sequence_defaults()["length"]
+    assert all(d.recognised == 0 for d in decisions)
+
+
+def test_a_full_memory_over_loaded_cells_makes_no_false_loop(tmp_path):
+    """A learning tracker whose memory is full of a loaded memory's cells (a map's, a blob's) files the frames
+    of a new place under their best loaded cell, without learning; those cells have no run, so those frames
+    are neither recognised nor in the trajectory test. On a route that never comes back, no loop."""
+    subprocess.run([sys.executable, "-m", "hsart.synth", "--out", str(tmp_path), "--frames", "600", "--width", "160",
+                    "--height", "120", "--no-revisit", "--seed", "11"], check=True, capture_output=True)
+    from hsart.dataset import Dataset
+    ds = Dataset(tmp_path)
+    descriptors = np.stack([hsart.describe(img) for img in ds.frames()])
+    teacher = hsart.Tracker(descriptors.shape[1], capacity=len(descriptors), exclusion_frames=ds.exclusion_frames)
+    cells = max(teacher.process_descriptor(d).cell for d in descriptors[:300]) + 1
+    robot = hsart.Tracker(descriptors.shape[1], capacity=cells, exclusion_frames=ds.exclusion_frames)
+    robot.load(teacher.memory_blob())
+    decisions = [robot.process_descriptor(d) for d in descriptors[300:]]
+    assert sum(not d.learned for d in decisions) > 100  # full: most frames filed under a loaded cell
+    assert not any(d.loop for d in decisions)
