@@ -2,7 +2,8 @@
 """What the recognised frames tell apart (docs/results.md, "The decision"): on each recording, the decided
 frames of the temporal method with neither the score nor the trajectory test (min_score 0,
 min_trajectory_match 0), split into true loops and the false ones that stand out (score at least the default
-min_score), and how many of each have at least N recognised frames, for N of RECOGNISED_GRID.
+min_score), and how many of each have at least N recognised frames, for N of 3, 4 and 6 (the non-zero values
+of hsart.eval's RECOGNISED_GRID).
 
     .venv/bin/python tools/recognised.py [RECORDING ...] [--markdown]
 
@@ -18,7 +19,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
-from hsart.dataset import Dataset  # noqa: E402
+from hsart.dataset import Dataset, DatasetError  # noqa: E402
 from hsart.eval import RECOGNISED_GRID  # noqa: E402
 from recordings import default_recordings, print_table  # noqa: E402
 
@@ -35,7 +36,8 @@ def decided_frames(path):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("recordings", nargs="*", type=pathlib.Path)
+    parser.add_argument("recordings", nargs="*", type=pathlib.Path,
+                        help="dataset folders (default: the shared recordings and tools/results.sh's routes)")
     parser.add_argument("--markdown", action="store_true", help="print a markdown table")
     args = parser.parse_args(argv)
     stand_out = hsart.loop.sequence_defaults()["min_score"]
@@ -44,7 +46,10 @@ def main(argv=None):
            [f"false at >= {stand_out:g}"] + [f"with >= {k}" for k in grid]
     rows = []
     for path in args.recordings or default_recordings():
-        name, frames = decided_frames(path)
+        try:
+            name, frames = decided_frames(path)
+        except DatasetError as exc:
+            parser.error(str(exc))
         true = [r for _, r, ok in frames if ok]
         false = [r for s, r, ok in frames if not ok and s >= stand_out]
         rows.append([name, len(true)] + [sum(r >= k for r in true) for k in grid]

@@ -176,7 +176,8 @@ typedef struct hsart_tracker_decision {
     hsart_seq_decision_t sequence;   /**< the loop decision: sequence.loop, sequence.matched_frame */
     /** unorm16: how well the cells of the last `length` frames match the cells of the best frame's
      *  trajectory at the slope v that scores best from it (the mean of hsart_art_cells_match(cell(t - i),
-     *  cell(best_frame - off_v(i))) over the pairs whose frames are seen and both cells in RAM, docs/
+     *  cell(best_frame - off_v(i))) over the pairs whose frames are seen and both cells in RAM, but in a
+     *  learning tracker for the pairs with a frame its full memory filed without learning, docs/
      *  contract.md 7.2; 0 without a best frame or such a pair). An absolute similarity beside the sequence score's relative one: a look-alike
      *  stretch may stand out from the other candidates, but its colours differ more from the query's than
      *  a revisited place's do. sequence.loop needs it at least config.min_trajectory_match, whose default
@@ -186,10 +187,11 @@ typedef struct hsart_tracker_decision {
      *  recognised: filed under a cell in RAM seen at least exclusion_frames (the sequence's) before u, as a
      *  loop's matched frame is before its frame. The frame a cell was seen at is the first of the two runs
      *  the single-frame candidate keeps of it (loop.h); a cell that layer has not seen (a loaded memory's or
-     *  a map's before a learning frame is filed under it, and every cell while learn is 0) does not count,
-     *  nor, in a learning tracker, does a frame filed after its cell's last learning frame (a full
-     *  memory's frame that resonated with no cell, filed under its best: no resonance; such frames take no
-     *  part in trajectory_match either) (docs/contract.md 7.2). The memory's own
+     *  a map's until a frame resonates with it) does not count; nor does a frame filed under a cell with
+     *  no run or after its latest run (a full memory's frame that resonated with no cell, filed under its
+     *  best: no resonance; such frames take no part in trajectory_match either), nor a cell first seen
+     *  before the history's oldest frame; a recognise-only tracker (learn 0) counts none
+     *  (docs/contract.md 7.2). The memory's own
      *  evidence of a revisit, the paper's: a look-alike stretch is filed under cells new to it. Counted
      *  with a best frame only (0 otherwise), at the cost of `length` reads of the history and of the
      *  candidate layer's runs. With at least config.min_recognised of them, a loop needs no

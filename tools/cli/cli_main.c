@@ -451,8 +451,8 @@ static int command_run(const cli_options_t *o)
         }
         if (!d.learned && !full_reported) {
             fprintf(stderr, "hsart: %s: the memory is full (%u cells): from here on a frame that resonates "
-                    "with no cell is filed under its best cell without learning, and loops are fewer "
-                    "(raise --capacity)\n", frame.name,
+                    "with no cell is filed under its best cell without learning, and is no evidence of a "
+                    "revisit (raise --capacity)\n", frame.name,
                     (unsigned)tracker.memory.count);
             full_reported = true;
         }
