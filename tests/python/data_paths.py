@@ -1,8 +1,11 @@
-"""Where the tests find ../shared/datasets: HSART_DATASETS, else beside the repository."""
+"""Where the tests find ../shared/datasets (HSART_DATASETS, else beside the repository) and the hsart
+command-line tool (HSART_CLI, else the build tree's)."""
 import os
 import pathlib
 
 REPO = pathlib.Path(__file__).resolve().parent.parent.parent
+CLI = pathlib.Path(os.environ.get("HSART_CLI", REPO / "build" / "tools" / "cli" / "hsart"))
+CLI_MISSING = f"{CLI} not built (meson feature 'opencv')"
 
 
 def datasets_root():

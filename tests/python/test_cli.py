@@ -1,8 +1,6 @@
 """The hsart command-line tool (tools/cli) against the Python shim, on the shared dataset."""
 import csv
 import io
-import os
-import pathlib
 import shutil
 import subprocess
 
@@ -11,17 +9,16 @@ import pytest
 
 import hsart
 from conftest import dataset_path
-from data_paths import REPO
+from data_paths import CLI, CLI_MISSING, REPO
 from hsart.dataset import image_files
 
-CLI = pathlib.Path(os.environ.get("HSART_CLI", REPO / "build" / "tools" / "cli" / "hsart"))
 PARAMS = dict(vigilance=0.99, capacity=200, exclusion_frames=10, consistency=2, tolerance=2, max_gap=1, length=12,
               min_score=0.75, cell_mean_window=64)
 CLI_PARAMS = ["--vigilance", "0.99", "--capacity", "200", "--exclusion", "10", "--consistency", "2",
               "--tolerance", "2", "--max-gap", "1", "--length", "12", "--min-score", "0.75", "--cell-mean-window", "64"]
 EXIT = {"ok": 0, "library": 1, "usage": 2, "open": 3, "empty": 4, "decode": 5, "memory_file": 6}
 
-pytestmark = pytest.mark.skipif(not CLI.exists(), reason=f"{CLI} not built (meson feature 'opencv')")
+pytestmark = pytest.mark.skipif(not CLI.exists(), reason=CLI_MISSING)
 cv2 = pytest.importorskip("cv2")
 
 

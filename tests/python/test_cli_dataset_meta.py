@@ -1,17 +1,15 @@
 """`hsart run` over a dataset folder takes its dataset.json's exclusion_frames (tools/cli/dataset_meta.c), and
 reads that file as hsart.dataset.read_meta does: the same files are refused, the same value is taken."""
 import os
-import pathlib
 import subprocess
 
 import pytest
 
 from conftest import dataset_path
-from data_paths import REPO
+from data_paths import CLI, CLI_MISSING
 from hsart.dataset import MAX_EXCLUSION, DatasetError, read_meta
 
-CLI = pathlib.Path(os.environ.get("HSART_CLI", REPO / "build" / "tools" / "cli" / "hsart"))
-needs_cli = pytest.mark.skipif(not CLI.exists(), reason=f"{CLI} not built (meson feature 'opencv')")
+needs_cli = pytest.mark.skipif(not CLI.exists(), reason=CLI_MISSING)
 
 # (dataset.json's bytes, the exclusion it gives; None: refused)
 CASES = [
