@@ -138,7 +138,7 @@ HSART_NOINLINE static hsart_status_t encode_header(const hsart_tracker_t *tracke
     hsart_writer_u32(&w, tracker->frame);
     hsart_writer_u32(&w, tracker->sequence.config.length);
     hsart_writer_u32(&w, tracker->sequence.history_frames);
-    hsart_writer_u32(&w, 0);
+    hsart_writer_u32(&w, tracker->follow);
     hsart_writer_flush(&w);
     *crc = w.crc;
     return w.status;
@@ -230,7 +230,7 @@ hsart_status_t hsart_snapshot_save(const hsart_tracker_t *tracker, uint8_t *out,
 
 /* What the header and the embedded memory say, checked. */
 typedef struct header {
-    uint32_t memory, section, frame, length, history;
+    uint32_t memory, section, frame, length, history, follow;
     uint32_t dim, count, narrow; /* of the embedded memory; narrow: its weight format is 8-bit */
     size_t end; /* header + memory + section: where the CRC is */
 } header_t;
@@ -240,7 +240,7 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
 {
     uint8_t bytes[HSART_SNAPSHOT_HEADER_LENGTH];
     hsart_status_t status;
-    uint32_t reserved, crc = 0;
+    uint32_t crc = 0;
     size_t i, n;
     if (length < HSART_SNAPSHOT_HEADER_LENGTH + CRC_BYTES) {
         return HSART_ERR_TRUNCATED;
@@ -262,7 +262,7 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
     h->frame = hsart_le32_get(bytes + 16);
     h->length = hsart_le32_get(bytes + 20);
     h->history = hsart_le32_get(bytes + 24);
-    reserved = hsart_le32_get(bytes + 28);
+    h->follow = hsart_le32_get(bytes + 28);
     /* The lengths are u32: their sum fits 64 bits. */
     if ((uint64_t)HSART_SNAPSHOT_HEADER_LENGTH + h->memory + h->section + CRC_BYTES > SIZE_MAX) {
         return HSART_ERR_CORRUPT;
@@ -289,7 +289,8 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
     if (crc != hsart_le32_get(bytes)) {
         return HSART_ERR_CRC_MISMATCH;
     }
-    if (reserved != 0 || h->length == 0 || h->length > HSART_SEQ_MAX_LENGTH || h->history == 0 ||
+    /* follow: none (0), or a matched frame + 1 before the previous frame (frame - 1). */
+    if ((h->follow != 0 && h->follow >= h->frame) || h->length == 0 || h->length > HSART_SEQ_MAX_LENGTH || h->history == 0 ||
         h->memory < HSART_PERSIST_HEADER_LENGTH) {
         return HSART_ERR_CORRUPT;
     }
@@ -489,6 +490,7 @@ hsart_status_t hsart_snapshot_decode(hsart_tracker_t *tracker, hsart_persist_sou
         return status;
     }
     tracker->frame = h.frame;
+    tracker->follow = h.follow;
     return status;
 }
 

@@ -23,6 +23,8 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     c.learn = 1;
     c.min_trajectory_match = HSART_TRACKER_MIN_TRAJECTORY_MATCH;
     c.min_recognised = HSART_TRACKER_MIN_RECOGNISED;
+    c.min_follow_score = HSART_TRACKER_MIN_FOLLOW_SCORE;
+    c.min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH;
     return c;
 }
 
@@ -174,6 +176,7 @@ hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker)
         status = hsart_seq_reset(&tracker->sequence);
     }
     tracker->frame = 0;
+    tracker->follow = 0;
     return status;
 }
 
@@ -273,6 +276,47 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
     return recognised;
 }
 
+/*
+ * The decision's follow_match (tracker.h): the cells of frame t and of its best frame, when both are in RAM
+ * and filed by learning, as a pair of the trajectory test is.
+ */
+static uint32_t follow_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
+{
+    const hsart_seq_t *seq = &tracker->sequence;
+    const uint32_t count = tracker->memory.count, h = seq->history_frames;
+    const uint32_t a = hsart_seq_history_get(seq, t % h), b = hsart_seq_history_get(seq, best % h);
+    /* best < t - exclusion_frames lies in the history: the matcher scores only frames it holds. */
+    if (a < count && b < count && filed_by_learning(tracker, a, t) && filed_by_learning(tracker, b, best)) {
+        return hsart_art_cells_match(&tracker->memory, a, b);
+    }
+    return 0;
+}
+
+/*
+ * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
+ * following the previous frame's loop (tracker.h, docs/contract.md 7.2).
+ */
+static void decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+{
+    hsart_seq_decision_t *d = &decision->sequence;
+    const hsart_tracker_config_t *c = &tracker->config;
+    const uint32_t best = d->best_frame, predicted = tracker->follow;
+    decision->trajectory_match = trajectory_match(tracker, d->frame, best);
+    decision->recognised = recognised_frames(tracker, d->frame);
+    decision->follow_match = follow_match(tracker, d->frame, best);
+    if (decision->trajectory_match < c->min_trajectory_match &&
+        (c->min_recognised == 0 || decision->recognised < c->min_recognised)) {
+        d->loop = false;
+    }
+    if (!d->loop && c->min_follow_score > 0 && predicted != 0 && d->best_score >= c->min_follow_score &&
+        decision->follow_match >= c->min_follow_match &&
+        (best > predicted ? best - predicted : predicted - best) <= HSART_TRACKER_FOLLOW_TOLERANCE) {
+        d->loop = true;
+        decision->followed = 1;
+    }
+    d->matched_frame = d->loop ? best : HSART_SEQ_NO_FRAME;
+}
+
 /* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
 static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, bool learn,
                               hsart_art_result_t *r)
@@ -347,14 +391,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         hsart_seq_decision_t *d = &decision->sequence;
         status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, d);
         if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
-            const uint32_t enough = tracker->config.min_recognised;
-            decision->trajectory_match = trajectory_match(tracker, d->frame, d->best_frame);
-            decision->recognised = recognised_frames(tracker, d->frame);
-            if (decision->trajectory_match < tracker->config.min_trajectory_match &&
-                (enough == 0 || decision->recognised < enough)) {
-                d->loop = false;
-                d->matched_frame = HSART_SEQ_NO_FRAME;
-            }
+            decide(tracker, decision);
         }
     } else if (status == HSART_OK) {
         /* No cell to file under: the sequences break here and start again at the next frame. */
@@ -364,6 +401,8 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         decision->sequence.best_score = decision->sequence.sequence_score = INT32_MIN;
     }
     if (status == HSART_OK) {
+        /* matched_frame < frame < UINT32_MAX: + 1 neither wraps nor reads as none. */
+        tracker->follow = decision->sequence.loop ? decision->sequence.matched_frame + 1u : 0u;
         tracker->frame++;
     }
     return status;

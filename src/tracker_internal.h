@@ -11,11 +11,12 @@ typedef struct hsart_tracker_layout {
     size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
 } hsart_tracker_layout_t;
 
-/* The tracker's own options in range (learn 0 or 1, min_trajectory_match unorm16, min_recognised at most
- * HSART_SEQ_MAX_LENGTH): checked by both inits. */
+/* The tracker's own options in range (learn 0 or 1, min_trajectory_match and min_follow_match unorm16,
+ * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30): checked by both inits. */
 static inline int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
 {
-    return c->learn <= 1u && c->min_trajectory_match <= 65535u && c->min_recognised <= HSART_SEQ_MAX_LENGTH;
+    return c->learn <= 1u && c->min_trajectory_match <= 65535u && c->min_recognised <= HSART_SEQ_MAX_LENGTH &&
+           c->min_follow_score >= 0 && c->min_follow_score <= (1 << 30) && c->min_follow_match <= 65535u;
 }
 
 /* The arena's layout for a configuration, every size checked (tracker.c). */

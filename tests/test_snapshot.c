@@ -39,6 +39,9 @@ static hsart_tracker_config_t config(void)
     c.sequence.exclusion_frames = c.candidate.exclusion_frames = 5;
     c.candidate.consistency = 2;
     c.history = HISTORY; /* shorter than the route: the ring wraps */
+    c.min_trajectory_match = 65000; /* strict enough that frames fail it, */
+    c.min_follow_score = 128;       /* and following passes some of them (0.5) */
+    c.min_follow_match = 0;
     return c;
 }
 
@@ -73,7 +76,7 @@ static int setup(void **state)
 {
     hsart_tracker_config_t c = config();
     hsart_tracker_t t;
-    uint32_t f, loops = 0, full = 0;
+    uint32_t f, loops = 0, full = 0, followed = 0, tested = 0;
     (void)state;
     make_stream();
     assert_int_equal(hsart_tracker_init(&t, &c, arena_a, sizeof arena_a / 4), HSART_OK);
@@ -81,9 +84,12 @@ static int setup(void **state)
     for (f = 0; f < FRAMES; f++) {
         loops += straight[f].sequence.loop + straight[f].candidate.loop;
         full += !straight[f].learned;
+        followed += straight[f].followed;
+        tested += straight[f].sequence.loop && !straight[f].followed;
     }
     assert_true(loops > 10); /* the proof means something: loops of both layers, */
-    assert_true(full > 0);   /* and a memory that fills up */
+    assert_true(full > 0);   /* a memory that fills up, */
+    assert_true(followed > 0 && tested > 0); /* and loops followed from loops that passed the tests */
     return 0;
 }
 
@@ -214,6 +220,37 @@ static void fields_out_of_range(void **state)
             }
             assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_ERR_CORRUPT);
         }
+    }
+    {
+        /* The header's follow (offset 28): a matched frame + 1 at or after the snapshot's frame (60). */
+        static const uint32_t follows[] = {60, 61, 0xFFFFFFFFu};
+        size_t i, k;
+        for (i = 0; i < 3; i++) {
+            uint32_t crc;
+            memcpy(copy, blob, n);
+            for (k = 0; k < 4; k++) {
+                copy[28 + k] = (uint8_t)(follows[i] >> (8 * k));
+            }
+            crc = hsart_crc32(0, copy, n - 4);
+            for (k = 0; k < 4; k++) {
+                copy[n - 4 + k] = (uint8_t)(crc >> (8 * k));
+            }
+            assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_ERR_CORRUPT);
+        }
+        /* 59 (a matched frame 58, before the previous frame, 59) loads, and a reset forgets it. */
+        memcpy(copy, blob, n);
+        copy[28] = 59;
+        copy[29] = copy[30] = copy[31] = 0;
+        {
+            const uint32_t crc = hsart_crc32(0, copy, n - 4);
+            for (k = 0; k < 4; k++) {
+                copy[n - 4 + k] = (uint8_t)(crc >> (8 * k));
+            }
+        }
+        assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_OK);
+        assert_int_equal(b.follow, 59);
+        assert_int_equal(hsart_tracker_reset(&b), HSART_OK);
+        assert_int_equal(b.follow, 0);
     }
     assert_int_equal(b.frame, 0);
 }

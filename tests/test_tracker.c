@@ -13,6 +13,13 @@
 
 enum { DIM = 32, CAPACITY = 64, LENGTH = 6, HISTORY = 200, PLACES = 40, FRAMES = 2 * PLACES + 20 };
 
+
+
+
+
+
+
+
 /* A 2 x 1 grid of 4 x 4 bins: 32 elements. */
 static hsart_tracker_config_t small_config(void)
 {
@@ -118,6 +125,18 @@ static void assert_same_decision(const hsart_tracker_decision_t *a, const hsart_
     assert_memory_equal(&a->sequence, &b->sequence, sizeof a->sequence);
     assert_int_equal(a->trajectory_match, b->trajectory_match);
     assert_int_equal(a->recognised, b->recognised);
+    assert_int_equal(a->follow_match, b->follow_match);
+    assert_int_equal(a->followed, b->followed);
+}
+
+/* The newest pair's match, as tracker.h states it: 0 unless both frames were filed by learning. */
+static uint32_t direct_follow_match(const hsart_art_t *art, const int32_t *cells, const int *learned, uint32_t t,
+                                    uint32_t best)
+{
+    if (!ref_filed_by_learning(cells, learned, t, t) || !ref_filed_by_learning(cells, learned, t, best)) {
+        return 0;
+    }
+    return hsart_art_cells_match(art, (uint32_t)cells[t], (uint32_t)cells[best]);
 }
 
 
@@ -126,7 +145,7 @@ static void assert_same_decision(const hsart_tracker_decision_t *a, const hsart_
  * matcher called one by one, with their own buffers; the tracker's arena
  * full of garbage before init.
  */
-static void equals_its_parts_at(uint32_t min_recognised)
+static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_score, uint32_t min_follow_match)
 {
     static uint16_t weights[HSART_ART_WEIGHTS_LENGTH(DIM, CAPACITY)], scores[CAPACITY];
     static hsart_cell_t cells[CAPACITY];
@@ -142,8 +161,10 @@ static void equals_its_parts_at(uint32_t min_recognised)
     hsart_loop_t loop;
     hsart_seq_t seq;
     static int32_t cell_of[FRAMES];
-    uint32_t t, loops = 0, gated = 0, recognised = 0;
+    uint32_t t, loops = 0, gated = 0, recognised = 0, followed = 0, predicted = 0;
     c.min_recognised = min_recognised;
+    c.min_follow_score = min_follow_score;
+    c.min_follow_match = min_follow_match;
     make_stream(1);
     mc.dim = DIM;
     memset(arena, 0xA5, sizeof arena);
@@ -180,7 +201,22 @@ static void equals_its_parts_at(uint32_t min_recognised)
                     recognised++; /* the memory's cells pass it */
                 }
             }
+            want.follow_match = direct_follow_match(&art, cell_of, NULL, t, want.sequence.best_frame);
+            {
+                /* Following: the previous frame's loop predicts this frame's best frame within the tolerance. */
+                const uint32_t best = want.sequence.best_frame;
+                const uint32_t off = best > predicted ? best - predicted : predicted - best;
+                if (!want.sequence.loop && min_follow_score > 0 && predicted != 0 &&
+                    want.sequence.best_score >= min_follow_score && want.follow_match >= min_follow_match &&
+                    off <= HSART_TRACKER_FOLLOW_TOLERANCE) {
+                    want.sequence.loop = true;
+                    want.sequence.matched_frame = best;
+                    want.followed = 1;
+                    followed++;
+                }
+            }
         }
+        predicted = want.sequence.loop ? want.sequence.matched_frame + 1u : 0u;
         assert_same_decision(&got, &want);
         loops += got.sequence.loop;
     }
@@ -192,14 +228,24 @@ static void equals_its_parts_at(uint32_t min_recognised)
     } else {
         assert_true(recognised > 0); /* and recognised frames passed a loop the trajectory test would not */
     }
+    return followed;
 }
 
 static void equals_its_parts(void **state)
 {
     (void)state;
-    equals_its_parts_at(0);
-    equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED);
-    equals_its_parts_at(1);
+    uint32_t any_match, some_match;
+    assert_int_equal(equals_its_parts_at(0, 0, 0), 0);
+    (void)equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED, HSART_TRACKER_MIN_FOLLOW_SCORE,
+                              HSART_TRACKER_MIN_FOLLOW_MATCH);
+    (void)equals_its_parts_at(1, 0, 0);
+    /* The second pass ends where new places begin: the sequences still stand out for a few frames, which
+     * following at 0.5 deviations and any match passes as loops, fewer when the newest pair must match
+     * 0.69 (the new places' cells match the old ones' less), none at a score of 2^30 / 256. */
+    any_match = equals_its_parts_at(0, 128, 0);
+    some_match = equals_its_parts_at(0, 128, 45220);
+    assert_true(any_match > some_match && some_match > 0);
+    assert_int_equal(equals_its_parts_at(0, 1 << 30, 0), 0);
 }
 
 /*
@@ -236,6 +282,8 @@ static void full_memory_keeps_deciding(void **state)
             assert_int_equal(d.trajectory_match, direct_trajectory_match(&tracker.memory, &tracker.sequence, cell_of,
                                                                          learned, t, d.sequence.best_frame));
             unlearned_pairs += all_pairs != d.trajectory_match; /* a pair filed without learning left out */
+            assert_int_equal(d.follow_match, direct_follow_match(&tracker.memory, cell_of, learned, t,
+                                                                 d.sequence.best_frame));
             assert_int_equal(d.recognised, direct_recognised(cell_of, learned, t, c.sequence.length, 30,
                                                              c.candidate.exclusion_frames,
                                                              c.sequence.exclusion_frames));
@@ -397,6 +445,17 @@ static void bad_input(void **state)
     c.min_recognised = HSART_SEQ_MAX_LENGTH + 1u;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
     c.min_recognised = HSART_SEQ_MAX_LENGTH; /* above the length: never taken */
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
+    c = small_config();
+    c.min_follow_score = -1;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.min_follow_score = (1 << 30) + 1;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.min_follow_score = 1 << 30;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
+    c.min_follow_match = 65536;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.min_follow_match = 65535;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
     c = small_config();
     c.memory.choice = 0;

@@ -123,6 +123,13 @@ static void same_decisions_as_one_tracker(void **state)
                                                                               dm.frame, dm.sequence.best_frame));
             }
             dr.trajectory_match = dm.trajectory_match;
+            /* Likewise the newest pair's match; no followed loop hangs on the difference here. */
+            if (dm.sequence.best_frame != HSART_SEQ_NO_FRAME && dm.cell >= 0) {
+                assert_int_equal(dm.follow_match,
+                                 hsart_art_cells_match(&map.memory, (uint32_t)dm.cell,
+                                                       (uint32_t)cell_of[dm.sequence.best_frame]));
+            }
+            dr.follow_match = dm.follow_match;
         }
         assert_memory_equal(&dm, &dr, sizeof dm);
         if (dr.cell >= 0 && (uint32_t)dr.cell < taught_cells) {

@@ -140,6 +140,15 @@ typedef struct hsart_tracker_config {
                                            its last `length` frames are recognised (hsart_tracker_decision_t);
                                            0 turns this way off, and above the sequence's length it is never
                                            taken; default 3 (docs/results.md) */
+    int32_t min_follow_score;         /**< Q8 deviations, 0..2^30: a frame that fails the tests above is a
+                                           loop all the same when it follows the previous frame's loop
+                                           (followed, hsart_tracker_decision_t): its best frame within
+                                           HSART_TRACKER_FOLLOW_TOLERANCE of that loop's matched frame + 1,
+                                           its best_score at least this and its follow_match at least
+                                           min_follow_match; 0 turns following off; default 640 (2.5,
+                                           docs/results.md) */
+    uint32_t min_follow_match;        /**< unorm16, 0..65535: the follow_match a followed frame needs;
+                                           default 62750 (0.9575, docs/results.md) */
 } hsart_tracker_config_t;
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
@@ -153,6 +162,8 @@ typedef struct hsart_tracker {
     uint32_t *scratch;    /**< in the arena: describe scratch */
     size_t scratch_len;   /**< uint32_t elements at scratch */
     uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
+    uint32_t follow;      /**< the frame the previous frame's loop predicts for this one (its matched frame
+                               + 1), or 0 when the previous frame was no loop (kept by a snapshot) */
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
 
@@ -161,6 +172,16 @@ typedef struct hsart_tracker {
 
 /** Default min_recognised, frames (3 of the default 12): chosen by leaving one recording out (docs/results.md). */
 #define HSART_TRACKER_MIN_RECOGNISED 3u
+
+/** Default min_follow_score, Q8 deviations (2.5): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_FOLLOW_SCORE 640
+
+/** Default min_follow_match, unorm16 (0.9575): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_FOLLOW_MATCH 62750u
+
+/** Frames a followed frame's best frame may lie from the frame the previous loop predicts: a view cell
+ *  covers two to three frames, and the slopes move the match at most 0.25 frame a frame off 1. */
+#define HSART_TRACKER_FOLLOW_TOLERANCE 2u
 
 /** hsart_tracker_t.initialized after init. */
 #define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
@@ -197,6 +218,16 @@ typedef struct hsart_tracker_decision {
      *  candidate layer's runs. With at least config.min_recognised of them, a loop needs no
      *  trajectory_match. */
     uint32_t recognised;
+    /** unorm16: how well the newest frame's cell matches its best frame's cell, hsart_art_cells_match
+     *  (cell(t), cell(best_frame)), with both cells in RAM and, in a learning tracker, both frames filed by
+     *  learning (as for trajectory_match; 0 otherwise, and without a best frame). Where the trajectory's
+     *  mean lags by `length` frames, this pair tells at once that a followed stretch has left the
+     *  revisited path. */
+    uint32_t follow_match;
+    /** 1 when sequence.loop comes from following the previous frame's loop (config.min_follow_score):
+     *  a revisit goes on along the path it was found on, so once a loop has passed both tests the frames
+     *  after it need its score and the newest pair's match only, not the tests again; 0 otherwise. */
+    uint32_t followed;
 } hsart_tracker_decision_t;
 
 /**
@@ -237,7 +268,7 @@ HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config,
  * @param arena_words at least hsart_tracker_arena_words()
  * @return HSART_OK; the statuses of hsart_tracker_arena_words,
  *         hsart_art_init, hsart_loop_init and hsart_seq_init;
- *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1, min_trajectory_match above 65535, min_recognised above HSART_SEQ_MAX_LENGTH).
+ *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1, min_trajectory_match above 65535, min_recognised above HSART_SEQ_MAX_LENGTH, min_follow_score outside 0..2^30, min_follow_match above 65535).
  *         On error the tracker is marked uninitialized.
  */
 HSART_API hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,

@@ -127,7 +127,8 @@ def run_memory(descriptors, cfg, filter="sequence"):
                       tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter,
                       history=max(1, len(descriptors)), weight_bits=cfg.get("weight_bits", 16),
                       min_trajectory_match=cfg.get("min_trajectory_match"),
-                      min_recognised=cfg.get("min_recognised"), **sequence)
+                      min_recognised=cfg.get("min_recognised"), min_follow_score=cfg.get("min_follow_score"),
+                      min_follow_match=cfg.get("min_follow_match"), **sequence)
     start = time.perf_counter()
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     return decisions, time.perf_counter() - start, tracker.cells
@@ -174,16 +175,24 @@ def two_test_score(score, trajectory_match, min_score, min_trajectory_match, rec
     return min(score, bound)
 
 
+def followed_score(score, followed, min_score):
+    """The curve's score of a decided frame that follows the previous frame's loop: at least min_score, where
+    its loop is decided (contract section 9.4); others keep score."""
+    return max(score, min_score) if followed and min_score is not None else score
+
+
 def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min_recognised=0):
     """paper: single-frame candidates; temporal: the sequence filter's best frame, scored (the
-    threshold is the curve's) by two_test_score when min_trajectory_match > 0, else by its deviation;
+    threshold is the curve's) by two_test_score when min_trajectory_match > 0, else by its deviation, and a
+    followed frame at least at min_score (followed_score);
     sequence_score: ranked by its sequence score, among the frames whose trajectory_match passes
     min_trajectory_match; chain: the loops the chain filter accepts."""
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
-        return [(d.frame, d.best_frame, two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match,
-                                                       d.recognised, min_recognised))
+        return [(d.frame, d.best_frame,
+                 followed_score(two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match,
+                                               d.recognised, min_recognised), d.followed, min_score))
                 for d in decisions if d.best_frame >= 0]
     if kind == "sequence_score":
         gate = _args.fraction("min_trajectory_match", min_trajectory_match)
@@ -246,7 +255,7 @@ def run_all(gt, joint, separate, grey, cfg, methods):
         runs["nearest_neighbour"] = (det, det)
     if "separate_hs" in methods and separate is not None:
         # No trajectory test: its threshold is in the joint descriptor's units, not those of this one.
-        sep, _, _ = run_memory(separate, dict(cfg, min_trajectory_match=0.0))
+        sep, _, _ = run_memory(separate, dict(cfg, min_trajectory_match=0.0, min_follow_score=0.0))
         runs["separate_hs"] = (detections_of(sep, "temporal"), loops_of(sep))
     if "seqslam" in methods and grey is not None:
         det = seqslam.detect_preprocessed(grey, cfg["exclusion_frames"])
@@ -278,18 +287,19 @@ def other_weight_bits(bits):
 
 
 def sweep_job(recording, cfg, key):
-    """One recording at one configuration of the grid: the (score, trajectory_match, is_true, recognised) of
-    every decided frame of the temporal method (run with no gate), its R@100P and AP with no gate, and the
-    same frames' 4-tuples with the other weight format (other_weight_bits), whose loops the choice keeps clean
-    too. recording: (joint descriptors, gt)."""
+    """One recording at one configuration of the grid: the (score, trajectory_match, is_true, recognised,
+    frame, best_frame, follow_match) of every decided frame of the temporal method (run with no gate and no
+    following), its R@100P and AP with no gate, and the same frames' tuples with the other weight format
+    (other_weight_bits), whose loops the choice keeps clean too. recording: (joint descriptors, gt)."""
     joint, gt = recording
     v, k, w = key
     asked = cfg.get("weight_bits", 16)
     runs = []
     for bits in (asked, other_weight_bits(asked)):
         decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w,
-                                                 min_trajectory_match=0.0, weight_bits=bits))
-        runs.append((decisions, [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]), d.recognised)
+                                                 min_trajectory_match=0.0, min_follow_score=0.0, weight_bits=bits))
+        runs.append((decisions, [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]), d.recognised,
+                                  d.frame, d.best_frame, d.follow_match)
                                  for d in decisions if d.best_frame >= 0]))
     curve = evaluate(detections_of(runs[0][0], "temporal"), gt)
     return runs[0][1], curve.recall_at_100_precision, curve.average_precision, runs[1][1]
@@ -378,6 +388,61 @@ def choose(results, names, positives):
     return next((c for c in found if formats_agree(results, names, positives, c)), found[0])
 
 
+# Following is chosen on these grids once the rest is chosen, strictest first (0: no following): min_follow_score
+# in deviations, min_follow_match in [0, 1].
+FOLLOW_SCORE_GRID = (0.0, 3.0, 2.75, 2.5, 2.25, 2.0, 1.75, 1.5)
+FOLLOW_MATCH_GRID = tuple(round(0.97 - 0.0025 * i, 4) for i in range(13))
+FOLLOW_TOLERANCE = 2  # frames, HSART_TRACKER_FOLLOW_TOLERANCE
+
+
+def decide_following(every, threshold, match, enough, follow_score, follow_match):
+    """What the tracker decides over a recording's decided frames (sweep_job's tuples, in frame order) at
+    min_score threshold, min_trajectory_match match, min_recognised enough, min_follow_score follow_score and
+    min_follow_match follow_match (tracker.h; follow_score 0: no following): per frame (its curve score,
+    is_true, loop). A frame missing from the list (no best frame) breaks a followed stretch, as in C."""
+    gate, q = _args.fraction("min_trajectory_match", match), _args.q8("min_score", threshold)
+    fq, fgate = _args.q8("min_follow_score", follow_score), _args.fraction("min_follow_match", follow_match)
+    out, predicted, last = [], 0, None
+    for s, m, ok, recognised, frame, best, follow in every:
+        if last is None or frame != last + 1:
+            predicted = 0
+        score = round(s * 256)
+        loop = score >= q and (passes_gate(m, gate) or recognised_enough(recognised, enough))
+        followed = (not loop and fq > 0 and predicted > 0 and score >= fq and passes_gate(follow, fgate)
+                    and abs(best - predicted) <= FOLLOW_TOLERANCE)
+        loop = loop or followed
+        predicted, last = (best + 1 if loop else 0), frame
+        out.append((followed_score(two_test_score(s, m, threshold, match, recognised, enough), followed, threshold),
+                    ok, loop))
+    return out
+
+
+def choose_following(results, names, positives, choice, cache):
+    """min_follow_score and min_follow_match chosen on the recordings `names` once the rest is chosen (choice, as
+    choose() returns it): among the pairs of FOLLOW_SCORE_GRID x FOLLOW_MATCH_GRID that make no false loop on
+    any of them with either weight format, the best mean recall (three decimals; ties: the strictest).
+    cache: a dict kept between calls. Returns (min_follow_score, min_follow_match, mean recall)."""
+    key, _, _, threshold, match, enough = choice
+    with_positives = [n for n in names if positives[n]]
+    found = []
+    for follow_score in FOLLOW_SCORE_GRID:
+        for follow_match in FOLLOW_MATCH_GRID if follow_score > 0 else (0.0,):
+            decided = {}
+            for n in names:
+                for fmt, every in enumerate(list(results[n][key][0:1]) + list(results[n][key][3:4])):
+                    at = (n, key, fmt, threshold, match, enough, follow_score, follow_match)
+                    if at not in cache:
+                        cache[at] = decide_following(every, threshold, match, enough, follow_score, follow_match)
+                    decided[n, fmt] = cache[at]
+            if any(loop and not ok for frames in decided.values() for _, ok, loop in frames):
+                continue
+            recall = float(np.mean([sum(ok and loop for _, ok, loop in decided[n, 0]) / positives[n]
+                                    for n in with_positives])) if with_positives else 0.0
+            found.append((follow_score, follow_match, recall))
+    found.sort(key=lambda c: round(c[2], 3), reverse=True)  # stable: ties keep the strictest
+    return found[0]
+
+
 def sweep(recordings, cfg, grid, runner):
     """Leave-one-out choice of (vigilance, length, cell_mean_window, min_score) over the recordings
     [(name, joint descriptors, gt)] and the grid of sweep_grid(); every recording at every configuration is a
@@ -402,35 +467,44 @@ def sweep(recordings, cfg, grid, runner):
     print("\nleave one out: chosen on the others, measured on the one left out")
     other = other_weight_bits(cfg.get("weight_bits", 16))
     print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'match':>6} {'recog':>5} {'min_score':>9} "
-          f"{'loops':>6} "
+          f"{'follow':>6} {'f.match':>7} {'loops':>6} "
           f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6} {f'false {other}-bit':>12}")
+    cache = {}
     for held in names:
         others = [n for n in names if n != held]
         if not others:
             break
-        (v, k, w), _, _, threshold, match, enough = choose(results, others, positives)
-        every = results[held][(v, k, w)][0]
-        scored = gated(every, match, enough)
-        r100, ap_held = curve_at(every, threshold, match, enough, positives[held])
-        loops = [ok for s, ok in scored if s >= threshold]
-        other_loops = [ok for s, ok in gated(results[held][(v, k, w)][3], match, enough) if s >= threshold]
+        choice = choose(results, others, positives)
+        (v, k, w), _, _, threshold, match, enough = choice
+        follow_score, follow_match, _ = choose_following(results, others, positives, choice, cache)
+        rules = (threshold, match, enough, follow_score, follow_match)
+        decided = decide_following(results[held][(v, k, w)][0], *rules)
+        r100, ap_held = evaluate_scored([(score, ok) for score, ok, _ in decided], positives[held])
+        loops = [ok for _, ok, loop in decided if loop]
+        other_loops = [ok for _, ok, loop in decide_following(results[held][(v, k, w)][3], *rules) if loop]
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
-               "min_trajectory_match": match, "min_recognised": enough,
-               "loops": len(loops), "false_loops": loops.count(False),
+               "min_trajectory_match": match, "min_recognised": enough, "min_follow_score": follow_score,
+               "min_follow_match": follow_match, "loops": len(loops), "false_loops": loops.count(False),
                "false_loops_other_weight_bits": other_loops.count(False),
-               "recall": round(recall_at(scored, threshold, positives[held]), 6),
+               "recall": round(loops.count(True) / positives[held] if positives[held] else 0.0, 6),
                "recall_at_100_precision": round(r100, 6), "average_precision": round(ap_held, 6)}
         report["transfer"].append(row)
-        print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {enough:>5d} {threshold:>9.2f} {row['loops']:>6d} "
+        print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {enough:>5d} {threshold:>9.2f} "
+              f"{follow_score:>6.2f} {follow_match:>7.4f} {row['loops']:>6d} "
               f"{row['false_loops']:>6d} {row['recall']:>7.3f} {row['recall_at_100_precision']:>7.3f} "
               f"{row['average_precision']:>6.3f} {row['false_loops_other_weight_bits']:>12d}")
-    (v, k, w), recall, ap, threshold, match, enough = choose(results, names, positives)
+    choice = choose(results, names, positives)
+    (v, k, w), recall, ap, threshold, match, enough = choice
+    follow_score, follow_match, follow_recall = choose_following(results, names, positives, choice, cache)
     report["chosen_on_all"] = {"vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                                "min_trajectory_match": match, "min_recognised": enough,
-                               "mean_recall": round(recall, 6), "mean_average_precision": round(ap, 6)}
+                               "min_follow_score": follow_score, "min_follow_match": follow_match,
+                               "mean_recall": round(recall, 6), "mean_recall_following": round(follow_recall, 6),
+                               "mean_average_precision": round(ap, 6)}
     print(f"chosen on all {len(names)}: vigilance {v:.4g}, length {k}, cell_mean_window {w}, "
-          f"min_trajectory_match {match}, min_recognised {enough}, min_score {threshold} "
-          f"(mean recall {recall:.3f}, mean AP {ap:.3f})")
+          f"min_trajectory_match {match}, min_recognised {enough}, min_score {threshold}, "
+          f"min_follow_score {follow_score}, min_follow_match {follow_match} "
+          f"(mean recall {recall:.3f}, {follow_recall:.3f} following; mean AP {ap:.3f})")
     return report
 
 
@@ -552,6 +626,13 @@ def build_parser():
                    help="temporal: a loop that fails the trajectory test passes it when at least N of its last "
                    "length frames are filed under cells already seen at least exclusion frames before them (0: "
                    f"never; default {tracker_defaults()['min_recognised']})")
+    g.add_argument("--min-follow-score", type=float, default=tracker_defaults()["min_follow_score"], metavar="X",
+                   help="temporal: a frame that fails the tests is a loop all the same when it follows the previous "
+                   "frame's loop along its path and its best candidate stands X deviations out (0: no following; "
+                   f"default {tracker_defaults()['min_follow_score']})")
+    g.add_argument("--min-follow-match", type=float, default=tracker_defaults()["min_follow_match"], metavar="X",
+                   help="temporal: how well, in [0, 1], a followed frame's cell must match its best candidate's "
+                   f"(default {tracker_defaults()['min_follow_match']:.4f})")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
                         f"aliasing; 0 turns it off (default {seq['cell_mean_window']})")
@@ -651,6 +732,10 @@ def check_args(args):
         return f"--min-recognised must be in [0, {SEQ_MAX_LENGTH}], got {args.min_recognised}"
     if not 0.0 <= args.min_trajectory_match <= 1.0:
         return f"--min-trajectory-match must be in [0, 1], got {args.min_trajectory_match}"
+    if not 0.0 <= args.min_follow_match <= 1.0:
+        return f"--min-follow-match must be in [0, 1], got {args.min_follow_match}"
+    if not 0.0 <= args.min_follow_score <= 2**22:
+        return f"--min-follow-score must be in [0, 2^22] (0: no following), got {args.min_follow_score}"
     for name in ("sweep_length", "sweep_cell_mean_window"):
         values = getattr(args, name)
         if len(set(values)) != len(values):
@@ -692,6 +777,7 @@ def evaluate_all(recordings, args, runner):
             "consistency": args.consistency, "tolerance": args.chain_tolerance, "max_gap": args.max_gap,
             "length": args.length, "min_score": args.min_score, "cell_mean_window": args.cell_mean_window,
             "min_trajectory_match": args.min_trajectory_match, "min_recognised": args.min_recognised,
+            "min_follow_score": args.min_follow_score, "min_follow_match": args.min_follow_match,
             "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
             "weight_bits": args.weight_bits}
     if args.sweep:

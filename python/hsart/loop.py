@@ -39,7 +39,9 @@ class Decision:
     best frame's trajectory at its best slope (tracker.h; a loop needs it at least
     min_trajectory_match, unless at least min_recognised of those frames are recognised);
     recognised: of the last `length` frames, those filed under a cell already seen at least
-    exclusion_frames before them (tracker.h).
+    exclusion_frames before them (tracker.h); follow_match: in [0, 1], how well the newest frame's cell
+    matches best_frame's; followed: the loop follows the previous frame's loop along its path
+    (min_follow_score, min_follow_match; tracker.h).
     Frames are -1 for none.
     """
     frame: int
@@ -58,6 +60,8 @@ class Decision:
     learned: bool = True
     trajectory_match: float = 0.0
     recognised: int = 0
+    follow_match: float = 0.0
+    followed: bool = False
 
 
 def _check_result(art_result):
@@ -225,13 +229,15 @@ def _or(value, default):
 def tracker_defaults() -> dict:
     """The tracker's defaults, read from C (hsart_tracker_config_default): capacity, vigilance, choice,
     learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap, history,
-    min_trajectory_match (in [0, 1]) and min_recognised (frames)."""
+    min_trajectory_match (in [0, 1]), min_recognised (frames), min_follow_score (deviations; 0: off) and
+    min_follow_match (in [0, 1])."""
     c = lib.hsart_tracker_config_default()
     return {"capacity": c.memory.capacity, "vigilance": c.memory.vigilance / 65535, "choice": c.memory.choice / 65535,
             "learning_rate": c.memory.learning_rate / 65535, "exclusion_frames": c.sequence.exclusion_frames,
             "consistency": c.candidate.consistency, "tolerance": c.candidate.tolerance,
             "min_match": c.candidate.min_match / 65535, "max_gap": c.candidate.max_gap, "history": c.history,
-            "min_trajectory_match": c.min_trajectory_match / 65535, "min_recognised": c.min_recognised}
+            "min_trajectory_match": c.min_trajectory_match / 65535, "min_recognised": c.min_recognised,
+            "min_follow_score": c.min_follow_score / SEQ_ONE, "min_follow_match": c.min_follow_match / 65535}
 
 
 class Tracker:
@@ -259,7 +265,8 @@ class Tracker:
                  filter: str = "sequence", history: Optional[int] = None, learn: bool = True,
                  describe_config: Optional[DescribeConfig] = None, taught_map: Optional[bytes] = None,
                  weight_bits: Optional[int] = None, min_trajectory_match: Optional[float] = None,
-                 min_recognised: Optional[int] = None, **sequence: Any) -> None:
+                 min_recognised: Optional[int] = None, min_follow_score: Optional[float] = None,
+                 min_follow_match: Optional[float] = None, **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -296,6 +303,12 @@ class Tracker:
             cfg.min_trajectory_match = _args.fraction("min_trajectory_match", min_trajectory_match)
         if min_recognised is not None:
             cfg.min_recognised = _args.integer("min_recognised", min_recognised, 0, SEQ_MAX_LENGTH)
+        if min_follow_score is not None:
+            cfg.min_follow_score = _args.q8("min_follow_score", min_follow_score)
+            if cfg.min_follow_score < 0:
+                raise ValueError(f"min_follow_score must be >= 0 (0: no following), got {min_follow_score}")
+        if min_follow_match is not None:
+            cfg.min_follow_match = _args.fraction("min_follow_match", min_follow_match)
         self.config = cfg
         self._start(cfg, taught_map)
         self._decision = TrackerDecision()
@@ -382,7 +395,8 @@ class Tracker:
         return Decision(*common, bool(s.loop), _frame(s.matched_frame), s.best_score / SEQ_ONE if best >= 0 else 0.0,
                         best, s.sequence_score / SEQ_ONE if best >= 0 else 0.0, int(s.candidates),
                         learned=bool(d.learned), trajectory_match=d.trajectory_match / 65535,
-                        recognised=int(d.recognised))
+                        recognised=int(d.recognised), follow_match=d.follow_match / 65535,
+                        followed=bool(d.followed))
 
     def descriptor_array(self, descriptor: NDArray) -> NDArray:
         """descriptor checked (uint16 [dim]), contiguous and aligned for C's uint16_t reads."""
