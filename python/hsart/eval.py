@@ -70,7 +70,7 @@ from .compare import compare
 from .dataset import Dataset, DatasetError
 from .jobs import JobsError, Progress, Runner
 from ._lib import SEQ_MAX_LENGTH
-from .loop import SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
+from .loop import FOLLOW_TOLERANCE, SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
 from .metrics import evaluate, operating_point
 from .report import write_summary_tables, write_sweep_table
 from .vision import Describer, hs_quantize
@@ -392,7 +392,6 @@ def choose(results, names, positives):
 # in deviations, min_follow_match in [0, 1].
 FOLLOW_SCORE_GRID = (0.0, 3.0, 2.75, 2.5, 2.25, 2.0, 1.75, 1.5)
 FOLLOW_MATCH_GRID = tuple(round(0.97 - 0.0025 * i, 4) for i in range(13))
-FOLLOW_TOLERANCE = 2  # frames, HSART_TRACKER_FOLLOW_TOLERANCE
 
 
 def decide_following(every, threshold, match, enough, follow_score, follow_match):

@@ -22,6 +22,7 @@ NO_FRAME = 2**32 - 1
 
 
 SEQ_ONE = 256  # Q8 of seq.h
+FOLLOW_TOLERANCE = 2  # frames, HSART_TRACKER_FOLLOW_TOLERANCE (tracker.h): a followed frame's best frame from the predicted
 FILTERS = ("sequence", "chain")
 
 

@@ -65,9 +65,9 @@ def test_a_loop_needs_the_trajectory_test_or_recognised_frames(dataset_descripto
     descriptors = dataset_descriptors_of(name)
     defaults = hsart.loop.tracker_defaults()
     gate, enough = round(defaults["min_trajectory_match"] * 65535), defaults["min_recognised"]
-    ungated = run(descriptors, exclusion_frames=exclusion, min_trajectory_match=0.0)
+    ungated = run(descriptors, exclusion_frames=exclusion, min_trajectory_match=0.0, min_follow_score=0.0)
     for k in (0, 1, enough, 12):
-        decided = run(descriptors, exclusion_frames=exclusion, min_recognised=k)
+        decided = run(descriptors, exclusion_frames=exclusion, min_recognised=k, min_follow_score=0.0)
         want = [u.loop and (round(u.trajectory_match * 65535) >= gate or (k > 0 and u.recognised >= k))
                 for u in ungated]
         assert [d.loop for d in decided] == want, k
@@ -160,3 +160,40 @@ def test_a_full_memory_over_loaded_cells_makes_no_false_loop(tmp_path):
     decisions = [robot.process_descriptor(d) for d in descriptors[300:]]
     assert sum(not d.learned for d in decisions) > 100  # full: most frames filed under a loaded cell
     assert not any(d.loop for d in decisions)
+
+
+@pytest.mark.parametrize("name, exclusion", [("rtabmap-samples", 10), ("corridor", 20)])
+@pytest.mark.parametrize("follow_score, follow_match", [(None, None), (0.5, 0.0), (1.5, 0.96), (3.0, 0.9)])
+def test_following_against_its_reference(dataset_descriptors_of, name, exclusion, follow_score, follow_match):
+    """tracker.h's following, applied here to the decisions of a tracker that does not follow (its memory and
+    matcher are the same: following changes decisions only), equals the tracker's own, and hsart.eval's
+    simulation of it (decide_following, which the sweep chooses its thresholds with) agrees."""
+    from hsart.dataset import Dataset
+    from hsart.eval import decide_following
+    from data_paths import datasets_root
+    descriptors = dataset_descriptors_of(name)
+    defaults = hsart.loop.tracker_defaults()
+    score_q = round((defaults["min_follow_score"] if follow_score is None else follow_score) * 256)
+    match_q = round((defaults["min_follow_match"] if follow_match is None else follow_match) * 65535)
+    plain = run(descriptors, exclusion_frames=exclusion, min_follow_score=0.0)
+    followed = run(descriptors, exclusion_frames=exclusion, min_follow_score=follow_score,
+                   min_follow_match=follow_match)
+    predicted, want = 0, []
+    for u in plain:
+        follows = (u.best_frame >= 0 and not u.loop and score_q > 0 and predicted > 0
+                   and round(u.score * 256) >= score_q and round(u.follow_match * 65535) >= match_q
+                   and abs(u.best_frame - predicted) <= hsart.loop.FOLLOW_TOLERANCE)
+        loop = u.loop or follows
+        want.append((loop, u.best_frame if loop else -1, follows))
+        predicted = u.best_frame + 1 if loop else 0
+    assert [(d.loop, d.matched_frame, d.followed) for d in followed] == want
+    assert [d.follow_match for d in followed] == [u.follow_match for u in plain]
+    if follow_score is None or follow_score == 0.5:  # the defaults follow loops on both recordings
+        assert any(f for _, _, f in want)
+    gt = Dataset(datasets_root() / name).gt
+    every = [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]), d.recognised, d.frame, d.best_frame,
+              d.follow_match) for d in plain if d.best_frame >= 0]
+    sequence = hsart.loop.sequence_defaults()
+    simulated = decide_following(every, sequence["min_score"], defaults["min_trajectory_match"],
+                                 defaults["min_recognised"], score_q / 256, match_q / 65535)
+    assert [loop for _, _, loop in simulated] == [d.loop for d in followed if d.best_frame >= 0]

@@ -260,6 +260,8 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
     config.history = o->history;
     config.min_trajectory_match = o->min_trajectory_match;
     config.min_recognised = o->min_recognised;
+    config.min_follow_score = o->min_follow_score;
+    config.min_follow_match = o->min_follow_match;
     if (o->map != NULL) {
         return tracker_over_map(o, &config, t, arena, map_blob);
     }

@@ -64,6 +64,13 @@ static const char usage_more[] =
     "  --min-recognised N    sequence: a loop needs no trajectory test when N of its last length\n"
     "                        frames are filed under cells already seen exclusion frames\n"
     "                        before them, 0..64 (default 3; 0: always the test)\n"
+    ;
+static const char usage_follow[] =
+    "  --min-follow-score X  sequence: a frame that fails those tests is a loop when it follows the\n"
+    "                        previous frame's loop along its path and its best candidate stands X\n"
+    "                        deviations out (default 2.5; 0: no following)\n"
+    "  --min-follow-match X  sequence: how well, in [0, 1], a followed frame's cell must match its\n"
+    "                        best candidate's (default 0.9575)\n"
     "  --min-candidates N    sequence: candidates a decision needs, 2..2^31 (default 22)\n"
     "  --peak-drop X         sequence: fraction of the best score's height that bounds its peak,\n"
     "                        whose centre is the matched frame, in [0, 1] (default 0.1)\n"
@@ -103,7 +110,7 @@ enum {
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
     OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS, OPT_MIN_TRAJECTORY_MATCH,
-    OPT_MIN_RECOGNISED
+    OPT_MIN_RECOGNISED, OPT_MIN_FOLLOW_SCORE, OPT_MIN_FOLLOW_MATCH
 };
 
 static const struct option long_options[] = {
@@ -124,6 +131,8 @@ static const struct option long_options[] = {
     {"history", required_argument, NULL, OPT_HISTORY}, {"min-score", required_argument, NULL, OPT_MIN_SCORE},
     {"min-trajectory-match", required_argument, NULL, OPT_MIN_TRAJECTORY_MATCH},
     {"min-recognised", required_argument, NULL, OPT_MIN_RECOGNISED},
+    {"min-follow-score", required_argument, NULL, OPT_MIN_FOLLOW_SCORE},
+    {"min-follow-match", required_argument, NULL, OPT_MIN_FOLLOW_MATCH},
     {"cell-mean-window", required_argument, NULL, OPT_CELL_MEAN_WINDOW},
     {"min-candidates", required_argument, NULL, OPT_MIN_CANDIDATES},
     {"peak-drop", required_argument, NULL, OPT_PEAK_DROP}, {"slopes", required_argument, NULL, OPT_SLOPES},
@@ -134,6 +143,7 @@ static void print_usage(FILE *to)
 {
     fputs(usage, to);
     fputs(usage_more, to);
+    fputs(usage_follow, to);
 }
 
 static int bad(const char *option, const char *value, const char *want)
@@ -256,6 +266,8 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         o->history = t.history;
         o->min_trajectory_match = t.min_trajectory_match;
         o->min_recognised = t.min_recognised;
+        o->min_follow_score = t.min_follow_score;
+        o->min_follow_match = t.min_follow_match;
     }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         print_usage(argc < 2 ? stderr : stdout);
@@ -333,6 +345,16 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         case OPT_MIN_RECOGNISED:
             r = parse_uint("min-recognised", optarg, 0, HSART_SEQ_MAX_LENGTH, &o->min_recognised);
             break;
+        case OPT_MIN_FOLLOW_SCORE:
+            r = parse_q8("min-follow-score", optarg, &o->min_follow_score);
+            if (r == 0 && o->min_follow_score < 0) r = bad("min-follow-score", optarg, "expected 0 or more");
+            break;
+        case OPT_MIN_FOLLOW_MATCH: {
+            uint16_t q = 0;
+            r = parse_fraction("min-follow-match", optarg, false, &q);
+            o->min_follow_match = q;
+            break;
+        }
         case OPT_CELL_MEAN_WINDOW:
             r = parse_uint("cell-mean-window", optarg, 0, HSART_SEQ_MAX_CELL_MEAN_WINDOW, &o->seq.cell_mean_window);
             break;
