@@ -508,9 +508,10 @@ def sweep(recordings, cfg, grid, runner):
 
 
 # frames.csv's columns, those `hsart run` prints (tools/cli/cli_options.h CLI_RUN_COLUMNS): the decision, then why
-# the sequence filter decided it (its best candidate, the trajectory test's match, the recognised frames).
+# the sequence filter decided it (its best candidate, the trajectory test's match, the recognised frames, the
+# newest pair's match and whether the loop follows the previous frame's).
 FRAMES_COLUMNS = ["frame", "cell", "new", "loop", "matched_frame", "score", "candidate_frame", "candidate_score",
-                  "best_frame", "trajectory_match", "recognised"]
+                  "best_frame", "trajectory_match", "recognised", "follow_match", "followed"]
 
 
 def write_frames_csv(path, decisions):
@@ -520,7 +521,7 @@ def write_frames_csv(path, decisions):
         for d in decisions:
             w.writerow([d.frame, d.cell, int(d.is_new), int(d.loop), d.matched_frame, f"{d.score:.6f}",
                         d.candidate_frame, f"{d.candidate_score:.6f}", d.best_frame, f"{d.trajectory_match:.6f}",
-                        d.recognised])
+                        d.recognised, f"{d.follow_match:.6f}", int(d.followed)])
 
 
 def plot(out, ds, curves, decisions):

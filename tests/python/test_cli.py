@@ -38,7 +38,8 @@ def cli_row(d):
             "matched_frame": str(d.matched_frame), "score": f"{d.score:.6f}",
             "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}",
             "best_frame": str(d.best_frame), "trajectory_match": f"{d.trajectory_match:.6f}",
-            "recognised": str(d.recognised)}
+            "recognised": str(d.recognised), "follow_match": f"{d.follow_match:.6f}",
+            "followed": str(int(d.followed))}
 
 
 def shim_rows(frames, filter="sequence", **options):
@@ -145,7 +146,8 @@ def test_json_lines(tmp_path):
     assert [x["frame"] for x in lines] == [0, 1, 2]
     assert [x["name"] for x in lines] == [f.name for f in src]
     assert set(lines[0]) == {"frame", "name", "cell", "new", "loop", "matched_frame", "score", "candidate_frame",
-                             "candidate_score", "best_frame", "trajectory_match", "recognised"}
+                             "candidate_score", "best_frame", "trajectory_match", "recognised", "follow_match",
+                             "followed"}
 
 
 SPLIT_GROUPS = 4  # the split points k = group, group + 4, ...: four tests a parallel runner can share out
@@ -271,9 +273,10 @@ def test_help_states_c_s_defaults():
                "min-match": t["min_match"], "length": s["length"], "min-score": s["min_score"],
                "min-candidates": s["min_candidates"], "peak-drop": s["peak_drop"],
                "cell-mean-window": s["cell_mean_window"], "min-trajectory-match": t["min_trajectory_match"],
-               "min-recognised": t["min_recognised"]}
+               "min-recognised": t["min_recognised"], "min-follow-score": t["min_follow_score"],
+               "min-follow-match": t["min_follow_match"]}
     for name, value in numbers.items():
-        step = 1 / 256 if name in ("peak-drop", "min-score") else 1 / 65535  # Q8 and unorm16 steps
+        step = 1 / 256 if name in ("peak-drop", "min-score", "min-follow-score") else 1 / 65535  # Q8, unorm16
         step = 5e-4 if name == "min-trajectory-match" else step  # stated to three decimals
         assert float(stated[name].split()[0]) == pytest.approx(value, rel=2e-3, abs=step), name
     assert [float(v) for v in stated["slopes"].split(",")] == pytest.approx(list(s["slopes"]), rel=5e-3)

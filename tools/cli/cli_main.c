@@ -352,6 +352,8 @@ typedef struct verdict {
     long best_frame;         /* sequence: the best candidate, a loop or not; chain: its matched frame */
     double trajectory_match; /* sequence: unorm16 / 65535; chain: 0 */
     unsigned recognised;     /* sequence: of the last `length` frames; chain: 0 */
+    double follow_match;     /* sequence: unorm16 / 65535; chain: 0 */
+    bool followed;           /* sequence: the loop follows the previous frame's; chain: false */
 } verdict_t;
 
 static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision_t *d)
@@ -364,6 +366,8 @@ static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision
         v.best_frame = v.matched_frame;
         v.trajectory_match = 0.0;
         v.recognised = 0;
+        v.follow_match = 0.0;
+        v.followed = false;
     } else {
         v.loop = d->sequence.loop;
         v.matched_frame = frame_or_none(d->sequence.matched_frame);
@@ -371,6 +375,8 @@ static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision
         v.best_frame = frame_or_none(d->sequence.best_frame);
         v.trajectory_match = d->trajectory_match / 65535.0;
         v.recognised = (unsigned)d->recognised;
+        v.follow_match = d->follow_match / 65535.0;
+        v.followed = d->followed != 0;
     }
     return v;
 }
@@ -379,19 +385,20 @@ static void print_decision(const cli_options_t *o, const char *name, const hsart
 {
     const verdict_t v = verdict_of(o, d);
     if (o->format == CLI_CSV) {
-        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f,%ld,%.6f,%u\n", (unsigned)d->frame, (int)d->cell, (int)d->is_new,
-               (int)v.loop, v.matched_frame, v.score, frame_or_none(d->candidate.candidate_frame),
-               d->candidate.candidate_score / 65535.0, v.best_frame, v.trajectory_match, v.recognised);
+        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f,%ld,%.6f,%u,%.6f,%d\n", (unsigned)d->frame, (int)d->cell,
+               (int)d->is_new, (int)v.loop, v.matched_frame, v.score, frame_or_none(d->candidate.candidate_frame),
+               d->candidate.candidate_score / 65535.0, v.best_frame, v.trajectory_match, v.recognised,
+               v.follow_match, (int)v.followed);
         return;
     }
     printf("{\"frame\": %u, \"name\": ", (unsigned)d->frame);
     print_json_string(name);
     printf(", \"cell\": %d, \"new\": %s, \"loop\": %s, \"matched_frame\": %ld, \"score\": %.6f, "
            "\"candidate_frame\": %ld, \"candidate_score\": %.6f, \"best_frame\": %ld, \"trajectory_match\": %.6f, "
-           "\"recognised\": %u}\n",
+           "\"recognised\": %u, \"follow_match\": %.6f, \"followed\": %s}\n",
            (int)d->cell, d->is_new ? "true" : "false", v.loop ? "true" : "false", v.matched_frame, v.score,
            frame_or_none(d->candidate.candidate_frame), d->candidate.candidate_score / 65535.0, v.best_frame,
-           v.trajectory_match, v.recognised);
+           v.trajectory_match, v.recognised, v.follow_match, v.followed ? "true" : "false");
 }
 
 static int command_run(const cli_options_t *o)
