@@ -98,3 +98,40 @@ def test_the_choice_keeps_the_other_formats_curve_within_its_ap_loss():
     # Without the other format's loss, the better AP of the grid point makes the choice.
     results = {"a": {"long": (frames, 0.0, 0.9, frames), "short": (frames, 0.0, 0.8, frames)}}
     assert hsart_eval.choose(results, ["a"], {"a": 3})[0] == "long"
+
+
+def frames(*rows):
+    """Decided frames as sweep_job keeps them: (score, trajectory_match, is_true, recognised, frame,
+    best_frame, follow_match), from (frame, best_frame, score, trajectory_match, follow_match, is_true)."""
+    return [(s, m, ok, 0, t, b, f) for t, b, s, m, f, ok in rows]
+
+
+def test_following_extends_a_loop_along_its_path_and_stops_where_it_leaves():
+    # Frame 10 passes both tests; 11 and 12 fail the trajectory test but land where the loop predicts; 13
+    # lands 3 frames off the prediction; 15 comes after a frame with no best frame (14): nothing to follow.
+    every = frames((10, 0, 4.0, 0.99, 0.99, True), (11, 1, 3.0, 0.95, 0.97, True), (12, 4, 2.6, 0.95, 0.97, True),
+                   (13, 8, 3.0, 0.95, 0.97, False), (15, 9, 3.0, 0.95, 0.97, True), (16, 10, 3.0, 0.95, 0.94, True))
+    decided = hsart_eval.decide_following(every, 3.25, 0.968, 0, 2.5, 0.9575)
+    assert [loop for _, _, loop in decided] == [True, True, True, False, False, False]
+    # a followed frame ranks at min_score at least; one that is no loop keeps its two-test score
+    assert decided[1][0] == pytest.approx(3.25) and decided[3][0] < 3.25
+    off = hsart_eval.decide_following(every, 3.25, 0.968, 0, 0.0, 0.0)  # min_follow_score 0: no following
+    assert [loop for _, _, loop in off] == [True, False, False, False, False, False]
+    below = hsart_eval.decide_following(every, 3.25, 0.968, 0, 2.75, 0.9575)  # frame 12 stands 2.6 out
+    assert [loop for _, _, loop in below] == [True, True, False, False, False, False]
+    unlike = hsart_eval.decide_following(every, 3.25, 0.968, 0, 2.5, 0.98)  # the newest pair must match 0.98
+    assert [loop for _, _, loop in unlike] == [True, False, False, False, False, False]
+
+
+def test_following_is_chosen_clean_and_strictest_among_ties():
+    # a: following from frame 10 passes 11 (true) at any pair; 12 (false) stands 2.0 out with a pair's match
+    # of 0.95. b: nothing to follow. The choice must leave 12 out: a score above 2.0 or a match above 0.95.
+    a = frames((10, 0, 4.0, 0.99, 0.99, True), (11, 1, 3.0, 0.95, 0.97, True), (12, 2, 2.0, 0.95, 0.95, False))
+    b = frames((5, 0, 4.0, 0.99, 0.99, True))
+    results = {"a": {"k": (a, 0.0, 0.5)}, "b": {"k": (b, 0.0, 0.5)}}
+    choice = ("k", 0.0, 0.0, 3.25, 0.968, 0)
+    score, match, recall = hsart_eval.choose_following(results, ["a", "b"], {"a": 2, "b": 1}, choice, {})
+    assert recall == pytest.approx((1.0 + 1.0) / 2)  # a: 10 and 11 of 2 revisits; b: 5 of 1
+    assert (score, match) == (3.0, hsart_eval.FOLLOW_MATCH_GRID[0])  # the strictest pair that passes 11
+    decided = hsart_eval.decide_following(a, 3.25, 0.968, 0, score, match)
+    assert [loop for _, _, loop in decided] == [True, True, False]
