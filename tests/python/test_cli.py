@@ -208,6 +208,7 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     assert "bad.jpg: cannot be decoded" in p.stderr
     p = run("run", bad, check_exit=EXIT["empty"])  # OpenCV opens it as a video of no readable frame
     assert "no frame could be read" in p.stderr
+    assert p.stdout == ""  # no header either: the columns come with the first row
     # A corrupt JPEG in the middle of a sequence: reported, then skipped (default) or stopped.
     seq = tmp_path / "seq"
     seq.mkdir()

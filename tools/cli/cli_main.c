@@ -426,9 +426,6 @@ static int command_run(const cli_options_t *o)
         free(map_blob);
         return result;
     }
-    if (o->format == CLI_CSV) {
-        printf("%s\n", CLI_RUN_COLUMNS);
-    }
     for (;;) {
         hsart_tracker_decision_t d;
         hsart_image_t image;
@@ -464,6 +461,9 @@ static int command_run(const cli_options_t *o)
                     "revisit (raise --capacity)\n", frame.name,
                     (unsigned)tracker.memory.count);
             full_reported = true;
+        }
+        if (frames == 0 && o->format == CLI_CSV) {
+            printf("%s\n", CLI_RUN_COLUMNS); /* with the first row: an input with no frame prints nothing */
         }
         print_decision(o, frame.name, &d);
         frames++;
