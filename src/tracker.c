@@ -309,7 +309,7 @@ static void decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
         d->loop = false;
     }
     if (!d->loop && c->min_follow_score > 0 && predicted != 0 && d->best_score >= c->min_follow_score &&
-        decision->follow_match >= c->min_follow_match &&
+        decision->follow_match != 0 && decision->follow_match >= c->min_follow_match &&
         (best > predicted ? best - predicted : predicted - best) <= HSART_TRACKER_FOLLOW_TOLERANCE) {
         d->loop = true;
         decision->followed = 1;

@@ -207,7 +207,8 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
                 const uint32_t best = want.sequence.best_frame;
                 const uint32_t off = best > predicted ? best - predicted : predicted - best;
                 if (!want.sequence.loop && min_follow_score > 0 && predicted != 0 &&
-                    want.sequence.best_score >= min_follow_score && want.follow_match >= min_follow_match &&
+                    want.sequence.best_score >= min_follow_score && want.follow_match > 0 &&
+                    want.follow_match >= min_follow_match &&
                     off <= HSART_TRACKER_FOLLOW_TOLERANCE) {
                     want.sequence.loop = true;
                     want.sequence.matched_frame = best;

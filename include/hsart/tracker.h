@@ -140,15 +140,18 @@ typedef struct hsart_tracker_config {
                                            its last `length` frames are recognised (hsart_tracker_decision_t);
                                            0 turns this way off, and above the sequence's length it is never
                                            taken; default 3 (docs/results.md) */
-    int32_t min_follow_score;         /**< Q8 deviations, 0..2^30: a frame that fails the tests above is a
-                                           loop all the same when it follows the previous frame's loop
-                                           (followed, hsart_tracker_decision_t): its best frame within
+    int32_t min_follow_score;         /**< Q8 deviations, 0..2^30: a frame that is no loop (its best_score
+                                           below sequence.min_score, or both tests above failed) is a loop
+                                           all the same when it follows the previous frame's loop (followed,
+                                           hsart_tracker_decision_t): its best frame within
                                            HSART_TRACKER_FOLLOW_TOLERANCE of that loop's matched frame + 1,
-                                           its best_score at least this and its follow_match at least
-                                           min_follow_match; 0 turns following off; default 640 (2.5,
+                                           its best_score at least this and its follow_match nonzero and at
+                                           least min_follow_match. So below min_score a loop may be a
+                                           followed one. 0 turns following off; default 640 (2.5,
                                            docs/results.md) */
-    uint32_t min_follow_match;        /**< unorm16, 0..65535: the follow_match a followed frame needs;
-                                           default 62750 (0.9575, docs/results.md) */
+    uint32_t min_follow_match;        /**< unorm16, 0..65535: the follow_match a followed frame needs (a
+                                           follow_match of 0, not measured, never follows); default 62750
+                                           (0.9575, docs/results.md) */
 } hsart_tracker_config_t;
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
@@ -225,8 +228,10 @@ typedef struct hsart_tracker_decision {
      *  revisited path. */
     uint32_t follow_match;
     /** 1 when sequence.loop comes from following the previous frame's loop (config.min_follow_score):
-     *  a revisit goes on along the path it was found on, so once a loop has passed both tests the frames
-     *  after it need its score and the newest pair's match only, not the tests again; 0 otherwise. */
+     *  a revisit goes on along the path it was found on, so once a frame has passed the tests the frames
+     *  after it need min_follow_score and the newest pair's match only, not min_score and the tests; a
+     *  followed loop is followed in turn, so a stretch goes on until a frame lands off the path, stands
+     *  out too little or matches too little; 0 otherwise. */
     uint32_t followed;
 } hsart_tracker_decision_t;
 

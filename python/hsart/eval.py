@@ -186,7 +186,8 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min
     threshold is the curve's) by two_test_score when min_trajectory_match > 0, else by its deviation, and a
     followed frame at least at min_score (followed_score);
     sequence_score: ranked by its sequence score, among the frames whose trajectory_match passes
-    min_trajectory_match; chain: the loops the chain filter accepts."""
+    min_trajectory_match, whose recognised frames reach min_recognised, or that are followed; chain: the loops
+    the chain filter accepts."""
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
@@ -197,7 +198,7 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min
     if kind == "sequence_score":
         gate = _args.fraction("min_trajectory_match", min_trajectory_match)
         return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
-                if d.best_frame >= 0 and (passes_gate(d.trajectory_match, gate)
+                if d.best_frame >= 0 and (passes_gate(d.trajectory_match, gate) or d.followed
                                           or recognised_enough(d.recognised, min_recognised))]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]
 
@@ -242,7 +243,8 @@ def run_all(gt, joint, separate, grey, cfg, methods):
         runs["temporal_uncentred"] = (detections_of(plain, "temporal", gate, cfg["min_score"], enough),
                                       loops_of(plain))
     if "temporal_ungated" in methods:
-        # The test only takes loops back (tracker.h): the matcher's own loops are its decided frames at min_score.
+        # The matcher's own loops, its decided frames at min_score: without the tests, which take loops back,
+        # and without following, which adds loops (tracker.h).
         det = detections_of(decisions, "temporal")
         threshold = _args.q8("min_score", cfg["min_score"])
         runs["temporal_ungated"] = (det, [x for x in det if round(x[2] * 256) >= threshold])
@@ -407,8 +409,8 @@ def decide_following(every, threshold, match, enough, follow_score, follow_match
             predicted = 0
         score = round(s * 256)
         loop = score >= q and (passes_gate(m, gate) or recognised_enough(recognised, enough))
-        followed = (not loop and fq > 0 and predicted > 0 and score >= fq and passes_gate(follow, fgate)
-                    and abs(best - predicted) <= FOLLOW_TOLERANCE)
+        followed = (not loop and fq > 0 and predicted > 0 and score >= fq and follow > 0
+                    and passes_gate(follow, fgate) and abs(best - predicted) <= FOLLOW_TOLERANCE)
         loop = loop or followed
         predicted, last = (best + 1 if loop else 0), frame
         out.append((followed_score(two_test_score(s, m, threshold, match, recognised, enough), followed, threshold),

@@ -22,7 +22,7 @@ NO_FRAME = 2**32 - 1
 
 
 SEQ_ONE = 256  # Q8 of seq.h
-FOLLOW_TOLERANCE = 2  # frames, HSART_TRACKER_FOLLOW_TOLERANCE (tracker.h): a followed frame's best frame from the predicted
+FOLLOW_TOLERANCE = 2  # frames from the predicted one a followed frame's best may lie (HSART_TRACKER_FOLLOW_TOLERANCE)
 FILTERS = ("sequence", "chain")
 
 
@@ -305,8 +305,8 @@ class Tracker:
         if min_recognised is not None:
             cfg.min_recognised = _args.integer("min_recognised", min_recognised, 0, SEQ_MAX_LENGTH)
         if min_follow_score is not None:
-            cfg.min_follow_score = _args.q8("min_follow_score", min_follow_score)
-            if cfg.min_follow_score < 0:
+            cfg.min_follow_score = _args.q8("min_follow_score", min_follow_score)  # rounded to 1/256
+            if min_follow_score < 0:
                 raise ValueError(f"min_follow_score must be >= 0 (0: no following), got {min_follow_score}")
         if min_follow_match is not None:
             cfg.min_follow_match = _args.fraction("min_follow_match", min_follow_match)

@@ -181,7 +181,8 @@ def test_following_against_its_reference(dataset_descriptors_of, name, exclusion
     predicted, want = 0, []
     for u in plain:
         follows = (u.best_frame >= 0 and not u.loop and score_q > 0 and predicted > 0
-                   and round(u.score * 256) >= score_q and round(u.follow_match * 65535) >= match_q
+                   and round(u.score * 256) >= score_q and u.follow_match > 0
+                   and round(u.follow_match * 65535) >= match_q
                    and abs(u.best_frame - predicted) <= hsart.loop.FOLLOW_TOLERANCE)
         loop = u.loop or follows
         want.append((loop, u.best_frame if loop else -1, follows))

@@ -14,7 +14,7 @@ def test_committed_v2_snapshot_resumes():
     blob = (DATA / "tracker_v2.bin").read_bytes()
     want = json.loads((DATA / "tracker_v2.json").read_text())
     # Saved by a version without the trajectory test: its decisions are the ones with the test off.
-    tracker = hsart.Tracker(want["dim"], **{"min_trajectory_match": 0.0, **want["config"]})
+    tracker = hsart.Tracker(want["dim"], **{"min_trajectory_match": 0.0, "min_follow_score": 0.0, **want["config"]})
     tracker.load(blob)
     assert tracker.frame == want["saved_at_frame"]
     assert tracker.cells == want["cells"]

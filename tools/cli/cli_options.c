@@ -20,10 +20,12 @@ static const char usage[] =
     "          " CLI_RUN_COLUMNS "\n"
     "          (frames -1 for none; score in deviations above the frame's other candidates,\n"
     "          with --filter chain the chain's, in [0, 1];\n"
-    "          candidate_score and trajectory_match in [0, 1]; best_frame: the sequence\n"
-    "          filter's best candidate, a loop or not; recognised: of the last --length\n"
-    "          frames; with --filter chain, best_frame is the matched frame and the last two\n"
-    "          are 0). Memory use is fixed by --capacity.\n"
+    "          candidate_score, trajectory_match and follow_match in [0, 1]; best_frame: the\n"
+    "          sequence filter's best candidate, a loop or not; recognised: of the last\n"
+    "          --length frames; follow_match: the frame's cell against best_frame's;\n"
+    "          followed: 1 when the loop follows the previous frame's; with --filter chain,\n"
+    "          best_frame is the matched frame and the last four are 0). Memory use is fixed\n"
+    "          by --capacity.\n"
     "\n"
     "descriptor (docs/contract.md section 3):\n"
     "  --hue-bins N          hue bins, 1..32 (default 8)\n"
@@ -57,7 +59,8 @@ static const char usage_more[] =
     "                        8 above 65536 cells; each frame costs history x length x slopes\n"
     "                        additions)\n"
     "  --min-score X         sequence: how far the best candidate must stand above the frame's\n"
-    "                        other candidates, in their mean absolute deviations (default 3.25)\n"
+    "                        other candidates, in their mean absolute deviations, for a loop that\n"
+    "                        does not follow the previous frame's (default 3.25)\n"
     "  --min-trajectory-match X  sequence: how well, in [0, 1], the cells of the last length frames\n"
     "                        must match those of the best candidate's stretch (default 0.968;\n"
     "                        0: no such test)\n"
@@ -66,9 +69,10 @@ static const char usage_more[] =
     "                        before them, 0..64 (default 3; 0: always the test)\n"
     ;
 static const char usage_follow[] =
-    "  --min-follow-score X  sequence: a frame that fails those tests is a loop when it follows the\n"
-    "                        previous frame's loop along its path and its best candidate stands X\n"
-    "                        deviations out (default 2.5; 0: no following)\n"
+    "  --min-follow-score X  sequence: a frame that is no loop (below --min-score, or failing both\n"
+    "                        tests) is one all the same when it follows the previous frame's loop\n"
+    "                        along its path and its best candidate stands X deviations out, X in\n"
+    "                        [0, 2^22], rounded to 1/256 (default 2.5; 0: no following)\n"
     "  --min-follow-match X  sequence: how well, in [0, 1], a followed frame's cell must match its\n"
     "                        best candidate's (default 0.9575)\n"
     "  --min-candidates N    sequence: candidates a decision needs, 2..2^31 (default 22)\n"
@@ -347,7 +351,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             break;
         case OPT_MIN_FOLLOW_SCORE:
             r = parse_q8("min-follow-score", optarg, &o->min_follow_score);
-            if (r == 0 && o->min_follow_score < 0) r = bad("min-follow-score", optarg, "expected 0 or more");
+            if (r == 0 && strtod(optarg, NULL) < 0) r = bad("min-follow-score", optarg, "expected 0 or more");
             break;
         case OPT_MIN_FOLLOW_MATCH: {
             uint16_t q = 0;

@@ -49,7 +49,8 @@ def decision_fields(d):
 def main():
     args = committed.arguments(__doc__.splitlines()[0], "snapshot")
     stream = descriptors()
-    tracker = hsart.Tracker(16, min_trajectory_match=0.0, **CONFIG)  # as the version that wrote it decided
+    # as the version that wrote it decided: no trajectory test, no following
+    tracker = hsart.Tracker(16, min_trajectory_match=0.0, min_follow_score=0.0, **CONFIG)
     for d in stream[:SAVED_AT]:
         tracker.process_descriptor(d)
     blob = tracker.save()
