@@ -290,8 +290,8 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
         return HSART_ERR_CRC_MISMATCH;
     }
     /* follow: none (0), or a matched frame + 1 before the previous frame (frame - 1). */
-    if ((h->follow != 0 && h->follow >= h->frame) || h->length == 0 || h->length > HSART_SEQ_MAX_LENGTH || h->history == 0 ||
-        h->memory < HSART_PERSIST_HEADER_LENGTH) {
+    if ((h->follow != 0 && h->follow >= h->frame) || h->length == 0 || h->length > HSART_SEQ_MAX_LENGTH ||
+        h->history == 0 || h->memory < HSART_PERSIST_HEADER_LENGTH) {
         return HSART_ERR_CORRUPT;
     }
     return HSART_OK;

@@ -211,6 +211,20 @@ static int filed_by_learning(const hsart_tracker_t *tracker, uint32_t cell, uint
 }
 
 /*
+ * hsart_art_cells_match of the cells of frames u and v (in the history), with *measured 1, when both cells
+ * are in RAM (not a working memory's mark of a cell away) and both frames were filed by learning: a pair of
+ * the trajectory test, and the decision's follow_match. Otherwise 0, with *measured 0.
+ */
+static uint32_t pair_match(const hsart_tracker_t *tracker, uint32_t u, uint32_t v, uint32_t *measured)
+{
+    const hsart_seq_t *seq = &tracker->sequence;
+    const uint32_t count = tracker->memory.count, h = seq->history_frames;
+    const uint32_t a = hsart_seq_history_get(seq, u % h), b = hsart_seq_history_get(seq, v % h);
+    *measured = a < count && b < count && filed_by_learning(tracker, a, u) && filed_by_learning(tracker, b, v);
+    return *measured ? hsart_art_cells_match(&tracker->memory, a, b) : 0u;
+}
+
+/*
  * The decision's trajectory_match (tracker.h): frame t's last `length` frames t - i against the frames
  * best - off_v(i) of the best frame's own best slope v, while the query frame is seen (i <= t - start) and
  * the reference frame is still in the history; a pair whose cell is away (a working memory's mark, not
@@ -219,23 +233,17 @@ static int filed_by_learning(const hsart_tracker_t *tracker, uint32_t cell, uint
 HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
 {
     const hsart_seq_t *seq = &tracker->sequence;
-    const uint32_t count = tracker->memory.count, h = seq->history_frames;
     const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
     const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, t, best)];
     uint32_t i, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
     for (i = 0; i < seq->config.length && i <= t - seq->start; i++) {
         const uint32_t off = hsart_seq_off(slope, i);
-        uint32_t a, b;
+        uint32_t measured;
         if (off > best - lowest) {
             break;
         }
-        a = hsart_seq_history_get(seq, (t - i) % h);
-        b = hsart_seq_history_get(seq, (best - off) % h);
-        if (a < count && b < count && filed_by_learning(tracker, a, t - i) &&
-            filed_by_learning(tracker, b, best - off)) {
-            sum += hsart_art_cells_match(&tracker->memory, a, b);
-            pairs++;
-        }
+        sum += pair_match(tracker, t - i, best - off, &measured);
+        pairs += measured;
     }
     return pairs ? sum / pairs : 0;
 }
@@ -277,22 +285,6 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
 }
 
 /*
- * The decision's follow_match (tracker.h): the cells of frame t and of its best frame, when both are in RAM
- * and filed by learning, as a pair of the trajectory test is.
- */
-static uint32_t follow_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
-{
-    const hsart_seq_t *seq = &tracker->sequence;
-    const uint32_t count = tracker->memory.count, h = seq->history_frames;
-    const uint32_t a = hsart_seq_history_get(seq, t % h), b = hsart_seq_history_get(seq, best % h);
-    /* best < t - exclusion_frames lies in the history: the matcher scores only frames it holds. */
-    if (a < count && b < count && filed_by_learning(tracker, a, t) && filed_by_learning(tracker, b, best)) {
-        return hsart_art_cells_match(&tracker->memory, a, b);
-    }
-    return 0;
-}
-
-/*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
  * following the previous frame's loop (tracker.h, docs/contract.md 7.2).
  */
@@ -301,9 +293,11 @@ static void decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
     hsart_seq_decision_t *d = &decision->sequence;
     const hsart_tracker_config_t *c = &tracker->config;
     const uint32_t best = d->best_frame, predicted = tracker->follow;
+    uint32_t measured;
     decision->trajectory_match = trajectory_match(tracker, d->frame, best);
     decision->recognised = recognised_frames(tracker, d->frame);
-    decision->follow_match = follow_match(tracker, d->frame, best);
+    /* The best frame lies in the history: the matcher scores only the frames it holds. */
+    decision->follow_match = pair_match(tracker, d->frame, best, &measured);
     if (decision->trajectory_match < c->min_trajectory_match &&
         (c->min_recognised == 0 || decision->recognised < c->min_recognised)) {
         d->loop = false;
