@@ -286,13 +286,17 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
 
 /*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
- * following the previous frame's loop (tracker.h, docs/contract.md 7.2).
+ * following the path of an earlier loop (tracker.h, docs/contract.md 7.2). Returns the frame the path
+ * predicts for the next frame's best: this best frame + 1 after a loop, or when this frame's best frame
+ * stays on the path it was predicted at; 0 when it leaves it (or there was no path).
  */
-static void decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+static uint32_t decide(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
 {
     hsart_seq_decision_t *d = &decision->sequence;
     const hsart_tracker_config_t *c = &tracker->config;
     const uint32_t best = d->best_frame, predicted = tracker->follow;
+    const int on_path = predicted != 0 &&
+                        (best > predicted ? best - predicted : predicted - best) <= HSART_TRACKER_FOLLOW_TOLERANCE;
     uint32_t measured;
     decision->trajectory_match = trajectory_match(tracker, d->frame, best);
     decision->recognised = recognised_frames(tracker, d->frame);
@@ -302,13 +306,14 @@ static void decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
         (c->min_recognised == 0 || decision->recognised < c->min_recognised)) {
         d->loop = false;
     }
-    if (!d->loop && c->min_follow_score > 0 && predicted != 0 && d->best_score >= c->min_follow_score &&
-        decision->follow_match != 0 && decision->follow_match >= c->min_follow_match &&
-        (best > predicted ? best - predicted : predicted - best) <= HSART_TRACKER_FOLLOW_TOLERANCE) {
+    if (!d->loop && on_path && c->min_follow_score > 0 && d->best_score >= c->min_follow_score &&
+        decision->follow_match != 0 && decision->follow_match >= c->min_follow_match) {
         d->loop = true;
         decision->followed = 1;
     }
     d->matched_frame = d->loop ? best : HSART_SEQ_NO_FRAME;
+    /* best < frame < UINT32_MAX: + 1 neither wraps nor reads as none. */
+    return d->loop || on_path ? best + 1u : 0u;
 }
 
 /* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
@@ -332,6 +337,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     hsart_status_t status;
     const void *input = descriptor;
     int narrow;
+    uint32_t follow = 0; /* the next frame's prediction (decide) */
     bool learn;
     if (tracker == NULL || descriptor == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
@@ -385,7 +391,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         hsart_seq_decision_t *d = &decision->sequence;
         status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, d);
         if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
-            decide(tracker, decision);
+            follow = decide(tracker, decision);
         }
     } else if (status == HSART_OK) {
         /* No cell to file under: the sequences break here and start again at the next frame. */
@@ -395,8 +401,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         decision->sequence.best_score = decision->sequence.sequence_score = INT32_MIN;
     }
     if (status == HSART_OK) {
-        /* matched_frame < frame < UINT32_MAX: + 1 neither wraps nor reads as none. */
-        tracker->follow = decision->sequence.loop ? decision->sequence.matched_frame + 1u : 0u;
+        tracker->follow = follow; /* 0 without a cell or a best frame: the path is lost */
         tracker->frame++;
     }
     return status;

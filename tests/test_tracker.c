@@ -203,21 +203,23 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
             }
             want.follow_match = direct_follow_match(&art, cell_of, NULL, t, want.sequence.best_frame);
             {
-                /* Following: the previous frame's loop predicts this frame's best frame within the tolerance. */
+                /* Following: a loop's path predicts this frame's best frame, within the tolerance. */
                 const uint32_t best = want.sequence.best_frame;
                 const uint32_t off = best > predicted ? best - predicted : predicted - best;
-                if (!want.sequence.loop && min_follow_score > 0 && predicted != 0 &&
+                const int on_path = predicted != 0 && off <= HSART_TRACKER_FOLLOW_TOLERANCE;
+                if (!want.sequence.loop && on_path && min_follow_score > 0 &&
                     want.sequence.best_score >= min_follow_score && want.follow_match > 0 &&
-                    want.follow_match >= min_follow_match &&
-                    off <= HSART_TRACKER_FOLLOW_TOLERANCE) {
+                    want.follow_match >= min_follow_match) {
                     want.sequence.loop = true;
                     want.sequence.matched_frame = best;
                     want.followed = 1;
                     followed++;
                 }
+                predicted = want.sequence.loop || on_path ? best + 1u : 0u; /* the path goes on, or is lost */
             }
+        } else {
+            predicted = 0; /* no best frame: no path */
         }
-        predicted = want.sequence.loop ? want.sequence.matched_frame + 1u : 0u;
         assert_same_decision(&got, &want);
         loops += got.sequence.loop;
     }

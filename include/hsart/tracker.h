@@ -150,8 +150,8 @@ typedef struct hsart_tracker_config {
                                            followed one. 0 turns following off; default 640 (2.5,
                                            docs/results.md) */
     uint32_t min_follow_match;        /**< unorm16, 0..65535: the follow_match a followed frame needs (a
-                                           follow_match of 0, not measured, never follows); default 62750
-                                           (0.9575, docs/results.md) */
+                                           follow_match of 0, not measured, never follows); default 62586
+                                           (0.955, docs/results.md) */
 } hsart_tracker_config_t;
 
 /** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
@@ -179,8 +179,8 @@ typedef struct hsart_tracker {
 /** Default min_follow_score, Q8 deviations (2.5): chosen by leaving one recording out (docs/results.md). */
 #define HSART_TRACKER_MIN_FOLLOW_SCORE 640
 
-/** Default min_follow_match, unorm16 (0.9575): chosen by leaving one recording out (docs/results.md). */
-#define HSART_TRACKER_MIN_FOLLOW_MATCH 62750u
+/** Default min_follow_match, unorm16 (0.955): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_FOLLOW_MATCH 62586u
 
 /** Frames a followed frame's best frame may lie from the frame the previous loop predicts: a view cell
  *  covers two to three frames, and the slopes move the match at most 0.25 frame a frame off 1. */

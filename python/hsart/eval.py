@@ -400,7 +400,8 @@ def decide_following(every, threshold, match, enough, follow_score, follow_match
     """What the tracker decides over a recording's decided frames (sweep_job's tuples, in frame order) at
     min_score threshold, min_trajectory_match match, min_recognised enough, min_follow_score follow_score and
     min_follow_match follow_match (tracker.h; follow_score 0: no following): per frame (its curve score,
-    is_true, loop). A frame missing from the list (no best frame) breaks a followed stretch, as in C."""
+    is_true, loop). The path a loop predicts goes on while each frame's best frame stays on it, loop or not; a
+    frame missing from the list (no best frame) ends it, as in C."""
     gate, q = _args.fraction("min_trajectory_match", match), _args.q8("min_score", threshold)
     fq, fgate = _args.q8("min_follow_score", follow_score), _args.fraction("min_follow_match", follow_match)
     out, predicted, last = [], 0, None
@@ -409,10 +410,10 @@ def decide_following(every, threshold, match, enough, follow_score, follow_match
             predicted = 0
         score = round(s * 256)
         loop = score >= q and (passes_gate(m, gate) or recognised_enough(recognised, enough))
-        followed = (not loop and fq > 0 and predicted > 0 and score >= fq and follow > 0
-                    and passes_gate(follow, fgate) and abs(best - predicted) <= FOLLOW_TOLERANCE)
+        on_path = predicted > 0 and abs(best - predicted) <= FOLLOW_TOLERANCE
+        followed = not loop and on_path and fq > 0 and score >= fq and follow > 0 and passes_gate(follow, fgate)
         loop = loop or followed
-        predicted, last = (best + 1 if loop else 0), frame
+        predicted, last = (best + 1 if loop or on_path else 0), frame
         out.append((followed_score(two_test_score(s, m, threshold, match, recognised, enough), followed, threshold),
                     ok, loop))
     return out

@@ -180,13 +180,12 @@ def test_following_against_its_reference(dataset_descriptors_of, name, exclusion
                    min_follow_match=follow_match)
     predicted, want = 0, []
     for u in plain:
-        follows = (u.best_frame >= 0 and not u.loop and score_q > 0 and predicted > 0
-                   and round(u.score * 256) >= score_q and u.follow_match > 0
-                   and round(u.follow_match * 65535) >= match_q
-                   and abs(u.best_frame - predicted) <= hsart.loop.FOLLOW_TOLERANCE)
+        on_path = u.best_frame >= 0 and predicted > 0 and abs(u.best_frame - predicted) <= hsart.loop.FOLLOW_TOLERANCE
+        follows = (on_path and not u.loop and score_q > 0 and round(u.score * 256) >= score_q
+                   and u.follow_match > 0 and round(u.follow_match * 65535) >= match_q)
         loop = u.loop or follows
         want.append((loop, u.best_frame if loop else -1, follows))
-        predicted = u.best_frame + 1 if loop else 0
+        predicted = u.best_frame + 1 if loop or on_path else 0
     assert [(d.loop, d.matched_frame, d.followed) for d in followed] == want
     assert [d.follow_match for d in followed] == [u.follow_match for u in plain]
     if follow_score is None or follow_score == 0.5:  # the defaults follow loops on both recordings

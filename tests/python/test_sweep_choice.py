@@ -135,3 +135,12 @@ def test_following_is_chosen_clean_and_strictest_among_ties():
     assert (score, match) == (3.0, hsart_eval.FOLLOW_MATCH_GRID[0])  # the strictest pair that passes 11
     decided = hsart_eval.decide_following(a, 3.25, 0.968, 0, score, match)
     assert [loop for _, _, loop in decided] == [True, True, False]
+
+
+def test_the_path_goes_on_through_a_frame_that_stands_out_too_little():
+    # 11 stands 2.0 out: no loop, but its best frame stays on the path, so 12 is followed; 13 leaves the path
+    # (best 20), and 14, back where the path would be, has no path to follow.
+    every = frames((10, 0, 4.0, 0.99, 0.99, True), (11, 1, 2.0, 0.95, 0.97, True), (12, 2, 3.0, 0.95, 0.97, True),
+                   (13, 20, 3.0, 0.95, 0.97, False), (14, 4, 3.0, 0.95, 0.97, True))
+    decided = hsart_eval.decide_following(every, 3.25, 0.968, 0, 2.5, 0.9575)
+    assert [loop for _, _, loop in decided] == [True, False, True, False, False]

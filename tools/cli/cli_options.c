@@ -74,7 +74,7 @@ static const char usage_follow[] =
     "                        along its path and its best candidate stands X deviations out, X in\n"
     "                        [0, 2^22], rounded to 1/256 (default 2.5; 0: no following)\n"
     "  --min-follow-match X  sequence: how well, in [0, 1], a followed frame's cell must match its\n"
-    "                        best candidate's (default 0.9575)\n"
+    "                        best candidate's (default 0.955)\n"
     "  --min-candidates N    sequence: candidates a decision needs, 2..2^31 (default 22)\n"
     "  --peak-drop X         sequence: fraction of the best score's height that bounds its peak,\n"
     "                        whose centre is the matched frame, in [0, 1] (default 0.1)\n"
