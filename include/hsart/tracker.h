@@ -142,13 +142,13 @@ typedef struct hsart_tracker_config {
                                            taken; default 3 (docs/results.md) */
     int32_t min_follow_score;         /**< Q8 deviations, 0..2^30: a frame that is no loop (its best_score
                                            below sequence.min_score, or both tests above failed) is a loop
-                                           all the same when it follows the previous frame's loop (followed,
-                                           hsart_tracker_decision_t): its best frame within
-                                           HSART_TRACKER_FOLLOW_TOLERANCE of that loop's matched frame + 1,
-                                           its best_score at least this and its follow_match nonzero and at
-                                           least min_follow_match. So below min_score a loop may be a
-                                           followed one. 0 turns following off; default 640 (2.5,
-                                           docs/results.md) */
+                                           all the same when it lies on the path of an earlier loop
+                                           (followed, hsart_tracker_decision_t): its best frame within
+                                           HSART_TRACKER_FOLLOW_TOLERANCE of the frame the path predicts
+                                           (hsart_tracker_t.follow), its best_score at least this and its
+                                           follow_match nonzero and at least min_follow_match. So below
+                                           min_score a loop may be a followed one. 0 turns following off;
+                                           default 640 (2.5, docs/results.md) */
     uint32_t min_follow_match;        /**< unorm16, 0..65535: the follow_match a followed frame needs (a
                                            follow_match of 0, not measured, never follows); default 62586
                                            (0.955, docs/results.md) */
@@ -165,8 +165,9 @@ typedef struct hsart_tracker {
     uint32_t *scratch;    /**< in the arena: describe scratch */
     size_t scratch_len;   /**< uint32_t elements at scratch */
     uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
-    uint32_t follow;      /**< the frame the previous frame's loop predicts for this one (its matched frame
-                               + 1), or 0 when the previous frame was no loop (kept by a snapshot) */
+    uint32_t follow;      /**< the frame a loop's path predicts for this frame's best: the previous frame's
+                               best frame + 1 when that frame was a loop or on the path, else 0 (no path;
+                               kept by a snapshot) */
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
 
@@ -182,7 +183,7 @@ typedef struct hsart_tracker {
 /** Default min_follow_match, unorm16 (0.955): chosen by leaving one recording out (docs/results.md). */
 #define HSART_TRACKER_MIN_FOLLOW_MATCH 62586u
 
-/** Frames a followed frame's best frame may lie from the frame the previous loop predicts: a view cell
+/** Frames a best frame may lie from the frame a loop's path predicts and be on the path: a view cell
  *  covers two to three frames, and the slopes move the match at most 0.25 frame a frame off 1. */
 #define HSART_TRACKER_FOLLOW_TOLERANCE 2u
 
@@ -227,11 +228,11 @@ typedef struct hsart_tracker_decision {
      *  mean lags by `length` frames, this pair tells at once that a followed stretch has left the
      *  revisited path. */
     uint32_t follow_match;
-    /** 1 when sequence.loop comes from following the previous frame's loop (config.min_follow_score):
+    /** 1 when sequence.loop comes from following the path of an earlier loop (config.min_follow_score):
      *  a revisit goes on along the path it was found on, so once a frame has passed the tests the frames
-     *  after it need min_follow_score and the newest pair's match only, not min_score and the tests; a
-     *  followed loop is followed in turn, so a stretch goes on until a frame lands off the path, stands
-     *  out too little or matches too little; 0 otherwise. */
+     *  after it need min_follow_score and the newest pair's match only, not min_score and the tests. The
+     *  path goes on from loop to loop, and through frames that stand out or match too little while their
+     *  best frames stay on it; it ends at the first frame whose best frame leaves it; 0 otherwise. */
     uint32_t followed;
 } hsart_tracker_decision_t;
 

@@ -176,7 +176,7 @@ def two_test_score(score, trajectory_match, min_score, min_trajectory_match, rec
 
 
 def followed_score(score, followed, min_score):
-    """The curve's score of a decided frame that follows the previous frame's loop: at least min_score, where
+    """The curve's score of a decided frame that follows an earlier loop's path: at least min_score, where
     its loop is decided (contract section 9.4); others keep score."""
     return max(score, min_score) if followed and min_score is not None else score
 

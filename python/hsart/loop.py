@@ -41,7 +41,7 @@ class Decision:
     min_trajectory_match, unless at least min_recognised of those frames are recognised);
     recognised: of the last `length` frames, those filed under a cell already seen at least
     exclusion_frames before them (tracker.h); follow_match: in [0, 1], how well the newest frame's cell
-    matches best_frame's; followed: the loop follows the previous frame's loop along its path
+    matches best_frame's; followed: the loop follows the path of an earlier loop
     (min_follow_score, min_follow_match; tracker.h).
     Frames are -1 for none.
     """

@@ -70,8 +70,8 @@ static const char usage_more[] =
     ;
 static const char usage_follow[] =
     "  --min-follow-score X  sequence: a frame that is no loop (below --min-score, or failing both\n"
-    "                        tests) is one all the same when it follows the previous frame's loop\n"
-    "                        along its path and its best candidate stands X deviations out, X in\n"
+    "                        tests) is one all the same when it lies on the path of an earlier\n"
+    "                        loop and its best candidate stands X deviations out, X in\n"
     "                        [0, 2^22], rounded to 1/256 (default 2.5; 0: no following)\n"
     "  --min-follow-match X  sequence: how well, in [0, 1], a followed frame's cell must match its\n"
     "                        best candidate's (default 0.955)\n"
