@@ -289,7 +289,7 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
     if (crc != hsart_le32_get(bytes)) {
         return HSART_ERR_CRC_MISMATCH;
     }
-    /* follow: none (0), or a matched frame + 1 before the previous frame (frame - 1). */
+    /* follow: none (0), or a best frame + 1, the best frame before the previous frame (frame - 1). */
     if ((h->follow != 0 && h->follow >= h->frame) || h->length == 0 || h->length > HSART_SEQ_MAX_LENGTH ||
         h->history == 0 || h->memory < HSART_PERSIST_HEADER_LENGTH) {
         return HSART_ERR_CORRUPT;

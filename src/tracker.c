@@ -288,7 +288,8 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
  * following the path of an earlier loop (tracker.h, docs/contract.md 7.2). Returns the frame the path
  * predicts for the next frame's best: this best frame + 1 after a loop, or when this frame's best frame
- * stays on the path it was predicted at; 0 when it leaves it (or there was no path).
+ * stays on the path it was predicted at; 0 when it leaves it, when there was no path, and always when
+ * following is off (min_follow_score 0).
  */
 static uint32_t decide(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
 {
@@ -312,8 +313,8 @@ static uint32_t decide(const hsart_tracker_t *tracker, hsart_tracker_decision_t 
         decision->followed = 1;
     }
     d->matched_frame = d->loop ? best : HSART_SEQ_NO_FRAME;
-    /* best < frame < UINT32_MAX: + 1 neither wraps nor reads as none. */
-    return d->loop || on_path ? best + 1u : 0u;
+    /* best < frame < UINT32_MAX: + 1 neither wraps nor reads as none. No following, no path kept. */
+    return c->min_follow_score > 0 && (d->loop || on_path) ? best + 1u : 0u;
 }
 
 /* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */

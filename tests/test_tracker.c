@@ -215,7 +215,8 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
                     want.followed = 1;
                     followed++;
                 }
-                predicted = want.sequence.loop || on_path ? best + 1u : 0u; /* the path goes on, or is lost */
+                /* the path goes on, or is lost; none is kept without following */
+                predicted = min_follow_score > 0 && (want.sequence.loop || on_path) ? best + 1u : 0u;
             }
         } else {
             predicted = 0; /* no best frame: no path */

@@ -41,7 +41,7 @@
  * terms) + when a best frame is found, the trajectory test (length x slopes
  * terms and length cell matches of 2 x dim weights: about 2.9 k instructions
  * a pair at dim 128 on a Cortex-M3 or M4F, 3.5 k on a Cortex-M0+, so 35 k to
- * 42 k at length 12); each header gives its formula and constants. At 160 x 120 RGB565,
+ * 42 k at length 12) and one more cell match for following (follow_match); each header gives its formula and constants. At 160 x 120 RGB565,
  * 256 cells, length 12, 5 slopes and a full history of 4,096 frames, built
  * with -Os: 0.94 M + 0.64 M + 1.7 M instructions on a Cortex-M0+, 0.78 M
  * + 0.60 M + 0.85 M on a Cortex-M3, 0.78 M + 0.31 M + 0.85 M on a
@@ -166,8 +166,8 @@ typedef struct hsart_tracker {
     size_t scratch_len;   /**< uint32_t elements at scratch */
     uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
     uint32_t follow;      /**< the frame a loop's path predicts for this frame's best: the previous frame's
-                               best frame + 1 when that frame was a loop or on the path, else 0 (no path;
-                               kept by a snapshot) */
+                               best frame + 1 when that frame was a loop or on the path, else 0 (no path,
+                               and always 0 while config.min_follow_score is 0; kept by a snapshot) */
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
 
@@ -230,9 +230,11 @@ typedef struct hsart_tracker_decision {
     uint32_t follow_match;
     /** 1 when sequence.loop comes from following the path of an earlier loop (config.min_follow_score):
      *  a revisit goes on along the path it was found on, so once a frame has passed the tests the frames
-     *  after it need min_follow_score and the newest pair's match only, not min_score and the tests. The
-     *  path goes on from loop to loop, and through frames that stand out or match too little while their
-     *  best frames stay on it; it ends at the first frame whose best frame leaves it; 0 otherwise. */
+     *  after it need min_follow_score and the newest pair's match only, not min_score and the tests. Every
+     *  loop starts a path or restarts it at its own best frame + 1; the path goes on through frames that
+     *  stand out too little or whose cell matches too little, while their best frames stay on it; it ends
+     *  at a frame that is no loop and whose best frame leaves it, or that has no best frame or no cell;
+     *  0 otherwise. */
     uint32_t followed;
 } hsart_tracker_decision_t;
 

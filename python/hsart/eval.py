@@ -13,9 +13,10 @@ frames, and on the same frames the baselines:
                      the scale-free ranking costs or gains on the curve
   temporal_uncentred the same without centring each cell on its mean match
                      (--cell-mean-window 0): what that step adds
-  temporal_ungated   the same decisions without the trajectory test
-                     (--min-trajectory-match 0): what the test costs the curve
-                     and saves the operating point
+  temporal_ungated   the matcher alone: the same frames without the trajectory
+                     test, recognised frames and following (its loops: those
+                     at --min-score): what the tests cost the curve and save
+                     the operating point
   chain              the same memory with the simpler consistency-chain filter
                      (k consecutive candidates whose matched frames advance together)
   nearest_neighbour  brute force over all stored descriptors (best Fuzzy-ART
@@ -413,7 +414,7 @@ def decide_following(every, threshold, match, enough, follow_score, follow_match
         on_path = predicted > 0 and abs(best - predicted) <= FOLLOW_TOLERANCE
         followed = not loop and on_path and fq > 0 and score >= fq and follow > 0 and passes_gate(follow, fgate)
         loop = loop or followed
-        predicted, last = (best + 1 if loop or on_path else 0), frame
+        predicted, last = (best + 1 if fq > 0 and (loop or on_path) else 0), frame
         out.append((followed_score(two_test_score(s, m, threshold, match, recognised, enough), followed, threshold),
                     ok, loop))
     return out
@@ -512,7 +513,7 @@ def sweep(recordings, cfg, grid, runner):
 
 # frames.csv's columns, those `hsart run` prints (tools/cli/cli_options.h CLI_RUN_COLUMNS): the decision, then why
 # the sequence filter decided it (its best candidate, the trajectory test's match, the recognised frames, the
-# newest pair's match and whether the loop follows the previous frame's).
+# newest pair's match and whether the frame is a loop only because it lies on an earlier loop's path).
 FRAMES_COLUMNS = ["frame", "cell", "new", "loop", "matched_frame", "score", "candidate_frame", "candidate_score",
                   "best_frame", "trajectory_match", "recognised", "follow_match", "followed"]
 
@@ -630,8 +631,9 @@ def build_parser():
                    "length frames are filed under cells already seen at least exclusion frames before them (0: "
                    f"never; default {tracker_defaults()['min_recognised']})")
     g.add_argument("--min-follow-score", type=float, default=tracker_defaults()["min_follow_score"], metavar="X",
-                   help="temporal: a frame that fails the tests is a loop all the same when it follows the previous "
-                   "frame's loop along its path and its best candidate stands X deviations out (0: no following; "
+                   help="temporal: a frame that is no loop (below --min-score, or failing both tests) is one all the "
+                   "same when it lies on the path of an earlier loop (its best candidate within 2 frames of where the "
+                   "path predicts) and stands X deviations out (0: no following; "
                    f"default {tracker_defaults()['min_follow_score']})")
     g.add_argument("--min-follow-match", type=float, default=tracker_defaults()["min_follow_match"], metavar="X",
                    help="temporal: how well, in [0, 1], a followed frame's cell must match its best candidate's "

@@ -185,7 +185,7 @@ def test_following_against_its_reference(dataset_descriptors_of, name, exclusion
                    and u.follow_match > 0 and round(u.follow_match * 65535) >= match_q)
         loop = u.loop or follows
         want.append((loop, u.best_frame if loop else -1, follows))
-        predicted = u.best_frame + 1 if loop or on_path else 0
+        predicted = u.best_frame + 1 if score_q > 0 and (loop or on_path) else 0
     assert [(d.loop, d.matched_frame, d.followed) for d in followed] == want
     assert [d.follow_match for d in followed] == [u.follow_match for u in plain]
     if follow_score is None or follow_score == 0.5:  # the defaults follow loops on both recordings
@@ -197,3 +197,16 @@ def test_following_against_its_reference(dataset_descriptors_of, name, exclusion
     simulated = decide_following(every, sequence["min_score"], defaults["min_trajectory_match"],
                                  defaults["min_recognised"], score_q / 256, match_q / 65535)
     assert [loop for _, _, loop in simulated] == [d.loop for d in followed if d.best_frame >= 0]
+
+
+def test_a_tracker_without_following_keeps_no_path(dataset_descriptors_of):
+    """min_follow_score 0: the snapshot's follow (header offset 28) stays 0, so every build loads it; with
+    following, a snapshot saved on rtabmap-samples' revisit holds the path's prediction."""
+    descriptors = dataset_descriptors_of("rtabmap-samples")
+    for score, on_path in ((0.0, False), (None, True)):
+        tracker = hsart.Tracker(descriptors.shape[1], capacity=len(descriptors), min_follow_score=score)
+        decisions = [tracker.process_descriptor(d) for d in descriptors]
+        follow = int.from_bytes(tracker.save()[28:32], "little")
+        assert (follow != 0) == on_path
+        if on_path:
+            assert decisions[-1].loop and follow == decisions[-1].best_frame + 1

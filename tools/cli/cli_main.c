@@ -353,7 +353,7 @@ typedef struct verdict {
     double trajectory_match; /* sequence: unorm16 / 65535; chain: 0 */
     unsigned recognised;     /* sequence: of the last `length` frames; chain: 0 */
     double follow_match;     /* sequence: unorm16 / 65535; chain: 0 */
-    bool followed;           /* sequence: the loop follows the previous frame's; chain: false */
+    bool followed;           /* sequence: a loop only on an earlier loop's path; chain: false */
 } verdict_t;
 
 static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision_t *d)
