@@ -69,11 +69,12 @@ def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name):
     assert any(r["loop"] == "0" and float(r["score"]) >= hsart.loop.sequence_defaults()["min_score"]
                for r in decided)
     assert all(r["matched_frame"] in ("-1", r["best_frame"]) for r in decided)
-    if name == "rtabmap-samples":  # docs/cli.md quotes frame 67's row
+    if name == "rtabmap-samples":  # docs/cli.md quotes rows of frames 60 to 62 and 67
         guide = (REPO / "docs" / "cli.md").read_text()
         quoted = [line for block in guide.split("```text\n")[1:] for line in block.split("```")[0].splitlines()
-                  if line.startswith("67,")]
-        assert len(quoted) == 1 and quoted[0] in printed.splitlines()
+                  if line[:1].isdigit() and line.count(",") == len(hsart.eval.FRAMES_COLUMNS) - 1]
+        assert sorted(q.split(",")[0] for q in quoted) == ["60", "61", "62", "67"]
+        assert all(q in printed.splitlines() for q in quoted)
 
 
 @pytest.mark.parametrize("filter", ["sequence", "chain"])
