@@ -41,7 +41,8 @@
  * terms) + when a best frame is found, the trajectory test (length x slopes
  * terms and length cell matches of 2 x dim weights: about 2.9 k instructions
  * a pair at dim 128 on a Cortex-M3 or M4F, 3.5 k on a Cortex-M0+, so 35 k to
- * 42 k at length 12) and one more cell match for following (follow_match); each header gives its formula and constants. At 160 x 120 RGB565,
+ * 42 k at length 12) and one more cell match for following (follow_match);
+ * each header gives its formula and constants. At 160 x 120 RGB565,
  * 256 cells, length 12, 5 slopes and a full history of 4,096 frames, built
  * with -Os: 0.94 M + 0.64 M + 1.7 M instructions on a Cortex-M0+, 0.78 M
  * + 0.60 M + 0.85 M on a Cortex-M3, 0.78 M + 0.31 M + 0.85 M on a

@@ -366,6 +366,12 @@ def formats_agree(results, names, positives, choice):
     return True
 
 
+def format_runs(result):
+    """A sweep result's decided frames with the weight format asked for, then with the other one when the
+    result has them (sweep_job's first and fourth items)."""
+    return [result[0]] + ([result[3]] if len(result) > 3 else [])
+
+
 def choose(results, names, positives):
     """The configuration, min_trajectory_match, min_recognised and min_score chosen on the recordings
     `names`: for each configuration, match on MATCH_GRID and min_recognised on RECOGNISED_GRID, min_score is
@@ -382,7 +388,7 @@ def choose(results, names, positives):
         for match in MATCH_GRID:
             for enough in RECOGNISED_GRID if match > 0 else (0,):  # no test to pass without
                 lists = {n: gated(results[n][key][0], match, enough) for n in names}
-                guards = [gated(results[n][key][3], match, enough) for n in names if len(results[n][key]) > 3]
+                guards = [gated(other, match, enough) for n in names for other in format_runs(results[n][key])[1:]]
                 threshold = lowest_clean_threshold(list(lists.values()) + guards)
                 recall = float(np.mean([recall_at(lists[n], threshold, positives[n]) for n in with_positives])) \
                     if with_positives else 0.0
@@ -432,7 +438,7 @@ def choose_following(results, names, positives, choice, cache):
         for follow_match in FOLLOW_MATCH_GRID if follow_score > 0 else (0.0,):
             decided = {}
             for n in names:
-                for fmt, every in enumerate(list(results[n][key][0:1]) + list(results[n][key][3:4])):
+                for fmt, every in enumerate(format_runs(results[n][key])):
                     at = (n, key, fmt, threshold, match, enough, follow_score, follow_match)
                     if at not in cache:
                         cache[at] = decide_following(every, threshold, match, enough, follow_score, follow_match)

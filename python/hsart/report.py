@@ -56,8 +56,9 @@ def write_sweep_table(out, report):
     grid = [[name, g["vigilance"], g["length"], g["cell_mean_window"], g["recall_at_100_precision"],
              g["average_precision"]] for name, points in report["grid"].items() for g in points]
     transfer = [[t["left_out"], t["vigilance"], t["length"], t["cell_mean_window"], t["min_trajectory_match"],
-                 t["min_recognised"], t["min_score"], t["min_follow_score"], t["min_follow_match"], t["loops"], t["false_loops"], t["recall"], t["recall_at_100_precision"],
-                 t["average_precision"], t["false_loops_other_weight_bits"]] for t in report["transfer"]]
+                 t["min_recognised"], t["min_score"], t["min_follow_score"], t["min_follow_match"], t["loops"],
+                 t["false_loops"], t["recall"], t["recall_at_100_precision"], t["average_precision"],
+                 t["false_loops_other_weight_bits"]] for t in report["transfer"]]
     c = report["chosen_on_all"]
     text = ("# Sweep\n\n## The grid, per recording\n\n"
             + markdown(("recording", "vigilance", "length", "cell_mean_window", "R@100P", "AP"), grid)
