@@ -16,6 +16,7 @@ shared_library('hsart',
 py.install_sources(
   'hsart/__init__.py', 'hsart/_args.py', 'hsart/_lib.py', 'hsart/vision.py', 'hsart/memory.py',
   'hsart/loop.py', 'hsart/dataset.py', 'hsart/metrics.py', 'hsart/eval.py', 'hsart/seqslam.py',
-  'hsart/synth.py', 'hsart/jobs.py', 'hsart/compare.py', 'hsart/report.py', 'hsart/flashmap.py', 'hsart/wm.py',
+  'hsart/synth.py', 'hsart/retime.py', 'hsart/jobs.py', 'hsart/compare.py', 'hsart/report.py', 'hsart/flashmap.py',
+  'hsart/wm.py',
   'hsart/py.typed',
   subdir : 'hsart')

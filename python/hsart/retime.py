@@ -1,0 +1,157 @@
+"""A real recording with its revisit at another speed or in another light, ground truth carried over.
+
+    python -m hsart.retime SRC --out DIR [--revisit-speed F] [--revisit-gain G]
+
+SRC is a dataset folder (docs/contract.md section 8) whose ground truth has a
+revisit, DIR a new or empty folder: its first pass is every frame before the first query frame with a true
+pair, its revisit every frame from there on. The folder written holds the same
+frames, decoded and written again as PNG, with fewer of them on one side:
+
+  --revisit-speed F  the revisit at F x the first pass's speed, F in
+                     [0.5, 2]: for F > 1 the revisit keeps every F-th frame
+                     (frame floor(k x F + 1/2) of it, k = 0, 1, ...), for F < 1 the
+                     first pass keeps every (1 / F)-th frame, so the revisit
+                     moves F x as far along it a frame. 1 keeps every frame.
+  --revisit-gain G   the revisit's RGB (so its HSV value) multiplied by G,
+                     rounded and clipped to 0..255: 0.7 is a dimmer day;
+                     G in [0.1, 2] (default 1: unchanged).
+
+Dropping frames is how a robot's other speed shows in its camera: the places
+are those of the recording, only passed in fewer frames. loops.csv keeps every
+true pair whose two frames are kept, renumbered; a source with positions.csv
+only has its ground truth (positions within gt_radius_m) written out the same
+way. dataset.json keeps exclusion_frames (when the source has it) and names the source and the options
+(retimed_from, revisit_speed, revisit_gain); the name says them, e.g.
+corridor-revisit1.25x. The source's NOTICE is copied with its frames.
+"""
+import argparse
+import json
+import math
+import pathlib
+import shutil
+import sys
+
+import numpy as np
+
+from .dataset import Dataset, DatasetError
+
+SPEED_RANGE = (0.5, 2.0)
+GAIN_RANGE = (0.1, 2.0)
+
+
+def check_options(revisit_speed=1.0, revisit_gain=1.0):
+    """ValueError naming the option out of its range (or not a finite number)."""
+    for name, value, (low, high) in (("revisit_speed", revisit_speed, SPEED_RANGE),
+                                     ("revisit_gain", revisit_gain, GAIN_RANGE)):
+        if not isinstance(value, (int, float)) or not math.isfinite(value) or not low <= value <= high:
+            raise ValueError(f"{name} must be a number in [{low}, {high}], got {value!r}")
+
+
+def revisit_start(gt):
+    """The first query frame with a true pair: where the revisit begins. DatasetError when there is none."""
+    queries = np.flatnonzero(gt.any(axis=1))
+    if queries.size == 0:
+        raise DatasetError("the ground truth has no revisit (no query frame with a true pair): nothing to retime")
+    return int(queries[0])
+
+
+def every(start, stop, step):
+    """Frames start + floor(k x step + 1/2) below stop, k = 0, 1, ...: step >= 1 keeps one frame in step."""
+    kept, k = [], 0
+    while start + math.floor(k * step + 0.5) < stop:
+        kept.append(start + math.floor(k * step + 0.5))
+        k += 1
+    return kept
+
+
+def kept_frames(frames, start, revisit_speed):
+    """The source frames the retimed recording keeps, in order (revisit_start's start)."""
+    if revisit_speed >= 1:
+        return list(range(start)) + every(start, frames, revisit_speed)
+    return every(0, start, 1 / revisit_speed) + list(range(start, frames))
+
+
+def retimed_pairs(gt, kept):
+    """The true pairs (query, reference) of gt whose frames are both kept, in the kept frames' numbering."""
+    new = {old: i for i, old in enumerate(kept)}
+    return [(new[q], new[r]) for q, r in zip(*np.nonzero(gt)) if q in new and r in new and r < q]
+
+
+def name_of(source, revisit_speed, revisit_gain):
+    parts = [source]
+    if revisit_speed != 1:
+        parts.append(f"revisit{revisit_speed:g}x")
+    if revisit_gain != 1:
+        parts.append(f"gain{revisit_gain:g}")
+    return "-".join(parts)
+
+
+def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
+    """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
+    ValueError for an option out of range, DatasetError for a source that is no dataset or has no revisit."""
+    import cv2
+    check_options(revisit_speed, revisit_gain)
+    ds = Dataset(src)
+    start = revisit_start(ds.gt)
+    kept = kept_frames(len(ds), start, revisit_speed)
+    out = pathlib.Path(out)
+    if out.resolve() == ds.root.resolve():
+        raise DatasetError(f"{out} is the source folder: write the copy elsewhere")
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        # frames of another recording left in it would become frames of this one
+        raise DatasetError(f"{out} exists and is not an empty folder: give a new one")
+    (out / "images").mkdir(parents=True, exist_ok=True)
+    for i, frame in enumerate(kept):
+        path = ds.files[frame]
+        bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+        if bgr is None:
+            raise DatasetError(f"{path}: OpenCV cannot read this image")
+        if frame >= start and revisit_gain != 1:
+            bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
+        target = out / "images" / f"{i:06d}.png"
+        if not cv2.imwrite(str(target), bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
+            raise OSError(f"cannot write {target}")
+        if progress:
+            progress(i + 1, len(kept))
+    with open(out / "loops.csv", "w") as f:
+        f.write("query,reference\n")
+        f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, kept))
+    if (ds.root / "NOTICE").is_file():
+        shutil.copyfile(ds.root / "NOTICE", out / "NOTICE")
+    meta = {"name": name_of(ds.name, revisit_speed, revisit_gain), "retimed_from": ds.name,
+            "description": f"{ds.name} with its revisit (frames {start} on) at {revisit_speed:g}x the first "
+                           f"pass's speed and x {revisit_gain:g} its light (python -m hsart.retime); "
+                           f"{len(kept)} of its {len(ds)} frames",
+            "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "frames": len(kept)}
+    if "exclusion_frames" in ds.meta:  # else hsart.eval's default, as for the source
+        meta["exclusion_frames"] = ds.exclusion_frames
+    (out / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
+    return meta
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m hsart.retime", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("source", help="dataset folder whose ground truth has a revisit")
+    ap.add_argument("--out", required=True, help="dataset folder to write")
+    ap.add_argument("--revisit-speed", type=float, default=1.0, metavar="F",
+                    help=f"the revisit at F x the first pass's speed, F in [{SPEED_RANGE[0]:g}, {SPEED_RANGE[1]:g}] "
+                         "(default 1)")
+    ap.add_argument("--revisit-gain", type=float, default=1.0, metavar="G",
+                    help=f"the revisit's RGB multiplied by G, G in [{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] (default 1)")
+    args = ap.parse_args(argv)
+    try:
+        check_options(args.revisit_speed, args.revisit_gain)
+    except ValueError as exc:
+        ap.error(str(exc).replace("revisit_speed", "--revisit-speed").replace("revisit_gain", "--revisit-gain"))
+    try:
+        meta = write_retimed(args.source, args.out, args.revisit_speed, args.revisit_gain)
+    except DatasetError as exc:
+        print(f"hsart.retime: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {meta['frames']} frames to {args.out} ({meta['name']})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,100 @@
+"""python -m hsart.retime: a recording's revisit at another speed or light, its ground truth carried over."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+cv2 = pytest.importorskip("cv2")
+
+from hsart import retime  # noqa: E402
+from hsart.dataset import Dataset, DatasetError  # noqa: E402
+
+FRAMES, REVISIT = 30, 15  # frames 15..29 revisit 0..14, +/-1 frame
+
+
+def frame_image(t):
+    """Frame t: a flat colour of its own (BGR), 12 x 16."""
+    return np.full((12, 16, 3), (t * 7 % 256, 255 - t * 5, 40 + t), np.uint8)
+
+
+@pytest.fixture
+def recording(tmp_path):
+    root = tmp_path / "walk"
+    (root / "images").mkdir(parents=True)
+    for t in range(FRAMES):
+        cv2.imwrite(str(root / "images" / f"{t:04d}.png"), frame_image(t))
+    with open(root / "loops.csv", "w") as f:
+        f.write("query,reference\n")
+        for q in range(REVISIT, FRAMES):
+            for r in range(max(0, q - REVISIT - 1), min(REVISIT, q - REVISIT + 2)):
+                f.write(f"{q},{r}\n")
+    (root / "dataset.json").write_text(json.dumps({"name": "walk", "exclusion_frames": 5}))
+    (root / "NOTICE").write_text("the walk's licence\n")
+    return root
+
+
+def test_kept_frames_thin_the_revisit_or_the_first_pass():
+    assert retime.kept_frames(10, 4, 1.0) == list(range(10))
+    assert retime.kept_frames(10, 4, 2.0) == [0, 1, 2, 3, 4, 6, 8]
+    assert retime.kept_frames(14, 4, 1.25) == [0, 1, 2, 3, 4, 5, 7, 8, 9, 10, 12, 13]  # floor(k x 1.25 + 1/2)
+    assert retime.kept_frames(10, 5, 0.5) == [0, 2, 4, 5, 6, 7, 8, 9]
+    assert retime.kept_frames(12, 10, 0.8) == [0, 1, 3, 4, 5, 6, 8, 9, 10, 11]  # the first pass, a frame in 1.25
+
+
+def test_the_copy_keeps_the_places_and_their_ground_truth(recording, tmp_path):
+    out = tmp_path / "fast"
+    meta = retime.write_retimed(recording, out, revisit_speed=1.5)
+    kept = retime.kept_frames(FRAMES, REVISIT, 1.5)
+    copy, source = Dataset(out), Dataset(recording)
+    assert len(copy) == meta["frames"] == len(kept) < FRAMES
+    for i, t in enumerate(kept):  # the same frames, in order
+        assert np.array_equal(cv2.imread(str(copy.files[i])), frame_image(t))
+    # every true pair of the copy is a true pair of the source, and every source pair of kept frames is in it
+    pairs = set(zip(*np.nonzero(copy.gt)))
+    assert pairs == {(kept.index(q), kept.index(r)) for q, r in zip(*np.nonzero(source.gt)) if q in kept and r in kept}
+    assert pairs and all(source.gt[kept[q], kept[r]] for q, r in pairs)
+    assert meta == json.loads((out / "dataset.json").read_text())
+    assert (meta["name"], meta["retimed_from"], meta["exclusion_frames"]) == ("walk-revisit1.5x", "walk", 5)
+    assert (out / "NOTICE").read_text() == "the walk's licence\n"
+
+
+def test_a_dimmer_revisit_changes_the_revisit_only(recording, tmp_path):
+    out = tmp_path / "dim"
+    meta = retime.write_retimed(recording, out, revisit_gain=0.7)
+    copy = Dataset(out)
+    assert meta["name"] == "walk-gain0.7" and len(copy) == FRAMES
+    assert np.array_equal(Dataset(recording).gt, copy.gt)
+    for t in (0, REVISIT - 1, REVISIT, FRAMES - 1):
+        want = frame_image(t) if t < REVISIT else np.clip(np.rint(frame_image(t) * 0.7), 0, 255).astype(np.uint8)
+        assert np.array_equal(cv2.imread(str(copy.files[t])), want)
+
+
+def test_the_command_line_names_what_is_wrong(recording, tmp_path):
+    def run(*args):
+        return subprocess.run([sys.executable, "-m", "hsart.retime", *map(str, args)], capture_output=True, text=True)
+    for bad in ("3", "0.4", "nan", "-1"):
+        p = run(recording, "--out", tmp_path / "x", "--revisit-speed", bad)
+        assert p.returncode == 2 and "--revisit-speed must be a number in [0.5, 2.0]" in p.stderr
+    p = run(recording, "--out", tmp_path / "x", "--revisit-gain", "0")
+    assert p.returncode == 2 and "--revisit-gain must be a number in [0.1, 2.0]" in p.stderr
+    (recording / "loops.csv").write_text("query,reference\n")  # no revisit left
+    p = run(recording, "--out", tmp_path / "y")
+    assert p.returncode == 2 and "no revisit" in p.stderr and not (tmp_path / "y").exists()
+    p = run(tmp_path / "none", "--out", tmp_path / "z")
+    assert p.returncode == 2 and "does not exist" in p.stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_the_copy_never_overwrites_its_source_or_another_folder(recording, tmp_path):
+    with pytest.raises(DatasetError, match="is the source folder"):
+        retime.write_retimed(recording, recording, revisit_speed=1.25)
+    assert len(Dataset(recording)) == FRAMES
+    retime.write_retimed(recording, tmp_path / "once", revisit_speed=2.0)
+    with pytest.raises(DatasetError, match="exists and is not an empty folder"):  # its frames would stay
+        retime.write_retimed(recording, tmp_path / "once", revisit_speed=1.25)
+    assert len(Dataset(tmp_path / "once")) == len(retime.kept_frames(FRAMES, REVISIT, 2.0))
+    (tmp_path / "empty").mkdir()
+    retime.write_retimed(recording, tmp_path / "empty")  # an empty folder will do
+    assert len(Dataset(tmp_path / "empty")) == FRAMES
