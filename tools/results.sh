@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The README's result tables: every recording in the shared datasets folder and
-# the synthetic routes, evaluated at the defaults, then the leave-one-out sweep.
+# The README's result tables: every recording in the shared datasets folder, the
+# synthetic routes and the shared recordings retimed, evaluated at the defaults,
+# then the leave-one-out sweep (the aliasing route and the retimed copies not in it).
 #   tools/results.sh [DATASETS_DIR]   (default: $HSART_DATASETS, else ../shared/datasets)
 # Writes out/results/ (summary.json, per recording metrics) and out/sweep/sweep.json.
 set -euo pipefail
@@ -31,10 +32,27 @@ generate() {
     "$PY" -m hsart.synth --out "out/$name" $opts
   fi
 }
+shared=("${recordings[@]}")
 for route in "${routes[@]}"; do
   generate "$route"
   recordings+=("out/${route%%:*}")
 done
 generate "${stress[0]}"
-"$PY" -m hsart.eval "${recordings[@]}" "out/${stress[0]%%:*}" --out out/results --no-plots --quiet
+# Also at the defaults and out of the sweep: each shared recording with its revisit at 0.8x and 1.25x the first
+# pass's speed, and in 0.7x the light (python -m hsart.retime): the same places in fewer frames, or dimmer.
+retimed=()
+for d in "${shared[@]}"; do
+  for opts in "--revisit-speed 0.8:revisit0.8x" "--revisit-speed 1.25:revisit1.25x" "--revisit-gain 0.7:gain0.7"; do
+    folder="out/retimed/$(basename "$d")-${opts#*:}"
+    if [ ! -f "$folder/dataset.json" ]; then
+      rm -rf "$folder" # what an interrupted run left: hsart.retime writes into a new folder only
+      echo "generating $folder (python -m hsart.retime $d ${opts%%:*})"
+      # A recording whose ground truth has no revisit has nothing to retime: hsart.retime says so, and it is left out.
+      # shellcheck disable=SC2086
+      "$PY" -m hsart.retime "$d" --out "$folder" ${opts%%:*} || continue
+    fi
+    retimed+=("$folder")
+  done
+done
+"$PY" -m hsart.eval "${recordings[@]}" "out/${stress[0]%%:*}" "${retimed[@]}" --out out/results --no-plots --quiet
 "$PY" -m hsart.eval "${recordings[@]}" --out out/sweep --sweep --quiet --methods temporal | sed -n '/leave one out/,$p'
