@@ -183,7 +183,8 @@ class Dataset:
     def __init__(self, root, exclusion_frames=None, gt_radius_m=None):
         self.root = pathlib.Path(root)
         if not self.root.is_dir():
-            raise DatasetError(f"dataset folder {self.root} does not exist")
+            raise DatasetError(f"dataset folder {self.root} " + ("is not a folder" if self.root.exists()
+                                                                  else "does not exist"))
         self.files = image_files(self.root)
         self.meta = read_meta(self.root)
         self.name = str(self.meta.get("name", self.root.name))

@@ -3,33 +3,41 @@
     python -m hsart.retime SRC --out DIR [--revisit-speed F] [--revisit-gain G]
 
 SRC is a dataset folder (docs/contract.md section 8) whose ground truth has a
-revisit, DIR a new or empty folder: its first pass is every frame before the first query frame with a true
-pair, its revisit every frame from there on. The folder written holds the same
-frames, decoded and written again as PNG, with fewer of them on one side:
+revisit; DIR is a new or empty folder outside SRC. The recording's first pass
+is every frame before its first query frame with a true pair, its revisit
+every frame from there on. DIR gets the same frames, decoded and written
+again as PNG, with fewer of them on one side or the revisit dimmer:
 
   --revisit-speed F  the revisit at F x the first pass's speed, F in
-                     [0.5, 2]: for F > 1 the revisit keeps every F-th frame
-                     (frame floor(k x F + 1/2) of it, k = 0, 1, ...), for F < 1 the
-                     first pass keeps every (1 / F)-th frame, so the revisit
-                     moves F x as far along it a frame. 1 keeps every frame.
+                     [0.5, 2] (default 1): for F > 1 the revisit keeps its
+                     frames floor(k x F + 1/2), k = 0, 1, ..., for F < 1 the
+                     first pass keeps its frames floor(k / F + 1/2), so the
+                     revisit moves F x as far along the first pass a frame.
   --revisit-gain G   the revisit's RGB (so its HSV value) multiplied by G,
-                     rounded and clipped to 0..255: 0.7 is a dimmer day;
-                     G in [0.1, 2] (default 1: unchanged).
+                     rounded and clipped to 0..255, G in [0.1, 2] (default
+                     1): 0.7 is a dimmer day.
 
-Dropping frames is how a robot's other speed shows in its camera: the places
-are those of the recording, only passed in fewer frames. loops.csv keeps every
-true pair whose two frames are kept, renumbered; a source with positions.csv
-only has its ground truth (positions within gt_radius_m) written out the same
-way. dataset.json keeps exclusion_frames (when the source has it) and names the source and the options
-(retimed_from, revisit_speed, revisit_gain); the name says them, e.g.
-corridor-revisit1.25x. The source's NOTICE is copied with its frames.
+At least one of them must change something. Dropping frames is how a robot's
+other speed shows in its camera: the places are those of the recording, only
+passed in fewer frames. loops.csv keeps every true pair whose two frames are
+kept, renumbered (a source with positions.csv only has its ground truth,
+positions within gt_radius_m, written out the same way). A pair whose two
+frames both lie in the revisit (rtabmap-samples' frames 78 to 83 against 40
+to 45) keeps its own relative speed. dataset.json keeps the source's
+exclusion_frames, source and licence fields and records retimed_from,
+revisit_speed and revisit_gain; its name says them, e.g.
+corridor-revisit1.25x or corridor-gain0.7. The source's NOTICE is copied
+with its frames. The copy is written into a temporary folder beside DIR and
+moved there whole: a failed copy leaves no frame behind.
 """
 import argparse
 import json
 import math
+import os
 import pathlib
 import shutil
 import sys
+import tempfile
 
 import numpy as np
 
@@ -37,14 +45,18 @@ from .dataset import Dataset, DatasetError
 
 SPEED_RANGE = (0.5, 2.0)
 GAIN_RANGE = (0.1, 2.0)
+KEPT_FIELDS = ("exclusion_frames", "source", "licence")  # of the source's dataset.json
 
 
 def check_options(revisit_speed=1.0, revisit_gain=1.0):
-    """ValueError naming the option out of its range (or not a finite number)."""
+    """ValueError naming the option out of its range (or not a finite number), or when neither changes anything."""
     for name, value, (low, high) in (("revisit_speed", revisit_speed, SPEED_RANGE),
                                      ("revisit_gain", revisit_gain, GAIN_RANGE)):
-        if not isinstance(value, (int, float)) or not math.isfinite(value) or not low <= value <= high:
-            raise ValueError(f"{name} must be a number in [{low}, {high}], got {value!r}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                or not low <= value <= high:
+            raise ValueError(f"{name} must be a number in [{low:g}, {high:g}], got {value!r}")
+    if revisit_speed == 1 and revisit_gain == 1:
+        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1")
 
 
 def revisit_start(gt):
@@ -78,6 +90,7 @@ def retimed_pairs(gt, kept):
 
 
 def name_of(source, revisit_speed, revisit_gain):
+    """The copy's name: the source's, then revisitFx and gainG for the options that change something."""
     parts = [source]
     if revisit_speed != 1:
         parts.append(f"revisit{revisit_speed:g}x")
@@ -86,21 +99,22 @@ def name_of(source, revisit_speed, revisit_gain):
     return "-".join(parts)
 
 
-def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
-    """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
-    ValueError for an option out of range, DatasetError for a source that is no dataset or has no revisit."""
-    import cv2
-    check_options(revisit_speed, revisit_gain)
-    ds = Dataset(src)
-    start = revisit_start(ds.gt)
-    kept = kept_frames(len(ds), start, revisit_speed)
-    out = pathlib.Path(out)
-    if out.resolve() == ds.root.resolve():
-        raise DatasetError(f"{out} is the source folder: write the copy elsewhere")
+def check_target(out, source):
+    """DatasetError unless out is a new or empty folder outside the source folder."""
+    resolved, root = out.resolve(), source.resolve()
+    if resolved == root or root in resolved.parents:
+        raise DatasetError(f"{out} is in the source folder {source}: write the copy elsewhere")
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         # frames of another recording left in it would become frames of this one
         raise DatasetError(f"{out} exists and is not an empty folder: give a new one")
-    (out / "images").mkdir(parents=True, exist_ok=True)
+    above = next(p for p in resolved.parents if p.exists())  # the folders to make go under it
+    if not above.is_dir():
+        raise DatasetError(f"{out}: {above} is not a folder")
+
+
+def write_frames(ds, kept, start, revisit_gain, folder, progress):
+    import cv2
+    (folder / "images").mkdir()
     for i, frame in enumerate(kept):
         path = ds.files[frame]
         bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
@@ -108,32 +122,60 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
             raise DatasetError(f"{path}: OpenCV cannot read this image")
         if frame >= start and revisit_gain != 1:
             bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
-        target = out / "images" / f"{i:06d}.png"
+        target = folder / "images" / f"{i:06d}.png"
         if not cv2.imwrite(str(target), bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
             raise OSError(f"cannot write {target}")
         if progress:
             progress(i + 1, len(kept))
-    with open(out / "loops.csv", "w") as f:
-        f.write("query,reference\n")
-        f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, kept))
-    if (ds.root / "NOTICE").is_file():
-        shutil.copyfile(ds.root / "NOTICE", out / "NOTICE")
+
+
+def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
+    """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
+    ValueError for options out of range or changing nothing, DatasetError for a source that is no dataset or
+    has no revisit and for an out that is not a new or empty folder outside it, OSError when it cannot be
+    written. out is complete or untouched."""
+    check_options(revisit_speed, revisit_gain)
+    ds = Dataset(src)
+    start = revisit_start(ds.gt)
+    kept = kept_frames(len(ds), start, revisit_speed)
+    out = pathlib.Path(out)
+    check_target(out, ds.root)
+    changes = ([f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"]
+               if revisit_speed != 1 else []) + ([f"its revisit's light x {revisit_gain:g}"] if revisit_gain != 1 else [])
     meta = {"name": name_of(ds.name, revisit_speed, revisit_gain), "retimed_from": ds.name,
-            "description": f"{ds.name} with its revisit (frames {start} on) at {revisit_speed:g}x the first "
-                           f"pass's speed and x {revisit_gain:g} its light (python -m hsart.retime); "
-                           f"{len(kept)} of its {len(ds)} frames",
-            "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "frames": len(kept)}
-    if "exclusion_frames" in ds.meta:  # else hsart.eval's default, as for the source
-        meta["exclusion_frames"] = ds.exclusion_frames
-    (out / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
+            "description": f"{ds.name} with {' and '.join(changes)} (python -m hsart.retime): {len(kept)} of its "
+                           f"{len(ds)} frames",
+            "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "frames": len(kept),
+            **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
+    out.parent.mkdir(parents=True, exist_ok=True)
+    partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))  # beside out: one rename
+    try:
+        write_frames(ds, kept, start, revisit_gain, partial, progress)
+        with open(partial / "loops.csv", "w") as f:
+            f.write("query,reference\n")
+            f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, kept))
+        if (ds.root / "NOTICE").is_file():
+            shutil.copyfile(ds.root / "NOTICE", partial / "NOTICE")
+        (partial / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
+        os.chmod(partial, 0o777 & ~_umask())  # mkdtemp makes it 0700; a folder of data is the user's usual
+        os.replace(partial, out)  # over an empty folder too
+    except BaseException:
+        shutil.rmtree(partial, ignore_errors=True)
+        raise
     return meta
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m hsart.retime", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("source", help="dataset folder whose ground truth has a revisit")
-    ap.add_argument("--out", required=True, help="dataset folder to write")
+    ap.add_argument("--out", required=True, help="the copy's folder: new, or empty, and outside the source")
     ap.add_argument("--revisit-speed", type=float, default=1.0, metavar="F",
                     help=f"the revisit at F x the first pass's speed, F in [{SPEED_RANGE[0]:g}, {SPEED_RANGE[1]:g}] "
                          "(default 1)")
@@ -148,6 +190,9 @@ def main(argv=None):
         meta = write_retimed(args.source, args.out, args.revisit_speed, args.revisit_gain)
     except DatasetError as exc:
         print(f"hsart.retime: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"hsart.retime: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     print(f"wrote {meta['frames']} frames to {args.out} ({meta['name']})")
     return 0

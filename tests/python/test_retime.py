@@ -1,5 +1,6 @@
 """python -m hsart.retime: a recording's revisit at another speed or light, its ground truth carried over."""
 import json
+import os
 import subprocess
 import sys
 
@@ -30,7 +31,8 @@ def recording(tmp_path):
         for q in range(REVISIT, FRAMES):
             for r in range(max(0, q - REVISIT - 1), min(REVISIT, q - REVISIT + 2)):
                 f.write(f"{q},{r}\n")
-    (root / "dataset.json").write_text(json.dumps({"name": "walk", "exclusion_frames": 5}))
+    (root / "dataset.json").write_text(json.dumps({"name": "walk", "exclusion_frames": 5, "source": "a walk",
+                                                   "licence": "CC0"}))
     (root / "NOTICE").write_text("the walk's licence\n")
     return root
 
@@ -57,6 +59,10 @@ def test_the_copy_keeps_the_places_and_their_ground_truth(recording, tmp_path):
     assert pairs and all(source.gt[kept[q], kept[r]] for q, r in pairs)
     assert meta == json.loads((out / "dataset.json").read_text())
     assert (meta["name"], meta["retimed_from"], meta["exclusion_frames"]) == ("walk-revisit1.5x", "walk", 5)
+    assert (meta["source"], meta["licence"]) == ("a walk", "CC0")  # the source's own fields
+    mask = os.umask(0)
+    os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o777 & ~mask  # as mkdir would make it, not mkdtemp's 0700
     assert (out / "NOTICE").read_text() == "the walk's licence\n"
 
 
@@ -76,25 +82,41 @@ def test_the_command_line_names_what_is_wrong(recording, tmp_path):
         return subprocess.run([sys.executable, "-m", "hsart.retime", *map(str, args)], capture_output=True, text=True)
     for bad in ("3", "0.4", "nan", "-1"):
         p = run(recording, "--out", tmp_path / "x", "--revisit-speed", bad)
-        assert p.returncode == 2 and "--revisit-speed must be a number in [0.5, 2.0]" in p.stderr
+        assert p.returncode == 2 and "--revisit-speed must be a number in [0.5, 2]" in p.stderr
     p = run(recording, "--out", tmp_path / "x", "--revisit-gain", "0")
-    assert p.returncode == 2 and "--revisit-gain must be a number in [0.1, 2.0]" in p.stderr
+    assert p.returncode == 2 and "--revisit-gain must be a number in [0.1, 2]" in p.stderr
+    (tmp_path / "afile").write_text("")
+    p = run(recording, "--out", tmp_path / "afile" / "x", "--revisit-gain", "0.7")
+    assert p.returncode == 2 and "afile is not a folder" in p.stderr and "Traceback" not in p.stderr
     (recording / "loops.csv").write_text("query,reference\n")  # no revisit left
-    p = run(recording, "--out", tmp_path / "y")
+    p = run(recording, "--out", tmp_path / "y", "--revisit-speed", "1.25")
     assert p.returncode == 2 and "no revisit" in p.stderr and not (tmp_path / "y").exists()
-    p = run(tmp_path / "none", "--out", tmp_path / "z")
+    p = run(tmp_path / "none", "--out", tmp_path / "z", "--revisit-speed", "1.25")
     assert p.returncode == 2 and "does not exist" in p.stderr
-    assert not (tmp_path / "x").exists()
+    p = run(recording / "loops.csv", "--out", tmp_path / "z", "--revisit-speed", "1.25")
+    assert p.returncode == 2 and "is not a folder" in p.stderr
+    assert not (tmp_path / "x").exists() and not (tmp_path / "z").exists()
+    p = run(recording, "--out", tmp_path / "x")  # no option: a copy of the same recording, under its name
+    assert p.returncode == 2 and "nothing to change" in p.stderr
 
 
 def test_the_copy_never_overwrites_its_source_or_another_folder(recording, tmp_path):
-    with pytest.raises(DatasetError, match="is the source folder"):
-        retime.write_retimed(recording, recording, revisit_speed=1.25)
-    assert len(Dataset(recording)) == FRAMES
+    for inside in (recording, recording / "copy", recording / "images" / "9999.png"):
+        with pytest.raises(DatasetError, match="is in the source folder"):
+            retime.write_retimed(recording, inside, revisit_speed=1.25)
+    assert len(Dataset(recording)) == FRAMES and sorted(p.name for p in recording.iterdir()) == [
+        "NOTICE", "dataset.json", "images", "loops.csv"]
     retime.write_retimed(recording, tmp_path / "once", revisit_speed=2.0)
     with pytest.raises(DatasetError, match="exists and is not an empty folder"):  # its frames would stay
         retime.write_retimed(recording, tmp_path / "once", revisit_speed=1.25)
     assert len(Dataset(tmp_path / "once")) == len(retime.kept_frames(FRAMES, REVISIT, 2.0))
     (tmp_path / "empty").mkdir()
-    retime.write_retimed(recording, tmp_path / "empty")  # an empty folder will do
+    retime.write_retimed(recording, tmp_path / "empty", revisit_gain=1.5)  # an empty folder will do
     assert len(Dataset(tmp_path / "empty")) == FRAMES
+
+
+def test_a_failed_copy_leaves_no_frame_behind(recording, tmp_path):
+    (recording / "images" / "0020.png").write_bytes(b"not a png")  # a frame of the revisit OpenCV cannot read
+    with pytest.raises(DatasetError, match="0020.png: OpenCV cannot read this image"):
+        retime.write_retimed(recording, tmp_path / "copy", revisit_speed=1.25)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["walk"]  # no copy, no temporary folder
