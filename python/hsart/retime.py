@@ -17,7 +17,8 @@ again as PNG, with fewer of them on one side or the revisit dimmer:
                      rounded and clipped to 0..255, G in [0.1, 2] (default
                      1): 0.7 is a dimmer day.
 
-At least one of them must change something. Dropping frames is how a robot's
+At least one of them must change something (a speed that drops a frame, a
+gain that changes a pixel value). Dropping frames is how a robot's
 other speed shows in its camera: the places are those of the recording, only
 passed in fewer frames. loops.csv keeps every true pair whose two frames are
 kept, renumbered (a source with positions.csv only has its ground truth,
@@ -28,7 +29,7 @@ exclusion_frames, source and licence fields and records retimed_from,
 revisit_speed and revisit_gain; its name says them, e.g.
 corridor-revisit1.25x or corridor-gain0.7. The source's NOTICE is copied
 with its frames. The copy is written into a temporary folder beside DIR and
-moved there whole: a failed copy leaves no frame behind.
+moved there whole: a failed copy leaves DIR as it was.
 """
 import argparse
 import json
@@ -55,7 +56,7 @@ def check_options(revisit_speed=1.0, revisit_gain=1.0):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
                 or not low <= value <= high:
             raise ValueError(f"{name} must be a number in [{low:g}, {high:g}], got {value!r}")
-    if revisit_speed == 1 and revisit_gain == 1:
+    if revisit_speed == 1 and round(255 * revisit_gain) == 255:  # then no pixel value changes either
         raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1")
 
 
@@ -112,7 +113,8 @@ def check_target(out, source):
         raise DatasetError(f"{out}: {above} is not a folder")
 
 
-def write_frames(ds, kept, start, revisit_gain, folder, progress):
+def write_frames(ds, kept, start, revisit_gain, folder, out, progress):
+    """The kept frames into folder/images, as PNG; out names the copy in an error."""
     import cv2
     (folder / "images").mkdir()
     for i, frame in enumerate(kept):
@@ -124,7 +126,7 @@ def write_frames(ds, kept, start, revisit_gain, folder, progress):
             bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
         target = folder / "images" / f"{i:06d}.png"
         if not cv2.imwrite(str(target), bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
-            raise OSError(f"cannot write {target}")
+            raise OSError(f"cannot write {out}: OpenCV could not write frame {i} as PNG")
         if progress:
             progress(i + 1, len(kept))
 
@@ -132,13 +134,16 @@ def write_frames(ds, kept, start, revisit_gain, folder, progress):
 def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
     """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
     ValueError for options out of range or changing nothing, DatasetError for a source that is no dataset or
-    has no revisit and for an out that is not a new or empty folder outside it, OSError when it cannot be
-    written. out is complete or untouched."""
+    has no revisit, for an out that is not a new or empty folder outside it and for a copy that would change
+    nothing, OSError when it cannot be written. out is complete, or as it was (a copy killed by a signal
+    leaves its temporary folder, .NAME.partial.*, beside it)."""
     check_options(revisit_speed, revisit_gain)
     ds = Dataset(src)
     start = revisit_start(ds.gt)
     kept = kept_frames(len(ds), start, revisit_speed)
-    out = pathlib.Path(out)
+    if revisit_speed != 1 and len(kept) == len(ds) and round(255 * revisit_gain) == 255:
+        raise DatasetError(f"a revisit speed of {revisit_speed:g} drops no frame of {ds.name}: nothing to change")
+    out = pathlib.Path(out).resolve()  # "." and a link to a folder are the folder itself
     check_target(out, ds.root)
     changes = ([f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"]
                if revisit_speed != 1 else []) + ([f"its revisit's light x {revisit_gain:g}"] if revisit_gain != 1 else [])
@@ -147,10 +152,11 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
                            f"{len(ds)} frames",
             "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "frames": len(kept),
             **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
+    made = [p for p in [out.parent, *out.parent.parents] if not p.exists()]  # the folders to make above out
     out.parent.mkdir(parents=True, exist_ok=True)
-    partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))  # beside out: one rename
+    partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.partial.", dir=out.parent))  # one rename
     try:
-        write_frames(ds, kept, start, revisit_gain, partial, progress)
+        write_frames(ds, kept, start, revisit_gain, partial, out, progress)
         with open(partial / "loops.csv", "w") as f:
             f.write("query,reference\n")
             f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, kept))
@@ -161,6 +167,8 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
         os.replace(partial, out)  # over an empty folder too
     except BaseException:
         shutil.rmtree(partial, ignore_errors=True)
+        for folder in made:  # innermost first: they hold nothing else
+            folder.rmdir()
         raise
     return meta
 
@@ -192,7 +200,8 @@ def main(argv=None):
         print(f"hsart.retime: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
-        print(f"hsart.retime: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
+        print(f"hsart.retime: cannot write {args.out}: {exc.strerror}" if exc.strerror else f"hsart.retime: {exc}",
+              file=sys.stderr)
         return 2
     print(f"wrote {meta['frames']} frames to {args.out} ({meta['name']})")
     return 0

@@ -88,9 +88,6 @@ def test_the_command_line_names_what_is_wrong(recording, tmp_path):
     (tmp_path / "afile").write_text("")
     p = run(recording, "--out", tmp_path / "afile" / "x", "--revisit-gain", "0.7")
     assert p.returncode == 2 and "afile is not a folder" in p.stderr and "Traceback" not in p.stderr
-    (recording / "loops.csv").write_text("query,reference\n")  # no revisit left
-    p = run(recording, "--out", tmp_path / "y", "--revisit-speed", "1.25")
-    assert p.returncode == 2 and "no revisit" in p.stderr and not (tmp_path / "y").exists()
     p = run(tmp_path / "none", "--out", tmp_path / "z", "--revisit-speed", "1.25")
     assert p.returncode == 2 and "does not exist" in p.stderr
     p = run(recording / "loops.csv", "--out", tmp_path / "z", "--revisit-speed", "1.25")
@@ -98,6 +95,13 @@ def test_the_command_line_names_what_is_wrong(recording, tmp_path):
     assert not (tmp_path / "x").exists() and not (tmp_path / "z").exists()
     p = run(recording, "--out", tmp_path / "x")  # no option: a copy of the same recording, under its name
     assert p.returncode == 2 and "nothing to change" in p.stderr
+    p = run(recording, "--out", tmp_path / "x", "--revisit-gain", "1.001")  # no pixel value changes
+    assert p.returncode == 2 and "nothing to change" in p.stderr
+    p = run(recording, "--out", tmp_path / "x", "--revisit-speed", "1.02")  # 15 revisit frames: none dropped
+    assert p.returncode == 2 and "drops no frame of walk" in p.stderr
+    (recording / "loops.csv").write_text("query,reference\n")  # no revisit left
+    p = run(recording, "--out", tmp_path / "y", "--revisit-speed", "1.25")
+    assert p.returncode == 2 and "no revisit" in p.stderr and not (tmp_path / "y").exists()
 
 
 def test_the_copy_never_overwrites_its_source_or_another_folder(recording, tmp_path):
@@ -119,4 +123,20 @@ def test_a_failed_copy_leaves_no_frame_behind(recording, tmp_path):
     (recording / "images" / "0020.png").write_bytes(b"not a png")  # a frame of the revisit OpenCV cannot read
     with pytest.raises(DatasetError, match="0020.png: OpenCV cannot read this image"):
         retime.write_retimed(recording, tmp_path / "copy", revisit_speed=1.25)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["walk"]  # no copy, no temporary folder
+    with pytest.raises(DatasetError, match="0020.png"):  # nor the folders it would have made above it
+        retime.write_retimed(recording, tmp_path / "a" / "b" / "copy", revisit_speed=1.25)
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(DatasetError, match="0020.png"):  # an empty folder stays one
+        retime.write_retimed(recording, tmp_path / "empty", revisit_speed=1.25)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["empty", "walk"] and not any((tmp_path / "empty").iterdir())
+
+
+def test_the_current_folder_or_a_link_to_one_will_do(recording, tmp_path, monkeypatch):
+    (tmp_path / "here").mkdir()
+    monkeypatch.chdir(tmp_path / "here")
+    retime.write_retimed(recording, ".", revisit_gain=0.5)
+    assert len(Dataset(tmp_path / "here")) == FRAMES
+    (tmp_path / "there").mkdir()
+    (tmp_path / "link").symlink_to(tmp_path / "there")
+    retime.write_retimed(recording, tmp_path / "link", revisit_speed=2.0)
+    assert (tmp_path / "link").is_symlink() and len(Dataset(tmp_path / "there")) < FRAMES
