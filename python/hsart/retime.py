@@ -29,7 +29,8 @@ exclusion_frames, source and licence fields and records retimed_from,
 revisit_speed and revisit_gain; its name says them, e.g.
 corridor-revisit1.25x or corridor-gain0.7. The source's NOTICE is copied
 with its frames. The copy is written into a temporary folder beside DIR and
-moved there whole: a failed copy leaves DIR as it was.
+moved there whole: a failed or interrupted copy (Ctrl-C, SIGTERM) leaves
+DIR as it was.
 """
 import argparse
 import json
@@ -37,6 +38,7 @@ import math
 import os
 import pathlib
 import shutil
+import signal
 import sys
 import tempfile
 
@@ -135,8 +137,8 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
     """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
     ValueError for options out of range or changing nothing, DatasetError for a source that is no dataset or
     has no revisit, for an out that is not a new or empty folder outside it and for a copy that would change
-    nothing, OSError when it cannot be written. out is complete, or as it was (a copy killed by a signal
-    leaves its temporary folder, .NAME.partial.*, beside it)."""
+    nothing, OSError when it cannot be written. out is complete, or as it was: an exception, Ctrl-C among
+    them, removes the temporary folder (.NAME.partial.* beside out); only a SIGKILL can leave it."""
     check_options(revisit_speed, revisit_gain)
     ds = Dataset(src)
     start = revisit_start(ds.gt)
@@ -179,6 +181,10 @@ def _umask():
     return mask
 
 
+def _terminated(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m hsart.retime", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -194,8 +200,13 @@ def main(argv=None):
         check_options(args.revisit_speed, args.revisit_gain)
     except ValueError as exc:
         ap.error(str(exc).replace("revisit_speed", "--revisit-speed").replace("revisit_gain", "--revisit-gain"))
+    # A kill (SIGTERM) unwinds like Ctrl-C, so that the temporary folder goes with it.
+    previous = signal.signal(signal.SIGTERM, _terminated)
     try:
         meta = write_retimed(args.source, args.out, args.revisit_speed, args.revisit_gain)
+    except KeyboardInterrupt:
+        print(f"hsart.retime: interrupted: {args.out} is as it was", file=sys.stderr)
+        return 130
     except DatasetError as exc:
         print(f"hsart.retime: {exc}", file=sys.stderr)
         return 2
@@ -203,6 +214,8 @@ def main(argv=None):
         print(f"hsart.retime: cannot write {args.out}: {exc.strerror}" if exc.strerror else f"hsart.retime: {exc}",
               file=sys.stderr)
         return 2
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     print(f"wrote {meta['frames']} frames to {args.out} ({meta['name']})")
     return 0
 

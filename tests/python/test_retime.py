@@ -140,3 +140,26 @@ def test_the_current_folder_or_a_link_to_one_will_do(recording, tmp_path, monkey
     (tmp_path / "link").symlink_to(tmp_path / "there")
     retime.write_retimed(recording, tmp_path / "link", revisit_speed=2.0)
     assert (tmp_path / "link").is_symlink() and len(Dataset(tmp_path / "there")) < FRAMES
+
+
+@pytest.mark.parametrize("how", ["ctrl-c", "sigterm"])
+def test_an_interrupted_copy_leaves_no_frame_behind(recording, tmp_path, monkeypatch, capsys, how):
+    """Ctrl-C, or a kill (SIGTERM, which main turns into the same), at the fifth frame written."""
+    import signal
+    written = []
+    imwrite = cv2.imwrite
+
+    def interrupting_imwrite(path, img, params):
+        written.append(path)
+        if len(written) == 5:
+            if how == "ctrl-c":
+                raise KeyboardInterrupt
+            os.kill(os.getpid(), signal.SIGTERM)
+        return imwrite(path, img, params)
+
+    previous = signal.getsignal(signal.SIGTERM)
+    monkeypatch.setattr(cv2, "imwrite", interrupting_imwrite)
+    assert retime.main([str(recording), "--out", str(tmp_path / "a" / "copy"), "--revisit-speed", "1.5"]) == 130
+    assert signal.getsignal(signal.SIGTERM) is previous  # main puts the handler back
+    assert "interrupted" in capsys.readouterr().err
+    assert len(written) >= 5 and sorted(p.name for p in tmp_path.iterdir()) == ["walk"]
