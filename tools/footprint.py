@@ -76,8 +76,11 @@ def build(target, variant, builddir):
     out = builddir / f"{target}-{variant}"
     options = ["-Dtests=disabled", "-Dpython=disabled", "-Dopencv=disabled", "-Doptimization=s", "-Ddebug=false",
                "-Dstack_usage=true", *VARIANTS[variant]]
-    if (out / "build.ninja").exists():  # a directory of an earlier run takes the variant's options as they are now
-        subprocess.run(["meson", "configure", str(out), *options], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    if (out / "build.ninja").exists():
+        # A directory of an earlier run takes the variant's options as they are now, meson_options.txt read
+        # again: `meson configure` alone refuses an option added since that run.
+        subprocess.run(["meson", "setup", "--reconfigure", str(out), *options], cwd=ROOT, check=True,
+                       stdout=subprocess.DEVNULL)
     else:
         subprocess.run(["meson", "setup", str(out), "--cross-file", str(ROOT / "tools" / "cross" / cross), *options],
                        cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
