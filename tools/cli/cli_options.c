@@ -191,8 +191,8 @@ static int parse_fraction(const char *option, const char *text, bool low_open, u
     return 0;
 }
 
-/* A real score as Q8 (floor(x * 256 + 0.5)), finite, within +-2^22. */
-static int parse_q8(const char *option, const char *text, int32_t *out)
+/* A real score as Q8 (floor(x * 256 + 0.5)), finite, within +-2^22; *value, unless NULL, the number itself. */
+static int parse_q8(const char *option, const char *text, int32_t *out, double *value)
 {
     char *end;
     double v;
@@ -202,6 +202,9 @@ static int parse_q8(const char *option, const char *text, int32_t *out)
         return bad(option, text, "expected a finite number within +-2^22");
     }
     *out = (int32_t)floor(v * HSART_SEQ_ONE + 0.5);
+    if (value != NULL) {
+        *value = v;
+    }
     return 0;
 }
 
@@ -340,7 +343,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             break;
         case OPT_LENGTH: r = parse_uint("length", optarg, 1, HSART_SEQ_MAX_LENGTH, &o->seq.length); break;
         case OPT_HISTORY: r = parse_uint("history", optarg, 1, 1ul << 28, &o->history); break;
-        case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->seq.min_score); break;
+        case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->seq.min_score, NULL); break;
         case OPT_MIN_TRAJECTORY_MATCH: {
             uint16_t q = 0;
             r = parse_fraction("min-trajectory-match", optarg, false, &q);
@@ -350,10 +353,12 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         case OPT_MIN_RECOGNISED:
             r = parse_uint("min-recognised", optarg, 0, HSART_SEQ_MAX_LENGTH, &o->min_recognised);
             break;
-        case OPT_MIN_FOLLOW_SCORE:
-            r = parse_q8("min-follow-score", optarg, &o->min_follow_score);
-            if (r == 0 && strtod(optarg, NULL) < 0) r = bad("min-follow-score", optarg, "expected 0 or more");
+        case OPT_MIN_FOLLOW_SCORE: {
+            double v = 0.0; /* the number as given: -0.001 rounds to 0 but is refused */
+            r = parse_q8("min-follow-score", optarg, &o->min_follow_score, &v);
+            if (r == 0 && v < 0) r = bad("min-follow-score", optarg, "expected 0 or more");
             break;
+        }
         case OPT_MIN_FOLLOW_MATCH: {
             uint16_t q = 0;
             r = parse_fraction("min-follow-match", optarg, false, &q);
@@ -368,7 +373,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             break;
         case OPT_PEAK_DROP: {
             int32_t q = 0; /* Q8 as the shim's: floor(x * 256 + 0.5) */
-            r = parse_q8("peak-drop", optarg, &q);
+            r = parse_q8("peak-drop", optarg, &q, NULL);
             if (r == 0 && (q < 0 || q > HSART_SEQ_ONE)) r = bad("peak-drop", optarg, "expected a number in [0, 1]");
             o->seq.peak_drop = (uint32_t)q;
             break;
