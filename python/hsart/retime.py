@@ -103,14 +103,14 @@ def name_of(source, revisit_speed, revisit_gain):
 
 
 def check_target(out, source):
-    """DatasetError unless out is a new or empty folder outside the source folder."""
-    resolved, root = out.resolve(), source.resolve()
-    if resolved == root or root in resolved.parents:
+    """DatasetError unless out (a resolved path) is a new or empty folder outside the source folder."""
+    root = source.resolve()
+    if out == root or root in out.parents:
         raise DatasetError(f"{out} is in the source folder {source}: write the copy elsewhere")
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         # frames of another recording left in it would become frames of this one
         raise DatasetError(f"{out} exists and is not an empty folder: give a new one")
-    above = next(p for p in resolved.parents if p.exists())  # the folders to make go under it
+    above = next(p for p in out.parents if p.exists())  # the folders to make go under it
     if not above.is_dir():
         raise DatasetError(f"{out}: {above} is not a folder")
 
