@@ -169,12 +169,31 @@ def read_positions(path, frames):
     return pos
 
 
+# Pairs of positions compared at a time: a few float64 temporaries of 8 MB each.
+_GT_BLOCK_ELEMENTS = 1 << 20
+
+
 def ground_truth_from_positions(pos, exclusion_frames, radius_m):
-    """gt[t, r] iff r < t - exclusion_frames and |pos[t] - pos[r]| <= radius_m (docs/contract.md section 8)."""
+    """gt[t, r] iff r < t - exclusion_frames and |pos[t] - pos[r]| <= radius_m (docs/contract.md section 8).
+    bool [frames, frames]: one byte a pair, computed in blocks of rows so that a long recording needs no
+    [frames, frames] array of distances (20,000 frames: 400 MB, not 10 GB)."""
     frames = len(pos)
-    dist = np.linalg.norm(pos[:, None, :] - pos[None, :, :], axis=2)
-    t, r = np.meshgrid(np.arange(frames), np.arange(frames), indexing="ij")
-    return (r < t - exclusion_frames) & (dist <= radius_m)
+    pos = np.asarray(pos, dtype=np.float64)
+    gt = np.zeros((frames, frames), dtype=bool)
+    block = max(1, _GT_BLOCK_ELEMENTS // max(1, frames))
+    for t0 in range(0, frames, block):
+        t1 = min(frames, t0 + block)
+        # Only r < t - exclusion can be a pair: the columns before t1 - 1 - exclusion.
+        width = max(0, t1 - 1 - exclusion_frames)
+        if width == 0:
+            continue
+        rows = pos[t0:t1]
+        dx = rows[:, None, 0] - pos[None, :width, 0]
+        dy = rows[:, None, 1] - pos[None, :width, 1]
+        dist = np.sqrt(dx * dx + dy * dy)  # as np.linalg.norm sums the squares: the same pairs at the radius
+        before = np.arange(width)[None, :] < (np.arange(t0, t1) - exclusion_frames)[:, None]
+        gt[t0:t1, :width] = before & (dist <= radius_m)
+    return gt
 
 
 class Dataset:

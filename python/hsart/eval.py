@@ -72,7 +72,7 @@ from .dataset import Dataset, DatasetError
 from .jobs import JobsError, Progress, Runner
 from ._lib import SEQ_MAX_LENGTH
 from .loop import FOLLOW_TOLERANCE, SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
-from .metrics import evaluate, operating_point
+from .metrics import evaluate, operating_point, ranked_curve
 from .report import write_summary_tables, write_sweep_table
 from .vision import Describer, hs_quantize
 from . import _args, seqslam
@@ -325,14 +325,10 @@ def lowest_clean_threshold(scored_lists):
 def evaluate_scored(scored, positives):
     """(R@100P, AP) of (score, is_true) pairs in frame order, over `positives` positive queries (each
     pair's frame is one query; the positives it does not reach count as missed)."""
-    hits = sum(1 for _, ok in scored if ok)
-    size = len(scored) + max(0, positives - hits)
-    gt = np.zeros((max(1, size), max(1, size)), dtype=bool)
-    for i, (_, ok) in enumerate(scored):
-        gt[i, i] = ok
-    for i in range(len(scored), size):  # the positives no pair reaches
-        gt[i, i] = True
-    curve = evaluate([(i, i, s) for i, (s, _) in enumerate(scored)], gt)
+    order = sorted(range(len(scored)), key=lambda i: (-float(scored[i][0]), i))  # evaluate()'s ranking
+    curve = ranked_curve(np.array([float(scored[i][0]) for i in order]),
+                         np.array([bool(scored[i][1]) for i in order], dtype=bool),
+                         max(positives, sum(1 for _, ok in scored if ok)))
     return curve.recall_at_100_precision, curve.average_precision
 
 
@@ -574,10 +570,11 @@ def plot(out, ds, curves, decisions):
         p = ds.positions
         fig, ax = plt.subplots(figsize=(6, 5))
         ax.plot(p[:, 0], p[:, 1], c="0.6", lw=1, label="route")
-        for d in det:
-            colour = "green" if ds.gt[d.frame, d.matched_frame] else "red"
-            ax.plot([p[d.frame, 0], p[d.matched_frame, 0]], [p[d.frame, 1], p[d.matched_frame, 1]], c=colour, lw=0.8)
-            ax.scatter(p[d.frame, 0], p[d.frame, 1], s=5, c=colour)
+        # One collection of segments and one of points: an artist per loop took minutes on long recordings.
+        from matplotlib.collections import LineCollection
+        colours = ["green" if ds.gt[d.frame, d.matched_frame] else "red" for d in det]
+        ax.add_collection(LineCollection([(p[d.frame], p[d.matched_frame]) for d in det], colors=colours, lw=0.8))
+        ax.scatter([p[d.frame, 0] for d in det], [p[d.frame, 1] for d in det], s=5, c=colours)
         ax.set(xlabel="x (m)", ylabel="y (m)", title="loop closures: correct green, false red", aspect="equal")
         fig.tight_layout()
         fig.savefig(out / "trajectory.png", dpi=120)

@@ -30,10 +30,16 @@ def evaluate(detections, gt):
         frames.add(t)
     positives = int(gt.any(axis=1).sum())
     tp = np.array([bool(gt[t, m]) if 0 <= m < gt.shape[1] else False for _, t, m in det], dtype=bool)
+    return ranked_curve(np.array([d[0] for d in det]), tp, positives)
+
+
+def ranked_curve(scores, tp, positives):
+    """The curve of detections already ranked (scores decreasing, ties in frame order), tp[i] whether the
+    i-th is true, over `positives` positive queries."""
     cum_tp = np.cumsum(tp)
-    ranks = np.arange(1, len(det) + 1)
-    precision = cum_tp / ranks if len(det) else np.zeros(0)
-    recall = cum_tp / positives if positives else np.zeros(len(det))
+    ranks = np.arange(1, len(tp) + 1)
+    precision = cum_tp / ranks if len(tp) else np.zeros(0)
+    recall = cum_tp / positives if positives else np.zeros(len(tp))
     # Largest recall with no false positive: the true positives before the first false one.
     # A threshold cannot split equal scores, so stop before a score shared with the first false positive.
     r100 = 0.0
@@ -41,13 +47,14 @@ def evaluate(detections, gt):
         first_fp = int(np.argmin(tp)) if not tp.all() else len(tp)
         cut = first_fp
         if first_fp < len(tp):
-            fp_score = det[first_fp][0]
-            while cut > 0 and det[cut - 1][0] == fp_score:
+            fp_score = scores[first_fp]
+            while cut > 0 and scores[cut - 1] == fp_score:
                 cut -= 1
         r100 = float(cum_tp[cut - 1] / positives) if cut > 0 else 0.0
-    previous = np.concatenate([[0.0], recall[:-1]]) if len(det) else np.zeros(0)
-    ap = float(np.sum(precision * (recall - previous))) if len(det) else 0.0
-    return Curve(precision, recall, np.array([d[0] for d in det]), tp, r100, ap, positives)
+    previous = np.concatenate([[0.0], recall[:-1]]) if len(tp) else np.zeros(0)
+    ap = float(np.sum(precision * (recall - previous))) if len(tp) else 0.0
+    return Curve(precision, recall, np.asarray(scores, dtype=np.float64), np.asarray(tp, dtype=bool), r100, ap,
+                 positives)
 
 
 def operating_point(loops, gt):

@@ -20,6 +20,8 @@ Steps (the function doing each in brackets):
      query frame).
   5. [detect_preprocessed] per query, best reference r* = argmin S[t, :];
      score = margin of the best over the second best outside +-window of r*.
+     It runs steps 2 to 4 one query row at a time, with the same results as
+     the functions' [N, N] matrices and memory for length rows.
 
 Defaults: 64x32 pixels, patch 8, window 10 (both the contrast-enhancement
 neighbourhood and the uniqueness window, R_window), length 10 (d_s), slopes
@@ -141,28 +143,34 @@ def enhance(D, window=10, exclusion=0):
     exclusion = _args.integer("exclusion", exclusion, 0)
     n = D.shape[0]
     out = np.empty((n, n))
+    for t0 in range(0, n, _ROWS):                   # rows in blocks: a few [rows, N] temporaries
+        out[t0:t0 + _ROWS] = _enhance_rows(D[t0:t0 + _ROWS], t0, window, exclusion)
+    return out
+
+
+def _enhance_rows(rows, t0, window, exclusion):
+    """enhance() of the query rows t0, t0 + 1, ... of D (rows: [k, N]); NaN for non-candidates. A row's
+    entries from its own count of candidates on are never read."""
+    n = rows.shape[1]
     r = np.arange(n)[None, :]
     lo = np.maximum(r - window, 0)
-    for t0 in range(0, n, _ROWS):                   # rows in blocks: a few [rows, N] temporaries
-        rows = D[t0:t0 + _ROWS]
-        count = np.maximum(np.arange(t0, t0 + len(rows))[:, None] - exclusion, 0)  # candidates 0..count-1
-        valid = r < count
-        # Windowed sums from prefix sums along each row: sum D[t, lo:hi] = c[hi] - c[lo].
-        c1 = np.zeros((len(rows), n + 1))
-        c2 = np.zeros((len(rows), n + 1))
-        np.cumsum(rows, axis=1, out=c1[:, 1:])
-        np.cumsum(rows * rows, axis=1, out=c2[:, 1:])
-        # Non-candidates get the window [lo, lo + 1), just to stay defined; they are masked below.
-        hi = np.where(valid, np.minimum(r + window + 1, count), lo + 1)
-        lo_b = np.broadcast_to(lo, hi.shape)
-        k = hi - lo_b
-        mean = (np.take_along_axis(c1, hi, 1) - np.take_along_axis(c1, lo_b, 1)) / k
-        var = (np.take_along_axis(c2, hi, 1) - np.take_along_axis(c2, lo_b, 1)) / k - mean * mean
-        std = np.sqrt(np.maximum(var, 0.0))         # the difference of sums can dip below 0 by rounding
-        block = (rows - mean) / np.maximum(std, STD_FLOOR)
-        block[~valid] = np.nan
-        out[t0:t0 + len(rows)] = block
-    return out
+    count = np.maximum(np.arange(t0, t0 + len(rows))[:, None] - exclusion, 0)  # candidates 0..count-1
+    valid = r < count
+    # Windowed sums from prefix sums along each row: sum D[t, lo:hi] = c[hi] - c[lo].
+    c1 = np.zeros((len(rows), n + 1))
+    c2 = np.zeros((len(rows), n + 1))
+    np.cumsum(rows, axis=1, out=c1[:, 1:])
+    np.cumsum(rows * rows, axis=1, out=c2[:, 1:])
+    # Non-candidates get the window [lo, lo + 1), just to stay defined; they are masked below.
+    hi = np.where(valid, np.minimum(r + window + 1, count), lo + 1)
+    lo_b = np.broadcast_to(lo, hi.shape)
+    k = hi - lo_b
+    mean = (np.take_along_axis(c1, hi, 1) - np.take_along_axis(c1, lo_b, 1)) / k
+    var = (np.take_along_axis(c2, hi, 1) - np.take_along_axis(c2, lo_b, 1)) / k - mean * mean
+    std = np.sqrt(np.maximum(var, 0.0))         # the difference of sums can dip below 0 by rounding
+    block = (rows - mean) / np.maximum(std, STD_FLOOR)
+    block[~valid] = np.nan
+    return block
 
 
 def sequence_scores(Dh, length=10, slopes=(0.8, 0.9, 1.0, 1.1, 1.25)):
@@ -203,26 +211,68 @@ def _check_common(exclusion_frames, length, window, slopes):
 
 
 def detect_preprocessed(pre, exclusion_frames, length=10, window=10, slopes=(0.8, 0.9, 1.0, 1.1, 1.25)):
-    """detect() on frames already passed through preprocess(): pre is [N, h, w]."""
+    """detect() on frames already passed through preprocess(): pre is [N, h, w].
+
+    The same detections as the matrices of difference_matrix, enhance and sequence_scores, one query row
+    at a time: a query's row of D against the frames before it, enhanced, and its sequence scores from the
+    enhanced rows of the length queries up to it. It holds length rows of N values and the preprocessed
+    frames, never an [N, N] matrix (20,000 frames: about 2 MB of rows, where the matrices took 13 GB)."""
     _check_common(exclusion_frames, length, window, slopes)
     if len(pre) == 0:
         return []
-    S = sequence_scores(enhance(difference_matrix(pre), window, exclusion_frames), length, slopes)
-    n = len(S)
-    finite = np.isfinite(S)
-    r_best = np.argmin(np.where(finite, S, np.inf), axis=1)
-    rows = np.arange(n)
-    best = S[rows, r_best]
-    near = np.abs(np.arange(n)[None, :] - r_best[:, None]) <= window
-    second = np.where(finite & ~near, S, np.inf).min(axis=1)
-    # Score: (second - best) / length, the mean per-frame margin in z-score
-    # units, >= 0, higher = more unique. Not OpenSeqSLAM's ratio best/second:
-    # the enhanced sums are negative for good matches and may straddle 0, so
-    # the ratio's meaning flips with their sign; a difference of z-scores is
-    # already scale-free. A query with no second candidate outside the window
-    # has no evidence of uniqueness and gets no detection.
-    ok = np.isfinite(best) & np.isfinite(second)
-    return [(int(t), int(r_best[t]), float((second[t] - best[t]) / length)) for t in np.flatnonzero(ok)]
+    x = np.asarray(pre, dtype=np.float32)
+    n = x.shape[0]
+    x = x.reshape(n, -1)
+    steps = [[int(math.floor(v * i + 0.5)) for i in range(length)] for v in _slopes(slopes)]
+    enhanced = np.full((length, n), np.nan)  # query u's enhanced row at u % length
+    detections = []
+    for t in range(n):
+        count = max(t - exclusion_frames, 0)
+        row = np.zeros(n)
+        row[:count] = _differences(x, t, count)
+        enhanced[t % length] = _enhance_rows(row[None, :], t, window, exclusion_frames)[0]
+        scores = _sequence_row(enhanced, t, steps, n)
+        finite = np.isfinite(scores)
+        r_best = int(np.argmin(np.where(finite, scores, np.inf)))
+        best = scores[r_best]
+        near = np.abs(np.arange(n) - r_best) <= window
+        second = np.where(finite & ~near, scores, np.inf).min()
+        # Score: (second - best) / length, the mean per-frame margin in z-score
+        # units, >= 0, higher = more unique. Not OpenSeqSLAM's ratio best/second:
+        # the enhanced sums are negative for good matches and may straddle 0, so
+        # the ratio's meaning flips with their sign; a difference of z-scores is
+        # already scale-free. A query with no second candidate outside the window
+        # has no evidence of uniqueness and gets no detection.
+        if np.isfinite(best) and np.isfinite(second):
+            detections.append((t, r_best, float((second - best) / length)))
+    return detections
+
+
+def _differences(x, t, count):
+    """D[t, :count] of difference_matrix (x: the flattened frames, [N, pixels]), in blocks of rows."""
+    d = x.shape[1]
+    out = np.empty(count)
+    block = max(1, _BLOCK_ELEMENTS // max(1, d))
+    for r0 in range(0, count, block):
+        r1 = min(count, r0 + block)
+        out[r0:r1] = np.abs(x[t][None, :] - x[r0:r1]).sum(axis=1, dtype=np.float64) / d
+    return out
+
+
+def _sequence_row(enhanced, t, steps, n):
+    """sequence_scores()[t] from the enhanced rows of queries t - length + 1 .. t (enhanced[u % length])."""
+    length = len(enhanced)
+    best = np.full(n, np.inf)
+    for ks in steps:
+        acc = np.zeros(n)
+        for i, k in enumerate(ks):
+            if i >= n or k >= n or i > t:
+                acc[:] = np.nan   # the trajectory runs before frame 0
+                break
+            acc[k:] += enhanced[(t - i) % length][:n - k]
+            acc[:k] = np.nan
+        best = np.fmin(best, acc)                   # fmin skips NaN: a skipped trajectory never wins
+    return best
 
 
 def detect(frames, exclusion_frames, length=10, size=(64, 32), patch=8, window=10,

@@ -184,6 +184,51 @@ def test_detect_empty_and_short_inputs():
     assert det and min(t for t, _, _ in det) >= 14
 
 
+def detect_on_matrices(pre, exclusion, length, window, slopes):
+    """detect_preprocessed as the module's steps define it: the whole [N, N] matrices, then each row's
+    best and the best outside its window."""
+    S = sq.sequence_scores(sq.enhance(sq.difference_matrix(pre), window, exclusion), length, slopes)
+    n = len(S)
+    finite = np.isfinite(S)
+    r_best = np.argmin(np.where(finite, S, np.inf), axis=1)
+    best = S[np.arange(n), r_best]
+    near = np.abs(np.arange(n)[None, :] - r_best[:, None]) <= window
+    second = np.where(finite & ~near, S, np.inf).min(axis=1)
+    ok = np.isfinite(best) & np.isfinite(second)
+    return [(int(t), int(r_best[t]), float((second[t] - best[t]) / length)) for t in np.flatnonzero(ok)]
+
+
+@pytest.mark.parametrize("n,exclusion,length,window,slopes", [
+    (1, 0, 10, 10, (1.0,)),
+    (6, 0, 3, 1, (1.0,)),
+    (40, 2, 4, 2, (0.5, 1.0, 2.0)),
+    (130, 10, 10, 10, (0.8, 0.9, 1.0, 1.1, 1.25)),
+    (60, 0, 1, 3, (3.0,)),
+    (30, 40, 5, 5, (1.0,)),            # an exclusion longer than the recording: no candidate
+    (50, 3, 60, 4, (1.0,)),            # a sequence longer than the recording
+])
+def test_detect_row_by_row_equals_the_matrices(n, exclusion, length, window, slopes):
+    rng = np.random.default_rng(n + length)
+    pre = rng.normal(size=(n, 8, 4)).astype(np.float32)
+    pre[n // 2:] = pre[:n - n // 2] + 0.1 * rng.normal(size=(n - n // 2, 8, 4)).astype(np.float32)  # a revisit
+    assert sq.detect_preprocessed(pre, exclusion, length, window, slopes) == \
+        detect_on_matrices(pre, exclusion, length, window, slopes)
+
+
+def test_detect_holds_no_frames_by_frames_matrix():
+    import tracemalloc
+    n = 2000
+    pre = np.random.default_rng(4).normal(size=(n, 8, 4)).astype(np.float32)
+    tracemalloc.start()
+    try:
+        sq.detect_preprocessed(pre, 10)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    # One [N, N] float64 matrix is 32 MB here; the matrices' way held four of them.
+    assert peak < n * n * 8 / 4, peak
+
+
 FRAME = [np.zeros((32, 64, 3), np.uint8)]
 
 

@@ -2,9 +2,11 @@
 score of the two together (two_test_score), on hand-made decided frames."""
 import math
 
+import numpy as np
 import pytest
 
 from hsart import eval as hsart_eval
+from hsart.metrics import evaluate
 
 
 def test_the_choice_takes_the_match_that_removes_look_alikes():
@@ -44,6 +46,25 @@ def test_two_test_score_passes_through_the_operating_point():
     # Above min_score, the two tests move together: 2 x the score needs half the distance.
     x = hsart_eval.two_test_score(10.0, 1 - (65535 - 63438) / 2 / 65535, 3.5, 0.968)
     assert x == pytest.approx(7.0, rel=1e-3)
+
+
+def test_evaluate_scored_is_the_curve_of_one_query_a_pair():
+    """The pairs as detections of their own queries on a diagonal ground truth, with a true query
+    of its own for each positive no pair reaches: the same R@100P and AP as metrics.evaluate gives."""
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        scored = [(float(rng.integers(0, 6)) / 2, bool(rng.random() < 0.6)) for _ in range(rng.integers(0, 25))]
+        positives = int(rng.integers(0, len(scored) + 5))
+        hits = sum(ok for _, ok in scored)
+        size = max(1, len(scored) + max(0, positives - hits))
+        gt = np.zeros((size, size), dtype=bool)
+        for i, (_, ok) in enumerate(scored):
+            gt[i, i] = ok
+        for i in range(len(scored), len(scored) + max(0, positives - hits)):
+            gt[i, i] = True
+        curve = evaluate([(i, i, s) for i, (s, _) in enumerate(scored)], gt)
+        assert hsart_eval.evaluate_scored(scored, positives) == (curve.recall_at_100_precision,
+                                                                 curve.average_precision)
 
 
 def test_evaluate_scored_counts_the_positives_it_does_not_reach():
