@@ -100,14 +100,17 @@ def separate_hs(bins, nh, ns, grid, horizon):
 def describe_dataset(ds, args):
     """Joint descriptors (C), separate-HS descriptors and SeqSLAM's images of every frame, and the describe time."""
     joint, separate, grey, seconds = [], [], [], 0.0
-    describer = None
+    describers = {}  # one per frame size: a recording's frames may differ in size, as hsart run takes them
     progress = Progress("describing", len(ds), args.quiet)
     for t, img in enumerate(ds.frames()):
-        if describer is None:
-            describer = Describer(img.shape, args.hue_bins, args.sat_bins, tuple(args.grid), None, args.horizon,
-                                  args.step)
+        if img.shape not in describers:
+            try:
+                describers[img.shape] = Describer(img.shape, args.hue_bins, args.sat_bins, tuple(args.grid), None,
+                                                  args.horizon, args.step)
+            except ValueError as e:
+                raise DatasetError(f"{ds.files[t]}: {e}") from None
         start = time.perf_counter()
-        joint.append(describer(img))
+        joint.append(describers[img.shape](img))
         seconds += time.perf_counter() - start
         if "separate_hs" in args.methods:
             bins = hs_quantize(img, args.hue_bins, args.sat_bins).astype(np.int64)
@@ -116,7 +119,7 @@ def describe_dataset(ds, args):
             grey.append(seqslam.preprocess(img))
         progress(t + 1)
     return (np.stack(joint), (np.stack(separate) if separate else None), (np.stack(grey) if grey else None),
-            seconds, describer.shape)
+            seconds, next(iter(describers.values())).shape)  # the first frame's
 
 
 def run_memory(descriptors, cfg, filter="sequence"):
@@ -772,7 +775,7 @@ def main(argv=None):
     try:
         with Runner(args.workers, args.scheduler, args.quiet) as runner:
             return evaluate_all(recordings, args, runner)
-    except JobsError as exc:
+    except (JobsError, DatasetError) as exc:  # DatasetError: a frame that cannot be read or described
         print(f"hsart.eval: {exc}", file=sys.stderr)
         return 2
 

@@ -3,6 +3,7 @@ import csv
 import io
 import shutil
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -75,6 +76,31 @@ def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name):
                   if line[:1].isdigit() and line.count(",") == len(hsart.eval.FRAMES_COLUMNS) - 1]
         assert sorted(q.split(",")[0] for q in quoted) == ["60", "61", "62", "67"]
         assert all(q in printed.splitlines() for q in quoted)
+
+
+def test_frames_of_another_size_are_described_at_their_own_as_run_does(tmp_path):
+    """A recording whose frames differ in size: hsart.eval describes each at its own size, as `run` does,
+    and prints the same frames.csv; a frame it cannot read or describe is refused by name (exit 2)."""
+    import hsart.eval
+    d = tmp_path / "mixed"
+    (d / "images").mkdir(parents=True)
+    for i, f in enumerate(image_files(dataset_path("rtabmap-samples"))[:40]):
+        img = cv2.imread(str(f))
+        if i % 7 == 3:
+            img = cv2.resize(img, (img.shape[1] * 3 // 2, img.shape[0] * 3 // 2), interpolation=cv2.INTER_AREA)
+        cv2.imwrite(str(d / "images" / f"{i:04d}.png"), img)
+    (d / "loops.csv").write_text("query,reference\n30,2\n")
+    out = tmp_path / "out"
+    assert hsart.eval.main([str(d), "--out", str(out), "--methods", "temporal", "--no-plots", "--quiet"]) == 0
+    assert run("run", d).stdout == (out / "frames.csv").read_text()
+
+    p = subprocess.run([sys.executable, "-m", "hsart.eval", str(d), "--out", str(out), "--horizon", "900",
+                        "--quiet", "--no-plots"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and p.stderr.startswith("hsart.eval: ") and "0000.png: horizon 900" in p.stderr
+    (d / "images" / "0012.png").write_bytes(b"not a png")
+    p = subprocess.run([sys.executable, "-m", "hsart.eval", str(d), "--out", str(out), "--quiet", "--no-plots"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and p.stderr == f"hsart.eval: {d / 'images' / '0012.png'}: OpenCV cannot read this image\n"
 
 
 @pytest.mark.parametrize("filter", ["sequence", "chain"])
