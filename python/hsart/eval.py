@@ -104,7 +104,7 @@ def describe_dataset(ds, args):
     progress = Progress("describing", len(ds), args.quiet)
     for t, img in enumerate(ds.frames()):
         if img.shape not in describers:
-            try:
+            try:  # the options are checked (check_config): what a frame can fail is the horizon
                 describers[img.shape] = Describer(img.shape, args.hue_bins, args.sat_bins, tuple(args.grid), None,
                                                   args.horizon, args.step)
             except ValueError as e:
@@ -122,17 +122,22 @@ def describe_dataset(ds, args):
             seconds, next(iter(describers.values())).shape)  # the first frame's
 
 
+def make_tracker(dim, frames, cfg, filter="sequence"):
+    """The C memory and loop layers for descriptors of dim elements over a recording of frames frames."""
+    sequence = {k: cfg[k] for k in SEQUENCE_OPTIONS} if filter == "sequence" else {}
+    return Tracker(dim, capacity=cfg["capacity"], vigilance=cfg["vigilance"],
+                   choice=cfg["choice"], learning_rate=cfg["learning_rate"],
+                   exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
+                   tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter,
+                   history=max(1, frames), weight_bits=cfg.get("weight_bits", 16),
+                   min_trajectory_match=cfg.get("min_trajectory_match"),
+                   min_recognised=cfg.get("min_recognised"), min_follow_score=cfg.get("min_follow_score"),
+                   min_follow_match=cfg.get("min_follow_match"), **sequence)
+
+
 def run_memory(descriptors, cfg, filter="sequence"):
     """The C memory and loop layers over precomputed descriptors; per-frame decisions, seconds, cells."""
-    sequence = {k: cfg[k] for k in SEQUENCE_OPTIONS} if filter == "sequence" else {}
-    tracker = Tracker(descriptors.shape[1], capacity=cfg["capacity"], vigilance=cfg["vigilance"],
-                      choice=cfg["choice"], learning_rate=cfg["learning_rate"],
-                      exclusion_frames=cfg["exclusion_frames"], consistency=cfg["consistency"],
-                      tolerance=cfg["tolerance"], max_gap=cfg["max_gap"], filter=filter,
-                      history=max(1, len(descriptors)), weight_bits=cfg.get("weight_bits", 16),
-                      min_trajectory_match=cfg.get("min_trajectory_match"),
-                      min_recognised=cfg.get("min_recognised"), min_follow_score=cfg.get("min_follow_score"),
-                      min_follow_match=cfg.get("min_follow_match"), **sequence)
+    tracker = make_tracker(descriptors.shape[1], len(descriptors), cfg, filter)
     start = time.perf_counter()
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     return decisions, time.perf_counter() - start, tracker.cells
@@ -739,6 +744,8 @@ def check_args(args):
         return "give --workers N (a local cluster) or --scheduler ADDRESS (an existing one), not both"
     if args.workers is not None and args.workers < 1:
         return f"--workers must be at least 1, got {args.workers}"
+    if args.horizon is not None and args.horizon < 1:
+        return f"--horizon must be at least 1 row, got {args.horizon}"
     if not 0 <= args.min_recognised <= SEQ_MAX_LENGTH:
         return f"--min-recognised must be in [0, {SEQ_MAX_LENGTH}], got {args.min_recognised}"
     if not 0.0 <= args.min_trajectory_match <= 1.0:
@@ -756,9 +763,59 @@ def check_args(args):
     return None
 
 
+def base_config(args):
+    """The memory's and the filters' parameters from the command line (a recording adds its capacity and
+    exclusion)."""
+    return {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
+            "consistency": args.consistency, "tolerance": args.chain_tolerance, "max_gap": args.max_gap,
+            "length": args.length, "min_score": args.min_score, "cell_mean_window": args.cell_mean_window,
+            "min_trajectory_match": args.min_trajectory_match, "min_recognised": args.min_recognised,
+            "min_follow_score": args.min_follow_score, "min_follow_match": args.min_follow_match,
+            "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
+            "weight_bits": args.weight_bits}
+
+
+def check_config(args):
+    """The library's message for a parameter it refuses, or None: the descriptor, the memory and both
+    filters (and each configuration of a sweep) are built once with the command line's parameters before
+    any frame is read, as the run builds them. A --horizon is checked against each frame as it is read."""
+    try:
+        Describer((256, 256, 3), args.hue_bins, args.sat_bins, tuple(args.grid), None, None, args.step)
+        dim = args.hue_bins * args.sat_bins * args.grid[0] * args.grid[1]
+        cfg = dict(base_config(args), capacity=args.capacity or 1,
+                   exclusion_frames=args.exclusion if args.exclusion is not None else 0)
+        for filter in ("sequence", "chain"):
+            make_tracker(dim, 1, cfg, filter)
+    except (ValueError, TypeError) as exc:
+        return as_option(str(exc))
+    if args.sweep:
+        for option, key, values in (("--sweep-vigilance", "vigilance", args.sweep_vigilance or []),
+                                    ("--sweep-length", "length", args.sweep_length),
+                                    ("--sweep-cell-mean-window", "cell_mean_window", args.sweep_cell_mean_window)):
+            for value in values:
+                try:
+                    make_tracker(dim, 1, dict(cfg, **{key: value}))
+                except (ValueError, TypeError) as exc:
+                    return f"{option}: {exc}"
+    return None
+
+
+# The parameters whose option is not their name with dashes.
+OPTION_OF = {"exclusion_frames": "--exclusion", "tolerance": "--chain-tolerance", "grid[0]": "--grid",
+             "grid[1]": "--grid"}
+
+
+def as_option(message):
+    """The library's message about a parameter ("min_score must ...") as one about its option
+    ("--min-score must ...")."""
+    name, _, rest = message.partition(" ")
+    option = OPTION_OF.get(name, "--" + name.replace("_", "-"))
+    return f"{option} {rest}" if option in build_parser()._option_string_actions else message
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
-    problem = check_args(args)
+    problem = check_args(args) or check_config(args)
     if problem:
         print(f"hsart.eval: {problem}", file=sys.stderr)
         return 2
@@ -784,13 +841,7 @@ def evaluate_all(recordings, args, runner):
     """Describe every recording here, run the jobs on runner, write the files; the exit status."""
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    base = {"vigilance": args.vigilance, "choice": args.choice, "learning_rate": args.learning_rate,
-            "consistency": args.consistency, "tolerance": args.chain_tolerance, "max_gap": args.max_gap,
-            "length": args.length, "min_score": args.min_score, "cell_mean_window": args.cell_mean_window,
-            "min_trajectory_match": args.min_trajectory_match, "min_recognised": args.min_recognised,
-            "min_follow_score": args.min_follow_score, "min_follow_match": args.min_follow_match,
-            "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
-            "weight_bits": args.weight_bits}
+    base = base_config(args)
     if args.sweep:
         args.methods = ["temporal"]  # the sweep needs the joint descriptors only
     described = []

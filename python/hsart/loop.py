@@ -177,7 +177,7 @@ class SequenceMatcher:
             cfg.min_score = _args.q8("min_score", min_score)
         if peak_drop is not None:
             cfg.peak_drop = _args.q8("peak_drop", peak_drop)
-            if not 0 <= cfg.peak_drop <= SEQ_ONE:
+            if not 0 <= peak_drop <= 1:  # the number given: -0.001 rounds to 0 but is refused
                 raise ValueError(f"peak_drop must be in [0, 1], got {peak_drop}")
         if slopes is not None:
             q = _slopes(slopes)

@@ -270,6 +270,8 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     (["run", "x", "--length", "65"], "[1, 64]"), (["run", "x", "--min-score", "inf"], "finite"),
     (["run", "x", "--cell-mean-window", "65536"], "[0, 65535]"), (["run", "x", "--weight-bits", "12"], "16 or 8"),
     (["run", "x", "--weight-bits", "32"], "[8, 16]"),
+    (["run", "x", "--peak-drop", "-0.001"], "--peak-drop -0.001: expected a number in [0, 1]"),  # rounds to 0
+    (["run", "x", "--peak-drop", "1.001"], "--peak-drop 1.001: expected a number in [0, 1]"),  # rounds to 1
 ])
 def test_bad_command_lines(args, word):
     p = run(*args, check_exit=EXIT["usage"])

@@ -373,8 +373,9 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             break;
         case OPT_PEAK_DROP: {
             int32_t q = 0; /* Q8 as the shim's: floor(x * 256 + 0.5) */
-            r = parse_q8("peak-drop", optarg, &q, NULL);
-            if (r == 0 && (q < 0 || q > HSART_SEQ_ONE)) r = bad("peak-drop", optarg, "expected a number in [0, 1]");
+            double v = 0.0; /* the number as given: -0.001 and 1.001 round into [0, 256] but are refused */
+            r = parse_q8("peak-drop", optarg, &q, &v);
+            if (r == 0 && !(v >= 0.0 && v <= 1.0)) r = bad("peak-drop", optarg, "expected a number in [0, 1]");
             o->seq.peak_drop = (uint32_t)q;
             break;
         }

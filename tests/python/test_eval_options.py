@@ -1,0 +1,42 @@
+"""hsart.eval's command line: a parameter the library refuses is one line naming its option, exit 2,
+before any frame is read or any file written."""
+import pytest
+
+from conftest import dataset_path
+from hsart import eval as hsart_eval
+from hsart.loop import SequenceMatcher
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--length", "0"], "--length must be in [1, 64], got 0"),
+    (["--vigilance", "1.5"], "--vigilance must be in [0, 1], got 1.5"),
+    (["--min-candidates", "1"], "--min-candidates must be in [2, 2147483648], got 1"),
+    (["--slopes", "1", "0"], "--slopes must lie in [1/256, 4], got 0.0"),
+    (["--cell-mean-window", "-1"], "--cell-mean-window must be in [0, 65535], got -1"),
+    (["--capacity", "-3"], "--capacity must be in [0, 2147483647], got -3"),
+    (["--min-score", "nan"], "--min-score must be a finite number within +-2^22, got nan"),
+    (["--choice", "0"], "--choice must be in (0, 1], got 0.0"),
+    (["--exclusion", "-1"], "--exclusion must be in [0, 2147483648], got -1"),
+    (["--hue-bins", "0"], "--hue-bins must be in [1, 32], got 0"),
+    (["--grid", "2", "17"], "--grid (rows) must be in [1, 16], got 17"),
+    (["--step", "0"], "--step must be in [1, 4294967295], got 0"),
+    (["--horizon", "0"], "--horizon must be at least 1 row, got 0"),
+    (["--consistency", "0"], "--consistency must be in [1, 32], got 0"),
+    (["--chain-tolerance", "-1"], "--chain-tolerance must be in [0, 1000], got -1"),
+    (["--peak-drop", "-0.001"], "--peak-drop must be in [0, 1], got -0.001"),   # rounds to 0, refused
+    (["--peak-drop", "1.001"], "--peak-drop must be in [0, 1], got 1.001"),     # rounds to 1, refused
+    (["--sweep", "--sweep-length", "8", "0"], "--sweep-length: length must be in [1, 64], got 0"),
+    (["--sweep", "--sweep-vigilance", "2"], "--sweep-vigilance: vigilance must be in [0, 1], got 2.0"),
+])
+def test_a_refused_parameter_names_its_option(tmp_path, capsys, args, message):
+    out = tmp_path / "out"
+    assert hsart_eval.main([str(dataset_path("rtabmap-samples")), "--out", str(out), "--quiet"] + args) == 2
+    assert capsys.readouterr().err == f"hsart.eval: {message}\n"
+    assert not out.exists()
+
+
+def test_the_shim_refuses_a_peak_drop_outside_0_1_before_rounding():
+    for value in (-0.001, 1.001):
+        with pytest.raises(ValueError, match="peak_drop must be in"):
+            SequenceMatcher(4, 8, peak_drop=value)
+    SequenceMatcher(4, 8, peak_drop=1.0)
