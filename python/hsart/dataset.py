@@ -183,8 +183,9 @@ def ground_truth_from_positions(pos, exclusion_frames, radius_m):
     block = max(1, _GT_BLOCK_ELEMENTS // max(1, frames))
     for t0 in range(0, frames, block):
         t1 = min(frames, t0 + block)
-        # Only r < t - exclusion can be a pair: the columns before t1 - 1 - exclusion.
-        width = max(0, t1 - 1 - exclusion_frames)
+        # Only r < t - exclusion can be a pair: the columns before t1 - 1 - exclusion (all of them when the
+        # exclusion is negative, as an API caller may give).
+        width = min(frames, max(0, t1 - 1 - exclusion_frames))
         if width == 0:
             continue
         rows = pos[t0:t1]

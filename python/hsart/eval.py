@@ -70,7 +70,8 @@ import numpy as np
 from .compare import compare
 from .dataset import Dataset, DatasetError
 from .jobs import JobsError, Progress, Runner
-from ._lib import SEQ_MAX_LENGTH
+from ._lib import SEQ_MAX_LENGTH, HsartError
+from .memory import MAX_CAPACITY
 from .loop import FOLLOW_TOLERANCE, SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
 from .metrics import evaluate, operating_point, ranked_curve
 from .report import write_summary_tables, write_sweep_table
@@ -103,15 +104,17 @@ def describe_dataset(ds, args):
     describers = {}  # one per frame size: a recording's frames may differ in size, as hsart run takes them
     progress = Progress("describing", len(ds), args.quiet)
     for t, img in enumerate(ds.frames()):
-        if img.shape not in describers:
-            try:  # the options are checked (check_config): what a frame can fail is the horizon
+        # The options are checked (check_config); a frame can still be too small for them: fewer rows than
+        # --horizon, or a patch of the grid with no pixel at --step.
+        try:
+            if img.shape not in describers:
                 describers[img.shape] = Describer(img.shape, args.hue_bins, args.sat_bins, tuple(args.grid), None,
                                                   args.horizon, args.step)
-            except ValueError as e:
-                raise DatasetError(f"{ds.files[t]}: {e}") from None
-        start = time.perf_counter()
-        joint.append(describers[img.shape](img))
-        seconds += time.perf_counter() - start
+            start = time.perf_counter()
+            joint.append(describers[img.shape](img))
+            seconds += time.perf_counter() - start
+        except (ValueError, HsartError) as e:
+            raise DatasetError(f"{ds.files[t]}: {e}") from None
         if "separate_hs" in args.methods:
             bins = hs_quantize(img, args.hue_bins, args.sat_bins).astype(np.int64)
             separate.append(separate_hs(bins, args.hue_bins, args.sat_bins, args.grid, args.horizon))
@@ -119,7 +122,7 @@ def describe_dataset(ds, args):
             grey.append(seqslam.preprocess(img))
         progress(t + 1)
     return (np.stack(joint), (np.stack(separate) if separate else None), (np.stack(grey) if grey else None),
-            seconds, next(iter(describers.values())).shape)  # the first frame's
+            seconds, next(iter(describers.values())).shape)  # the first frame's: metrics.json's frame_shape
 
 
 def make_tracker(dim, frames, cfg, filter="sequence"):
@@ -744,6 +747,8 @@ def check_args(args):
         return "give --workers N (a local cluster) or --scheduler ADDRESS (an existing one), not both"
     if args.workers is not None and args.workers < 1:
         return f"--workers must be at least 1, got {args.workers}"
+    if args.gt_radius is not None and not 0 < args.gt_radius < float("inf"):
+        return f"--gt-radius must be a finite number of metres above 0, got {args.gt_radius}"
     if args.horizon is not None and args.horizon < 1:
         return f"--horizon must be at least 1 row, got {args.horizon}"
     if not 0 <= args.min_recognised <= SEQ_MAX_LENGTH:
@@ -775,19 +780,19 @@ def base_config(args):
             "weight_bits": args.weight_bits}
 
 
-def check_config(args):
+def check_config(args, parser):
     """The library's message for a parameter it refuses, or None: the descriptor, the memory and both
     filters (and each configuration of a sweep) are built once with the command line's parameters before
     any frame is read, as the run builds them. A --horizon is checked against each frame as it is read."""
     try:
-        Describer((256, 256, 3), args.hue_bins, args.sat_bins, tuple(args.grid), None, None, args.step)
-        dim = args.hue_bins * args.sat_bins * args.grid[0] * args.grid[1]
-        cfg = dict(base_config(args), capacity=args.capacity or 1,
-                   exclusion_frames=args.exclusion if args.exclusion is not None else 0)
+        dim = Describer((256, 256, 3), args.hue_bins, args.sat_bins, tuple(args.grid), None, None, args.step).length
+        if args.capacity is not None:
+            _args.integer("capacity", args.capacity, 0, MAX_CAPACITY)  # the probes below hold one cell
+        cfg = dict(base_config(args), capacity=1, exclusion_frames=args.exclusion if args.exclusion is not None else 0)
         for filter in ("sequence", "chain"):
             make_tracker(dim, 1, cfg, filter)
     except (ValueError, TypeError) as exc:
-        return as_option(str(exc))
+        return as_option(str(exc), parser)
     if args.sweep:
         for option, key, values in (("--sweep-vigilance", "vigilance", args.sweep_vigilance or []),
                                     ("--sweep-length", "length", args.sweep_length),
@@ -802,20 +807,22 @@ def check_config(args):
 
 # The parameters whose option is not their name with dashes.
 OPTION_OF = {"exclusion_frames": "--exclusion", "tolerance": "--chain-tolerance", "grid[0]": "--grid",
-             "grid[1]": "--grid"}
+             "grid[1]": "--grid", "dim": "the descriptor's length (--hue-bins x --sat-bins x both --grid)"}
 
 
-def as_option(message):
-    """The library's message about a parameter ("min_score must ...") as one about its option
+def as_option(message, parser):
+    """The library's message about a parameter ("min_score must ...") as one about its option of parser
     ("--min-score must ...")."""
     name, _, rest = message.partition(" ")
     option = OPTION_OF.get(name, "--" + name.replace("_", "-"))
-    return f"{option} {rest}" if option in build_parser()._option_string_actions else message
+    options = {s for action in parser._actions for s in action.option_strings}
+    return f"{option} {rest}" if option in options or name in OPTION_OF else message
 
 
 def main(argv=None):
-    args = build_parser().parse_args(argv)
-    problem = check_args(args) or check_config(args)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    problem = check_args(args) or check_config(args, parser)
     if problem:
         print(f"hsart.eval: {problem}", file=sys.stderr)
         return 2
@@ -835,12 +842,15 @@ def main(argv=None):
     except (JobsError, DatasetError) as exc:  # DatasetError: a frame that cannot be read or described
         print(f"hsart.eval: {exc}", file=sys.stderr)
         return 2
+    except MemoryError:
+        print("hsart.eval: not enough memory for the memory's cells or the recording (a smaller --capacity?)",
+              file=sys.stderr)
+        return 2
 
 
 def evaluate_all(recordings, args, runner):
     """Describe every recording here, run the jobs on runner, write the files; the exit status."""
     out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     base = base_config(args)
     if args.sweep:
         args.methods = ["temporal"]  # the sweep needs the joint descriptors only
@@ -848,6 +858,7 @@ def evaluate_all(recordings, args, runner):
     for ds in recordings:
         cfg = dict(base, capacity=args.capacity or len(ds), exclusion_frames=exclusion_of(ds, args))
         described.append((ds, cfg) + describe_dataset(ds, args))
+    out.mkdir(parents=True, exist_ok=True)  # once every frame is read: a recording refused writes nothing
     if args.sweep:
         exclusion = {ds.name: cfg["exclusion_frames"] for ds, cfg, *_ in described}
         grid = sweep_grid(args.sweep_vigilance or [args.vigilance], args.sweep_length, args.sweep_cell_mean_window)

@@ -34,8 +34,12 @@ def evaluate(detections, gt):
 
 
 def ranked_curve(scores, tp, positives):
-    """The curve of detections already ranked (scores decreasing, ties in frame order), tp[i] whether the
-    i-th is true, over `positives` positive queries."""
+    """The curve of detections the caller has ranked (scores decreasing, ties in frame order), tp[i] whether
+    the i-th is true, over `positives` positive queries; scores and tp are sequences of one length."""
+    scores = np.asarray(scores, dtype=np.float64)
+    tp = np.asarray(tp, dtype=bool)
+    if scores.shape != tp.shape or scores.ndim != 1:
+        raise ValueError(f"scores and tp must be two sequences of one length, got shapes {scores.shape}, {tp.shape}")
     cum_tp = np.cumsum(tp)
     ranks = np.arange(1, len(tp) + 1)
     precision = cum_tp / ranks if len(tp) else np.zeros(0)
@@ -53,8 +57,7 @@ def ranked_curve(scores, tp, positives):
         r100 = float(cum_tp[cut - 1] / positives) if cut > 0 else 0.0
     previous = np.concatenate([[0.0], recall[:-1]]) if len(tp) else np.zeros(0)
     ap = float(np.sum(precision * (recall - previous))) if len(tp) else 0.0
-    return Curve(precision, recall, np.asarray(scores, dtype=np.float64), np.asarray(tp, dtype=bool), r100, ap,
-                 positives)
+    return Curve(precision, recall, scores, tp, r100, ap, positives)
 
 
 def operating_point(loops, gt):

@@ -221,14 +221,18 @@ def detect_preprocessed(pre, exclusion_frames, length=10, window=10, slopes=(0.8
     if len(pre) == 0:
         return []
     x = np.asarray(pre, dtype=np.float32)
+    if x.ndim < 2:
+        raise ValueError(f"pre must be a non-empty stack [N, ...] of preprocessed frames, got shape {x.shape}")
     n = x.shape[0]
+    if length > n:
+        return []  # no trajectory fits: the matrices' scores are all +inf
     x = x.reshape(n, -1)
     steps = [[int(math.floor(v * i + 0.5)) for i in range(length)] for v in _slopes(slopes)]
     enhanced = np.full((length, n), np.nan)  # query u's enhanced row at u % length
     detections = []
     for t in range(n):
         count = max(t - exclusion_frames, 0)
-        row = np.zeros(n)
+        row = np.zeros(n)  # from count on never read (_enhance_rows): zeros keep its sums finite
         row[:count] = _differences(x, t, count)
         enhanced[t % length] = _enhance_rows(row[None, :], t, window, exclusion_frames)[0]
         scores = _sequence_row(enhanced, t, steps, n)

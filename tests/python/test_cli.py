@@ -86,7 +86,7 @@ def test_frames_of_another_size_are_described_at_their_own_as_run_does(tmp_path)
     (d / "images").mkdir(parents=True)
     for i, f in enumerate(image_files(dataset_path("rtabmap-samples"))[:40]):
         img = cv2.imread(str(f))
-        if i % 7 == 3:
+        if i % 7 == 0:  # frame 0 among them: a later, smaller frame is the one a large --horizon fails
             img = cv2.resize(img, (img.shape[1] * 3 // 2, img.shape[0] * 3 // 2), interpolation=cv2.INTER_AREA)
         cv2.imwrite(str(d / "images" / f"{i:04d}.png"), img)
     (d / "loops.csv").write_text("query,reference\n30,2\n")
@@ -94,13 +94,16 @@ def test_frames_of_another_size_are_described_at_their_own_as_run_does(tmp_path)
     assert hsart.eval.main([str(d), "--out", str(out), "--methods", "temporal", "--no-plots", "--quiet"]) == 0
     assert run("run", d).stdout == (out / "frames.csv").read_text()
 
-    p = subprocess.run([sys.executable, "-m", "hsart.eval", str(d), "--out", str(out), "--horizon", "900",
-                        "--quiet", "--no-plots"], capture_output=True, text=True, timeout=300)
-    assert p.returncode == 2 and p.stderr.startswith("hsart.eval: ") and "0000.png: horizon 900" in p.stderr
+    def refused(*args):
+        p = subprocess.run([sys.executable, "-m", "hsart.eval", str(d), "--out", str(tmp_path / "none"), *args,
+                            "--quiet", "--no-plots"], capture_output=True, text=True, timeout=300)
+        assert p.returncode == 2 and p.stderr.startswith("hsart.eval: ") and "Traceback" not in p.stderr, p.stderr
+        assert not (tmp_path / "none").exists()  # nothing written for a recording refused
+        return p.stderr
+    assert "0001.png: horizon 500 is below the image's 384 rows" in refused("--horizon", "500")  # 0000 has 576
+    assert "0001.png: describe: HSART_ERR_EMPTY_PATCH" in refused("--grid", "16", "16", "--step", "16")
     (d / "images" / "0012.png").write_bytes(b"not a png")
-    p = subprocess.run([sys.executable, "-m", "hsart.eval", str(d), "--out", str(out), "--quiet", "--no-plots"],
-                       capture_output=True, text=True, timeout=300)
-    assert p.returncode == 2 and p.stderr == f"hsart.eval: {d / 'images' / '0012.png'}: OpenCV cannot read this image\n"
+    assert refused() == f"hsart.eval: {d / 'images' / '0012.png'}: OpenCV cannot read this image\n"
 
 
 @pytest.mark.parametrize("filter", ["sequence", "chain"])

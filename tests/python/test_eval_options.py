@@ -25,6 +25,11 @@ from hsart.loop import SequenceMatcher
     (["--chain-tolerance", "-1"], "--chain-tolerance must be in [0, 1000], got -1"),
     (["--peak-drop", "-0.001"], "--peak-drop must be in [0, 1], got -0.001"),   # rounds to 0, refused
     (["--peak-drop", "1.001"], "--peak-drop must be in [0, 1], got 1.001"),     # rounds to 1, refused
+    (["--capacity", "2147483648"], "--capacity must be in [0, 2147483647], got 2147483648"),
+    (["--hue-bins", "32", "--sat-bins", "16", "--grid", "16", "16"],
+     "the descriptor's length (--hue-bins x --sat-bins x both --grid) must be in [1, 32768], got 131072"),
+    (["--gt-radius", "nan"], "--gt-radius must be a finite number of metres above 0, got nan"),
+    (["--gt-radius", "0"], "--gt-radius must be a finite number of metres above 0, got 0.0"),
     (["--sweep", "--sweep-length", "8", "0"], "--sweep-length: length must be in [1, 64], got 0"),
     (["--sweep", "--sweep-vigilance", "2"], "--sweep-vigilance: vigilance must be in [0, 1], got 2.0"),
 ])

@@ -211,8 +211,15 @@ def test_detect_row_by_row_equals_the_matrices(n, exclusion, length, window, slo
     rng = np.random.default_rng(n + length)
     pre = rng.normal(size=(n, 8, 4)).astype(np.float32)
     pre[n // 2:] = pre[:n - n // 2] + 0.1 * rng.normal(size=(n - n // 2, 8, 4)).astype(np.float32)  # a revisit
-    assert sq.detect_preprocessed(pre, exclusion, length, window, slopes) == \
-        detect_on_matrices(pre, exclusion, length, window, slopes)
+    got = sq.detect_preprocessed(pre, exclusion, length, window, slopes)
+    assert got == detect_on_matrices(pre, exclusion, length, window, slopes)
+    # one frame, no candidate, or a sequence longer than the recording: nothing, the other cases detect
+    assert (got == []) == (n == 1 or exclusion >= n or length > n)
+
+
+def test_detect_takes_a_stack_of_frames_only():
+    with pytest.raises(ValueError, match="stack"):
+        sq.detect_preprocessed(np.arange(30.0), 0)
 
 
 def test_detect_holds_no_frames_by_frames_matrix():
