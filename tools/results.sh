@@ -39,10 +39,12 @@ for route in "${routes[@]}"; do
 done
 generate "${stress[0]}"
 # Also at the defaults and out of the sweep: each shared recording with its revisit at 0.8x and 1.25x the first
-# pass's speed, and in 0.7x the light (python -m hsart.retime): the same places in fewer frames, or dimmer.
+# pass's speed, in 0.7x the light, and with a stop of 20 frames in the middle of its first pass or of its revisit
+# (python -m hsart.retime): the same places in fewer frames, dimmer, or one of them held.
 retimed=()
 for d in "${shared[@]}"; do
-  for opts in "--revisit-speed 0.8:revisit0.8x" "--revisit-speed 1.25:revisit1.25x" "--revisit-gain 0.7:gain0.7"; do
+  for opts in "--revisit-speed 0.8:revisit0.8x" "--revisit-speed 1.25:revisit1.25x" "--revisit-gain 0.7:gain0.7" \
+              "--stop-first 20:stop20first" "--stop-revisit 20:stop20revisit"; do
     folder="out/retimed/$(basename "$d")-${opts#*:}"
     if [ ! -f "$folder/dataset.json" ]; then
       rm -rf "$folder" # what an interrupted run left: hsart.retime writes into a new folder only

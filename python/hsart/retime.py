@@ -1,6 +1,7 @@
-"""A real recording with its revisit at another speed or in another light, ground truth carried over.
+"""A real recording with its revisit at another speed or in another light, or with a stop, ground truth carried over.
 
     python -m hsart.retime SRC --out DIR [--revisit-speed F] [--revisit-gain G]
+        [--stop-first N] [--stop-revisit N]
 
 SRC is a dataset folder (docs/contract.md section 8) whose ground truth has a
 revisit; DIR is a new or empty folder outside SRC. The recording's first pass
@@ -16,9 +17,16 @@ again as PNG, with fewer of them on one side or the revisit dimmer:
   --revisit-gain G   the revisit's RGB (so its HSV value) multiplied by G,
                      rounded and clipped to 0..255, G in [0.1, 2] (default
                      1): 0.7 is a dimmer day.
+  --stop-first N     the robot stands still for N frames in the middle of
+  --stop-revisit N   its first pass, or of its revisit: the middle one of
+                     that pass's kept frames is held, written N more times
+                     as it is, N in [0, 1000] (default 0). The held copies
+                     are the same place: each has the pairs of the frame it
+                     copies, and none with another copy (standing still is
+                     no revisit).
 
 At least one of them must change something (a speed that drops a frame, a
-gain that changes a pixel value). Dropping frames is how a robot's
+gain that changes a pixel value, a stop). Dropping frames is how a robot's
 other speed shows in its camera: the places are those of the recording, only
 passed in fewer frames. loops.csv keeps every true pair whose two frames are
 kept, renumbered (a source with positions.csv only has its ground truth,
@@ -26,8 +34,9 @@ positions within gt_radius_m, written out the same way). A pair whose two
 frames both lie in the revisit (rtabmap-samples' frames 78 to 83 against 40
 to 45) keeps its own relative speed. dataset.json keeps the source's
 exclusion_frames, source and licence fields and records retimed_from,
-revisit_speed and revisit_gain; its name says them, e.g.
-corridor-revisit1.25x or corridor-gain0.7. The source's NOTICE is copied
+revisit_speed, revisit_gain, stop_first and stop_revisit; its name says
+them, e.g. corridor-revisit1.25x, corridor-gain0.7 or
+corridor-stop20first. The source's NOTICE is copied
 with its frames. The copy is written into a temporary folder beside DIR and
 moved there whole: a failed or interrupted copy (Ctrl-C, SIGTERM) leaves
 DIR as it was.
@@ -48,18 +57,24 @@ from .dataset import Dataset, DatasetError
 
 SPEED_RANGE = (0.5, 2.0)
 GAIN_RANGE = (0.1, 2.0)
+STOP_MAX = 1000  # frames a stop may add
 KEPT_FIELDS = ("exclusion_frames", "source", "licence")  # of the source's dataset.json
 
 
-def check_options(revisit_speed=1.0, revisit_gain=1.0):
-    """ValueError naming the option out of its range (or not a finite number), or when neither changes anything."""
+def check_options(revisit_speed=1.0, revisit_gain=1.0, stop_first=0, stop_revisit=0):
+    """ValueError naming the option out of its range (or not a finite number, or a stop not a whole number),
+    or when none changes anything."""
     for name, value, (low, high) in (("revisit_speed", revisit_speed, SPEED_RANGE),
                                      ("revisit_gain", revisit_gain, GAIN_RANGE)):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
                 or not low <= value <= high:
             raise ValueError(f"{name} must be a number in [{low:g}, {high:g}], got {value!r}")
-    if revisit_speed == 1 and round(255 * revisit_gain) == 255:  # then no pixel value changes either
-        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1")
+    for name, value in (("stop_first", stop_first), ("stop_revisit", stop_revisit)):
+        if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= STOP_MAX:
+            raise ValueError(f"{name} must be a whole number of frames in [0, {STOP_MAX}], got {value!r}")
+    if revisit_speed == 1 and round(255 * revisit_gain) == 255 and stop_first == stop_revisit == 0:
+        # then no pixel value changes either
+        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1, or a stop")
 
 
 def revisit_start(gt):
@@ -86,19 +101,38 @@ def kept_frames(frames, start, revisit_speed):
     return every(0, start, 1 / revisit_speed) + list(range(start, frames))
 
 
+def with_stops(kept, start, stop_first, stop_revisit):
+    """kept with the middle frame of the first pass's kept frames (those before start) held for stop_first
+    more frames, and the middle of the revisit's for stop_revisit: each repeated after itself."""
+    held = {}
+    for count, side in ((stop_first, [f for f in kept if f < start]), (stop_revisit, [f for f in kept if f >= start])):
+        if count and side:
+            held[side[len(side) // 2]] = count
+    return [f for frame in kept for f in [frame] * (1 + held.get(frame, 0))]
+
+
 def retimed_pairs(gt, kept):
-    """The true pairs (query, reference) of gt whose frames are both kept, in the kept frames' numbering."""
-    new = {old: i for i, old in enumerate(kept)}
-    return [(new[q], new[r]) for q, r in zip(*np.nonzero(gt)) if q in new and r in new and r < q]
+    """The true pairs (query, reference) of gt whose frames are both kept, in the kept frames' numbering: a
+    frame kept more than once (a stop) gives each of its copies its pairs, and no pair with another copy."""
+    copies = {}
+    for i, old in enumerate(kept):
+        copies.setdefault(old, []).append(i)
+    return sorted((q, r) for old_q, old_r in zip(*np.nonzero(gt)) if old_q in copies and old_r in copies
+                  for q in copies[old_q] for r in copies[old_r] if r < q)
 
 
-def name_of(source, revisit_speed, revisit_gain):
-    """The copy's name: the source's, then revisitFx and gainG for the options that change something."""
+def name_of(source, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0):
+    """The copy's name: the source's, then revisitFx, gainG, stopNfirst and stopNrevisit for the options that
+    change something."""
     parts = [source]
     if revisit_speed != 1:
         parts.append(f"revisit{revisit_speed:g}x")
     if revisit_gain != 1:
         parts.append(f"gain{revisit_gain:g}")
+    if stop_first:
+        parts.append(f"stop{stop_first}first")
+    if stop_revisit:
+        parts.append(f"stop{stop_revisit}revisit")
     return "-".join(parts)
 
 
@@ -133,27 +167,34 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress):
             progress(i + 1, len(kept))
 
 
-def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None):
+def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, stop_first=0, stop_revisit=0):
     """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
     ValueError for options out of range or changing nothing, DatasetError for a source that is no dataset or
     has no revisit, for an out that is not a new or empty folder outside it and for a copy that would change
     nothing, OSError when it cannot be written. out is complete, or as it was: an exception, Ctrl-C among
     them, removes the temporary folder (.NAME.partial.* beside out); only a SIGKILL can leave it."""
-    check_options(revisit_speed, revisit_gain)
+    check_options(revisit_speed, revisit_gain, stop_first, stop_revisit)
     ds = Dataset(src)
     start = revisit_start(ds.gt)
-    kept = kept_frames(len(ds), start, revisit_speed)
-    if revisit_speed != 1 and len(kept) == len(ds) and round(255 * revisit_gain) == 255:
+    thinned = kept_frames(len(ds), start, revisit_speed)
+    if revisit_speed != 1 and len(thinned) == len(ds) and round(255 * revisit_gain) == 255 and \
+            stop_first == stop_revisit == 0:
         raise DatasetError(f"a revisit speed of {revisit_speed:g} drops no frame of {ds.name}: nothing to change")
+    if stop_first and start == 0:  # a revisit from frame 0 on: revisit_start is the first frame with a pair
+        raise DatasetError(f"{ds.name} has no first pass before its revisit (frame 0 has a true pair): no stop in it")
+    kept = with_stops(thinned, start, stop_first, stop_revisit)
     out = pathlib.Path(out).resolve()  # "." and a link to a folder are the folder itself
     check_target(out, ds.root)
-    changes = ([f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"]
-               if revisit_speed != 1 else []) + ([f"its revisit's light x {revisit_gain:g}"] if revisit_gain != 1 else [])
-    meta = {"name": name_of(ds.name, revisit_speed, revisit_gain), "retimed_from": ds.name,
-            "description": f"{ds.name} with {' and '.join(changes)} (python -m hsart.retime): {len(kept)} of its "
-                           f"{len(ds)} frames",
-            "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "frames": len(kept),
-            **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
+    changes = [text for changed, text in (
+        (revisit_speed != 1, f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"),
+        (revisit_gain != 1, f"its revisit's light x {revisit_gain:g}"),
+        (stop_first, f"a stop of {stop_first} frames in the middle of its first pass"),
+        (stop_revisit, f"a stop of {stop_revisit} frames in the middle of its revisit")) if changed]
+    meta = {"name": name_of(ds.name, revisit_speed, revisit_gain, stop_first, stop_revisit), "retimed_from": ds.name,
+            "description": f"{ds.name} with {' and '.join(changes)} (python -m hsart.retime): {len(kept)} frames "
+                           f"from its {len(ds)}",
+            "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "stop_first": stop_first,
+            "stop_revisit": stop_revisit, "frames": len(kept), **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
     made = [p for p in [out.parent, *out.parent.parents] if not p.exists()]  # the folders to make above out
     out.parent.mkdir(parents=True, exist_ok=True)
     partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.partial.", dir=out.parent))  # one rename
@@ -195,15 +236,25 @@ def main(argv=None):
                          "(default 1)")
     ap.add_argument("--revisit-gain", type=float, default=1.0, metavar="G",
                     help=f"the revisit's RGB multiplied by G, G in [{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] (default 1)")
+    ap.add_argument("--stop-first", type=int, default=0, metavar="N",
+                    help=f"the robot stands still for N frames in the middle of its first pass, N in [0, {STOP_MAX}] "
+                         "(default 0)")
+    ap.add_argument("--stop-revisit", type=int, default=0, metavar="N",
+                    help=f"the robot stands still for N frames in the middle of its revisit, N in [0, {STOP_MAX}] "
+                         "(default 0)")
     args = ap.parse_args(argv)
     try:
-        check_options(args.revisit_speed, args.revisit_gain)
+        check_options(args.revisit_speed, args.revisit_gain, args.stop_first, args.stop_revisit)
     except ValueError as exc:
-        ap.error(str(exc).replace("revisit_speed", "--revisit-speed").replace("revisit_gain", "--revisit-gain"))
+        message = str(exc)
+        for name in ("revisit_speed", "revisit_gain", "stop_first", "stop_revisit"):
+            message = message.replace(name, "--" + name.replace("_", "-"))
+        ap.error(message)
     # A kill (SIGTERM) unwinds like Ctrl-C, so that the temporary folder goes with it.
     previous = signal.signal(signal.SIGTERM, _terminated)
     try:
-        meta = write_retimed(args.source, args.out, args.revisit_speed, args.revisit_gain)
+        meta = write_retimed(args.source, args.out, args.revisit_speed, args.revisit_gain, None, args.stop_first,
+                             args.stop_revisit)
     except KeyboardInterrupt:
         print(f"hsart.retime: interrupted: {args.out} is as it was", file=sys.stderr)
         return 130

@@ -77,6 +77,47 @@ def test_a_dimmer_revisit_changes_the_revisit_only(recording, tmp_path):
         assert np.array_equal(cv2.imread(str(copy.files[t])), want)
 
 
+def test_with_stops_holds_the_middle_frame_of_each_pass():
+    kept = list(range(10))
+    assert retime.with_stops(kept, 4, 0, 0) == kept
+    assert retime.with_stops(kept, 4, 2, 0) == [0, 1, 2, 2, 2, 3, 4, 5, 6, 7, 8, 9]  # the middle of 0..3
+    assert retime.with_stops(kept, 4, 0, 1) == [0, 1, 2, 3, 4, 5, 6, 7, 7, 8, 9]  # the middle of 4..9
+    thinned = retime.kept_frames(12, 10, 0.8)  # [0, 1, 3, 4, 5, 6, 8, 9, 10, 11]
+    assert retime.with_stops(thinned, 10, 1, 0) == [0, 1, 3, 4, 5, 5, 6, 8, 9, 10, 11]  # of the kept frames
+
+
+def test_a_stop_holds_a_frame_and_gives_each_copy_its_pairs(recording, tmp_path):
+    out = tmp_path / "stops"
+    meta = retime.write_retimed(recording, out, stop_first=3, stop_revisit=2)
+    kept = retime.with_stops(list(range(FRAMES)), REVISIT, 3, 2)
+    copy, source = Dataset(out), Dataset(recording)
+    assert (meta["name"], meta["frames"], len(copy)) == ("walk-stop3first-stop2revisit", FRAMES + 5, FRAMES + 5)
+    assert (meta["stop_first"], meta["stop_revisit"]) == (3, 2)
+    held_first, held_revisit = REVISIT // 2, REVISIT + (FRAMES - REVISIT) // 2
+    assert kept.count(held_first) == 4 and kept.count(held_revisit) == 3
+    for i, t in enumerate(kept):  # the held frame is written again as it is
+        assert np.array_equal(cv2.imread(str(copy.files[i])), frame_image(t))
+    pairs = set(zip(*np.nonzero(copy.gt)))
+    assert pairs == {(q, r) for q in range(len(kept)) for r in range(q) if source.gt[kept[q], kept[r]]}
+    copies = [i for i, t in enumerate(kept) if t == held_first]
+    assert not any((q, r) in pairs for q in copies for r in copies)  # standing still is no revisit
+    # each copy of the held revisit frame has the pairs of the frame it copies
+    for q in (i for i, t in enumerate(kept) if t == held_revisit):
+        assert {r for qq, r in pairs if qq == q} == {i for i, t in enumerate(kept) if source.gt[held_revisit, t]}
+    p = subprocess.run([sys.executable, "-m", "hsart.retime", str(recording), "--out", str(tmp_path / "cli"),
+                        "--stop-revisit", "2", "--stop-first", "3"], capture_output=True, text=True)
+    assert p.returncode == 0 and (tmp_path / "cli" / "loops.csv").read_text() == (out / "loops.csv").read_text()
+
+
+@pytest.mark.parametrize("bad", ["-1", "1001", "2.5"])
+def test_a_bad_stop_is_refused_by_name(recording, tmp_path, bad):
+    p = subprocess.run([sys.executable, "-m", "hsart.retime", str(recording), "--out", str(tmp_path / "x"),
+                        "--stop-first", bad], capture_output=True, text=True)
+    assert p.returncode == 2 and "--stop-first" in p.stderr and not (tmp_path / "x").exists()
+    with pytest.raises(ValueError, match="stop_revisit must be a whole number of frames in"):
+        retime.write_retimed(recording, tmp_path / "y", stop_revisit=float(bad))
+
+
 def test_the_command_line_names_what_is_wrong(recording, tmp_path):
     def run(*args):
         return subprocess.run([sys.executable, "-m", "hsart.retime", *map(str, args)], capture_output=True, text=True)
