@@ -781,9 +781,11 @@ def base_config(args):
 
 
 def check_config(args, parser):
-    """The library's message for a parameter it refuses, or None: the descriptor, the memory and both
-    filters (and each configuration of a sweep) are built once with the command line's parameters before
-    any frame is read, as the run builds them. A --horizon is checked against each frame as it is read."""
+    """The library's message for a parameter it refuses, or None: the descriptor, the memory (of one cell:
+    --capacity is checked against its range, not allocated) and both filters are built once with the
+    command line's parameters before any frame is read, as the run builds them, and the sequence filter
+    again with each value of a sweep. What depends on a frame's size (--horizon, --grid at --step) is
+    checked on each frame as it is read (describe_dataset)."""
     try:
         dim = Describer((256, 256, 3), args.hue_bins, args.sat_bins, tuple(args.grid), None, None, args.step).length
         if args.capacity is not None:
