@@ -7,7 +7,8 @@ SRC is a dataset folder (docs/contract.md section 8) whose ground truth has a
 revisit; DIR is a new or empty folder outside SRC. The recording's first pass
 is every frame before its first query frame with a true pair, its revisit
 every frame from there on. DIR gets the same frames, decoded and written
-again as PNG, with fewer of them on one side or the revisit dimmer:
+again as PNG, with fewer of them on one side, the revisit dimmer, or one
+frame held:
 
   --revisit-speed F  the revisit at F x the first pass's speed, F in
                      [0.5, 2] (default 1): for F > 1 the revisit keeps its
@@ -18,12 +19,12 @@ again as PNG, with fewer of them on one side or the revisit dimmer:
                      rounded and clipped to 0..255, G in [0.1, 2] (default
                      1): 0.7 is a dimmer day.
   --stop-first N     the robot stands still for N frames in the middle of
-  --stop-revisit N   its first pass, or of its revisit: the middle one of
-                     that pass's kept frames is held, written N more times
-                     as it is, N in [0, 1000] (default 0). The held copies
-                     are the same place: each has the pairs of the frame it
-                     copies, and none with another copy (standing still is
-                     no revisit).
+  --stop-revisit N   its first pass, or of its revisit: frame floor(n / 2)
+                     of the pass's n kept frames is held, written N more
+                     times as it is, N in [0, 1000] (default 0). The held
+                     copies are the same place: each has the pairs of the
+                     frame it copies, and none with another copy (standing
+                     still is no revisit).
 
 At least one of them must change something (a speed that drops a frame, a
 gain that changes a pixel value, a stop). Dropping frames is how a robot's
@@ -34,9 +35,9 @@ positions within gt_radius_m, written out the same way). A pair whose two
 frames both lie in the revisit (rtabmap-samples' frames 78 to 83 against 40
 to 45) keeps its own relative speed. dataset.json keeps the source's
 exclusion_frames, source and licence fields and records retimed_from,
-revisit_speed, revisit_gain, stop_first and stop_revisit; its name says
-them, e.g. corridor-revisit1.25x, corridor-gain0.7 or
-corridor-stop20first. The source's NOTICE is copied
+revisit_speed, revisit_gain, stop_first, stop_revisit, frames and a
+description; its name says them, e.g. corridor-revisit1.25x,
+corridor-gain0.7 or corridor-stop20first. The source's NOTICE is copied
 with its frames. The copy is written into a temporary folder beside DIR and
 moved there whole: a failed or interrupted copy (Ctrl-C, SIGTERM) leaves
 DIR as it was.
