@@ -155,15 +155,18 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress):
     import cv2
     (folder / "images").mkdir()
     for i, frame in enumerate(kept):
-        path = ds.files[frame]
-        bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
-        if bgr is None:
-            raise DatasetError(f"{path}: OpenCV cannot read this image")
-        if frame >= start and revisit_gain != 1:
-            bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
         target = folder / "images" / f"{i:06d}.png"
-        if not cv2.imwrite(str(target), bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
-            raise OSError(f"cannot write {out}: OpenCV could not write frame {i} as PNG")
+        if i > 0 and frame == kept[i - 1]:  # a held frame (a stop): its PNG again, not decoded and encoded again
+            shutil.copyfile(folder / "images" / f"{i - 1:06d}.png", target)
+        else:
+            path = ds.files[frame]
+            bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+            if bgr is None:
+                raise DatasetError(f"{path}: OpenCV cannot read this image")
+            if frame >= start and revisit_gain != 1:
+                bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
+            if not cv2.imwrite(str(target), bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
+                raise OSError(f"cannot write {out}: OpenCV could not write frame {i} as PNG")
         if progress:
             progress(i + 1, len(kept))
 
