@@ -1,4 +1,4 @@
-/* Snapshots of a whole tracker, format version 2 (include/hsart/snapshot.h). */
+/* Snapshots of a whole tracker, format version 3 (include/hsart/snapshot.h). */
 #include <stdint.h>
 #include <string.h>
 
@@ -13,10 +13,20 @@
 #define CHAIN_ENTRY_BYTES 12u
 #define MAX_MEAN (1 << 23) /* seq.c clamps cell means to +-2^23 */
 #define CRC_BYTES 4u
+#define DECISION_BYTES 84u /* the last kept frame's decision: 21 u32 (put_decision) */
+#define HOLD_BYTES 12u     /* kept (the section's first field), hold_frames, hold_mean */
 
 static uint32_t min32(uint32_t a, uint32_t b)
 {
     return a < b ? a : b;
+}
+
+/* Bytes of the hold's part of the section (snapshot.h): the counts, the reference, the camera frames of the
+ * history's kept frames and the last kept frame's decision. */
+static uint64_t hold_size(const hsart_tracker_t *t)
+{
+    return HOLD_BYTES + (t->hold_frames > 0 ? 2u * (uint64_t)t->memory.config.dim : 0u) +
+           4u * (uint64_t)min32(t->kept, t->config.history) + DECISION_BYTES;
 }
 
 /* Bytes of the tracker section (snapshot.h) as put_section writes them; the caller checks the sum's range. */
@@ -25,12 +35,49 @@ static uint64_t section_size(const hsart_tracker_t *t)
     const hsart_seq_t *seq = &t->sequence;
     const uint32_t rows = min32(seq->seen, seq->config.length), kept = min32(seq->seen, seq->history_frames);
     uint64_t bytes = 12u + (uint64_t)HSART_LOOP_MAX_CONSISTENCY * CHAIN_ENTRY_BYTES + 16u * (uint64_t)t->memory.count +
-                     16u + 8u * (uint64_t)seq->cells_seen + 4u * (uint64_t)kept;
+                     16u + 8u * (uint64_t)seq->cells_seen + 4u * (uint64_t)kept + hold_size(t);
     uint32_t i;
     for (i = 0; i < rows; i++) {
         bytes += 4u + 2u * (uint64_t)seq->scored[(seq->next - 1u - i) % seq->config.length];
     }
     return bytes;
+}
+
+/* A decision's fields but its frame numbers (the kept frame's, from the camera frames) and held (0). */
+static void put_decision(hsart_writer_t *w, const hsart_tracker_decision_t *d)
+{
+    const uint32_t fields[21] = {(uint32_t)d->cell, d->is_new, d->learned, d->match_q,
+                                 d->candidate.candidate, d->candidate.candidate_frame, d->candidate.candidate_score,
+                                 d->candidate.loop, d->candidate.matched_frame, d->candidate.score,
+                                 d->sequence.best_frame, (uint32_t)d->sequence.best_score,
+                                 (uint32_t)d->sequence.sequence_score, d->sequence.candidates, d->sequence.loop,
+                                 d->sequence.matched_frame, d->trajectory_match, d->recognised, d->follow_match,
+                                 d->followed, 0u};
+    size_t i;
+    for (i = 0; i < 21u; i++) {
+        hsart_writer_u32(w, fields[i]);
+    }
+}
+
+/* The hold's part of the section (snapshot.h). */
+static void put_hold(hsart_writer_t *w, const hsart_tracker_t *t)
+{
+    const uint32_t h = t->config.history, kept = min32(t->kept, h), dim = t->memory.config.dim;
+    const int narrow = hsart_art_is_narrow(&t->memory.config);
+    size_t i;
+    hsart_writer_u32(w, t->hold_frames);
+    hsart_writer_u32(w, t->hold_mean);
+    if (t->hold_frames > 0) {
+        for (i = hsart_writer_skip(w, 2u, dim); i < dim && hsart_writer_open(w); i++) {
+            hsart_writer_u16(w, narrow ? ((const uint8_t *)(const void *)t->reference)[i] : t->reference[i]);
+        }
+    }
+    for (i = hsart_writer_skip(w, 4u, kept); i < kept && hsart_writer_open(w); i++) { /* kept frames t->kept - kept .. */
+        hsart_writer_u32(w, t->camera[(t->kept - kept + (uint32_t)i) % h]);
+    }
+    if (hsart_writer_wants(w, DECISION_BYTES)) {
+        put_decision(w, &t->last);
+    }
 }
 
 /* The tracker section (snapshot.h); a windowed writer skips the arrays outside its window. */
@@ -41,6 +88,7 @@ static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
     const uint32_t count = t->memory.count, length = seq->config.length;
     const uint32_t rows = min32(seq->seen, length), kept = min32(seq->seen, seq->history_frames);
     size_t i, j;
+    hsart_writer_u32(w, t->kept);
     hsart_writer_u32(w, loop->last_frame);
     hsart_writer_u32(w, loop->chain_length);
     hsart_writer_u32(w, loop->chain_head);
@@ -83,6 +131,7 @@ static void put_section(hsart_writer_t *w, const hsart_tracker_t *t)
     for (i = hsart_writer_skip(w, 4u, kept); i < kept && hsart_writer_open(w); i++) { /* frames next - kept .. */
         hsart_writer_u32(w, hsart_seq_history_get(seq, (seq->next - kept + (uint32_t)i) % seq->history_frames));
     }
+    put_hold(w, t);
 }
 
 static hsart_status_t check_tracker(const hsart_tracker_t *t)
@@ -230,7 +279,7 @@ hsart_status_t hsart_snapshot_save(const hsart_tracker_t *tracker, uint8_t *out,
 
 /* What the header and the embedded memory say, checked. */
 typedef struct header {
-    uint32_t memory, section, frame, length, history, follow;
+    uint32_t version, memory, section, frame, length, history, follow;
     uint32_t dim, count, narrow; /* of the embedded memory; narrow: its weight format is 8-bit */
     size_t end; /* header + memory + section: where the CRC is */
 } header_t;
@@ -251,7 +300,8 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
     if (!hsart_magic_is(bytes)) {
         return HSART_ERR_BAD_MAGIC;
     }
-    if (hsart_le16_get(bytes + 4) != HSART_SNAPSHOT_VERSION) {
+    h->version = hsart_le16_get(bytes + 4);
+    if (h->version != HSART_SNAPSHOT_VERSION && h->version != 2u) {
         return HSART_ERR_UNSUPPORTED_VERSION;
     }
     if (hsart_le16_get(bytes + 6) != HSART_SNAPSHOT_HEADER_LENGTH) {
@@ -289,7 +339,8 @@ HSART_NOINLINE static hsart_status_t read_header(hsart_persist_source_t source, 
     if (crc != hsart_le32_get(bytes)) {
         return HSART_ERR_CRC_MISMATCH;
     }
-    /* follow: none (0), or a best frame + 1, the best frame before the previous frame (frame - 1). */
+    /* follow: none (0), or a best frame + 1, the best frame before the previous frame (read_section checks it
+     * against the kept frames). */
     if ((h->follow != 0 && h->follow >= h->frame) || h->length == 0 || h->length > HSART_SEQ_MAX_LENGTH ||
         h->history == 0 || h->memory < HSART_PERSIST_HEADER_LENGTH) {
         return HSART_ERR_CORRUPT;
@@ -325,6 +376,80 @@ static int frame_or_none_before(uint32_t f, uint32_t frame)
     return f == HSART_LOOP_NO_FRAME || f < frame;
 }
 
+/* A decision as put_decision wrote it, checked against the frames (camera) and the count; 1 when valid. */
+static int read_decision(hsart_reader_t *r, const header_t *h, hsart_tracker_decision_t *d)
+{
+    uint32_t f[21], i;
+    for (i = 0; i < 21u; i++) {
+        f[i] = hsart_reader_u32(r);
+    }
+    memset(d, 0, sizeof *d);
+    d->cell = (int32_t)f[0];
+    d->is_new = (uint8_t)f[1];
+    d->learned = (uint8_t)f[2];
+    d->match_q = (uint16_t)f[3];
+    d->candidate.candidate = f[4] != 0;
+    d->candidate.candidate_frame = f[5];
+    d->candidate.candidate_score = (uint16_t)f[6];
+    d->candidate.loop = f[7] != 0;
+    d->candidate.matched_frame = f[8];
+    d->candidate.score = (uint16_t)f[9];
+    d->sequence.best_frame = f[10];
+    d->sequence.best_score = (int32_t)f[11];
+    d->sequence.sequence_score = (int32_t)f[12];
+    d->sequence.candidates = f[13];
+    d->sequence.loop = f[14] != 0;
+    d->sequence.matched_frame = f[15];
+    d->trajectory_match = f[16];
+    d->recognised = f[17];
+    d->follow_match = f[18];
+    d->followed = f[19];
+    return (d->cell == HSART_ART_NO_CELL || (d->cell >= 0 && (uint32_t)d->cell < h->count)) && f[1] <= 1u &&
+           f[2] <= 1u && f[3] <= 65535u && f[4] <= 1u && frame_or_none_before(f[5], h->frame) && f[6] <= 65535u &&
+           f[7] <= 1u && frame_or_none_before(f[8], h->frame) && f[9] <= 65535u &&
+           frame_or_none_before(f[10], h->frame) && f[13] <= h->history && f[14] <= 1u &&
+           frame_or_none_before(f[15], h->frame) && f[16] <= 65535u && f[17] <= h->length && f[18] <= 65535u &&
+           f[19] <= 1u && f[20] == 0u;
+}
+
+/* The hold's part of a version-3 section (snapshot.h), after the history; 1 when valid. */
+static int read_hold(hsart_reader_t *r, const header_t *h, uint32_t presented, hsart_tracker_t *apply)
+{
+    const uint32_t frames = hsart_reader_u32(r), mean = hsart_reader_u32(r);
+    const uint32_t kept = min32(presented, h->history);
+    hsart_tracker_decision_t last;
+    uint32_t i, previous = 0;
+    int ok = frames <= presented && frames <= HSART_TRACKER_HOLD_WINDOW + 1u && mean <= (1u << 30);
+    if (apply != NULL) {
+        apply->hold_frames = frames;
+        apply->hold_mean = mean;
+    }
+    for (i = 0; frames > 0 && i < h->dim && ok && r->status == HSART_OK; i++) {
+        const uint16_t v = hsart_reader_u16(r);
+        ok &= !h->narrow || v <= 255u;
+        if (apply != NULL && h->narrow) {
+            ((uint8_t *)(void *)apply->reference)[i] = (uint8_t)v;
+        } else if (apply != NULL) {
+            apply->reference[i] = v;
+        }
+    }
+    for (i = 0; i < kept && ok && r->status == HSART_OK; i++) { /* kept frames presented - kept .. , increasing */
+        const uint32_t k = presented - kept + i, camera = hsart_reader_u32(r);
+        ok &= camera >= k && camera < h->frame && (i == 0 || camera > previous);
+        previous = camera;
+        if (apply != NULL) {
+            apply->camera[k % h->history] = camera;
+        }
+    }
+    ok &= read_decision(r, h, &last) || presented == 0; /* before any kept frame: the zeroed decision, unused */
+    if (apply != NULL && ok) {
+        /* The last kept frame's own number, as put_decision left it out. */
+        last.frame = last.candidate.frame = last.sequence.frame = kept > 0 ? previous : 0u;
+        apply->last = presented > 0 ? last : apply->last;
+    }
+    return ok;
+}
+
 /*
  * Read the tracker section; check every field (apply NULL), or write it
  * into a tracker already checked (apply not NULL). 1 when it is valid.
@@ -332,14 +457,20 @@ static int frame_or_none_before(uint32_t f, uint32_t frame)
 static int read_section(hsart_persist_source_t source, void *context, const header_t *h, hsart_tracker_t *apply)
 {
     hsart_reader_t r;
-    uint32_t last, chain_length, chain_head, start, next, seen, cells_seen, rows, kept, i, j;
+    uint32_t presented, last, chain_length, chain_head, start, next, seen, cells_seen, rows, kept, i, j;
     int ok = 1;
     hsart_reader_start(&r, source, context, h->end - h->section, h->end);
+    /* The layers' frames are the kept ones (version 3); in version 2 every frame was kept. */
+    presented = h->version == 2u ? h->frame : hsart_reader_u32(&r);
     last = hsart_reader_u32(&r);
     chain_length = hsart_reader_u32(&r);
     chain_head = hsart_reader_u32(&r);
-    ok &= frame_or_none_before(last, h->frame) && chain_length <= HSART_LOOP_MAX_CONSISTENCY &&
+    ok &= presented <= h->frame && (h->follow == 0 || h->follow < presented) &&
+          frame_or_none_before(last, presented) && chain_length <= HSART_LOOP_MAX_CONSISTENCY &&
           chain_head < HSART_LOOP_MAX_CONSISTENCY;
+    if (apply != NULL) {
+        apply->kept = presented;
+    }
     if (apply != NULL) {
         apply->candidate.last_frame = last;
         apply->candidate.chain_length = chain_length;
@@ -361,8 +492,8 @@ static int read_section(hsart_persist_source_t source, void *context, const head
         c.run_last = hsart_reader_u32(&r);
         c.old_first = hsart_reader_u32(&r);
         c.old_last = hsart_reader_u32(&r);
-        ok &= frame_or_none_before(c.run_first, h->frame) && frame_or_none_before(c.run_last, h->frame) &&
-              frame_or_none_before(c.old_first, h->frame) && frame_or_none_before(c.old_last, h->frame);
+        ok &= frame_or_none_before(c.run_first, presented) && frame_or_none_before(c.run_last, presented) &&
+              frame_or_none_before(c.old_first, presented) && frame_or_none_before(c.old_last, presented);
         if (apply != NULL) {
             apply->candidate.cells[j] = c;
         }
@@ -372,7 +503,7 @@ static int read_section(hsart_persist_source_t source, void *context, const head
     seen = hsart_reader_u32(&r);
     cells_seen = hsart_reader_u32(&r);
     /* seen frames were start .. next - 1, the last of them the tracker's previous frame. */
-    ok &= cells_seen <= h->count && (seen == 0 || (next == h->frame && next > start && seen == next - start));
+    ok &= cells_seen <= h->count && (seen == 0 || (next == presented && next > start && seen == next - start));
     rows = min32(seen, h->length);
     kept = min32(seen, h->history);
     if (apply != NULL) {
@@ -417,6 +548,16 @@ static int read_section(hsart_persist_source_t source, void *context, const head
         if (apply != NULL) {
             hsart_seq_history_set(&apply->sequence, (next - kept + i) % apply->sequence.history_frames, cell);
         }
+    }
+    if (h->version == 2u) {
+        if (apply != NULL) { /* every frame was kept: camera frame k is kept frame k; no reference yet */
+            for (i = 0; i < min32(presented, h->history); i++) {
+                const uint32_t k = presented - 1u - i;
+                apply->camera[k % h->history] = k;
+            }
+        }
+    } else if (ok) {
+        ok &= read_hold(&r, h, presented, apply);
     }
     return ok && r.status == HSART_OK && hsart_reader_offset(&r) == h->end;
 }

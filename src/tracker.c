@@ -25,6 +25,7 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     c.min_recognised = HSART_TRACKER_MIN_RECOGNISED;
     c.min_follow_score = HSART_TRACKER_MIN_FOLLOW_SCORE;
     c.min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH;
+    c.hold = HSART_TRACKER_HOLD;
     return c;
 }
 
@@ -90,6 +91,7 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
         !place(&at, &l->scores, HSART_TRACKER_HALF_WORDS(capacity)) ||
         !place(&at, &l->rows, HSART_TRACKER_HALF_WORDS(l->rows_len)) || !place(&at, &l->means, 2u * capacity) ||
         !place(&at, &l->history, l->history_words) || !place(&at, &l->candidates, c->history) ||
+        !place(&at, &l->camera, c->history) || !place(&at, &l->reference, HSART_TRACKER_HALF_WORDS(l->dim)) ||
         !place(&at, &l->descriptor, HSART_TRACKER_HALF_WORDS(l->dim)) ||
         !place(&at, &l->scratch, l->scratch_len)) {
         return HSART_ERR_SIZE_OVERFLOW;
@@ -152,6 +154,8 @@ hsart_status_t hsart_tracker_bind(hsart_tracker_t *tracker, const hsart_tracker_
     tracker->descriptor = (uint16_t *)(void *)(arena + l->descriptor);
     tracker->scratch = arena + l->scratch;
     tracker->scratch_len = l->scratch_len;
+    tracker->camera = arena + l->camera;
+    tracker->reference = (uint16_t *)(void *)(arena + l->reference);
     tracker->initialized = HSART_TRACKER_INITIALIZED;
     return HSART_OK;
 }
@@ -175,8 +179,10 @@ hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker)
     if (status == HSART_OK) {
         status = hsart_seq_reset(&tracker->sequence);
     }
-    tracker->frame = 0;
+    tracker->frame = tracker->kept = 0;
     tracker->follow = 0;
+    tracker->hold_frames = tracker->hold_mean = 0;
+    memset(&tracker->last, 0, sizeof tracker->last);
     return status;
 }
 
@@ -330,6 +336,97 @@ static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int n
                                     memory->config.capacity);
 }
 
+/* The largest distance the hold's mean takes: its differences and updates stay within int32. */
+#define HOLD_MAX_DISTANCE (1u << 30)
+
+/* The L1 distance of two descriptors of n elements (unorm16, or unorm8 when narrow, counted in unorm16 units:
+ * x 257), clamped to HOLD_MAX_DISTANCE. */
+static uint32_t distance(const void *a, const void *b, int narrow, size_t n)
+{
+    const uint16_t *a16 = (const uint16_t *)a, *b16 = (const uint16_t *)b;
+    const uint8_t *a8 = (const uint8_t *)a, *b8 = (const uint8_t *)b;
+    const uint32_t unit = narrow ? 257u : 1u;
+    uint32_t sum = 0;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const uint32_t x = narrow ? a8[i] : a16[i], y = narrow ? b8[i] : b16[i];
+        sum += (x > y ? x - y : y - x) * unit;
+        if (sum > HOLD_MAX_DISTANCE) { /* below 2^30 + 2^16 here: no wrap */
+            return HOLD_MAX_DISTANCE;
+        }
+    }
+    return sum;
+}
+
+/*
+ * Whether the frame is held (tracker.h, docs/contract.md 7.4): a reference, at least
+ * HSART_TRACKER_HOLD_WARMUP distances in the mean, and the frame's distance to the reference below hold / 256
+ * of the mean. *dist is that distance (with a reference, whatever the hold), for the mean when it is kept.
+ */
+static int is_held(const hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t *dist)
+{
+    if (tracker->hold_frames == 0) {
+        return 0; /* no reference: the first frame, or the first since a restart */
+    }
+    *dist = distance(input, tracker->reference, narrow, length);
+    /* dist <= 2^30, hold <= 256, mean <= 2^30: 64-bit products, no division. */
+    return tracker->hold_frames - 1u >= HSART_TRACKER_HOLD_WARMUP &&
+           (uint64_t)*dist * 256u < (uint64_t)tracker->config.hold * tracker->hold_mean;
+}
+
+/* A kept frame: its distance into the hold's mean (the exact mean up to the window, then exponential, as
+ * seq.h's cell means), and its input (the memory's: unorm8 when narrow) becomes the reference. */
+static void keep(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t dist)
+{
+    if (tracker->hold_frames > 0) {
+        const uint32_t n = tracker->hold_frames < HSART_TRACKER_HOLD_WINDOW ? tracker->hold_frames
+                                                                           : HSART_TRACKER_HOLD_WINDOW;
+        const int32_t step = ((int32_t)dist - (int32_t)tracker->hold_mean) / (int32_t)n; /* both <= 2^30 */
+        tracker->hold_mean = (uint32_t)((int32_t)tracker->hold_mean + step);
+    }
+    if (tracker->hold_frames <= HSART_TRACKER_HOLD_WINDOW) {
+        tracker->hold_frames++;
+    }
+    memcpy(tracker->reference, input, length * (narrow ? 1u : sizeof(uint16_t)));
+}
+
+/*
+ * The camera frame of kept frame k, which a layer names (none stays none). The history's kept frames are
+ * in the ring; an older one (the single-frame candidate's runs reach further back) is numbered with the
+ * offset of the history's oldest kept frame: exact when no frame was held between the two.
+ */
+static uint32_t camera_frame(const hsart_tracker_t *tracker, uint32_t k, uint32_t none)
+{
+    const uint32_t h = tracker->config.history, now = tracker->kept; /* now: this frame, in the ring */
+    const uint32_t oldest = now >= h - 1u ? now - (h - 1u) : 0u;
+    if (k == none) {
+        return none;
+    }
+    return k >= oldest ? tracker->camera[k % h] : k + (tracker->camera[oldest % h] - oldest);
+}
+
+/* The decision's frames, the layers' kept frames, as the camera's. */
+static void number_as_camera(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+{
+    hsart_loop_decision_t *c = &decision->candidate;
+    hsart_seq_decision_t *d = &decision->sequence;
+    decision->frame = c->frame = d->frame = tracker->frame;
+    c->candidate_frame = camera_frame(tracker, c->candidate_frame, HSART_LOOP_NO_FRAME);
+    c->matched_frame = camera_frame(tracker, c->matched_frame, HSART_LOOP_NO_FRAME);
+    d->best_frame = camera_frame(tracker, d->best_frame, HSART_SEQ_NO_FRAME);
+    d->matched_frame = camera_frame(tracker, d->matched_frame, HSART_SEQ_NO_FRAME);
+}
+
+/* A held frame: the last kept frame's decision, this frame's number, nothing learned. */
+static void repeat_last(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+{
+    *decision = tracker->last;
+    decision->frame = decision->candidate.frame = decision->sequence.frame = tracker->frame;
+    decision->is_new = 0;
+    decision->learned = 0;
+    decision->held = 1;
+}
+
 hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t *descriptor, size_t length,
                                         hsart_tracker_decision_t *decision)
 {
@@ -339,6 +436,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     const void *input = descriptor;
     int narrow;
     uint32_t follow = 0; /* the next frame's prediction (decide) */
+    uint32_t dist = 0;   /* to the last kept frame (is_held) */
     bool learn;
     if (tracker == NULL || descriptor == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
@@ -346,20 +444,25 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     if (tracker->initialized != HSART_TRACKER_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
-    if (tracker->frame == UINT32_MAX) {
+    if (tracker->frame == UINT32_MAX || tracker->kept == UINT32_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
     memory = &tracker->memory;
+    if (length != memory->config.dim) {
+        return HSART_ERR_DESCRIPTOR_LENGTH;
+    }
     learn = tracker->config.learn != 0;
     narrow = hsart_art_is_narrow(&memory->config);
     if (narrow) {
-        /* 8-bit weights take the 8-bit descriptor, rounded once into the descriptor buffer (dim elements:
-         * the length is checked first; in place when the descriptor is the buffer, from hsart_tracker_frame). */
-        if (length != memory->config.dim) {
-            return HSART_ERR_DESCRIPTOR_LENGTH;
-        }
+        /* 8-bit weights take the 8-bit descriptor, rounded once into the descriptor buffer (dim elements; in
+         * place when the descriptor is the buffer, from hsart_tracker_frame). The hold compares these too. */
         (void)hsart_art_narrow(descriptor, length, (uint8_t *)(void *)tracker->descriptor);
         input = tracker->descriptor;
+    }
+    if (is_held(tracker, input, narrow, length, &dist)) {
+        repeat_last(tracker, decision);
+        tracker->frame++;
+        return HSART_OK;
     }
     status = present(tracker, input, narrow, length, learn, &r);
     if (status == HSART_ERR_MEMORY_FULL) { /* nothing changed: present again, recognising only */
@@ -370,11 +473,10 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         return status;
     }
     memset(decision, 0, sizeof *decision);
-    decision->frame = tracker->frame;
     decision->learned = learn;
     decision->is_new = r.is_new;
-    /* The memory's frames count learning presentations; the other layers see the camera's. */
-    r.frame = tracker->frame;
+    /* The memory's frames count learning presentations; the other layers see the kept frames. */
+    r.frame = tracker->kept;
     if (!learn) {
         /* Nothing learned: no run for the single-frame candidate, but the
          * sequence matcher files the frame under its best cell. */
@@ -397,12 +499,16 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     } else if (status == HSART_OK) {
         /* No cell to file under: the sequences break here and start again at the next frame. */
         status = hsart_seq_reset(&tracker->sequence);
-        decision->sequence.frame = tracker->frame;
         decision->sequence.best_frame = decision->sequence.matched_frame = HSART_SEQ_NO_FRAME;
         decision->sequence.best_score = decision->sequence.sequence_score = INT32_MIN;
     }
     if (status == HSART_OK) {
+        tracker->camera[tracker->kept % tracker->config.history] = tracker->frame;
+        number_as_camera(tracker, decision);
+        keep(tracker, input, narrow, length, dist);
+        tracker->last = *decision;
         tracker->follow = follow; /* 0 without a cell or a best frame: the path is lost */
+        tracker->kept++;
         tracker->frame++;
     }
     return status;

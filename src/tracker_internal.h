@@ -7,16 +7,16 @@
 
 /* The arena's buffers, in words from its start, for one configuration. */
 typedef struct hsart_tracker_layout {
-    size_t weights, cells, runs, scores, rows, means, history, candidates, descriptor, scratch, total;
+    size_t weights, cells, runs, scores, rows, means, history, candidates, camera, reference, descriptor, scratch, total;
     size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
 } hsart_tracker_layout_t;
 
 /* The tracker's own options in range (learn 0 or 1, min_trajectory_match and min_follow_match unorm16,
- * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30): checked by both inits. */
+ * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30, hold 0..256): checked by both inits. */
 static inline int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
 {
     return c->learn <= 1u && c->min_trajectory_match <= 65535u && c->min_recognised <= HSART_SEQ_MAX_LENGTH &&
-           c->min_follow_score >= 0 && c->min_follow_score <= (1 << 30) && c->min_follow_match <= 65535u;
+           c->min_follow_score >= 0 && c->min_follow_score <= (1 << 30) && c->min_follow_match <= 65535u && c->hold <= 256u;
 }
 
 /* The arena's layout for a configuration, every size checked (tracker.c). */

@@ -14,8 +14,9 @@
 static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, const hsart_art_config_t *memory,
                                        uint32_t map_cells)
 {
-    size_t *const after[] = {&l->cells,      &l->runs,       &l->scores,     &l->rows,    &l->means,
-                             &l->history,    &l->candidates, &l->descriptor, &l->scratch, &l->total};
+    size_t *const after[] = {&l->cells,  &l->runs,      &l->scores,     &l->rows,    &l->means,
+                             &l->history, &l->candidates, &l->camera,    &l->reference, &l->descriptor,
+                             &l->scratch, &l->total};
     size_t learned, saved, i;
     if (map_cells > l->cells_len) {
         return HSART_ERR_CAPACITY;

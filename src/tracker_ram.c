@@ -41,7 +41,9 @@ hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tra
     ram->rows = 4u * (l.means - l.rows);
     ram->means = 4u * (l.history - l.means);
     ram->history = 4u * (l.candidates - l.history);
-    ram->candidates = 4u * (l.descriptor - l.candidates);
+    ram->candidates = 4u * (l.camera - l.candidates);
+    ram->camera = 4u * (l.reference - l.camera);
+    ram->reference = 4u * (l.descriptor - l.reference);
     ram->descriptor = 4u * (l.scratch - l.descriptor);
     ram->scratch = 4u * (l.total - l.scratch);
     ram->arena = 4u * l.total;

@@ -95,6 +95,7 @@ hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *track
 {
     layout_t l;
     hsart_wm_config_t c;
+    hsart_tracker_config_t t;
     hsart_status_t status;
     uint32_t slots, i;
     if (wm == NULL) {
@@ -126,7 +127,9 @@ hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *track
     if (arena_words < l.total) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
-    status = hsart_tracker_init(&wm->tracker, tracker, arena, l.tracker);
+    t = *tracker;
+    t.hold = 0; /* the records and the frames' ids number frames as the camera does: no frame is held */
+    status = hsart_tracker_init(&wm->tracker, &t, arena, l.tracker);
     if (status != HSART_OK) {
         memset(wm, 0, sizeof *wm);
         return status;

@@ -45,7 +45,8 @@ static hsart_tracker_config_t config(void)
     return c;
 }
 
-/* Three passes over 30 places (the third with other noise), then new places until the memory is full. */
+/* Three passes over 30 places (the third with other noise), then new places until the memory is full;
+ * the camera stands still for a few frames in each revisit (frames the tracker holds). */
 static void make_stream(void)
 {
     static uint16_t places[FRAMES][DIM];
@@ -62,6 +63,12 @@ static void make_stream(void)
             stream[t][j] = (uint16_t)(v < 0 ? 0 : v > 65535 ? 65535 : v);
         }
     }
+    for (t = 40; t < 44; t++) {
+        memcpy(stream[t], stream[39], sizeof stream[t]);
+    }
+    for (t = 75; t < 78; t++) {
+        memcpy(stream[t], stream[74], sizeof stream[t]);
+    }
 }
 
 static void run(hsart_tracker_t *t, uint32_t from, uint32_t to, hsart_tracker_decision_t *out)
@@ -76,7 +83,7 @@ static int setup(void **state)
 {
     hsart_tracker_config_t c = config();
     hsart_tracker_t t;
-    uint32_t f, loops = 0, full = 0, followed = 0, tested = 0;
+    uint32_t f, loops = 0, full = 0, followed = 0, tested = 0, held = 0, held_loops = 0;
     (void)state;
     make_stream();
     assert_int_equal(hsart_tracker_init(&t, &c, arena_a, sizeof arena_a / 4), HSART_OK);
@@ -86,7 +93,11 @@ static int setup(void **state)
         full += !straight[f].learned;
         followed += straight[f].followed;
         tested += straight[f].sequence.loop && !straight[f].followed;
+        held += straight[f].held;
+        held_loops += straight[f].held && straight[f].sequence.loop;
     }
+    assert_int_equal(held, 7); /* the two stops, held */
+    assert_true(held_loops > 0);
     assert_true(loops > 10); /* the proof means something: loops of both layers, */
     assert_true(full > 0);   /* a memory that fills up, */
     assert_true(followed > 0 && tested > 0); /* and loops followed from loops that passed the tests */
@@ -200,7 +211,7 @@ static void fields_out_of_range(void **state)
     memory = (size_t)blob[8] | (size_t)blob[9] << 8 | (size_t)blob[10] << 16;
     section = HSART_SNAPSHOT_HEADER_LENGTH + memory;
     {
-        static const size_t offsets[] = {4, 8, 396 + 0}; /* chain_length, chain_head, cell 0's run_first */
+        static const size_t offsets[] = {8, 12, 400 + 0}; /* after kept: chain_length, chain_head, cell 0's run_first */
         static const uint8_t values[] = {33, 32, 0xFE};
         size_t i;
         for (i = 0; i < 3; i++) {
@@ -222,9 +233,11 @@ static void fields_out_of_range(void **state)
         }
     }
     {
-        /* The header's follow (offset 28): a matched frame + 1 at or after the snapshot's frame (60). */
-        static const uint32_t follows[] = {60, 61, 0xFFFFFFFFu};
+        /* The header's follow (offset 28): a matched frame + 1 at or after the snapshot's next kept frame
+         * (56: 60 frames, 4 of them held). */
+        const uint32_t follows[] = {56, 57, 0xFFFFFFFFu};
         size_t i, k;
+        assert_int_equal(a.kept, 56);
         for (i = 0; i < 3; i++) {
             uint32_t crc;
             memcpy(copy, blob, n);
@@ -237,9 +250,9 @@ static void fields_out_of_range(void **state)
             }
             assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_ERR_CORRUPT);
         }
-        /* 59 (a matched frame 58, before the previous frame, 59) loads, and a reset forgets it. */
+        /* 55 (a matched frame 54, before the previous kept frame, 55) loads, and a reset forgets it. */
         memcpy(copy, blob, n);
-        copy[28] = 59;
+        copy[28] = 55;
         copy[29] = copy[30] = copy[31] = 0;
         {
             const uint32_t crc = hsart_crc32(0, copy, n - 4);
@@ -248,11 +261,86 @@ static void fields_out_of_range(void **state)
             }
         }
         assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_OK);
-        assert_int_equal(b.follow, 59);
+        assert_int_equal(b.follow, 55);
         assert_int_equal(hsart_tracker_reset(&b), HSART_OK);
         assert_int_equal(b.follow, 0);
     }
+    {
+        /* The hold's part, from the section's end: hold_frames, hold_mean, the reference (DIM u16), the
+         * camera frames of the history's kept frames (increasing, each at least its kept frame and before
+         * the snapshot's frame), the last kept frame's decision (21 u32), then the CRC. */
+        const size_t decision = n - 4u - 84u, camera = decision - 4u * HISTORY, frames = camera - 2u * DIM - 8u;
+        const struct { size_t at; uint32_t value; } bad[] = {
+            {frames, 66u},                     /* more than the window + 1 */
+            {frames + 4u, (1u << 30) + 1u},    /* a mean above 2^30 */
+            {camera, 0xFFFFFFF0u},             /* not before the snapshot's frame */
+            {camera + 4u, 0u},                 /* not increasing, and below its kept frame */
+            {decision, 40u},                   /* a cell not in the memory */
+            {decision + 4u * 14u, 2u},         /* sequence.loop not 0 or 1 */
+            {decision + 4u * 20u, 1u},         /* held */
+        };
+        size_t i, k;
+        assert_true(a.hold_frames > 0 && a.kept > HISTORY);
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            uint32_t crc;
+            memcpy(copy, blob, n);
+            for (k = 0; k < 4; k++) {
+                copy[bad[i].at + k] = (uint8_t)(bad[i].value >> (8 * k));
+            }
+            crc = hsart_crc32(0, copy, n - 4);
+            for (k = 0; k < 4; k++) {
+                copy[n - 4 + k] = (uint8_t)(crc >> (8 * k));
+            }
+            assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_ERR_CORRUPT);
+        }
+    }
     assert_int_equal(b.frame, 0);
+}
+
+static void put32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+/* A version-2 snapshot (no hold: every frame kept) resumes exactly, and its tracker holds frames from then
+ * on once it has seen enough of them. Made from a version-3 one of a tracker that holds none: the section
+ * without its first field (kept) and its hold part. */
+static void version_2_resumes(void **state)
+{
+    static hsart_tracker_decision_t later[FRAMES];
+    hsart_tracker_config_t c = config();
+    hsart_tracker_t a, b;
+    const uint32_t k = 60;
+    size_t n = 0, memory, section, tail, f;
+    (void)state;
+    c.hold = 0;
+    assert_int_equal(hsart_tracker_init(&a, &c, arena_a, sizeof arena_a / 4), HSART_OK);
+    run(&a, 0, k, scratch);
+    assert_int_equal(hsart_snapshot_save(&a, blob, sizeof blob, &n), HSART_OK);
+    memory = (size_t)blob[8] | (size_t)blob[9] << 8 | (size_t)blob[10] << 16;
+    section = (size_t)blob[12] | (size_t)blob[13] << 8 | (size_t)blob[14] << 16;
+    tail = 12u + 2u * DIM + 4u * HISTORY + 84u - 4u; /* the hold's part but kept */
+    memcpy(copy, blob, 32u + memory);
+    memcpy(copy + 32u + memory, blob + 32u + memory + 4u, section - 4u - tail);
+    copy[4] = 2;
+    put32(copy + 12, (uint32_t)(section - 4u - tail));
+    n = 32u + memory + section - 4u - tail + 4u;
+    put32(copy + n - 4u, hsart_crc32(0, copy, n - 4u));
+    c.hold = HSART_TRACKER_HOLD;
+    assert_int_equal(hsart_tracker_init(&b, &c, arena_b, sizeof arena_b / 4), HSART_OK);
+    assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_OK);
+    assert_int_equal(b.frame, k);
+    assert_int_equal(b.kept, k);
+    assert_int_equal(b.hold_frames, 0);
+    run(&a, k, FRAMES, scratch);
+    run(&b, k, FRAMES, later);
+    for (f = k; f < FRAMES; f++) {
+        assert_int_equal(later[f].held, 0); /* the stop at 75 comes too soon after the load */
+        assert_memory_equal(&later[f], &scratch[f], sizeof later[f]);
+    }
 }
 
 /* Destinations that do not fit, each refused with its own status. */
@@ -301,7 +389,7 @@ static void foreign_destinations(void **state)
     other.sequence.min_score = 10000; /* thresholds are the destination's own: fine */
     assert_int_equal(hsart_tracker_init(&b, &other, arena_b, sizeof arena_b / 4), HSART_OK);
     assert_int_equal(hsart_snapshot_load(&b, blob, n), HSART_OK);
-    blob[4] = 3;
+    blob[4] = 4;
     assert_int_equal(hsart_snapshot_load(&b, blob, n), HSART_ERR_UNSUPPORTED_VERSION);
     blob[0] = 'X';
     assert_int_equal(hsart_snapshot_load(&b, blob, n), HSART_ERR_BAD_MAGIC);
@@ -423,10 +511,19 @@ static void streams_to_a_sink_and_from_a_source(void **state)
     assert_int_equal(hsart_tracker_init(&b, &c, arena_b, sizeof arena_b / 4), HSART_OK);
     run(&b, 0, 10, scratch);
     assert_int_equal(hsart_snapshot_read(&b, replay_source, &r, n), HSART_OK);
-    first_pass = r.calls / 2;
     assert_int_equal(hsart_snapshot_save(&b, copy + n, sizeof copy - n, &m), HSART_OK);
     assert_int_equal(m, n);
     assert_memory_equal(copy + n, blob, n);
+    /* The check's reads: a destination of another history fails after all of them. */
+    {
+        hsart_tracker_config_t other = c;
+        hsart_tracker_t d;
+        other.history = HISTORY - 1;
+        assert_int_equal(hsart_tracker_init(&d, &other, arena_a, sizeof arena_a / 4), HSART_OK);
+        r.calls = 0;
+        assert_int_equal(hsart_snapshot_read(&d, replay_source, &r, n), HSART_ERR_CAPACITY);
+        first_pass = r.calls;
+    }
     /* A source whose bytes change after the check: reset, never half-loaded. */
     r.calls = 0;
     r.flip_second_pass = 1;
@@ -454,6 +551,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(fields_out_of_range),
         cmocka_unit_test(foreign_destinations),
         cmocka_unit_test(version_1_loads_the_memory),
+        cmocka_unit_test(version_2_resumes),
         cmocka_unit_test(streams_to_a_sink_and_from_a_source),
     };
     if (argc < 2) {

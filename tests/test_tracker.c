@@ -80,8 +80,10 @@ static void arena_sizes(void **state)
         assert_int_equal(hsart_tracker_ram(&c, &ram), HSART_OK);
         assert_int_equal(ram.arena, 4u * words);
         assert_int_equal(ram.weights + ram.cells + ram.runs + ram.scores + ram.rows + ram.means + ram.history +
-                             ram.candidates + ram.descriptor + ram.scratch,
+                             ram.candidates + ram.camera + ram.reference + ram.descriptor + ram.scratch,
                          ram.arena);
+        assert_int_equal(ram.camera, 4u * c.history);
+        assert_int_equal(ram.reference, 2u * DIM);
         assert_int_equal(ram.weights, 4u * DIM * CAPACITY);
         assert_int_equal(ram.cells, sizeof(hsart_cell_t) * CAPACITY);
         assert_int_equal(ram.runs, sizeof(hsart_loop_cell_t) * CAPACITY);
@@ -488,6 +490,113 @@ static void bad_input(void **state)
     assert_int_equal(hsart_tracker_reset(NULL), HSART_ERR_NULL_POINTER);
 }
 
+/* A frame of the stream without the stop, numbered as in the stream with it (STOP copies after STOP_AT). */
+enum { STOP_AT = 50, STOP = 5 };
+static uint32_t shifted(uint32_t f)
+{
+    return f == UINT32_MAX || f <= STOP_AT ? f : f + STOP;
+}
+
+/* A camera that stands still for STOP frames: those frames are held, each repeating the decision before
+ * them, and every other decision is the one of the route without the stop, its frames renumbered; with
+ * 16-bit and with 8-bit weights. With hold 0 the copies are presented. */
+static void a_stop_is_held(void **state)
+{
+    static uint16_t stopped[FRAMES + STOP][DIM];
+    static hsart_tracker_decision_t plain[FRAMES], with_stop[FRAMES + STOP];
+    uint32_t f, bits, loops = 0;
+    (void)state;
+    make_stream(5);
+    for (f = 0; f < FRAMES + STOP; f++) {
+        const uint32_t from = f <= STOP_AT ? f : f <= STOP_AT + STOP ? STOP_AT : f - STOP;
+        memcpy(stopped[f], stream[from], sizeof stopped[f]);
+    }
+    for (bits = 16; bits >= 8; bits -= 8) {
+        hsart_tracker_config_t c = small_config();
+        hsart_tracker_t a, b;
+        c.memory.dim = DIM;
+        c.memory.weight_bits = (uint16_t)bits;
+        assert_int_equal(hsart_tracker_init(&a, &c, arena, sizeof arena / 4), HSART_OK);
+        assert_int_equal(hsart_tracker_init(&b, &c, arena2, sizeof arena2 / 4), HSART_OK);
+        for (f = 0; f < FRAMES; f++) {
+            assert_int_equal(hsart_tracker_descriptor(&a, stream[f], DIM, &plain[f]), HSART_OK);
+            assert_int_equal(plain[f].held, 0); /* a route that moves: nothing held */
+            loops += plain[f].sequence.loop;
+        }
+        for (f = 0; f < FRAMES + STOP; f++) {
+            hsart_tracker_decision_t want;
+            assert_int_equal(hsart_tracker_descriptor(&b, stopped[f], DIM, &with_stop[f]), HSART_OK);
+            if (f > STOP_AT && f <= STOP_AT + STOP) {
+                want = plain[STOP_AT];
+                want.frame = want.candidate.frame = want.sequence.frame = f;
+                want.is_new = want.learned = 0;
+                want.held = 1;
+            } else {
+                want = plain[f <= STOP_AT ? f : f - STOP];
+                want.frame = want.candidate.frame = want.sequence.frame = f;
+                want.candidate.candidate_frame = shifted(want.candidate.candidate_frame);
+                want.candidate.matched_frame = shifted(want.candidate.matched_frame);
+                want.sequence.best_frame = shifted(want.sequence.best_frame);
+                want.sequence.matched_frame = shifted(want.sequence.matched_frame);
+            }
+            assert_memory_equal(&with_stop[f], &want, sizeof want);
+        }
+        assert_int_equal(b.frame, FRAMES + STOP);
+        assert_int_equal(b.kept, FRAMES);
+        /* No hold: the copies are frames like any other. */
+        c.hold = 0;
+        assert_int_equal(hsart_tracker_init(&b, &c, arena2, sizeof arena2 / 4), HSART_OK);
+        for (f = 0; f < FRAMES + STOP; f++) {
+            assert_int_equal(hsart_tracker_descriptor(&b, stopped[f], DIM, &with_stop[f]), HSART_OK);
+            assert_int_equal(with_stop[f].held, 0);
+        }
+        assert_int_equal(b.kept, FRAMES + STOP);
+    }
+    assert_true(loops > 20); /* the stop lies on the revisit: its held frames repeat loops */
+    assert_true(plain[STOP_AT].sequence.loop);
+}
+
+/* The hold's threshold: a frame just below hold / 256 of the mean distance is held, one at it is kept. */
+static void hold_threshold(void **state)
+{
+    static uint16_t frames[40][DIM];
+    hsart_tracker_config_t c = small_config();
+    hsart_tracker_t t;
+    hsart_tracker_decision_t d;
+    uint32_t f, j;
+    (void)state;
+    c.memory.dim = DIM;
+    c.hold = 64; /* 0.25 */
+    /* Consecutive frames 1,024 apart (L1): element 0 steps by 1,024, the rest stay. */
+    for (f = 0; f < 40; f++) {
+        for (j = 0; j < DIM; j++) {
+            frames[f][j] = (uint16_t)(j == 0 ? 1024u * f : 30000u);
+        }
+    }
+    assert_int_equal(hsart_tracker_init(&t, &c, arena, sizeof arena / 4), HSART_OK);
+    for (f = 0; f <= HSART_TRACKER_HOLD_WARMUP; f++) { /* 21 kept frames: 20 distances, mean 1,024 */
+        assert_int_equal(hsart_tracker_descriptor(&t, frames[f], DIM, &d), HSART_OK);
+        assert_int_equal(d.held, 0);
+    }
+    assert_int_equal(t.hold_mean, 1024);
+    assert_int_equal(t.hold_frames, HSART_TRACKER_HOLD_WARMUP + 1u);
+    {
+        uint16_t next[DIM];
+        memcpy(next, frames[HSART_TRACKER_HOLD_WARMUP], sizeof next);
+        next[1] = (uint16_t)(next[1] + 255u); /* 255 < 1,024 / 4: held */
+        assert_int_equal(hsart_tracker_descriptor(&t, next, DIM, &d), HSART_OK);
+        assert_int_equal(d.held, 1);
+        assert_int_equal(d.frame, HSART_TRACKER_HOLD_WARMUP + 1u);
+        next[1] = (uint16_t)(next[1] + 1u); /* 256: kept */
+        assert_int_equal(hsart_tracker_descriptor(&t, next, DIM, &d), HSART_OK);
+        assert_int_equal(d.held, 0);
+        assert_int_equal(t.kept, HSART_TRACKER_HOLD_WARMUP + 2u);
+        assert_int_equal(t.hold_mean, 1024 + (256 - 1024) / 21); /* the exact mean of 21 distances */
+    }
+    c.hold = 257;
+    assert_int_equal(hsart_tracker_init(&t, &c, arena, sizeof arena / 4), HSART_ERR_LOOP_CONFIG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -498,6 +607,8 @@ int main(void)
         cmocka_unit_test(recognise_only_localises_against_a_map),
         cmocka_unit_test(frame_describes_then_decides),
         cmocka_unit_test(bad_input),
+        cmocka_unit_test(a_stop_is_held),
+        cmocka_unit_test(hold_threshold),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

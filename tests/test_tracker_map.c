@@ -37,6 +37,8 @@ static hsart_tracker_config_t config(void)
     /* No gate: same_decisions_as_one_tracker's reference learns a taught cell within the frame, so its
      * trajectory_match may differ from the map's there (checked directly instead). */
     c.min_trajectory_match = 0;
+    /* No frame held: the direct reference numbers the history's frames as the camera does. */
+    c.hold = 0;
     return c;
 }
 

@@ -129,6 +129,7 @@ static hsart_tracker_config_t config(uint32_t capacity, uint16_t weight_bits)
     c.sequence.min_candidates = 4;
     c.sequence.exclusion_frames = c.candidate.exclusion_frames = 4;
     c.history = HISTORY;
+    c.hold = 0; /* a working memory holds no frame (wm.h): nor does the plain tracker it is compared with */
     return c;
 }
 

@@ -67,7 +67,7 @@ extern "C" {
 #endif
 
 /** The snapshot format version this library writes. */
-#define HSART_SNAPSHOT_VERSION 2u
+#define HSART_SNAPSHOT_VERSION 3u
 /** Header length of version 2. */
 #define HSART_SNAPSHOT_HEADER_LENGTH 32u
 
@@ -80,7 +80,9 @@ extern "C" {
     (HSART_SNAPSHOT_HEADER_LENGTH + HSART_PERSIST_BLOB_SIZE(dim, capacity) /* header, memory */                   \
      + 12u + 32u * 12u + 16u * (size_t)(capacity)                          /* candidate layer */                  \
      + 16u + (size_t)(length) * (4u + 2u * (size_t)(capacity))             /* sequence state, rows */             \
-     + 8u * (size_t)(capacity) + 4u * (size_t)(history) + 4u)              /* means, history, CRC */
+     + 8u * (size_t)(capacity) + 4u * (size_t)(history)                    /* means, history */                   \
+     + 4u + 12u + 2u * (size_t)(dim) + 4u * (size_t)(history) + 84u        /* kept, the hold, its decision */     \
+     + 4u)                                                                 /* CRC */
 
 /**
  * @brief Bytes hsart_snapshot_save will write for the tracker now (it

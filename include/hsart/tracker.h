@@ -25,14 +25,24 @@
  * - A frame with no cell at all to file under (recognise-only with an
  *   empty memory) breaks the sequences: the sequence matcher starts again
  *   from the next frame.
+ * - **A camera that stands still is held** (`config.hold`): a frame whose
+ *   descriptor lies closer to the last kept frame's than `hold` / 256 of
+ *   the mean distance between consecutive kept frames is not presented:
+ *   the memory, the candidate layer and the sequence matcher see the route
+ *   as it moves, at the pace of its views, and a robot that waits at a
+ *   crossing neither matches the route against itself nor drifts along it.
+ *   A held frame repeats the last kept frame's decision (`held` 1). The
+ *   layers number the kept frames (0, 1, 2, ...); every frame a decision
+ *   names is the camera's (docs/contract.md 7.4).
  *
  * RAM: the arena holds every buffer (HSART_TRACKER_ARENA_WORDS). Per view
  * cell, 4 * dim bytes of weights + 16 (cell) + 16 (runs of the single-frame
  * candidate) + 2 (score) + 2 * length (normalized matches) + 8 (cell mean):
- * 578 bytes at dim 128, length 12. Per frame of history 6 bytes (its cell,
- * 2 bytes up to 65,536 cells and 4 above, and its candidate score). Plus the descriptor (2 * dim bytes) and the
- * describe scratch (4 * NH * NS bytes, the macro reserves 4 * dim; none for
- * a tracker of descriptors only).
+ * 578 bytes at dim 128, length 12. Per frame of history 10 bytes (its cell,
+ * 2 bytes up to 65,536 cells and 4 above, its candidate score, and its
+ * camera frame). Plus two descriptors (2 * dim bytes each: the frame's and
+ * the last kept frame's) and the describe scratch (4 * NH * NS bytes, the
+ * macro reserves 4 * dim; none for a tracker of descriptors only).
  *
  * Cost per frame: hsart_describe (every counted pixel once) +
  * hsart_art_present_scores (one pass over the cells; a second when the
@@ -87,6 +97,8 @@ extern "C" {
      + 2u * (size_t)(capacity)                                   /* hsart_seq_cell_t */                          \
      + HSART_SEQ_HISTORY_WORDS(capacity, history)                /* cell of each frame, 16 bits up to 65,536 */ \
      + (size_t)(history)                                         /* candidate score of each frame */            \
+     + (size_t)(history)                                         /* camera frame of each kept frame */          \
+     + HSART_TRACKER_HALF_WORDS(dim)                             /* the last kept frame's descriptor */         \
      + HSART_TRACKER_HALF_WORDS(dim)                             /* descriptor */                                \
      + (size_t)(dim))                                            /* describe scratch, NH * NS <= dim */
 
@@ -117,6 +129,8 @@ typedef struct hsart_tracker_ram {
     size_t means;      /**< hsart_seq_cell_t per cell */
     size_t history;    /**< the cell of each frame, 2 (4 above 65,536 cells) per frame */
     size_t candidates; /**< each candidate's score, 4 per frame */
+    size_t camera;     /**< the camera frame of each kept frame, 4 per frame */
+    size_t reference;  /**< the last kept frame's descriptor, 2 * dim (the hold's reference) */
     size_t descriptor; /**< the last descriptor, 2 * dim */
     size_t scratch;    /**< describe scratch (0 for a tracker of descriptors) */
     size_t arena;      /**< all of the above, rounded to words: 4 * hsart_tracker_arena_words */
@@ -153,43 +167,13 @@ typedef struct hsart_tracker_config {
     uint32_t min_follow_match;        /**< unorm16, 0..65535: the follow_match a followed frame needs (a
                                            follow_match of 0, not measured, never follows); default 62586
                                            (0.955, docs/results.md) */
+    uint32_t hold;                    /**< Q8, 0..256: a frame is held (not presented, the last kept frame's
+                                           decision repeated) when the L1 distance of its descriptor to the
+                                           last kept frame's is below hold / 256 of the mean distance between
+                                           consecutive kept frames, once HSART_TRACKER_HOLD_WARMUP distances
+                                           are in that mean (docs/contract.md 7.4); 0 holds no frame; default
+                                           HSART_TRACKER_HOLD (docs/results.md) */
 } hsart_tracker_config_t;
-
-/** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
-typedef struct hsart_tracker {
-    hsart_tracker_config_t config; /**< as validated by init */
-    hsart_art_t memory;            /**< the visual memory (art.h) */
-    hsart_loop_t candidate;        /**< the single-frame candidate and its chain (loop.h) */
-    hsart_seq_t sequence;          /**< the sequence matcher (seq.h) */
-    uint16_t *descriptor; /**< in the arena: the last frame's descriptor */
-    uint16_t *scores;     /**< in the arena: the match of every cell for the last frame */
-    uint32_t *scratch;    /**< in the arena: describe scratch */
-    size_t scratch_len;   /**< uint32_t elements at scratch */
-    uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
-    uint32_t follow;      /**< the frame a loop's path predicts for this frame's best: the previous frame's
-                               best frame + 1 when that frame was a loop or on the path, else 0 (no path,
-                               and always 0 while config.min_follow_score is 0; kept by a snapshot) */
-    uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
-} hsart_tracker_t;
-
-/** Default min_trajectory_match, unorm16 (0.968): chosen by leaving one recording out (docs/results.md). */
-#define HSART_TRACKER_MIN_TRAJECTORY_MATCH 63438u
-
-/** Default min_recognised, frames (3 of the default 12): chosen by leaving one recording out (docs/results.md). */
-#define HSART_TRACKER_MIN_RECOGNISED 3u
-
-/** Default min_follow_score, Q8 deviations (2.5): chosen by leaving one recording out (docs/results.md). */
-#define HSART_TRACKER_MIN_FOLLOW_SCORE 640
-
-/** Default min_follow_match, unorm16 (0.955): chosen by leaving one recording out (docs/results.md). */
-#define HSART_TRACKER_MIN_FOLLOW_MATCH 62586u
-
-/** Frames a best frame may lie from the frame a loop's path predicts and be on the path: a view cell
- *  covers two to three frames, and the slopes move the match at most 0.25 frame a frame off 1. */
-#define HSART_TRACKER_FOLLOW_TOLERANCE 2u
-
-/** hsart_tracker_t.initialized after init. */
-#define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
 
 /** The decision for one camera frame. */
 typedef struct hsart_tracker_decision {
@@ -237,7 +221,68 @@ typedef struct hsart_tracker_decision {
      *  at a frame that is no loop and whose best frame leaves it, or that has no best frame or no cell;
      *  0 otherwise. */
     uint32_t followed;
+    /** 1 when the frame was held (config.hold): the camera stood still since the last kept frame, whose
+     *  decision this one repeats but for frame, sequence.frame and candidate.frame (this frame's), is_new
+     *  and learned (0); nothing was presented. 0 for a kept frame. */
+    uint32_t held;
 } hsart_tracker_decision_t;
+
+/** A tracker; fields are public for reading (and `memory` for hsart_persist_load / hsart_journal_load). */
+typedef struct hsart_tracker {
+    hsart_tracker_config_t config; /**< as validated by init */
+    hsart_art_t memory;            /**< the visual memory (art.h) */
+    hsart_loop_t candidate;        /**< the single-frame candidate and its chain (loop.h) */
+    hsart_seq_t sequence;          /**< the sequence matcher (seq.h) */
+    uint16_t *descriptor; /**< in the arena: the last frame's descriptor */
+    uint16_t *scores;     /**< in the arena: the match of every cell for the last frame */
+    uint32_t *scratch;    /**< in the arena: describe scratch */
+    uint16_t *reference;  /**< in the arena: the last kept frame's descriptor (the hold's reference) */
+    uint32_t *camera;     /**< in the arena: the camera frame of kept frame k at k % history */
+    size_t scratch_len;   /**< uint32_t elements at scratch */
+    uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
+    uint32_t follow;      /**< the frame a loop's path predicts for this frame's best: the previous frame's
+                               best frame + 1 when that frame was a loop or on the path, else 0 (no path,
+                               and always 0 while config.min_follow_score is 0; kept by a snapshot) */
+    uint32_t kept;        /**< the next kept frame's index: frames presented since init or reset (the
+                               layers' frames; equal to frame while no frame is held) */
+    uint32_t hold_frames; /**< kept frames the hold has seen, 0..HSART_TRACKER_HOLD_WINDOW + 1: 0, no reference
+                               (since init, reset or a version-2 snapshot); k, k - 1 distances in hold_mean
+                               (at most the window's) */
+    uint32_t hold_mean;   /**< the mean L1 distance between consecutive kept frames' descriptors, 0..2^30:
+                               exact up to HSART_TRACKER_HOLD_WINDOW distances, then exponential */
+    hsart_tracker_decision_t last; /**< the last kept frame's decision, which a held frame repeats */
+    uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
+} hsart_tracker_t;
+
+/** Default min_trajectory_match, unorm16 (0.968): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_TRAJECTORY_MATCH 63438u
+
+/** Default min_recognised, frames (3 of the default 12): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_RECOGNISED 3u
+
+/** Default min_follow_score, Q8 deviations (2.5): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_FOLLOW_SCORE 640
+
+/** Default min_follow_match, unorm16 (0.955): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_MIN_FOLLOW_MATCH 62586u
+
+/** Frames a best frame may lie from the frame a loop's path predicts and be on the path: a view cell
+ *  covers two to three frames, and the slopes move the match at most 0.25 frame a frame off 1. */
+#define HSART_TRACKER_FOLLOW_TOLERANCE 2u
+
+/** Default hold, Q8 (0.25): chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_HOLD 64u
+
+/** Kept frames' distances in the hold's mean before any frame is held: a mean of fewer says little. */
+#define HSART_TRACKER_HOLD_WARMUP 20u
+
+/** Distances the hold's mean is exact over, then an exponential mean over about as many: the pace of
+ *  the views where the robot is now, not along the whole route. */
+#define HSART_TRACKER_HOLD_WINDOW 64u
+
+/** hsart_tracker_t.initialized after init. */
+#define HSART_TRACKER_INITIALIZED 0x48535452u /* "HSTR" */
+
 
 /**
  * @brief Defaults of every part: describe (8 x 4 bins, 2 x 2, above H/2),

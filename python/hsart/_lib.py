@@ -199,15 +199,7 @@ class TrackerConfig(ctypes.Structure):
     _fields_ = [("describe", DescribeConfig), ("memory", ArtConfig), ("candidate", LoopConfig),
                 ("sequence", SeqConfig), ("history", ctypes.c_uint32), ("learn", ctypes.c_uint32),
                 ("min_trajectory_match", ctypes.c_uint32), ("min_recognised", ctypes.c_uint32),
-                ("min_follow_score", ctypes.c_int32), ("min_follow_match", ctypes.c_uint32)]
-
-
-class TrackerState(ctypes.Structure):
-    """hsart_tracker_t"""
-    _fields_ = [("config", TrackerConfig), ("memory", Art), ("candidate", Loop), ("sequence", Seq),
-                ("descriptor", ctypes.POINTER(ctypes.c_uint16)), ("scores", ctypes.POINTER(ctypes.c_uint16)),
-                ("scratch", ctypes.POINTER(ctypes.c_uint32)), ("scratch_len", ctypes.c_size_t),
-                ("frame", ctypes.c_uint32), ("follow", ctypes.c_uint32), ("initialized", ctypes.c_uint32)]
+                ("min_follow_score", ctypes.c_int32), ("min_follow_match", ctypes.c_uint32), ("hold", ctypes.c_uint32)]
 
 
 class TrackerDecision(ctypes.Structure):
@@ -215,7 +207,19 @@ class TrackerDecision(ctypes.Structure):
     _fields_ = [("frame", ctypes.c_uint32), ("cell", ctypes.c_int32), ("is_new", ctypes.c_uint8),
                 ("learned", ctypes.c_uint8), ("match_q", ctypes.c_uint16), ("candidate", LoopDecision),
                 ("sequence", SeqDecision), ("trajectory_match", ctypes.c_uint32),
-                ("recognised", ctypes.c_uint32), ("follow_match", ctypes.c_uint32), ("followed", ctypes.c_uint32)]
+                ("recognised", ctypes.c_uint32), ("follow_match", ctypes.c_uint32), ("followed", ctypes.c_uint32),
+                ("held", ctypes.c_uint32)]
+
+
+class TrackerState(ctypes.Structure):
+    """hsart_tracker_t"""
+    _fields_ = [("config", TrackerConfig), ("memory", Art), ("candidate", Loop), ("sequence", Seq),
+                ("descriptor", ctypes.POINTER(ctypes.c_uint16)), ("scores", ctypes.POINTER(ctypes.c_uint16)),
+                ("scratch", ctypes.POINTER(ctypes.c_uint32)), ("scratch_len", ctypes.c_size_t),
+                ("reference", ctypes.POINTER(ctypes.c_uint16)), ("camera", ctypes.POINTER(ctypes.c_uint32)),
+                ("frame", ctypes.c_uint32), ("follow", ctypes.c_uint32), ("kept", ctypes.c_uint32),
+                ("hold_frames", ctypes.c_uint32), ("hold_mean", ctypes.c_uint32), ("last", TrackerDecision),
+                ("initialized", ctypes.c_uint32)]
 
 
 # The working memory's store callbacks (include/hsart/wm.h): (context, id, record, length) -> 0 on success.

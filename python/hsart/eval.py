@@ -135,7 +135,7 @@ def make_tracker(dim, frames, cfg, filter="sequence"):
                    history=max(1, frames), weight_bits=cfg.get("weight_bits", 16),
                    min_trajectory_match=cfg.get("min_trajectory_match"),
                    min_recognised=cfg.get("min_recognised"), min_follow_score=cfg.get("min_follow_score"),
-                   min_follow_match=cfg.get("min_follow_match"), **sequence)
+                   min_follow_match=cfg.get("min_follow_match"), hold=cfg.get("hold"), **sequence)
 
 
 def run_memory(descriptors, cfg, filter="sequence"):
@@ -652,6 +652,10 @@ def build_parser():
     g.add_argument("--min-follow-match", type=float, default=tracker_defaults()["min_follow_match"], metavar="X",
                    help="temporal: how well, in [0, 1], a followed frame's cell must match its best candidate's "
                    f"(default {tracker_defaults()['min_follow_match']:.4f})")
+    g.add_argument("--hold", type=float, default=tracker_defaults()["hold"], metavar="X",
+                   help="hold a frame whose descriptor lies closer to the last kept frame's than X times the mean "
+                   "distance between kept frames (a camera that stands still): it repeats that frame's decision, "
+                   f"X in [0, 1] (0: hold none; default {tracker_defaults()['hold']:.4g})")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
                         f"aliasing; 0 turns it off (default {seq['cell_mean_window']})")
@@ -777,7 +781,7 @@ def base_config(args):
             "min_trajectory_match": args.min_trajectory_match, "min_recognised": args.min_recognised,
             "min_follow_score": args.min_follow_score, "min_follow_match": args.min_follow_match,
             "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
-            "weight_bits": args.weight_bits}
+            "weight_bits": args.weight_bits, "hold": args.hold}
 
 
 def check_config(args, parser):

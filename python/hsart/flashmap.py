@@ -3,7 +3,7 @@
     python -m hsart.flashmap SNAPSHOT [--image MAP.bin] [--c MAP.c] [--name NAME]
 
 SNAPSHOT is a memory blob (format version 1, hsart.VisualMemory.to_bytes) or a
-tracker snapshot (format version 2: `hsart run --save`, hsart.Tracker.save),
+tracker snapshot (format version 3, or 2 of earlier releases: `hsart run --save`, hsart.Tracker.save),
 whose memory is taken. The memory is checked by the C library (every check of
 hsart_persist_check) and written as:
 
@@ -29,15 +29,16 @@ from .memory import SNAPSHOT_HEADER, memory_of
 
 
 def memory_blob(data: bytes) -> bytes:
-    """The version-1 memory blob of data: data itself, or the memory embedded in a version-2 snapshot.
-    Raises ValueError for data that is neither, HsartError for a blob the library refuses."""
+    """The version-1 memory blob of data: data itself, or the memory embedded in a tracker snapshot
+    (version 2 or 3). Raises ValueError for data that is neither, HsartError for a blob the library
+    refuses."""
     if len(data) < 8 or data[:4] != b"HSAM":
         raise ValueError("not an hsart blob (no HSAM magic)")
     version = struct.unpack_from("<H", data, 4)[0]
-    if version == 2 and len(data) < SNAPSHOT_HEADER:
+    if version in (2, 3) and len(data) < SNAPSHOT_HEADER:
         raise ValueError("a truncated tracker snapshot (shorter than its 32-byte header)")
-    if version not in (1, 2):
-        raise ValueError(f"format version {version}: neither a memory (1) nor a tracker snapshot (2)")
+    if version not in (1, 2, 3):
+        raise ValueError(f"format version {version}: neither a memory (1) nor a tracker snapshot (2 or 3)")
     blob = memory_of(data)
     check(lib.hsart_persist_check(blob, len(blob)), "flashmap")
     return blob

@@ -42,7 +42,8 @@ class Decision:
     recognised: of the last `length` frames, those filed under a cell already seen at least
     exclusion_frames before them (tracker.h); follow_match: in [0, 1], how well the newest frame's cell
     matches best_frame's; followed: the loop follows the path of an earlier loop
-    (min_follow_score, min_follow_match; tracker.h).
+    (min_follow_score, min_follow_match; tracker.h); held: the camera stood still since the last
+    kept frame, whose decision this one repeats (hold; tracker.h).
     Frames are -1 for none.
     """
     frame: int
@@ -63,6 +64,7 @@ class Decision:
     recognised: int = 0
     follow_match: float = 0.0
     followed: bool = False
+    held: bool = False
 
 
 def _check_result(art_result):
@@ -230,15 +232,16 @@ def _or(value, default):
 def tracker_defaults() -> dict:
     """The tracker's defaults, read from C (hsart_tracker_config_default): capacity, vigilance, choice,
     learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap, history,
-    min_trajectory_match (in [0, 1]), min_recognised (frames), min_follow_score (deviations; 0: off) and
-    min_follow_match (in [0, 1])."""
+    min_trajectory_match (in [0, 1]), min_recognised (frames), min_follow_score (deviations; 0: off),
+    min_follow_match (in [0, 1]) and hold (in [0, 1]; 0: no frame held)."""
     c = lib.hsart_tracker_config_default()
     return {"capacity": c.memory.capacity, "vigilance": c.memory.vigilance / 65535, "choice": c.memory.choice / 65535,
             "learning_rate": c.memory.learning_rate / 65535, "exclusion_frames": c.sequence.exclusion_frames,
             "consistency": c.candidate.consistency, "tolerance": c.candidate.tolerance,
             "min_match": c.candidate.min_match / 65535, "max_gap": c.candidate.max_gap, "history": c.history,
             "min_trajectory_match": c.min_trajectory_match / 65535, "min_recognised": c.min_recognised,
-            "min_follow_score": c.min_follow_score / SEQ_ONE, "min_follow_match": c.min_follow_match / 65535}
+            "min_follow_score": c.min_follow_score / SEQ_ONE, "min_follow_match": c.min_follow_match / 65535,
+            "hold": c.hold / SEQ_ONE}
 
 
 class Tracker:
@@ -256,7 +259,10 @@ class Tracker:
     memory's 8-bit weight format (docs/contract.md section 4.6; half the RAM a cell), 16 by default or the
     taught map's. save() and load() keep the whole tracker across a power cycle.
     Frames are counted by the tracker, one per call, whatever the memory did: a full
-    memory files frames under their best cell and loop detection goes on.
+    memory files frames under their best cell and loop detection goes on. hold (in [0, 1], rounded
+    to 1/256): a frame whose descriptor lies closer to the last kept frame's than hold times the
+    mean distance between consecutive kept frames is held, not presented (a camera standing still),
+    and repeats the last kept frame's decision (Decision.held); 0 holds none.
     """
 
     def __init__(self, dim: int, capacity: Optional[int] = None, vigilance: Optional[float] = None,
@@ -267,7 +273,8 @@ class Tracker:
                  describe_config: Optional[DescribeConfig] = None, taught_map: Optional[bytes] = None,
                  weight_bits: Optional[int] = None, min_trajectory_match: Optional[float] = None,
                  min_recognised: Optional[int] = None, min_follow_score: Optional[float] = None,
-                 min_follow_match: Optional[float] = None, **sequence: Any) -> None:
+                 min_follow_match: Optional[float] = None, hold: Optional[float] = None,
+                 **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -310,6 +317,10 @@ class Tracker:
                 raise ValueError(f"min_follow_score must be >= 0 (0: no following), got {min_follow_score}")
         if min_follow_match is not None:
             cfg.min_follow_match = _args.fraction("min_follow_match", min_follow_match)
+        if hold is not None:
+            cfg.hold = _args.q8("hold", hold)
+            if not 0 <= hold <= 1:  # the number given: 1.001 rounds to 1 but is refused
+                raise ValueError(f"hold must be in [0, 1], got {hold}")
         self.config = cfg
         self._start(cfg, taught_map)
         self._decision = TrackerDecision()
@@ -365,7 +376,7 @@ class Tracker:
         return out.raw[: size.value]
 
     def save(self) -> bytes:
-        """A snapshot of the whole tracker (format version 2, include/hsart/snapshot.h), bytes: loaded into a
+        """A snapshot of the whole tracker (format version 3, include/hsart/snapshot.h), bytes: loaded into a
         tracker of the same configuration, every later decision equals this tracker's."""
         size = ctypes.c_size_t()
         check(lib.hsart_snapshot_size(ctypes.byref(self._state), ctypes.byref(size)), "save")
@@ -390,14 +401,14 @@ class Tracker:
         if self.filter == "chain":
             c = d.candidate
             return Decision(*common, bool(c.loop), _frame(c.matched_frame), c.score / 65535, _frame(c.matched_frame),
-                            learned=bool(d.learned))
+                            learned=bool(d.learned), held=bool(d.held))
         s = d.sequence
         best = _frame(s.best_frame)
         return Decision(*common, bool(s.loop), _frame(s.matched_frame), s.best_score / SEQ_ONE if best >= 0 else 0.0,
                         best, s.sequence_score / SEQ_ONE if best >= 0 else 0.0, int(s.candidates),
                         learned=bool(d.learned), trajectory_match=d.trajectory_match / 65535,
                         recognised=int(d.recognised), follow_match=d.follow_match / 65535,
-                        followed=bool(d.followed))
+                        followed=bool(d.followed), held=bool(d.held))
 
     def descriptor_array(self, descriptor: NDArray) -> NDArray:
         """descriptor checked (uint16 [dim]), contiguous and aligned for C's uint16_t reads."""

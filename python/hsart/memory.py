@@ -81,9 +81,10 @@ SNAPSHOT_HEADER = 32  # a tracker snapshot's header; its memory blob follows (do
 
 
 def memory_of(data: bytes) -> bytes:
-    """The version-1 memory blob in data: data itself, or the memory a version-2 tracker snapshot holds
-    (its length at offset 8, the blob at 32). Anything else is returned as it is, for the library to name."""
-    if len(data) >= SNAPSHOT_HEADER and data[:4] == b"HSAM" and data[4:6] == b"\x02\x00":
+    """The version-1 memory blob in data: data itself, or the memory a tracker snapshot (version 2 or 3)
+    holds (its length at offset 8, the blob at 32). Anything else is returned as it is, for the library to
+    name."""
+    if len(data) >= SNAPSHOT_HEADER and data[:4] == b"HSAM" and data[4:6] in (b"\x02\x00", b"\x03\x00"):
         return data[SNAPSHOT_HEADER:SNAPSHOT_HEADER + int.from_bytes(data[8:12], "little")]
     return data
 

@@ -164,6 +164,8 @@ def test_defaults_are_read_from_c():
     assert args.min_trajectory_match == 63438 / 65535
     assert lib.hsart_tracker_config_default().min_recognised == 3  # tracker.h's HSART_TRACKER_MIN_RECOGNISED
     assert hsart.loop.tracker_defaults()["min_recognised"] == args.min_recognised == 3
+    assert lib.hsart_tracker_config_default().hold == 64  # tracker.h's HSART_TRACKER_HOLD
+    assert hsart.loop.tracker_defaults()["hold"] == args.hold == 0.25
 
 
 @pytest.mark.parametrize("speed", [0.8, 1.25])
@@ -178,8 +180,10 @@ def test_revisit_at_another_speed(speed):
     def run(**options):
         # No trajectory test: these places are independent random descriptors, so a reference frame one
         # off (the slopes round) matches nothing, as no place of a real route is unlike its neighbours.
+        # No hold: the slower pass repeats frames exactly (floor(i x speed)), which a tracker that holds
+        # would leave out, turning it into a pass at the first one's speed; the slopes are what is tested.
         tracker = hsart.Tracker(32, capacity=400, vigilance=0.9, exclusion_frames=10, min_trajectory_match=0.0,
-                                **options)
+                                hold=0.0, **options)
         return [tracker.process_descriptor(p) for p in stream][120 + 12:]
 
     searched, straight = run(), run(slopes=(1.0,))

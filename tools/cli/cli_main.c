@@ -194,9 +194,9 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
         return EXIT_MEMORY_FILE;
     }
     memory = *map_blob;
-    /* A snapshot (format version 2) holds a memory blob at offset 32, its length at 8 (storage-format.md). */
+    /* A snapshot (format version 3, or 2) holds a memory blob at offset 32, its length at 8 (storage-format.md). */
     if (size >= 32 && memory[0] == 'H' && memory[1] == 'S' && memory[2] == 'A' && memory[3] == 'M' &&
-        memory[4] == 2 && memory[5] == 0) {
+        (memory[4] == 2 || memory[4] == 3) && memory[5] == 0) {
         const size_t inner = (size_t)memory[8] | ((size_t)memory[9] << 8) | ((size_t)memory[10] << 16) |
                              ((size_t)memory[11] << 24);
         memory += 32;
@@ -262,6 +262,7 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
     config.min_recognised = o->min_recognised;
     config.min_follow_score = o->min_follow_score;
     config.min_follow_match = o->min_follow_match;
+    config.hold = o->hold;
     if (o->map != NULL) {
         return tracker_over_map(o, &config, t, arena, map_blob);
     }

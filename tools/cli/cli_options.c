@@ -81,6 +81,10 @@ static const char usage_follow[] =
     "                        whose centre is the matched frame, in [0, 1] (default 0.1)\n"
     "  --slopes A,B,...      sequence: reference frames per query frame searched, 1 to 16 values\n"
     "                        in (0, 4] (default 0.8,0.89,1,1.125,1.25)\n"
+    "  --hold X              hold a frame whose descriptor lies closer to the last kept frame's\n"
+    "                        than X times the mean distance between kept frames (a camera that\n"
+    "                        stands still): it repeats that frame's decision, X in [0, 1], rounded\n"
+    "                        to 1/256 (default 0.25; 0: hold none)\n"
     "  --cell-mean-window N  sequence: frames in each cell's mean match, which is subtracted\n"
     "                        from it (against perceptual aliasing), 0 (off)..65535 (default 256)\n"
     "  --consistency N       chain: consecutive consistent candidates, 1..32 (default 3)\n"
@@ -97,7 +101,7 @@ static const char usage_follow[] =
     "                        (include/hsart/map.h): a memory blob, or the memory of a snapshot;\n"
     "                        its vigilance, choice and learning rate, and its capacity unless\n"
     "                        --capacity is given (which counts the map's cells too)\n"
-    "  --save FILE           save a snapshot of the whole tracker at the end (format version 2;\n"
+    "  --save FILE           save a snapshot of the whole tracker at the end (format version 3;\n"
     "                        atomically: a temporary file, then rename)\n"
     "  --on-error skip|stop  an undecodable frame is reported on stderr, then skipped (default)\n"
     "                        or ends the run with exit status 5\n"
@@ -115,7 +119,7 @@ enum {
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
     OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS, OPT_MIN_TRAJECTORY_MATCH,
-    OPT_MIN_RECOGNISED, OPT_MIN_FOLLOW_SCORE, OPT_MIN_FOLLOW_MATCH
+    OPT_MIN_RECOGNISED, OPT_MIN_FOLLOW_SCORE, OPT_MIN_FOLLOW_MATCH, OPT_HOLD
 };
 
 static const struct option long_options[] = {
@@ -141,6 +145,7 @@ static const struct option long_options[] = {
     {"cell-mean-window", required_argument, NULL, OPT_CELL_MEAN_WINDOW},
     {"min-candidates", required_argument, NULL, OPT_MIN_CANDIDATES},
     {"peak-drop", required_argument, NULL, OPT_PEAK_DROP}, {"slopes", required_argument, NULL, OPT_SLOPES},
+    {"hold", required_argument, NULL, OPT_HOLD},
     {NULL, 0, NULL, 0},
 };
 
@@ -206,6 +211,20 @@ static int parse_q8(const char *option, const char *text, int32_t *out, double *
         *value = v;
     }
     return 0;
+}
+
+/* A fraction in [0, 1] as Q8, 0..256 (floor(x * 256 + 0.5), as the shim's); the number as given is checked:
+ * -0.001 and 1.001 round into [0, 256] but are refused. */
+static int parse_q8_fraction(const char *option, const char *text, uint32_t *out)
+{
+    int32_t q = 0;
+    double v = 0.0;
+    int r = parse_q8(option, text, &q, &v);
+    if (r == 0 && !(v >= 0.0 && v <= 1.0)) {
+        r = bad(option, text, "expected a number in [0, 1]");
+    }
+    *out = (uint32_t)q;
+    return r;
 }
 
 /* "A,B,...": 1 to HSART_SEQ_MAX_SLOPES slopes, each a number in (0, 4] as Q8 (floor(x * 256 + 0.5) >= 1). */
@@ -276,6 +295,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         o->min_recognised = t.min_recognised;
         o->min_follow_score = t.min_follow_score;
         o->min_follow_match = t.min_follow_match;
+        o->hold = t.hold;
     }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         print_usage(argc < 2 ? stderr : stdout);
@@ -371,14 +391,8 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         case OPT_MIN_CANDIDATES:
             r = parse_uint("min-candidates", optarg, 2, 1ul << 31, &o->seq.min_candidates);
             break;
-        case OPT_PEAK_DROP: {
-            int32_t q = 0; /* Q8 as the shim's: floor(x * 256 + 0.5) */
-            double v = 0.0; /* the number as given: -0.001 and 1.001 round into [0, 256] but are refused */
-            r = parse_q8("peak-drop", optarg, &q, &v);
-            if (r == 0 && !(v >= 0.0 && v <= 1.0)) r = bad("peak-drop", optarg, "expected a number in [0, 1]");
-            o->seq.peak_drop = (uint32_t)q;
-            break;
-        }
+        case OPT_PEAK_DROP: r = parse_q8_fraction("peak-drop", optarg, &o->seq.peak_drop); break;
+        case OPT_HOLD: r = parse_q8_fraction("hold", optarg, &o->hold); break;
         case OPT_SLOPES: r = parse_slopes(optarg, &o->seq); break;
         case OPT_CONSISTENCY:
             r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->loop.consistency);

@@ -47,6 +47,7 @@ typedef struct cli_options {
     uint32_t min_recognised;       /**< --min-recognised, frames (hsart_tracker_config_t's) */
     int32_t min_follow_score;      /**< --min-follow-score, Q8 deviations (hsart_tracker_config_t's) */
     uint32_t min_follow_match;     /**< --min-follow-match, unorm16 (hsart_tracker_config_t's) */
+    uint32_t hold;                 /**< --hold, Q8 0..256 (hsart_tracker_config_t's) */
     cli_format_t format;
     bool stop_on_error; /**< --on-error stop (default skip) */
     bool stats;         /**< timing summary on stderr */
