@@ -9,7 +9,7 @@ drive of N minutes at F frames per second, with every cell in RAM or with the ce
 
 A recording's rate is its cells over its frames at the defaults (capacity = frames, so the memory never
 fills). A drive of N minutes at F frames/s then needs rate * N * 60 * F cells (rounded up), and its history
-holds the whole drive (every frame can be matched, 6 bytes a frame). The byte counts are the C library's
+holds the whole drive (every frame can be matched, 10 bytes a frame). The byte counts are the C library's
 own (hsart_tracker_arena_words, hsart_tracker_map_arena_words, sizeof(hsart_tracker_t), the blob size of
 HSART_PERSIST_BLOB_SIZE and HSART_PERSIST_BLOB8_SIZE), at dim 128, one table for each weight format (16-
 and 8-bit weights, docs/contract.md section 4.6); then, for each format, a working memory of --slots slots
