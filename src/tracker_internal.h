@@ -36,7 +36,7 @@ hsart_status_t hsart_snapshot_encode(const hsart_tracker_t *tracker, hsart_persi
                                      const hsart_window_t *window);
 
 /*
- * Check the snapshot (version 2) or memory blob (version 1) of length bytes
+ * Check the snapshot (version 3 or 2) or memory blob (version 1) of length bytes
  * that source reads, completely, and its fit into tracker; then, if load is
  * nonzero, load it with a second read. A failed check changes nothing.
  */

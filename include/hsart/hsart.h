@@ -10,7 +10,7 @@
  * - loop.h: single-frame loop candidates and a consistency-chain filter;
  * - seq.h: sequence matching over the view cells (the temporal filter);
  * - tracker.h: the whole per-frame pipeline, one call per camera frame;
- * - snapshot.h: the whole tracker saved and resumed exactly (format version 2);
+ * - snapshot.h: the whole tracker saved and resumed exactly (format version 3);
  * - persist.h: the versioned, CRC-checked storage format of a memory;
  * - stream.h: saving and loading either through callbacks, without a copy;
  * - journal.h: power-loss-safe A/B storage of a snapshot or a memory in

@@ -23,7 +23,7 @@
  *  8              4     blob length L
  *  12             4     CRC-32 of bytes 0..11
  *  16             -     0xFF up to U(16)
- *  U(16)          L     the blob: a snapshot (version 2) or a memory blob (version 1)
+ *  U(16)          L     the blob: a snapshot (version 3) or a memory blob (version 1)
  *  U(16) + L      -     0xFF up to B = U(16) + U(L), then up to C = B + U(8) - 8
  *  C              4     commit magic "HSJC"
  *  C + 4          4     sequence number again

@@ -1,6 +1,6 @@
 /**
  * @file snapshot.h
- * @brief A snapshot of a whole tracker (format version 2): the memory and
+ * @brief A snapshot of a whole tracker (format version 3): the memory and
  *        everything the loop decisions need, so a robot that is switched
  *        off and on closes loops against what it saw before.
  *
@@ -12,13 +12,13 @@
  * matcher's settings (min_score, exclusion, slopes, ...) stay the loading
  * tracker's own; the state is the saved one.
  *
- * Format version 2 (offsets in bytes; u16/u32 little-endian, i16/i32 two's
+ * Format version 3 (offsets in bytes; u16/u32 little-endian, i16/i32 two's
  * complement little-endian; never a struct cast):
  *
  *  offset  size  field
  *  0       4     magic "HSAM" (0x48 0x53 0x41 0x4D), as version 1
  *  4       2     format version, 2
- *  6       2     header length H, 32 in version 2
+ *  6       2     header length H, 32
  *  8       4     M: length of the memory blob that follows
  *  12      4     S: length of the tracker section
  *  16      4     frame: the tracker's next frame index
@@ -27,6 +27,7 @@
  *  28      4     reserved, 0
  *  H       M     the memory: a complete version-1 blob (persist.h), its own CRC included
  *  H+M     S     the tracker section:
+ *                 kept: the next kept frame's index (u32, <= frame; the layers' frames are kept frames);
  *                 candidate layer: last_frame, chain_length (<= 32), chain_head (< 32) (u32 each);
  *                 32 chain entries: frame u32, matched u32, score u16, reserved u16 (0);
  *                 per committed cell: run_first, run_last, old_first, old_last (u32 each,
@@ -37,11 +38,14 @@
  *                 scored i16 normalized matches;
  *                 cells_seen cell means: mean i32, frames u32 (<= 65535);
  *                 K = min(seen, history) cells of the newest frames, oldest first, u32 each (< cells)
+ *                 the hold: hold_frames, hold_mean (u32 each), the reference (dim u16, when
+ *                 hold_frames > 0), min(kept, history) camera frames of the newest kept frames (u32,
+ *                 increasing), the last kept frame's decision (21 u32; docs/storage-format.md 3.2)
  *  H+M+S   4     CRC-32 of bytes [0, H + M + S), as version 1's
  *
  * Loading checks, each with its own status and before anything changes:
  * the length against the header (HSART_ERR_TRUNCATED, HSART_ERR_CORRUPT
- * for trailing bytes), magic, version (1 or 2), header length, the CRC,
+ * for trailing bytes), magic, version (1, 2 or 3), header length, the CRC,
  * the embedded memory blob as hsart_persist_check does, every field of the
  * tracker section against the ranges above (HSART_ERR_CORRUPT), then the
  * destination, in this order: dim (HSART_ERR_DIMENSION), capacity and
@@ -68,7 +72,7 @@ extern "C" {
 
 /** The snapshot format version this library writes. */
 #define HSART_SNAPSHOT_VERSION 3u
-/** Header length of version 2. */
+/** Header length of versions 2 and 3. */
 #define HSART_SNAPSHOT_HEADER_LENGTH 32u
 
 /**
@@ -95,7 +99,7 @@ extern "C" {
 HSART_API hsart_status_t hsart_snapshot_size(const hsart_tracker_t *tracker, size_t *size);
 
 /**
- * @brief Write the tracker's snapshot (version 2) to out.
+ * @brief Write the tracker's snapshot (version 3) to out.
  * @param tracker an initialized tracker, unchanged
  * @param out     the snapshot's buffer
  * @param out_len bytes available at out
@@ -106,7 +110,7 @@ HSART_API hsart_status_t hsart_snapshot_size(const hsart_tracker_t *tracker, siz
 HSART_API hsart_status_t hsart_snapshot_save(const hsart_tracker_t *tracker, uint8_t *out, size_t out_len, size_t *written);
 
 /**
- * @brief Check a snapshot (version 2) or a memory blob (version 1) in full,
+ * @brief Check a snapshot (version 3 or 2) or a memory blob (version 1) in full,
  *        without a tracker, and say what a tracker needs to load it: the
  *        memory's configuration and cell count, the sequence length and the
  *        history length (both 0 for version 1, which saves no sequences).
@@ -123,7 +127,7 @@ HSART_API hsart_status_t hsart_snapshot_peek(const uint8_t *data, size_t length,
                                              uint32_t *count, uint32_t *sequence_length, uint32_t *history);
 
 /**
- * @brief Load a snapshot (version 2) or a memory blob (version 1) into an
+ * @brief Load a snapshot (version 3 or 2) or a memory blob (version 1) into an
  *        initialized tracker; on any error the tracker is unchanged.
  * @param tracker an initialized tracker of the saved dim, sequence length and history
  * @param data    the snapshot or blob
@@ -148,7 +152,7 @@ HSART_API hsart_status_t hsart_snapshot_load(hsart_tracker_t *tracker, const uin
 HSART_API hsart_status_t hsart_snapshot_write(const hsart_tracker_t *tracker, hsart_sink_t sink, void *context);
 
 /**
- * @brief Load a snapshot (version 2) or memory blob (version 1) of length
+ * @brief Load a snapshot (version 3 or 2) or memory blob (version 1) of length
  *        bytes from a source (stream.h), as hsart_snapshot_load does.
  *
  * The source is read twice: a full check first, which changes nothing when
