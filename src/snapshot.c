@@ -14,7 +14,7 @@
 #define MAX_MEAN (1 << 23) /* seq.c clamps cell means to +-2^23 */
 #define CRC_BYTES 4u
 #define DECISION_BYTES 84u /* the last kept frame's decision: 21 u32 (put_decision) */
-#define HOLD_BYTES 12u     /* kept (the section's first field), hold_frames, hold_mean */
+#define HOLD_BYTES 16u     /* kept (the section's first field), hold_frames, hold_mean, held_frames */
 
 static uint32_t min32(uint32_t a, uint32_t b)
 {
@@ -67,6 +67,7 @@ static void put_hold(hsart_writer_t *w, const hsart_tracker_t *t)
     size_t i;
     hsart_writer_u32(w, t->hold_frames);
     hsart_writer_u32(w, t->hold_mean);
+    hsart_writer_u32(w, t->held_frames);
     if (t->hold_frames > 0) {
         for (i = hsart_writer_skip(w, 2u, dim); i < dim && hsart_writer_open(w); i++) {
             hsart_writer_u16(w, narrow ? ((const uint8_t *)(const void *)t->reference)[i] : t->reference[i]);
@@ -415,14 +416,17 @@ static int read_decision(hsart_reader_t *r, const header_t *h, hsart_tracker_dec
 /* The hold's part of a version-3 section (snapshot.h), after the history; 1 when valid. */
 static int read_hold(hsart_reader_t *r, const header_t *h, uint32_t presented, hsart_tracker_t *apply)
 {
-    const uint32_t frames = hsart_reader_u32(r), mean = hsart_reader_u32(r);
+    const uint32_t frames = hsart_reader_u32(r), mean = hsart_reader_u32(r), held = hsart_reader_u32(r);
     const uint32_t kept = min32(presented, h->history);
     hsart_tracker_decision_t last;
     uint32_t i, previous = 0;
-    int ok = frames <= presented && frames <= HSART_TRACKER_HOLD_WINDOW + 1u && mean <= (1u << 30);
+    /* held: the frames since the last kept one, all of them held (presented <= frame, read_section). */
+    int ok = frames <= presented && frames <= HSART_TRACKER_HOLD_WINDOW + 1u && mean <= (1u << 30) &&
+             held <= h->frame - presented && (held == 0 || frames > 0);
     if (apply != NULL) {
         apply->hold_frames = frames;
         apply->hold_mean = mean;
+        apply->held_frames = held;
     }
     for (i = 0; frames > 0 && i < h->dim && ok && r->status == HSART_OK; i++) {
         const uint16_t v = hsart_reader_u16(r);

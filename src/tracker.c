@@ -181,7 +181,7 @@ hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker)
     }
     tracker->frame = tracker->kept = 0;
     tracker->follow = 0;
-    tracker->hold_frames = tracker->hold_mean = 0;
+    tracker->hold_frames = tracker->hold_mean = tracker->held_frames = 0;
     memset(&tracker->last, 0, sizeof tracker->last);
     return status;
 }
@@ -361,22 +361,25 @@ static uint32_t distance(const void *a, const void *b, int narrow, size_t n)
 /*
  * Whether the frame is held (tracker.h, docs/contract.md 7.4): a reference, at least
  * HSART_TRACKER_HOLD_WARMUP distances in the mean, and the frame's distance to the reference below hold / 256
- * of the mean. *dist is that distance (with a reference, whatever the hold), for the mean when it is kept.
+ * of the mean, or below HSART_TRACKER_HOLD_STAY times that while the frame before was held (a stop seen
+ * through sensor noise stays held). *dist is that distance (with a reference, whatever the hold), for the
+ * mean when it is kept.
  */
-static int is_held(const hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t *dist)
+HSART_NOINLINE static int is_held(const hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t *dist)
 {
+    const uint64_t stay = tracker->held_frames > 0 ? HSART_TRACKER_HOLD_STAY : 1u;
     if (tracker->hold_frames == 0) {
         return 0; /* no reference: the first frame, or the first since a restart */
     }
     *dist = distance(input, tracker->reference, narrow, length);
-    /* dist <= 2^30, hold <= 256, mean <= 2^30: 64-bit products, no division. */
+    /* dist <= 2^30, hold <= 256, mean <= 2^30, stay <= 4: 64-bit products, no division. */
     return tracker->hold_frames - 1u >= HSART_TRACKER_HOLD_WARMUP &&
-           (uint64_t)*dist * 256u < (uint64_t)tracker->config.hold * tracker->hold_mean;
+           (uint64_t)*dist * 256u < stay * tracker->config.hold * tracker->hold_mean;
 }
 
 /* A kept frame: its distance into the hold's mean (the exact mean up to the window, then exponential, as
  * seq.h's cell means), and its input (the memory's: unorm8 when narrow) becomes the reference. */
-static void keep(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t dist)
+HSART_NOINLINE static void keep(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t dist)
 {
     if (tracker->hold_frames > 0) {
         const uint32_t n = tracker->hold_frames < HSART_TRACKER_HOLD_WINDOW ? tracker->hold_frames
@@ -406,7 +409,7 @@ static uint32_t camera_frame(const hsart_tracker_t *tracker, uint32_t k, uint32_
 }
 
 /* The decision's frames, the layers' kept frames, as the camera's. */
-static void number_as_camera(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+HSART_NOINLINE static void number_as_camera(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
 {
     hsart_loop_decision_t *c = &decision->candidate;
     hsart_seq_decision_t *d = &decision->sequence;
@@ -418,7 +421,7 @@ static void number_as_camera(const hsart_tracker_t *tracker, hsart_tracker_decis
 }
 
 /* A held frame: the last kept frame's decision, this frame's number, nothing learned. */
-static void repeat_last(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+HSART_NOINLINE static void repeat_last(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
 {
     *decision = tracker->last;
     decision->frame = decision->candidate.frame = decision->sequence.frame = tracker->frame;
@@ -462,6 +465,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     if (is_held(tracker, input, narrow, length, &dist)) {
         repeat_last(tracker, decision);
         tracker->frame++;
+        tracker->held_frames++; /* < frame: no wrap */
         return HSART_OK;
     }
     status = present(tracker, input, narrow, length, learn, &r);
@@ -507,6 +511,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         number_as_camera(tracker, decision);
         keep(tracker, input, narrow, length, dist);
         tracker->last = *decision;
+        tracker->held_frames = 0;
         tracker->follow = follow; /* 0 without a cell or a best frame: the path is lost */
         tracker->kept++;
         tracker->frame++;

@@ -266,13 +266,14 @@ static void fields_out_of_range(void **state)
         assert_int_equal(b.follow, 0);
     }
     {
-        /* The hold's part, from the section's end: hold_frames, hold_mean, the reference (DIM u16), the
+        /* The hold's part, from the section's end: hold_frames, hold_mean, held_frames, the reference (DIM u16), the
          * camera frames of the history's kept frames (increasing, each at least its kept frame and before
          * the snapshot's frame), the last kept frame's decision (21 u32), then the CRC. */
-        const size_t decision = n - 4u - 84u, camera = decision - 4u * HISTORY, frames = camera - 2u * DIM - 8u;
+        const size_t decision = n - 4u - 84u, camera = decision - 4u * HISTORY, frames = camera - 2u * DIM - 12u;
         const struct { size_t at; uint32_t value; } bad[] = {
             {frames, 66u},                     /* more than the window + 1 */
             {frames + 4u, (1u << 30) + 1u},    /* a mean above 2^30 */
+            {frames + 8u, 5u},                 /* more frames held than the 4 since the last kept one */
             {camera, 0xFFFFFFF0u},             /* not before the snapshot's frame */
             {camera + 4u, 0u},                 /* not increasing, and below its kept frame */
             {decision, 40u},                   /* a cell not in the memory */
@@ -322,7 +323,7 @@ static void version_2_resumes(void **state)
     assert_int_equal(hsart_snapshot_save(&a, blob, sizeof blob, &n), HSART_OK);
     memory = (size_t)blob[8] | (size_t)blob[9] << 8 | (size_t)blob[10] << 16;
     section = (size_t)blob[12] | (size_t)blob[13] << 8 | (size_t)blob[14] << 16;
-    tail = 12u + 2u * DIM + 4u * HISTORY + 84u - 4u; /* the hold's part but kept */
+    tail = 16u + 2u * DIM + 4u * HISTORY + 84u - 4u; /* the hold's part but kept */
     memcpy(copy, blob, 32u + memory);
     memcpy(copy + 32u + memory, blob + 32u + memory + 4u, section - 4u - tail);
     copy[4] = 2;

@@ -556,7 +556,8 @@ static void a_stop_is_held(void **state)
     assert_true(plain[STOP_AT].sequence.loop);
 }
 
-/* The hold's threshold: a frame just below hold / 256 of the mean distance is held, one at it is kept. */
+/* The hold's threshold: a frame just below hold / 256 of the mean distance is held, one at it is kept; after
+ * a held frame the threshold is HSART_TRACKER_HOLD_STAY times as high. */
 static void hold_threshold(void **state)
 {
     static uint16_t frames[40][DIM];
@@ -587,11 +588,19 @@ static void hold_threshold(void **state)
         assert_int_equal(hsart_tracker_descriptor(&t, next, DIM, &d), HSART_OK);
         assert_int_equal(d.held, 1);
         assert_int_equal(d.frame, HSART_TRACKER_HOLD_WARMUP + 1u);
-        next[1] = (uint16_t)(next[1] + 1u); /* 256: kept */
+        next[1] = (uint16_t)(next[1] + 256u); /* 511 < 2 x 256 while the frame before was held: held */
+        assert_int_equal(hsart_tracker_descriptor(&t, next, DIM, &d), HSART_OK);
+        assert_int_equal(d.held, 1);
+        assert_int_equal(t.held_frames, 2);
+        next[1] = (uint16_t)(next[1] + 1u); /* 512: kept */
         assert_int_equal(hsart_tracker_descriptor(&t, next, DIM, &d), HSART_OK);
         assert_int_equal(d.held, 0);
+        assert_int_equal(t.held_frames, 0);
         assert_int_equal(t.kept, HSART_TRACKER_HOLD_WARMUP + 2u);
-        assert_int_equal(t.hold_mean, 1024 + (256 - 1024) / 21); /* the exact mean of 21 distances */
+        assert_int_equal(t.hold_mean, 1024 + (512 - 1024) / 21); /* the exact mean of 21 distances */
+        next[1] = (uint16_t)(next[1] + 256u); /* 256 from the new reference, after a kept frame: kept */
+        assert_int_equal(hsart_tracker_descriptor(&t, next, DIM, &d), HSART_OK);
+        assert_int_equal(d.held, 0);
     }
     c.hold = 257;
     assert_int_equal(hsart_tracker_init(&t, &c, arena, sizeof arena / 4), HSART_ERR_LOOP_CONFIG);

@@ -38,7 +38,7 @@
  *                 scored i16 normalized matches;
  *                 cells_seen cell means: mean i32, frames u32 (<= 65535);
  *                 K = min(seen, history) cells of the newest frames, oldest first, u32 each (< cells)
- *                 the hold: hold_frames, hold_mean (u32 each), the reference (dim u16, when
+ *                 the hold: hold_frames, hold_mean, held_frames (u32 each), the reference (dim u16, when
  *                 hold_frames > 0), min(kept, history) camera frames of the newest kept frames (u32,
  *                 increasing), the last kept frame's decision (21 u32; docs/storage-format.md 3.2)
  *  H+M+S   4     CRC-32 of bytes [0, H + M + S), as version 1's
@@ -85,7 +85,7 @@ extern "C" {
      + 12u + 32u * 12u + 16u * (size_t)(capacity)                          /* candidate layer */                  \
      + 16u + (size_t)(length) * (4u + 2u * (size_t)(capacity))             /* sequence state, rows */             \
      + 8u * (size_t)(capacity) + 4u * (size_t)(history)                    /* means, history */                   \
-     + 4u + 12u + 2u * (size_t)(dim) + 4u * (size_t)(history) + 84u        /* kept, the hold, its decision */     \
+     + 4u + 16u + 2u * (size_t)(dim) + 4u * (size_t)(history) + 84u        /* kept, the hold, its decision */     \
      + 4u)                                                                 /* CRC */
 
 /**

@@ -170,9 +170,10 @@ typedef struct hsart_tracker_config {
     uint32_t hold;                    /**< Q8, 0..256: a frame is held (not presented, the last kept frame's
                                            decision repeated) when the L1 distance of its descriptor to the
                                            last kept frame's is below hold / 256 of the mean distance between
-                                           consecutive kept frames, once HSART_TRACKER_HOLD_WARMUP distances
-                                           are in that mean (docs/contract.md 7.4); 0 holds no frame; default
-                                           HSART_TRACKER_HOLD (docs/results.md) */
+                                           consecutive kept frames (HSART_TRACKER_HOLD_STAY times that while
+                                           the frame before was held), once HSART_TRACKER_HOLD_WARMUP
+                                           distances are in that mean (docs/contract.md 7.4); 0 holds no
+                                           frame; default HSART_TRACKER_HOLD (docs/results.md) */
 } hsart_tracker_config_t;
 
 /** The decision for one camera frame. */
@@ -250,6 +251,7 @@ typedef struct hsart_tracker {
                                (at most the window's) */
     uint32_t hold_mean;   /**< the mean L1 distance between consecutive kept frames' descriptors, 0..2^30:
                                exact up to HSART_TRACKER_HOLD_WINDOW distances, then exponential */
+    uint32_t held_frames; /**< frames held since the last kept frame (0 after a kept frame) */
     hsart_tracker_decision_t last; /**< the last kept frame's decision, which a held frame repeats */
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
@@ -272,6 +274,11 @@ typedef struct hsart_tracker {
 
 /** Default hold, Q8 (0.25): chosen by leaving one recording out (docs/results.md). */
 #define HSART_TRACKER_HOLD 64u
+
+/** While the frame before was held, a frame stays held below this many times the hold's threshold: a
+ *  camera that stands still sees its frames through sensor noise, whose distances to the reference scatter
+ *  about the threshold once the view is small (160 x 120), while a moving camera's grow until one is kept. */
+#define HSART_TRACKER_HOLD_STAY 2u
 
 /** Kept frames' distances in the hold's mean before any frame is held: a mean of fewer says little. */
 #define HSART_TRACKER_HOLD_WARMUP 20u

@@ -218,7 +218,8 @@ class TrackerState(ctypes.Structure):
                 ("scratch", ctypes.POINTER(ctypes.c_uint32)), ("scratch_len", ctypes.c_size_t),
                 ("reference", ctypes.POINTER(ctypes.c_uint16)), ("camera", ctypes.POINTER(ctypes.c_uint32)),
                 ("frame", ctypes.c_uint32), ("follow", ctypes.c_uint32), ("kept", ctypes.c_uint32),
-                ("hold_frames", ctypes.c_uint32), ("hold_mean", ctypes.c_uint32), ("last", TrackerDecision),
+                ("hold_frames", ctypes.c_uint32), ("hold_mean", ctypes.c_uint32), ("held_frames", ctypes.c_uint32),
+                ("last", TrackerDecision),
                 ("initialized", ctypes.c_uint32)]
 
 
