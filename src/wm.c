@@ -95,7 +95,6 @@ hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *track
 {
     layout_t l;
     hsart_wm_config_t c;
-    hsart_tracker_config_t t;
     hsart_status_t status;
     uint32_t slots, i;
     if (wm == NULL) {
@@ -127,9 +126,7 @@ hsart_status_t hsart_wm_init(hsart_wm_t *wm, const hsart_tracker_config_t *track
     if (arena_words < l.total) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
-    t = *tracker;
-    t.hold = 0; /* the records and the frames' ids number frames as the camera does: no frame is held */
-    status = hsart_tracker_init(&wm->tracker, &t, arena, l.tracker);
+    status = hsart_tracker_init(&wm->tracker, tracker, arena, l.tracker);
     if (status != HSART_OK) {
         memset(wm, 0, sizeof *wm);
         return status;
@@ -338,14 +335,37 @@ static uint32_t slot_of(const hsart_wm_t *wm, uint32_t id)
     return s;
 }
 
+/* The kept frame of camera frame `camera`, one of the history's (the tracker names no other): the camera
+ * frames of the kept frames increase (tracker.h). */
+static uint32_t kept_of(const hsart_tracker_t *t, uint32_t camera)
+{
+    const uint32_t h = t->config.history, newest = t->kept - 1u;
+    uint32_t lo = newest >= h - 1u ? newest - (h - 1u) : 0u, hi = newest;
+    while (lo < hi) {
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (t->camera[mid % h] < camera) {
+            lo = mid + 1u;
+        } else {
+            hi = mid;
+        }
+    }
+    return lo;
+}
+
 /* The bookkeeping of the frame just decided, then the neighbours back and a free slot (wm.h); the
- * decision's cell becomes its id, which moves do not change. */
+ * decision's cell becomes its id, which moves do not change. Frames are the kept ones, as the tracker's
+ * history numbers them; a held frame was not presented: nothing to do, and its decision, the last kept
+ * frame's, already names an id. */
 static hsart_status_t after_frame(hsart_wm_t *wm, hsart_tracker_decision_t *d)
 {
     hsart_art_t *memory = &wm->tracker.memory;
-    const uint32_t now = d->frame, ring = now % wm->tracker.sequence.history_frames;
+    const uint32_t h = wm->tracker.sequence.history_frames;
+    const uint32_t now = wm->tracker.kept - 1u, ring = now % h; /* the tracker counted this frame */
     hsart_status_t status = HSART_OK;
     uint32_t g, stretch, id, last;
+    if (d->held) {
+        return HSART_OK;
+    }
     wm->frame_ids[ring] = HSART_WM_NO_ID;
     if (d->cell < 0) {
         return HSART_OK;
@@ -367,11 +387,12 @@ static hsart_status_t after_frame(hsart_wm_t *wm, hsart_tracker_decision_t *d)
     g = wm->ids[d->cell];
     wm->frame_ids[ring] = g;
     d->cell = (int32_t)g; /* < 2^31 - 1: hsart_wm_descriptor refuses a frame before next_id gets there */
+    wm->tracker.last.cell = d->cell; /* what the frames held after it repeat */
     /* The stretch the robot is on: after a loop, its matched frame's. The frame's own cell may be a new
      * one, or another lap's, while the matched frame's trajectory runs through cells that are away. */
     stretch = g;
     if (d->sequence.loop) {
-        const uint32_t matched = wm->frame_ids[d->sequence.matched_frame % wm->tracker.sequence.history_frames];
+        const uint32_t matched = wm->frame_ids[kept_of(&wm->tracker, d->sequence.matched_frame) % h];
         stretch = matched != HSART_WM_NO_ID ? matched : g;
     }
     last = stretch + wm->config.retrieve;

@@ -129,7 +129,7 @@ static hsart_tracker_config_t config(uint32_t capacity, uint16_t weight_bits)
     c.sequence.min_candidates = 4;
     c.sequence.exclusion_frames = c.candidate.exclusion_frames = 4;
     c.history = HISTORY;
-    c.hold = 0; /* a working memory holds no frame (wm.h): nor does the plain tracker it is compared with */
+    c.hold = 0; /* the policy's tests present every frame; holding_frames holds them */
     return c;
 }
 
@@ -276,6 +276,51 @@ static void small_memory_finds_the_revisit(uint16_t weight_bits)
     assert_true(loops * 5u >= 119u * 4u);
     assert_int_equal(wrong, 0);
     assert_true(tested > 300u && with_away > 50u); /* 355 and 96: through frames whose cells are away */
+}
+
+/*
+ * With the hold (the route shows each place for 3 frames, so many frames are held): with a slot for every
+ * cell the working memory decides as the plain tracker does, and with a few slots it still finds the
+ * revisit, no loop wrong, and files each held frame under the id of the frame it repeats.
+ */
+static void holding_frames(void **state)
+{
+    hsart_wm_t wm;
+    hsart_tracker_t plain;
+    hsart_tracker_config_t c = config(MAX_IDS, 16);
+    uint32_t f, held = 0, loops = 0, wrong = 0;
+    (void)state;
+    c.hold = HSART_TRACKER_HOLD;
+    wm_start(&wm, &c);
+    assert_int_equal(hsart_tracker_init(&plain, &c, plain_arena, sizeof plain_arena / 4), HSART_OK);
+    for (f = 0; f < FRAMES; f++) {
+        hsart_tracker_decision_t a, b;
+        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &a), HSART_OK);
+        assert_int_equal(hsart_tracker_descriptor(&plain, route[f], DIM, &b), HSART_OK);
+        assert_memory_equal(&a, &b, sizeof a);
+        held += a.held;
+    }
+    assert_true(held > FRAMES / 4 && wm.tracker.kept == FRAMES - held);
+    c = config(SLOTS, 16);
+    c.hold = HSART_TRACKER_HOLD;
+    wm_start(&wm, &c);
+    for (f = 0; f < FRAMES; f++) {
+        hsart_tracker_decision_t d;
+        int32_t before = wm.tracker.last.cell;
+        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &d), HSART_OK);
+        assert_consistent(&wm);
+        if (d.held) {
+            assert_int_equal(d.cell, before); /* the id the last kept frame was filed under */
+        }
+        if (d.sequence.loop) {
+            const uint32_t m = d.sequence.matched_frame; /* camera frames, as the plain tracker's */
+            loops++;
+            wrong += !(f >= 360u && m + 360u + 12u >= f && m + 360u <= f + 12u);
+        }
+    }
+    assert_true(wm.next_id >= 2u * SLOTS && wm.reads > 0);
+    assert_true(loops > 60);
+    assert_int_equal(wrong, 0);
 }
 
 static void small_memory_16_bits(void **state)
@@ -499,6 +544,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(room_for_every_cell_is_the_tracker),
+        cmocka_unit_test(holding_frames),
         cmocka_unit_test(small_memory_16_bits),
         cmocka_unit_test(small_memory_8_bits),
         cmocka_unit_test(a_loop_brings_its_stretch_back),

@@ -163,9 +163,7 @@ HSART_API hsart_status_t hsart_wm_arena_words(const hsart_tracker_config_t *trac
  * @param tracker     the tracker's configuration (learn 1); memory.capacity
  *                    slots, at least anchors + retrieve + 2 (with the
  *                    defaults, floor(slots / 2) anchors and 16 neighbours:
- *                    35 slots or more), below 65,536; its hold is taken as
- *                    0: a working memory holds no frame (tracker.h), its
- *                    records number every camera frame
+ *                    35 slots or more), below 65,536
  * @param config      the policy's parameters, copied
  * @param store       the long-term store, copied; its callbacks must stay valid
  * @param arena       hsart_wm_arena_words words
