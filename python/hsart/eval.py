@@ -526,9 +526,10 @@ def sweep(recordings, cfg, grid, runner):
 
 # frames.csv's columns, those `hsart run` prints (tools/cli/cli_options.h CLI_RUN_COLUMNS): the decision, then why
 # the sequence filter decided it (its best candidate, the trajectory test's match, the recognised frames, the
-# newest pair's match and whether the frame is a loop only because it lies on an earlier loop's path).
+# newest pair's match, whether the frame is a loop only because it lies on an earlier loop's path, and whether it
+# was held: the camera stood still, and the frame repeats the last kept frame's decision).
 FRAMES_COLUMNS = ["frame", "cell", "new", "loop", "matched_frame", "score", "candidate_frame", "candidate_score",
-                  "best_frame", "trajectory_match", "recognised", "follow_match", "followed"]
+                  "best_frame", "trajectory_match", "recognised", "follow_match", "followed", "held"]
 
 
 def write_frames_csv(path, decisions):
@@ -538,7 +539,7 @@ def write_frames_csv(path, decisions):
         for d in decisions:
             w.writerow([d.frame, d.cell, int(d.is_new), int(d.loop), d.matched_frame, f"{d.score:.6f}",
                         d.candidate_frame, f"{d.candidate_score:.6f}", d.best_frame, f"{d.trajectory_match:.6f}",
-                        d.recognised, f"{d.follow_match:.6f}", int(d.followed)])
+                        d.recognised, f"{d.follow_match:.6f}", int(d.followed), int(d.held)])
 
 
 def plot(out, ds, curves, decisions):
@@ -653,9 +654,9 @@ def build_parser():
                    help="temporal: how well, in [0, 1], a followed frame's cell must match its best candidate's "
                    f"(default {tracker_defaults()['min_follow_match']:.4f})")
     g.add_argument("--hold", type=float, default=tracker_defaults()["hold"], metavar="X",
-                   help="hold a frame whose descriptor lies closer to the last kept frame's than X times the mean "
-                   "distance between kept frames (a camera that stands still): it repeats that frame's decision, "
-                   f"X in [0, 1] (0: hold none; default {tracker_defaults()['hold']:.4g})")
+                   help="temporal: hold a frame whose descriptor lies closer to the last kept frame's than X times "
+                   "the mean distance between kept frames (a camera that stands still): it repeats that frame's "
+                   f"decision, X in [0, 1], rounded to 1/256 (0: hold none; default {tracker_defaults()['hold']:.4g})")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
                         f"aliasing; 0 turns it off (default {seq['cell_mean_window']})")

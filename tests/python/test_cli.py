@@ -40,13 +40,37 @@ def cli_row(d):
             "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}",
             "best_frame": str(d.best_frame), "trajectory_match": f"{d.trajectory_match:.6f}",
             "recognised": str(d.recognised), "follow_match": f"{d.follow_match:.6f}",
-            "followed": str(int(d.followed))}
+            "followed": str(int(d.followed)), "held": str(int(d.held))}
 
 
 def shim_rows(frames, filter="sequence", **options):
     """What the shim decides for RGB frames, formatted as the CLI prints it."""
     pipe = hsart.Pipeline(frames[0].shape, filter=filter, **PARAMS, **options)
     return [cli_row(pipe.process(img)) for img in frames]
+
+
+def test_run_through_a_stop_prints_the_evaluations_frames_csv(tmp_path):
+    """A camera that stands still: at the defaults `run` holds the copies (held 1, each the row before it but
+    for its number and new), as hsart.eval's frames.csv says, without calling the memory full; with --hold 0
+    nothing is held."""
+    import hsart.eval
+    import hsart.retime
+    stop = tmp_path / "stop"
+    hsart.retime.write_retimed(dataset_path("rtabmap-samples"), stop, stop_revisit=8)
+    for option in ([], ["--hold", "0"]):
+        assert hsart.eval.main([str(stop), "--out", str(tmp_path / "out"), "--methods", "temporal", "--no-plots",
+                                "--quiet", *option]) == 0
+        p = run("run", stop, *option)
+        assert p.stdout == (tmp_path / "out" / "frames.csv").read_text() and "memory is full" not in p.stderr
+        got = rows(p.stdout)
+        held = [i for i, r in enumerate(got) if r["held"] == "1"]
+        if option:
+            assert held == []
+            continue
+        assert len(held) == 8 and held == list(range(held[0], held[0] + 8))
+        for i in held:
+            assert {**got[i], "frame": "", "new": ""} == {**got[held[0] - 1], "frame": "", "new": "", "held": "1"}
+        assert got[held[0] - 1]["loop"] == "1"  # the stop is on the revisit: its copies stay loops
 
 
 def read_rgb(folder):
@@ -177,7 +201,7 @@ def test_json_lines(tmp_path):
     assert [x["name"] for x in lines] == [f.name for f in src]
     assert set(lines[0]) == {"frame", "name", "cell", "new", "loop", "matched_frame", "score", "candidate_frame",
                              "candidate_score", "best_frame", "trajectory_match", "recognised", "follow_match",
-                             "followed"}
+                             "followed", "held"}
 
 
 SPLIT_GROUPS = 4  # the split points k = group, group + 4, ...: four tests a parallel runner can share out

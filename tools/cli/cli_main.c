@@ -386,20 +386,21 @@ static void print_decision(const cli_options_t *o, const char *name, const hsart
 {
     const verdict_t v = verdict_of(o, d);
     if (o->format == CLI_CSV) {
-        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f,%ld,%.6f,%u,%.6f,%d\n", (unsigned)d->frame, (int)d->cell,
+        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f,%ld,%.6f,%u,%.6f,%d,%d\n", (unsigned)d->frame, (int)d->cell,
                (int)d->is_new, (int)v.loop, v.matched_frame, v.score, frame_or_none(d->candidate.candidate_frame),
                d->candidate.candidate_score / 65535.0, v.best_frame, v.trajectory_match, v.recognised,
-               v.follow_match, (int)v.followed);
+               v.follow_match, (int)v.followed, (int)(d->held != 0));
         return;
     }
     printf("{\"frame\": %u, \"name\": ", (unsigned)d->frame);
     print_json_string(name);
     printf(", \"cell\": %d, \"new\": %s, \"loop\": %s, \"matched_frame\": %ld, \"score\": %.6f, "
            "\"candidate_frame\": %ld, \"candidate_score\": %.6f, \"best_frame\": %ld, \"trajectory_match\": %.6f, "
-           "\"recognised\": %u, \"follow_match\": %.6f, \"followed\": %s}\n",
+           "\"recognised\": %u, \"follow_match\": %.6f, \"followed\": %s, \"held\": %s}\n",
            (int)d->cell, d->is_new ? "true" : "false", v.loop ? "true" : "false", v.matched_frame, v.score,
            frame_or_none(d->candidate.candidate_frame), d->candidate.candidate_score / 65535.0, v.best_frame,
-           v.trajectory_match, v.recognised, v.follow_match, v.followed ? "true" : "false");
+           v.trajectory_match, v.recognised, v.follow_match, v.followed ? "true" : "false",
+           d->held ? "true" : "false");
 }
 
 static int command_run(const cli_options_t *o)
@@ -456,7 +457,7 @@ static int command_run(const cli_options_t *o)
             result = library_error("frame", frame.name, status);
             break;
         }
-        if (!d.learned && !full_reported) {
+        if (!d.learned && !d.held && !full_reported) { /* a held frame learns nothing: the memory may have room */
             fprintf(stderr, "hsart: %s: the memory is full (%u cells): from here on a frame that resonates "
                     "with no cell is filed under its best cell without learning, and is no evidence of a "
                     "revisit (raise --capacity)\n", frame.name,

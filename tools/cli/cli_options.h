@@ -30,7 +30,7 @@ enum cli_exit {
 /** The columns `hsart run` prints, one row per frame: those of hsart.eval's frames.csv. */
 #define CLI_RUN_COLUMNS \
     "frame,cell,new,loop,matched_frame,score,candidate_frame,candidate_score,best_frame,trajectory_match,recognised," \
-    "follow_match,followed"
+    "follow_match,followed,held"
 
 typedef enum cli_command { CLI_DESCRIBE, CLI_RUN } cli_command_t;
 typedef enum cli_format { CLI_CSV, CLI_JSON } cli_format_t;
