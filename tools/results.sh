@@ -44,7 +44,9 @@ generate "${stress[0]}"
 retimed=()
 for d in "${shared[@]}"; do
   for opts in "--revisit-speed 0.8:revisit0.8x" "--revisit-speed 1.25:revisit1.25x" "--revisit-gain 0.7:gain0.7" \
-              "--stop-first 20:stop20first" "--stop-revisit 20:stop20revisit"; do
+              "--stop-first 20:stop20first" "--stop-revisit 20:stop20revisit" \
+              "--stop-first 20 --noise 3:stop20first-noise3" "--stop-revisit 20 --noise 3:stop20revisit-noise3" \
+              "--noise 3:noise3"; do
     folder="out/retimed/$(basename "$d")-${opts#*:}"
     if [ ! -f "$folder/dataset.json" ]; then
       rm -rf "$folder" # what an interrupted run left: hsart.retime writes into a new folder only

@@ -1,14 +1,15 @@
-"""A real recording with its revisit at another speed or in another light, or with a stop, ground truth carried over.
+"""A real recording with its revisit at another speed or in another light, with a stop or sensor noise, ground truth
+carried over.
 
     python -m hsart.retime SRC --out DIR [--revisit-speed F] [--revisit-gain G]
-        [--stop-first N] [--stop-revisit N]
+        [--stop-first N] [--stop-revisit N] [--noise S]
 
 SRC is a dataset folder (docs/contract.md section 8) whose ground truth has a
 revisit; DIR is a new or empty folder outside SRC. The recording's first pass
 is every frame before its first query frame with a true pair, its revisit
 every frame from there on. DIR gets the same frames, decoded and written
-again as PNG, with fewer of them on one side, the revisit dimmer, or one
-frame held:
+again as PNG, with fewer of them on one side, the revisit dimmer, one
+frame held, or every frame noisier:
 
   --revisit-speed F  the revisit at F x the first pass's speed, F in
                      [0.5, 2] (default 1): for F > 1 the revisit keeps its
@@ -25,9 +26,15 @@ frame held:
                      copies are the same place: each has the pairs of the
                      frame it copies, and none with another copy (standing
                      still is no revisit).
+  --noise S          every frame through sensor noise, as a camera sees
+                     it: every channel of every pixel plus a normal deviate
+                     of S levels (8-bit), rounded and clipped to 0..255, S
+                     in [0, 50] (default 0); frame i of the copy draws from
+                     numpy's default_rng(i), so the copy is the same each
+                     run, and a stop's copies differ by their noise only.
 
 At least one of them must change something (a speed that drops a frame, a
-gain that changes a pixel value, a stop). Dropping frames is how a robot's
+gain that changes a pixel value, a stop, noise). Dropping frames is how a robot's
 other speed shows in its camera: the places are those of the recording, only
 passed in fewer frames. loops.csv keeps every true pair whose two frames are
 kept, renumbered (a source with positions.csv only has its ground truth,
@@ -35,9 +42,9 @@ positions within gt_radius_m, written out the same way). A pair whose two
 frames both lie in the revisit (rtabmap-samples' frames 78 to 83 against 40
 to 45) keeps its own relative speed. dataset.json keeps the source's
 exclusion_frames, source and licence fields and records retimed_from,
-revisit_speed, revisit_gain, stop_first, stop_revisit, frames and a
+revisit_speed, revisit_gain, stop_first, stop_revisit, noise, frames and a
 description; its name says them, e.g. corridor-revisit1.25x,
-corridor-gain0.7 or corridor-stop20first. The source's NOTICE is copied
+corridor-gain0.7, corridor-stop20first or corridor-stop20revisit-noise3. The source's NOTICE is copied
 with its frames. The copy is written into a temporary folder beside DIR and
 moved there whole: a failed or interrupted copy (Ctrl-C, SIGTERM) leaves
 DIR as it was.
@@ -59,23 +66,25 @@ from .dataset import Dataset, DatasetError
 SPEED_RANGE = (0.5, 2.0)
 GAIN_RANGE = (0.1, 2.0)
 STOP_MAX = 1000  # frames a stop may add
+NOISE_RANGE = (0.0, 50.0)  # sensor noise, 8-bit levels
 KEPT_FIELDS = ("exclusion_frames", "source", "licence")  # of the source's dataset.json
 
 
-def check_options(revisit_speed=1.0, revisit_gain=1.0, stop_first=0, stop_revisit=0):
+def check_options(revisit_speed=1.0, revisit_gain=1.0, stop_first=0, stop_revisit=0, noise=0.0):
     """ValueError naming the option out of its range (or not a finite number, or a stop not a whole number),
     or when none changes anything."""
     for name, value, (low, high) in (("revisit_speed", revisit_speed, SPEED_RANGE),
-                                     ("revisit_gain", revisit_gain, GAIN_RANGE)):
+                                     ("revisit_gain", revisit_gain, GAIN_RANGE),
+                                     ("noise", noise, NOISE_RANGE)):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
                 or not low <= value <= high:
             raise ValueError(f"{name} must be a number in [{low:g}, {high:g}], got {value!r}")
     for name, value in (("stop_first", stop_first), ("stop_revisit", stop_revisit)):
         if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= STOP_MAX:
             raise ValueError(f"{name} must be a whole number of frames in [0, {STOP_MAX}], got {value!r}")
-    if revisit_speed == 1 and round(255 * revisit_gain) == 255 and stop_first == stop_revisit == 0:
+    if revisit_speed == 1 and round(255 * revisit_gain) == 255 and stop_first == stop_revisit == 0 and not noise:
         # then no pixel value changes either
-        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1, or a stop")
+        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1, a stop or noise")
 
 
 def revisit_start(gt):
@@ -122,9 +131,9 @@ def retimed_pairs(gt, kept):
                   for q in copies[old_q] for r in copies[old_r] if r < q)
 
 
-def name_of(source, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0):
-    """The copy's name: the source's, then revisitFx, gainG, stopNfirst and stopNrevisit for the options that
-    change something."""
+def name_of(source, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0, noise=0.0):
+    """The copy's name: the source's, then revisitFx, gainG, stopNfirst, stopNrevisit and noiseS for the
+    options that change something."""
     parts = [source]
     if revisit_speed != 1:
         parts.append(f"revisit{revisit_speed:g}x")
@@ -134,6 +143,8 @@ def name_of(source, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0):
         parts.append(f"stop{stop_first}first")
     if stop_revisit:
         parts.append(f"stop{stop_revisit}revisit")
+    if noise:
+        parts.append(f"noise{noise:g}")
     return "-".join(parts)
 
 
@@ -150,34 +161,41 @@ def check_target(out, source):
         raise DatasetError(f"{out}: {above} is not a folder")
 
 
-def write_frames(ds, kept, start, revisit_gain, folder, out, progress):
+def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0):
     """The kept frames into folder/images, as PNG; out names the copy in an error."""
     import cv2
     (folder / "images").mkdir()
+    bgr = None
     for i, frame in enumerate(kept):
         target = folder / "images" / f"{i:06d}.png"
-        if i > 0 and frame == kept[i - 1]:  # a held frame (a stop): its PNG again, not decoded and encoded again
+        if i > 0 and frame == kept[i - 1] and not noise:  # a held copy: its PNG again, not encoded again
             shutil.copyfile(folder / "images" / f"{i - 1:06d}.png", target)
         else:
-            path = ds.files[frame]
-            bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
-            if bgr is None:
-                raise DatasetError(f"{path}: OpenCV cannot read this image")
-            if frame >= start and revisit_gain != 1:
-                bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
-            if not cv2.imwrite(str(target), bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
+            if i == 0 or frame != kept[i - 1]:  # else a held copy: the frame decoded for the one before
+                path = ds.files[frame]
+                bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
+                if bgr is None:
+                    raise DatasetError(f"{path}: OpenCV cannot read this image")
+                if frame >= start and revisit_gain != 1:
+                    bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
+            seen = bgr
+            if noise:
+                deviates = np.random.default_rng(i).normal(0.0, noise, bgr.shape)
+                seen = np.clip(np.rint(bgr + deviates), 0, 255).astype(np.uint8)
+            if not cv2.imwrite(str(target), seen, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
                 raise OSError(f"cannot write {out}: OpenCV could not write frame {i} as PNG")
         if progress:
             progress(i + 1, len(kept))
 
 
-def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, stop_first=0, stop_revisit=0):
+def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, stop_first=0, stop_revisit=0,
+                  noise=0.0):
     """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
     ValueError for options out of range or changing nothing, DatasetError for a source that is no dataset or
     has no revisit, for an out that is not a new or empty folder outside it and for a copy that would change
     nothing, OSError when it cannot be written. out is complete, or as it was: an exception, Ctrl-C among
     them, removes the temporary folder (.NAME.partial.* beside out); only a SIGKILL can leave it."""
-    check_options(revisit_speed, revisit_gain, stop_first, stop_revisit)
+    check_options(revisit_speed, revisit_gain, stop_first, stop_revisit, noise)
     ds = Dataset(src)
     start = revisit_start(ds.gt)
     thinned = kept_frames(len(ds), start, revisit_speed)
@@ -193,17 +211,19 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, 
         (revisit_speed != 1, f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"),
         (revisit_gain != 1, f"its revisit's light x {revisit_gain:g}"),
         (stop_first, f"a stop of {stop_first} frames in the middle of its first pass"),
-        (stop_revisit, f"a stop of {stop_revisit} frames in the middle of its revisit")) if changed]
-    meta = {"name": name_of(ds.name, revisit_speed, revisit_gain, stop_first, stop_revisit), "retimed_from": ds.name,
+        (stop_revisit, f"a stop of {stop_revisit} frames in the middle of its revisit"),
+        (noise, f"sensor noise of {noise:g} levels on every frame")) if changed]
+    meta = {"name": name_of(ds.name, revisit_speed, revisit_gain, stop_first, stop_revisit, noise),
+            "retimed_from": ds.name,
             "description": f"{ds.name} with {' and '.join(changes)} (python -m hsart.retime): {len(kept)} frames "
                            f"from its {len(ds)}",
             "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "stop_first": stop_first,
-            "stop_revisit": stop_revisit, "frames": len(kept), **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
+            "stop_revisit": stop_revisit, "noise": noise, "frames": len(kept), **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
     made = [p for p in [out.parent, *out.parent.parents] if not p.exists()]  # the folders to make above out
     out.parent.mkdir(parents=True, exist_ok=True)
     partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.partial.", dir=out.parent))  # one rename
     try:
-        write_frames(ds, kept, start, revisit_gain, partial, out, progress)
+        write_frames(ds, kept, start, revisit_gain, partial, out, progress, noise)
         with open(partial / "loops.csv", "w") as f:
             f.write("query,reference\n")
             f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, kept))
@@ -246,19 +266,22 @@ def main(argv=None):
     ap.add_argument("--stop-revisit", type=int, default=0, metavar="N",
                     help=f"the robot stands still for N frames in the middle of its revisit, N in [0, {STOP_MAX}] "
                          "(default 0)")
+    ap.add_argument("--noise", type=float, default=0.0, metavar="S",
+                    help=f"every frame through sensor noise of S levels, S in [{NOISE_RANGE[0]:g}, "
+                         f"{NOISE_RANGE[1]:g}] (default 0)")
     args = ap.parse_args(argv)
     try:
-        check_options(args.revisit_speed, args.revisit_gain, args.stop_first, args.stop_revisit)
+        check_options(args.revisit_speed, args.revisit_gain, args.stop_first, args.stop_revisit, args.noise)
     except ValueError as exc:
         message = str(exc)
-        for name in ("revisit_speed", "revisit_gain", "stop_first", "stop_revisit"):
+        for name in ("revisit_speed", "revisit_gain", "stop_first", "stop_revisit", "noise"):
             message = message.replace(name, "--" + name.replace("_", "-"))
         ap.error(message)
     # A kill (SIGTERM) unwinds like Ctrl-C, so that the temporary folder goes with it.
     previous = signal.signal(signal.SIGTERM, _terminated)
     try:
         meta = write_retimed(args.source, args.out, args.revisit_speed, args.revisit_gain, None, args.stop_first,
-                             args.stop_revisit)
+                             args.stop_revisit, args.noise)
     except KeyboardInterrupt:
         print(f"hsart.retime: interrupted: {args.out} is as it was", file=sys.stderr)
         return 130

@@ -109,6 +109,32 @@ def test_a_stop_holds_a_frame_and_gives_each_copy_its_pairs(recording, tmp_path)
     assert p.returncode == 0 and (tmp_path / "cli" / "loops.csv").read_text() == (out / "loops.csv").read_text()
 
 
+def test_a_stop_seen_through_noise(recording, tmp_path):
+    """--noise: every frame with noise of its own, the same each run, so a stop's copies differ by their
+    noise only; the ground truth that of the copy without noise."""
+    meta = retime.write_retimed(recording, tmp_path / "a", stop_revisit=6, noise=3.0)
+    again = retime.write_retimed(recording, tmp_path / "b", stop_revisit=6, noise=3.0)
+    plain = retime.write_retimed(recording, tmp_path / "c", stop_revisit=6)
+    assert (meta["name"], meta["noise"]) == ("walk-stop6revisit-noise3", 3.0) and again == meta
+    assert "sensor noise of 3 levels on every frame" in meta["description"] and plain["noise"] == 0
+    kept = retime.with_stops(list(range(FRAMES)), REVISIT, 0, 6)
+    a, b = Dataset(tmp_path / "a"), Dataset(tmp_path / "b")
+    assert (tmp_path / "a" / "loops.csv").read_text() == (tmp_path / "c" / "loops.csv").read_text()
+    for i, t in enumerate(kept):
+        got = cv2.imread(str(a.files[i])).astype(np.float64)
+        assert np.array_equal(got, cv2.imread(str(b.files[i])))  # deterministic
+        difference = (got - frame_image(t))[..., 2]  # red, 40 + t: far from 0 and 255, no clipping
+        assert 2.4 < difference.std() < 3.6 and abs(difference.mean()) < 1.0  # 192 draws
+        if i > 0 and t == kept[i - 1]:  # a held copy: a draw of its own
+            assert not np.array_equal(got, cv2.imread(str(a.files[i - 1])))
+    noisy = retime.write_retimed(recording, tmp_path / "d", noise=2.0)  # noise alone changes something
+    assert noisy["name"] == "walk-noise2" and noisy["frames"] == FRAMES
+    for bad in ("-1", "51", "nan"):
+        p = subprocess.run([sys.executable, "-m", "hsart.retime", str(recording), "--out", str(tmp_path / "x"),
+                            "--noise", bad], capture_output=True, text=True)
+        assert p.returncode == 2 and "--noise must be a number in [0, 50]" in p.stderr
+
+
 @pytest.mark.parametrize("bad", ["-1", "1001", "2.5"])
 def test_a_bad_stop_is_refused_by_name(recording, tmp_path, bad):
     p = subprocess.run([sys.executable, "-m", "hsart.retime", str(recording), "--out", str(tmp_path / "x"),
