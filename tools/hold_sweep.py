@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""The hold's default, chosen by leaving one recording out (docs/results.md, "Real recordings with a stop").
+"""The hold's default, chosen by leaving one recording out (docs/results.md, "Real recordings with a stop or
+sensor noise").
 
-    python3 tools/hold_sweep.py RECORDING... [--holds 0 0.1 0.25 0.4] [--out out/hold] [--reuse]
+    python3 tools/hold_sweep.py RECORDING... [--holds 0 0.1 0.2 0.25 0.3 0.35 0.4] [--out out/hold] [--reuse]
 
 Runs `python -m hsart.eval RECORDING --methods temporal --hold H` for every hold H (all else at the
 defaults) into OUT/NAME-H (--reuse: an OUT/NAME-H/metrics.json already there is taken as it is), then
@@ -49,8 +50,8 @@ def choose(results, holds, names):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("recordings", nargs="+", type=pathlib.Path)
-    parser.add_argument("--holds", type=float, nargs="+", default=[0.0, 0.1, 0.25, 0.4],
-                        help="hold values, the first the reference for false loops (default 0 0.1 0.25 0.4)")
+    parser.add_argument("--holds", type=float, nargs="+", default=[0.0, 0.1, 0.2, 0.25, 0.3, 0.35, 0.4],
+                        help="hold values, the first the reference for false loops (default 0 0.1 0.2 0.25 0.3 0.35 0.4)")
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "out" / "hold")
     parser.add_argument("--reuse", action="store_true", help="take the evaluations already in OUT")
     parser.add_argument("--default", type=float, default=0.25, help="the shipped default, for the last table")
