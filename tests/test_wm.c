@@ -207,24 +207,36 @@ static void assert_consistent(const hsart_wm_t *wm)
     }
 }
 
+/* A working memory and a plain tracker of configuration c over the route decide alike, frame by frame;
+ * the loops and the held frames they report. */
+static void decides_as_the_tracker(hsart_wm_t *wm, hsart_tracker_t *plain, const hsart_tracker_config_t *c,
+                                   uint32_t *loops, uint32_t *held)
+{
+    uint32_t f;
+    wm_start(wm, c);
+    assert_int_equal(hsart_tracker_init(plain, c, plain_arena, sizeof plain_arena / 4), HSART_OK);
+    *loops = *held = 0;
+    for (f = 0; f < FRAMES; f++) {
+        hsart_tracker_decision_t a, b;
+        assert_int_equal(hsart_wm_descriptor(wm, route[f], DIM, &a), HSART_OK);
+        assert_int_equal(hsart_tracker_descriptor(plain, route[f], DIM, &b), HSART_OK);
+        assert_memory_equal(&a, &b, sizeof a);
+        *loops += a.sequence.loop;
+        *held += a.held;
+    }
+}
+
 /* With a slot for every cell the route commits (and the free one), nothing moves: the plain tracker. */
 static void room_for_every_cell_is_the_tracker(void **state)
 {
     hsart_wm_t wm;
     hsart_tracker_t plain;
     const hsart_tracker_config_t c = config(MAX_IDS, 16);
-    uint32_t f, loops = 0;
+    uint32_t loops, held;
     (void)state;
-    wm_init(&wm, MAX_IDS, 16);
-    assert_int_equal(hsart_tracker_init(&plain, &c, plain_arena, sizeof plain_arena / 4), HSART_OK);
-    for (f = 0; f < FRAMES; f++) {
-        hsart_tracker_decision_t a, b;
-        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &a), HSART_OK);
-        assert_int_equal(hsart_tracker_descriptor(&plain, route[f], DIM, &b), HSART_OK);
-        assert_memory_equal(&a, &b, sizeof a);
-        loops += a.sequence.loop;
-    }
+    decides_as_the_tracker(&wm, &plain, &c, &loops, &held);
     assert_int_equal(loops, 119); /* the figure small_memory_finds_the_revisit compares with */
+    assert_int_equal(held, 0);
     assert_int_equal(wm.reads + wm.writes, 0);
     assert_int_equal(wm.next_id, plain.memory.count);
 }
@@ -288,22 +300,15 @@ static void holding_frames(void **state)
     hsart_wm_t wm;
     hsart_tracker_t plain;
     hsart_tracker_config_t c = config(MAX_IDS, 16);
-    uint32_t f, held = 0, loops = 0, wrong = 0;
+    uint32_t f, held, loops, wrong = 0;
     (void)state;
     c.hold = HSART_TRACKER_HOLD;
-    wm_start(&wm, &c);
-    assert_int_equal(hsart_tracker_init(&plain, &c, plain_arena, sizeof plain_arena / 4), HSART_OK);
-    for (f = 0; f < FRAMES; f++) {
-        hsart_tracker_decision_t a, b;
-        assert_int_equal(hsart_wm_descriptor(&wm, route[f], DIM, &a), HSART_OK);
-        assert_int_equal(hsart_tracker_descriptor(&plain, route[f], DIM, &b), HSART_OK);
-        assert_memory_equal(&a, &b, sizeof a);
-        held += a.held;
-    }
-    assert_true(held > FRAMES / 4 && wm.tracker.kept == FRAMES - held);
+    decides_as_the_tracker(&wm, &plain, &c, &loops, &held);
+    assert_true(held > FRAMES / 4 && wm.tracker.kept == FRAMES - held && loops > 100);
     c = config(SLOTS, 16);
     c.hold = HSART_TRACKER_HOLD;
     wm_start(&wm, &c);
+    loops = 0;
     for (f = 0; f < FRAMES; f++) {
         hsart_tracker_decision_t d;
         int32_t before = wm.tracker.last.cell;
