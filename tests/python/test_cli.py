@@ -299,6 +299,10 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     (["run", "x", "--weight-bits", "32"], "[8, 16]"),
     (["run", "x", "--peak-drop", "-0.001"], "--peak-drop -0.001: expected a number in [0, 1]"),  # rounds to 0
     (["run", "x", "--peak-drop", "1.001"], "--peak-drop 1.001: expected a number in [0, 1]"),  # rounds to 1
+    (["run", "x", "--peak-drop", "nan"], "--peak-drop nan: expected a number in [0, 1]"),
+    (["run", "x", "--hold", "-0.001"], "--hold -0.001: expected a number in [0, 1]"),
+    (["run", "x", "--hold", "1.5"], "--hold 1.5: expected a number in [0, 1]"),
+    (["run", "x", "--hold", "abc"], "--hold abc: expected a number in [0, 1]"),
 ])
 def test_bad_command_lines(args, word):
     p = run(*args, check_exit=EXIT["usage"])
@@ -331,9 +335,9 @@ def test_help_states_c_s_defaults():
                "min-candidates": s["min_candidates"], "peak-drop": s["peak_drop"],
                "cell-mean-window": s["cell_mean_window"], "min-trajectory-match": t["min_trajectory_match"],
                "min-recognised": t["min_recognised"], "min-follow-score": t["min_follow_score"],
-               "min-follow-match": t["min_follow_match"]}
+               "min-follow-match": t["min_follow_match"], "hold": t["hold"]}
     for name, value in numbers.items():
-        step = 1 / 256 if name in ("peak-drop", "min-score", "min-follow-score") else 1 / 65535  # Q8, unorm16
+        step = 1 / 256 if name in ("peak-drop", "min-score", "min-follow-score", "hold") else 1 / 65535  # Q8, unorm16
         step = 5e-4 if name == "min-trajectory-match" else step  # stated to three decimals
         assert float(stated[name].split()[0]) == pytest.approx(value, rel=2e-3, abs=step), name
     assert [float(v) for v in stated["slopes"].split(",")] == pytest.approx(list(s["slopes"]), rel=5e-3)

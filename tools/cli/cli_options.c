@@ -214,17 +214,18 @@ static int parse_q8(const char *option, const char *text, int32_t *out, double *
 }
 
 /* A fraction in [0, 1] as Q8, 0..256 (floor(x * 256 + 0.5), as the shim's); the number as given is checked:
- * -0.001 and 1.001 round into [0, 256] but are refused. */
+ * -0.001 and 1.001 round into [0, 256] but are refused, and so are NaN and text. */
 static int parse_q8_fraction(const char *option, const char *text, uint32_t *out)
 {
-    int32_t q = 0;
-    double v = 0.0;
-    int r = parse_q8(option, text, &q, &v);
-    if (r == 0 && !(v >= 0.0 && v <= 1.0)) {
-        r = bad(option, text, "expected a number in [0, 1]");
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(text, &end);
+    if (text[0] == '\0' || *end != '\0' || errno != 0 || !(v >= 0.0 && v <= 1.0)) { /* NaN fails too */
+        return bad(option, text, "expected a number in [0, 1]");
     }
-    *out = (uint32_t)q;
-    return r;
+    *out = (uint32_t)floor(v * HSART_SEQ_ONE + 0.5);
+    return 0;
 }
 
 /* "A,B,...": 1 to HSART_SEQ_MAX_SLOPES slopes, each a number in (0, 4] as Q8 (floor(x * 256 + 0.5) >= 1). */
