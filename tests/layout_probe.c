@@ -39,7 +39,15 @@ int main(void)
     AT(hsart_tracker_config_t, history);
     SIZE(hsart_tracker_t);
     AT(hsart_tracker_t, memory);
+    AT(hsart_tracker_t, scratch_len);
+    AT(hsart_tracker_t, reference);
+    AT(hsart_tracker_t, camera);
     AT(hsart_tracker_t, frame);
+    AT(hsart_tracker_t, kept);
+    AT(hsart_tracker_t, held_frames);
+    AT(hsart_tracker_t, last);
+    AT(hsart_tracker_t, initialized);
+    AT(hsart_tracker_decision_t, held);
     SIZE(hsart_tracker_decision_t);
     SIZE(hsart_flash_t);
     AT(hsart_flash_t, program_unit);

@@ -237,9 +237,9 @@ typedef struct hsart_tracker {
     uint16_t *descriptor; /**< in the arena: the last frame's descriptor */
     uint16_t *scores;     /**< in the arena: the match of every cell for the last frame */
     uint32_t *scratch;    /**< in the arena: describe scratch */
+    size_t scratch_len;   /**< uint32_t elements at scratch */
     uint16_t *reference;  /**< in the arena: the last kept frame's descriptor (the hold's reference) */
     uint32_t *camera;     /**< in the arena: the camera frame of kept frame k at k % history */
-    size_t scratch_len;   /**< uint32_t elements at scratch */
     uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
     uint32_t follow;      /**< the frame a loop's path predicts for this frame's best: the previous frame's
                                best frame + 1 when that frame was a loop or on the path, else 0 (no path,
