@@ -10,6 +10,7 @@
  * - loop.h: single-frame loop candidates and a consistency-chain filter;
  * - seq.h: sequence matching over the view cells (the temporal filter);
  * - tracker.h: the whole per-frame pipeline, one call per camera frame;
+ * - wm.h: a working memory bounded in RAM, its other cells in a store;
  * - snapshot.h: the whole tracker saved and resumed exactly (format version 3);
  * - persist.h: the versioned, CRC-checked storage format of a memory;
  * - stream.h: saving and loading either through callbacks, without a copy;

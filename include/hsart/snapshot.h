@@ -17,23 +17,23 @@
  *
  *  offset  size  field
  *  0       4     magic "HSAM" (0x48 0x53 0x41 0x4D), as version 1
- *  4       2     format version, 2
+ *  4       2     format version, 3 (a version-2 snapshot loads: storage-format.md 3.4)
  *  6       2     header length H, 32
  *  8       4     M: length of the memory blob that follows
  *  12      4     S: length of the tracker section
  *  16      4     frame: the tracker's next frame index
  *  20      4     sequence length L of the saved tracker, 1..HSART_SEQ_MAX_LENGTH
  *  24      4     history length of the saved tracker, >= 1
- *  28      4     reserved, 0
+ *  28      4     follow: the kept frame a loop's path predicts for the next frame's best + 1, or 0
  *  H       M     the memory: a complete version-1 blob (persist.h), its own CRC included
  *  H+M     S     the tracker section:
  *                 kept: the next kept frame's index (u32, <= frame; the layers' frames are kept frames);
- *                 candidate layer: last_frame, chain_length (<= 32), chain_head (< 32) (u32 each);
+ *                 candidate layer: last_frame (< kept), chain_length (<= 32), chain_head (< 32) (u32 each);
  *                 32 chain entries: frame u32, matched u32, score u16, reserved u16 (0);
  *                 per committed cell: run_first, run_last, old_first, old_last (u32 each,
- *                 HSART_LOOP_NO_FRAME or a frame < frame);
+ *                 HSART_LOOP_NO_FRAME or a kept frame < kept);
  *                 sequence matcher: start, next, seen, cells_seen (u32 each; seen > 0
- *                 needs next == frame, cells_seen <= cells);
+ *                 needs next == kept, cells_seen <= cells);
  *                 R = min(seen, L) rows, newest frame first: scored u32 (<= cells), then
  *                 scored i16 normalized matches;
  *                 cells_seen cell means: mean i32, frames u32 (<= 65535);
@@ -85,7 +85,7 @@ extern "C" {
      + 12u + 32u * 12u + 16u * (size_t)(capacity)                          /* candidate layer */                  \
      + 16u + (size_t)(length) * (4u + 2u * (size_t)(capacity))             /* sequence state, rows */             \
      + 8u * (size_t)(capacity) + 4u * (size_t)(history)                    /* means, history */                   \
-     + 4u + 16u + 2u * (size_t)(dim) + 4u * (size_t)(history) + 84u        /* kept, the hold, its decision */     \
+     + 16u + 2u * (size_t)(dim) + 4u * (size_t)(history) + 84u             /* kept, the hold, its decision */     \
      + 4u)                                                                 /* CRC */
 
 /**

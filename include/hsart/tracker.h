@@ -329,7 +329,7 @@ HSART_API hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config,
  * @param arena_words at least hsart_tracker_arena_words()
  * @return HSART_OK; the statuses of hsart_tracker_arena_words,
  *         hsart_art_init, hsart_loop_init and hsart_seq_init;
- *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1, min_trajectory_match above 65535, min_recognised above HSART_SEQ_MAX_LENGTH, min_follow_score outside 0..2^30, min_follow_match above 65535).
+ *         HSART_ERR_BUFFER_TOO_SMALL; HSART_ERR_LOOP_CONFIG (learn not 0 or 1, min_trajectory_match above 65535, min_recognised above HSART_SEQ_MAX_LENGTH, min_follow_score outside 0..2^30, min_follow_match above 65535, hold above 256).
  *         On error the tracker is marked uninitialized.
  */
 HSART_API hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,

@@ -49,6 +49,11 @@
  * With capacity at least the cells a route commits plus one, nothing moves
  * and every decision is the plain tracker's (tests/test_wm.c).
  *
+ * Frames held by the tracker (tracker.h, config.hold: the camera stood
+ * still) were not presented: the policy runs after the kept frames only, the
+ * frames' ids and the touches count kept frames as the tracker's history
+ * does, and a held frame's decision names the id the last kept frame got.
+ *
  * Cost per frame: the tracker's, plus two scans of the slots per neighbour
  * checked (2 x retrieve x capacity comparisons, only when the frame's
  * stretch is not among the newest), plus, per cell moved, one store call and one pass
