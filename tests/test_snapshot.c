@@ -197,12 +197,28 @@ static void damaged_bytes_change_nothing(void **state)
     assert_int_equal(b.frame, 70);
 }
 
+static void put32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+/* copy: the snapshot blob of n bytes with the u32 at offset `at` set to value, and its CRC made right again. */
+static void resealed(size_t n, size_t at, uint32_t value)
+{
+    memcpy(copy, blob, n);
+    put32(copy + at, value);
+    put32(copy + n - 4u, hsart_crc32(0, copy, n - 4u));
+}
+
 /* A field out of its range, with the CRC made right again: HSART_ERR_CORRUPT. */
 static void fields_out_of_range(void **state)
 {
     hsart_tracker_config_t c = config();
     hsart_tracker_t a, b;
-    size_t n = 0, memory, section;
+    size_t n = 0, memory, section, i;
     (void)state;
     assert_int_equal(hsart_tracker_init(&a, &c, arena_a, sizeof arena_a / 4), HSART_OK);
     run(&a, 0, 60, scratch);
@@ -211,24 +227,11 @@ static void fields_out_of_range(void **state)
     memory = (size_t)blob[8] | (size_t)blob[9] << 8 | (size_t)blob[10] << 16;
     section = HSART_SNAPSHOT_HEADER_LENGTH + memory;
     {
-        static const size_t offsets[] = {8, 12, 400 + 0}; /* after kept: chain_length, chain_head, cell 0's run_first */
-        static const uint8_t values[] = {33, 32, 0xFE};
-        size_t i;
+        /* after kept: chain_length 33, chain_head 32, cell 0's run_first a frame not yet seen */
+        static const size_t offsets[] = {8, 12, 400 + 0};
+        static const uint32_t values[] = {33, 32, 0x00FFFFFEu};
         for (i = 0; i < 3; i++) {
-            memcpy(copy, blob, n);
-            copy[section + offsets[i]] = values[i];
-            if (i == 2) { /* run_first = a frame not yet seen */
-                copy[section + offsets[i] + 1] = 0xFF;
-                copy[section + offsets[i] + 2] = 0xFF;
-                copy[section + offsets[i] + 3] = 0x00;
-            }
-            {
-                const uint32_t crc = hsart_crc32(0, copy, n - 4);
-                copy[n - 4] = (uint8_t)crc;
-                copy[n - 3] = (uint8_t)(crc >> 8);
-                copy[n - 2] = (uint8_t)(crc >> 16);
-                copy[n - 1] = (uint8_t)(crc >> 24);
-            }
+            resealed(n, section + offsets[i], values[i]);
             assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_ERR_CORRUPT);
         }
     }
@@ -236,30 +239,13 @@ static void fields_out_of_range(void **state)
         /* The header's follow (offset 28): a matched frame + 1 at or after the snapshot's next kept frame
          * (56: 60 frames, 4 of them held). */
         const uint32_t follows[] = {56, 57, 0xFFFFFFFFu};
-        size_t i, k;
         assert_int_equal(a.kept, 56);
         for (i = 0; i < 3; i++) {
-            uint32_t crc;
-            memcpy(copy, blob, n);
-            for (k = 0; k < 4; k++) {
-                copy[28 + k] = (uint8_t)(follows[i] >> (8 * k));
-            }
-            crc = hsart_crc32(0, copy, n - 4);
-            for (k = 0; k < 4; k++) {
-                copy[n - 4 + k] = (uint8_t)(crc >> (8 * k));
-            }
+            resealed(n, 28, follows[i]);
             assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_ERR_CORRUPT);
         }
         /* 55 (a matched frame 54, before the previous kept frame, 55) loads, and a reset forgets it. */
-        memcpy(copy, blob, n);
-        copy[28] = 55;
-        copy[29] = copy[30] = copy[31] = 0;
-        {
-            const uint32_t crc = hsart_crc32(0, copy, n - 4);
-            for (k = 0; k < 4; k++) {
-                copy[n - 4 + k] = (uint8_t)(crc >> (8 * k));
-            }
-        }
+        resealed(n, 28, 55);
         assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_OK);
         assert_int_equal(b.follow, 55);
         assert_int_equal(hsart_tracker_reset(&b), HSART_OK);
@@ -280,30 +266,13 @@ static void fields_out_of_range(void **state)
             {decision + 4u * 14u, 2u},         /* sequence.loop not 0 or 1 */
             {decision + 4u * 20u, 1u},         /* held */
         };
-        size_t i, k;
         assert_true(a.hold_frames > 0 && a.kept > HISTORY);
         for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-            uint32_t crc;
-            memcpy(copy, blob, n);
-            for (k = 0; k < 4; k++) {
-                copy[bad[i].at + k] = (uint8_t)(bad[i].value >> (8 * k));
-            }
-            crc = hsart_crc32(0, copy, n - 4);
-            for (k = 0; k < 4; k++) {
-                copy[n - 4 + k] = (uint8_t)(crc >> (8 * k));
-            }
+            resealed(n, bad[i].at, bad[i].value);
             assert_int_equal(hsart_snapshot_load(&b, copy, n), HSART_ERR_CORRUPT);
         }
     }
     assert_int_equal(b.frame, 0);
-}
-
-static void put32(uint8_t *p, uint32_t v)
-{
-    p[0] = (uint8_t)v;
-    p[1] = (uint8_t)(v >> 8);
-    p[2] = (uint8_t)(v >> 16);
-    p[3] = (uint8_t)(v >> 24);
 }
 
 /* A version-2 snapshot (no hold: every frame kept) resumes exactly, and its tracker holds frames from then
