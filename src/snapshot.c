@@ -13,7 +13,8 @@
 #define CHAIN_ENTRY_BYTES 12u
 #define MAX_MEAN (1 << 23) /* seq.c clamps cell means to +-2^23 */
 #define CRC_BYTES 4u
-#define DECISION_BYTES 84u /* the last kept frame's decision: 21 u32 (put_decision) */
+#define DECISION_FIELDS 21u /* the last kept frame's decision: u32 fields (put_decision) */
+#define DECISION_BYTES (4u * DECISION_FIELDS)
 #define HOLD_BYTES 16u     /* kept (the section's first field), hold_frames, hold_mean, held_frames */
 
 static uint32_t min32(uint32_t a, uint32_t b)
@@ -46,7 +47,7 @@ static uint64_t section_size(const hsart_tracker_t *t)
 /* A decision's fields but its frame numbers (the kept frame's, from the camera frames) and held (0). */
 static void put_decision(hsart_writer_t *w, const hsart_tracker_decision_t *d)
 {
-    const uint32_t fields[21] = {(uint32_t)d->cell, d->is_new, d->learned, d->match_q,
+    const uint32_t fields[DECISION_FIELDS] = {(uint32_t)d->cell, d->is_new, d->learned, d->match_q,
                                  d->candidate.candidate, d->candidate.candidate_frame, d->candidate.candidate_score,
                                  d->candidate.loop, d->candidate.matched_frame, d->candidate.score,
                                  d->sequence.best_frame, (uint32_t)d->sequence.best_score,
@@ -54,7 +55,7 @@ static void put_decision(hsart_writer_t *w, const hsart_tracker_decision_t *d)
                                  d->sequence.matched_frame, d->trajectory_match, d->recognised, d->follow_match,
                                  d->followed, 0u};
     size_t i;
-    for (i = 0; i < 21u; i++) {
+    for (i = 0; i < DECISION_FIELDS; i++) {
         hsart_writer_u32(w, fields[i]);
     }
 }
@@ -380,8 +381,8 @@ static int frame_or_none_before(uint32_t f, uint32_t frame)
 /* A decision as put_decision wrote it, checked against the frames (camera) and the count; 1 when valid. */
 static int read_decision(hsart_reader_t *r, const header_t *h, hsart_tracker_decision_t *d)
 {
-    uint32_t f[21], i;
-    for (i = 0; i < 21u; i++) {
+    uint32_t f[DECISION_FIELDS], i;
+    for (i = 0; i < DECISION_FIELDS; i++) {
         f[i] = hsart_reader_u32(r);
     }
     memset(d, 0, sizeof *d);
@@ -474,8 +475,6 @@ static int read_section(hsart_persist_source_t source, void *context, const head
           chain_head < HSART_LOOP_MAX_CONSISTENCY;
     if (apply != NULL) {
         apply->kept = presented;
-    }
-    if (apply != NULL) {
         apply->candidate.last_frame = last;
         apply->candidate.chain_length = chain_length;
         apply->candidate.chain_head = chain_head;
