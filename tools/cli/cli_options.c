@@ -179,15 +179,28 @@ static int parse_uint(const char *option, const char *text, unsigned long low, u
     return 0;
 }
 
-/* A real in [0, 1] (or (0, 1]) as the unorm16 floor(x * 65535 + 0.5), as the Python shim computes it. */
-static int parse_fraction(const char *option, const char *text, bool low_open, uint16_t *out)
+/* A real in [0, 1] (or (0, 1] when low_open), the number as given: NaN, text and numbers that would round
+ * into the range are refused. */
+static int parse_unit(const char *option, const char *text, bool low_open, double *value)
 {
     char *end;
-    double v, q;
+    double v;
     errno = 0;
     v = strtod(text, &end);
     if (text[0] == '\0' || *end != '\0' || errno != 0 || !(v >= 0.0 && v <= 1.0) || (low_open && !(v > 0.0))) {
         return bad(option, text, low_open ? "expected a number in (0, 1]" : "expected a number in [0, 1]");
+    }
+    *value = v;
+    return 0;
+}
+
+/* A real in [0, 1] (or (0, 1]) as the unorm16 floor(x * 65535 + 0.5), as the Python shim computes it. */
+static int parse_fraction(const char *option, const char *text, bool low_open, uint16_t *out)
+{
+    double v = 0.0, q;
+    const int r = parse_unit(option, text, low_open, &v);
+    if (r != 0) {
+        return r;
     }
     q = floor(v * 65535.0 + 0.5);
     if (low_open && q < 1.0) {
@@ -218,15 +231,12 @@ static int parse_q8(const char *option, const char *text, int32_t *out, double *
  * -0.001 and 1.001 round into [0, 256] but are refused, and so are NaN and text. */
 static int parse_q8_fraction(const char *option, const char *text, uint32_t *out)
 {
-    char *end;
-    double v;
-    errno = 0;
-    v = strtod(text, &end);
-    if (text[0] == '\0' || *end != '\0' || errno != 0 || !(v >= 0.0 && v <= 1.0)) { /* NaN fails too */
-        return bad(option, text, "expected a number in [0, 1]");
+    double v = 0.0;
+    const int r = parse_unit(option, text, false, &v);
+    if (r == 0) {
+        *out = (uint32_t)floor(v * HSART_SEQ_ONE + 0.5);
     }
-    *out = (uint32_t)floor(v * HSART_SEQ_ONE + 0.5);
-    return 0;
+    return r;
 }
 
 /* "A,B,...": 1 to HSART_SEQ_MAX_SLOPES slopes, each a number in (0, 4] as Q8 (floor(x * 256 + 0.5) >= 1). */
