@@ -14,7 +14,7 @@
 #define MAX_MEAN (1 << 23) /* seq.c clamps cell means to +-2^23 */
 #define CRC_BYTES 4u
 #define DECISION_FIELDS 21u /* the last kept frame's decision: u32 fields (put_decision) */
-#define DECISION_BYTES (4u * DECISION_FIELDS)
+#define DECISION_BYTES ((size_t)4u * DECISION_FIELDS)
 #define HOLD_BYTES 16u     /* kept (the section's first field), hold_frames, hold_mean, held_frames */
 
 static uint32_t min32(uint32_t a, uint32_t b)
