@@ -40,6 +40,15 @@ def q8(name, value):
     return math.floor(value * 256 + 0.5)
 
 
+def q8_fraction(name, value):
+    """A fraction in [0, 1] as Q8 (q8): the number given is checked, not its rounding, so -0.001 and 1.001,
+    which round into 0..256, are refused."""
+    q = q8(name, value)
+    if not 0 <= value <= 1:
+        raise ValueError(f"{name} must be in [0, 1], got {value}")
+    return q
+
+
 def uint16_buffer(name, array, size):
     """A writable-by-C buffer: a 1-D C-contiguous numpy uint16 array of at least size elements."""
     if not (isinstance(array, np.ndarray) and array.dtype == np.uint16 and array.ndim == 1

@@ -25,7 +25,7 @@ import struct
 import sys
 
 from ._lib import ArtConfig, HsartError, check, lib
-from .memory import SNAPSHOT_HEADER, memory_of
+from .memory import SNAPSHOT_HEADER, SNAPSHOT_VERSIONS, memory_of
 
 
 def memory_blob(data: bytes) -> bytes:
@@ -35,9 +35,9 @@ def memory_blob(data: bytes) -> bytes:
     if len(data) < 8 or data[:4] != b"HSAM":
         raise ValueError("not an hsart blob (no HSAM magic)")
     version = struct.unpack_from("<H", data, 4)[0]
-    if version in (2, 3) and len(data) < SNAPSHOT_HEADER:
+    if version in SNAPSHOT_VERSIONS and len(data) < SNAPSHOT_HEADER:
         raise ValueError("a truncated tracker snapshot (shorter than its 32-byte header)")
-    if version not in (1, 2, 3):
+    if version != 1 and version not in SNAPSHOT_VERSIONS:
         raise ValueError(f"format version {version}: neither a memory (1) nor a tracker snapshot (2 or 3)")
     blob = memory_of(data)
     check(lib.hsart_persist_check(blob, len(blob)), "flashmap")

@@ -178,9 +178,7 @@ class SequenceMatcher:
         if min_score is not None:
             cfg.min_score = _args.q8("min_score", min_score)
         if peak_drop is not None:
-            cfg.peak_drop = _args.q8("peak_drop", peak_drop)
-            if not 0 <= peak_drop <= 1:  # the number given: -0.001 rounds to 0 but is refused
-                raise ValueError(f"peak_drop must be in [0, 1], got {peak_drop}")
+            cfg.peak_drop = _args.q8_fraction("peak_drop", peak_drop)
         if slopes is not None:
             q = _slopes(slopes)
             cfg.slope_count = len(q)
@@ -318,9 +316,7 @@ class Tracker:
         if min_follow_match is not None:
             cfg.min_follow_match = _args.fraction("min_follow_match", min_follow_match)
         if hold is not None:
-            cfg.hold = _args.q8("hold", hold)
-            if not 0 <= hold <= 1:  # the number given: 1.001 rounds to 1 but is refused
-                raise ValueError(f"hold must be in [0, 1], got {hold}")
+            cfg.hold = _args.q8_fraction("hold", hold)
         self.config = cfg
         self._start(cfg, taught_map)
         self._decision = TrackerDecision()

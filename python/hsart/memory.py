@@ -78,13 +78,15 @@ def narrow(descriptor: NDArray) -> NDArray:
 
 
 SNAPSHOT_HEADER = 32  # a tracker snapshot's header; its memory blob follows (docs/storage-format.md section 3)
+SNAPSHOT_VERSIONS = (2, 3)  # the tracker snapshot formats the library reads
 
 
 def memory_of(data: bytes) -> bytes:
     """The version-1 memory blob in data: data itself, or the memory a tracker snapshot (version 2 or 3)
     holds (its length at offset 8, the blob at 32). Anything else is returned as it is, for the library to
     name."""
-    if len(data) >= SNAPSHOT_HEADER and data[:4] == b"HSAM" and data[4:6] in (b"\x02\x00", b"\x03\x00"):
+    version = int.from_bytes(data[4:6], "little")
+    if len(data) >= SNAPSHOT_HEADER and data[:4] == b"HSAM" and version in SNAPSHOT_VERSIONS:
         return data[SNAPSHOT_HEADER:SNAPSHOT_HEADER + int.from_bytes(data[8:12], "little")]
     return data
 
