@@ -131,21 +131,16 @@ def retimed_pairs(gt, kept):
                   for q in copies[old_q] for r in copies[old_r] if r < q)
 
 
-def name_of(source, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0, noise=0.0):
-    """The copy's name: the source's, then revisitFx, gainG, stopNfirst, stopNrevisit and noiseS for the
-    options that change something."""
-    parts = [source]
-    if revisit_speed != 1:
-        parts.append(f"revisit{revisit_speed:g}x")
-    if revisit_gain != 1:
-        parts.append(f"gain{revisit_gain:g}")
-    if stop_first:
-        parts.append(f"stop{stop_first}first")
-    if stop_revisit:
-        parts.append(f"stop{stop_revisit}revisit")
-    if noise:
-        parts.append(f"noise{noise:g}")
-    return "-".join(parts)
+def changes_of(start, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0, noise=0.0):
+    """For each option that changes something, in order: its part of the copy's name (revisitFx, gainG,
+    stopNfirst, stopNrevisit, noiseS) and its words in the description (start: the revisit's first frame)."""
+    return [(part, text) for changed, part, text in (
+        (revisit_speed != 1, f"revisit{revisit_speed:g}x",
+         f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"),
+        (revisit_gain != 1, f"gain{revisit_gain:g}", f"its revisit's light x {revisit_gain:g}"),
+        (stop_first, f"stop{stop_first}first", f"a stop of {stop_first} frames in the middle of its first pass"),
+        (stop_revisit, f"stop{stop_revisit}revisit", f"a stop of {stop_revisit} frames in the middle of its revisit"),
+        (noise, f"noise{noise:g}", f"sensor noise of {noise:g} levels on every frame")) if changed]
 
 
 def check_target(out, source):
@@ -207,18 +202,13 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, 
     kept = with_stops(thinned, start, stop_first, stop_revisit)
     out = pathlib.Path(out).resolve()  # "." and a link to a folder are the folder itself
     check_target(out, ds.root)
-    changes = [text for changed, text in (
-        (revisit_speed != 1, f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"),
-        (revisit_gain != 1, f"its revisit's light x {revisit_gain:g}"),
-        (stop_first, f"a stop of {stop_first} frames in the middle of its first pass"),
-        (stop_revisit, f"a stop of {stop_revisit} frames in the middle of its revisit"),
-        (noise, f"sensor noise of {noise:g} levels on every frame")) if changed]
-    meta = {"name": name_of(ds.name, revisit_speed, revisit_gain, stop_first, stop_revisit, noise),
-            "retimed_from": ds.name,
-            "description": f"{ds.name} with {' and '.join(changes)} (python -m hsart.retime): {len(kept)} frames "
-                           f"from its {len(ds)}",
+    changes = changes_of(start, revisit_speed, revisit_gain, stop_first, stop_revisit, noise)
+    meta = {"name": "-".join([ds.name] + [part for part, _ in changes]), "retimed_from": ds.name,
+            "description": f"{ds.name} with {' and '.join(text for _, text in changes)} (python -m hsart.retime): "
+                           f"{len(kept)} frames from its {len(ds)}",
             "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "stop_first": stop_first,
-            "stop_revisit": stop_revisit, "noise": noise, "frames": len(kept), **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
+            "stop_revisit": stop_revisit, "noise": noise, "frames": len(kept),
+            **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
     made = [p for p in [out.parent, *out.parent.parents] if not p.exists()]  # the folders to make above out
     out.parent.mkdir(parents=True, exist_ok=True)
     partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.partial.", dir=out.parent))  # one rename
