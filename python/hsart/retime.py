@@ -195,7 +195,7 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, 
     start = revisit_start(ds.gt)
     thinned = kept_frames(len(ds), start, revisit_speed)
     if revisit_speed != 1 and len(thinned) == len(ds) and round(255 * revisit_gain) == 255 and \
-            stop_first == stop_revisit == 0:
+            stop_first == stop_revisit == 0 and not noise:
         raise DatasetError(f"a revisit speed of {revisit_speed:g} drops no frame of {ds.name}: nothing to change")
     if stop_first and start == 0:  # a revisit from frame 0 on: revisit_start is the first frame with a pair
         raise DatasetError(f"{ds.name} has no first pass before its revisit (frame 0 has a true pair): no stop in it")

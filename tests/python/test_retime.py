@@ -166,6 +166,8 @@ def test_the_command_line_names_what_is_wrong(recording, tmp_path):
     assert p.returncode == 2 and "nothing to change" in p.stderr
     p = run(recording, "--out", tmp_path / "x", "--revisit-speed", "1.02")  # 15 revisit frames: none dropped
     assert p.returncode == 2 and "drops no frame of walk" in p.stderr
+    p = run(recording, "--out", tmp_path / "n", "--revisit-speed", "1.02", "--noise", "2")  # the noise changes it
+    assert p.returncode == 0 and (tmp_path / "n" / "dataset.json").exists()
     (recording / "loops.csv").write_text("query,reference\n")  # no revisit left
     p = run(recording, "--out", tmp_path / "y", "--revisit-speed", "1.25")
     assert p.returncode == 2 and "no revisit" in p.stderr and not (tmp_path / "y").exists()
