@@ -22,6 +22,11 @@ hsart_c_args = cc.get_supported_arguments(
   '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wconversion',
   '-Wno-sign-conversion', '-Wcast-qual', '-Wdouble-promotion', '-Wfloat-equal',
   '-Wvla')
+# A firmware (a bare-metal host) links with --gc-sections: a section per function and per object lets the
+# linker drop each one the firmware does not call, not only whole object files (tools/footprint.py links one).
+if host_machine.system() == 'none'
+  hsart_c_args += cc.get_supported_arguments('-ffunction-sections', '-fdata-sections')
+endif
 
 # Compile-time options trade size for speed only (include/hsart/options.h).
 hsart_option_args = []

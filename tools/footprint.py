@@ -11,6 +11,10 @@ default options and with every size option on (-Dno_errmsg=true
   counted in .text, as it lives in flash), and the .text of the core without
   the storage modules (persist.c, journal.c), which a firmware that does not
   keep its memory leaves out at link time;
+- what a firmware that runs the tracker links of the library: tools/footprint_firmware.c
+  linked against it with --gc-sections, the .text and .rodata of libhsart.a's members
+  summed from the link map, against the Cortex-M0+ goals (10 KiB by default, 8 KiB
+  with the size options);
 - the worst-case stack of the entry points, from GCC's call graphs
   (-fcallgraph-info=su): the deepest path of static frames. Indirect calls in
   the blob codec go to its own four stream functions, the sequence matcher's
@@ -27,12 +31,15 @@ reachable from a per-frame entry point (in GCC's call graph), or a worst-case
 stack above 512 bytes for a per-frame entry point, above 1024 bytes for a
 storage one (saves and loads run between frames; a one-call journal save
 holds its hsart_journal_saver_t, with a buffer of one program unit, on the
-stack; the stepped save keeps it in the caller's memory). The .text target (8 KiB on Cortex-M0+) is reported,
-not enforced: it is a size goal, not a correctness property.
+stack; the stepped save keeps it in the caller's memory), or a link map it cannot read. The
+Cortex-M0+ goals are reported, not enforced: they are size goals, not correctness properties.
 """
 import argparse
+import ast
+import json
 import pathlib
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -54,7 +61,7 @@ STORAGE = ["hsart_persist_save", "hsart_persist_load", "hsart_persist_write", "h
 ENTRY_POINTS = PER_FRAME + STORAGE
 STACK_LIMIT = 512          # per-frame entry points
 STORAGE_STACK_LIMIT = 1024  # saves and loads
-TEXT_GOAL_M0 = 8 * 1024
+TEXT_GOAL_M0 = {"default": 10 * 1024, "minimal": 8 * 1024}  # the tracker as a firmware links it, per variant
 DIM = 128
 
 ALLOWED_UNDEFINED = re.compile(
@@ -106,6 +113,49 @@ def sizes(prefix, lib):
         if not f[5].startswith(STORAGE_OBJECTS):
             core_text += int(f[0])
     return text, data, bss, core_text
+
+
+def cross_link_args(target):
+    """The cross file's c_link_args: what Meson's own sanity check links a program with."""
+    text = (ROOT / "tools" / "cross" / TARGETS[target][0]).read_text()
+    return ast.literal_eval(re.search(r"^c_link_args\s*=\s*(\[.*\])", text, re.M).group(1))
+
+
+def compile_args(out):
+    """The flags the build compiled the library's sources with (compile_commands.json): -Os, the core's
+    -m options, the variant's defines, one section a function; without the source, output and depfile."""
+    entry = next(e for e in json.loads((out / "compile_commands.json").read_text())
+                 if e["file"].endswith("src/art.c"))
+    words, args, skip = shlex.split(entry["command"])[1:], [], False
+    for w in words:
+        if skip:
+            skip = False
+        elif w in ("-o", "-c", "-MQ", "-MF"):
+            skip = True
+        elif w != "-MD" and not w.startswith(("-fstack-usage", "-fcallgraph-info")):
+            args.append(w)
+    return args
+
+
+def linked(target, out):
+    """Bytes of libhsart.a that a firmware running the tracker keeps: tools/footprint_firmware.c linked
+    against it with --gc-sections, its .text and .rodata sections from the library's members summed from
+    the link map (libc's memcpy and memset and the compiler's helpers not counted)."""
+    _, prefix = TARGETS[target]
+    out = out.resolve()  # the compiler runs in it (compile_commands.json's paths are relative to it)
+    lib, obj = out / "src" / "libhsart.a", out / "footprint_firmware.o"
+    elf, link_map = out / "footprint_firmware.elf", out / "footprint_firmware.map"
+    subprocess.run([prefix + "gcc", *compile_args(out), f"-I{ROOT / 'include'}", "-c",
+                    str(ROOT / "tools" / "footprint_firmware.c"), "-o", str(obj)], check=True, cwd=out)
+    subprocess.run([prefix + "gcc", str(obj), str(lib), *cross_link_args(target), "-Wl,--gc-sections",
+                    f"-Wl,-Map={link_map}", "-o", str(elf)], check=True, cwd=out)
+    text = link_map.read_text()
+    text = text[text.index("Linker script and memory map"):]  # past the list of discarded sections
+    kept = 0
+    for m in re.finditer(r"^ \.(?:text|rodata)\S*\s+0x[0-9a-f]+\s+0x([0-9a-f]+)\s+(\S+)", text, re.M):
+        if m.group(2).startswith(str(lib) + "("):
+            kept += int(m.group(1), 16)
+    return kept
 
 
 def undefined(prefix, lib):
@@ -191,24 +241,29 @@ def report(target, variant, builddir):
     over = {e: s for e, s in stacks.items() if s > (STACK_LIMIT if e in PER_FRAME else STORAGE_STACK_LIMIT)}
     if over:
         problems.append(f"stack above {STACK_LIMIT} B per frame or {STORAGE_STACK_LIMIT} B for storage: {over}")
+    firmware = linked(target, out)
+    if not 0 < firmware <= text:
+        problems.append(f"the firmware's link kept {firmware} B of the library's {text} B: its map was not read")
     print(f"{target:14s} {variant:8s} .text {text:6d} B (vision, memory, loop: {core_text:5d} B; storage, RAM queries "
-          f"{text - core_text:4d} B)  .data {data} B  .bss {bss} B   "
+          f"{text - core_text:4d} B; linked by a firmware running the tracker: {firmware:5d} B)  "
+          f".data {data} B  .bss {bss} B   "
           f"stack: " + ", ".join(f"{e.removeprefix('hsart_')} {s}" for e, s in stacks.items()))
     print(f"{'':24s}undefined: {' '.join(symbols)}")
     print(f"{'':24s}64-bit division reached from describe, present, loop, seq, tracker_frame or wm_frame: "
           f"{div64 or 'none'}")
-    return text, core_text, problems, {"stacks": stacks, "data": data, "bss": bss}
+    return text, core_text, problems, {"stacks": stacks, "data": data, "bss": bss, "linked": firmware}
 
 
 def markdown(rows):
     """The table of docs/performance.md: .text per target and variant, and the stacks that matter."""
-    print("| target | core .text, default / minimal | storage and RAM queries | .data / .bss | "
-          "stack: tracker_frame, seq_update, snapshot_load, journal_save |")
-    print("|---|---|---|---|---|")
+    print("| target | tracker as linked, default / minimal | core .text, default / minimal | storage and RAM queries "
+          "| .data / .bss | stack: tracker_frame, seq_update, snapshot_load, journal_save |")
+    print("|---|---|---|---|---|---|")
     for target, by_variant in rows.items():
-        (text, core, m), (_, core_min, _) = by_variant["default"], by_variant["minimal"]
+        (text, core, m), (_, core_min, m_min) = by_variant["default"], by_variant["minimal"]
         stacks = m["stacks"]
-        print(f"| {target} | {core:,} / {core_min:,} B | {text - core:,} B | {m['data']} / {m['bss']} B | "
+        print(f"| {target} | {m['linked']:,} / {m_min['linked']:,} B | {core:,} / {core_min:,} B | {text - core:,} B "
+              f"| {m['data']} / {m['bss']} B | "
               + ", ".join(f"{stacks[e]} B" for e in ("hsart_tracker_frame", "hsart_seq_update",
                                                      "hsart_snapshot_load", "hsart_journal_save")) + " |")
 
@@ -236,10 +291,9 @@ def main():
             text, core_text, problems, measured = report(target, variant, args.builddir)
             rows.setdefault(target, {})[variant] = (text, core_text, measured)
             if target == "cortex-m0plus":
-                def verdict(n):
-                    return "within" if n <= TEXT_GOAL_M0 else "ABOVE"
-                print(f"{'':24s}Cortex-M0+ goal {TEXT_GOAL_M0} B: the core {verdict(core_text)}, "
-                      f"with storage {verdict(text)}")
+                goal = TEXT_GOAL_M0[variant]
+                print(f"{'':24s}Cortex-M0+ goal {goal} B: the tracker as linked "
+                      f"{'within' if measured['linked'] <= goal else 'ABOVE'}")
             failures += [f"{target} {variant}: {p}" for p in problems]
     for f in failures:
         print("FAIL:", f)
