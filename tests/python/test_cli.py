@@ -73,6 +73,30 @@ def test_run_through_a_stop_prints_the_evaluations_frames_csv(tmp_path):
         assert got[held[0] - 1]["loop"] == "1"  # the stop is on the revisit: its copies stay loops
 
 
+def test_run_over_a_folder_longer_than_the_history_reaches_its_first_frame(tmp_path):
+    """Without --history, a folder of more frames than the default history (4096) takes its frame count, as
+    hsart.eval keeps the whole recording: the two print the same rows. --history 4096 still bounds it, and
+    then the rows past frame 4096 differ (fewer candidates, other scores)."""
+    import hsart.eval
+    history = hsart.loop.tracker_defaults()["history"]
+    frames = history + 150
+    rng = np.random.default_rng(3)
+    places = rng.integers(0, 256, (150, 2, 2, 3))  # a route of 150 places, driven again and again
+    (tmp_path / "route" / "images").mkdir(parents=True)
+    for t in range(frames):
+        block = np.clip(places[t % len(places)] + rng.integers(-6, 7, (2, 2, 3)), 0, 255).astype(np.uint8)
+        cv2.imwrite(str(tmp_path / "route" / "images" / f"{t:05d}.png"), np.kron(block, np.ones((6, 8, 1), np.uint8)))
+    (tmp_path / "route" / "loops.csv").write_text(
+        "query,reference\n" + "".join(f"{t},{t - len(places)}\n" for t in range(len(places), frames)))
+    assert hsart.eval.main([str(tmp_path / "route"), "--out", str(tmp_path / "out"), "--methods", "temporal",
+                            "--no-plots", "--quiet"]) == 0
+    evaluated = (tmp_path / "out" / "frames.csv").read_text()
+    assert run("run", tmp_path / "route").stdout == evaluated
+    bounded = rows(run("run", tmp_path / "route", "--history", history).stdout)
+    assert bounded[:history] == rows(evaluated)[:history]
+    assert bounded[history:] != rows(evaluated)[history:]
+
+
 def read_rgb(folder):
     return [cv2.cvtColor(cv2.imread(str(f)), cv2.COLOR_BGR2RGB) for f in image_files(folder)]
 

@@ -403,6 +403,23 @@ static void print_decision(const cli_options_t *o, const char *name, const hsart
            d->held ? "true" : "false");
 }
 
+/*
+ * Without --history, a folder of more frames than the default history takes its frame count (up to
+ * CLI_MAX_HISTORY), so that a loop reaches back to its first frame, as in hsart.eval; a video or a camera
+ * keeps the default. Returns o, or *copy with that history. A --load'ed snapshot's history still wins.
+ */
+static const cli_options_t *with_folder_history(const cli_options_t *o, const hsart_cv_source_t *source,
+                                                cli_options_t *copy)
+{
+    const size_t frames = hsart_cv_kind(source) == HSART_CV_FOLDER ? hsart_cv_count(source) : 0;
+    if (o->history_set || frames <= o->history) {
+        return o;
+    }
+    *copy = *o;
+    copy->history = frames < CLI_MAX_HISTORY ? (uint32_t)frames : (uint32_t)CLI_MAX_HISTORY;
+    return copy;
+}
+
 static int command_run(const cli_options_t *o)
 {
     hsart_cv_status_t cv;
@@ -415,6 +432,7 @@ static int command_run(const cli_options_t *o)
     unsigned long frames = 0, skipped = 0, loops = 0;
     double decode_s = 0, pipeline_s = 0, t0;
     bool full_reported = false;
+    cli_options_t folder; /* the options with a folder's history (with_folder_history) */
     int result;
 
     source = hsart_cv_open(o->inputs[0], &cv, error, sizeof error);
@@ -422,7 +440,7 @@ static int command_run(const cli_options_t *o)
         fprintf(stderr, "hsart: %s\n", error);
         return cv == HSART_CV_ERR_EMPTY ? EXIT_EMPTY : cv == HSART_CV_ERR_OPEN ? EXIT_OPEN : EXIT_LIBRARY;
     }
-    if ((result = tracker_setup(o, &tracker, &arena, &map_blob)) != EXIT_OK) {
+    if ((result = tracker_setup(with_folder_history(o, source, &folder), &tracker, &arena, &map_blob)) != EXIT_OK) {
         hsart_cv_close(source);
         free(arena);
         free(map_blob);

@@ -57,9 +57,9 @@ static const char usage_more[] =
     "  --exclusion N         frames too recent to match (default 10, or a dataset folder's\n"
     "                        dataset.json exclusion_frames)\n"
     "  --length N            sequence: frames per sequence, 1..64 (default 12)\n"
-    "  --history N           sequence: frames a loop can reach back (default 4096; 10 bytes each,\n"
-    "                        12 above 65536 cells; each frame costs history x length x slopes\n"
-    "                        additions)\n"
+    "  --history N           sequence: frames a loop can reach back (default 4096, or a folder's\n"
+    "                        frames when it has more, as hsart.eval; 10 bytes each, 12 above\n"
+    "                        65536 cells; each frame costs history x length x slopes additions)\n"
     "  --min-score X         sequence: how far the best candidate must stand above the frame's\n"
     "                        other candidates, in their mean absolute deviations, for a loop that\n"
     "                        is not followed (default 3.25)\n"
@@ -374,7 +374,10 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             else r = bad("filter", optarg, "expected sequence or chain");
             break;
         case OPT_LENGTH: r = parse_uint("length", optarg, 1, HSART_SEQ_MAX_LENGTH, &o->seq.length); break;
-        case OPT_HISTORY: r = parse_uint("history", optarg, 1, 1ul << 28, &o->history); break;
+        case OPT_HISTORY:
+            r = parse_uint("history", optarg, 1, CLI_MAX_HISTORY, &o->history);
+            o->history_set = true;
+            break;
         case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->seq.min_score, NULL); break;
         case OPT_MIN_TRAJECTORY_MATCH: {
             uint16_t q = 0;

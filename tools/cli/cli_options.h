@@ -27,6 +27,11 @@ enum cli_exit {
  *  more (some 3 frames a cell) fills it. */
 #define CLI_DEFAULT_CAPACITY 65536u
 
+/** The largest --history: 2^28 frames (2.5 GiB of history at 10 bytes a frame). Without --history a folder
+ *  of more frames than the library's default (4096) takes its frame count, up to this, so that a loop
+ *  reaches back to the folder's first frame as in hsart.eval, which keeps the whole recording. */
+#define CLI_MAX_HISTORY (1ul << 28)
+
 /** The columns `hsart run` prints, one row per frame: those of hsart.eval's frames.csv. */
 #define CLI_RUN_COLUMNS \
     "frame,cell,new,loop,matched_frame,score,candidate_frame,candidate_score,best_frame,trajectory_match,recognised," \
@@ -56,6 +61,7 @@ typedef struct cli_options {
     const char *save;   /**< --save FILE or NULL */
     bool capacity_set;  /**< --capacity given (else the loaded blob's, or the default) */
     bool exclusion_set; /**< --exclusion given (else a dataset folder's dataset.json's, or the default) */
+    bool history_set;   /**< --history given (else a loaded snapshot's, or the default, or a folder's frames) */
     bool weight_bits_set; /**< --weight-bits given: a --load or --map blob must have that format */
     char **inputs;      /**< IMAGE... or SOURCE */
     int input_count;
