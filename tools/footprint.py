@@ -6,7 +6,7 @@
 For each cross file of tools/cross (Cortex-M0+, M3, M4F, rv32imc) it builds
 the static library at -Os with the host's warnings (-Werror), twice: with the
 default options and with every size option on (-Dno_errmsg=true
--Dno_recip_table=true). It prints, per target:
+-Dno_recip_table=true -Dno_seq_diag=true). It prints, per target:
 - .text, .data and .bss of the library (Berkeley `size`, read-only data
   counted in .text, as it lives in flash), and the .text of the core without
   the storage modules (persist.c, journal.c), which a firmware that does not

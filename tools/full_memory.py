@@ -5,7 +5,8 @@ with a memory of a few capacities, the loops it reports and how many are false.
     .venv/bin/python tools/full_memory.py [RECORDING ...] [--capacity 48 256 0] [--history 4096] [--markdown]
 
 Each entry is "loops, false loops, frames filed without learning". Once the memory is full, a frame that
-resonates with no cell is filed under its best cell without learning.
+resonates with no cell is filed under its best cell without learning (a held frame, which is not presented,
+is not counted).
 Such a frame is neither a recognised frame nor part of the trajectory test (tracker.h). A capacity of 0 stands
 for the recording's frames, a memory that never fills. With no recording: every recording in
 ../shared/datasets (or $HSART_DATASETS) and the synthetic routes of tools/results.sh under out/ (run it
@@ -30,7 +31,9 @@ def operating_point(ds, descriptors, capacity, history):
                             exclusion_frames=ds.exclusion_frames)
     decisions = [tracker.process_descriptor(d) for d in descriptors]
     loops = [d for d in decisions if d.loop]
-    return len(loops), sum(not ds.gt[d.frame, d.matched_frame] for d in loops), sum(not d.learned for d in decisions)
+    # A held frame (the camera stood still, tracker.h) is not presented at all: it is not one filed without learning.
+    return (len(loops), sum(not ds.gt[d.frame, d.matched_frame] for d in loops),
+            sum(not d.learned and not d.held for d in decisions))
 
 
 def main(argv=None):

@@ -3,7 +3,8 @@
 # synthetic routes and the shared recordings retimed, evaluated at the defaults,
 # then the leave-one-out sweep (the aliasing route and the retimed copies not in it).
 #   tools/results.sh [DATASETS_DIR]   (default: $HSART_DATASETS, else ../shared/datasets)
-# Writes out/results/ (summary.json, per recording metrics) and out/sweep/sweep.json.
+# Writes out/results/ (summary.json, per recording metrics) and out/sweep/sweep.json, and prints the tables of
+# README.md and docs/results.md made from them (tools/results_table.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/bootstrap.sh main
@@ -59,4 +60,11 @@ for d in "${shared[@]}"; do
   done
 done
 "$PY" -m hsart.eval "${recordings[@]}" "out/${stress[0]%%:*}" "${retimed[@]}" --out out/results --no-plots --quiet
+for format in readme per-recording; do
+  echo
+  echo "The table of $([ $format = readme ] && echo 'README.md, "Results at the defaults"' || echo 'docs/results.md, "Per recording at the defaults"') (tools/results_table.py):"
+  "$PY" tools/results_table.py out/results/summary.json --format $format --sweep "${recordings[@]}" \
+    --kept-out "out/${stress[0]%%:*}" "${retimed[@]}"
+done
+echo
 "$PY" -m hsart.eval "${recordings[@]}" --out out/sweep --sweep --quiet --methods temporal | sed -n '/leave one out/,$p'
