@@ -116,9 +116,12 @@ def sizes(prefix, lib):
 
 
 def cross_link_args(target):
-    """The cross file's c_link_args: what Meson's own sanity check links a program with."""
-    text = (ROOT / "tools" / "cross" / TARGETS[target][0]).read_text()
-    return ast.literal_eval(re.search(r"^c_link_args\s*=\s*(\[.*\])", text, re.M).group(1))
+    """The cross file's c_link_args (a list on one line): what Meson's own sanity check links a program with."""
+    cross = ROOT / "tools" / "cross" / TARGETS[target][0]
+    found = re.search(r"^c_link_args\s*=\s*(\[.*\])\s*$", cross.read_text(), re.M)
+    if found is None:
+        raise RuntimeError(f"{cross} has no one-line c_link_args = [...]")
+    return ast.literal_eval(found.group(1))
 
 
 def compile_args(out):
@@ -145,14 +148,19 @@ def linked(target, out):
     out = out.resolve()  # the compiler runs in it (compile_commands.json's paths are relative to it)
     lib, obj = out / "src" / "libhsart.a", out / "footprint_firmware.o"
     elf, link_map = out / "footprint_firmware.elf", out / "footprint_firmware.map"
-    subprocess.run([prefix + "gcc", *compile_args(out), f"-I{ROOT / 'include'}", "-c",
-                    str(ROOT / "tools" / "footprint_firmware.c"), "-o", str(obj)], check=True, cwd=out)
-    subprocess.run([prefix + "gcc", str(obj), str(lib), *cross_link_args(target), "-Wl,--gc-sections",
-                    f"-Wl,-Map={link_map}", "-o", str(elf)], check=True, cwd=out)
+    for step in ([prefix + "gcc", *compile_args(out), f"-I{ROOT / 'include'}", "-c",
+                  str(ROOT / "tools" / "footprint_firmware.c"), "-o", str(obj)],
+                 [prefix + "gcc", str(obj), str(lib), *cross_link_args(target), "-Wl,--gc-sections",
+                  f"-Wl,-Map={link_map}", "-o", str(elf)]):
+        done = subprocess.run(step, cwd=out, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(f"{' '.join(step[:1] + step[-2:])} failed: {done.stderr.strip()[-500:]}")
     text = link_map.read_text()
     text = text[text.index("Linker script and memory map"):]  # past the list of discarded sections
     kept = 0
-    for m in re.finditer(r"^ \.(?:text|rodata)\S*\s+0x[0-9a-f]+\s+0x([0-9a-f]+)\s+(\S+)", text, re.M):
+    # An input section: its name, then (on the same line, or the next when the name is long) its address, size
+    # and file; the file, to the end of the line, may hold spaces.
+    for m in re.finditer(r"^ \.(?:text|rodata)\S*\s+0x[0-9a-f]+\s+0x([0-9a-f]+)\s+(.+)$", text, re.M):
         if m.group(2).startswith(str(lib) + "("):
             kept += int(m.group(1), 16)
     return kept
@@ -241,9 +249,14 @@ def report(target, variant, builddir):
     over = {e: s for e, s in stacks.items() if s > (STACK_LIMIT if e in PER_FRAME else STORAGE_STACK_LIMIT)}
     if over:
         problems.append(f"stack above {STACK_LIMIT} B per frame or {STORAGE_STACK_LIMIT} B for storage: {over}")
-    firmware = linked(target, out)
-    if not 0 < firmware <= text:
-        problems.append(f"the firmware's link kept {firmware} B of the library's {text} B: its map was not read")
+    try:
+        firmware = linked(target, out)
+    except RuntimeError as exc:
+        firmware = 0
+        problems.append(f"the firmware's link: {exc}")
+    else:
+        if not 0 < firmware <= text:
+            problems.append(f"the firmware's link kept {firmware} B of the library's {text} B: its map was not read")
     print(f"{target:14s} {variant:8s} .text {text:6d} B (vision, memory, loop: {core_text:5d} B; storage, RAM queries "
           f"{text - core_text:4d} B; linked by a firmware running the tracker: {firmware:5d} B)  "
           f".data {data} B  .bss {bss} B   "

@@ -5,9 +5,9 @@ with a memory of a few capacities, the loops it reports and how many are false.
     .venv/bin/python tools/full_memory.py [RECORDING ...] [--capacity 48 256 0] [--history 4096] [--markdown]
 
 Each entry is "loops, false loops, frames filed without learning". Once the memory is full, a frame that
-resonates with no cell is filed under its best cell without learning (a held frame, which is not presented,
-is not counted).
-Such a frame is neither a recognised frame nor part of the trajectory test (tracker.h). A capacity of 0 stands
+resonates with no cell is filed under its best cell without learning.
+Such a frame is neither a recognised frame nor part of the trajectory test (tracker.h). A held frame (the
+camera stood still) is not presented at all, and is not counted. A capacity of 0 stands
 for the recording's frames, a memory that never fills. With no recording: every recording in
 ../shared/datasets (or $HSART_DATASETS) and the synthetic routes of tools/results.sh under out/ (run it
 first). Each recording's exclusion_frames is its dataset.json's.

@@ -6,8 +6,8 @@
 SUMMARY is the summary.json that `python -m hsart.eval DIR... --out OUT` wrote (tools/results.sh: out/results);
 --sweep names the recordings of the leave-one-out sweep that chose the defaults, --kept-out the ones evaluated
 at the defaults but kept out of it (tools/results.sh: the aliasing route and the copies of hsart.retime), in the
-order their rows are printed. Each row is labelled from the recording's dataset.json: a shared recording by its
-name, a route of hsart.synth and a copy of hsart.retime by what their options changed.
+order their rows are printed. Each row is labelled with the recording's name (its dataset.json's, else its
+folder's), which hsart.synth and hsart.retime make from what their options changed.
 
 readme (README.md, "Results at the defaults"): R@100P, AP and the operating point (loops, false, recall) of
 hsart (the method `temporal`) on every recording, and for each recording that is neither a route nor a copy
@@ -27,24 +27,6 @@ from hsart.dataset import DatasetError, read_meta  # noqa: E402
 PEERS = [("temporal_ungated", "the matcher alone (no tests, no following)"), ("seqslam", "SeqSLAM, same frames")]
 
 
-def synth_changes(meta):
-    """What a route's hsart.synth options changed, in words (none for the default route)."""
-    words = {"revisit_speed": "revisit at {:g}x speed", "lighting_change": "light x {:g} on revisit",
-             "colour_cast": "warm colour cast {:g} on revisit", "partial_revisit": "{:g} of the circuit revisited",
-             "aliasing": "aliasing", "no_revisit": "no revisit", "blocks": "{} blocks"}
-    return [text.format(meta[key]) for key, text in words.items() if meta.get(key)]
-
-
-def retime_changes(meta):
-    """What a copy's hsart.retime options changed, in words."""
-    changed = [(meta.get("revisit_speed", 1) != 1, f"revisit at {meta.get('revisit_speed', 1):g}x"),
-               (meta.get("revisit_gain", 1) != 1, f"light x {meta.get('revisit_gain', 1):g} on revisit"),
-               (meta.get("stop_first"), f"a stop of {meta.get('stop_first')} frames in the first pass"),
-               (meta.get("stop_revisit"), f"a stop of {meta.get('stop_revisit')} frames in the revisit"),
-               (meta.get("noise"), f"sensor noise {meta.get('noise', 0):g}")]
-    return [text for on, text in changed if on]
-
-
 def kind(meta):
     """'route' (hsart.synth), 'copy' (hsart.retime) or 'recording'."""
     if "retimed_from" in meta:
@@ -53,15 +35,16 @@ def kind(meta):
 
 
 def label(meta, frames, kept_out):
-    """The row's recording column."""
-    out = "; not in the sweep" if kept_out else ""
-    if kind(meta) == "copy":
-        return f"{meta['retimed_from']}, {', '.join(retime_changes(meta))} ({frames:,}{out})"
-    if kind(meta) == "route":
-        changes = synth_changes(meta)
-        what = f"synthetic, {', '.join(changes)}" if changes else "synthetic route"
-        return f"{what} (seed {meta.get('seed')}, {frames:,} frames{out})"
-    return f"{meta['name']} ({frames:,} frames{out})"
+    """The row's recording column: the recording's name (hsart.synth and hsart.retime name a route or a copy
+    after what their options changed), its frames, and whether it was kept out of the sweep."""
+    return f"{meta['name']} ({frames:,} frames{'; not in the sweep' if kept_out else ''})"
+
+
+def method_of(result, key, folder):
+    """The summary's entry of a method; SystemExit naming what is missing (an evaluation without it)."""
+    if key not in result["methods"]:
+        sys.exit(f"results_table.py: {folder}: the summary has no method {key} (evaluate without --methods)")
+    return result["methods"][key]
 
 
 def operating(method, positives):
@@ -79,27 +62,27 @@ def curve(method, positives):
 
 def readme_rows(entries):
     rows = [["recording", "method", "R@100P", "AP", "loops", "false", "recall"]]
-    for meta, result, kept_out in entries:
-        positives, methods = result["positive_queries"], result["methods"]
-        rows.append([label(meta, result["frames"], kept_out), "**hsart**", *curve(methods["temporal"], positives),
-                     *operating(methods["temporal"], positives)])
+    for meta, result, kept_out, folder in entries:
+        positives, hsart = result["positive_queries"], method_of(result, "temporal", folder)
+        rows.append([label(meta, result["frames"], kept_out), "**hsart**", *curve(hsart, positives),
+                     *operating(hsart, positives)])
         if kind(meta) == "recording":
-            rows += [["", name, *curve(methods[key], positives), *operating(methods[key], positives)]
-                     for key, name in PEERS if key in methods]
+            for key, name in PEERS:
+                peer = method_of(result, key, folder)
+                rows.append(["", name, *curve(peer, positives), *operating(peer, positives)])
     return rows
 
 
 def per_recording_rows(entries):
     rows = [["recording", "hsart: loops, false, recall", f"{PEERS[0][1]}", "R@100P, AP (hsart)"]]
-    for meta, result, kept_out in entries:
+    for meta, result, kept_out, folder in entries:
         if kind(meta) == "copy":
             continue  # docs/results.md gives the copies sections of their own
-        positives, methods = result["positive_queries"], result["methods"]
-        hsart_curve = curve(methods["temporal"], positives)
+        positives, hsart = result["positive_queries"], method_of(result, "temporal", folder)
         rows.append([label(meta, result["frames"], kept_out),
-                     ", ".join(map(str, operating(methods["temporal"], positives))),
-                     ", ".join(map(str, operating(methods[PEERS[0][0]], positives))),
-                     "-" if not positives else ", ".join(hsart_curve)])
+                     ", ".join(map(str, operating(hsart, positives))),
+                     ", ".join(map(str, operating(method_of(result, PEERS[0][0], folder), positives))),
+                     ", ".join(curve(hsart, positives)) if positives else "-"])
     return rows
 
 
@@ -130,7 +113,7 @@ def main(argv=None):
             ap.error(str(exc))
         if meta["name"] not in summary:
             ap.error(f"{folder}: {meta['name']} is not in {args.summary}")
-        entries.append((meta, summary[meta["name"]], kept_out))
+        entries.append((meta, summary[meta["name"]], kept_out, folder))
     print(markdown(readme_rows(entries) if args.format == "readme" else per_recording_rows(entries)))
     return 0
 

@@ -76,7 +76,8 @@ def test_run_through_a_stop_prints_the_evaluations_frames_csv(tmp_path):
 def test_run_over_a_folder_longer_than_the_history_reaches_its_first_frame(tmp_path):
     """Without --history, a folder of more frames than the default history (4096) takes its frame count, as
     hsart.eval keeps the whole recording: the two print the same rows. --history 4096 still bounds it, and
-    then the rows past frame 4096 differ (fewer candidates, other scores)."""
+    then the rows past frame 4096 differ (fewer candidates, other scores); a --load'ed snapshot's history
+    wins over both."""
     import hsart.eval
     history = hsart.loop.tracker_defaults()["history"]
     frames = history + 150
@@ -95,6 +96,11 @@ def test_run_over_a_folder_longer_than_the_history_reaches_its_first_frame(tmp_p
     bounded = rows(run("run", tmp_path / "route", "--history", history).stdout)
     assert bounded[:history] == rows(evaluated)[:history]
     assert bounded[history:] != rows(evaluated)[history:]
+    # A loaded snapshot keeps the history it was saved with: neither the folder's count nor --history changes it.
+    run("run", tmp_path / "route", "--history", 300, "--save", tmp_path / "saved.bin")
+    resumed = run("run", tmp_path / "route", "--load", tmp_path / "saved.bin").stdout
+    assert resumed == run("run", tmp_path / "route", "--load", tmp_path / "saved.bin", "--history", history).stdout
+    assert resumed == run("run", tmp_path / "route", "--load", tmp_path / "saved.bin", "--history", 300).stdout
 
 
 def read_rgb(folder):

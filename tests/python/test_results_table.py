@@ -25,7 +25,7 @@ def table(tmp_path, entries, *args):
                           capture_output=True, text=True, cwd=tmp_path)
 
 
-def test_rows_are_labelled_from_each_recordings_dataset_json(tmp_path):
+def test_rows_name_each_recording_and_give_peers_to_shared_ones_only(tmp_path):
     both = dict(temporal=method(0.886, 0.925, 35, 0, 0.795), temporal_ungated=method(0.455, 0.908, 30, 1, 0.659),
                 seqslam=method(0.045, 0.429, 51, 23, 0.636))
     entries = [
@@ -43,15 +43,14 @@ def test_rows_are_labelled_from_each_recordings_dataset_json(tmp_path):
         "| walk (1,234 frames) | **hsart** | 0.886 | 0.925 | 35 | 0 | 0.795 |",
         "|  | the matcher alone (no tests, no following) | 0.455 | 0.908 | 30 | 1 | 0.659 |",
         "|  | SeqSLAM, same frames | 0.045 | 0.429 | 51 | 23 | 0.636 |",
-        "| synthetic, no revisit (seed 11, 600 frames) | **hsart** | - | - | 0 | 0 | - |",
-        "| walk, revisit at 0.8x, a stop of 20 frames in the revisit, sensor noise 3 (76; not in the sweep) "
-        "| **hsart** | 0.886 | 0.925 | 35 | 0 | 0.795 |",
+        "| route (600 frames) | **hsart** | - | - | 0 | 0 | - |",
+        "| walk-x (76 frames; not in the sweep) | **hsart** | 0.886 | 0.925 | 35 | 0 | 0.795 |",
     ]
     p = table(tmp_path, entries, "--format", "per-recording", "--sweep", "shared", "route", "--kept-out", "copy")
     assert p.returncode == 0, p.stderr
     assert p.stdout.splitlines()[2:] == [  # the copy has a section of its own there
         "| walk (1,234 frames) | 35, 0, 0.795 | 30, 1, 0.659 | 0.886, 0.925 |",
-        "| synthetic, no revisit (seed 11, 600 frames) | 0, 0, - | 30, 1, - | - |",
+        "| route (600 frames) | 0, 0, - | 30, 1, - | - |",
     ]
 
 
@@ -65,3 +64,10 @@ def test_a_recording_missing_from_the_summary_is_named(tmp_path):
     p = subprocess.run([sys.executable, str(REPO / "tools" / "results_table.py"), str(tmp_path / "summary.json"),
                         "--sweep", "shared"], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 2 and "summary.json" in p.stderr.splitlines()[-1]
+
+
+def test_a_summary_without_a_method_of_the_table_is_named(tmp_path):
+    entries = [recording(tmp_path, "shared", {}, 10, 1, temporal=method(1, 1, 1, 0, 1))]  # --methods temporal
+    p = table(tmp_path, entries, "--sweep", "shared")
+    assert p.returncode == 1 and p.stdout == "" and "Traceback" not in p.stderr
+    assert p.stderr == "results_table.py: shared: the summary has no method temporal_ungated (evaluate without --methods)\n"

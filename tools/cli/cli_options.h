@@ -61,7 +61,8 @@ typedef struct cli_options {
     const char *save;   /**< --save FILE or NULL */
     bool capacity_set;  /**< --capacity given (else the loaded blob's, or the default) */
     bool exclusion_set; /**< --exclusion given (else a dataset folder's dataset.json's, or the default) */
-    bool history_set;   /**< --history given (else a loaded snapshot's, or the default, or a folder's frames) */
+    bool history_set;   /**< --history given (a --load'ed snapshot's history still replaces it; else the default,
+                             or a folder's frames) */
     bool weight_bits_set; /**< --weight-bits given: a --load or --map blob must have that format */
     char **inputs;      /**< IMAGE... or SOURCE */
     int input_count;
