@@ -40,14 +40,15 @@ for route in "${routes[@]}"; do
 done
 generate "${stress[0]}"
 # Also at the defaults and out of the sweep: each shared recording with its revisit at 0.8x and 1.25x the first
-# pass's speed, in 0.7x the light, and with a stop of 20 frames in the middle of its first pass or of its revisit
-# (python -m hsart.retime): the same places in fewer frames, dimmer, or one of them held.
+# pass's speed, in 0.7x the light, with a stop of 20 frames in the middle of its first pass or of its revisit, with
+# sensor noise, and at twice the frame rate (python -m hsart.retime): the same places in fewer frames, dimmer, one
+# of them held, noisier, or in twice the frames.
 retimed=()
 for d in "${shared[@]}"; do
   for opts in "--revisit-speed 0.8:revisit0.8x" "--revisit-speed 1.25:revisit1.25x" "--revisit-gain 0.7:gain0.7" \
               "--stop-first 20:stop20first" "--stop-revisit 20:stop20revisit" \
               "--stop-first 20 --noise 3:stop20first-noise3" "--stop-revisit 20 --noise 3:stop20revisit-noise3" \
-              "--noise 3:noise3"; do
+              "--noise 3:noise3" "--frame-rate 2:rate2x"; do
     folder="out/retimed/$(basename "$d")-${opts#*:}"
     if [ ! -f "$folder/dataset.json" ]; then
       rm -rf "$folder" # what an interrupted run left: hsart.retime writes into a new folder only

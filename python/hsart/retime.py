@@ -2,7 +2,7 @@
 carried over.
 
     python -m hsart.retime SRC --out DIR [--revisit-speed F] [--revisit-gain G]
-        [--stop-first N] [--stop-revisit N] [--noise S]
+        [--stop-first N] [--stop-revisit N] [--noise S] [--frame-rate K]
 
 SRC is a dataset folder (docs/contract.md section 8) whose ground truth has a
 revisit; DIR is a new or empty folder outside SRC. The recording's first pass
@@ -32,9 +32,18 @@ frame held, or every frame noisier:
                      in [0, 50] (default 0); frame i of the copy draws from
                      numpy's default_rng(i), so the copy is the same each
                      run, and a stop's copies differ by their noise only.
+  --frame-rate K     the camera at K x the frame rate, K in 1..4 (default
+                     1): every frame but the last is followed by K - 1
+                     blends toward the next one, (1 - j / K) x it + j / K x
+                     the next in RGB, rounded, j = 1 .. K - 1: both passes
+                     in K x the frames. A blend shows the place of its
+                     nearer frame (the earlier at a tie) and has its pairs,
+                     none with another frame of the same place; the copy's
+                     exclusion_frames is K x the source's (10 without one).
+                     With --revisit-gain and --noise only.
 
 At least one of them must change something (a speed that drops a frame, a
-gain that changes a pixel value, a stop, noise). Dropping frames is how a robot's
+gain that changes a pixel value, a stop, noise, a frame rate). Dropping frames is how a robot's
 other speed shows in its camera: the places are those of the recording, only
 passed in fewer frames. loops.csv keeps every true pair whose two frames are
 kept, renumbered (a source with positions.csv only has its ground truth,
@@ -67,12 +76,14 @@ SPEED_RANGE = (0.5, 2.0)
 GAIN_RANGE = (0.1, 2.0)
 STOP_MAX = 1000  # frames a stop may add
 NOISE_RANGE = (0.0, 50.0)  # sensor noise, 8-bit levels
+FRAME_RATE_MAX = 4  # times the source's frame rate
+DETECTOR_EXCLUSION = 10  # hsart.eval's exclusion for a recording whose dataset.json gives none
 KEPT_FIELDS = ("exclusion_frames", "source", "licence")  # of the source's dataset.json
 
 
-def check_options(revisit_speed=1.0, revisit_gain=1.0, stop_first=0, stop_revisit=0, noise=0.0):
-    """ValueError naming the option out of its range (or not a finite number, or a stop not a whole number),
-    or when none changes anything."""
+def check_options(revisit_speed=1.0, revisit_gain=1.0, stop_first=0, stop_revisit=0, noise=0.0, frame_rate=1):
+    """ValueError naming the option out of its range (or not a finite number, or a stop or a frame rate not a
+    whole number), a frame rate with a speed or a stop, or when none changes anything."""
     for name, value, (low, high) in (("revisit_speed", revisit_speed, SPEED_RANGE),
                                      ("revisit_gain", revisit_gain, GAIN_RANGE),
                                      ("noise", noise, NOISE_RANGE)):
@@ -82,9 +93,15 @@ def check_options(revisit_speed=1.0, revisit_gain=1.0, stop_first=0, stop_revisi
     for name, value in (("stop_first", stop_first), ("stop_revisit", stop_revisit)):
         if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= STOP_MAX:
             raise ValueError(f"{name} must be a whole number of frames in [0, {STOP_MAX}], got {value!r}")
-    if revisit_speed == 1 and round(255 * revisit_gain) == 255 and stop_first == stop_revisit == 0 and not noise:
+    if isinstance(frame_rate, bool) or not isinstance(frame_rate, int) or not 1 <= frame_rate <= FRAME_RATE_MAX:
+        raise ValueError(f"frame_rate must be a whole number in [1, {FRAME_RATE_MAX}], got {frame_rate!r}")
+    if frame_rate > 1 and (revisit_speed != 1 or stop_first or stop_revisit):
+        raise ValueError("frame_rate combines with revisit_gain and noise only, not with revisit_speed or a stop")
+    if revisit_speed == 1 and round(255 * revisit_gain) == 255 and stop_first == stop_revisit == 0 and not noise \
+            and frame_rate == 1:
         # then no pixel value changes either
-        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1, a stop or noise")
+        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1, a stop, noise "
+                         "or a frame_rate")
 
 
 def revisit_start(gt):
@@ -121,6 +138,17 @@ def with_stops(kept, start, stop_first, stop_revisit):
     return [f for frame in kept for f in [frame] * (1 + held.get(frame, 0))]
 
 
+def with_blends(frames, frame_rate):
+    """The copy's frames at frame_rate x the rate: (frame, j) for frame j / frame_rate of the way to the next
+    one, every frame but the last followed by frame_rate - 1 blends."""
+    return [(f, j) for f in range(frames) for j in range(frame_rate if f + 1 < frames else 1)]
+
+
+def place_of(frame, j, frame_rate):
+    """The source frame whose place a blend shows: the nearer one, the earlier at a tie."""
+    return frame + (2 * j > frame_rate)
+
+
 def retimed_pairs(gt, kept):
     """The true pairs (query, reference) of gt whose frames are both kept, in the kept frames' numbering: a
     frame kept more than once (a stop) gives each of its copies its pairs, and no pair with another copy."""
@@ -131,16 +159,20 @@ def retimed_pairs(gt, kept):
                   for q in copies[old_q] for r in copies[old_r] if r < q)
 
 
-def changes_of(start, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0, noise=0.0):
+def changes_of(start, revisit_speed, revisit_gain, stop_first=0, stop_revisit=0, noise=0.0, frame_rate=1):
     """For each option that changes something, in order: its part of the copy's name (revisitFx, gainG,
-    stopNfirst, stopNrevisit, noiseS) and its words in the description (start: the revisit's first frame)."""
+    stopNfirst, stopNrevisit, noiseS, rateKx) and its words in the description (start: the revisit's first
+    frame)."""
     return [(part, text) for changed, part, text in (
         (revisit_speed != 1, f"revisit{revisit_speed:g}x",
          f"its revisit (frames {start} on) at {revisit_speed:g}x the first pass's speed"),
         (revisit_gain != 1, f"gain{revisit_gain:g}", f"its revisit's light x {revisit_gain:g}"),
         (stop_first, f"stop{stop_first}first", f"a stop of {stop_first} frames in the middle of its first pass"),
         (stop_revisit, f"stop{stop_revisit}revisit", f"a stop of {stop_revisit} frames in the middle of its revisit"),
-        (noise, f"noise{noise:g}", f"sensor noise of {noise:g} levels on every frame")) if changed]
+        (noise, f"noise{noise:g}", f"sensor noise of {noise:g} levels on every frame"),
+        (frame_rate > 1, f"rate{frame_rate}x",
+         f"{frame_rate} x its frame rate ({frame_rate - 1} blend{'s' if frame_rate > 2 else ''} after every frame but the "
+         "last)")) if changed]
 
 
 def check_target(out, source):
@@ -156,23 +188,37 @@ def check_target(out, source):
         raise DatasetError(f"{out}: {above} is not a folder")
 
 
-def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0):
-    """The kept frames into folder/images, as PNG; out names the copy in an error."""
+def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0, blends=None):
+    """The kept frames into folder/images, as PNG; out names the copy in an error. blends: for each kept frame,
+    (j, k) when it is j / k of the way to the next source frame (with_blends), else None for every frame."""
     import cv2
     (folder / "images").mkdir()
     bgr = None
+    decoded = {}  # the last two source frames read: a blend needs the frame after its own
+
+    def read(frame):
+        if frame not in decoded:
+            path = ds.files[frame]
+            image = cv2.imread(str(path), cv2.IMREAD_COLOR)
+            if image is None:
+                raise DatasetError(f"{path}: OpenCV cannot read this image")
+            if frame >= start and revisit_gain != 1:
+                image = np.clip(np.rint(image.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
+            for old in [f for f in decoded if f < frame - 1]:
+                del decoded[old]
+            decoded[frame] = image
+        return decoded[frame]
+
     for i, frame in enumerate(kept):
         target = folder / "images" / f"{i:06d}.png"
-        if i > 0 and frame == kept[i - 1] and not noise:  # a held copy: its PNG again, not encoded again
+        j, k = blends[i] if blends else (0, 1)
+        if i > 0 and frame == kept[i - 1] and not j and not noise:  # a held copy: its PNG again, not encoded again
             shutil.copyfile(folder / "images" / f"{i - 1:06d}.png", target)
         else:
-            if i == 0 or frame != kept[i - 1]:  # else a held copy: the frame decoded for the one before
-                path = ds.files[frame]
-                bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
-                if bgr is None:
-                    raise DatasetError(f"{path}: OpenCV cannot read this image")
-                if frame >= start and revisit_gain != 1:
-                    bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
+            bgr = read(frame)
+            if j:  # a blend toward the next frame, each of the two with its own gain
+                mixed = (k - j) * bgr.astype(np.float64) + j * read(frame + 1).astype(np.float64)
+                bgr = np.clip(np.rint(mixed / k), 0, 255).astype(np.uint8)
             seen = bgr
             if noise:
                 deviates = np.random.default_rng(i).normal(0.0, noise, bgr.shape)
@@ -184,13 +230,13 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0
 
 
 def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, stop_first=0, stop_revisit=0,
-                  noise=0.0):
+                  noise=0.0, frame_rate=1):
     """The retimed copy of dataset folder src in out (see the module's text); returns its dataset.json as a dict.
     ValueError for options out of range or changing nothing, DatasetError for a source that is no dataset or
     has no revisit, for an out that is not a new or empty folder outside it and for a copy that would change
     nothing, OSError when it cannot be written. out is complete, or as it was: an exception, Ctrl-C among
     them, removes the temporary folder (.NAME.partial.* beside out); only a SIGKILL can leave it."""
-    check_options(revisit_speed, revisit_gain, stop_first, stop_revisit, noise)
+    check_options(revisit_speed, revisit_gain, stop_first, stop_revisit, noise, frame_rate)
     ds = Dataset(src)
     start = revisit_start(ds.gt)
     thinned = kept_frames(len(ds), start, revisit_speed)
@@ -200,23 +246,30 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, 
     if stop_first and start == 0:  # a revisit from frame 0 on: revisit_start is the first frame with a pair
         raise DatasetError(f"{ds.name} has no first pass before its revisit (frame 0 has a true pair): no stop in it")
     kept = with_stops(thinned, start, stop_first, stop_revisit)
+    blends = None
+    if frame_rate > 1:  # check_options: no speed and no stop, so kept is every frame
+        positions = with_blends(len(ds), frame_rate)
+        kept, blends = [f for f, _ in positions], [(j, frame_rate) for _, j in positions]
     out = pathlib.Path(out).resolve()  # "." and a link to a folder are the folder itself
     check_target(out, ds.root)
-    changes = changes_of(start, revisit_speed, revisit_gain, stop_first, stop_revisit, noise)
+    changes = changes_of(start, revisit_speed, revisit_gain, stop_first, stop_revisit, noise, frame_rate)
     meta = {"name": "-".join([ds.name] + [part for part, _ in changes]), "retimed_from": ds.name,
             "description": f"{ds.name} with {' and '.join(text for _, text in changes)} (python -m hsart.retime): "
                            f"{len(kept)} frames from its {len(ds)}",
             "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "stop_first": stop_first,
-            "stop_revisit": stop_revisit, "noise": noise, "frames": len(kept),
+            "stop_revisit": stop_revisit, "noise": noise, "frame_rate": frame_rate, "frames": len(kept),
             **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
+    if frame_rate > 1:  # the same time, in frame_rate x the frames
+        meta["exclusion_frames"] = frame_rate * int(ds.meta.get("exclusion_frames", DETECTOR_EXCLUSION))
+    places = kept if blends is None else [place_of(f, j, frame_rate) for f, (j, _) in zip(kept, blends)]
     made = [p for p in [out.parent, *out.parent.parents] if not p.exists()]  # the folders to make above out
     out.parent.mkdir(parents=True, exist_ok=True)
     partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.partial.", dir=out.parent))  # one rename
     try:
-        write_frames(ds, kept, start, revisit_gain, partial, out, progress, noise)
+        write_frames(ds, kept, start, revisit_gain, partial, out, progress, noise, blends)
         with open(partial / "loops.csv", "w") as f:
             f.write("query,reference\n")
-            f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, kept))
+            f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, places))
         if (ds.root / "NOTICE").is_file():
             shutil.copyfile(ds.root / "NOTICE", partial / "NOTICE")
         (partial / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
@@ -259,19 +312,23 @@ def main(argv=None):
     ap.add_argument("--noise", type=float, default=0.0, metavar="S",
                     help=f"every frame through sensor noise of S levels, S in [{NOISE_RANGE[0]:g}, "
                          f"{NOISE_RANGE[1]:g}] (default 0)")
+    ap.add_argument("--frame-rate", type=int, default=1, metavar="K",
+                    help=f"the camera at K x the frame rate, K in 1..{FRAME_RATE_MAX}: blends between frames "
+                         "(default 1)")
     args = ap.parse_args(argv)
     try:
-        check_options(args.revisit_speed, args.revisit_gain, args.stop_first, args.stop_revisit, args.noise)
+        check_options(args.revisit_speed, args.revisit_gain, args.stop_first, args.stop_revisit, args.noise,
+                      args.frame_rate)
     except ValueError as exc:
         message = str(exc)
-        for name in ("revisit_speed", "revisit_gain", "stop_first", "stop_revisit", "noise"):
+        for name in ("revisit_speed", "revisit_gain", "stop_first", "stop_revisit", "noise", "frame_rate"):
             message = message.replace(name, "--" + name.replace("_", "-"))
         ap.error(message)
     # A kill (SIGTERM) unwinds like Ctrl-C, so that the temporary folder goes with it.
     previous = signal.signal(signal.SIGTERM, _terminated)
     try:
         meta = write_retimed(args.source, args.out, args.revisit_speed, args.revisit_gain, None, args.stop_first,
-                             args.stop_revisit, args.noise)
+                             args.stop_revisit, args.noise, args.frame_rate)
     except KeyboardInterrupt:
         print(f"hsart.retime: interrupted: {args.out} is as it was", file=sys.stderr)
         return 130

@@ -66,6 +66,44 @@ def test_the_copy_keeps_the_places_and_their_ground_truth(recording, tmp_path):
     assert (out / "NOTICE").read_text() == "the walk's licence\n"
 
 
+def test_with_blends_puts_frame_rate_minus_one_blends_after_every_frame_but_the_last():
+    assert retime.with_blends(3, 2) == [(0, 0), (0, 1), (1, 0), (1, 1), (2, 0)]
+    assert retime.with_blends(2, 3) == [(0, 0), (0, 1), (0, 2), (1, 0)]
+    assert [retime.place_of(0, j, 2) for j in range(2)] == [0, 0]  # halfway: the earlier frame's place
+    assert [retime.place_of(4, j, 3) for j in range(3)] == [4, 4, 5]
+    assert [retime.place_of(4, j, 4) for j in range(4)] == [4, 4, 4, 5]
+
+
+@pytest.mark.parametrize("rate,gain", [(2, 1.0), (3, 0.7)])
+def test_a_higher_frame_rate_blends_between_frames(recording, tmp_path, rate, gain):
+    """Both passes in rate x the frames: every frame of the source, then rate - 1 blends toward the next, each
+    with the pairs of its nearer frame; the exclusion in frames grows with the rate."""
+    out = tmp_path / "fast"
+    meta = retime.write_retimed(recording, out, frame_rate=rate, revisit_gain=gain)
+    copy, source = Dataset(out), Dataset(recording)
+    positions = retime.with_blends(FRAMES, rate)
+    assert len(copy) == meta["frames"] == rate * (FRAMES - 1) + 1
+    lit = [np.clip(np.rint(frame_image(t) * (gain if t >= REVISIT else 1.0)), 0, 255) for t in range(FRAMES)]
+    for i, (t, j) in enumerate(positions):
+        want = lit[t] if not j else np.clip(np.rint(((rate - j) * lit[t] + j * lit[t + 1]) / rate), 0, 255)
+        assert np.array_equal(cv2.imread(str(copy.files[i])), want.astype(np.uint8)), (i, t, j)
+    places = [retime.place_of(t, j, rate) for t, j in positions]
+    assert set(zip(*np.nonzero(copy.gt))) == {
+        (q, r) for q in range(len(places)) for r in range(q) if source.gt[places[q], places[r]]}
+    assert meta["exclusion_frames"] == rate * 5 and meta["frame_rate"] == rate
+    assert meta["name"] == "walk-" + ("gain0.7-" if gain != 1 else "") + f"rate{rate}x"
+
+
+@pytest.mark.parametrize("kwargs,word", [(dict(frame_rate=5), "frame_rate"), (dict(frame_rate=0), "frame_rate"),
+                                         (dict(frame_rate=2.0), "frame_rate"), (dict(frame_rate=True), "frame_rate"),
+                                         (dict(frame_rate=2, revisit_speed=1.25), "frame_rate combines"),
+                                         (dict(frame_rate=2, stop_first=3), "frame_rate combines")])
+def test_a_bad_frame_rate_is_refused_by_name(recording, tmp_path, kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        retime.write_retimed(recording, tmp_path / "z", **kwargs)
+    assert not (tmp_path / "z").exists()
+
+
 def test_a_dimmer_revisit_changes_the_revisit_only(recording, tmp_path):
     out = tmp_path / "dim"
     meta = retime.write_retimed(recording, out, revisit_gain=0.7)
