@@ -193,7 +193,6 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0
     (j, k) when it is j / k of the way to the next source frame (with_blends), else None for every frame."""
     import cv2
     (folder / "images").mkdir()
-    bgr = None
     decoded = {}  # the last two source frames read: a blend needs the frame after its own
 
     def read(frame):
