@@ -1,5 +1,5 @@
-"""A real recording with its revisit at another speed or in another light, with a stop or sensor noise, ground truth
-carried over.
+"""A real recording with its revisit at another speed or in another light, with a stop or sensor noise, or at a
+higher frame rate, ground truth carried over.
 
     python -m hsart.retime SRC --out DIR [--revisit-speed F] [--revisit-gain G]
         [--stop-first N] [--stop-revisit N] [--noise S] [--frame-rate K]
@@ -9,7 +9,7 @@ revisit; DIR is a new or empty folder outside SRC. The recording's first pass
 is every frame before its first query frame with a true pair, its revisit
 every frame from there on. DIR gets the same frames, decoded and written
 again as PNG, with fewer of them on one side, the revisit dimmer, one
-frame held, or every frame noisier:
+frame held, every frame noisier, or blends between them:
 
   --revisit-speed F  the revisit at F x the first pass's speed, F in
                      [0.5, 2] (default 1): for F > 1 the revisit keeps its
@@ -35,10 +35,12 @@ frame held, or every frame noisier:
   --frame-rate K     the camera at K x the frame rate, K in 1..4 (default
                      1): every frame but the last is followed by K - 1
                      blends toward the next one, (1 - j / K) x it + j / K x
-                     the next in RGB, rounded, j = 1 .. K - 1: both passes
-                     in K x the frames. A blend shows the place of its
-                     nearer frame (the earlier at a tie) and has its pairs,
-                     none with another frame of the same place; the copy's
+                     the next in RGB, rounded to the nearest (halves to
+                     even), j = 1 .. K - 1: both passes in K x the frames.
+                     A blend shows the place of its nearer frame (the
+                     earlier at a tie), has its pairs, none with another
+                     frame of the same place, and the revisit's gain when
+                     that frame lies in the revisit; the copy's
                      exclusion_frames is K x the source's (10 without one).
                      With --revisit-gain and --noise only.
 
@@ -50,10 +52,11 @@ kept, renumbered (a source with positions.csv only has its ground truth,
 positions within gt_radius_m, written out the same way). A pair whose two
 frames both lie in the revisit (rtabmap-samples' frames 78 to 83 against 40
 to 45) keeps its own relative speed. dataset.json keeps the source's
-exclusion_frames, source and licence fields and records retimed_from,
-revisit_speed, revisit_gain, stop_first, stop_revisit, noise, frames and a
-description; its name says them, e.g. corridor-revisit1.25x,
-corridor-gain0.7, corridor-stop20first or corridor-stop20revisit-noise3. The source's NOTICE is copied
+exclusion_frames (K x it with --frame-rate K), source and licence fields and
+records retimed_from, revisit_speed, revisit_gain, stop_first, stop_revisit,
+noise, frame_rate, frames and a description; its name says them, e.g.
+corridor-revisit1.25x, corridor-gain0.7, corridor-stop20first,
+corridor-stop20revisit-noise3 or corridor-rate2x. The source's NOTICE is copied
 with its frames. The copy is written into a temporary folder beside DIR and
 moved there whole: a failed or interrupted copy (Ctrl-C, SIGTERM) leaves
 DIR as it was.
@@ -70,7 +73,7 @@ import tempfile
 
 import numpy as np
 
-from .dataset import Dataset, DatasetError
+from .dataset import MAX_EXCLUSION, Dataset, DatasetError
 
 SPEED_RANGE = (0.5, 2.0)
 GAIN_RANGE = (0.1, 2.0)
@@ -100,8 +103,8 @@ def check_options(revisit_speed=1.0, revisit_gain=1.0, stop_first=0, stop_revisi
     if revisit_speed == 1 and round(255 * revisit_gain) == 255 and stop_first == stop_revisit == 0 and not noise \
             and frame_rate == 1:
         # then no pixel value changes either
-        raise ValueError("nothing to change: give a revisit_speed or a revisit_gain other than 1, a stop, noise "
-                         "or a frame_rate")
+        raise ValueError("nothing to change: give a revisit_speed, a revisit_gain or a frame_rate other than 1, a "
+                         "stop or noise")
 
 
 def revisit_start(gt):
@@ -201,8 +204,6 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0
             image = cv2.imread(str(path), cv2.IMREAD_COLOR)
             if image is None:
                 raise DatasetError(f"{path}: OpenCV cannot read this image")
-            if frame >= start and revisit_gain != 1:
-                image = np.clip(np.rint(image.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
             for old in [f for f in decoded if f < frame - 1]:
                 del decoded[old]
             decoded[frame] = image
@@ -215,9 +216,11 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0
             shutil.copyfile(folder / "images" / f"{i - 1:06d}.png", target)
         else:
             bgr = read(frame)
-            if j:  # a blend toward the next frame, each of the two with its own gain
+            if j:  # a blend toward the next frame
                 mixed = (k - j) * bgr.astype(np.float64) + j * read(frame + 1).astype(np.float64)
                 bgr = np.clip(np.rint(mixed / k), 0, 255).astype(np.uint8)
+            if revisit_gain != 1 and place_of(frame, j, k) >= start:  # the light of the pass it shows
+                bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
             seen = bgr
             if noise:
                 deviates = np.random.default_rng(i).normal(0.0, noise, bgr.shape)
@@ -260,6 +263,9 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, 
             **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
     if frame_rate > 1:  # the same time, in frame_rate x the frames
         meta["exclusion_frames"] = frame_rate * int(ds.meta.get("exclusion_frames", DETECTOR_EXCLUSION))
+        if meta["exclusion_frames"] > MAX_EXCLUSION:
+            raise DatasetError(f"{ds.name}'s exclusion_frames x {frame_rate} is above {MAX_EXCLUSION}: "
+                               "no dataset.json could hold it")
     places = kept if blends is None else [place_of(f, j, frame_rate) for f, (j, _) in zip(kept, blends)]
     made = [p for p in [out.parent, *out.parent.parents] if not p.exists()]  # the folders to make above out
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -83,21 +83,39 @@ def test_a_higher_frame_rate_blends_between_frames(recording, tmp_path, rate, ga
     copy, source = Dataset(out), Dataset(recording)
     positions = retime.with_blends(FRAMES, rate)
     assert len(copy) == meta["frames"] == rate * (FRAMES - 1) + 1
-    lit = [np.clip(np.rint(frame_image(t) * (gain if t >= REVISIT else 1.0)), 0, 255) for t in range(FRAMES)]
-    for i, (t, j) in enumerate(positions):
-        want = lit[t] if not j else np.clip(np.rint(((rate - j) * lit[t] + j * lit[t + 1]) / rate), 0, 255)
-        assert np.array_equal(cv2.imread(str(copy.files[i])), want.astype(np.uint8)), (i, t, j)
     places = [retime.place_of(t, j, rate) for t, j in positions]
+    for i, (t, j) in enumerate(positions):
+        raw = frame_image(t).astype(np.float64)
+        if j:
+            raw = np.clip(np.rint(((rate - j) * raw + j * frame_image(t + 1).astype(np.float64)) / rate), 0, 255)
+        want = np.clip(np.rint(raw * (gain if places[i] >= REVISIT else 1.0)), 0, 255)  # the light of its place
+        assert np.array_equal(cv2.imread(str(copy.files[i])), want.astype(np.uint8)), (i, t, j)
     assert set(zip(*np.nonzero(copy.gt))) == {
         (q, r) for q in range(len(places)) for r in range(q) if source.gt[places[q], places[r]]}
     assert meta["exclusion_frames"] == rate * 5 and meta["frame_rate"] == rate
     assert meta["name"] == "walk-" + ("gain0.7-" if gain != 1 else "") + f"rate{rate}x"
 
 
+def test_blends_through_noise_and_from_the_command_line(recording, tmp_path):
+    """Noise is drawn for every frame of the copy, blends too, the same each run; the command line writes the
+    copy write_retimed writes."""
+    noisy = retime.write_retimed(recording, tmp_path / "a", frame_rate=2, noise=3.0)
+    plain = retime.write_retimed(recording, tmp_path / "b", frame_rate=2)
+    assert noisy["name"] == "walk-noise3-rate2x" and noisy["frames"] == plain["frames"] == 2 * FRAMES - 1
+    p = subprocess.run([sys.executable, "-m", "hsart.retime", str(recording), "--out", str(tmp_path / "c"),
+                        "--frame-rate", "2", "--noise", "3"], capture_output=True, text=True)
+    assert p.returncode == 0 and p.stdout == f"wrote {2 * FRAMES - 1} frames to {tmp_path / 'c'} (walk-noise3-rate2x)\n"
+    a, b, c = (sorted((tmp_path / x / "images").iterdir()) for x in "abc")
+    assert all(x.read_bytes() == z.read_bytes() for x, z in zip(a, c))  # the same noise each run
+    assert sum(not np.array_equal(cv2.imread(str(x)), cv2.imread(str(y))) for x, y in zip(a, b)) == len(a)
+    assert (tmp_path / "a" / "loops.csv").read_text() == (tmp_path / "b" / "loops.csv").read_text()
+
+
 @pytest.mark.parametrize("kwargs,word", [(dict(frame_rate=5), "frame_rate"), (dict(frame_rate=0), "frame_rate"),
                                          (dict(frame_rate=2.0), "frame_rate"), (dict(frame_rate=True), "frame_rate"),
                                          (dict(frame_rate=2, revisit_speed=1.25), "frame_rate combines"),
-                                         (dict(frame_rate=2, stop_first=3), "frame_rate combines")])
+                                         (dict(frame_rate=2, stop_first=3), "frame_rate combines"),
+                                         (dict(frame_rate=2, stop_revisit=3), "frame_rate combines")])
 def test_a_bad_frame_rate_is_refused_by_name(recording, tmp_path, kwargs, word):
     with pytest.raises(ValueError, match=word):
         retime.write_retimed(recording, tmp_path / "z", **kwargs)
