@@ -153,8 +153,9 @@ def place_of(frame, j, frame_rate):
 
 
 def retimed_pairs(gt, kept):
-    """The true pairs (query, reference) of gt whose frames are both kept, in the kept frames' numbering: a
-    frame kept more than once (a stop) gives each of its copies its pairs, and no pair with another copy."""
+    """The true pairs (query, reference) of gt whose frames are both kept, in the kept frames' numbering (kept:
+    the source frame whose place each frame of the copy shows): a frame kept more than once (a stop, or a
+    frame and the blends nearer it) gives each of its copies its pairs, and no pair with another copy."""
     copies = {}
     for i, old in enumerate(kept):
         copies.setdefault(old, []).append(i)
@@ -191,9 +192,9 @@ def check_target(out, source):
         raise DatasetError(f"{out}: {above} is not a folder")
 
 
-def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0, blends=None):
-    """The kept frames into folder/images, as PNG; out names the copy in an error. blends: for each kept frame,
-    (j, k) when it is j / k of the way to the next source frame (with_blends), else None for every frame."""
+def write_frames(ds, positions, frame_rate, start, revisit_gain, folder, out, progress, noise=0.0):
+    """The copy's frames into folder/images, as PNG; out names the copy in an error. positions: (frame, j) for
+    each, source frame `frame`, or j / frame_rate of the way from it to the next (with_blends)."""
     import cv2
     (folder / "images").mkdir()
     decoded = {}  # the last two source frames read: a blend needs the frame after its own
@@ -209,17 +210,16 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0
             decoded[frame] = image
         return decoded[frame]
 
-    for i, frame in enumerate(kept):
+    for i, (frame, j) in enumerate(positions):
         target = folder / "images" / f"{i:06d}.png"
-        j, k = blends[i] if blends else (0, 1)
-        if i > 0 and frame == kept[i - 1] and not j and not noise:  # a held copy: its PNG again, not encoded again
+        if i > 0 and positions[i - 1] == (frame, j) and not noise:  # a held copy: its PNG again, not encoded again
             shutil.copyfile(folder / "images" / f"{i - 1:06d}.png", target)
         else:
             bgr = read(frame)
             if j:  # a blend toward the next frame
-                mixed = (k - j) * bgr.astype(np.float64) + j * read(frame + 1).astype(np.float64)
-                bgr = np.clip(np.rint(mixed / k), 0, 255).astype(np.uint8)
-            if revisit_gain != 1 and place_of(frame, j, k) >= start:  # the light of the pass it shows
+                mixed = (frame_rate - j) * bgr.astype(np.float64) + j * read(frame + 1).astype(np.float64)
+                bgr = np.clip(np.rint(mixed / frame_rate), 0, 255).astype(np.uint8)
+            if revisit_gain != 1 and place_of(frame, j, frame_rate) >= start:  # the light of the pass it shows
                 bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
             seen = bgr
             if noise:
@@ -228,7 +228,7 @@ def write_frames(ds, kept, start, revisit_gain, folder, out, progress, noise=0.0
             if not cv2.imwrite(str(target), seen, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
                 raise OSError(f"cannot write {out}: OpenCV could not write frame {i} as PNG")
         if progress:
-            progress(i + 1, len(kept))
+            progress(i + 1, len(positions))
 
 
 def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, stop_first=0, stop_revisit=0,
@@ -248,30 +248,28 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, 
     if stop_first and start == 0:  # a revisit from frame 0 on: revisit_start is the first frame with a pair
         raise DatasetError(f"{ds.name} has no first pass before its revisit (frame 0 has a true pair): no stop in it")
     kept = with_stops(thinned, start, stop_first, stop_revisit)
-    blends = None
-    if frame_rate > 1:  # check_options: no speed and no stop, so kept is every frame
-        positions = with_blends(len(ds), frame_rate)
-        kept, blends = [f for f, _ in positions], [(j, frame_rate) for _, j in positions]
+    # check_options: a frame rate comes with no speed and no stop, so kept is then every frame
+    positions = with_blends(len(ds), frame_rate) if frame_rate > 1 else [(f, 0) for f in kept]
+    places = [place_of(f, j, frame_rate) for f, j in positions]
     out = pathlib.Path(out).resolve()  # "." and a link to a folder are the folder itself
     check_target(out, ds.root)
     changes = changes_of(start, revisit_speed, revisit_gain, stop_first, stop_revisit, noise, frame_rate)
     meta = {"name": "-".join([ds.name] + [part for part, _ in changes]), "retimed_from": ds.name,
             "description": f"{ds.name} with {' and '.join(text for _, text in changes)} (python -m hsart.retime): "
-                           f"{len(kept)} frames from its {len(ds)}",
+                           f"{len(positions)} frames from its {len(ds)}",
             "revisit_speed": revisit_speed, "revisit_gain": revisit_gain, "stop_first": stop_first,
-            "stop_revisit": stop_revisit, "noise": noise, "frame_rate": frame_rate, "frames": len(kept),
+            "stop_revisit": stop_revisit, "noise": noise, "frame_rate": frame_rate, "frames": len(positions),
             **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
     if frame_rate > 1:  # the same time, in frame_rate x the frames
         meta["exclusion_frames"] = frame_rate * int(ds.meta.get("exclusion_frames", DETECTOR_EXCLUSION))
         if meta["exclusion_frames"] > MAX_EXCLUSION:
             raise DatasetError(f"{ds.name}'s exclusion_frames x {frame_rate} is above {MAX_EXCLUSION}: "
                                "no dataset.json could hold it")
-    places = kept if blends is None else [place_of(f, j, frame_rate) for f, (j, _) in zip(kept, blends)]
     made = [p for p in [out.parent, *out.parent.parents] if not p.exists()]  # the folders to make above out
     out.parent.mkdir(parents=True, exist_ok=True)
     partial = pathlib.Path(tempfile.mkdtemp(prefix=f".{out.name}.partial.", dir=out.parent))  # one rename
     try:
-        write_frames(ds, kept, start, revisit_gain, partial, out, progress, noise, blends)
+        write_frames(ds, positions, frame_rate, start, revisit_gain, partial, out, progress, noise)
         with open(partial / "loops.csv", "w") as f:
             f.write("query,reference\n")
             f.writelines(f"{q},{r}\n" for q, r in retimed_pairs(ds.gt, places))
