@@ -45,6 +45,9 @@ endif
 if get_option('no_avx2')
   hsart_option_args += '-DHSART_NO_AVX2'
 endif
+if get_option('weight_bits') != 'both'
+  hsart_option_args += '-DHSART_WEIGHT_BITS=' + get_option('weight_bits')
+endif
 
 if get_option('stack_usage')
   hsart_option_args += ['-fstack-usage', '-fcallgraph-info=su']
@@ -83,5 +86,6 @@ summary({
   'no_simd' : get_option('no_simd'),
   'no_seq_diag' : get_option('no_seq_diag'),
   'no_avx2' : get_option('no_avx2'),
+  'weight_bits' : get_option('weight_bits'),
   'python_package' : get_option('python_package'),
 }, section : 'hsart')

@@ -36,7 +36,8 @@ hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t
     if (config->capacity > HSART_ART_MAX_CAPACITY) {
         return HSART_ERR_CAPACITY;
     }
-    if (config->weight_bits != 0u && config->weight_bits != 8u && config->weight_bits != 16u) {
+    if ((config->weight_bits != 0u && config->weight_bits != 8u && config->weight_bits != 16u) ||
+        !hsart_art_weight_bits_kept(config->weight_bits)) {
         return HSART_ERR_WEIGHT_BITS;
     }
     /* uint16_t elements a cell: 2 * dim weights, or 2 * dim bytes with 8-bit weights (<= 65536). */

@@ -12,10 +12,37 @@
 
 #define HSART_UNORM8_SCALE 257u /* 65535 / 255: an 8-bit value in unorm16 units */
 
-/* The configuration's weights are unorm8 (weight_bits 8). */
+#if defined(HSART_WEIGHT_BITS) && HSART_WEIGHT_BITS != 8 && HSART_WEIGHT_BITS != 16
+#error "HSART_WEIGHT_BITS is 8 or 16 (options.h), or left undefined for both"
+#endif
+
+/* Whether this build keeps the weight format weight_bits names (0 or 16: unorm16, 8: unorm8): both unless
+ * HSART_WEIGHT_BITS (options.h) keeps one. */
+static inline int hsart_art_weight_bits_kept(uint32_t weight_bits)
+{
+#if defined(HSART_WEIGHT_BITS) && HSART_WEIGHT_BITS == 8
+    return weight_bits == 8u;
+#elif defined(HSART_WEIGHT_BITS)
+    return weight_bits != 8u;
+#else
+    (void)weight_bits;
+    return 1;
+#endif
+}
+
+/*
+ * The configuration's weights are unorm8 (weight_bits 8). With HSART_WEIGHT_BITS a constant, so that the
+ * other format's code folds away: only for a configuration whose format the build keeps, which every
+ * memory's is (hsart_art_buffer_lengths refuses the other, and so does every reader of a blob's header).
+ */
 static inline int hsart_art_is_narrow(const hsart_art_config_t *config)
 {
+#ifdef HSART_WEIGHT_BITS
+    (void)config;
+    return HSART_WEIGHT_BITS == 8;
+#else
     return config->weight_bits == 8u;
+#endif
 }
 
 /* Bytes of one cell's 2 * dim weights: 2 or 1 a weight. */

@@ -74,6 +74,7 @@ static void header_write(const hsart_art_t *art, uint8_t *h)
  */
 static hsart_status_t header_read(const uint8_t *h, size_t avail, size_t length, header_t *out)
 {
+    uint32_t format;
     if (avail < 4) {
         return HSART_ERR_TRUNCATED;
     }
@@ -92,20 +93,27 @@ static hsart_status_t header_read(const uint8_t *h, size_t avail, size_t length,
     if (avail < HSART_PERSIST_HEADER_LENGTH) {
         return HSART_ERR_TRUNCATED;
     }
+    format = hsart_le16_get(h + FORMAT_AT);
+    if (format != 0u && format != FORMAT_UNORM8) {
+        return HSART_ERR_CORRUPT; /* no such format: the payload's length cannot follow */
+    }
     memset(out, 0, sizeof *out);
     out->config.dim = hsart_le32_get(h + 8);
     out->config.capacity = hsart_le32_get(h + 12);
     out->config.vigilance = hsart_le16_get(h + 16);
     out->config.choice = hsart_le16_get(h + 18);
     out->config.learning_rate = hsart_le16_get(h + 20);
-    out->config.weight_bits = hsart_le16_get(h + FORMAT_AT) == FORMAT_UNORM8 ? 8u : 16u;
+    out->config.weight_bits = format == FORMAT_UNORM8 ? 8u : 16u;
+    if (!hsart_art_weight_bits_kept(out->config.weight_bits)) {
+        return HSART_ERR_WEIGHT_BITS; /* the format this build left out (HSART_WEIGHT_BITS) */
+    }
     out->reserved = hsart_le32_get(h + 36);
     out->count = hsart_le32_get(h + 24);
     out->frames = hsart_le32_get(h + 28);
     out->payload = hsart_le32_get(h + 32);
     /* The payload length must follow from dim, count and the weight format, which locate the CRC. */
-    out->total = blob_size(out->config.dim, out->count, hsart_art_is_narrow(&out->config));
-    if ((hsart_le16_get(h + FORMAT_AT) != 0u && hsart_le16_get(h + FORMAT_AT) != FORMAT_UNORM8) || out->total == 0 || out->total - HSART_PERSIST_HEADER_LENGTH - CRC_BYTES != out->payload) {
+    out->total = blob_size(out->config.dim, out->count, format == FORMAT_UNORM8);
+    if (out->total == 0 || out->total - HSART_PERSIST_HEADER_LENGTH - CRC_BYTES != out->payload) {
         return HSART_ERR_CORRUPT;
     }
     if (length < out->total) {

@@ -323,9 +323,11 @@ static uint32_t decide(const hsart_tracker_t *tracker, hsart_tracker_decision_t 
     return c->min_follow_score > 0 && (d->loop || on_path) ? best + 1u : 0u;
 }
 
-/* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. */
-static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length, bool learn,
-                              hsart_art_result_t *r)
+/* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. Out of line: with one
+ * weight format built (HSART_WEIGHT_BITS) GCC inlined it, and the stacked arguments of its call took 8 B more of
+ * hsart_tracker_descriptor's frame, on the working memory's deepest path (tools/footprint.py). */
+HSART_NOINLINE static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length,
+                                             bool learn, hsart_art_result_t *r)
 {
     hsart_art_t *memory = &tracker->memory;
     if (narrow) {

@@ -6,6 +6,7 @@
 # sequence matcher's candidate scores) also
 # run against a library with SSE2 but not AVX2, so that each of their loops
 # (portable, SSE2, AVX2) is tested on an AVX2 machine.
+python3 = find_program('python3')
 variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD', '-DHSART_NO_SEQ_DIAG']
 hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
@@ -23,10 +24,17 @@ v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [], 'art8' : [],
               'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : [],
               'journal_tracker' : [], 'map' : [], 'tracker_map' : [], 'wm' : []}
+# One weight format (HSART_WEIGHT_BITS=16, options.h): every suite but the 8-bit one's runs against it too.
+hsart_w16 = static_library('hsart_w16', hsart_sources,
+  include_directories : hsart_inc,
+  c_args : hsart_c_args + ['-DHSART_WEIGHT_BITS=16'])
 foreach name, test_args : unit_tests
   variants = test_variants
   if name in sse2_tests and is_variable('hsart_sse2')
     variants += [['_sse2', hsart_sse2, ['-DHSART_NO_AVX2']]]
+  endif
+  if name != 'art8'
+    variants += [['_w16', hsart_w16, ['-DHSART_WEIGHT_BITS=16']]]
   endif
   foreach variant : variants
     exe = executable('test_' + name + variant[0], 'test_' + name + '.c',
@@ -36,6 +44,20 @@ foreach name, test_args : unit_tests
       dependencies : cmocka_dep)
     test(name + variant[0], exe, args : test_args, suite : 'unit', timeout : 300)
   endforeach
+endforeach
+
+# A one-format library gives the full library's results for its format, and refuses the other at every door:
+# tests/weight_bits.c's digests, built against each.
+hsart_w8 = static_library('hsart_w8', hsart_sources,
+  include_directories : hsart_inc,
+  c_args : hsart_c_args + ['-DHSART_WEIGHT_BITS=8'])
+weight_bits_full = executable('weight_bits_full', 'weight_bits.c',
+  include_directories : hsart_inc, link_with : hsart_static)
+foreach bits, lib : {'16' : hsart_w16, '8' : hsart_w8}
+  one_format = executable('weight_bits_' + bits, 'weight_bits.c',
+    include_directories : hsart_inc, c_args : ['-DHSART_WEIGHT_BITS=' + bits], link_with : lib)
+  test('weight_bits_' + bits, python3,
+    args : [meson.current_source_dir() / 'same_digests.py', weight_bits_full, one_format, bits], suite : 'unit')
 endforeach
 
 # Two instances in two threads give what they give one after the other.
@@ -65,7 +87,6 @@ if host_machine.cpu_family() == 'x86_64' and cc.has_argument('-mgeneral-regs-onl
 endif
 
 # The reciprocal table and the sequence codelet in src/ are what the committed generators write.
-python3 = find_program('python3')
 test('seq_codelet_current', python3,
   args : [meson.project_source_root() / 'tools' / 'gen' / 'gen_seq_codelet.py', '--check'],
   suite : 'generated')

@@ -334,11 +334,13 @@ static void small_memory_16_bits(void **state)
     small_memory_finds_the_revisit(16);
 }
 
+#if !defined(HSART_WEIGHT_BITS) || HSART_WEIGHT_BITS == 8
 static void small_memory_8_bits(void **state)
 {
     (void)state;
     small_memory_finds_the_revisit(8);
 }
+#endif
 
 /*
  * After a loop, the cells that follow its matched frame's cell are in the slots and touched at this frame:
@@ -475,8 +477,12 @@ static void bad_inputs_and_failing_stores(void **state)
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
     assert_int_equal(bytes, 40 + 4 * DIM + 4);
     c.memory.weight_bits = 8;
+#if defined(HSART_WEIGHT_BITS) && HSART_WEIGHT_BITS == 16
+    assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_ERR_WEIGHT_BITS); /* left out of this build */
+#else
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
     assert_int_equal(bytes, 40 + 2 * DIM + 4);
+#endif
     c.memory.weight_bits = 16;
     assert_int_equal(hsart_wm_record_bytes(NULL, &bytes), HSART_ERR_NULL_POINTER);
     assert_int_equal(hsart_wm_arena_words(&c, NULL), HSART_ERR_NULL_POINTER);
@@ -551,7 +557,9 @@ int main(void)
         cmocka_unit_test(room_for_every_cell_is_the_tracker),
         cmocka_unit_test(holding_frames),
         cmocka_unit_test(small_memory_16_bits),
+#if !defined(HSART_WEIGHT_BITS) || HSART_WEIGHT_BITS == 8
         cmocka_unit_test(small_memory_8_bits),
+#endif
         cmocka_unit_test(a_loop_brings_its_stretch_back),
         cmocka_unit_test(records_round_trip),
         cmocka_unit_test(bad_inputs_and_failing_stores),

@@ -84,7 +84,8 @@ typedef struct hsart_art_config {
     uint16_t choice;        /**< alpha_q, unorm16, >= 1; default 66 (0.001) */
     uint16_t learning_rate; /**< beta_q, unorm16, >= 1; default 65535 (1.0, fast learning) */
     uint16_t weight_bits;   /**< 16: unorm16 weights and descriptors (default; 0 means 16 too),
-                                 8: unorm8 (docs/contract.md section 4.6); nothing else */
+                                 8: unorm8 (docs/contract.md section 4.6); nothing else, and only the
+                                 one format a build with HSART_WEIGHT_BITS keeps (options.h) */
 } hsart_art_config_t;
 
 /** Per-cell metadata, kept beside the weights. 16 bytes. */
@@ -144,8 +145,9 @@ HSART_API hsart_art_config_t hsart_art_config_default(void);
  * @param cells_len   out: hsart_cell_t elements, capacity
  * @return HSART_OK, HSART_ERR_NULL_POINTER, HSART_ERR_DIMENSION,
  *         HSART_ERR_CAPACITY, HSART_ERR_WEIGHT_BITS (weight_bits not 0, 8
- *         or 16), or HSART_ERR_SIZE_OVERFLOW when the weights' byte count
- *         does not fit in size_t.
+ *         or 16, or the format a build with HSART_WEIGHT_BITS left out), or
+ *         HSART_ERR_SIZE_OVERFLOW when the weights' byte count does not fit
+ *         in size_t.
  */
 HSART_API hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t *weights_len,
                                         size_t *cells_len);

@@ -58,7 +58,8 @@ typedef enum hsart_status {
     HSART_ERR_MAP = -37,               /**< a map cannot be read in place (a big-endian host, an odd address),
                                             or a load would overwrite a memory's map (map.h) */
     HSART_ERR_WEIGHT_BITS = -38,       /**< weight_bits not 0, 8 or 16, or a descriptor, blob or map of the other
-                                            weight format than the memory's (art.h) */
+                                            weight format than the memory's (art.h), or of the format a
+                                            build with HSART_WEIGHT_BITS left out (options.h) */
     /* Loop-closure detection (loop.h). */
     HSART_ERR_LOOP_CONFIG = -40, /**< a loop-detector parameter is out of its documented range */
     HSART_ERR_FRAME_ORDER = -41, /**< a frame that does not follow the previous one (loop.h, seq.h) */
