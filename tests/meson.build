@@ -56,8 +56,13 @@ weight_bits_full = executable('weight_bits_full', 'weight_bits.c',
 foreach bits, lib : {'16' : hsart_w16, '8' : hsart_w8}
   one_format = executable('weight_bits_' + bits, 'weight_bits.c',
     include_directories : hsart_inc, c_args : ['-DHSART_WEIGHT_BITS=' + bits], link_with : lib)
-  test('weight_bits_' + bits, python3,
-    args : [meson.current_source_dir() / 'same_digests.py', weight_bits_full, one_format, bits], suite : 'unit')
+  if meson.is_cross_build()
+    # Python cannot start a program of the other target: the refusals and the run, without the comparison.
+    test('weight_bits_' + bits, one_format, suite : 'unit')
+  else
+    test('weight_bits_' + bits, python3,
+      args : [meson.current_source_dir() / 'same_digests.py', weight_bits_full, one_format, bits], suite : 'unit')
+  endif
 endforeach
 
 # Two instances in two threads give what they give one after the other.
