@@ -9,6 +9,7 @@
 
 #include "hsart/persist.h"
 #include "hsart/tracker.h"
+#include "noisy_route.h"
 #include "trajectory_ref.h"
 
 enum { DIM = 32, CAPACITY = 64, LENGTH = 6, HISTORY = 200, PLACES = 40, FRAMES = 2 * PLACES + 20 };
@@ -49,29 +50,11 @@ static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)]
 static uint32_t arena2[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)];
 static uint16_t stream[FRAMES][DIM];
 
-static uint32_t rnd(uint32_t *s)
-{
-    *s = *s * 1664525u + 1013904223u;
-    return *s >> 8;
-}
-
-/* PLACES distinct descriptors, driven twice with noise, then 20 more new places. */
+/* PLACES distinct descriptors, driven twice with noise, then 20 more new places (noisy_route.h). */
 static void make_stream(uint32_t seed)
 {
     static uint16_t places[PLACES + 20][DIM];
-    uint32_t p, j, t, s = seed;
-    for (p = 0; p < PLACES + 20; p++) {
-        for (j = 0; j < DIM; j++) {
-            places[p][j] = (uint16_t)(rnd(&s) & 0xFFFFu);
-        }
-    }
-    for (t = 0; t < FRAMES; t++) {
-        p = t < PLACES ? t : t < 2 * PLACES ? t - PLACES : t - PLACES;
-        for (j = 0; j < DIM; j++) {
-            int32_t v = (int32_t)places[p][j] + (int32_t)(rnd(&s) % 601u) - 300;
-            stream[t][j] = (uint16_t)(v < 0 ? 0 : v > 65535 ? 65535 : v);
-        }
-    }
+    noisy_route(PLACES, DIM, seed, &places[0][0], &stream[0][0]);
 }
 
 static void arena_sizes(void **state)
@@ -413,7 +396,7 @@ static void frame_describes_then_decides(void **state)
     assert_int_equal(hsart_tracker_init(&b, &c, arena2, sizeof arena2 / sizeof arena2[0]), HSART_OK);
     for (t = 0; t < 30; t++) {
         for (i = 0; i < sizeof rgb; i++) {
-            rgb[i] = (uint8_t)rnd(&s);
+            rgb[i] = (uint8_t)noisy_route_rnd(&s);
         }
         assert_int_equal(hsart_tracker_frame(&a, &img, &da), HSART_OK);
         assert_int_equal(hsart_describe(&img, &c.describe, scratch, 16, desc, DIM), HSART_OK);

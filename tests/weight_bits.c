@@ -14,6 +14,7 @@
 #include "hsart/map.h"
 #include "hsart/persist.h"
 #include "hsart/tracker.h"
+#include "noisy_route.h"
 
 enum { DIM = 32, CAPACITY = 64, LENGTH = 6, HISTORY = 200, PLACES = 40, FRAMES = 2 * PLACES + 20 };
 
@@ -40,29 +41,11 @@ static int kept(uint32_t bits)
 #endif
 }
 
-static uint32_t rnd(uint32_t *s)
-{
-    *s = *s * 1664525u + 1013904223u;
-    return *s >> 8;
-}
-
 /* PLACES distinct descriptors, driven twice with noise, then 20 new places: new cells, learning, loops. */
 static void make_stream(uint32_t seed)
 {
     static uint16_t places[PLACES + 20][DIM];
-    uint32_t p, j, t, s = seed;
-    for (p = 0; p < PLACES + 20; p++) {
-        for (j = 0; j < DIM; j++) {
-            places[p][j] = (uint16_t)(rnd(&s) & 0xFFFFu);
-        }
-    }
-    for (t = 0; t < FRAMES; t++) {
-        p = t < PLACES ? t : t - PLACES;
-        for (j = 0; j < DIM; j++) {
-            const int32_t v = (int32_t)places[p][j] + (int32_t)(rnd(&s) % 601u) - 300;
-            stream[t][j] = (uint16_t)(v < 0 ? 0 : v > 65535 ? 65535 : v);
-        }
-    }
+    noisy_route(PLACES, DIM, seed, &places[0][0], &stream[0][0]);
 }
 
 static hsart_tracker_config_t config(uint32_t bits)
