@@ -28,7 +28,7 @@ if host_machine.system() == 'none'
   hsart_c_args += cc.get_supported_arguments('-ffunction-sections', '-fdata-sections')
 endif
 
-# Compile-time options trade size for speed only (include/hsart/options.h).
+# Compile-time options trade size for speed, or for a weight format left out (include/hsart/options.h).
 hsart_option_args = []
 if get_option('no_errmsg')
   hsart_option_args += '-DHSART_NO_ERRMSG'

@@ -47,18 +47,25 @@ int main(void)
     hsart_tracker_config_t config = hsart_tracker_config_default();
     hsart_tracker_decision_t d;
     hsart_image_t image = {frame, WIDTH, HEIGHT, WIDTH * 2u, HSART_PIXEL_RGB565};
+    hsart_status_t status;
     uint32_t t, loops = 0;
 
     config.memory.capacity = CAPACITY;
     config.history = HISTORY;
-    if (hsart_tracker_init(&tracker, &config, arena, sizeof arena / sizeof arena[0]) != HSART_OK) {
-        return 1;
+    status = hsart_tracker_init(&tracker, &config, arena, sizeof arena / sizeof arena[0]);
+    if (status != HSART_OK) {
+        printf("hsart_tracker_init: %d %s\n", (int)status, hsart_status_str(status)); /* "" with HSART_NO_ERRMSG */
+        return 2;
     }
-    printf("tracker: %u bytes of RAM\n", (unsigned)HSART_TRACKER_RAM_BYTES(DIM, CAPACITY, LENGTH, HISTORY));
+    printf("tracker: %u bytes of RAM\n", (unsigned)(config.memory.weight_bits == 8u
+                                                        ? HSART_TRACKER_RAM8_BYTES(DIM, CAPACITY, LENGTH, HISTORY)
+                                                        : HSART_TRACKER_RAM_BYTES(DIM, CAPACITY, LENGTH, HISTORY)));
     for (t = 0; t < PLACES * PASSES; t++) {
         camera(t % PLACES, t / PLACES);
-        if (hsart_tracker_frame(&tracker, &image, &d) != HSART_OK) {
-            return 1;
+        status = hsart_tracker_frame(&tracker, &image, &d);
+        if (status != HSART_OK) {
+            printf("hsart_tracker_frame: %d %s\n", (int)status, hsart_status_str(status));
+            return 2;
         }
         if (d.sequence.loop) {
             printf("frame %u: loop with frame %u\n", (unsigned)d.frame, (unsigned)d.sequence.matched_frame);

@@ -8,13 +8,14 @@ HSART ?= ../..
 CC = arm-none-eabi-gcc
 CPU = -mcpu=cortex-m3 -mthumb
 CFLAGS = -std=c99 -Os $(CPU) -ffunction-sections -fdata-sections -I$(HSART)/include -Ibuild
+CPPFLAGS ?=
 LDFLAGS = $(CPU) --specs=nano.specs --specs=rdimon.specs \
           -Wl,--gc-sections -Wl,--section-start=.vectors=0x0 -Wl,--undefined=vectors
 HSART_SOURCES = $(wildcard $(HSART)/src/*.c)
 SOURCES = main.c ../minimal/startup.c build/map.c
 
 build/taught-map.elf: $(SOURCES) build/map.h build/descriptors.h $(HSART_SOURCES)
-	$(CC) $(CFLAGS) $(LDFLAGS) $(SOURCES) $(HSART_SOURCES) -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) $(SOURCES) $(HSART_SOURCES) -o $@
 
 build/map.c build/map.h build/descriptors.h:
 	@echo "$@ is missing: generate it with the commands of docs/firmware.md (A taught map in flash)" >&2

@@ -119,6 +119,10 @@ extern "C" {
 #define HSART_TRACKER_RAM_BYTES(dim, capacity, length, history) \
     (4u * HSART_TRACKER_ARENA_WORDS(dim, capacity, length, history) + sizeof(hsart_tracker_t))
 
+/** HSART_TRACKER_RAM_BYTES for a memory with 8-bit weights: its arena is HSART_TRACKER_ARENA8_WORDS. */
+#define HSART_TRACKER_RAM8_BYTES(dim, capacity, length, history) \
+    (4u * HSART_TRACKER_ARENA8_WORDS(dim, capacity, length, history) + sizeof(hsart_tracker_t))
+
 /** Bytes of each buffer of a tracker's arena (hsart_tracker_ram), in the arena's order. */
 typedef struct hsart_tracker_ram {
     size_t weights;    /**< the memory's weights: 4 * dim per cell (2 * dim with 8-bit weights) */
