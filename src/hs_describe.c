@@ -78,6 +78,18 @@ static uint32_t split(uint32_t i, uint32_t length, uint32_t n)
     return i * length / n;
 }
 
+/* 1 when each of the n parts of a side of `length` pixels counts at least one pixel at `step`. */
+static int every_part_counted(uint32_t length, uint32_t n, uint32_t step)
+{
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        if (counted(split(i, length, n), split(i + 1, length, n), step) == 0) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static hsart_status_t resolve_roi(const hsart_image_t *image, const hsart_describe_config_t *c, roi_t *roi)
 {
     if (c->use_roi) {
@@ -110,7 +122,6 @@ static hsart_status_t resolve_roi(const hsart_image_t *image, const hsart_descri
 static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_config_t *c, roi_t *roi)
 {
     hsart_status_t status = hsart_image_validate(image);
-    uint32_t i;
 
     if (status != HSART_OK) {
         return status;
@@ -139,15 +150,9 @@ static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_
         return status;
     }
     /* Every patch counts cols(i) * rows(j) pixels: none may be zero. */
-    for (i = 0; i < c->grid_cols; i++) {
-        if (counted(split(i, roi->width, c->grid_cols), split(i + 1, roi->width, c->grid_cols), c->step) == 0) {
-            return HSART_ERR_EMPTY_PATCH;
-        }
-    }
-    for (i = 0; i < c->grid_rows; i++) {
-        if (counted(split(i, roi->height, c->grid_rows), split(i + 1, roi->height, c->grid_rows), c->step) == 0) {
-            return HSART_ERR_EMPTY_PATCH;
-        }
+    if (!every_part_counted(roi->width, c->grid_cols, c->step) ||
+        !every_part_counted(roi->height, c->grid_rows, c->step)) {
+        return HSART_ERR_EMPTY_PATCH;
     }
     return HSART_OK;
 }

@@ -29,18 +29,6 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     return c;
 }
 
-
-/* Place a buffer of `words` words at *at: *offset = *at, then *at += words; false on overflow. */
-static int place(size_t *at, size_t *offset, size_t words)
-{
-    if (*at > SIZE_MAX - words) {
-        return 0;
-    }
-    *offset = *at;
-    *at += words;
-    return 1;
-}
-
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l)
 {
     hsart_art_config_t memory;
@@ -84,17 +72,28 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
     }
     l->rows_len = (size_t)c->sequence.length * capacity;
     l->history_words = HSART_SEQ_HISTORY_WORDS(capacity, c->history);
-    /* In the order of HSART_TRACKER_ARENA_WORDS. capacity < 2^31, so 4 * capacity fits 64 bits;
-     * on a 32-bit size_t the weights already bound it (hsart_art_buffer_lengths). */
-    if ((uint64_t)capacity * 4u > SIZE_MAX || !place(&at, &l->weights, HSART_TRACKER_HALF_WORDS(l->weights_len)) ||
-        !place(&at, &l->cells, 4u * capacity) || !place(&at, &l->runs, 4u * capacity) ||
-        !place(&at, &l->scores, HSART_TRACKER_HALF_WORDS(capacity)) ||
-        !place(&at, &l->rows, HSART_TRACKER_HALF_WORDS(l->rows_len)) || !place(&at, &l->means, 2u * capacity) ||
-        !place(&at, &l->history, l->history_words) || !place(&at, &l->candidates, c->history) ||
-        !place(&at, &l->camera, c->history) || !place(&at, &l->reference, HSART_TRACKER_HALF_WORDS(l->dim)) ||
-        !place(&at, &l->descriptor, HSART_TRACKER_HALF_WORDS(l->dim)) ||
-        !place(&at, &l->scratch, l->scratch_len)) {
+    /* capacity < 2^31, so 4 * capacity fits 64 bits; on a 32-bit size_t the weights already bound it
+     * (hsart_art_buffer_lengths). */
+    if ((uint64_t)capacity * 4u > SIZE_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;
+    }
+    {
+        /* The buffers in the order of HSART_TRACKER_ARENA_WORDS, and their words. */
+        size_t *const offset[] = {&l->weights, &l->cells,  &l->runs,      &l->scores,     &l->rows,
+                                  &l->means,   &l->history, &l->candidates, &l->camera,    &l->reference,
+                                  &l->descriptor, &l->scratch};
+        const size_t words[] = {HSART_TRACKER_HALF_WORDS(l->weights_len), 4u * capacity, 4u * capacity,
+                                HSART_TRACKER_HALF_WORDS(capacity), HSART_TRACKER_HALF_WORDS(l->rows_len),
+                                2u * capacity, l->history_words, c->history, c->history,
+                                HSART_TRACKER_HALF_WORDS(l->dim), HSART_TRACKER_HALF_WORDS(l->dim), l->scratch_len};
+        size_t i;
+        for (i = 0; i < sizeof words / sizeof words[0]; i++) {
+            if (at > SIZE_MAX - words[i]) {
+                return HSART_ERR_SIZE_OVERFLOW;
+            }
+            *offset[i] = at;
+            at += words[i];
+        }
     }
     l->total = at;
     return HSART_OK;
