@@ -54,7 +54,8 @@ int main(void)
     config.history = HISTORY;
     status = hsart_tracker_init(&tracker, &config, arena, sizeof arena / sizeof arena[0]);
     if (status != HSART_OK) {
-        printf("hsart_tracker_init: %d %s\n", (int)status, hsart_status_str(status)); /* "" with HSART_NO_ERRMSG */
+        /* The number, not hsart_status_str's name: its table would add about 1 KiB of flash. */
+        printf("hsart_tracker_init: status %d (include/hsart/status.h)\n", (int)status);
         return 2;
     }
     printf("tracker: %u bytes of RAM\n", (unsigned)(config.memory.weight_bits == 8u
@@ -64,7 +65,7 @@ int main(void)
         camera(t % PLACES, t / PLACES);
         status = hsart_tracker_frame(&tracker, &image, &d);
         if (status != HSART_OK) {
-            printf("hsart_tracker_frame: %d %s\n", (int)status, hsart_status_str(status));
+            printf("hsart_tracker_frame: status %d (include/hsart/status.h)\n", (int)status);
             return 2;
         }
         if (d.sequence.loop) {
