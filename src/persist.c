@@ -104,9 +104,6 @@ static hsart_status_t header_read(const uint8_t *h, size_t avail, size_t length,
     out->config.choice = hsart_le16_get(h + 18);
     out->config.learning_rate = hsart_le16_get(h + 20);
     out->config.weight_bits = format == FORMAT_UNORM8 ? 8u : 16u;
-    if (!hsart_art_weight_bits_kept(out->config.weight_bits)) {
-        return HSART_ERR_WEIGHT_BITS; /* the format this build left out (HSART_WEIGHT_BITS) */
-    }
     out->reserved = hsart_le32_get(h + 36);
     out->count = hsart_le32_get(h + 24);
     out->frames = hsart_le32_get(h + 28);
@@ -123,6 +120,13 @@ static hsart_status_t header_read(const uint8_t *h, size_t avail, size_t length,
         return HSART_ERR_CORRUPT; /* trailing bytes: not this blob */
     }
     return HSART_OK;
+}
+
+/* The blob's weights are unorm8. From the header itself, not hsart_art_is_narrow: a build that keeps one
+ * format (HSART_WEIGHT_BITS) still reads and checks a blob of the other before it refuses it. */
+static int header_narrow(const header_t *h)
+{
+    return h->config.weight_bits == 8u;
 }
 
 /* The configuration's ranges, as hsart_art_init checks them. */
@@ -194,7 +198,7 @@ static hsart_status_t payload_check(hsart_reader_t *r, const header_t *h, uint32
         activations_sum += activations;
         previous_first = first;
     }
-    weights = (size_t)h->count * 2u * h->config.dim * (hsart_art_is_narrow(&h->config) ? 1u : 2u); /* bytes */
+    weights = (size_t)h->count * 2u * h->config.dim * (header_narrow(h) ? 1u : 2u); /* bytes */
     for (i = 0; i < weights; i++) {
         uint8_t byte;
         hsart_reader_get(r, &byte, 1u);
@@ -294,6 +298,9 @@ hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t so
     if (status != HSART_OK) {
         return status;
     }
+    if (!hsart_art_weight_bits_kept(header.config.weight_bits)) {
+        return HSART_ERR_WEIGHT_BITS; /* a sound blob of the format this build left out (HSART_WEIGHT_BITS) */
+    }
     if (dest == NULL) {
         return HSART_OK; /* a check only */
     }
@@ -303,7 +310,7 @@ hsart_status_t hsart_persist_decode(hsart_art_t *dest, hsart_persist_source_t so
     if (header.config.dim != dest->config.dim) {
         return HSART_ERR_DIMENSION;
     }
-    if (hsart_art_is_narrow(&header.config) != hsart_art_is_narrow(&dest->config)) {
+    if (header_narrow(&header) != hsart_art_is_narrow(&dest->config)) {
         return HSART_ERR_WEIGHT_BITS;
     }
     if (header.count > dest->config.capacity) {
@@ -395,6 +402,9 @@ hsart_status_t hsart_persist_peek(const uint8_t *data, size_t length, hsart_art_
     }
     if (!fields_valid(&header)) {
         return HSART_ERR_CORRUPT;
+    }
+    if (!hsart_art_weight_bits_kept(header.config.weight_bits)) {
+        return HSART_ERR_WEIGHT_BITS; /* the format this build left out (HSART_WEIGHT_BITS) */
     }
     *config = header.config;
     if (count != NULL) {

@@ -24,16 +24,22 @@ v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [], 'art8' : [],
               'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : [],
               'journal_tracker' : [], 'map' : [], 'tracker_map' : [], 'wm' : []}
-# One weight format (HSART_WEIGHT_BITS=16, options.h): every suite but the 8-bit one's runs against it too.
+# One weight format (HSART_WEIGHT_BITS, options.h): the 8-bit suite runs against the 8-bit library too, every
+# other suite against the 16-bit one, each compiled with the library's HSART_WEIGHT_BITS (weight_formats.h).
 hsart_w16 = static_library('hsart_w16', hsart_sources,
   include_directories : hsart_inc,
   c_args : hsart_c_args + ['-DHSART_WEIGHT_BITS=16'])
+hsart_w8 = static_library('hsart_w8', hsart_sources,
+  include_directories : hsart_inc,
+  c_args : hsart_c_args + ['-DHSART_WEIGHT_BITS=8'])
 foreach name, test_args : unit_tests
   variants = test_variants
   if name in sse2_tests and is_variable('hsart_sse2')
     variants += [['_sse2', hsart_sse2, ['-DHSART_NO_AVX2']]]
   endif
-  if name != 'art8'
+  if name == 'art8'
+    variants += [['_w8', hsart_w8, ['-DHSART_WEIGHT_BITS=8']]]
+  else
     variants += [['_w16', hsart_w16, ['-DHSART_WEIGHT_BITS=16']]]
   endif
   foreach variant : variants
@@ -48,9 +54,6 @@ endforeach
 
 # A one-format library gives the full library's results for its format, and refuses the other at every door:
 # tests/weight_bits.c's digests, built against each.
-hsart_w8 = static_library('hsart_w8', hsart_sources,
-  include_directories : hsart_inc,
-  c_args : hsart_c_args + ['-DHSART_WEIGHT_BITS=8'])
 weight_bits_full = executable('weight_bits_full', 'weight_bits.c',
   include_directories : hsart_inc, link_with : hsart_static)
 foreach bits, lib : {'16' : hsart_w16, '8' : hsart_w8}

@@ -19,6 +19,7 @@
 #include "hsart/persist.h"
 #include "hsart/snapshot.h"
 #include "hsart/tracker.h"
+#include "weight_formats.h"
 
 enum { DIM = 40, CAP = 64, FRAMES = 400 };
 
@@ -90,12 +91,17 @@ static void sizes_and_checks(void **state)
     assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_OK);
     assert_int_equal(w, DIM * CAP);
     c.weight_bits = 16;
+#if TEST_KEEPS_16
     assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_OK);
     assert_int_equal(w, 2 * DIM * CAP);
+#else
+    assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_ERR_WEIGHT_BITS); /* left out of this build */
+#endif
     c.weight_bits = 3;
     assert_int_equal(hsart_art_buffer_lengths(&c, &w, &n), HSART_ERR_WEIGHT_BITS);
     assert_int_equal(hsart_art_init(&art, &c, weights, DIM * CAP, cells, CAP), HSART_ERR_WEIGHT_BITS);
     c.weight_bits = 0; /* 16 */
+#if TEST_KEEPS_16
     assert_int_equal(hsart_art_init(&art, &c, weights, DIM * CAP, cells, CAP), HSART_ERR_BUFFER_TOO_SMALL);
     c.capacity = CAP / 2;
     assert_int_equal(hsart_art_init(&art, &c, weights, DIM * CAP, cells, CAP), HSART_OK);
@@ -104,6 +110,9 @@ static void sizes_and_checks(void **state)
     assert_int_equal(hsart_art_present(&art, wide, DIM, true, &r), HSART_OK);
     assert_null(hsart_art_cell_weights8(&art, 0));
     assert_non_null(hsart_art_cell_weights(&art, 0));
+#else
+    assert_int_equal(hsart_art_init(&art, &c, weights, DIM * CAP, cells, CAP), HSART_ERR_WEIGHT_BITS);
+#endif
 
     c = config(8, 60000, 65535);
     assert_int_equal(hsart_art_init(&art, &c, weights, DIM * CAP - 1, cells, CAP), HSART_ERR_BUFFER_TOO_SMALL);
@@ -164,6 +173,7 @@ static void sums_of_every_block(void **state)
     }
 }
 
+#if TEST_KEEPS_16 /* the comparisons with a 16-bit memory or tracker */
 /*
  * With fast learning (beta 1) the 8-bit memory on a8 is the 16-bit memory on a8 * 257 exactly: every
  * weight stays 257 times its 8-bit one (min commutes with the scale), so S = 257 * S8 and every result,
@@ -217,6 +227,8 @@ static void same_as_sixteen_bits_with_fast_learning(void **state)
         }
     }
 }
+
+#endif
 
 /* Slow learning: the winner's bytes follow floor((beta * min(I8, w) + (65535 - beta) * w + 32767) / 65535). */
 static void slow_learning_rule(void **state)
@@ -309,9 +321,13 @@ static void storage(void **state)
     assert_memory_equal(resaved, blob, size);
 
     c.weight_bits = 16;
+#if TEST_KEEPS_16
     assert_int_equal(hsart_art_init(&sixteen, &c, wide, sizeof wide / 2, cells2, CAP), HSART_OK);
     assert_int_equal(hsart_persist_load(&sixteen, blob, size), HSART_ERR_WEIGHT_BITS);
     assert_int_equal(sixteen.count, 0);
+#else
+    assert_int_equal(hsart_art_init(&sixteen, &c, wide, sizeof wide / 2, cells2, CAP), HSART_ERR_WEIGHT_BITS);
+#endif
     blob[22] = 3; /* no such format: the payload length cannot follow */
     assert_int_equal(hsart_persist_check(blob, size), HSART_ERR_CORRUPT);
     blob[22] = 0; /* 16-bit: the length no longer matches the header */
@@ -355,6 +371,7 @@ static void map_in_place(void **state)
                      HSART_ERR_WEIGHT_BITS);
 }
 
+#if TEST_KEEPS_16
 /* Trackers on a stream of descriptors exactly representable in 8 bits (a = a8 * 257), fast learning. */
 static hsart_tracker_config_t tracker_config(uint16_t bits)
 {
@@ -431,6 +448,8 @@ static void tracker_same_decisions(void **state)
     }
 }
 
+#endif
+
 /* A small 8-bit tracker through the flash journal: it resumes exactly, and only as an 8-bit tracker. */
 static void journal_keeps_the_format(void **state)
 {
@@ -466,8 +485,12 @@ static void journal_keeps_the_format(void **state)
     }
     assert_int_equal(hsart_journal_save_tracker(&flash, &t, NULL), HSART_OK);
     c.memory.weight_bits = 16;
+#if TEST_KEEPS_16
     assert_int_equal(hsart_tracker_init(&resumed, &c, a2, sizeof a2 / 4), HSART_OK);
     assert_int_equal(hsart_journal_load_tracker(&flash, &resumed, NULL), HSART_ERR_WEIGHT_BITS);
+#else
+    assert_int_equal(hsart_tracker_init(&resumed, &c, a2, sizeof a2 / 4), HSART_ERR_WEIGHT_BITS);
+#endif
     c.memory.weight_bits = 8;
     assert_int_equal(hsart_tracker_init(&resumed, &c, a2, sizeof a2 / 4), HSART_OK);
     assert_int_equal(hsart_journal_load_tracker(&flash, &resumed, NULL), HSART_OK);
@@ -486,11 +509,15 @@ int main(void)
         cmocka_unit_test(narrowing_rounds_every_value),
         cmocka_unit_test(sizes_and_checks),
         cmocka_unit_test(sums_of_every_block),
+#if TEST_KEEPS_16
         cmocka_unit_test(same_as_sixteen_bits_with_fast_learning),
+#endif
         cmocka_unit_test(slow_learning_rule),
         cmocka_unit_test(storage),
         cmocka_unit_test(map_in_place),
+#if TEST_KEEPS_16
         cmocka_unit_test(tracker_same_decisions),
+#endif
         cmocka_unit_test(journal_keeps_the_format),
     };
     return cmocka_run_group_tests_name("art8", tests, NULL, NULL);

@@ -11,16 +11,9 @@
 #include "hsart/tracker.h"
 #include "noisy_route.h"
 #include "trajectory_ref.h"
+#include "weight_formats.h"
 
 enum { DIM = 32, CAPACITY = 64, LENGTH = 6, HISTORY = 200, PLACES = 40, FRAMES = 2 * PLACES + 20 };
-
-/* Weight formats the suite runs: 16 and 8 bits, or 16 alone against a library built with
- * HSART_WEIGHT_BITS=16 (options.h), which refuses 8 (tests/weight_bits.c). */
-#if defined(HSART_WEIGHT_BITS) && HSART_WEIGHT_BITS == 16
-#define LOWEST_WEIGHT_BITS 16u
-#else
-#define LOWEST_WEIGHT_BITS 8u
-#endif
 
 
 
@@ -502,7 +495,7 @@ static void a_stop_is_held(void **state)
         const uint32_t from = f <= STOP_AT ? f : f <= STOP_AT + STOP ? STOP_AT : f - STOP;
         memcpy(stopped[f], stream[from], sizeof stopped[f]);
     }
-    for (bits = 16; bits >= LOWEST_WEIGHT_BITS; bits -= 8) {
+    for (bits = 16; bits >= (TEST_KEEPS_8 ? 8u : 16u); bits -= 8) {
         hsart_tracker_config_t c = small_config();
         hsart_tracker_t a, b;
         c.memory.dim = DIM;

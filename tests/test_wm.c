@@ -15,6 +15,7 @@
 #include "hsart/persist.h" /* hsart_crc32, to forge a record whose CRC holds */
 #include "hsart/wm.h"
 #include "trajectory_ref.h"
+#include "weight_formats.h"
 
 enum { DIM = 16, LENGTH = 4, HISTORY = 600, PLACES = 120, FRAMES = 480, MAX_IDS = 512, SLOTS = 40 };
 enum { RECORD_MAX = 40 + 4 * DIM + 4 };
@@ -334,7 +335,7 @@ static void small_memory_16_bits(void **state)
     small_memory_finds_the_revisit(16);
 }
 
-#if !defined(HSART_WEIGHT_BITS) || HSART_WEIGHT_BITS == 8
+#if TEST_KEEPS_8
 static void small_memory_8_bits(void **state)
 {
     (void)state;
@@ -477,7 +478,7 @@ static void bad_inputs_and_failing_stores(void **state)
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
     assert_int_equal(bytes, 40 + 4 * DIM + 4);
     c.memory.weight_bits = 8;
-#if defined(HSART_WEIGHT_BITS) && HSART_WEIGHT_BITS == 16
+#if !TEST_KEEPS_8
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_ERR_WEIGHT_BITS); /* left out of this build */
 #else
     assert_int_equal(hsart_wm_record_bytes(&c, &bytes), HSART_OK);
@@ -557,7 +558,7 @@ int main(void)
         cmocka_unit_test(room_for_every_cell_is_the_tracker),
         cmocka_unit_test(holding_frames),
         cmocka_unit_test(small_memory_16_bits),
-#if !defined(HSART_WEIGHT_BITS) || HSART_WEIGHT_BITS == 8
+#if TEST_KEEPS_8
         cmocka_unit_test(small_memory_8_bits),
 #endif
         cmocka_unit_test(a_loop_brings_its_stretch_back),

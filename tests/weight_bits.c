@@ -15,6 +15,7 @@
 #include "hsart/persist.h"
 #include "hsart/tracker.h"
 #include "noisy_route.h"
+#include "weight_formats.h"
 
 enum { DIM = 32, CAPACITY = 64, LENGTH = 6, HISTORY = 200, PLACES = 40, FRAMES = 2 * PLACES + 20 };
 
@@ -28,17 +29,47 @@ enum { DIM = 32, CAPACITY = 64, LENGTH = 6, HISTORY = 200, PLACES = 40, FRAMES =
 
 static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)];
 static uint16_t stream[FRAMES][DIM];
-static uint8_t blob[HSART_PERSIST_BLOB_SIZE(DIM, CAPACITY)];
+static uint8_t blob[HSART_PERSIST_BLOB_SIZE(DIM, CAPACITY)], converted[HSART_PERSIST_BLOB_SIZE(DIM, CAPACITY)];
 
 /* Whether this build keeps the format: the test is compiled with the library's HSART_WEIGHT_BITS. */
 static int kept(uint32_t bits)
 {
-#ifdef HSART_WEIGHT_BITS
-    return bits == HSART_WEIGHT_BITS;
-#else
-    (void)bits;
-    return 1;
-#endif
+    return bits == 16u ? TEST_KEEPS_16 : TEST_KEEPS_8;
+}
+
+static void put_u32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+/*
+ * The blob of `count` cells at blob (persist.h) written again in the other weight format into converted: its
+ * format field, its payload length, each weight narrowed (w >> 8) or widened (b * 257), a new CRC. A sound
+ * blob this build cannot write itself. Returns its bytes.
+ */
+static size_t other_format(uint32_t count, int to_narrow)
+{
+    const size_t header = HSART_PERSIST_HEADER_LENGTH, metadata = 12u * count, weights = 2u * DIM * count;
+    const size_t total = header + metadata + weights * (to_narrow ? 1u : 2u) + 4u;
+    size_t i;
+    memcpy(converted, blob, header + metadata);
+    converted[22] = (uint8_t)(to_narrow ? 8u : 0u);
+    converted[23] = 0;
+    put_u32(converted + 32, (uint32_t)(total - header - 4u));
+    for (i = 0; i < weights; i++) {
+        uint8_t *to = converted + header + metadata;
+        const uint8_t *from = blob + header + metadata;
+        if (to_narrow) {
+            to[i] = from[2u * i + 1u]; /* the high byte of the little-endian u16 */
+        } else {
+            to[2u * i] = to[2u * i + 1u] = from[i]; /* b * 257 */
+        }
+    }
+    put_u32(converted + total - 4u, hsart_crc32(0, converted, total - 4u));
+    return total;
 }
 
 /* PLACES distinct descriptors, driven twice with noise, then 20 new places: new cells, learning, loops. */
@@ -117,16 +148,20 @@ static int refused(uint32_t bits)
     const uint32_t other = bits == 8u ? 16u : 8u;
     const hsart_tracker_config_t k = config(other);
     hsart_tracker_t t;
+    hsart_tracker_decision_t d;
     hsart_art_t art;
     hsart_art_result_t r;
     hsart_art_config_t peeked;
-    size_t words = 0, weights_len = 0, cells_len = 0, written = 0;
-    uint32_t count = 0, crc;
+    size_t words = 0, weights_len = 0, cells_len = 0, written = 0, size;
+    uint32_t count = 0, f, cells;
     uint8_t narrow[DIM];
 
     CHECK(hsart_tracker_arena_words(&c, &words) == HSART_ERR_WEIGHT_BITS);
+    CHECK(hsart_tracker_map_arena_words(&c, 0, &words) == HSART_ERR_WEIGHT_BITS);
     CHECK(hsart_tracker_init(&t, &c, arena, sizeof arena / sizeof arena[0]) == HSART_ERR_WEIGHT_BITS);
     CHECK(hsart_art_buffer_lengths(&c.memory, &weights_len, &cells_len) == HSART_ERR_WEIGHT_BITS);
+    CHECK(hsart_art_init(&art, &c.memory, (uint16_t *)(void *)arena, sizeof arena / 2u,
+                         (hsart_cell_t *)(void *)(arena + sizeof arena / 8u), CAPACITY) == HSART_ERR_WEIGHT_BITS);
 
     /* A memory of the kept format takes no descriptor of the other. */
     CHECK(hsart_tracker_init(&t, &k, arena, sizeof arena / sizeof arena[0]) == HSART_OK);
@@ -138,21 +173,35 @@ static int refused(uint32_t bits)
     }
     CHECK(t.memory.count == 0);
 
-    /* A blob of the other format (an empty memory's, its format field and CRC rewritten): refused when
-     * checked, peeked, loaded or mapped. */
+    /* A damaged format field is damage, not the other format: an empty blob's fails its CRC, one with cells
+     * its payload's length (the journal falls back from either to an older slot, journal.h). */
     CHECK(hsart_persist_save(&t.memory, blob, sizeof blob, &written) == HSART_OK);
     CHECK(written == HSART_PERSIST_HEADER_LENGTH + 4u);
-    blob[22] = (uint8_t)(bits == 8u ? 8u : 0u);
-    blob[23] = 0;
-    crc = hsart_crc32(0, blob, HSART_PERSIST_HEADER_LENGTH);
-    blob[40] = (uint8_t)crc;
-    blob[41] = (uint8_t)(crc >> 8);
-    blob[42] = (uint8_t)(crc >> 16);
-    blob[43] = (uint8_t)(crc >> 24);
-    CHECK(hsart_persist_check(blob, written) == HSART_ERR_WEIGHT_BITS);
-    CHECK(hsart_persist_peek(blob, written, &peeked, &count) == HSART_ERR_WEIGHT_BITS);
-    CHECK(hsart_persist_load(&t.memory, blob, written) == HSART_ERR_WEIGHT_BITS);
-    CHECK(hsart_art_init_map(&art, &c.memory, blob, written, NULL, 0, NULL, 0) == HSART_ERR_WEIGHT_BITS);
+    blob[22] ^= 8u;
+    CHECK(hsart_persist_check(blob, written) == HSART_ERR_CRC_MISMATCH);
+    for (f = 0; f < 6; f++) {
+        CHECK(hsart_tracker_descriptor(&t, stream[f], DIM, &d) == HSART_OK);
+    }
+    cells = t.memory.count;
+    CHECK(cells > 1);
+    CHECK(hsart_persist_save(&t.memory, blob, sizeof blob, &written) == HSART_OK);
+    blob[22] ^= 8u;
+    CHECK(hsart_persist_check(blob, written) == HSART_ERR_CORRUPT);
+    blob[22] ^= 8u;
+
+    /* A sound blob of the other format, with cells: refused when checked, peeked, loaded or mapped, the
+     * memory and the tracker unchanged. */
+    size = other_format(cells, bits == 8u);
+    CHECK(hsart_persist_check(converted, size) == HSART_ERR_WEIGHT_BITS);
+    CHECK(hsart_persist_peek(converted, size, &peeked, &count) == HSART_ERR_WEIGHT_BITS);
+    CHECK(hsart_persist_load(&t.memory, converted, size) == HSART_ERR_WEIGHT_BITS);
+    CHECK(t.memory.count == cells);
+    CHECK(hsart_art_init_map(&art, &k.memory, converted, size, (uint16_t *)(void *)arena, sizeof arena / 2u,
+                             (hsart_cell_t *)(void *)(arena + sizeof arena / 8u), CAPACITY) == HSART_ERR_WEIGHT_BITS);
+    CHECK(hsart_tracker_init_map(&t, &k, converted, size, arena, sizeof arena / sizeof arena[0]) == HSART_ERR_WEIGHT_BITS);
+    /* The blob it came from is sound: the same checks pass on it. */
+    CHECK(hsart_persist_check(blob, written) == HSART_OK);
+    CHECK(hsart_tracker_init_map(&t, &k, blob, written, arena, sizeof arena / sizeof arena[0]) == HSART_OK);
     return 0;
 }
 

@@ -14,7 +14,19 @@
 enum { WIDTH = 160, HEIGHT = 120, PLACES = 40, PASSES = 2 };
 enum { DIM = 128, CAPACITY = 48, LENGTH = HSART_SEQ_DEFAULT_LENGTH, HISTORY = 128 }; /* the defaults' dim and length */
 
-static uint32_t arena[HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)];
+/* 16-bit weights, or 8-bit ones (half the weights' RAM) in a build that keeps only those (HSART_WEIGHT_BITS=8,
+ * include/hsart/options.h). */
+#if defined(HSART_WEIGHT_BITS) && HSART_WEIGHT_BITS == 8
+#define WEIGHT_BITS 8u
+#define ARENA_WORDS HSART_TRACKER_ARENA8_WORDS(DIM, CAPACITY, LENGTH, HISTORY)
+#define RAM_BYTES HSART_TRACKER_RAM8_BYTES(DIM, CAPACITY, LENGTH, HISTORY)
+#else
+#define WEIGHT_BITS 16u
+#define ARENA_WORDS HSART_TRACKER_ARENA_WORDS(DIM, CAPACITY, LENGTH, HISTORY)
+#define RAM_BYTES HSART_TRACKER_RAM_BYTES(DIM, CAPACITY, LENGTH, HISTORY)
+#endif
+
+static uint32_t arena[ARENA_WORDS];
 static uint16_t frame[WIDTH * HEIGHT]; /* the camera's buffer (RGB565) */
 static hsart_tracker_t tracker;
 
@@ -51,6 +63,7 @@ int main(void)
     uint32_t t, loops = 0;
 
     config.memory.capacity = CAPACITY;
+    config.memory.weight_bits = WEIGHT_BITS;
     config.history = HISTORY;
     status = hsart_tracker_init(&tracker, &config, arena, sizeof arena / sizeof arena[0]);
     if (status != HSART_OK) {
@@ -58,9 +71,7 @@ int main(void)
         printf("hsart_tracker_init: status %d (include/hsart/status.h)\n", (int)status);
         return 2;
     }
-    printf("tracker: %u bytes of RAM\n", (unsigned)(config.memory.weight_bits == 8u
-                                                        ? HSART_TRACKER_RAM8_BYTES(DIM, CAPACITY, LENGTH, HISTORY)
-                                                        : HSART_TRACKER_RAM_BYTES(DIM, CAPACITY, LENGTH, HISTORY)));
+    printf("tracker: %u bytes of RAM\n", (unsigned)RAM_BYTES);
     for (t = 0; t < PLACES * PASSES; t++) {
         camera(t % PLACES, t / PLACES);
         status = hsart_tracker_frame(&tracker, &image, &d);

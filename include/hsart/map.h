@@ -75,6 +75,8 @@ extern "C" {
  * @return HSART_OK; HSART_ERR_NULL_POINTER; any status of
  *         hsart_persist_check for a blob that is not a valid memory;
  *         HSART_ERR_DIMENSION (config's dim out of range or not the map's);
+ *         HSART_ERR_WEIGHT_BITS (config's weight_bits not the map's, or not
+ *         0, 8 or 16);
  *         HSART_ERR_CAPACITY (capacity above HSART_ART_MAX_CAPACITY or below
  *         the map's cells); HSART_ERR_SIZE_OVERFLOW; HSART_ERR_MAP (a
  *         big-endian host, or the blob at an odd address);

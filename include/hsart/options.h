@@ -22,9 +22,9 @@
  *   candidate at the defaults (seq.h). hsart_seq_t keeps its size.
  * - HSART_WEIGHT_BITS (16 or 8; undefined: both formats): the memory keeps
  *   one weight format (hsart_art_config_t.weight_bits, docs/contract.md
- *   section 4.6), and the other's code is left out: 598 B less with 16 and
- *   504 B with 8 on a Cortex-M0+, as a firmware that runs the tracker links
- *   it (tools/footprint.py). A configuration, memory blob or map of the other
+ *   section 4.6), and the other's code is left out: 598 B less with 16 on a
+ *   Cortex-M0+, as a firmware that runs the tracker links it
+ *   (docs/performance.md, "Footprint on firmware targets"). A configuration, memory blob or map of the other
  *   format is refused with HSART_ERR_WEIGHT_BITS, at init and at load. With
  *   8, set config.memory.weight_bits = 8: the default configuration's memory
  *   is 16-bit. The kept format's results are the full library's

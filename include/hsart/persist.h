@@ -41,7 +41,9 @@
  * first_frame <= last_frame < frames, first frames increasing with the cell
  * index, activations <= last_frame - first_frame + 1, and the activations
  * summing to frames (each learning presentation activates one cell).
- * Last, the destination: dim must equal its dim (HSART_ERR_DIMENSION), the
+ * Then a build that keeps one weight format (HSART_WEIGHT_BITS, options.h)
+ * refuses a sound blob of the other (HSART_ERR_WEIGHT_BITS), in a check
+ * too. Last, the destination: dim must equal its dim (HSART_ERR_DIMENSION), the
  * weight format its own (HSART_ERR_WEIGHT_BITS) and count fit its capacity
  * (HSART_ERR_CAPACITY). Nothing is read past the
  * given length, and a failed load leaves the destination unchanged.
@@ -137,7 +139,9 @@ HSART_API hsart_status_t hsart_persist_save(const hsart_art_t *art, uint8_t *out
  * @param config out: dim, capacity, vigilance, choice, learning rate and
  *               weight_bits (16 or 8) as saved
  * @param count  out: committed cells; may be NULL
- * @return HSART_OK or the header statuses listed in the file comment.
+ * @return HSART_OK or the header statuses listed in the file comment, the
+ *         range of every field (HSART_ERR_CORRUPT), or HSART_ERR_WEIGHT_BITS
+ *         for the format a build with HSART_WEIGHT_BITS left out.
  */
 HSART_API hsart_status_t hsart_persist_peek(const uint8_t *data, size_t length, hsart_art_config_t *config,
                                   uint32_t *count);

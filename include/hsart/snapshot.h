@@ -48,7 +48,8 @@
  * for trailing bytes), magic, version (1, 2 or 3), header length, the CRC,
  * the embedded memory blob as hsart_persist_check does, every field of the
  * tracker section against the ranges above (HSART_ERR_CORRUPT), then the
- * destination, in this order: dim (HSART_ERR_DIMENSION), capacity and
+ * destination, in this order: dim (HSART_ERR_DIMENSION), the weight format
+ * (HSART_ERR_WEIGHT_BITS), capacity and
  * history (HSART_ERR_CAPACITY: the cells must fit, the history equal the
  * saved one), sequence length (HSART_ERR_LOOP_CONFIG, equal). A version-1 blob loads the memory only: frames,
  * candidates and sequences start again (tests/data/memory_v1.bin).
