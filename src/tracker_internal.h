@@ -11,6 +11,16 @@ typedef struct hsart_tracker_layout {
     size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
 } hsart_tracker_layout_t;
 
+/* The arena's buffers, in the order of HSART_TRACKER_ARENA_WORDS. */
+#define HSART_TRACKER_BUFFERS 12u
+
+/* The initializer of an array of the offsets of layout l's buffers in the arena's order, then its total:
+ * HSART_TRACKER_BUFFERS + 1 of them, each buffer's words the distance to the next (hsart_tracker_plan places
+ * them, tracker_map.c moves them back past a map's weights, tracker_ram.c measures them). */
+#define HSART_TRACKER_LAYOUT_OFFSETS(l)                                                                         \
+    {&(l)->weights, &(l)->cells,  &(l)->runs,      &(l)->scores,    &(l)->rows,       &(l)->means, &(l)->history, \
+     &(l)->candidates, &(l)->camera, &(l)->reference, &(l)->descriptor, &(l)->scratch, &(l)->total}
+
 /* The tracker's own options in range (learn 0 or 1, min_trajectory_match and min_follow_match unorm16,
  * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30, hold 0..256): checked by both inits. */
 static inline int hsart_tracker_options_valid(const hsart_tracker_config_t *c)

@@ -33,19 +33,18 @@ hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tra
     if (l.total > (SIZE_MAX - sizeof(hsart_tracker_t)) / 4u) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
-    /* Each buffer's words: the distance to the next one (the plan's order). */
-    ram->weights = 4u * (l.cells - l.weights);
-    ram->cells = 4u * (l.runs - l.cells);
-    ram->runs = 4u * (l.scores - l.runs);
-    ram->scores = 4u * (l.rows - l.scores);
-    ram->rows = 4u * (l.means - l.rows);
-    ram->means = 4u * (l.history - l.means);
-    ram->history = 4u * (l.candidates - l.history);
-    ram->candidates = 4u * (l.camera - l.candidates);
-    ram->camera = 4u * (l.reference - l.camera);
-    ram->reference = 4u * (l.descriptor - l.reference);
-    ram->descriptor = 4u * (l.scratch - l.descriptor);
-    ram->scratch = 4u * (l.total - l.scratch);
+    {
+        /* Each buffer's bytes: 4 times its distance to the next one (the plan's order, which ram's fields
+         * follow). */
+        size_t *const offset[HSART_TRACKER_BUFFERS + 1u] = HSART_TRACKER_LAYOUT_OFFSETS(&l);
+        size_t *const bytes[HSART_TRACKER_BUFFERS] = {
+            &ram->weights, &ram->cells,      &ram->runs,   &ram->scores,    &ram->rows,       &ram->means,
+            &ram->history, &ram->candidates, &ram->camera, &ram->reference, &ram->descriptor, &ram->scratch};
+        unsigned i;
+        for (i = 0; i < HSART_TRACKER_BUFFERS; i++) {
+            *bytes[i] = 4u * (*offset[i + 1u] - *offset[i]);
+        }
+    }
     ram->arena = 4u * l.total;
     ram->total = ram->arena + sizeof(hsart_tracker_t);
     return HSART_OK;
