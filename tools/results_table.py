@@ -22,7 +22,8 @@ import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "python"))
-from hsart.dataset import DatasetError, read_meta  # noqa: E402
+from hsart.dataset import DatasetError, dataset_name, read_meta  # noqa: E402
+from hsart.report import markdown  # noqa: E402
 
 PEERS = [("temporal_ungated", "the matcher alone (no tests, no following)"), ("seqslam", "SeqSLAM, same frames")]
 
@@ -86,12 +87,6 @@ def per_recording_rows(entries):
     return rows
 
 
-def markdown(rows):
-    head, *body = rows
-    return "\n".join(["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-                     + ["| " + " | ".join(map(str, r)) + " |" for r in body])
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("summary", type=pathlib.Path, help="summary.json of python -m hsart.eval")
@@ -108,13 +103,15 @@ def main(argv=None):
     entries = []
     for folder, kept_out in [(f, False) for f in args.sweep] + [(f, True) for f in args.kept_out]:
         try:
-            meta = {"name": folder.name, **read_meta(folder)}
+            meta = read_meta(folder)
+            meta["name"] = dataset_name(folder, meta)
         except DatasetError as exc:
             ap.error(str(exc))
         if meta["name"] not in summary:
             ap.error(f"{folder}: {meta['name']} is not in {args.summary}")
         entries.append((meta, summary[meta["name"]], kept_out, folder))
-    print(markdown(readme_rows(entries) if args.format == "readme" else per_recording_rows(entries)))
+    head, *body = readme_rows(entries) if args.format == "readme" else per_recording_rows(entries)
+    print(markdown(head, body), end="")
     return 0
 
 

@@ -40,6 +40,7 @@ def image_files(root):
 
 
 MAX_EXCLUSION = 2**31  # the tracker's bound on exclusion_frames (tools/cli/dataset_meta.h CLI_MAX_EXCLUSION)
+DEFAULT_EXCLUSION = 10  # frames: hsart.eval's exclusion for a recording whose dataset.json gives none
 # How dataset.json is read, here and by hsart run (tools/cli/dataset_meta.h): a file of metadata, not data.
 MAX_META_BYTES = 1 << 20
 MAX_META_DEPTH = 64          # objects and arrays nested, the top object counted
@@ -197,6 +198,11 @@ def ground_truth_from_positions(pos, exclusion_frames, radius_m):
     return gt
 
 
+def dataset_name(root, meta):
+    """A recording's name: its dataset.json's (meta, read_meta's dict), else its folder's."""
+    return str(meta.get("name", pathlib.Path(root).name))
+
+
 class Dataset:
     """A dataset folder: frame files, metadata, ground truth and positions (or None)."""
 
@@ -207,7 +213,7 @@ class Dataset:
                                                                   else "does not exist"))
         self.files = image_files(self.root)
         self.meta = read_meta(self.root)
-        self.name = str(self.meta.get("name", self.root.name))
+        self.name = dataset_name(self.root, self.meta)
         self.exclusion_frames = int(exclusion_frames if exclusion_frames is not None
                                     else self.meta.get("exclusion_frames", 0))
         self.gt_radius_m = float(gt_radius_m if gt_radius_m is not None else self.meta.get("gt_radius_m", 0.0))

@@ -68,7 +68,7 @@ import time
 import numpy as np
 
 from .compare import compare
-from .dataset import Dataset, DatasetError
+from .dataset import DEFAULT_EXCLUSION, Dataset, DatasetError
 from .jobs import JobsError, Progress, Runner
 from ._lib import SEQ_MAX_LENGTH, HsartError
 from .memory import MAX_CAPACITY
@@ -596,10 +596,10 @@ def plot(out, ds, curves, decisions):
 
 
 def exclusion_of(ds, args):
-    """--exclusion, else the dataset's exclusion_frames, else 10 frames."""
+    """--exclusion, else the dataset's exclusion_frames, else DEFAULT_EXCLUSION (10) frames."""
     if args.exclusion is not None or "exclusion_frames" in ds.meta:
         return ds.exclusion_frames
-    return 10
+    return DEFAULT_EXCLUSION
 
 
 COMPARE_TOLERANCE = 0.01

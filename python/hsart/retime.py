@@ -73,14 +73,13 @@ import tempfile
 
 import numpy as np
 
-from .dataset import MAX_EXCLUSION, Dataset, DatasetError
+from .dataset import DEFAULT_EXCLUSION, MAX_EXCLUSION, Dataset, DatasetError
 
 SPEED_RANGE = (0.5, 2.0)
 GAIN_RANGE = (0.1, 2.0)
 STOP_MAX = 1000  # frames a stop may add
 NOISE_RANGE = (0.0, 50.0)  # sensor noise, 8-bit levels
 FRAME_RATE_MAX = 4  # times the source's frame rate
-DETECTOR_EXCLUSION = 10  # hsart.eval's exclusion for a recording whose dataset.json gives none
 KEPT_FIELDS = ("exclusion_frames", "source", "licence")  # of the source's dataset.json
 
 
@@ -261,7 +260,7 @@ def write_retimed(src, out, revisit_speed=1.0, revisit_gain=1.0, progress=None, 
             "stop_revisit": stop_revisit, "noise": noise, "frame_rate": frame_rate, "frames": len(positions),
             **{k: ds.meta[k] for k in KEPT_FIELDS if k in ds.meta}}
     if frame_rate > 1:  # the same time, in frame_rate x the frames
-        meta["exclusion_frames"] = frame_rate * int(ds.meta.get("exclusion_frames", DETECTOR_EXCLUSION))
+        meta["exclusion_frames"] = frame_rate * int(ds.meta.get("exclusion_frames", DEFAULT_EXCLUSION))
         if meta["exclusion_frames"] > MAX_EXCLUSION:
             raise DatasetError(f"{ds.name}'s exclusion_frames x {frame_rate} is above {MAX_EXCLUSION}: "
                                "no dataset.json could hold it")
