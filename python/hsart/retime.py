@@ -191,6 +191,11 @@ def check_target(out, source):
         raise DatasetError(f"{out}: {above} is not a folder")
 
 
+def to_pixels(values):
+    """8-bit pixels from real values: rounded to the nearest (halves to even), clipped to [0, 255]."""
+    return np.clip(np.rint(values), 0, 255).astype(np.uint8)
+
+
 def write_frames(ds, positions, frame_rate, start, revisit_gain, folder, out, progress, noise=0.0):
     """The copy's frames into folder/images, as PNG; out names the copy in an error. positions: (frame, j) for
     each, source frame `frame`, or j / frame_rate of the way from it to the next (with_blends)."""
@@ -217,13 +222,13 @@ def write_frames(ds, positions, frame_rate, start, revisit_gain, folder, out, pr
             bgr = read(frame)
             if j:  # a blend toward the next frame
                 mixed = (frame_rate - j) * bgr.astype(np.float64) + j * read(frame + 1).astype(np.float64)
-                bgr = np.clip(np.rint(mixed / frame_rate), 0, 255).astype(np.uint8)
+                bgr = to_pixels(mixed / frame_rate)
             if revisit_gain != 1 and place_of(frame, j, frame_rate) >= start:  # the light of the pass it shows
-                bgr = np.clip(np.rint(bgr.astype(np.float64) * revisit_gain), 0, 255).astype(np.uint8)
+                bgr = to_pixels(bgr.astype(np.float64) * revisit_gain)
             seen = bgr
             if noise:
                 deviates = np.random.default_rng(i).normal(0.0, noise, bgr.shape)
-                seen = np.clip(np.rint(bgr + deviates), 0, 255).astype(np.uint8)
+                seen = to_pixels(bgr + deviates)
             if not cv2.imwrite(str(target), seen, [cv2.IMWRITE_PNG_COMPRESSION, 1]):
                 raise OSError(f"cannot write {out}: OpenCV could not write frame {i} as PNG")
         if progress:
