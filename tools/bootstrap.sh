@@ -75,6 +75,7 @@ if [ "$profile" = test ]; then
   apt_need "sanitizers, libFuzzer, valgrind and static analysis" \
     clang libclang-rt-14-dev valgrind cppcheck clang-tidy
   apt_need "Doxygen, for the API reference" doxygen
+  apt_need "git, whose file list meson dist packs into the wheel stage's sdist (a copy made without git has none)" git
   apt_need "Cortex-M, RISC-V and big-endian cross compilers and QEMU, for the firmware tests" \
     gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm qemu-user-static \
     gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf gcc-powerpc-linux-gnu libc6-dev-powerpc-cross \
