@@ -28,6 +28,7 @@ stress=("synthetic-aliasing:--frames 900 --width 160 --height 120 --aliasing --s
 generate() {
   local name=${1%%:*} opts=${1#*:}
   if [ ! -f "out/$name/dataset.json" ]; then
+    rm -rf "out/$name" # what an interrupted run left: hsart.synth writes into a new folder only
     echo "generating out/$name (python -m hsart.synth $opts)"
     # shellcheck disable=SC2086
     "$PY" -m hsart.synth --out "out/$name" $opts

@@ -12,6 +12,7 @@ if [ $# -ge 1 ] && [ "${1#-}" = "$1" ]; then
 else
   dataset=out/synthetic
   if [ ! -f "$dataset/dataset.json" ]; then
+    rm -rf "$dataset" # what an interrupted run left: hsart.synth writes into a new folder only
     echo "generating the default synthetic route into $dataset"
     "$PY" -m hsart.synth --out "$dataset"
   fi

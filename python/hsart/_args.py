@@ -50,10 +50,14 @@ def q8_fraction(name, value):
 
 
 def uint16_buffer(name, array, size):
-    """A writable-by-C buffer: a 1-D C-contiguous numpy uint16 array of at least size elements."""
+    """A writable-by-C buffer: a 1-D C-contiguous, aligned and writeable numpy uint16 array of at least size
+    elements (C writes uint16_t through it: a read-only array's memory may be an immutable object's, and an
+    unaligned one is undefined behaviour in C)."""
     if not (isinstance(array, np.ndarray) and array.dtype == np.uint16 and array.ndim == 1
             and array.flags.c_contiguous and array.size >= size):
         raise TypeError(f"{name} must be a contiguous uint16 array of at least {size} elements")
+    if not (array.flags.writeable and array.flags.aligned):
+        raise ValueError(f"{name} must be a writeable, aligned array (C writes into it)")
     return array
 
 

@@ -6,6 +6,7 @@
     dataset.json   optional: name, source, licence, fps, exclusion_frames, gt_radius_m
 """
 import csv
+import io
 import json
 import math
 import pathlib
@@ -116,18 +117,38 @@ def read_meta(root):
     return meta
 
 
-def _rows(path, expected):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = [h.strip() for h in next(reader, [])]
-        if header[:len(expected)] != expected:
-            raise DatasetError(f"{path}: header must be {','.join(expected)}, got {','.join(header)}")
+def _text(path):
+    """A ground-truth file's text; DatasetError naming the file when it is not a regular file of UTF-8."""
+    try:
+        if not stat.S_ISREG(path.stat().st_mode):
+            raise DatasetError(f"{path}: not a regular file")
+        with open(path, "rb") as f:
+            return f.read().decode("utf-8")
+    except UnicodeDecodeError:
+        raise DatasetError(f"{path}: not UTF-8 text") from None
+    except OSError as exc:
+        raise DatasetError(f"{path}: {exc.strerror}") from None
+
+
+def _header(text):
+    return [h.strip() for h in next(csv.reader(io.StringIO(text, newline="")), [])]
+
+
+def _rows(path, expected, text=None):
+    """(line, row) of the CSV file's rows below its header, which must begin with the expected columns."""
+    reader = csv.reader(io.StringIO(_text(path) if text is None else text, newline=""))
+    header = [h.strip() for h in next(reader, [])]
+    if header[:len(expected)] != expected:
+        raise DatasetError(f"{path}: header must be {','.join(expected)}, got {','.join(header)}")
+    try:
         for line, row in enumerate(reader, start=2):
             if not row or not "".join(row).strip():
                 continue
             if len(row) < len(expected):
                 raise DatasetError(f"{path}:{line}: expected {len(expected)} columns")
             yield line, row
+    except csv.Error as exc:
+        raise DatasetError(f"{path}: not CSV ({exc})") from None
 
 
 def read_loops(path, frames):
@@ -146,18 +167,21 @@ def read_loops(path, frames):
 
 def read_positions(path, frames):
     """Positions in metres, [frames, 2]; lat/lon are projected equirectangularly."""
-    with open(path, newline="") as f:
-        header = [h.strip() for h in next(csv.reader(f), [])]
-    geographic = header[1:3] == ["lat", "lon"]
+    text = _text(path)
+    geographic = _header(text)[1:3] == ["lat", "lon"]
     expected = ["frame", "lat", "lon"] if geographic else ["frame", "x", "y"]
     pos = np.full((frames, 2), np.nan)
-    for line, row in _rows(path, expected):
+    for line, row in _rows(path, expected, text):
         try:
             t, a, b = int(row[0]), float(row[1]), float(row[2])
         except ValueError:
             raise DatasetError(f"{path}:{line}: frame must be an integer and coordinates numbers") from None
         if not 0 <= t < frames:
             raise DatasetError(f"{path}:{line}: frame {t} outside 0..{frames - 1}")
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise DatasetError(f"{path}:{line}: coordinates must be finite numbers, got {row[1].strip()},{row[2].strip()}")
+        if geographic and not (-90 <= a <= 90 and -180 <= b <= 180):
+            raise DatasetError(f"{path}:{line}: lat must lie in [-90, 90] and lon in [-180, 180], got {a:g},{b:g}")
         pos[t] = (a, b)
     if np.isnan(pos).any():
         missing = int(np.isnan(pos[:, 0]).sum())
@@ -196,6 +220,17 @@ def ground_truth_from_positions(pos, exclusion_frames, radius_m):
         before = np.arange(width)[None, :] < (np.arange(t0, t1) - exclusion_frames)[:, None]
         gt[t0:t1, :width] = before & (dist <= radius_m)
     return gt
+
+
+def check_new_folder(out):
+    """DatasetError unless out (a path) is a new or empty folder under a folder: a folder a writer fills whole,
+    where frames another recording left would become frames of this one."""
+    out = pathlib.Path(out)
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise DatasetError(f"{out} exists and is not an empty folder: give a new one")
+    above = next((p for p in out.resolve().parents if p.exists()), None)  # the folders to make go under it
+    if above is not None and not above.is_dir():
+        raise DatasetError(f"{out}: {above} is not a folder")
 
 
 def dataset_name(root, meta):

@@ -61,6 +61,7 @@ import argparse
 import csv
 import json
 import math
+import os
 import pathlib
 import sys
 import time
@@ -826,6 +827,39 @@ def as_option(message, parser):
     return f"{option} {rest}" if option in options or name in OPTION_OF else message
 
 
+def is_folder_name(name):
+    """Whether name is one plain folder name: not empty, not . or .., with no separator and no NUL."""
+    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0") and len(name.encode()) <= 255
+
+
+def output_problem(out, recordings):
+    """What makes --out unusable for these recordings, before any work (None: nothing): out a file, or under
+    a file or a folder that cannot be written; a folder of the output in a recording's images/, whose frames
+    the plots would join; with several recordings, a name that is no folder name under out."""
+    if out.exists() and not out.is_dir():
+        return f"--out {out}: exists and is not a folder"
+    existing = out
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"--out {out}: {existing} is not a folder"
+    if not os.access(existing, os.W_OK | os.X_OK):
+        return f"--out {out}: cannot write into {existing}"
+    folders = [out]  # where files go: out, and with several recordings out/NAME each
+    for ds in recordings if len(recordings) > 1 else ():
+        if not is_folder_name(ds.name):
+            return (f"{ds.root}: its name {json.dumps(ds.name)} (dataset.json's \"name\", else the folder's) must be "
+                    "one folder name under --out: not empty, not . or .., without / or \\")
+        folders.append(out / ds.name)
+    for folder in folders:
+        resolved = folder.resolve()
+        for ds in recordings:
+            images = (ds.root / "images").resolve()  # beside them (the default route's out/synthetic) is fine
+            if resolved == images or images in resolved.parents:
+                return f"--out {out}: writes into {ds.root / 'images'}, whose images are the recording's frames"
+    return None
+
+
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -842,6 +876,10 @@ def main(argv=None):
     if len(set(names)) != len(names):
         print(f"hsart.eval: two recordings share a name ({', '.join(names)}): each needs its own output folder",
               file=sys.stderr)
+        return 2
+    problem = output_problem(pathlib.Path(args.out), recordings)
+    if problem:
+        print(f"hsart.eval: {problem}", file=sys.stderr)
         return 2
     try:
         with Runner(args.workers, args.scheduler, args.quiet) as runner:
@@ -865,7 +903,11 @@ def evaluate_all(recordings, args, runner):
     for ds in recordings:
         cfg = dict(base, capacity=args.capacity or len(ds), exclusion_frames=exclusion_of(ds, args))
         described.append((ds, cfg) + describe_dataset(ds, args))
-    out.mkdir(parents=True, exist_ok=True)  # once every frame is read: a recording refused writes nothing
+    try:
+        out.mkdir(parents=True, exist_ok=True)  # once every frame is read: a recording refused writes nothing
+    except OSError as exc:
+        print(f"hsart.eval: cannot make --out {out}: {exc.strerror}", file=sys.stderr)
+        return 2
     if args.sweep:
         exclusion = {ds.name: cfg["exclusion_frames"] for ds, cfg, *_ in described}
         grid = sweep_grid(args.sweep_vigilance or [args.vigilance], args.sweep_length, args.sweep_cell_mean_window)

@@ -73,7 +73,7 @@ import tempfile
 
 import numpy as np
 
-from .dataset import DEFAULT_EXCLUSION, MAX_EXCLUSION, Dataset, DatasetError
+from .dataset import DEFAULT_EXCLUSION, MAX_EXCLUSION, Dataset, DatasetError, check_new_folder
 
 SPEED_RANGE = (0.5, 2.0)
 GAIN_RANGE = (0.1, 2.0)
@@ -183,12 +183,7 @@ def check_target(out, source):
     root = source.resolve()
     if out == root or root in out.parents:
         raise DatasetError(f"{out} is in the source folder {source}: write the copy elsewhere")
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        # frames of another recording left in it would become frames of this one
-        raise DatasetError(f"{out} exists and is not an empty folder: give a new one")
-    above = next(p for p in out.parents if p.exists())  # the folders to make go under it
-    if not above.is_dir():
-        raise DatasetError(f"{out}: {above} is not a folder")
+    check_new_folder(out)
 
 
 def to_pixels(values):

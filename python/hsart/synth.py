@@ -62,9 +62,13 @@ import sys
 
 import numpy as np
 
+from .dataset import DatasetError, check_new_folder
+
 BLOCK_W, BLOCK_H = 160.0, 100.0   # the circuit, metres
 LAP_SPEEDS = (1.5, 1.3, 1.7, 1.4)  # metres per frame, one per lap (cycled)
 LANE_OFFSETS = (0.0, 0.8, -0.6, 0.4)
+MAX_SIDE = 4096        # pixels: --width and --height (a frame of 48 MiB at most)
+MAX_SEED = 2**32 - 1   # --seed
 STREET_HALF_WIDTH = 9.0
 BUILDING_M = 11.0
 FACADE_HEIGHT_M = 14.0
@@ -315,6 +319,7 @@ def write_dataset(out, frames=1200, seed=7, width=320, height=240, progress=None
     import cv2
     route = Route(frames, seed, width, height, **options)   # checks the options before writing anything
     out = pathlib.Path(out)
+    check_new_folder(out)  # a route written over another would mix their frames
     (out / "images").mkdir(parents=True, exist_ok=True)
     pos = route.positions()
     for t in range(frames):
@@ -357,15 +362,24 @@ def main(argv=None):
     ap.add_argument("--blocks", type=int, metavar="N",
                     help="a tour of N blocks in a pseudo-random order, N in [2, 64] (default: one block)")
     args = ap.parse_args(argv)
-    if args.frames < 1 or args.width < 8 or args.height < 8:
-        ap.error("--frames must be >= 1 and --width, --height >= 8")
+    if args.frames < 1 or not 8 <= args.width <= MAX_SIDE or not 8 <= args.height <= MAX_SIDE:
+        ap.error(f"--frames must be >= 1 and --width, --height in [8, {MAX_SIDE}]")
+    if not 0 <= args.seed <= MAX_SEED:
+        ap.error(f"--seed must be in [0, {MAX_SEED}], got {args.seed}")
     options = {k: getattr(args, k) for k in ("revisit_speed", "lighting_change", "colour_cast", "partial_revisit",
                                              "aliasing", "no_revisit", "blocks")}
     try:
         check_options(**options)
     except ValueError as exc:
         ap.error(str(exc))
-    write_dataset(args.out, args.frames, args.seed, args.width, args.height, **options)
+    try:
+        write_dataset(args.out, args.frames, args.seed, args.width, args.height, **options)
+    except DatasetError as exc:
+        print(f"python -m hsart.synth: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"python -m hsart.synth: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     print(f"wrote {args.frames} frames to {args.out}")
     return 0
 

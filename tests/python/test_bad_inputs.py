@@ -139,3 +139,18 @@ def test_views_and_dtypes():
     assert r.is_new
     with pytest.raises(TypeError):
         mem.present([0, 0, 0, 0])                                            # a list, not an array
+
+
+def test_c_writes_only_into_writeable_aligned_buffers():
+    from hsart.vision import Describer
+    image = img(48, 64)
+    describer = Describer(image.shape)
+    frozen = bytes(2 * describer.length)
+    unaligned = np.frombuffer(bytearray(2 * describer.length + 1), np.uint16, describer.length, 1)
+    for out in (np.frombuffer(frozen, np.uint16), unaligned):
+        with pytest.raises(ValueError, match="writeable, aligned"):
+            describer(image, out=out)
+    assert frozen == bytes(2 * describer.length)
+    memory = hsart.VisualMemory(describer.length, 4, 0.9)
+    with pytest.raises(ValueError, match="scores must be a writeable, aligned array"):
+        memory.present_raw(describer(image), scores=np.frombuffer(bytes(8), np.uint16))

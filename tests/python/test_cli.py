@@ -317,6 +317,38 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     assert [r["cell"] for r in rows(p.stdout)] == ["0"] * 5
 
 
+def test_memory_files_are_regular_files_and_a_save_is_checked_before_the_first_frame(tmp_path):
+    import os
+    seq = tmp_path / "seq"
+    seq.mkdir()
+    for f in image_files(dataset_path("rtabmap-samples"))[:4]:
+        shutil.copy(f, seq)
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    # A FIFO is neither read (it would block) nor replaced by the save's rename; no frame is run first.
+    p = run("run", seq, "--load", fifo, check_exit=EXIT["memory_file"])
+    assert "--load" in p.stderr and "not a regular file" in p.stderr
+    p = run("run", seq, "--save", fifo, check_exit=EXIT["memory_file"])
+    assert "exists and is not a regular file" in p.stderr and p.stdout == "" and fifo.is_fifo()
+    p = run("run", seq, "--save", tmp_path / "no" / "m.hsart", check_exit=EXIT["memory_file"])
+    assert "cannot write into" in p.stderr and "No such file or directory" in p.stderr and p.stdout == ""
+    (tmp_path / "dangling").symlink_to(tmp_path / "nothing")
+    p = run("run", seq, "--save", tmp_path / "dangling", check_exit=EXIT["memory_file"])
+    assert "a link to nothing" in p.stderr and p.stdout == ""
+    # A link to a regular file is written through: the link stays, its target takes the state.
+    target, link = tmp_path / "robot.hsart", tmp_path / "current.hsart"
+    target.write_bytes(b"old")
+    link.symlink_to(target.name)
+    run("run", seq, "--save", link)
+    assert link.is_symlink() and target.read_bytes()[:4] != b"old" and len(target.read_bytes()) > 100
+    # A run the library stops early still saves what it had, and says so.
+    tiny = seq / "9999.png"
+    assert cv2.imwrite(str(tiny), np.zeros((1, 1, 3), np.uint8))
+    saved = tmp_path / "partial.hsart"
+    p = run("run", seq, "--save", saved, check_exit=EXIT["library"])
+    assert f"--save {saved}: saved the state after 4 frames" in p.stderr and saved.stat().st_size > 100
+
+
 @pytest.mark.parametrize("args,word", [
     (["run"], "exactly one SOURCE"), (["describe"], "at least one IMAGE"), (["fly"], "unknown command"),
     (["run", "x", "--vigilance", "1.5"], "[0, 1]"), (["run", "x", "--vigilance", "nan"], "[0, 1]"),

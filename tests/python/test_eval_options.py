@@ -1,5 +1,9 @@
 """hsart.eval's command line: a parameter the library refuses is one line naming its option, exit 2,
 before any frame is read or any file written."""
+import json
+import os
+import shutil
+
 import pytest
 
 from conftest import dataset_path
@@ -45,3 +49,44 @@ def test_the_shim_refuses_a_peak_drop_outside_0_1_before_rounding():
         with pytest.raises(ValueError, match="peak_drop must be in"):
             SequenceMatcher(4, 8, peak_drop=value)
     SequenceMatcher(4, 8, peak_drop=1.0)
+
+
+def copy_of(src, dst, name=None):
+    """dst: a copy of recording src (its images linked, not copied), with dataset.json's name set when given."""
+    shutil.copytree(src, dst, copy_function=os.symlink)
+    (dst / "dataset.json").unlink(missing_ok=True)
+    if name is not None:
+        (dst / "dataset.json").write_text(json.dumps({"name": name, "exclusion_frames": 10}))
+    return dst
+
+
+@pytest.mark.parametrize("where, message", [
+    ("a file", "--out {out}: exists and is not a folder"),
+    ("under a file", "--out {out}: {parent} is not a folder"),
+    ("in images", "--out {out}: writes into {images}, whose images are the recording's frames"),
+])
+def test_an_output_folder_that_cannot_hold_the_results_is_refused_before_any_frame(tmp_path, capsys, where, message):
+    rec = copy_of(dataset_path("rtabmap-samples"), tmp_path / "rec")
+    (tmp_path / "afile").write_text("mine")
+    out = {"a file": tmp_path / "afile", "under a file": tmp_path / "afile" / "sub",
+           "in images": rec / "images" / "results"}[where]
+    assert hsart_eval.main([str(rec), "--out", str(out), "--quiet", "--no-plots"]) == 2
+    expected = message.format(out=out, parent=tmp_path / "afile", images=rec / "images")
+    assert capsys.readouterr().err == f"hsart.eval: {expected}\n"
+    assert (tmp_path / "afile").read_text() == "mine" and not (rec / "images" / "results").exists()
+
+
+@pytest.mark.parametrize("name", ["../escaped", "", "..", "a/b", "/abs"])
+def test_with_several_recordings_a_name_that_is_no_folder_name_is_refused(tmp_path, capsys, name):
+    a = copy_of(dataset_path("rtabmap-samples"), tmp_path / "a")
+    b = copy_of(dataset_path("rtabmap-samples"), tmp_path / "b", name=name)
+    out = tmp_path / "out"
+    assert hsart_eval.main([str(a), str(b), "--out", str(out), "--quiet", "--no-plots"]) == 2
+    assert "must be one folder name under --out" in capsys.readouterr().err
+    assert not out.exists() and not (tmp_path / "escaped").exists()
+
+
+def test_the_results_may_go_beside_a_recordings_images(tmp_path):
+    rec = copy_of(dataset_path("rtabmap-samples"), tmp_path / "rec")
+    assert hsart_eval.main([str(rec), "--out", str(rec), "--quiet", "--no-plots", "--methods", "temporal"]) == 0
+    assert (rec / "metrics.json").is_file()

@@ -1,5 +1,6 @@
 """The ground truth from positions (hsart.dataset.ground_truth_from_positions): the pairs of
 docs/contract.md section 8, and no [frames, frames] array of distances on the way."""
+import re
 import tracemalloc
 
 import numpy as np
@@ -46,3 +47,36 @@ def test_a_long_recording_needs_about_a_byte_a_pair():
         tracemalloc.stop()
     # The result is 16 MB; a [frames, frames] float64 array of distances alone would be 128 MB.
     assert peak < frames * frames + (64 << 20), peak
+
+
+def ground_truth_folder(tmp_path, loops=None, positions=None, frames=3):
+    """A recording of `frames` tiny images with the ground-truth file given (bytes, or "folder")."""
+    import cv2
+    (tmp_path / "images").mkdir()
+    for t in range(frames):
+        cv2.imwrite(str(tmp_path / "images" / f"{t}.png"), np.full((8, 8, 3), 40 * t, np.uint8))
+    for name, content in (("loops.csv", loops), ("positions.csv", positions)):
+        if content == "folder":
+            (tmp_path / name).mkdir()
+        elif content is not None:
+            (tmp_path / name).write_bytes(content)
+    if positions is not None:
+        (tmp_path / "dataset.json").write_text('{"gt_radius_m": 2}')
+    return tmp_path
+
+
+@pytest.mark.parametrize("files, message", [
+    (dict(loops=b"\xff\xfe"), "loops.csv: not UTF-8 text"),
+    (dict(loops="folder"), "loops.csv: not a regular file"),
+    (dict(positions=b"frame,x,y\n0,\xff,0\n"), "positions.csv: not UTF-8 text"),
+    (dict(positions="folder"), "positions.csv: not a regular file"),
+    (dict(positions=b"frame,x,y\n0,0,0\n1,inf,0\n2,0,0\n"), "positions.csv:3: coordinates must be finite numbers, got inf,0"),
+    (dict(positions=b"frame,x,y\n0,0,0\n1,nan,0\n2,0,0\n"), "positions.csv:3: coordinates must be finite numbers"),
+    (dict(positions=b"frame,lat,lon\n0,0,0\n1,91,0\n2,0,0\n"), "positions.csv:3: lat must lie in [-90, 90]"),
+    (dict(positions=b"frame,lat,lon\n0,0,0\n1,0,-181\n2,0,0\n"), "and lon in [-180, 180], got 0,-181"),
+    (dict(loops=b'query,reference\n"2,1\n'), "loops.csv"),  # an unclosed quote: the file's name, not a traceback
+])
+def test_a_ground_truth_file_that_cannot_be_read_names_itself(tmp_path, files, message):
+    from hsart.dataset import Dataset, DatasetError
+    with pytest.raises(DatasetError, match=re.escape(message)):
+        Dataset(ground_truth_folder(tmp_path, **files))

@@ -190,3 +190,29 @@ def test_bad_blocks_are_refused(blocks, message):
         synth.Route(frames=10, blocks=blocks)
     with pytest.raises(ValueError, match="cannot be combined"):
         synth.Route(frames=10, blocks=3, no_revisit=True)
+
+
+def test_a_route_is_written_into_a_new_or_empty_folder_only(tmp_path, capsys):
+    (tmp_path / "old").mkdir()
+    (tmp_path / "old" / "keep.jpg").write_bytes(b"another recording's frame")
+    (tmp_path / "afile").write_text("mine")
+    assert synth.main(["--out", str(tmp_path / "old"), "--frames", "3", "--width", "16", "--height", "12"]) == 2
+    assert "exists and is not an empty folder" in capsys.readouterr().err
+    assert sorted(p.name for p in (tmp_path / "old").iterdir()) == ["keep.jpg"]
+    assert synth.main(["--out", str(tmp_path / "afile" / "sub"), "--frames", "3", "--width", "16",
+                       "--height", "12"]) == 2
+    assert "afile is not a folder" in capsys.readouterr().err and (tmp_path / "afile").read_text() == "mine"
+    (tmp_path / "empty").mkdir()
+    assert synth.main(["--out", str(tmp_path / "empty"), "--frames", "3", "--width", "16", "--height", "12"]) == 0
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--seed", "-1"], "--seed must be in [0, 4294967295], got -1"),
+    (["--seed", str(2**32)], "--seed must be in [0, 4294967295]"),
+    (["--width", "4097"], "--width, --height in [8, 4096]"),
+    (["--height", "7"], "--width, --height in [8, 4096]"),
+])
+def test_seeds_and_sizes_out_of_range_are_refused(tmp_path, capsys, args, message):
+    with pytest.raises(SystemExit) as exit_:
+        synth.main(["--out", str(tmp_path / "r"), "--frames", "3"] + args)
+    assert exit_.value.code == 2 and message in capsys.readouterr().err and not (tmp_path / "r").exists()

@@ -3,12 +3,14 @@
  * through the descriptor, the visual memory and loop detection.
  * See `hsart --help` (cli_options.c) for the options and exit codes.
  */
-#define _POSIX_C_SOURCE 200809L /* clock_gettime, fsync, fileno */
+#define _XOPEN_SOURCE 700 /* POSIX 2008 with XSI: clock_gettime, fsync, fileno, lstat, realpath */
+#include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli_options.h"
@@ -119,14 +121,25 @@ static int command_describe(const cli_options_t *o)
 
 /* --- the memory file --------------------------------------------------------- */
 
-/* The whole file at path, malloc'ed; NULL with a message naming the option on failure. */
+/* The whole file at path, malloc'ed; NULL with a message naming the option on failure. Only a regular file:
+ * a FIFO would block, a device never end. */
 static uint8_t *read_file(const char *option, const char *path, size_t *size)
 {
-    FILE *f = fopen(path, "rb");
+    struct stat st;
+    FILE *f;
     uint8_t *data = NULL;
     long n;
+    if (stat(path, &st) != 0) {
+        fprintf(stderr, "hsart: %s %s: cannot read the file: %s\n", option, path, strerror(errno));
+        return NULL;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        fprintf(stderr, "hsart: %s %s: not a regular file\n", option, path);
+        return NULL;
+    }
+    f = fopen(path, "rb");
     if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
-        fprintf(stderr, "hsart: %s %s: cannot read the file\n", option, path);
+        fprintf(stderr, "hsart: %s %s: cannot read the file: %s\n", option, path, strerror(errno));
         if (f) fclose(f);
         return NULL;
     }
@@ -141,26 +154,73 @@ static uint8_t *read_file(const char *option, const char *path, size_t *size)
     return data;
 }
 
-/* Write data to path through a temporary file and a rename: the old file survives a crash. */
-static int write_file_atomically(const char *path, const uint8_t *data, size_t size)
+/*
+ * Whether --save can write path, checked before any frame is read, so that a long run does not end with its
+ * state lost: 1, or 0 after naming the fault. The path is a regular file (or a link to one) or a new name in
+ * a folder that can be written: a rename over a link, a FIFO or a device would replace it, not write it.
+ */
+static int save_path_usable(const char *path)
 {
-    char tmp[4096];
-    FILE *f;
-    int ok;
-    if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= sizeof tmp) {
+    struct stat st;
+    char folder[4096];
+    const char *slash = strrchr(path, '/');
+    size_t n = slash == NULL ? 1 : slash == path ? 1 : (size_t)(slash - path);
+    if (stat(path, &st) == 0) {
+        if (!S_ISREG(st.st_mode)) {
+            fprintf(stderr, "hsart: --save %s: exists and is not a regular file\n", path);
+            return 0;
+        }
+        return 1;
+    }
+    if (errno != ENOENT || lstat(path, &st) == 0) { /* lstat: a link to nothing */
+        fprintf(stderr, "hsart: --save %s: %s\n", path, errno != ENOENT ? strerror(errno) : "a link to nothing");
         return 0;
     }
-    f = fopen(tmp, "wb");
-    if (f == NULL) {
+    if (n >= sizeof folder) {
+        fprintf(stderr, "hsart: --save %s: path too long\n", path);
         return 0;
     }
-    ok = fwrite(data, 1, size, f) == size && fflush(f) == 0 && fsync(fileno(f)) == 0;
-    ok = fclose(f) == 0 && ok;
-    if (!ok || rename(tmp, path) != 0) {
-        remove(tmp);
+    memcpy(folder, slash == NULL ? "." : path, n);
+    folder[n] = '\0';
+    if (stat(folder, &st) != 0 || (S_ISDIR(st.st_mode) && access(folder, W_OK | X_OK) != 0)) {
+        fprintf(stderr, "hsart: --save %s: cannot write into %s: %s\n", path, folder, strerror(errno));
+        return 0;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "hsart: --save %s: %s is not a folder\n", path, folder);
         return 0;
     }
     return 1;
+}
+
+/*
+ * Write data to path through a temporary file and a rename: the old file survives a crash. A link to a
+ * regular file is written through: its target is replaced. 0 with errno set on failure.
+ */
+static int write_file_atomically(const char *path, const uint8_t *data, size_t size)
+{
+    char tmp[4096 + 32], *target = realpath(path, NULL); /* NULL: a new file, written under its own name */
+    const char *name = target != NULL ? target : path;
+    FILE *f;
+    int ok = 0, saved_errno;
+    if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp.%ld", name, (long)getpid()) < sizeof tmp &&
+        (f = fopen(tmp, "wb")) != NULL) {
+        ok = fwrite(data, 1, size, f) == size && fflush(f) == 0 && fsync(fileno(f)) == 0;
+        saved_errno = errno;
+        ok = fclose(f) == 0 && ok;
+        if (!ok || rename(tmp, name) != 0) {
+            saved_errno = ok ? errno : saved_errno;
+            remove(tmp);
+            errno = saved_errno;
+            ok = 0;
+        }
+    } else if (errno == 0) {
+        errno = ENAMETOOLONG;
+    }
+    saved_errno = errno;
+    free(target);
+    errno = saved_errno;
+    return ok;
 }
 
 /* 1 when a blob's weight format (peeked: 16 or 8) contradicts --weight-bits, after naming both on stderr. */
@@ -329,8 +389,14 @@ static int save_snapshot(const cli_options_t *o, const hsart_tracker_t *t)
         return EXIT_MEMORY_FILE;
     }
     status = hsart_snapshot_save(t, blob, size, &size);
-    if (status != HSART_OK || !write_file_atomically(o->save, blob, size)) {
-        fprintf(stderr, "hsart: --save %s: cannot write the file\n", o->save);
+    if (status != HSART_OK) {
+        fprintf(stderr, "hsart: --save %s: %s\n", o->save, hsart_status_str(status));
+        free(blob);
+        return EXIT_MEMORY_FILE;
+    }
+    errno = 0;
+    if (!write_file_atomically(o->save, blob, size)) {
+        fprintf(stderr, "hsart: --save %s: cannot write the file: %s\n", o->save, strerror(errno));
         free(blob);
         return EXIT_MEMORY_FILE;
     }
@@ -435,6 +501,9 @@ static int command_run(const cli_options_t *o)
     cli_options_t folder; /* the options with a folder's history (with_folder_history) */
     int result;
 
+    if (o->save != NULL && !save_path_usable(o->save)) {
+        return EXIT_MEMORY_FILE;
+    }
     source = hsart_cv_open(o->inputs[0], &cv, error, sizeof error);
     if (source == NULL) {
         fprintf(stderr, "hsart: %s\n", error);
@@ -496,6 +565,9 @@ static int command_run(const cli_options_t *o)
     }
     if (o->save != NULL && (result == EXIT_OK || frames > 0)) {
         int saved = save_snapshot(o, &tracker);
+        if (result != EXIT_OK && saved == EXIT_OK) { /* the run stopped early: say what the file now holds */
+            fprintf(stderr, "hsart: --save %s: saved the state after %lu frames\n", o->save, frames);
+        }
         result = result == EXIT_OK ? saved : result;
     }
     if (o->stats) {
