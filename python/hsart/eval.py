@@ -747,6 +747,12 @@ def check_args(args):
     if args.tolerance is not None and args.compare is None:
         return "--tolerance is the regression gate's and needs --compare OLD/summary.json (the chain filter's " \
                "frames of slack are --chain-tolerance)"
+    given = [o for o, v, default in (("--sweep-vigilance", args.sweep_vigilance, None),
+                                     ("--sweep-length", args.sweep_length, list(SWEEP_LENGTH)),
+                                     ("--sweep-cell-mean-window", args.sweep_cell_mean_window,
+                                      list(SWEEP_CELL_MEAN_WINDOW))) if v != default]
+    if given and not args.sweep:
+        return f"{given[0]} is a grid of the sweep and needs --sweep"
     if args.tolerance is not None and not (0 <= args.tolerance < float("inf")):
         return f"--tolerance must be a finite number >= 0, got {args.tolerance}"
     if args.workers is not None and args.scheduler is not None:

@@ -107,7 +107,7 @@ class Runner:
                 self.client = dd.Client(self.cluster)
             else:
                 self.client = dd.Client(self.scheduler, timeout="10s")
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:  # ValueError: an address distributed cannot parse
             self.close()
             where = f"a local cluster of {self.workers} workers" if self.workers else f"scheduler {self.scheduler}"
             raise JobsError(f"cannot start or reach {where}: {exc}") from None

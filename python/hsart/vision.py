@@ -120,6 +120,13 @@ def rgb565_table(hue_bins: int = 8, sat_bins: int = 4) -> bytes:
     return bytes(out)
 
 
+def frame_shape(shape) -> Tuple[int, int]:
+    """(height, width) of an image shape (height, width[, channels]), each a whole number in [1, 65535]."""
+    if isinstance(shape, (str, bytes)) or not hasattr(shape, "__len__") or len(shape) < 2:
+        raise TypeError(f"shape must be (height, width) or an image's shape, got {shape!r}")
+    return (_args.integer("shape[0] (height)", shape[0], 1, MAX_SIDE), _args.integer("shape[1] (width)", shape[1], 1, MAX_SIDE))
+
+
 class Describer:
     """A descriptor configuration checked once, reused for many frames.
 
@@ -132,7 +139,7 @@ class Describer:
     def __init__(self, shape: Sequence[int], hue_bins: int = 8, sat_bins: int = 4, grid: Sequence[int] = (2, 2),
                  roi: Optional[Sequence[int]] = None, horizon: Optional[int] = None, step: int = 1,
                  norm: str = "sum", pixel_format: str = "rgb") -> None:
-        self.shape = tuple(shape[:2])
+        self.shape = frame_shape(shape)
         self.pixel_format = pixel_format
         _args.choice("pixel_format", pixel_format, PIXEL_FORMATS)
         self.config = _config(hue_bins, sat_bins, grid, roi, horizon, step, norm, self.shape)
@@ -172,4 +179,9 @@ def describe(img: NDArray, hue_bins: int = 8, sat_bins: int = 4, grid: Sequence[
     """
     if not isinstance(img, np.ndarray):
         raise TypeError(f"img must be a numpy array, not {type(img).__name__}")
-    return Describer(img.shape, hue_bins, sat_bins, grid, roi, horizon, step, norm, pixel_format)(img)
+    try:
+        describer = Describer(img.shape, hue_bins, sat_bins, grid, roi, horizon, step, norm, pixel_format)
+    except (TypeError, ValueError):
+        image_view(img, pixel_format)  # the image's own fault (empty, too large, ...), when it has one, first
+        raise
+    return describer(img)

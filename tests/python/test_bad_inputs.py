@@ -1,5 +1,6 @@
 """One test per row of the README's table of bad inputs (the Python side;
 the C side of each row is named in the table)."""
+import re
 import struct
 
 import numpy as np
@@ -154,3 +155,17 @@ def test_c_writes_only_into_writeable_aligned_buffers():
     memory = hsart.VisualMemory(describer.length, 4, 0.9)
     with pytest.raises(ValueError, match="scores must be a writeable, aligned array"):
         memory.present_raw(describer(image), scores=np.frombuffer(bytes(8), np.uint16))
+
+
+@pytest.mark.parametrize("shape, exc, word", [
+    ((48,), TypeError, "shape must be (height, width)"), (None, TypeError, "shape must be (height, width)"),
+    ("ab", TypeError, "shape must be (height, width)"), ((-48, 64), ValueError, "shape[0] (height) must be in [1, 65535]"),
+    ((48, 0), ValueError, "shape[1] (width) must be in [1, 65535]"), ((48.0, 64), TypeError, "must be an int"),
+    ((48, 70000), ValueError, "shape[1] (width) must be in [1, 65535]"),
+])
+def test_a_pipeline_or_describer_for_no_frame_size_is_refused_at_once(shape, exc, word):
+    from hsart.vision import Describer
+    for make in (hsart.Pipeline, Describer):
+        with pytest.raises(exc, match=re.escape(word)):
+            make(shape)
+    assert hsart.Pipeline((48, 64, 3)).describer.shape == (48, 64)  # an image's shape: its channels aside

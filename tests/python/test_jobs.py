@@ -100,11 +100,19 @@ def test_workers_without_dask_is_a_clear_error(routes, tmp_path, monkeypatch, ca
     (["--workers", "0"], "--workers must be at least 1"),
     (["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "not both"),
     (["--tolerance", "0.01"], "needs --compare"),
-    (["--sweep-length", "8", "8"], "repeats"),
+    (["--sweep", "--sweep-length", "8", "8"], "repeats"),
+    (["--sweep-length", "8"], "--sweep-length is a grid of the sweep and needs --sweep"),
+    (["--sweep-vigilance", "0.9"], "--sweep-vigilance is a grid of the sweep and needs --sweep"),
 ])
 def test_bad_job_options(routes, tmp_path, capsys, args, word):
     assert hsart_eval.main([routes[0], "--out", str(tmp_path / "x"), "--quiet"] + args) == 2
     assert word in capsys.readouterr().err
+
+
+def test_a_scheduler_address_distributed_cannot_parse_is_one_line(routes, tmp_path, capsys):
+    pytest.importorskip("distributed")
+    assert hsart_eval.main([routes[0], "--out", str(tmp_path / "x"), "--quiet", "--scheduler", "garbage"]) == 2
+    assert "cannot start or reach scheduler garbage" in capsys.readouterr().err
 
 
 def test_runner_refuses_bad_arguments():

@@ -87,3 +87,14 @@ def test_regression_gate_passes_on_equal_results_and_names_a_planted_regression(
                                    "--tolerance", "0.1"]) == 0
     (tmp_path / "bad.json").write_text("[1, 2]")
     assert hsart_eval.main(args + ["--out", str(tmp_path / "d"), "--compare", str(tmp_path / "bad.json")]) == 2
+    # A gate that compares nothing passes nothing; a summary not shaped like one is named, not a traceback.
+    capsys.readouterr()
+    for bad, says in [({}, "no metric of a recording and method of this run to compare"),
+                      ({"another-route": old[name]}, "its recordings: another-route"),
+                      ({name: 5}, f"{name}: not an object"),
+                      ({name: {"methods": [1]}}, f"{name}.methods: not an object"),
+                      ({name: {"methods": {"temporal": {"average_precision": "high"}}}},
+                       f"{name}.methods.temporal.average_precision: not a number (\"high\")")]:
+        (tmp_path / "bad.json").write_text(json.dumps(bad))
+        assert hsart_eval.main(args + ["--out", str(tmp_path / "d"), "--compare", str(tmp_path / "bad.json")]) == 2
+        assert says in capsys.readouterr().err
