@@ -349,6 +349,45 @@ def test_memory_files_are_regular_files_and_a_save_is_checked_before_the_first_f
     assert f"--save {saved}: saved the state after 4 frames" in p.stderr and saved.stat().st_size > 100
 
 
+def test_names_are_quoted_in_csv_and_valid_utf8_in_json_and_odd_entries_are_reported(tmp_path):
+    import json
+    import os
+    frame = image_files(dataset_path("rtabmap-samples"))[0]
+    names = ['a,b "c".jpg', "x\udcff.jpg"]  # a comma and quotes; a byte that is not UTF-8 (surrogate-escaped)
+    folder = tmp_path / "odd"
+    folder.mkdir()
+    for name in names:
+        shutil.copy(frame, os.path.join(os.fsencode(folder), os.fsencode(name)))
+    paths = sorted(os.path.join(os.fsencode(folder), os.fsencode(n)) for n in names)
+    out = subprocess.run([str(CLI), "describe", *paths], capture_output=True, timeout=60, check=True).stdout
+    table = list(csv.reader(io.StringIO(out.decode("utf-8", "surrogateescape"))))
+    assert [len(r) for r in table] == [129, 129, 129]
+    assert sorted(os.path.basename(r[0]) for r in table[1:]) == sorted(names)
+    out = subprocess.run([str(CLI), "describe", "--format", "json", *paths], capture_output=True, timeout=60,
+                         check=True).stdout
+    images = sorted(os.path.basename(json.loads(line.decode("utf-8"))["image"]) for line in out.splitlines())
+    assert images == sorted(['a,b "c".jpg', "x\ufffd.jpg"])  # the stray byte as U+FFFD: JSON holds text
+    # Entries with an image's name that are no regular file are frames that cannot be decoded, reported as such.
+    (folder / "b-link.jpg").symlink_to(tmp_path / "nothing")
+    os.mkfifo(folder / "c-fifo.png")
+    (folder / "d-folder.jpg").mkdir()
+    p = run("run", folder)
+    for name in ("b-link.jpg", "c-fifo.png", "d-folder.jpg"):
+        assert f"{name}: cannot be decoded, skipped" in p.stderr
+    assert len(rows(p.stdout)) == 2
+
+
+def test_an_image_too_small_for_the_options_is_named_with_its_size(tmp_path):
+    tiny = tmp_path / "tiny.png"
+    assert cv2.imwrite(str(tiny), np.zeros((1, 1, 3), np.uint8))
+    p = run("describe", tiny, check_exit=EXIT["library"])
+    assert "describe: HSART_ERR_HORIZON (a 1x1 image: no row above the horizon (--horizon))" in p.stderr
+    wide = tmp_path / "wide.png"
+    assert cv2.imwrite(str(wide), np.zeros((8, 100, 3), np.uint8))
+    p = run("describe", wide, "--grid", "2x8", check_exit=EXIT["library"])
+    assert "HSART_ERR_EMPTY_PATCH (a 100x8 image: a patch of the grid with no pixel" in p.stderr
+
+
 @pytest.mark.parametrize("args,word", [
     (["run"], "exactly one SOURCE"), (["describe"], "at least one IMAGE"), (["fly"], "unknown command"),
     (["run", "x", "--vigilance", "1.5"], "[0, 1]"), (["run", "x", "--vigilance", "nan"], "[0, 1]"),

@@ -26,18 +26,72 @@ static double now_seconds(void)
 }
 
 /* A file name as a JSON string. */
+/* Bytes of the well-formed UTF-8 sequence at s (1 to 4), or 0 when s does not start one (RFC 3629: no
+ * overlong form, no surrogate, nothing above U+10FFFF). */
+static size_t utf8_length(const unsigned char *s)
+{
+    const unsigned char c = s[0];
+    size_t n, i;
+    unsigned char low = 0x80, high = 0xBF; /* the second byte's range */
+    if (c < 0x80) {
+        return 1;
+    }
+    if (c >= 0xC2 && c <= 0xDF) {
+        n = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+        n = 3;
+        low = c == 0xE0 ? 0xA0 : 0x80;
+        high = c == 0xED ? 0x9F : 0xBF;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+        n = 4;
+        low = c == 0xF0 ? 0x90 : 0x80;
+        high = c == 0xF4 ? 0x8F : 0xBF;
+    } else {
+        return 0;
+    }
+    for (i = 1; i < n; i++) { /* a NUL ends the string first: it is outside every range */
+        if (s[i] < (i == 1 ? low : 0x80) || s[i] > (i == 1 ? high : 0xBF)) {
+            return 0;
+        }
+    }
+    return n;
+}
+
+/* s as a JSON string: a byte that is not UTF-8 (a file name may hold any) becomes U+FFFD, as JSON holds text. */
 static void print_json_string(const char *s)
 {
+    const unsigned char *u = (const unsigned char *)s;
+    putchar('"');
+    while (*u) {
+        const size_t n = utf8_length(u);
+        if (n == 0) {
+            printf("\\ufffd");
+            u++;
+        } else if (*u == '"' || *u == '\\') {
+            printf("\\%c", *u++);
+        } else if (*u < 0x20) {
+            printf("\\u%04x", *u++);
+        } else {
+            fwrite(u, 1, n, stdout);
+            u += n;
+        }
+    }
+    putchar('"');
+}
+
+/* s as a CSV field (RFC 4180): quoted, its quotes doubled, when it holds a comma, a quote or a line break. */
+static void print_csv_field(const char *s)
+{
+    if (strpbrk(s, ",\"\r\n") == NULL) {
+        fputs(s, stdout);
+        return;
+    }
     putchar('"');
     for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') {
-            printf("\\%c", c);
-        } else if (c < 0x20) {
-            printf("\\u%04x", c);
-        } else {
-            putchar(c);
+        if (*s == '"') {
+            putchar('"');
         }
+        putchar(*s);
     }
     putchar('"');
 }
@@ -45,6 +99,23 @@ static void print_json_string(const char *s)
 static int library_error(const char *what, const char *name, hsart_status_t status)
 {
     fprintf(stderr, "hsart: %s%s%s: %s\n", name ? name : "", name ? ": " : "", what, hsart_status_str(status));
+    return EXIT_LIBRARY;
+}
+
+/* A frame the descriptor refused: the status, with the image's size and what it lacks when the fault is its
+ * size against the options. */
+static int image_error(const char *what, const char *name, hsart_status_t status, uint32_t width, uint32_t height)
+{
+    const char *lacks = status == HSART_ERR_HORIZON      ? "no row above the horizon (--horizon)"
+                        : status == HSART_ERR_EMPTY_PATCH ? "a patch of the grid with no pixel (--grid, --step, --roi)"
+                        : status == HSART_ERR_ROI         ? "--roi does not lie inside it"
+                        : status == HSART_ERR_IMAGE_SIZE  ? "a side of 0 or above 65535"
+                                                          : NULL;
+    if (lacks == NULL) {
+        return library_error(what, name, status);
+    }
+    fprintf(stderr, "hsart: %s: %s: %s (a %ux%u image: %s)\n", name, what, hsart_status_str(status),
+            (unsigned)width, (unsigned)height, lacks);
     return EXIT_LIBRARY;
 }
 
@@ -96,11 +167,11 @@ static int command_describe(const cli_options_t *o)
         status = hsart_describe(&image, &o->describe, scratch, sizeof scratch / sizeof scratch[0], descriptor, length);
         hsart_cv_free(rgb);
         if (status != HSART_OK) {
-            result = library_error("describe", path, status);
+            result = image_error("describe", path, status, w, h);
             continue;
         }
         if (o->format == CLI_CSV) {
-            printf("%s", path);
+            print_csv_field(path);
             for (k = 0; k < length; k++) {
                 printf(",%u", (unsigned)descriptor[k]);
             }
@@ -541,7 +612,7 @@ static int command_run(const cli_options_t *o)
         status = hsart_tracker_frame(&tracker, &image, &d);
         pipeline_s += now_seconds() - t0;
         if (status != HSART_OK) {
-            result = library_error("frame", frame.name, status);
+            result = image_error("frame", frame.name, status, frame.width, frame.height);
             break;
         }
         if (!d.learned && !d.held && !full_reported) { /* a held frame learns nothing: the memory may have room */

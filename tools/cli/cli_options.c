@@ -115,7 +115,8 @@ static const char usage_follow[] =
     "2 bad command line; 3 input missing or unopenable, or a dataset folder's dataset.json\n"
     "that hsart.eval would refuse (docs/cli.md); 4 no frame (a folder without images,\n"
     "a video without a readable frame);\n"
-    "5 undecodable frame (describe: any; run: with --on-error stop); 6 --load/--map/--save failed.\n";
+    "5 undecodable frame (describe: any; run: with --on-error stop, or every frame); 6 --load/--map/--save\n"
+    "failed.\n";
 
 enum {
     OPT_HUE = 256, OPT_SAT, OPT_GRID, OPT_STEP, OPT_NORM, OPT_ROI, OPT_HORIZON, OPT_VIGILANCE, OPT_CHOICE,

@@ -131,8 +131,10 @@ extern "C" hsart_cv_source_t *hsart_cv_open(const char *source, hsart_cv_status_
                 path /= "images";
             }
             s->kind = HSART_CV_FOLDER;
+            // Every entry an image's name, as hsart.dataset lists them: one that is no regular file (a link
+            // to nothing, a FIFO, a folder) is a frame that cannot be decoded, reported when it is read.
             for (const auto &entry : fs::directory_iterator(path)) {
-                if (entry.is_regular_file(ec) && is_image(entry.path())) {
+                if (is_image(entry.path())) {
                     s->files.push_back(entry.path().string());
                 }
             }
@@ -198,7 +200,11 @@ extern "C" hsart_cv_status_t hsart_cv_read(hsart_cv_source_t *s, hsart_cv_frame_
                 return HSART_CV_END;
             }
             const std::string &file = s->files[s->next++];
+            std::error_code ec;
             std::snprintf(frame->name, sizeof frame->name, "%s", fs::path(file).filename().string().c_str());
+            if (!fs::is_regular_file(file, ec)) {
+                return HSART_CV_ERR_DECODE; // not read: a FIFO would block, a folder or a broken link has no image
+            }
             return deliver(s, cv::imread(file, cv::IMREAD_COLOR), frame);
         }
         cv::Mat image;
