@@ -136,8 +136,13 @@ class VisualMemory:
         """The weights (for learned_cells cells, uint16 or uint8 by the format) and cell arrays of config."""
         self.dim, self.capacity, self.weight_bits = config.dim, config.capacity, config.weight_bits
         dtype = np.uint8 if self.weight_bits == 8 else np.uint16
-        self._weights = np.zeros((learned_cells, 2 * self.dim), dtype=dtype)
-        self._cells = np.zeros(self.capacity, dtype=CELL_DTYPE)
+        try:
+            self._weights = np.zeros((learned_cells, 2 * self.dim), dtype=dtype)
+            self._cells = np.zeros(self.capacity, dtype=CELL_DTYPE)
+        except MemoryError:
+            need = learned_cells * 2 * self.dim * np.dtype(dtype).itemsize + self.capacity * CELL_DTYPE.itemsize
+            raise MemoryError(f"not enough memory for {self.capacity} cells of dim {self.dim} ({need / 1e9:.1f} GB); "
+                              "a smaller capacity (a blob's saved one too: capacity=)") from None
         self._art = Art()
         self._result = ArtResult()
         # The C library takes the weights as uint16_t elements whatever the format (art.h).

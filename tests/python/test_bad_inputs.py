@@ -169,3 +169,9 @@ def test_a_pipeline_or_describer_for_no_frame_size_is_refused_at_once(shape, exc
         with pytest.raises(exc, match=re.escape(word)):
             make(shape)
     assert hsart.Pipeline((48, 64, 3)).describer.shape == (48, 64)  # an image's shape: its channels aside
+
+
+def test_a_memory_too_large_for_this_machine_says_what_to_lower():
+    # 2^31 - 1 cells of dim 32768: about 2.8e14 bytes, beyond any address space numpy is given
+    with pytest.raises(MemoryError, match=re.escape("cells of dim 32768") + ".*a smaller capacity"):
+        hsart.VisualMemory(32768, 2**31 - 1, 0.9)

@@ -404,6 +404,12 @@ def test_an_image_too_small_for_the_options_is_named_with_its_size(tmp_path):
     (["run", "x", "--hold", "-0.001"], "--hold -0.001: expected a number in [0, 1]"),
     (["run", "x", "--hold", "1.5"], "--hold 1.5: expected a number in [0, 1]"),
     (["run", "x", "--hold", "abc"], "--hold abc: expected a number in [0, 1]"),
+    (["run", "x", "--grid", "2x2x2"], "--grid 2x2x2: expected COLSxROWS, whole numbers in [1, 16]"),
+    (["run", "x", "--grid", "0x2"], "--grid 0x2: expected COLSxROWS, whole numbers in [1, 16]"),
+    (["run", "x", "--roi", "1,2,3,4,5"], "--roi 1,2,3,4,5: expected X,Y,W,H, whole numbers of pixels"),
+    (["describe", "x.png", "--save", "m"], "--save is an option of run"),
+    (["describe", "x.png", "--exclusion", "3"], "--exclusion is an option of run"),
+    (["run", "x", "--save", "a", "--save", "b"], "--save given twice"),
 ])
 def test_bad_command_lines(args, word):
     p = run(*args, check_exit=EXIT["usage"])

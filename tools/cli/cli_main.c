@@ -306,6 +306,16 @@ static int weight_bits_conflict(const cli_options_t *o, const char *option, cons
     return 1;
 }
 
+
+/* An arena the system would not give: its size, and the options that size it, named (exit 1). saved: the
+ * capacity is a loaded file's. */
+static int out_of_memory(size_t words, const hsart_tracker_config_t *config, int saved)
+{
+    fprintf(stderr, "hsart: out of memory for the tracker: %.0f MB for %u cells (%s) and a history of %u frames "
+            "(--history)\n", (double)words * 4.0 / 1e6, (unsigned)config->memory.capacity,
+            saved ? "the file's capacity; --capacity sets another" : "--capacity", (unsigned)config->history);
+    return EXIT_LIBRARY;
+}
 /*
  * The tracker over a taught map (--map): the memory blob of FILE (or of the
  * snapshot FILE is), read in place from *map_blob, which the caller frees
@@ -360,8 +370,7 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
     }
     status = hsart_tracker_map_arena_words(config, count, &words); /* the map's weights stay in the blob */
     if (status == HSART_OK && (*arena = malloc((words ? words : 1) * sizeof **arena)) == NULL) {
-        fprintf(stderr, "hsart: out of memory for %u cells\n", (unsigned)config->memory.capacity);
-        return EXIT_LIBRARY;
+        return out_of_memory(words, config, !o->capacity_set);
     }
     if (status == HSART_OK) {
         status = hsart_tracker_init_map(t, config, memory, size, *arena, words);
@@ -430,9 +439,9 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
     }
     status = hsart_tracker_arena_words(&config, &words);
     if (status == HSART_OK && (*arena = malloc((words ? words : 1) * sizeof **arena)) == NULL) {
-        fprintf(stderr, "hsart: out of memory for %u cells\n", (unsigned)config.memory.capacity);
+        const int from_file = blob != NULL && !o->capacity_set;
         free(blob);
-        return EXIT_LIBRARY;
+        return out_of_memory(words, &config, from_file);
     }
     if (status == HSART_OK) {
         status = hsart_tracker_init(t, &config, *arena, words);

@@ -126,6 +126,14 @@ enum {
     OPT_MIN_RECOGNISED, OPT_MIN_FOLLOW_SCORE, OPT_MIN_FOLLOW_MATCH, OPT_HOLD
 };
 
+/* 1 for the options describe takes (the descriptor's, the output format and help), and for getopt's faults,
+ * which the switch reports. */
+static int describes(int c)
+{
+    return c == OPT_HUE || c == OPT_SAT || c == OPT_GRID || c == OPT_STEP || c == OPT_NORM || c == OPT_ROI ||
+           c == OPT_HORIZON || c == OPT_FORMAT || c == OPT_HELP || c == 'h' || c == ':' || c == '?';
+}
+
 static const struct option long_options[] = {
     {"hue-bins", required_argument, NULL, OPT_HUE}, {"sat-bins", required_argument, NULL, OPT_SAT},
     {"grid", required_argument, NULL, OPT_GRID}, {"step", required_argument, NULL, OPT_STEP},
@@ -166,19 +174,28 @@ static int bad(const char *option, const char *value, const char *want)
     return EXIT_USAGE;
 }
 
-/* A whole decimal number in [low, high]. */
-static int parse_uint(const char *option, const char *text, unsigned long low, unsigned long high, uint32_t *out)
+/* 1 when text is a whole decimal number in [low, high] (high < 2^32), written to *out; 0 otherwise. */
+static int whole_number(const char *text, unsigned long low, unsigned long high, uint32_t *out)
 {
     char *end;
     unsigned long v;
     errno = 0;
     v = strtoul(text, &end, 10);
     if (text[0] == '-' || text[0] == '\0' || *end != '\0' || errno != 0 || v < low || v > high) {
+        return 0;
+    }
+    *out = (uint32_t)v;
+    return 1;
+}
+
+/* A whole decimal number in [low, high]. */
+static int parse_uint(const char *option, const char *text, unsigned long low, unsigned long high, uint32_t *out)
+{
+    if (!whole_number(text, low, high, out)) {
         char want[96];
         snprintf(want, sizeof want, "expected a whole number in [%lu, %lu]", low, high);
         return bad(option, text, want);
     }
-    *out = (uint32_t)v;
     return 0;
 }
 
@@ -269,22 +286,28 @@ static int parse_slopes(const char *text, hsart_seq_config_t *seq)
     return 0;
 }
 
-/* "AxB" or "A,B,C,D": count numbers separated by sep. */
-static int parse_list(const char *option, const char *text, char sep, int count, uint32_t *out, unsigned long high)
+/* "AxB" or "A,B,C,D": count whole numbers in [low, high] separated by sep; a fault names the whole value. */
+static int parse_list(const char *option, const char *text, char sep, int count, uint32_t *out, unsigned long low,
+                      unsigned long high)
 {
     const char *p = text;
+    char want[96];
     int i;
+    snprintf(want, sizeof want,
+             sep == 'x' ? "expected COLSxROWS, whole numbers in [%lu, %lu], e.g. 2x2"
+                        : "expected X,Y,W,H, whole numbers of pixels in [%lu, %lu]",
+             low, high);
     for (i = 0; i < count; i++) {
         char part[32];
         const char *stop = i + 1 < count ? strchr(p, sep) : p + strlen(p);
         size_t n = stop ? (size_t)(stop - p) : 0;
         if (stop == NULL || n == 0 || n >= sizeof part) {
-            return bad(option, text, sep == 'x' ? "expected COLSxROWS, e.g. 2x2" : "expected X,Y,W,H in pixels");
+            return bad(option, text, want);
         }
         memcpy(part, p, n);
         part[n] = '\0';
-        if (parse_uint(option, part, 0, high, &out[i]) != 0) {
-            return EXIT_USAGE;
+        if (!whole_number(part, low, high, &out[i])) {
+            return bad(option, text, want);
         }
         p = stop + 1;
     }
@@ -293,7 +316,7 @@ static int parse_list(const char *option, const char *text, char sep, int count,
 
 int cli_parse(int argc, char **argv, cli_options_t *o)
 {
-    int c, r = 0;
+    int c, r = 0, index = 0; /* index: the long option getopt_long found */
     uint32_t list[4] = {0, 0, 0, 0};
     memset(o, 0, sizeof *o);
     {
@@ -326,13 +349,21 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
     }
     optind = 2;
     opterr = 0;
-    while (r == 0 && (c = getopt_long(argc, argv, ":h", long_options, NULL)) != -1) {
+    while (r == 0 && (c = getopt_long(argc, argv, ":h", long_options, &index)) != -1) {
+        if (o->command == CLI_DESCRIBE && !describes(c)) { /* given and ignored, it would mislead */
+            fprintf(stderr, "hsart describe: --%s is an option of run (describe takes the descriptor's options and "
+                    "--format)\n", long_options[index].name);
+            return EXIT_USAGE;
+        }
+        if ((c == OPT_LOAD && o->load) || (c == OPT_MAP && o->map) || (c == OPT_SAVE && o->save)) {
+            fprintf(stderr, "hsart: --%s given twice (one file each)\n", long_options[index].name);
+            return EXIT_USAGE;
+        }
         switch (c) {
         case OPT_HUE: r = parse_uint("hue-bins", optarg, 1, HSART_HS_MAX_HUE_BINS, &o->describe.hue_bins); break;
         case OPT_SAT: r = parse_uint("sat-bins", optarg, 1, HSART_HS_MAX_SAT_BINS, &o->describe.sat_bins); break;
         case OPT_GRID:
-            r = parse_list("grid", optarg, 'x', 2, list, HSART_HS_MAX_GRID);
-            if (r == 0 && (list[0] == 0 || list[1] == 0)) r = bad("grid", optarg, "columns and rows must be >= 1");
+            r = parse_list("grid", optarg, 'x', 2, list, 1, HSART_HS_MAX_GRID);
             o->describe.grid_cols = list[0];
             o->describe.grid_rows = list[1];
             break;
@@ -343,7 +374,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             else r = bad("norm", optarg, "expected sum or max");
             break;
         case OPT_ROI:
-            r = parse_list("roi", optarg, ',', 4, list, HSART_HS_MAX_IMAGE_SIDE);
+            r = parse_list("roi", optarg, ',', 4, list, 0, HSART_HS_MAX_IMAGE_SIDE);
             o->describe.use_roi = true;
             o->describe.roi_x = list[0];
             o->describe.roi_y = list[1];
