@@ -801,7 +801,7 @@ def check_config(args, parser):
     try:
         dim = Describer((256, 256, 3), args.hue_bins, args.sat_bins, tuple(args.grid), None, None, args.step).length
         if args.capacity is not None:
-            _args.integer("capacity", args.capacity, 0, MAX_CAPACITY)  # the probes below hold one cell
+            _args.integer("capacity", args.capacity, 1, MAX_CAPACITY)  # no cell decides nothing; probes: one
         cfg = dict(base_config(args), capacity=1, exclusion_frames=args.exclusion if args.exclusion is not None else 0)
         for filter in ("sequence", "chain"):
             make_tracker(dim, 1, cfg, filter)

@@ -380,12 +380,11 @@ class Tracker:
         check(lib.hsart_snapshot_save(ctypes.byref(self._state), out, size.value, ctypes.byref(size)), "save")
         return out.raw[: size.value]
 
-    def load(self, blob: Union[bytes, bytearray]) -> None:
+    def load(self, blob: Union[bytes, bytearray, memoryview]) -> None:
         """Resume from save()'s snapshot, or load a version-1 memory blob (a map: frames and sequences start
         again). A blob that does not load raises HsartError and changes nothing."""
-        if not isinstance(blob, (bytes, bytearray)):
-            raise TypeError(f"blob must be bytes, not {type(blob).__name__}")
-        check(lib.hsart_snapshot_load(ctypes.byref(self._state), bytes(blob), len(blob)), "load")
+        data = as_bytes(blob)
+        check(lib.hsart_snapshot_load(ctypes.byref(self._state), data, len(data)), "load")
 
     def reset(self) -> None:
         check(lib.hsart_tracker_reset(ctypes.byref(self._state)), "reset")

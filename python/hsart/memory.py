@@ -207,10 +207,19 @@ class VisualMemory:
         return self._art.map_cells
 
     def save(self, path: Union[str, os.PathLike]) -> None:
-        """Write to_bytes() to path atomically: a temporary file in the same folder, then a rename."""
+        """Write to_bytes() to path atomically: a temporary file in the same folder, then a rename. Raises
+        ValueError for a path that names no file, and the OSError of a folder that is missing or cannot be
+        written, naming path."""
+        if isinstance(path, str) and not path:
+            raise ValueError("path must name a file, got ''")
         path = pathlib.Path(path)
+        if path.name in ("", ".", "..") or path.is_dir():
+            raise ValueError(f"path must name a file, got {str(path)!r}")
         blob = self.to_bytes()
-        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        except OSError as exc:  # the folder: name the file asked for, not the temporary one
+            raise type(exc)(exc.errno, f"cannot write {path}: {exc.strerror}") from None
         try:
             with os.fdopen(fd, "wb") as f:
                 f.write(blob)

@@ -341,6 +341,14 @@ def test_memory_files_are_regular_files_and_a_save_is_checked_before_the_first_f
     link.symlink_to(target.name)
     run("run", seq, "--save", link)
     assert link.is_symlink() and target.read_bytes()[:4] != b"old" and len(target.read_bytes()) > 100
+    # A snapshot of more cells than --capacity is named so; describe tells a folder from a missing file.
+    full = tmp_path / "full.hsart"
+    run("run", seq, "--save", full)
+    cells = len({r["cell"] for r in rows(run("run", seq).stdout)})
+    p = run("run", seq, "--load", full, "--capacity", "1", check_exit=EXIT["memory_file"])
+    assert f"--load {full}: {cells} cells do not fit --capacity 1" in p.stderr
+    p = run("describe", seq, check_exit=EXIT["open"])
+    assert f"{seq}: a folder, not an image" in p.stderr
     # A run the library stops early still saves what it had, and says so.
     tiny = seq / "9999.png"
     assert cv2.imwrite(str(tiny), np.zeros((1, 1, 3), np.uint8))

@@ -17,7 +17,8 @@ from hsart.loop import SequenceMatcher
     (["--min-candidates", "1"], "--min-candidates must be in [2, 2147483648], got 1"),
     (["--slopes", "1", "0"], "--slopes must lie in [1/256, 4], got 0.0"),
     (["--cell-mean-window", "-1"], "--cell-mean-window must be in [0, 65535], got -1"),
-    (["--capacity", "-3"], "--capacity must be in [0, 2147483647], got -3"),
+    (["--capacity", "-3"], "--capacity must be in [1, 2147483647], got -3"),
+    (["--capacity", "0"], "--capacity must be in [1, 2147483647], got 0"),  # 0 used to mean the default
     (["--min-score", "nan"], "--min-score must be a finite number within +-2^22, got nan"),
     (["--choice", "0"], "--choice must be in (0, 1], got 0.0"),
     (["--exclusion", "-1"], "--exclusion must be in [0, 2147483648], got -1"),
@@ -29,7 +30,7 @@ from hsart.loop import SequenceMatcher
     (["--chain-tolerance", "-1"], "--chain-tolerance must be in [0, 1000], got -1"),
     (["--peak-drop", "-0.001"], "--peak-drop must be in [0, 1], got -0.001"),   # rounds to 0, refused
     (["--peak-drop", "1.001"], "--peak-drop must be in [0, 1], got 1.001"),     # rounds to 1, refused
-    (["--capacity", "2147483648"], "--capacity must be in [0, 2147483647], got 2147483648"),
+    (["--capacity", "2147483648"], "--capacity must be in [1, 2147483647], got 2147483648"),
     (["--hue-bins", "32", "--sat-bins", "16", "--grid", "16", "16"],
      "the descriptor's length (--hue-bins x --sat-bins x both --grid) must be in [1, 32768], got 131072"),
     (["--gt-radius", "nan"], "--gt-radius must be a finite number of metres above 0, got nan"),

@@ -2,6 +2,7 @@
 import hashlib
 import json
 import pathlib
+import re
 
 import numpy as np
 import pytest
@@ -120,3 +121,15 @@ def test_wrong_types():
         hsart.VisualMemory.from_bytes("HSAM")
     with pytest.raises(TypeError):
         hsart.VisualMemory.from_bytes(None)
+
+
+def test_save_names_the_path_asked_for_and_load_takes_a_memoryview(tmp_path):
+    memory = hsart.VisualMemory(8, 4, 0.9)
+    for path in ("", str(tmp_path), "."):
+        with pytest.raises(ValueError, match="path must name a file"):
+            memory.save(path)
+    with pytest.raises(FileNotFoundError, match=re.escape(f"cannot write {tmp_path / 'no' / 'm.bin'}")):
+        memory.save(tmp_path / "no" / "m.bin")
+    assert list(tmp_path.iterdir()) == []
+    tracker = hsart.Tracker(8, capacity=4)
+    tracker.load(memoryview(tracker.save()))  # bytes-like, as every other blob argument

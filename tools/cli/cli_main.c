@@ -158,8 +158,12 @@ static int command_describe(const cli_options_t *o)
         hsart_status_t status;
         hsart_cv_status_t cv = hsart_cv_decode_file(path, &rgb, &w, &h);
         if (cv != HSART_CV_OK) {
+            struct stat st;
             fprintf(stderr, "hsart: %s: %s\n", path,
-                    cv == HSART_CV_ERR_OPEN ? "no such file" : "cannot be decoded as an image");
+                    cv != HSART_CV_ERR_OPEN      ? "cannot be decoded as an image"
+                    : stat(path, &st) != 0       ? "no such file"
+                    : S_ISDIR(st.st_mode)        ? "a folder, not an image (hsart run takes a folder)"
+                                                 : "not a regular file");
             result = result == EXIT_OK ? (cv == HSART_CV_ERR_OPEN ? EXIT_OPEN : EXIT_DECODE) : result;
             continue;
         }
@@ -434,6 +438,12 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
         }
         if (o->capacity_set) {
             saved.capacity = o->memory.capacity;
+        }
+        if (count > saved.capacity) {
+            fprintf(stderr, "hsart: --load %s: %u cells do not fit --capacity %u\n", o->load, (unsigned)count,
+                    (unsigned)saved.capacity);
+            free(blob);
+            return EXIT_MEMORY_FILE;
         }
         config.memory = saved;
     }
