@@ -487,6 +487,8 @@ def sweep(recordings, cfg, grid, runner):
           f"{'follow':>6} {'f.match':>7} {'loops':>6} "
           f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6} {f'false {other}-bit':>12}")
     cache = {}
+    if len(names) < 2:
+        print("(one recording: none to leave out; the choice below is made on it and measured on nothing else)")
     for held in names:
         others = [n for n in names if n != held]
         if not others:

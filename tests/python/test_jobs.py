@@ -119,3 +119,10 @@ def test_runner_refuses_bad_arguments():
     for kwargs in ({"workers": 0}, {"workers": True}, {"workers": 2, "scheduler": "tcp://x:1"}, {"scheduler": ""}):
         with pytest.raises(ValueError):
             Runner(**kwargs)
+
+
+def test_a_sweep_over_one_recording_says_it_has_none_to_leave_out(routes, tmp_path, capsys):
+    args = [routes[1], "--sweep", "--sweep-length", "8", "--sweep-cell-mean-window", "0", "--quiet"]
+    assert hsart_eval.main(args + ["--out", str(tmp_path / "one")]) == 0
+    assert "one recording: none to leave out" in capsys.readouterr().out
+    assert json.loads((tmp_path / "one" / "sweep.json").read_text())["transfer"] == []
