@@ -290,6 +290,10 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     bad.write_bytes(b"\xff\xd8 this is not a JPEG" * 10)
     p = run("describe", bad, check_exit=EXIT["decode"])
     assert "bad.jpg: cannot be decoded" in p.stderr
+    text = tmp_path / "notes.csv"
+    text.write_text("query,reference\n")
+    p = run("run", text, check_exit=EXIT["open"])
+    assert p.stderr == f"hsart: {text}: OpenCV cannot open this video\n"  # one line, not OpenCV's own page
     p = run("run", bad, check_exit=EXIT["empty"])  # OpenCV opens it as a video of no readable frame
     assert "no frame could be read" in p.stderr
     assert p.stdout == ""  # no header either: the columns come with the first row

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -29,6 +30,31 @@ struct hsart_cv_source {
 };
 
 namespace {
+
+// OpenCV's own log silenced while a video or camera is tried: a file that is no video, or a camera index with
+// no device, made it print a page of its backends' warnings before hsart's one line that says what is wrong.
+// OPENCV_LOG_LEVEL, when set, is OpenCV's to honour.
+class QuietOpen {
+  public:
+    QuietOpen() : quiet_(std::getenv("OPENCV_LOG_LEVEL") == nullptr)
+    {
+        if (quiet_) {
+            previous_ = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+        }
+    }
+    ~QuietOpen()
+    {
+        if (quiet_) {
+            cv::utils::logging::setLogLevel(previous_);
+        }
+    }
+    QuietOpen(const QuietOpen &) = delete;
+    QuietOpen &operator=(const QuietOpen &) = delete;
+
+  private:
+    bool quiet_;
+    cv::utils::logging::LogLevel previous_ = cv::utils::logging::LOG_LEVEL_WARNING;
+};
 
 const char *const image_suffixes[] = {".jpg", ".jpeg", ".png", ".bmp", ".ppm", ".pgm", ".tif", ".tiff", ".webp"};
 
@@ -149,6 +175,7 @@ extern "C" hsart_cv_source_t *hsart_cv_open(const char *source, hsart_cv_status_
             }
         } else if (fs::exists(path, ec)) {
             s->kind = HSART_CV_VIDEO;
+            QuietOpen quiet;
             if (!s->capture.open(path.string())) {
                 delete s;
                 set_error(error, error_len, std::string(source) + ": OpenCV cannot open this video");
@@ -156,6 +183,7 @@ extern "C" hsart_cv_source_t *hsart_cv_open(const char *source, hsart_cv_status_
             }
         } else if (all_digits(source)) {
             s->kind = HSART_CV_CAMERA;
+            QuietOpen quiet;
             if (!s->capture.open(std::atoi(source))) {
                 delete s;
                 set_error(error, error_len, std::string("camera ") + source + ": cannot be opened");
