@@ -26,6 +26,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "python"))
 import hsart  # noqa: E402
 from hsart.dataset import Dataset, DatasetError  # noqa: E402
+from hsart.seqslam import difference_matrix  # noqa: E402
 from recordings import default_recordings, print_table  # noqa: E402
 
 ESTIMATES = ("nearest neighbour", "best sequence", "tracker")
@@ -44,9 +45,9 @@ def windowed_queries(gt):
 
 def raw_estimates(descriptors, exclusion, length):
     """Per query t: (nearest neighbour, best sequence) among the frames m < t - exclusion (-1: none)."""
-    d = descriptors.astype(np.int64)
-    n = len(d)
-    dist = np.abs(d[:, None, :] - d[None, :, :]).sum(axis=2)  # [query, reference]
+    n = len(descriptors)
+    # [query, reference]: the mean L1 distance, computed in blocks (exact: integer sums over one divisor)
+    dist = difference_matrix(descriptors)
     nearest, sequence = np.full(n, -1), np.full(n, -1)
     for t in range(n):
         top = t - exclusion  # candidates m < top

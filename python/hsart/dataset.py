@@ -130,14 +130,18 @@ def _text(path):
         raise DatasetError(f"{path}: {exc.strerror}") from None
 
 
-def _header(text):
-    return [h.strip() for h in next(csv.reader(io.StringIO(text, newline="")), [])]
+def _header(path, reader):
+    """The CSV file's first row, stripped; DatasetError naming the file when it is not CSV."""
+    try:
+        return [h.strip() for h in next(reader, [])]
+    except csv.Error as exc:
+        raise DatasetError(f"{path}: not CSV ({exc})") from None
 
 
 def _rows(path, expected, text=None):
     """(line, row) of the CSV file's rows below its header, which must begin with the expected columns."""
     reader = csv.reader(io.StringIO(_text(path) if text is None else text, newline=""))
-    header = [h.strip() for h in next(reader, [])]
+    header = _header(path, reader)
     if header[:len(expected)] != expected:
         raise DatasetError(f"{path}: header must be {','.join(expected)}, got {','.join(header)}")
     try:
@@ -168,7 +172,7 @@ def read_loops(path, frames):
 def read_positions(path, frames):
     """Positions in metres, [frames, 2]; lat/lon are projected equirectangularly."""
     text = _text(path)
-    geographic = _header(text)[1:3] == ["lat", "lon"]
+    geographic = _header(path, csv.reader(io.StringIO(text, newline="")))[1:3] == ["lat", "lon"]
     expected = ["frame", "lat", "lon"] if geographic else ["frame", "x", "y"]
     pos = np.full((frames, 2), np.nan)
     for line, row in _rows(path, expected, text):
@@ -272,6 +276,8 @@ class Dataset:
         """Yield RGB uint8 frames in order, read with OpenCV."""
         import cv2
         for path in self.files:
+            if not path.is_file():  # a FIFO would block imread; a folder or a link to nothing holds no image
+                raise DatasetError(f"{path}: not a regular file")
             bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
             if bgr is None:
                 raise DatasetError(f"{path}: OpenCV cannot read this image")

@@ -836,8 +836,9 @@ def as_option(message, parser):
 
 
 def is_folder_name(name):
-    """Whether name is one plain folder name: not empty, not . or .., with no separator and no NUL."""
-    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0") and len(name.encode()) <= 255
+    """Whether name is one plain folder name: not empty, not . or .., with no separator and no NUL, of at most
+    255 bytes as the file system takes it (a name that is not UTF-8 too)."""
+    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0") and len(os.fsencode(name)) <= 255
 
 
 def output_problem(out, recordings):
@@ -857,9 +858,11 @@ def output_problem(out, recordings):
     for ds in recordings if len(recordings) > 1 else ():
         if not is_folder_name(ds.name):
             return (f"{ds.root}: its name {json.dumps(ds.name)} (dataset.json's \"name\", else the folder's) must be "
-                    "one folder name under --out: not empty, not . or .., without / or \\")
+                    "one folder name under --out: not empty, not . or .., without / or \\, at most 255 bytes")
         folders.append(out / ds.name)
     for folder in folders:
+        if folder.exists() and not folder.is_dir():
+            return f"--out {out}: {folder} exists and is not a folder"
         resolved = folder.resolve()
         for ds in recordings:
             images = (ds.root / "images").resolve()  # beside them (the default route's out/synthetic) is fine

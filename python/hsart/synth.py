@@ -57,6 +57,7 @@ ones made the route, e.g. synthetic-route-seed7-speed0.8-light0.6.
 import argparse
 import json
 import math
+import numbers
 import pathlib
 import sys
 
@@ -130,6 +131,20 @@ def _hsv_to_rgb(h, s, v):
     return out
 
 
+def check_size(frames, seed, width, height):
+    """Raise ValueError, naming the command-line option, if the route's length, seed or frame size is out of
+    range (frames >= 1, seed in [0, MAX_SEED], sides in [8, MAX_SIDE])."""
+    for name, value in (("--frames", frames), ("--seed", seed), ("--width", width), ("--height", height)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+            raise ValueError(f"{name} must be a whole number, got {value!r}")
+    if frames < 1:
+        raise ValueError(f"--frames must be >= 1, got {frames}")
+    if not 0 <= seed <= MAX_SEED:
+        raise ValueError(f"--seed must be in [0, {MAX_SEED}], got {seed}")
+    if not (8 <= width <= MAX_SIDE and 8 <= height <= MAX_SIDE):
+        raise ValueError(f"--width and --height must be in [8, {MAX_SIDE}], got {width} x {height}")
+
+
 def check_options(revisit_speed=None, lighting_change=None, colour_cast=None, partial_revisit=None,
                   aliasing=False, no_revisit=False, blocks=None):
     """Raise ValueError, naming the command-line option, if an option is out of range (None: off)."""
@@ -162,6 +177,7 @@ class Route:
 
     def __init__(self, frames=1200, seed=7, width=320, height=240, revisit_speed=None, lighting_change=None,
                  colour_cast=None, partial_revisit=None, aliasing=False, no_revisit=False, blocks=None):
+        check_size(frames, seed, width, height)
         check_options(revisit_speed, lighting_change, colour_cast, partial_revisit, aliasing, no_revisit, blocks)
         self.blocks = blocks
         self.frames, self.seed, self.width, self.height = frames, seed, width, height
@@ -362,13 +378,10 @@ def main(argv=None):
     ap.add_argument("--blocks", type=int, metavar="N",
                     help="a tour of N blocks in a pseudo-random order, N in [2, 64] (default: one block)")
     args = ap.parse_args(argv)
-    if args.frames < 1 or not 8 <= args.width <= MAX_SIDE or not 8 <= args.height <= MAX_SIDE:
-        ap.error(f"--frames must be >= 1 and --width, --height in [8, {MAX_SIDE}]")
-    if not 0 <= args.seed <= MAX_SEED:
-        ap.error(f"--seed must be in [0, {MAX_SEED}], got {args.seed}")
     options = {k: getattr(args, k) for k in ("revisit_speed", "lighting_change", "colour_cast", "partial_revisit",
                                              "aliasing", "no_revisit", "blocks")}
     try:
+        check_size(args.frames, args.seed, args.width, args.height)
         check_options(**options)
     except ValueError as exc:
         ap.error(str(exc))

@@ -155,8 +155,8 @@ class Describer:
             out = np.empty(self.length, dtype=np.uint16)
         elif out.dtype != np.uint16 or out.shape != (self.length,) or not out.flags.c_contiguous:
             raise ValueError(f"out must be a contiguous uint16 array of {self.length}")
-        elif not (out.flags.writeable and out.flags.aligned):
-            raise ValueError("out must be a writeable, aligned array (C writes into it)")
+        else:
+            _args.uint16_buffer("out", out, self.length)  # writeable and aligned
         check(lib.hsart_describe(ctypes.byref(view), ctypes.byref(self.config),
                                  pointer(self._scratch, ctypes.c_uint32), self._scratch.size,
                                  pointer(out, ctypes.c_uint16), out.size), "describe")

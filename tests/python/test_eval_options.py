@@ -91,3 +91,25 @@ def test_the_results_may_go_beside_a_recordings_images(tmp_path):
     rec = copy_of(dataset_path("rtabmap-samples"), tmp_path / "rec")
     assert hsart_eval.main([str(rec), "--out", str(rec), "--quiet", "--no-plots", "--methods", "temporal"]) == 0
     assert (rec / "metrics.json").is_file()
+
+
+def test_a_recordings_folder_under_out_that_is_a_file_is_refused_before_any_frame(tmp_path, capsys):
+    a = copy_of(dataset_path("rtabmap-samples"), tmp_path / "a")
+    b = copy_of(dataset_path("rtabmap-samples"), tmp_path / "b")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "b").write_text("mine")
+    assert hsart_eval.main([str(a), str(b), "--out", str(out), "--quiet", "--no-plots"]) == 2
+    assert capsys.readouterr().err == f"hsart.eval: --out {out}: {out / 'b'} exists and is not a folder\n"
+    assert sorted(p.name for p in out.iterdir()) == ["b"] and (out / "b").read_text() == "mine"
+
+
+def test_a_folder_name_that_is_not_utf8_is_a_folder_name(tmp_path):
+    assert hsart_eval.is_folder_name(os.fsdecode(b"b\xff")) and not hsart_eval.is_folder_name("x" * 256)
+
+
+def test_a_frame_that_is_no_regular_file_is_refused_not_read(tmp_path, capsys):
+    rec = copy_of(dataset_path("rtabmap-samples"), tmp_path / "rec")
+    os.mkfifo(rec / "images" / "0000x.jpg")  # imread would block on it
+    assert hsart_eval.main([str(rec), "--out", str(tmp_path / "o"), "--quiet", "--no-plots"]) == 2
+    assert "0000x.jpg: not a regular file" in capsys.readouterr().err

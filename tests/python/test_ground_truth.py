@@ -74,7 +74,8 @@ def ground_truth_folder(tmp_path, loops=None, positions=None, frames=3):
     (dict(positions=b"frame,x,y\n0,0,0\n1,nan,0\n2,0,0\n"), "positions.csv:3: coordinates must be finite numbers"),
     (dict(positions=b"frame,lat,lon\n0,0,0\n1,91,0\n2,0,0\n"), "positions.csv:3: lat must lie in [-90, 90]"),
     (dict(positions=b"frame,lat,lon\n0,0,0\n1,0,-181\n2,0,0\n"), "and lon in [-180, 180], got 0,-181"),
-    (dict(loops=b'query,reference\n"2,1\n'), "loops.csv"),  # an unclosed quote: the file's name, not a traceback
+    (dict(loops=b"query,reference\n2," + b"1" * 200_000 + b"\n"), "loops.csv: not CSV (field larger than field limit"),
+    (dict(positions=b"x" * 200_000 + b",x,y\n"), "positions.csv: not CSV (field larger than field limit"),
 ])
 def test_a_ground_truth_file_that_cannot_be_read_names_itself(tmp_path, files, message):
     from hsart.dataset import Dataset, DatasetError

@@ -1,6 +1,7 @@
 """The synthetic route: the default route unchanged, and each option for a harder route doing what it says."""
 import hashlib
 import json
+import re
 
 import numpy as np
 import pytest
@@ -209,10 +210,15 @@ def test_a_route_is_written_into_a_new_or_empty_folder_only(tmp_path, capsys):
 @pytest.mark.parametrize("args, message", [
     (["--seed", "-1"], "--seed must be in [0, 4294967295], got -1"),
     (["--seed", str(2**32)], "--seed must be in [0, 4294967295]"),
-    (["--width", "4097"], "--width, --height in [8, 4096]"),
-    (["--height", "7"], "--width, --height in [8, 4096]"),
+    (["--width", "4097"], "--width and --height must be in [8, 4096], got 4097 x 240"),
+    (["--height", "7"], "--width and --height must be in [8, 4096], got 320 x 7"),
 ])
 def test_seeds_and_sizes_out_of_range_are_refused(tmp_path, capsys, args, message):
     with pytest.raises(SystemExit) as exit_:
         synth.main(["--out", str(tmp_path / "r"), "--frames", "3"] + args)
     assert exit_.value.code == 2 and message in capsys.readouterr().err and not (tmp_path / "r").exists()
+    # The API refuses the same, before a folder is made.
+    keywords = {"--seed": "seed", "--width": "width", "--height": "height"}
+    with pytest.raises(ValueError, match=re.escape(message)):
+        synth.write_dataset(tmp_path / "api", frames=3, **{keywords[args[0]]: int(args[1])})
+    assert not (tmp_path / "api").exists()

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -161,7 +162,7 @@ static int command_describe(const cli_options_t *o)
             struct stat st;
             fprintf(stderr, "hsart: %s: %s\n", path,
                     cv != HSART_CV_ERR_OPEN      ? "cannot be decoded as an image"
-                    : stat(path, &st) != 0       ? "no such file"
+                    : stat(path, &st) != 0       ? (errno == ENOENT ? "no such file" : strerror(errno))
                     : S_ISDIR(st.st_mode)        ? "a folder, not an image (hsart run takes a folder)"
                                                  : "not a regular file");
             result = result == EXIT_OK ? (cv == HSART_CV_ERR_OPEN ? EXIT_OPEN : EXIT_DECODE) : result;
@@ -204,18 +205,26 @@ static uint8_t *read_file(const char *option, const char *path, size_t *size)
     FILE *f;
     uint8_t *data = NULL;
     long n;
-    if (stat(path, &st) != 0) {
+    /* Opened before it is judged, without blocking: a FIFO put in its place after a check would block a read. */
+    const int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0 || fstat(fd, &st) != 0) {
         fprintf(stderr, "hsart: %s %s: cannot read the file: %s\n", option, path, strerror(errno));
+        if (fd >= 0) close(fd);
         return NULL;
     }
     if (!S_ISREG(st.st_mode)) {
         fprintf(stderr, "hsart: %s %s: not a regular file\n", option, path);
+        close(fd);
         return NULL;
     }
-    f = fopen(path, "rb");
+    f = fdopen(fd, "rb");
     if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
         fprintf(stderr, "hsart: %s %s: cannot read the file: %s\n", option, path, strerror(errno));
-        if (f) fclose(f);
+        if (f) {
+            fclose(f);
+        } else {
+            close(fd);
+        }
         return NULL;
     }
     data = malloc(n > 0 ? (size_t)n : 1);
@@ -237,35 +246,45 @@ static uint8_t *read_file(const char *option, const char *path, size_t *size)
 static int save_path_usable(const char *path)
 {
     struct stat st;
-    char folder[4096];
-    const char *slash = strrchr(path, '/');
-    size_t n = slash == NULL ? 1 : slash == path ? 1 : (size_t)(slash - path);
+    char folder[4096], *target = NULL; /* target: an existing file's real path, beside which the rename writes */
+    const char *name = path, *slash;
+    size_t n;
+    int usable = 0;
+    if (path[0] == '\0') {
+        fprintf(stderr, "hsart: --save needs a file name\n");
+        return 0;
+    }
     if (stat(path, &st) == 0) {
         if (!S_ISREG(st.st_mode)) {
             fprintf(stderr, "hsart: --save %s: exists and is not a regular file\n", path);
             return 0;
         }
-        return 1;
-    }
-    if (errno != ENOENT || lstat(path, &st) == 0) { /* lstat: a link to nothing */
+        if ((target = realpath(path, NULL)) == NULL) {
+            fprintf(stderr, "hsart: --save %s: %s\n", path, strerror(errno));
+            return 0;
+        }
+        name = target;
+    } else if (errno != ENOENT || lstat(path, &st) == 0) { /* lstat: a link to nothing */
         fprintf(stderr, "hsart: --save %s: %s\n", path, errno != ENOENT ? strerror(errno) : "a link to nothing");
         return 0;
     }
+    slash = strrchr(name, '/');
+    n = slash == NULL ? 1 : slash == name ? 1 : (size_t)(slash - name);
     if (n >= sizeof folder) {
         fprintf(stderr, "hsart: --save %s: path too long\n", path);
-        return 0;
+    } else {
+        memcpy(folder, slash == NULL ? "." : name, n);
+        folder[n] = '\0';
+        if (stat(folder, &st) != 0 || (S_ISDIR(st.st_mode) && access(folder, W_OK | X_OK) != 0)) {
+            fprintf(stderr, "hsart: --save %s: cannot write into %s: %s\n", path, folder, strerror(errno));
+        } else if (!S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "hsart: --save %s: %s is not a folder\n", path, folder);
+        } else {
+            usable = 1;
+        }
     }
-    memcpy(folder, slash == NULL ? "." : path, n);
-    folder[n] = '\0';
-    if (stat(folder, &st) != 0 || (S_ISDIR(st.st_mode) && access(folder, W_OK | X_OK) != 0)) {
-        fprintf(stderr, "hsart: --save %s: cannot write into %s: %s\n", path, folder, strerror(errno));
-        return 0;
-    }
-    if (!S_ISDIR(st.st_mode)) {
-        fprintf(stderr, "hsart: --save %s: %s is not a folder\n", path, folder);
-        return 0;
-    }
-    return 1;
+    free(target);
+    return usable;
 }
 
 /*
@@ -281,13 +300,18 @@ static int write_file_atomically(const char *path, const uint8_t *data, size_t s
     if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp.%ld", name, (long)getpid()) < sizeof tmp &&
         (f = fopen(tmp, "wb")) != NULL) {
         ok = fwrite(data, 1, size, f) == size && fflush(f) == 0 && fsync(fileno(f)) == 0;
-        saved_errno = errno;
-        ok = fclose(f) == 0 && ok;
-        if (!ok || rename(tmp, name) != 0) {
-            saved_errno = ok ? errno : saved_errno;
+        saved_errno = errno; /* the write's fault, when it failed */
+        if (fclose(f) != 0 && ok) {
+            ok = 0;
+            saved_errno = errno; /* the close's */
+        }
+        if (ok && rename(tmp, name) != 0) {
+            ok = 0;
+            saved_errno = errno;
+        }
+        if (!ok) {
             remove(tmp);
             errno = saved_errno;
-            ok = 0;
         }
     } else if (errno == 0) {
         errno = ENAMETOOLONG;
