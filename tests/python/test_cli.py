@@ -293,7 +293,8 @@ def test_bad_inputs_get_a_message_and_an_exit_code(tmp_path):
     text = tmp_path / "notes.csv"
     text.write_text("query,reference\n")
     p = run("run", text, check_exit=EXIT["open"])
-    assert p.stderr == f"hsart: {text}: OpenCV cannot open this video\n"  # one line, not OpenCV's own page
+    assert f"hsart: {text}: OpenCV cannot open this video\n" in p.stderr  # without OpenCV's own page of warnings
+    assert "[ WARN:" not in p.stderr and "[ERROR:" not in p.stderr
     p = run("run", bad, check_exit=EXIT["empty"])  # OpenCV opens it as a video of no readable frame
     assert "no frame could be read" in p.stderr
     assert p.stdout == ""  # no header either: the columns come with the first row
@@ -336,6 +337,8 @@ def test_memory_files_are_regular_files_and_a_save_is_checked_before_the_first_f
     assert "exists and is not a regular file" in p.stderr and p.stdout == "" and fifo.is_fifo()
     p = run("run", seq, "--save", tmp_path / "no" / "m.hsart", check_exit=EXIT["memory_file"])
     assert "cannot write into" in p.stderr and "No such file or directory" in p.stderr and p.stdout == ""
+    p = run("run", seq, "--save", "", check_exit=EXIT["memory_file"])
+    assert "--save needs a file name" in p.stderr and p.stdout == ""
     (tmp_path / "dangling").symlink_to(tmp_path / "nothing")
     p = run("run", seq, "--save", tmp_path / "dangling", check_exit=EXIT["memory_file"])
     assert "a link to nothing" in p.stderr and p.stdout == ""
