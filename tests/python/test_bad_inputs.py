@@ -171,7 +171,14 @@ def test_a_pipeline_or_describer_for_no_frame_size_is_refused_at_once(shape, exc
     assert hsart.Pipeline((48, 64, 3)).describer.shape == (48, 64)  # an image's shape: its channels aside
 
 
-def test_a_memory_too_large_for_this_machine_says_what_to_lower():
-    # 2^31 - 1 cells of dim 32768: about 2.8e14 bytes, beyond any address space numpy is given
-    with pytest.raises(MemoryError, match=re.escape("cells of dim 32768") + ".*a smaller capacity"):
+def test_a_memory_too_large_for_this_machine_says_what_to_lower(monkeypatch):
+    # The allocation refused as numpy refuses one the machine cannot give (a real one of 2.8e14 bytes would abort
+    # under AddressSanitizer's allocator instead of raising).
+    from hsart import memory
+
+    def refuse(*args, **kwargs):
+        raise MemoryError("Unable to allocate")
+    monkeypatch.setattr(memory.np, "zeros", refuse)
+    with pytest.raises(MemoryError, match=re.escape("for 2147483647 cells of dim 32768 (281509.3 GB)")
+                       + ".*a smaller capacity"):
         hsart.VisualMemory(32768, 2**31 - 1, 0.9)
