@@ -10,7 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -201,30 +200,17 @@ static int command_describe(const cli_options_t *o)
  * a FIFO would block, a device never end. */
 static uint8_t *read_file(const char *option, const char *path, size_t *size)
 {
-    struct stat st;
-    FILE *f;
+    FILE *f = cli_open_regular(path); /* judged as opened: a FIFO swapped in cannot block the read */
     uint8_t *data = NULL;
     long n;
-    /* Opened before it is judged, without blocking: a FIFO put in its place after a check would block a read. */
-    const int fd = open(path, O_RDONLY | O_NONBLOCK);
-    if (fd < 0 || fstat(fd, &st) != 0) {
-        fprintf(stderr, "hsart: %s %s: cannot read the file: %s\n", option, path, strerror(errno));
-        if (fd >= 0) close(fd);
+    if (f == NULL) {
+        fprintf(stderr, "hsart: %s %s: %s%s\n", option, path, errno == 0 ? "not a regular file" : "cannot read the file: ",
+                errno == 0 ? "" : strerror(errno));
         return NULL;
     }
-    if (!S_ISREG(st.st_mode)) {
-        fprintf(stderr, "hsart: %s %s: not a regular file\n", option, path);
-        close(fd);
-        return NULL;
-    }
-    f = fdopen(fd, "rb");
-    if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
+    if (fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
         fprintf(stderr, "hsart: %s %s: cannot read the file: %s\n", option, path, strerror(errno));
-        if (f) {
-            fclose(f);
-        } else {
-            close(fd);
-        }
+        fclose(f);
         return NULL;
     }
     data = malloc(n > 0 ? (size_t)n : 1);

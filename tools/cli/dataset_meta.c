@@ -1,14 +1,16 @@
 /* A dataset folder's dataset.json, as far as `hsart run` needs it (dataset_meta.h). */
-#define _POSIX_C_SOURCE 200809L /* stat */
+#define _POSIX_C_SOURCE 200809L /* stat, open, fstat, fdopen */
 #include "dataset_meta.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 enum { MAX_DEPTH = 64, MAX_INTEGER_DIGITS = 4300 };
 
@@ -452,6 +454,29 @@ static bool join(char *path, size_t size, const char *folder, const char *name)
     return w >= 0 && (size_t)w < size;
 }
 
+FILE *cli_open_regular(const char *path)
+{
+    struct stat st;
+    FILE *f;
+    int fault;
+    const int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        return NULL;
+    }
+    if (fstat(fd, &st) != 0) {
+        fault = errno;
+    } else if (!S_ISREG(st.st_mode)) {
+        fault = 0;
+    } else if ((f = fdopen(fd, "rb")) == NULL) {
+        fault = errno;
+    } else {
+        return f;
+    }
+    close(fd);
+    errno = fault;
+    return NULL;
+}
+
 cli_meta_status_t cli_dataset_exclusion(const char *folder, uint32_t *exclusion_frames, char *error,
                                         size_t error_len)
 {
@@ -467,19 +492,12 @@ cli_meta_status_t cli_dataset_exclusion(const char *folder, uint32_t *exclusion_
         snprintf(error, error_len, "%s: path too long", folder);
         return CLI_META_BAD;
     }
-    if (stat(path, &st) != 0) {
+    if ((f = cli_open_regular(path)) == NULL) {
         if (errno == ENOENT || errno == ENOTDIR) {
             return CLI_META_ABSENT;
         }
-        snprintf(error, error_len, "%s: %s", path, strerror(errno));
-        return CLI_META_BAD;
-    }
-    if (!S_ISREG(st.st_mode)) { /* a folder, a FIFO (which would block), a device */
-        snprintf(error, error_len, "%s: not a regular file", path);
-        return CLI_META_BAD;
-    }
-    if ((f = fopen(path, "rb")) == NULL) {
-        snprintf(error, error_len, "%s: %s", path, strerror(errno));
+        /* errno 0: a folder, a FIFO (which would block a read), a device */
+        snprintf(error, error_len, "%s: %s", path, errno == 0 ? "not a regular file" : strerror(errno));
         return CLI_META_BAD;
     }
     data = read_file(f, &len);

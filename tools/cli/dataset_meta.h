@@ -9,6 +9,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 /** Largest exclusion_frames a dataset.json may give: the tracker's bound, 2^31 frames. */
 #define CLI_MAX_EXCLUSION (1ul << 31)
@@ -53,5 +54,15 @@ cli_meta_status_t cli_meta_exclusion(const char *data, size_t len, uint32_t *exc
  */
 cli_meta_status_t cli_dataset_exclusion(const char *folder, uint32_t *exclusion_frames, char *error,
                                         size_t error_len);
+
+/**
+ * Open path for reading if it is a regular file, judged on the file opened (no check before the open that
+ * a FIFO swapped in after it could pass: the open does not block).
+ *
+ * @param path the file
+ * @return the stream, or NULL with errno set: the open's or fstat's fault, or 0 when the path is there but
+ *         is no regular file (a folder, a FIFO, a device)
+ */
+FILE *cli_open_regular(const char *path);
 
 #endif /* HSART_CLI_DATASET_META_H */
