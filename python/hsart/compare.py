@@ -24,13 +24,16 @@ def _number(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+def _object(value, where):
+    """value when it is a JSON object; SummaryError naming where otherwise."""
+    if not isinstance(value, dict):
+        raise SummaryError(f"{where}: not an object")
+    return value
+
+
 def _gated_values(entry, where):
     """{metric: value} of one method's entry, each a number or absent; SummaryError naming where otherwise."""
-    if not isinstance(entry, dict):
-        raise SummaryError(f"{where}: not an object")
-    operating = entry.get("operating_point", {})
-    if not isinstance(operating, dict):
-        raise SummaryError(f"{where}.operating_point: not an object")
+    operating = _object(_object(entry, where).get("operating_point", {}), f"{where}.operating_point")
     values = {k: entry.get(k) for k in GATED}
     values.update({f"operating_point.{k}": operating.get(k) for k in GATED_OPERATING})
     for k, v in values.items():
@@ -39,22 +42,13 @@ def _gated_values(entry, where):
     return values
 
 
-def _methods(recording, name):
-    if not isinstance(recording, dict):
-        raise SummaryError(f"{name}: not an object")
-    methods = recording.get("methods", {})
-    if not isinstance(methods, dict):
-        raise SummaryError(f"{name}.methods: not an object")
-    return methods
-
-
 def regressions(new, old, tolerance):
     """(compared, worse): how many metrics were in both summaries, and each (recording, method, metric, old,
     new) where new is worse than old by more than tolerance. SummaryError when old is not shaped like a
     summary.json."""
     out, compared = [], 0
     for name, was in old.items():
-        methods = _methods(was, name)
+        methods = _object(_object(was, name).get("methods", {}), f"{name}.methods")
         now = new.get(name)
         if now is None:
             continue

@@ -226,14 +226,20 @@ def ground_truth_from_positions(pos, exclusion_frames, radius_m):
     return gt
 
 
+def first_existing(path):
+    """path, or its nearest ancestor that exists: where the folders to make would go."""
+    path = pathlib.Path(path)
+    return next((p for p in (path, *path.parents) if p.exists()), path)
+
+
 def check_new_folder(out):
     """DatasetError unless out (a path) is a new or empty folder under a folder: a folder a writer fills whole,
     where frames another recording left would become frames of this one."""
     out = pathlib.Path(out)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise DatasetError(f"{out} exists and is not an empty folder: give a new one")
-    above = next((p for p in out.resolve().parents if p.exists()), None)  # the folders to make go under it
-    if above is not None and not above.is_dir():
+    above = first_existing(out.resolve().parent)  # the folders to make go under it
+    if above.exists() and not above.is_dir():
         raise DatasetError(f"{out}: {above} is not a folder")
 
 

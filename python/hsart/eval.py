@@ -69,7 +69,7 @@ import time
 import numpy as np
 
 from .compare import compare
-from .dataset import DEFAULT_EXCLUSION, Dataset, DatasetError
+from .dataset import DEFAULT_EXCLUSION, Dataset, DatasetError, first_existing
 from .jobs import JobsError, Progress, Runner
 from ._lib import SEQ_MAX_LENGTH, HsartError
 from .memory import MAX_CAPACITY
@@ -847,9 +847,7 @@ def output_problem(out, recordings):
     the plots would join; with several recordings, a name that is no folder name under out."""
     if out.exists() and not out.is_dir():
         return f"--out {out}: exists and is not a folder"
-    existing = out
-    while not existing.exists() and existing != existing.parent:
-        existing = existing.parent
+    existing = first_existing(out)
     if not existing.is_dir():
         return f"--out {out}: {existing} is not a folder"
     if not os.access(existing, os.W_OK | os.X_OK):

@@ -321,6 +321,17 @@ static int weight_bits_conflict(const cli_options_t *o, const char *option, cons
 }
 
 
+/* 1 when a file's count cells fit the capacity; else 0, after saying so naming the option. */
+static int cells_fit(const char *option, const char *path, uint32_t count, uint32_t capacity)
+{
+    if (count <= capacity) {
+        return 1;
+    }
+    fprintf(stderr, "hsart: %s %s: %u cells do not fit --capacity %u\n", option, path, (unsigned)count,
+            (unsigned)capacity);
+    return 0;
+}
+
 /* An arena the system would not give: its size, and the options that size it, named (exit 1). saved: the
  * capacity is a loaded file's. */
 static int out_of_memory(size_t words, const hsart_tracker_config_t *config, int saved)
@@ -377,9 +388,7 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
     if (o->capacity_set) {
         config->memory.capacity = o->memory.capacity;
     }
-    if (count > config->memory.capacity) {
-        fprintf(stderr, "hsart: --map %s: %u cells do not fit --capacity %u\n", o->map, (unsigned)count,
-                (unsigned)config->memory.capacity);
+    if (!cells_fit("--map", o->map, count, config->memory.capacity)) {
         return EXIT_MEMORY_FILE;
     }
     status = hsart_tracker_map_arena_words(config, count, &words); /* the map's weights stay in the blob */
@@ -449,9 +458,7 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
         if (o->capacity_set) {
             saved.capacity = o->memory.capacity;
         }
-        if (count > saved.capacity) {
-            fprintf(stderr, "hsart: --load %s: %u cells do not fit --capacity %u\n", o->load, (unsigned)count,
-                    (unsigned)saved.capacity);
+        if (!cells_fit("--load", o->load, count, saved.capacity)) {
             free(blob);
             return EXIT_MEMORY_FILE;
         }
