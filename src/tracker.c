@@ -26,6 +26,7 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     c.min_follow_score = HSART_TRACKER_MIN_FOLLOW_SCORE;
     c.min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH;
     c.hold = HSART_TRACKER_HOLD;
+    c.backfill = HSART_TRACKER_BACKFILL;
     return c;
 }
 
@@ -233,11 +234,11 @@ static uint32_t pair_match(const hsart_tracker_t *tracker, uint32_t u, uint32_t 
  * the reference frame is still in the history; a pair whose cell is away (a working memory's mark, not
  * below the count) is skipped, and so is one with a frame a full memory filed without learning.
  */
-HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best)
+HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best,
+                                                uint32_t slope)
 {
     const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
-    const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, t, best)];
     uint32_t i, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
     for (i = 0; i < seq->config.length && i <= t - seq->start; i++) {
         const uint32_t off = hsart_seq_off(slope, i);
@@ -288,21 +289,47 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
 }
 
 /*
+ * The decision's backfilled (tracker.h): frames t - i, i = 1 .. min(backfill, length - 1), against best - off(i) at the
+ * best slope, while the query frame is seen, kept with no frame held after it (its camera frame is this
+ * frame's - i), its reference in the history, and the pair's cells match (pair_match, measured) at least
+ * min_follow_match. The reference lies after the history's oldest frame: this frame's camera frame takes
+ * that one's slot of the ring, and hsart_tracker_backfill reads the reference's after it.
+ */
+HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker, uint32_t t, uint32_t best,
+                                                 uint32_t slope)
+{
+    const hsart_seq_t *seq = &tracker->sequence;
+    const uint32_t lowest = t + 1u - hsart_seq_reach(seq), h = tracker->config.history;
+    uint32_t i;
+    for (i = 1; i <= tracker->config.backfill && i < seq->config.length && i < h && i <= t - seq->start; i++) {
+        const uint32_t off = hsart_seq_off(slope, i);
+        uint32_t measured;
+        if (off >= best - lowest || tracker->camera[(t - i) % h] != tracker->frame - i ||
+            pair_match(tracker, t - i, best - off, &measured) < tracker->config.min_follow_match || !measured) {
+            break;
+        }
+    }
+    return i - 1u;
+}
+
+/*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
  * following the path of an earlier loop (tracker.h, docs/contract.md 7.2). Returns the frame the path
  * predicts for the next frame's best: this best frame + 1 after a loop, or when this frame's best frame
  * stays on the path it was predicted at; 0 when it leaves it, when there was no path, and always when
  * following is off (min_follow_score 0).
  */
-static uint32_t decide(const hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
 {
     hsart_seq_decision_t *d = &decision->sequence;
     const hsart_tracker_config_t *c = &tracker->config;
+    const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t best = d->best_frame, predicted = tracker->follow;
+    const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, d->frame, best)];
     const int on_path = predicted != 0 &&
                         (best > predicted ? best - predicted : predicted - best) <= HSART_TRACKER_FOLLOW_TOLERANCE;
     uint32_t measured;
-    decision->trajectory_match = trajectory_match(tracker, d->frame, best);
+    decision->trajectory_match = trajectory_match(tracker, d->frame, best, slope);
     decision->recognised = recognised_frames(tracker, d->frame);
     /* The best frame lies in the history: the matcher scores only the frames it holds. */
     decision->follow_match = pair_match(tracker, d->frame, best, &measured);
@@ -316,6 +343,11 @@ static uint32_t decide(const hsart_tracker_t *tracker, hsart_tracker_decision_t 
         decision->followed = 1;
     }
     d->matched_frame = d->loop ? best : HSART_SEQ_NO_FRAME;
+    if (d->loop && !decision->followed && !tracker->last.sequence.loop && c->backfill > 0) {
+        decision->backfilled = backfilled_frames(tracker, d->frame, best, slope);
+        tracker->back_best = best;
+        tracker->back_slope = slope;
+    }
     /* best < frame < UINT32_MAX: + 1 neither wraps nor reads as none. No following, no path kept. */
     return c->min_follow_score > 0 && (d->loop || on_path) ? best + 1u : 0u;
 }
@@ -426,6 +458,7 @@ HSART_NOINLINE static void repeat_last(const hsart_tracker_t *tracker, hsart_tra
     decision->frame = decision->candidate.frame = decision->sequence.frame = tracker->frame;
     decision->is_new = 0;
     decision->learned = 0;
+    decision->backfilled = 0;
     decision->held = 1;
 }
 
@@ -537,4 +570,30 @@ hsart_status_t hsart_tracker_frame(hsart_tracker_t *tracker, const hsart_image_t
         return status;
     }
     return hsart_tracker_descriptor(tracker, tracker->descriptor, tracker->memory.config.dim, decision);
+}
+
+hsart_status_t hsart_tracker_backfill(const hsart_tracker_t *tracker, uint32_t *frames, uint32_t *matched, size_t n,
+                                      size_t *count)
+{
+    uint32_t i, backfilled;
+    if (tracker == NULL || count == NULL || (n > 0 && (frames == NULL || matched == NULL))) {
+        return HSART_ERR_NULL_POINTER;
+    }
+    if (tracker->initialized != HSART_TRACKER_INITIALIZED) {
+        return HSART_ERR_NOT_INITIALIZED;
+    }
+    /* The last kept frame's, right after it: kept - 1 is its kept frame, frame - 1 its camera frame. */
+    backfilled = tracker->held_frames == 0 ? tracker->last.backfilled : 0u;
+    *count = backfilled;
+    if (n < backfilled) {
+        return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    for (i = 1; i <= backfilled; i++) {
+        /* best - off lies after the oldest kept frame of the decision's history (backfilled_frames), whose
+         * slot this frame's camera frame took: the ring still holds the reference's. */
+        frames[i - 1u] = tracker->frame - 1u - i;
+        matched[i - 1u] = tracker->camera[(tracker->back_best - hsart_seq_off(tracker->back_slope, i)) %
+                                          tracker->config.history];
+    }
+    return HSART_OK;
 }

@@ -26,7 +26,8 @@ typedef struct hsart_tracker_layout {
 static inline int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
 {
     return c->learn <= 1u && c->min_trajectory_match <= 65535u && c->min_recognised <= HSART_SEQ_MAX_LENGTH &&
-           c->min_follow_score >= 0 && c->min_follow_score <= (1 << 30) && c->min_follow_match <= 65535u && c->hold <= 256u;
+           c->min_follow_score >= 0 && c->min_follow_score <= (1 << 30) && c->min_follow_match <= 65535u && c->hold <= 256u &&
+           c->backfill < HSART_SEQ_MAX_LENGTH;
 }
 
 /* The arena's layout for a configuration, every size checked (tracker.c). */

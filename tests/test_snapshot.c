@@ -309,6 +309,12 @@ static void version_2_resumes(void **state)
     run(&b, k, FRAMES, later);
     for (f = k; f < FRAMES; f++) {
         assert_int_equal(later[f].held, 0); /* the stop at 75 comes too soon after the load */
+        if (f == k && scratch[k - 1u].sequence.loop) {
+            /* A version-2 snapshot keeps no last decision: the first frame after it starts a path, and takes
+             * back frames (of the run before the save), where the uninterrupted tracker's loop goes on. */
+            assert_int_equal(scratch[f].backfilled, 0);
+            later[f].backfilled = 0;
+        }
         assert_memory_equal(&later[f], &scratch[f], sizeof later[f]);
     }
 }

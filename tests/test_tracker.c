@@ -113,6 +113,7 @@ static void assert_same_decision(const hsart_tracker_decision_t *a, const hsart_
     assert_int_equal(a->recognised, b->recognised);
     assert_int_equal(a->follow_match, b->follow_match);
     assert_int_equal(a->followed, b->followed);
+    assert_int_equal(a->backfilled, b->backfilled);
 }
 
 /* The newest pair's match, as tracker.h states it: 0 unless both frames were filed by learning. */
@@ -131,7 +132,8 @@ static uint32_t direct_follow_match(const hsart_art_t *art, const int32_t *cells
  * matcher called one by one, with their own buffers; the tracker's arena
  * full of garbage before init.
  */
-static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_score, uint32_t min_follow_match)
+static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_score, uint32_t min_follow_match,
+                                    uint32_t late)
 {
     static uint16_t weights[HSART_ART_WEIGHTS_LENGTH(DIM, CAPACITY)], scores[CAPACITY];
     static hsart_cell_t cells[CAPACITY];
@@ -147,11 +149,18 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
     hsart_loop_t loop;
     hsart_seq_t seq;
     static int32_t cell_of[FRAMES];
-    uint32_t t, loops = 0, gated = 0, recognised = 0, followed = 0, predicted = 0;
+    uint32_t t, loops = 0, gated = 0, recognised = 0, followed = 0, predicted = 0, backfilled = 0;
+    int previous_loop = 0;
     c.min_recognised = min_recognised;
     c.min_follow_score = min_follow_score;
     c.min_follow_match = min_follow_match;
     make_stream(1);
+    for (t = PLACES; t < PLACES + late; t++) { /* the second pass's first `late` frames: places never seen */
+        uint32_t j;
+        for (j = 0; j < DIM; j++) {
+            stream[t][j] = (uint16_t)(65535u - stream[t][j]);
+        }
+    }
     mc.dim = DIM;
     memset(arena, 0xA5, sizeof arena);
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, sizeof arena / sizeof arena[0]), HSART_OK);
@@ -204,11 +213,41 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
                 /* the path goes on, or is lost; none is kept without following */
                 predicted = min_follow_score > 0 && (want.sequence.loop || on_path) ? best + 1u : 0u;
             }
+            if (want.sequence.loop && !want.followed && !previous_loop) {
+                /* A loop that starts a path takes back the frames before it along its best trajectory, while
+                 * the reference lies after the history's oldest frame and the pair's cells match. */
+                const uint32_t best = want.sequence.best_frame;
+                const uint32_t slope = direct_best_slope(&seq, cell_of, t, best);
+                const uint32_t lowest = t + 1u > HISTORY ? t + 1u - HISTORY : 0u;
+                uint32_t i, frames[HSART_SEQ_MAX_LENGTH], matched[HSART_SEQ_MAX_LENGTH];
+                size_t n = 99;
+                for (i = 1; i <= c.backfill && i < LENGTH && i <= t; i++) {
+                    const uint32_t off = ref_offset(slope, i);
+                    if (best <= lowest + off ||
+                        hsart_art_cells_match(&art, (uint32_t)cell_of[t - i], (uint32_t)cell_of[best - off]) <
+                            min_follow_match) {
+                        break;
+                    }
+                }
+                want.backfilled = i - 1u;
+                assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, HSART_SEQ_MAX_LENGTH, &n),
+                                 HSART_OK);
+                assert_int_equal(n, want.backfilled);
+                for (i = 1; i <= n; i++) {
+                    assert_int_equal(frames[i - 1u], t - i);
+                    assert_int_equal(matched[i - 1u], best - ref_offset(slope, i));
+                }
+                backfilled += want.backfilled;
+            }
         } else {
             predicted = 0; /* no best frame: no path */
         }
         assert_same_decision(&got, &want);
+        previous_loop = got.sequence.loop;
         loops += got.sequence.loop;
+    }
+    if (late > 0) {
+        assert_true(backfilled > 0); /* the second pass's first loop takes frames back */
     }
     assert_int_equal(tracker.frame, FRAMES);
     assert_true(loops > PLACES / 2); /* the second pass is found */
@@ -225,17 +264,79 @@ static void equals_its_parts(void **state)
 {
     (void)state;
     uint32_t any_match, some_match;
-    assert_int_equal(equals_its_parts_at(0, 0, 0), 0);
+    assert_int_equal(equals_its_parts_at(0, 0, 0, 0), 0);
     (void)equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED, HSART_TRACKER_MIN_FOLLOW_SCORE,
-                              HSART_TRACKER_MIN_FOLLOW_MATCH);
-    (void)equals_its_parts_at(1, 0, 0);
+                              HSART_TRACKER_MIN_FOLLOW_MATCH, 0);
+    (void)equals_its_parts_at(1, 0, 0, 0);
     /* The second pass ends where new places begin: the sequences still stand out for a few frames, which
      * following at 0.5 deviations and any match passes as loops, fewer when the newest pair must match
      * 0.69 (the new places' cells match the old ones' less), none at a score of 2^30 / 256. */
-    any_match = equals_its_parts_at(0, 128, 0);
-    some_match = equals_its_parts_at(0, 128, 45220);
+    any_match = equals_its_parts_at(0, 128, 0, 0);
+    some_match = equals_its_parts_at(0, 128, 45220, 0);
     assert_true(any_match > some_match && some_match > 0);
-    assert_int_equal(equals_its_parts_at(0, 1 << 30, 0), 0);
+    assert_int_equal(equals_its_parts_at(0, 1 << 30, 0, 0), 0);
+    /* A revisit whose first frames are new: its first loop comes later, and takes frames back, at the
+     * defaults and with any match. */
+    (void)equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED, HSART_TRACKER_MIN_FOLLOW_SCORE,
+                              HSART_TRACKER_MIN_FOLLOW_MATCH, 3);
+    (void)equals_its_parts_at(0, 0, 0, 3);
+}
+
+/*
+ * hsart_tracker_backfill: the frames of the last kept frame's decision only, into arrays long enough for them;
+ * none after a held frame, a restart or a reset, and none with backfill 0.
+ */
+static void backfill_reads_the_last_decision(void **state)
+{
+    hsart_tracker_config_t c = small_config();
+    hsart_tracker_t tracker;
+    hsart_tracker_decision_t d;
+    uint32_t frames[HSART_SEQ_MAX_LENGTH], matched[HSART_SEQ_MAX_LENGTH], t, taker = 0, backfill;
+    size_t n = 99;
+    (void)state;
+    make_stream(1);
+    for (t = PLACES; t < PLACES + 3u; t++) { /* a revisit whose first frames are new: its first loop takes frames back */
+        uint32_t j;
+        for (j = 0; j < DIM; j++) {
+            stream[t][j] = (uint16_t)(65535u - stream[t][j]);
+        }
+    }
+    assert_int_equal(hsart_tracker_backfill(NULL, frames, matched, 1, &n), HSART_ERR_NULL_POINTER);
+    memset(&tracker, 0, sizeof tracker);
+    assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, 1, &n), HSART_ERR_NOT_INITIALIZED);
+    for (backfill = 0; backfill <= 1; backfill++) {
+        c.backfill = backfill ? HSART_TRACKER_BACKFILL : 0u;
+        assert_int_equal(hsart_tracker_init(&tracker, &c, arena, sizeof arena / 4), HSART_OK);
+        assert_int_equal(hsart_tracker_backfill(&tracker, NULL, NULL, 0, &n), HSART_OK);
+        assert_int_equal(n, 0); /* no frame yet */
+        for (t = 0; t < FRAMES && taker == 0; t++) {
+            assert_int_equal(hsart_tracker_descriptor(&tracker, stream[t], DIM, &d), HSART_OK);
+            assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, HSART_SEQ_MAX_LENGTH, &n), HSART_OK);
+            assert_int_equal(n, d.backfilled);
+            assert_true(n <= c.backfill);
+            taker = n > 0 ? t : 0u;
+        }
+        assert_int_equal(taker == 0, backfill == 0);
+    }
+    assert_int_equal(hsart_tracker_backfill(NULL, NULL, NULL, 0, NULL), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_tracker_backfill(&tracker, NULL, matched, 1, &n), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_tracker_backfill(&tracker, frames, NULL, 1, &n), HSART_ERR_NULL_POINTER);
+    assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, d.backfilled - 1u, &n),
+                     HSART_ERR_BUFFER_TOO_SMALL);
+    assert_int_equal(n, d.backfilled); /* the count it needs */
+    assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, d.backfilled, &n), HSART_OK);
+    assert_int_equal(frames[0], taker - 1u);
+    assert_true(matched[0] < frames[0] && matched[n - 1u] < matched[0]);
+    /* A held frame (the same descriptor again, once the hold has its warm-up) repeats the decision, and takes
+     * nothing back. */
+    assert_int_equal(hsart_tracker_descriptor(&tracker, stream[taker], DIM, &d), HSART_OK);
+    assert_int_equal(d.held, 1);
+    assert_int_equal(d.backfilled, 0);
+    assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, HSART_SEQ_MAX_LENGTH, &n), HSART_OK);
+    assert_int_equal(n, 0);
+    assert_int_equal(hsart_tracker_reset(&tracker), HSART_OK);
+    assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, HSART_SEQ_MAX_LENGTH, &n), HSART_OK);
+    assert_int_equal(n, 0);
 }
 
 /*
@@ -447,6 +548,10 @@ static void bad_input(void **state)
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
     c.min_follow_match = 65535;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
+    c.backfill = HSART_SEQ_MAX_LENGTH;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.backfill = HSART_SEQ_MAX_LENGTH - 1u; /* more than length - 1: length - 1 at most */
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
     c = small_config();
     c.memory.choice = 0;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_CHOICE);
@@ -601,6 +706,7 @@ int main(void)
         cmocka_unit_test(frame_describes_then_decides),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(a_stop_is_held),
+        cmocka_unit_test(backfill_reads_the_last_decision),
         cmocka_unit_test(hold_threshold),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

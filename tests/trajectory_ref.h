@@ -36,12 +36,12 @@ static inline int ref_filed_by_learning(const int32_t *cells, const int *learned
     return 0; /* no learning frame: a loaded cell, which the frame did not resonate with */
 }
 
-static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsart_seq_t *seq, const int32_t *cells,
-                                               const int *learned, uint32_t t, uint32_t best)
+/* The slope (Q8) whose Q_v(t, best) is the largest, the first of equals (docs/contract.md 6.3). */
+static inline uint32_t direct_best_slope(const hsart_seq_t *seq, const int32_t *cells, uint32_t t, uint32_t best)
 {
     const uint32_t length = seq->config.length, history = seq->history_frames;
     const uint32_t lowest = t + 1u > history ? t + 1u - history : 0u;
-    uint32_t v, i, slope = 0, sum = 0, pairs = 0;
+    uint32_t v, i, slope = 0;
     int64_t best_q = INT64_MIN;
     for (v = 0; v < seq->config.slope_count; v++) {
         int64_t q = 0;
@@ -54,6 +54,16 @@ static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsa
             slope = seq->config.slopes[v];
         }
     }
+    return slope;
+}
+
+static inline uint32_t direct_trajectory_match(const hsart_art_t *art, const hsart_seq_t *seq, const int32_t *cells,
+                                               const int *learned, uint32_t t, uint32_t best)
+{
+    const uint32_t length = seq->config.length, history = seq->history_frames;
+    const uint32_t lowest = t + 1u > history ? t + 1u - history : 0u;
+    const uint32_t slope = direct_best_slope(seq, cells, t, best);
+    uint32_t i, sum = 0, pairs = 0;
     for (i = 0; i < length && i <= t && ref_offset(slope, i) + lowest <= best; i++) {
         const uint32_t a = (uint32_t)cells[t - i], b = (uint32_t)cells[best - ref_offset(slope, i)];
         uint32_t k, both = 0;

@@ -6,7 +6,9 @@
  * single-frame candidate and sequence matching (4-frame sequences here).
  * Halfway, the whole tracker is saved as a snapshot and resumed in a second
  * tracker, as after a power cycle; both then see the rest of the frames and
- * must decide alike. At the end the whole tracker goes through the flash
+ * must decide alike. A loop that starts a path takes back frames before it
+ * (hsart_tracker_backfill): those that were no loop are reported then, as
+ * loops of their own. At the end the whole tracker goes through the flash
  * journal (a RAM-backed flash with 8-byte program units, as STM32L4's) in
  * bounded steps, and loads back into the second tracker. Every output goes into one
  * FNV-1a digest, printed with the counts by semihosting (or stdout on the
@@ -35,6 +37,7 @@ static uint8_t flash[2u * SLOT];    /* the journal's two slots */
 static hsart_journal_saver_t saver;
 
 static uint32_t digest = 2166136261u;
+static uint8_t was_loop[HSART_SEQ_MAX_LENGTH]; /* frame t's loop at t % 64: the frames a loop may take back */
 
 static void mix(uint32_t v)
 {
@@ -75,8 +78,9 @@ int main(void)
     hsart_tracker_decision_t d, r;
     hsart_flash_t fl = {NULL, flash_read, flash_write, flash_erase, SECTOR, 0, SLOT, UNIT};
     hsart_image_t image;
-    uint32_t t, loops = 0, candidates = 0, snapshot = 0, steps = 0, crc;
-    size_t n = 0;
+    uint32_t t, loops = 0, candidates = 0, snapshot = 0, steps = 0, crc, taken = 0;
+    uint32_t back[HSART_SEQ_MAX_LENGTH], back_matched[HSART_SEQ_MAX_LENGTH];
+    size_t n = 0, count = 0, k;
     hsart_status_t status;
     int failures = 0;
 
@@ -129,6 +133,18 @@ int main(void)
             printf("frame %u: loop with frame %u, score %d/256 deviations\n", (unsigned)t,
                    (unsigned)d.sequence.matched_frame, (int)d.sequence.best_score);
         }
+        /* The frames this loop takes back: those that were no loop are loops now. */
+        failures += hsart_tracker_backfill(&tracker, back, back_matched, HSART_SEQ_MAX_LENGTH, &count) != HSART_OK;
+        for (k = 0; k < count; k++) {
+            mix(back[k]);
+            mix(back_matched[k]);
+            if (!was_loop[back[k] % HSART_SEQ_MAX_LENGTH]) {
+                was_loop[back[k] % HSART_SEQ_MAX_LENGTH] = 1;
+                taken++;
+                printf("frame %u: taken back, loop with frame %u\n", (unsigned)back[k], (unsigned)back_matched[k]);
+            }
+        }
+        was_loop[t % HSART_SEQ_MAX_LENGTH] = d.sequence.loop;
     }
 
     /* Keep the whole tracker in flash: the journal, saved a step at a time (one
@@ -153,8 +169,8 @@ int main(void)
     mix(steps);
     mix(hsart_crc32(0, flash, sizeof flash));
 
-    printf("frames %u cells %u candidates %u loops %u failures %d\n", (unsigned)DEMO_FRAMES,
-           (unsigned)tracker.memory.count, (unsigned)candidates, (unsigned)loops, failures);
+    printf("frames %u cells %u candidates %u loops %u taken back %u failures %d\n", (unsigned)DEMO_FRAMES,
+           (unsigned)tracker.memory.count, (unsigned)candidates, (unsigned)loops, (unsigned)taken, failures);
     printf("digest %08x\n", (unsigned)digest);
     return failures == 0 ? 0 : 1;
 }

@@ -178,6 +178,11 @@ typedef struct hsart_tracker_config {
                                            the frame before was held), once HSART_TRACKER_HOLD_WARMUP
                                            distances are in that mean (docs/contract.md 7.4); 0 holds no
                                            frame; default HSART_TRACKER_HOLD (docs/results.md) */
+    uint32_t backfill;                /**< frames, 0..HSART_SEQ_MAX_LENGTH - 1: at most this many frames
+                                           before a loop that starts a path it takes back as loops
+                                           (backfilled, hsart_tracker_decision_t), and never more than
+                                           sequence.length - 1; 0 takes none back; default
+                                           HSART_TRACKER_BACKFILL (docs/results.md) */
 } hsart_tracker_config_t;
 
 /** The decision for one camera frame. */
@@ -226,6 +231,16 @@ typedef struct hsart_tracker_decision {
      *  at a frame that is no loop and whose best frame leaves it, or that has no best frame or no cell;
      *  0 otherwise. */
     uint32_t followed;
+    /** Frames, 0..config.backfill: the frames just before this one that its loop takes back as loops,
+     *  read with hsart_tracker_backfill. A loop that starts a path (it passed the tests, and the last kept
+     *  frame was no loop) rests on a trajectory of `length` frames, so the frames before it along that
+     *  trajectory revisit the place too: frame - i matched to best_frame - off_v(i) at the best slope v,
+     *  for i = 1, 2, ... up to config.backfill and length - 1, while each is a kept frame seen in this
+     *  sequence with no held frame after it, whose reference lies in the history after its oldest frame,
+     *  and whose pair of cells matches at least config.min_follow_match (pair_match as follow_match's,
+     *  measured). 0 for every other frame. Some of those frames may be loops already (of an earlier path):
+     *  a consumer that keeps its rows marks those that are not (docs/contract.md 7.2). */
+    uint32_t backfilled;
     /** 1 when the frame was held (config.hold): the camera stood still since the last kept frame, whose
      *  decision this one repeats but for frame, sequence.frame and candidate.frame (this frame's), is_new
      *  and learned (0); nothing was presented. 0 for a kept frame. */
@@ -256,6 +271,8 @@ typedef struct hsart_tracker {
     uint32_t hold_mean;   /**< the mean L1 distance between consecutive kept frames' descriptors, 0..2^30:
                                exact up to HSART_TRACKER_HOLD_WINDOW distances, then exponential */
     uint32_t held_frames; /**< frames held since the last kept frame (0 after a kept frame) */
+    uint32_t back_best;   /**< the last kept frame's best frame (a kept frame), when it backfilled frames */
+    uint32_t back_slope;  /**< and its best slope (Q8): hsart_tracker_backfill's matched frames */
     hsart_tracker_decision_t last; /**< the last kept frame's decision, which a held frame repeats */
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */
 } hsart_tracker_t;
@@ -271,6 +288,9 @@ typedef struct hsart_tracker {
 
 /** Default min_follow_match, unorm16 (0.955): chosen by leaving one recording out (docs/results.md). */
 #define HSART_TRACKER_MIN_FOLLOW_MATCH 62586u
+
+/** Default backfill, frames: chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_BACKFILL 4u
 
 /** Frames a best frame may lie from the frame a loop's path predicts and be on the path: a view cell
  *  covers two to three frames, and the slopes move the match at most 0.25 frame a frame off 1. */
@@ -373,6 +393,26 @@ HSART_API hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, cons
  */
 HSART_API hsart_status_t hsart_tracker_frame(hsart_tracker_t *tracker, const hsart_image_t *image,
                                    hsart_tracker_decision_t *decision);
+
+/**
+ * @brief The frames the last decision's loop takes back (backfilled), with their matched frames.
+ *
+ * Valid after a kept frame's decision, until the next frame: a held frame,
+ * a reset, a restart or a snapshot load leaves none. The frames are the
+ * camera's, newest first: frames[i - 1] = decision.frame - i, matched[i - 1]
+ * the frame of the best frame's trajectory it lies against, for i = 1 ..
+ * backfilled. Cost: backfilled reads of the history.
+ * @param tracker  an initialized tracker
+ * @param frames   out: n elements (NULL when n is 0)
+ * @param matched  out: n elements (NULL when n is 0)
+ * @param n        the arrays' length; length - 1 elements always suffice
+ * @param count    out: the frames written, 0..length - 1
+ * @return HSART_OK; HSART_ERR_NULL_POINTER; HSART_ERR_NOT_INITIALIZED;
+ *         HSART_ERR_BUFFER_TOO_SMALL when n is below the count (*count
+ *         says it, nothing written).
+ */
+HSART_API hsart_status_t hsart_tracker_backfill(const hsart_tracker_t *tracker, uint32_t *frames, uint32_t *matched,
+                                                size_t n, size_t *count);
 
 #ifdef __cplusplus
 }

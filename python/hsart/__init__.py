@@ -10,12 +10,13 @@ in modules of its own, imported when asked for: hsart.eval (python -m
 hsart.eval), hsart.dataset, hsart.metrics, hsart.synth, hsart.seqslam.
 """
 from ._lib import ABI_VERSION, HsartError, LibraryNotFound, lib as _lib
-from .loop import Decision, LoopDetector, Pipeline, SequenceMatcher, Tracker
+from .loop import Decision, LoopDetector, Pipeline, SequenceMatcher, Tracker, take_back
 from .memory import Result, VisualMemory
 from .vision import Describer, describe, hs_quantize, rgb565_table
 
 __all__ = ["ABI_VERSION", "HsartError", "LibraryNotFound", "Describer", "describe", "hs_quantize", "rgb565_table",
-           "Result", "VisualMemory", "Decision", "LoopDetector", "Pipeline", "SequenceMatcher", "Tracker", "library_path",
+           "Result", "VisualMemory", "Decision", "LoopDetector", "Pipeline", "SequenceMatcher", "Tracker", "take_back",
+           "library_path",
            "library_version"]
 # The version of the C library loaded, written once in include/hsart/version.h; an installed package's
 # metadata says the same (meson-python takes it from meson.build, which reads the header).

@@ -199,7 +199,8 @@ class TrackerConfig(ctypes.Structure):
     _fields_ = [("describe", DescribeConfig), ("memory", ArtConfig), ("candidate", LoopConfig),
                 ("sequence", SeqConfig), ("history", ctypes.c_uint32), ("learn", ctypes.c_uint32),
                 ("min_trajectory_match", ctypes.c_uint32), ("min_recognised", ctypes.c_uint32),
-                ("min_follow_score", ctypes.c_int32), ("min_follow_match", ctypes.c_uint32), ("hold", ctypes.c_uint32)]
+                ("min_follow_score", ctypes.c_int32), ("min_follow_match", ctypes.c_uint32), ("hold", ctypes.c_uint32),
+                ("backfill", ctypes.c_uint32)]
 
 
 class TrackerDecision(ctypes.Structure):
@@ -208,7 +209,7 @@ class TrackerDecision(ctypes.Structure):
                 ("learned", ctypes.c_uint8), ("match_q", ctypes.c_uint16), ("candidate", LoopDecision),
                 ("sequence", SeqDecision), ("trajectory_match", ctypes.c_uint32),
                 ("recognised", ctypes.c_uint32), ("follow_match", ctypes.c_uint32), ("followed", ctypes.c_uint32),
-                ("held", ctypes.c_uint32)]
+                ("backfilled", ctypes.c_uint32), ("held", ctypes.c_uint32)]
 
 
 class TrackerState(ctypes.Structure):
@@ -219,7 +220,7 @@ class TrackerState(ctypes.Structure):
                 ("reference", ctypes.POINTER(ctypes.c_uint16)), ("camera", ctypes.POINTER(ctypes.c_uint32)),
                 ("frame", ctypes.c_uint32), ("follow", ctypes.c_uint32), ("kept", ctypes.c_uint32),
                 ("hold_frames", ctypes.c_uint32), ("hold_mean", ctypes.c_uint32), ("held_frames", ctypes.c_uint32),
-                ("last", TrackerDecision),
+                ("back_best", ctypes.c_uint32), ("back_slope", ctypes.c_uint32), ("last", TrackerDecision),
                 ("initialized", ctypes.c_uint32)]
 
 
@@ -314,6 +315,8 @@ _SIGNATURES = {
     "hsart_tracker_descriptor": (_c.c_int, [_c.POINTER(TrackerState), _u16p, _c.c_size_t,
                                             _c.POINTER(TrackerDecision)]),
     "hsart_tracker_frame": (_c.c_int, [_c.POINTER(TrackerState), _c.POINTER(Image), _c.POINTER(TrackerDecision)]),
+    "hsart_tracker_backfill": (_c.c_int, [_c.POINTER(TrackerState), _u32p, _u32p, _c.c_size_t,
+                                          _c.POINTER(_c.c_size_t)]),
     "hsart_snapshot_size": (_c.c_int, [_c.POINTER(TrackerState), _c.POINTER(_c.c_size_t)]),
     "hsart_snapshot_save": (_c.c_int, [_c.POINTER(TrackerState), _c.c_char_p, _c.c_size_t, _c.POINTER(_c.c_size_t)]),
     "hsart_snapshot_load": (_c.c_int, [_c.POINTER(TrackerState), _c.c_char_p, _c.c_size_t]),

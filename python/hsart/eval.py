@@ -73,7 +73,7 @@ from .dataset import DEFAULT_EXCLUSION, Dataset, DatasetError, first_existing
 from .jobs import JobsError, Progress, Runner
 from ._lib import SEQ_MAX_LENGTH, HsartError
 from .memory import MAX_CAPACITY
-from .loop import FOLLOW_TOLERANCE, SEQUENCE_OPTIONS, Tracker, sequence_defaults, tracker_defaults
+from .loop import FOLLOW_TOLERANCE, SEQUENCE_OPTIONS, Tracker, sequence_defaults, take_back, tracker_defaults
 from .metrics import evaluate, operating_point, ranked_curve
 from .report import write_summary_tables, write_sweep_table
 from .vision import Describer, hs_quantize
@@ -136,14 +136,15 @@ def make_tracker(dim, frames, cfg, filter="sequence"):
                    history=max(1, frames), weight_bits=cfg.get("weight_bits", 16),
                    min_trajectory_match=cfg.get("min_trajectory_match"),
                    min_recognised=cfg.get("min_recognised"), min_follow_score=cfg.get("min_follow_score"),
-                   min_follow_match=cfg.get("min_follow_match"), hold=cfg.get("hold"), **sequence)
+                   min_follow_match=cfg.get("min_follow_match"), hold=cfg.get("hold"), backfill=cfg.get("backfill"),
+                   **sequence)
 
 
 def run_memory(descriptors, cfg, filter="sequence"):
     """The C memory and loop layers over precomputed descriptors; per-frame decisions, seconds, cells."""
     tracker = make_tracker(descriptors.shape[1], len(descriptors), cfg, filter)
     start = time.perf_counter()
-    decisions = [tracker.process_descriptor(d) for d in descriptors]
+    decisions = take_back([tracker.process_descriptor(d) for d in descriptors])
     return decisions, time.perf_counter() - start, tracker.cells
 
 
@@ -204,10 +205,11 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
-        return [(d.frame, d.best_frame,
+        # A frame taken back is scored as a followed one, against the frame its loop names.
+        return [(d.frame, d.matched_frame if d.taken_back else d.best_frame,
                  followed_score(two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match,
-                                               d.recognised, min_recognised), d.followed, min_score))
-                for d in decisions if d.best_frame >= 0]
+                                               d.recognised, min_recognised), d.followed or d.taken_back, min_score))
+                for d in decisions if d.best_frame >= 0 or d.taken_back]
     if kind == "sequence_score":
         gate = _args.fraction("min_trajectory_match", min_trajectory_match)
         return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
@@ -460,13 +462,64 @@ def choose_following(results, names, positives, choice, cache):
     return found[0]
 
 
+# The backfill is chosen last, on this grid (frames, least first; 0: none taken back), by running the tracker: what
+# it takes back depends on each frame's pairs along its trajectory, which the sweep's decided frames do not keep.
+BACKFILL_GRID = (0, 1, 2, 3, 4, 6, 8, 11)
+
+
+def chosen_config(cfg, choice, following):
+    """cfg with a choice (choose()) and its following (choose_following()) in place."""
+    (v, k, w), _, _, threshold, match, enough = choice
+    follow_score, follow_match, _ = following
+    return dict(cfg, vigilance=v, length=k, cell_mean_window=w, min_score=threshold, min_trajectory_match=match,
+                min_recognised=enough, min_follow_score=follow_score, min_follow_match=follow_match)
+
+
+def backfill_job(recording, cfg):
+    """One recording at a chosen configuration, for each backfill of BACKFILL_GRID: (true loops, false loops,
+    R@100P, AP) with the weight format asked for, then the false loops with the other one (other_weight_bits).
+    recording: (joint descriptors, gt)."""
+    joint, gt = recording
+    asked = cfg.get("weight_bits", 16)
+    out = []
+    for backfill in BACKFILL_GRID:
+        row = []
+        for bits in (asked, other_weight_bits(asked)):
+            run = dict(cfg, backfill=backfill, weight_bits=bits)
+            decisions, _, _ = run_memory(joint, run)
+            loops = [bool(gt[t, m]) for t, m, _ in loops_of(decisions)]
+            if not row:
+                curve = evaluate(detections_of(decisions, "temporal", run["min_trajectory_match"], run["min_score"],
+                                               run["min_recognised"]), gt)
+                row += [loops.count(True), loops.count(False), curve.recall_at_100_precision, curve.average_precision]
+            else:
+                row.append(loops.count(False))
+        out.append(tuple(row))
+    return out
+
+
+def choose_backfill(counts, names, positives):
+    """The backfill of BACKFILL_GRID chosen on the recordings `names` (counts: {name: backfill_job's list}):
+    among those that make no false loop on any of them with either weight format, the best mean recall (three
+    decimals; ties: the least). Returns (backfill, mean recall)."""
+    with_positives = [n for n in names if positives[n]]
+    found = []
+    for i, backfill in enumerate(BACKFILL_GRID):
+        if any(counts[n][i][1] or counts[n][i][4] for n in names):
+            continue
+        recall = float(np.mean([counts[n][i][0] / positives[n] for n in with_positives])) if with_positives else 0.0
+        found.append((backfill, recall))
+    found.sort(key=lambda c: round(c[1], 3), reverse=True)  # stable: ties keep the least
+    return found[0] if found else (0, 0.0)
+
+
 def sweep(recordings, cfg, grid, runner):
     """Leave-one-out choice of (vigilance, length, cell_mean_window, min_score) over the recordings
     [(name, joint descriptors, gt)] and the grid of sweep_grid(); every recording at every configuration is a
     job of runner (hsart.jobs.Runner). Prints the grid and the transfer table; returns the report."""
-    jobs, positives = [], {}
+    jobs, positives, shared_of = [], {}, {}
     for name, joint, gt in recordings:
-        shared = runner.share((joint, gt))
+        shared = shared_of[name] = runner.share((joint, gt))
         jobs += [(name, key, (shared, dict(cfg, exclusion_frames=cfg["exclusion"][name]), key)) for key in grid]
         positives[name] = int(gt.any(axis=1).sum())
     done = runner.map(sweep_job, [args for _, _, args in jobs], "sweeping")
@@ -484,46 +537,69 @@ def sweep(recordings, cfg, grid, runner):
     print("\nleave one out: chosen on the others, measured on the one left out")
     other = other_weight_bits(cfg.get("weight_bits", 16))
     print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'match':>6} {'recog':>5} {'min_score':>9} "
-          f"{'follow':>6} {'f.match':>7} {'loops':>6} "
+          f"{'follow':>6} {'f.match':>7} {'back':>4} {'loops':>6} "
           f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6} {f'false {other}-bit':>12}")
-    cache = {}
+    cache, configs = {}, {}
     if len(names) < 2:
         print("(one recording: none to leave out; the choice below is made on it and measured on nothing else)")
-    for held in names:
+    folds = {}  # left out (None: chosen on all): (choice, following)
+    for held in names + [None]:
         others = [n for n in names if n != held]
         if not others:
-            break
+            continue
         choice = choose(results, others, positives)
+        folds[held] = (choice, choose_following(results, others, positives, choice, cache))
+    # Each recording at each configuration a fold chose, for the backfill.
+    for choice, following in folds.values():
+        chosen = chosen_config(cfg, choice, following)
+        for name in names:
+            configs.setdefault((name, json.dumps(chosen, sort_keys=True, default=list)), (name, chosen))
+    keys = list(configs)
+    done = runner.map(backfill_job, [(shared_of[name], dict(chosen, exclusion_frames=cfg["exclusion"][name]))
+                                     for name, chosen in configs.values()], "backfill")
+    counts_at = dict(zip(keys, done))
+
+    def counts_of(held):
+        chosen = chosen_config(cfg, *folds[held])
+        return {n: counts_at[(n, json.dumps(chosen, sort_keys=True, default=list))] for n in names}
+
+    for held in names:
+        if held not in folds:
+            break
+        choice, following = folds[held]
         (v, k, w), _, _, threshold, match, enough = choice
-        follow_score, follow_match, _ = choose_following(results, others, positives, choice, cache)
-        rules = (threshold, match, enough, follow_score, follow_match)
-        decided = decide_following(results[held][(v, k, w)][0], *rules)
-        r100, ap_held = evaluate_scored([(score, ok) for score, ok, _ in decided], positives[held])
-        loops = [ok for _, ok, loop in decided if loop]
-        other_loops = [ok for _, ok, loop in decide_following(results[held][(v, k, w)][3], *rules) if loop]
+        follow_score, follow_match, _ = following
+        counts = counts_of(held)
+        backfill, _ = choose_backfill(counts, [n for n in names if n != held], positives)
+        true_loops, false_loops, r100, ap_held, other_false = counts[held][BACKFILL_GRID.index(backfill)]
+        loops = true_loops + false_loops
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                "min_trajectory_match": match, "min_recognised": enough, "min_follow_score": follow_score,
-               "min_follow_match": follow_match, "loops": len(loops), "false_loops": loops.count(False),
-               "false_loops_other_weight_bits": other_loops.count(False),
-               "recall": round(loops.count(True) / positives[held] if positives[held] else 0.0, 6),
+               "min_follow_match": follow_match, "backfill": backfill, "loops": loops, "false_loops": false_loops,
+               "false_loops_other_weight_bits": other_false,
+               "recall": round(true_loops / positives[held] if positives[held] else 0.0, 6),
                "recall_at_100_precision": round(r100, 6), "average_precision": round(ap_held, 6)}
         report["transfer"].append(row)
         print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {enough:>5d} {threshold:>9.2f} "
-              f"{follow_score:>6.2f} {follow_match:>7.4f} {row['loops']:>6d} "
+              f"{follow_score:>6.2f} {follow_match:>7.4f} {backfill:>4d} {row['loops']:>6d} "
               f"{row['false_loops']:>6d} {row['recall']:>7.3f} {row['recall_at_100_precision']:>7.3f} "
               f"{row['average_precision']:>6.3f} {row['false_loops_other_weight_bits']:>12d}")
-    choice = choose(results, names, positives)
+    choice, following = folds[None]
     (v, k, w), recall, ap, threshold, match, enough = choice
-    follow_score, follow_match, follow_recall = choose_following(results, names, positives, choice, cache)
+    follow_score, follow_match, follow_recall = following
+    backfill, backfill_recall = choose_backfill(counts_of(None), names, positives)
     report["chosen_on_all"] = {"vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                                "min_trajectory_match": match, "min_recognised": enough,
                                "min_follow_score": follow_score, "min_follow_match": follow_match,
-                               "mean_recall": round(recall, 6), "mean_recall_following": round(follow_recall, 6),
+                               "backfill": backfill, "mean_recall": round(recall, 6),
+                               "mean_recall_following": round(follow_recall, 6),
+                               "mean_recall_backfill": round(backfill_recall, 6),
                                "mean_average_precision": round(ap, 6)}
     print(f"chosen on all {len(names)}: vigilance {v:.4g}, length {k}, cell_mean_window {w}, "
           f"min_trajectory_match {match}, min_recognised {enough}, min_score {threshold}, "
-          f"min_follow_score {follow_score}, min_follow_match {follow_match} "
-          f"(mean recall {recall:.3f}, {follow_recall:.3f} following; mean AP {ap:.3f})")
+          f"min_follow_score {follow_score}, min_follow_match {follow_match}, backfill {backfill} "
+          f"(mean recall {recall:.3f}, {follow_recall:.3f} following, {backfill_recall:.3f} backfilled; "
+          f"mean AP {ap:.3f})")
     return report
 
 
@@ -532,7 +608,7 @@ def sweep(recordings, cfg, grid, runner):
 # newest pair's match, whether the frame is a loop only because it lies on an earlier loop's path, and whether it
 # was held: the camera stood still, and the frame repeats the last kept frame's decision).
 FRAMES_COLUMNS = ["frame", "cell", "new", "loop", "matched_frame", "score", "candidate_frame", "candidate_score",
-                  "best_frame", "trajectory_match", "recognised", "follow_match", "followed", "held"]
+                  "best_frame", "trajectory_match", "recognised", "follow_match", "followed", "held", "taken_back"]
 
 
 def write_frames_csv(path, decisions):
@@ -542,7 +618,8 @@ def write_frames_csv(path, decisions):
         for d in decisions:
             w.writerow([d.frame, d.cell, int(d.is_new), int(d.loop), d.matched_frame, f"{d.score:.6f}",
                         d.candidate_frame, f"{d.candidate_score:.6f}", d.best_frame, f"{d.trajectory_match:.6f}",
-                        d.recognised, f"{d.follow_match:.6f}", int(d.followed), int(d.held)])
+                        d.recognised, f"{d.follow_match:.6f}", int(d.followed), int(d.held),
+                        int(d.taken_back)])
 
 
 def plot(out, ds, curves, decisions):
@@ -660,6 +737,10 @@ def build_parser():
                    help="temporal: hold a frame whose descriptor lies closer to the last kept frame's than X times "
                    "the mean distance between kept frames (a camera that stands still): it repeats that frame's "
                    f"decision, X in [0, 1], rounded to 1/256 (0: hold none; default {tracker_defaults()['hold']:.4g})")
+    g.add_argument("--backfill", type=int, default=tracker_defaults()["backfill"], metavar="N",
+                   help="temporal: a loop that starts a path takes back as loops up to N of the frames before it along "
+                   "its trajectory, each one's cell matching its reference's at least --min-follow-match (0: none; "
+                   f"default {tracker_defaults()['backfill']})")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
                         f"aliasing; 0 turns it off (default {seq['cell_mean_window']})")
@@ -791,7 +872,7 @@ def base_config(args):
             "min_trajectory_match": args.min_trajectory_match, "min_recognised": args.min_recognised,
             "min_follow_score": args.min_follow_score, "min_follow_match": args.min_follow_match,
             "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
-            "weight_bits": args.weight_bits, "hold": args.hold}
+            "weight_bits": args.weight_bits, "hold": args.hold, "backfill": args.backfill}
 
 
 def check_config(args, parser):

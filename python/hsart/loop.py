@@ -2,8 +2,9 @@
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -42,7 +43,10 @@ class Decision:
     recognised: of the last `length` frames, those filed under a cell already seen at least
     exclusion_frames before them (tracker.h); follow_match: in [0, 1], how well the newest frame's cell
     matches best_frame's; followed: the loop follows the path of an earlier loop
-    (min_follow_score, min_follow_match; tracker.h); held: the camera stood still since the last
+    (min_follow_score, min_follow_match; tracker.h); backfill: the (frame, matched_frame) pairs, newest
+    first, of the frames just before this one that its loop takes back as loops, when it starts a path
+    (tracker.h, backfilled; a consumer marks those that are no loop yet); taken_back: a loop only because
+    a later frame's loop took it back (take_back); held: the camera stood still since the last
     kept frame, whose decision this one repeats (hold; tracker.h).
     Frames are -1 for none.
     """
@@ -65,6 +69,23 @@ class Decision:
     follow_match: float = 0.0
     followed: bool = False
     held: bool = False
+    backfill: Tuple[Tuple[int, int], ...] = ()
+    taken_back: bool = False
+
+
+def take_back(decisions: Sequence[Decision]) -> list:
+    """The decisions of consecutive frames with every frame a later loop took back (Decision.backfill) that is
+    no loop yet made a loop, matched to the frame the backfill names, with taken_back True: the rows a
+    consumer keeps once their frames are final (`hsart run` prints them so, length - 1 frames late). A new
+    list; the decisions themselves do not change."""
+    out = list(decisions)
+    at = {d.frame: i for i, d in enumerate(out)}
+    for d in decisions:
+        for frame, matched in d.backfill:
+            i = at.get(frame)
+            if i is not None and not out[i].loop:
+                out[i] = dataclasses.replace(out[i], loop=True, matched_frame=matched, taken_back=True)
+    return out
 
 
 def _check_result(art_result):
@@ -231,7 +252,8 @@ def tracker_defaults() -> dict:
     """The tracker's defaults, read from C (hsart_tracker_config_default): capacity, vigilance, choice,
     learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap, history,
     min_trajectory_match (in [0, 1]), min_recognised (frames), min_follow_score (deviations; 0: off),
-    min_follow_match (in [0, 1]) and hold (in [0, 1]; 0: no frame held)."""
+    min_follow_match (in [0, 1]), hold (in [0, 1]; 0: no frame held) and backfill (frames; 0: none taken
+    back)."""
     c = lib.hsart_tracker_config_default()
     return {"capacity": c.memory.capacity, "vigilance": c.memory.vigilance / 65535, "choice": c.memory.choice / 65535,
             "learning_rate": c.memory.learning_rate / 65535, "exclusion_frames": c.sequence.exclusion_frames,
@@ -239,7 +261,7 @@ def tracker_defaults() -> dict:
             "min_match": c.candidate.min_match / 65535, "max_gap": c.candidate.max_gap, "history": c.history,
             "min_trajectory_match": c.min_trajectory_match / 65535, "min_recognised": c.min_recognised,
             "min_follow_score": c.min_follow_score / SEQ_ONE, "min_follow_match": c.min_follow_match / 65535,
-            "hold": c.hold / SEQ_ONE}
+            "hold": c.hold / SEQ_ONE, "backfill": c.backfill}
 
 
 class Tracker:
@@ -260,7 +282,9 @@ class Tracker:
     memory files frames under their best cell and loop detection goes on. hold (in [0, 1], rounded
     to 1/256): a frame whose descriptor lies closer to the last kept frame's than hold times the
     mean distance between consecutive kept frames is held, not presented (a camera standing still),
-    and repeats the last kept frame's decision (Decision.held); 0 holds none.
+    and repeats the last kept frame's decision (Decision.held); 0 holds none. backfill (frames, 0 to
+    SEQ_MAX_LENGTH - 1): at most this many frames before a loop that starts a path are taken back as
+    loops (Decision.backfill, take_back); 0 takes none back.
     """
 
     def __init__(self, dim: int, capacity: Optional[int] = None, vigilance: Optional[float] = None,
@@ -272,7 +296,7 @@ class Tracker:
                  weight_bits: Optional[int] = None, min_trajectory_match: Optional[float] = None,
                  min_recognised: Optional[int] = None, min_follow_score: Optional[float] = None,
                  min_follow_match: Optional[float] = None, hold: Optional[float] = None,
-                 **sequence: Any) -> None:
+                 backfill: Optional[int] = None, **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
@@ -317,6 +341,8 @@ class Tracker:
             cfg.min_follow_match = _args.fraction("min_follow_match", min_follow_match)
         if hold is not None:
             cfg.hold = _args.q8_fraction("hold", hold)
+        if backfill is not None:
+            cfg.backfill = _args.integer("backfill", backfill, 0, SEQ_MAX_LENGTH - 1)
         self.config = cfg
         self._start(cfg, taught_map)
         self._decision = TrackerDecision()
@@ -403,7 +429,16 @@ class Tracker:
                         best, s.sequence_score / SEQ_ONE if best >= 0 else 0.0, int(s.candidates),
                         learned=bool(d.learned), trajectory_match=d.trajectory_match / 65535,
                         recognised=int(d.recognised), follow_match=d.follow_match / 65535,
-                        followed=bool(d.followed), held=bool(d.held))
+                        followed=bool(d.followed), held=bool(d.held), backfill=self._backfill(int(d.backfilled)))
+
+    def _backfill(self, count):
+        """The last decision's backfilled frames and their matched frames (hsart_tracker_backfill)."""
+        if count == 0:
+            return ()
+        frames, matched, written = (ctypes.c_uint32 * count)(), (ctypes.c_uint32 * count)(), ctypes.c_size_t()
+        check(lib.hsart_tracker_backfill(ctypes.byref(self._state), frames, matched, count, ctypes.byref(written)),
+              "backfill")
+        return tuple((int(frames[i]), int(matched[i])) for i in range(written.value))
 
     def descriptor_array(self, descriptor: NDArray) -> NDArray:
         """descriptor checked (uint16 [dim]), contiguous and aligned for C's uint16_t reads."""

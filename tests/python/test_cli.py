@@ -40,13 +40,14 @@ def cli_row(d):
             "candidate_frame": str(d.candidate_frame), "candidate_score": f"{d.candidate_score:.6f}",
             "best_frame": str(d.best_frame), "trajectory_match": f"{d.trajectory_match:.6f}",
             "recognised": str(d.recognised), "follow_match": f"{d.follow_match:.6f}",
-            "followed": str(int(d.followed)), "held": str(int(d.held))}
+            "followed": str(int(d.followed)), "held": str(int(d.held)), "taken_back": str(int(d.taken_back))}
 
 
 def shim_rows(frames, filter="sequence", **options):
-    """What the shim decides for RGB frames, formatted as the CLI prints it."""
+    """What the shim decides for RGB frames, with the frames its loops take back (hsart.take_back), formatted
+    as the CLI prints it."""
     pipe = hsart.Pipeline(frames[0].shape, filter=filter, **PARAMS, **options)
-    return [cli_row(pipe.process(img)) for img in frames]
+    return [cli_row(d) for d in hsart.take_back([pipe.process(img) for img in frames])]
 
 
 def test_run_through_a_stop_prints_the_evaluations_frames_csv(tmp_path):
@@ -123,12 +124,15 @@ def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name):
     # a frame the trajectory test and the recognised frames took back: a best candidate, but no loop
     assert any(r["loop"] == "0" and float(r["score"]) >= hsart.loop.sequence_defaults()["min_score"]
                for r in decided)
-    assert all(r["matched_frame"] in ("-1", r["best_frame"]) for r in decided)
-    if name == "rtabmap-samples":  # docs/cli.md quotes rows of frames 60 to 62 and 67
+    assert all(r["matched_frame"] in ("-1", r["best_frame"]) for r in decided if r["taken_back"] == "0")
+    # frames before the revisit's first loop, taken back by it: loops matched along its trajectory
+    taken = [r for r in rows(printed) if r["taken_back"] == "1"]
+    assert taken and all(r["loop"] == "1" and r["matched_frame"] != "-1" and r["followed"] == "0" for r in taken)
+    if name == "rtabmap-samples":  # docs/cli.md quotes rows of frames 43 to 47, 60 to 62 and 67
         guide = (REPO / "docs" / "cli.md").read_text()
         quoted = [line for block in guide.split("```text\n")[1:] for line in block.split("```")[0].splitlines()
                   if line[:1].isdigit() and line.count(",") == len(hsart.eval.FRAMES_COLUMNS) - 1]
-        assert sorted(q.split(",")[0] for q in quoted) == ["60", "61", "62", "67"]
+        assert sorted(q.split(",")[0] for q in quoted) == ["43", "44", "45", "46", "47", "60", "61", "62", "67"]
         assert all(q in printed.splitlines() for q in quoted)
 
 
@@ -231,9 +235,10 @@ def test_json_lines(tmp_path):
     assert [x["name"] for x in lines] == [f.name for f in src]
     assert set(lines[0]) == {"frame", "name", "cell", "new", "loop", "matched_frame", "score", "candidate_frame",
                              "candidate_score", "best_frame", "trajectory_match", "recognised", "follow_match",
-                             "followed", "held"}
+                             "followed", "held", "taken_back"}
 
 
+BACKFILL = hsart.loop.tracker_defaults()["backfill"]
 SPLIT_GROUPS = 4  # the split points k = group, group + 4, ...: four tests a parallel runner can share out
 
 
@@ -260,6 +265,12 @@ def test_save_then_load_resumes_exactly(tmp_path, rtabmap_frames, uninterrupted_
                 (part / f.name).symlink_to(f.resolve())
         head = rows(run("run", first, *CLI_PARAMS, "--save", blob).stdout)
         resumed = rows(run("run", second, *CLI_PARAMS, "--load", blob).stdout)
+        # The first run printed its last --backfill lines as final: a loop after the split takes none of them
+        # back (docs/cli.md). Every other line is the uninterrupted run's.
+        for i in range(max(0, k - BACKFILL), k):
+            if whole[i]["taken_back"] == "1" and head[i] != whole[i]:
+                assert head[i] == {**whole[i], "loop": "0", "matched_frame": "-1", "taken_back": "0"}, f"split at {k}"
+                head[i] = whole[i]
         assert head + resumed == whole, f"split at {k}"
         if k == 40:
             saved = hsart.Tracker(128, capacity=200, vigilance=0.99, history=4096, length=12)

@@ -35,10 +35,10 @@ def test_firmware_loops_equal_the_shims():
     pipe = hsart.Pipeline(frames.shape[1:], pixel_format="rgb565", capacity=64, vigilance=64000 / 65535,
                           consistency=1, exclusion_frames=3, length=4, min_score=1.0, min_candidates=4,
                           history=len(frames))
-    got = []
-    for t, img in enumerate(frames):
-        d = pipe.process(img)
-        if d.loop:
-            got.append((t, d.matched_frame, round(d.score * 256)))
+    decisions = [pipe.process(img) for img in frames]
+    got = [(d.frame, d.matched_frame, round(d.score * 256)) for d in decisions if d.loop]
     assert got == want
-    assert f"loops {len(want)} failures 0" in printed
+    # the frames the loops take back, as hsart.take_back marks them
+    taken = [tuple(map(int, m)) for m in re.findall(r"frame (\d+): taken back, loop with frame (\d+)", printed)]
+    assert sorted(taken) == [(d.frame, d.matched_frame) for d in hsart.take_back(decisions) if d.taken_back]
+    assert f"loops {len(want)} taken back {len(taken)} failures 0" in printed

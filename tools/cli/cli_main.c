@@ -426,6 +426,7 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
     config.min_follow_score = o->min_follow_score;
     config.min_follow_match = o->min_follow_match;
     config.hold = o->hold;
+    config.backfill = o->backfill;
     if (o->map != NULL) {
         return tracker_over_map(o, &config, t, arena, map_blob);
     }
@@ -528,11 +529,13 @@ typedef struct verdict {
     unsigned recognised;     /* sequence: of the last `length` frames; chain: 0 */
     double follow_match;     /* sequence: unorm16 / 65535; chain: 0 */
     bool followed;           /* sequence: a loop only on an earlier loop's path; chain: false */
+    bool taken_back;         /* sequence: a loop only because a later loop took it back; chain: false */
 } verdict_t;
 
 static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision_t *d)
 {
     verdict_t v;
+    v.taken_back = false;
     if (o->chain) {
         v.loop = d->candidate.loop;
         v.matched_frame = frame_or_none(d->candidate.matched_frame);
@@ -555,25 +558,101 @@ static verdict_t verdict_of(const cli_options_t *o, const hsart_tracker_decision
     return v;
 }
 
-static void print_decision(const cli_options_t *o, const char *name, const hsart_tracker_decision_t *d)
+static void print_decision(const cli_options_t *o, const char *name, const hsart_tracker_decision_t *d,
+                           const verdict_t *verdict)
 {
-    const verdict_t v = verdict_of(o, d);
+    const verdict_t v = *verdict;
     if (o->format == CLI_CSV) {
-        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f,%ld,%.6f,%u,%.6f,%d,%d\n", (unsigned)d->frame, (int)d->cell,
+        printf("%u,%d,%d,%d,%ld,%.6f,%ld,%.6f,%ld,%.6f,%u,%.6f,%d,%d,%d\n", (unsigned)d->frame, (int)d->cell,
                (int)d->is_new, (int)v.loop, v.matched_frame, v.score, frame_or_none(d->candidate.candidate_frame),
                d->candidate.candidate_score / 65535.0, v.best_frame, v.trajectory_match, v.recognised,
-               v.follow_match, (int)v.followed, (int)(d->held != 0));
+               v.follow_match, (int)v.followed, (int)(d->held != 0), (int)v.taken_back);
         return;
     }
     printf("{\"frame\": %u, \"name\": ", (unsigned)d->frame);
     print_json_string(name);
     printf(", \"cell\": %d, \"new\": %s, \"loop\": %s, \"matched_frame\": %ld, \"score\": %.6f, "
            "\"candidate_frame\": %ld, \"candidate_score\": %.6f, \"best_frame\": %ld, \"trajectory_match\": %.6f, "
-           "\"recognised\": %u, \"follow_match\": %.6f, \"followed\": %s, \"held\": %s}\n",
+           "\"recognised\": %u, \"follow_match\": %.6f, \"followed\": %s, \"held\": %s, \"taken_back\": %s}\n",
            (int)d->cell, d->is_new ? "true" : "false", v.loop ? "true" : "false", v.matched_frame, v.score,
            frame_or_none(d->candidate.candidate_frame), d->candidate.candidate_score / 65535.0, v.best_frame,
            v.trajectory_match, v.recognised, v.follow_match, v.followed ? "true" : "false",
-           d->held ? "true" : "false");
+           d->held ? "true" : "false", v.taken_back ? "true" : "false");
+}
+
+/* A line that waits for the frames after it: a later loop may take its frame back (--backfill). */
+typedef struct waiting_line {
+    hsart_tracker_decision_t d;
+    verdict_t v;
+    char *name; /* the frame's name, which JSON lines print; owned */
+} waiting_line_t;
+
+/* The lines not printed yet: a ring of `capacity` (the tracker's backfill; 0 prints each line at once), the
+ * oldest at `head`. */
+typedef struct waiting_lines {
+    waiting_line_t *lines;
+    size_t capacity, head, count;
+    unsigned long loops; /* loops printed */
+} waiting_lines_t;
+
+/* Print the oldest waiting line and let it go. */
+static void print_oldest(const cli_options_t *o, waiting_lines_t *w)
+{
+    waiting_line_t *line = &w->lines[w->head];
+    print_decision(o, line->name, &line->d, &line->v);
+    w->loops += line->v.loop;
+    free(line->name);
+    line->name = NULL;
+    w->head = (w->head + 1u) % w->capacity;
+    w->count--;
+}
+
+/* The frames the last decision's loop took back (hsart_tracker_backfill), among the waiting lines, become loops
+ * matched as it says, unless they are loops already. */
+static void take_back(waiting_lines_t *w, const hsart_tracker_t *tracker)
+{
+    uint32_t frames[HSART_SEQ_MAX_LENGTH], matched[HSART_SEQ_MAX_LENGTH];
+    size_t count = 0, i, j;
+    if (hsart_tracker_backfill(tracker, frames, matched, HSART_SEQ_MAX_LENGTH, &count) != HSART_OK) {
+        return; /* cannot happen: an initialized tracker, and room for any count */
+    }
+    for (i = 0; i < count; i++) {
+        for (j = 0; j < w->count; j++) {
+            waiting_line_t *line = &w->lines[(w->head + j) % w->capacity];
+            if (line->d.frame == frames[i] && !line->v.loop) {
+                line->v.loop = line->v.taken_back = true;
+                line->v.matched_frame = (long)matched[i];
+            }
+        }
+    }
+}
+
+/* A frame's line: printed at once without backfill, else waiting, the oldest printed when the ring is full.
+ * False when its name cannot be copied (out of memory). */
+static bool add_line(const cli_options_t *o, waiting_lines_t *w, const hsart_tracker_t *tracker, const char *name,
+                     const hsart_tracker_decision_t *d)
+{
+    waiting_line_t *line;
+    verdict_t v = verdict_of(o, d);
+    if (w->capacity == 0) {
+        print_decision(o, name, d, &v);
+        w->loops += v.loop;
+        return true;
+    }
+    take_back(w, tracker);
+    if (w->count == w->capacity) {
+        print_oldest(o, w);
+    }
+    line = &w->lines[(w->head + w->count) % w->capacity];
+    line->name = malloc(strlen(name) + 1u);
+    if (line->name == NULL) {
+        return false;
+    }
+    memcpy(line->name, name, strlen(name) + 1u);
+    line->d = *d;
+    line->v = v;
+    w->count++;
+    return true;
 }
 
 /*
@@ -602,7 +681,8 @@ static int command_run(const cli_options_t *o)
     uint32_t *arena = NULL;
     uint8_t *map_blob = NULL; /* --map: read in place by the tracker, freed after it */
     char error[600];
-    unsigned long frames = 0, skipped = 0, loops = 0;
+    unsigned long frames = 0, skipped = 0;
+    waiting_lines_t waiting = {NULL, 0, 0, 0, 0};
     double decode_s = 0, pipeline_s = 0, t0;
     bool full_reported = false;
     cli_options_t folder; /* the options with a folder's history (with_folder_history) */
@@ -621,6 +701,14 @@ static int command_run(const cli_options_t *o)
         free(arena);
         free(map_blob);
         return result;
+    }
+    waiting.capacity = o->chain ? 0 : tracker.config.backfill;
+    if (waiting.capacity > 0 && (waiting.lines = calloc(waiting.capacity, sizeof *waiting.lines)) == NULL) {
+        fprintf(stderr, "hsart: out of memory for the %u lines --backfill keeps\n", (unsigned)waiting.capacity);
+        hsart_cv_close(source);
+        free(arena);
+        free(map_blob);
+        return EXIT_LIBRARY;
     }
     for (;;) {
         hsart_tracker_decision_t d;
@@ -661,10 +749,17 @@ static int command_run(const cli_options_t *o)
         if (frames == 0 && o->format == CLI_CSV) {
             printf("%s\n", CLI_RUN_COLUMNS); /* with the first row: an input with no frame prints nothing */
         }
-        print_decision(o, frame.name, &d);
+        if (!add_line(o, &waiting, &tracker, frame.name, &d)) {
+            fprintf(stderr, "hsart: %s: out of memory for the frame's name\n", frame.name);
+            result = EXIT_LIBRARY;
+            break;
+        }
         frames++;
-        loops += verdict_of(o, &d).loop;
     }
+    while (waiting.count > 0) { /* the last frames: no later loop will take them back */
+        print_oldest(o, &waiting);
+    }
+    free(waiting.lines);
     hsart_cv_close(source);
     if (result == EXIT_OK && frames == 0) {
         fprintf(stderr, "hsart: %s: no frame could be read\n", o->inputs[0]);
@@ -679,7 +774,7 @@ static int command_run(const cli_options_t *o)
     }
     if (o->stats) {
         fprintf(stderr, "hsart: %lu frames (%lu skipped), %u cells, %lu loops; decoding %.3f s, pipeline %.3f s: "
-                "%.0f frames/s with decoding, %.0f without\n", frames, skipped, (unsigned)tracker.memory.count, loops,
+                "%.0f frames/s with decoding, %.0f without\n", frames, skipped, (unsigned)tracker.memory.count, waiting.loops,
                 decode_s, pipeline_s, (double)frames / (decode_s + pipeline_s + 1e-12),
                 (double)frames / (pipeline_s + 1e-12));
     }

@@ -25,9 +25,11 @@ static const char usage[] =
     "          --length frames; follow_match: the frame's cell against best_frame's;\n"
     "          followed: 1 when the frame is a loop only because it lies on the path of an\n"
     "          earlier loop; held: 1 when the camera stood still (--hold) and the frame\n"
-    "          repeats the last kept frame's line; with --filter chain, best_frame is the\n"
-    "          matched frame and trajectory_match, recognised, follow_match and followed\n"
-    "          are 0). Memory use is fixed by --capacity.\n"
+    "          repeats the last kept frame's line; taken_back: 1 when a later loop took\n"
+    "          the frame back (--backfill), so each line comes --backfill frames late; with\n"
+    "          --filter chain, best_frame is the matched frame, trajectory_match,\n"
+    "          recognised, follow_match, followed and taken_back are 0 and no line waits).\n"
+    "          Memory use is fixed by --capacity.\n"
     "\n"
     "descriptor (docs/contract.md section 3):\n"
     "  --hue-bins N          hue bins, 1..32 (default 8)\n"
@@ -86,6 +88,10 @@ static const char usage_follow[] =
     "                        than X times the mean distance between kept frames (a camera that\n"
     "                        stands still): it repeats that frame's decision, X in [0, 1], rounded\n"
     "                        to 1/256 (default 0.25; 0: hold none)\n"
+    "  --backfill N          sequence: a loop that starts a path takes back as loops up to N of\n"
+    "                        the frames before it along its trajectory, each one's cell matching\n"
+    "                        its reference's at least --min-follow-match, 0..63 (default 4; 0:\n"
+    "                        none)\n"
     "  --cell-mean-window N  sequence: frames in each cell's mean match, which is subtracted\n"
     "                        from it (against perceptual aliasing), 0 (off)..65535 (default 256)\n"
     "  --consistency N       chain: consecutive consistent candidates, 1..32 (default 3)\n"
@@ -123,7 +129,8 @@ enum {
     OPT_RATE, OPT_CAPACITY, OPT_EXCLUSION, OPT_CONSISTENCY, OPT_TOLERANCE, OPT_MIN_MATCH, OPT_MAX_GAP, OPT_FORMAT,
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
     OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS, OPT_MIN_TRAJECTORY_MATCH,
-    OPT_MIN_RECOGNISED, OPT_MIN_FOLLOW_SCORE, OPT_MIN_FOLLOW_MATCH, OPT_HOLD
+    OPT_MIN_RECOGNISED, OPT_MIN_FOLLOW_SCORE, OPT_MIN_FOLLOW_MATCH, OPT_HOLD,
+    OPT_BACKFILL
 };
 
 /* 1 for the options describe takes (the descriptor's, the output format and help), and for getopt's faults,
@@ -158,6 +165,7 @@ static const struct option long_options[] = {
     {"min-candidates", required_argument, NULL, OPT_MIN_CANDIDATES},
     {"peak-drop", required_argument, NULL, OPT_PEAK_DROP}, {"slopes", required_argument, NULL, OPT_SLOPES},
     {"hold", required_argument, NULL, OPT_HOLD},
+    {"backfill", required_argument, NULL, OPT_BACKFILL},
     {NULL, 0, NULL, 0},
 };
 
@@ -334,6 +342,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         o->min_follow_score = t.min_follow_score;
         o->min_follow_match = t.min_follow_match;
         o->hold = t.hold;
+        o->backfill = t.backfill;
     }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         print_usage(argc < 2 ? stderr : stdout);
@@ -442,6 +451,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             break;
         case OPT_PEAK_DROP: r = parse_q8_fraction("peak-drop", optarg, &o->seq.peak_drop); break;
         case OPT_HOLD: r = parse_q8_fraction("hold", optarg, &o->hold); break;
+        case OPT_BACKFILL: r = parse_uint("backfill", optarg, 0, HSART_SEQ_MAX_LENGTH - 1, &o->backfill); break;
         case OPT_SLOPES: r = parse_slopes(optarg, &o->seq); break;
         case OPT_CONSISTENCY:
             r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->loop.consistency);

@@ -35,7 +35,7 @@ enum cli_exit {
 /** The columns `hsart run` prints, one row per frame: those of hsart.eval's frames.csv. */
 #define CLI_RUN_COLUMNS \
     "frame,cell,new,loop,matched_frame,score,candidate_frame,candidate_score,best_frame,trajectory_match,recognised," \
-    "follow_match,followed,held"
+    "follow_match,followed,held,taken_back"
 
 typedef enum cli_command { CLI_DESCRIBE, CLI_RUN } cli_command_t;
 typedef enum cli_format { CLI_CSV, CLI_JSON } cli_format_t;
@@ -53,6 +53,7 @@ typedef struct cli_options {
     int32_t min_follow_score;      /**< --min-follow-score, Q8 deviations (hsart_tracker_config_t's) */
     uint32_t min_follow_match;     /**< --min-follow-match, unorm16 (hsart_tracker_config_t's) */
     uint32_t hold;                 /**< --hold, Q8 0..256 (hsart_tracker_config_t's) */
+    uint32_t backfill;             /**< --backfill, frames (hsart_tracker_config_t's) */
     cli_format_t format;
     bool stop_on_error; /**< --on-error stop (default skip) */
     bool stats;         /**< timing summary on stderr */
