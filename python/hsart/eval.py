@@ -259,8 +259,8 @@ def run_all(gt, joint, separate, grey, cfg, methods):
                                       loops_of(plain))
     if "temporal_ungated" in methods:
         # The matcher's own loops, its decided frames at min_score: without the tests, which take loops back,
-        # and without following, which adds loops (tracker.h).
-        det = detections_of(decisions, "temporal")
+        # and without following and the backfill, which add loops (tracker.h).
+        det = [(d.frame, d.best_frame, d.score) for d in decisions if d.best_frame >= 0]
         threshold = _args.q8("min_score", cfg["min_score"])
         runs["temporal_ungated"] = (det, [x for x in det if round(x[2] * 256) >= threshold])
     if "chain" in methods:
