@@ -291,9 +291,9 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
 /*
  * The decision's backfilled (tracker.h): frames t - i, i = 1 .. min(backfill, length - 1), against best - off(i) at the
  * best slope, while the query frame is seen, kept with no frame held after it (its camera frame is this
- * frame's - i), its reference in the history, and the pair's cells match (pair_match, measured) at least
- * min_follow_match. The reference lies after the history's oldest frame: this frame's camera frame takes
- * that one's slot of the ring, and hsart_tracker_backfill reads the reference's after it.
+ * frame's - i), its reference in the history (as the trajectory test's), and the pair's cells match
+ * (pair_match, measured) at least min_follow_match. The camera ring still holds the reference's camera frame
+ * after this frame's: this frame took the slot of kept frame t - history, before the history's oldest.
  */
 HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker, uint32_t t, uint32_t best,
                                                  uint32_t slope)
@@ -304,7 +304,7 @@ HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker,
     for (i = 1; i <= tracker->config.backfill && i < seq->config.length && i < h && i <= t - seq->start; i++) {
         const uint32_t off = hsart_seq_off(slope, i);
         uint32_t measured;
-        if (off >= best - lowest || tracker->camera[(t - i) % h] != tracker->frame - i ||
+        if (off > best - lowest || tracker->camera[(t - i) % h] != tracker->frame - i ||
             pair_match(tracker, t - i, best - off, &measured) < tracker->config.min_follow_match || !measured) {
             break;
         }
@@ -314,7 +314,9 @@ HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker,
 
 /*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
- * following the path of an earlier loop (tracker.h, docs/contract.md 7.2). Returns the frame the path
+ * following the path of an earlier loop (tracker.h, docs/contract.md 7.2); then, for a loop that starts a
+ * path, the frames it takes back, whose best frame and slope the tracker keeps for hsart_tracker_backfill
+ * (its one write to the tracker). Returns the frame the path
  * predicts for the next frame's best: this best frame + 1 after a loop, or when this frame's best frame
  * stays on the path it was predicted at; 0 when it leaves it, when there was no path, and always when
  * following is off (min_follow_score 0).
@@ -589,8 +591,8 @@ hsart_status_t hsart_tracker_backfill(const hsart_tracker_t *tracker, uint32_t *
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     for (i = 1; i <= backfilled; i++) {
-        /* best - off lies after the oldest kept frame of the decision's history (backfilled_frames), whose
-         * slot this frame's camera frame took: the ring still holds the reference's. */
+        /* best - off lies in the decision's history (backfilled_frames); that frame's camera frame took the
+         * slot of the kept frame before the history's oldest: the ring still holds the reference's. */
         frames[i - 1u] = tracker->frame - 1u - i;
         matched[i - 1u] = tracker->camera[(tracker->back_best - hsart_seq_off(tracker->back_slope, i)) %
                                           tracker->config.history];

@@ -215,7 +215,7 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
             }
             if (want.sequence.loop && !want.followed && !previous_loop) {
                 /* A loop that starts a path takes back the frames before it along its best trajectory, while
-                 * the reference lies after the history's oldest frame and the pair's cells match. */
+                 * the reference lies in the history and the pair's cells match. */
                 const uint32_t best = want.sequence.best_frame;
                 const uint32_t slope = direct_best_slope(&seq, cell_of, t, best);
                 const uint32_t lowest = t + 1u > HISTORY ? t + 1u - HISTORY : 0u;
@@ -223,7 +223,7 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
                 size_t n = 99;
                 for (i = 1; i <= c.backfill && i < LENGTH && i <= t; i++) {
                     const uint32_t off = ref_offset(slope, i);
-                    if (best <= lowest + off ||
+                    if (best < lowest + off ||
                         hsart_art_cells_match(&art, (uint32_t)cell_of[t - i], (uint32_t)cell_of[best - off]) <
                             min_follow_match) {
                         break;

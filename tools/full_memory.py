@@ -29,7 +29,7 @@ def operating_point(ds, descriptors, capacity, history):
     """(loops, false loops, frames filed without learning) of the default tracker at that capacity."""
     tracker = hsart.Tracker(descriptors.shape[1], capacity=capacity or len(descriptors), history=history,
                             exclusion_frames=ds.exclusion_frames)
-    decisions = [tracker.process_descriptor(d) for d in descriptors]
+    decisions = hsart.take_back([tracker.process_descriptor(d) for d in descriptors])
     loops = [d for d in decisions if d.loop]
     # A held frame (the camera stood still, tracker.h) is not presented at all: it is not one filed without learning.
     return (len(loops), sum(not ds.gt[d.frame, d.matched_frame] for d in loops),

@@ -59,17 +59,26 @@ def run(tracker, stream, pos):
     descriptors, and seconds."""
     loops = true = 0
     misses = []
+    looped = set()  # the frames that are loops, a later loop's backfill among them
+
+    def count(t, m):
+        nonlocal loops, true
+        loops += 1
+        looped.add(t)
+        distance = float(np.sqrt(((pos[t] - pos[m]) ** 2).sum()))
+        if m < t - EXCLUSION and distance <= RADIUS_M:
+            true += 1
+        else:
+            misses.append(distance)
+
     start = time.perf_counter()
     for t, d in enumerate(stream):
         decision = tracker.process_descriptor(d)
+        for frame, matched in decision.backfill:  # frames before t that this loop takes back (hsart.take_back)
+            if frame not in looped:
+                count(frame, matched)
         if decision.loop:
-            m = decision.matched_frame
-            loops += 1
-            distance = float(np.sqrt(((pos[t] - pos[m]) ** 2).sum()))
-            if m < t - EXCLUSION and distance <= RADIUS_M:
-                true += 1
-            else:
-                misses.append(distance)
+            count(t, decision.matched_frame)
     return loops, true, loops - true, misses, time.perf_counter() - start
 
 

@@ -52,7 +52,8 @@
  * terms and length cell matches of 2 x dim weights: about 2.9 k instructions
  * a pair at dim 128 on a Cortex-M3 or M4F, 3.5 k on a Cortex-M0+, so 35 k to
  * 42 k at length 12) and one more cell match for following (follow_match);
- * each header gives its formula and constants. At 160 x 120 RGB565,
+ * at a loop that starts a path, up to config.backfill more cell matches for
+ * the frames it takes back; each header gives its formula and constants. At 160 x 120 RGB565,
  * 256 cells, length 12, 5 slopes and a full history of 4,096 frames, built
  * with -Os: 0.94 M + 0.64 M + 1.7 M instructions on a Cortex-M0+, 0.78 M
  * + 0.60 M + 0.85 M on a Cortex-M3, 0.78 M + 0.31 M + 0.85 M on a
@@ -236,8 +237,7 @@ typedef struct hsart_tracker_decision {
      *  frame was no loop) rests on a trajectory of `length` frames, so the frames before it along that
      *  trajectory revisit the place too: frame - i matched to best_frame - off_v(i) at the best slope v,
      *  for i = 1, 2, ... up to config.backfill and length - 1, while each is a kept frame seen in this
-     *  sequence with no held frame after it, whose reference lies in the history after its oldest frame,
-     *  and whose pair of cells matches at least config.min_follow_match (pair_match as follow_match's,
+     *  sequence with no held frame after it, whose reference lies in the history, and whose pair of cells matches at least config.min_follow_match (pair_match as follow_match's,
      *  measured). 0 for every other frame. Some of those frames may be loops already (of an earlier path):
      *  a consumer that keeps its rows marks those that are not (docs/contract.md 7.2). */
     uint32_t backfilled;
@@ -271,7 +271,7 @@ typedef struct hsart_tracker {
     uint32_t hold_mean;   /**< the mean L1 distance between consecutive kept frames' descriptors, 0..2^30:
                                exact up to HSART_TRACKER_HOLD_WINDOW distances, then exponential */
     uint32_t held_frames; /**< frames held since the last kept frame (0 after a kept frame) */
-    uint32_t back_best;   /**< the last kept frame's best frame (a kept frame), when it backfilled frames */
+    uint32_t back_best;   /**< the best frame (a kept frame) of the last frame that started a path */
     uint32_t back_slope;  /**< and its best slope (Q8): hsart_tracker_backfill's matched frames */
     hsart_tracker_decision_t last; /**< the last kept frame's decision, which a held frame repeats */
     uint32_t initialized; /**< HSART_TRACKER_INITIALIZED after init */

@@ -305,8 +305,8 @@ def other_weight_bits(bits):
 
 def sweep_job(recording, cfg, key):
     """One recording at one configuration of the grid: the (score, trajectory_match, is_true, recognised,
-    frame, best_frame, follow_match) of every decided frame of the temporal method (run with no gate and no
-    following), its R@100P and AP with no gate, and the same frames' tuples with the other weight format
+    frame, best_frame, follow_match) of every decided frame of the temporal method (run with no gate, no
+    following and no backfill), its R@100P and AP with no gate, and the same frames' tuples with the other weight format
     (other_weight_bits), whose loops the choice keeps clean too. recording: (joint descriptors, gt)."""
     joint, gt = recording
     v, k, w = key
@@ -314,7 +314,8 @@ def sweep_job(recording, cfg, key):
     runs = []
     for bits in (asked, other_weight_bits(asked)):
         decisions, _, _ = run_memory(joint, dict(cfg, vigilance=v, length=k, cell_mean_window=w,
-                                                 min_trajectory_match=0.0, min_follow_score=0.0, weight_bits=bits))
+                                                 min_trajectory_match=0.0, min_follow_score=0.0, backfill=0,
+                                                 weight_bits=bits))
         runs.append((decisions, [(d.score, d.trajectory_match, bool(gt[d.frame, d.best_frame]), d.recognised,
                                   d.frame, d.best_frame, d.follow_match)
                                  for d in decisions if d.best_frame >= 0]))
@@ -501,16 +502,17 @@ def backfill_job(recording, cfg):
 def choose_backfill(counts, names, positives):
     """The backfill of BACKFILL_GRID chosen on the recordings `names` (counts: {name: backfill_job's list}):
     among those that make no false loop on any of them with either weight format, the best mean recall (three
-    decimals; ties: the least). Returns (backfill, mean recall)."""
+    decimals; ties: the least); 0 when none does (the false loops are the rest's). Returns (backfill, mean
+    recall)."""
     with_positives = [n for n in names if positives[n]]
-    found = []
-    for i, backfill in enumerate(BACKFILL_GRID):
-        if any(counts[n][i][1] or counts[n][i][4] for n in names):
-            continue
-        recall = float(np.mean([counts[n][i][0] / positives[n] for n in with_positives])) if with_positives else 0.0
-        found.append((backfill, recall))
+
+    def recall(i):
+        return float(np.mean([counts[n][i][0] / positives[n] for n in with_positives])) if with_positives else 0.0
+
+    found = [(backfill, recall(i)) for i, backfill in enumerate(BACKFILL_GRID)
+             if not any(counts[n][i][1] or counts[n][i][4] for n in names)]
     found.sort(key=lambda c: round(c[1], 3), reverse=True)  # stable: ties keep the least
-    return found[0] if found else (0, 0.0)
+    return found[0] if found else (0, recall(BACKFILL_GRID.index(0)))
 
 
 def sweep(recordings, cfg, grid, runner):

@@ -76,7 +76,7 @@ class Decision:
 def take_back(decisions: Sequence[Decision]) -> list:
     """The decisions of consecutive frames with every frame a later loop took back (Decision.backfill) that is
     no loop yet made a loop, matched to the frame the backfill names, with taken_back True: the rows a
-    consumer keeps once their frames are final (`hsart run` prints them so, length - 1 frames late). A new
+    consumer keeps once their frames are final (`hsart run` prints them so, `backfill` frames late). A new
     list; the decisions themselves do not change."""
     out = list(decisions)
     at = {d.frame: i for i, d in enumerate(out)}
