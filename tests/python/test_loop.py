@@ -73,6 +73,7 @@ def test_defaults_are_c_s():
     args = hsart_eval.build_parser().parse_args(["x", "--out", "y"])
     assert (args.vigilance, args.choice, args.learning_rate, args.consistency, args.chain_tolerance, args.max_gap) == \
         (d["vigilance"], d["choice"], d["learning_rate"], d["consistency"], d["tolerance"], d["max_gap"])
+    assert (got.backfill, args.backfill, d["backfill"]) == (c.backfill,) * 3
 
 
 def test_full_memory_and_recognise_only():
@@ -158,3 +159,36 @@ def test_misaligned_descriptors_are_copied_aligned():
         [b.process_descriptor(p) for p in np.concatenate([odd, odd])]
     mem = hsart.VisualMemory(16, 64, vigilance=0.9)
     assert mem.present(odd[0]).is_new and mem.present(np.ascontiguousarray(places[0])).cell == 0
+
+
+def _row(frame, loop=False, matched=-1, backfill=()):
+    return hsart.Decision(frame, 0, False, 0.0, False, -1, 0.0, loop, matched, 0.0, backfill=backfill)
+
+
+def test_take_back_marks_the_frames_that_are_no_loop_yet():
+    """hsart.take_back: a later decision's backfill makes loops of the frames it names that are no loop, matched
+    as it says; a frame already a loop keeps its own match, and a frame not in the list is ignored."""
+    rows = [_row(0), _row(1, loop=True, matched=0), _row(2), _row(3, loop=True, matched=1,
+                                                                       backfill=((2, 0), (1, 7), (9, 4)))]
+    got = hsart.take_back(rows)
+    assert [(d.loop, d.matched_frame, d.taken_back) for d in got] == \
+        [(False, -1, False), (True, 0, False), (True, 0, True), (True, 1, False)]
+    assert rows[2].loop is False  # the decisions themselves do not change
+    assert hsart.take_back([]) == []
+
+
+def test_backfill_is_the_trackers_and_checked(dataset_descriptors_of):
+    """On rtabmap-samples at the defaults, the revisit's first loop takes frames back (each before it, matched
+    earlier than itself); backfill=0 takes none; a backfill outside 0..63 is refused."""
+    descriptors = dataset_descriptors_of("rtabmap-samples")
+    for backfill, any_taken in ((None, True), (0, False)):
+        tracker = hsart.Tracker(descriptors.shape[1], capacity=len(descriptors), history=len(descriptors),
+                                backfill=backfill)
+        decisions = [tracker.process_descriptor(d) for d in descriptors]
+        pairs = [(d.frame, f, m) for d in decisions for f, m in d.backfill]
+        assert bool(pairs) == any_taken
+        assert all(d.loop and not d.followed for d in decisions if d.backfill)
+        assert all(t - hsart.loop.tracker_defaults()["backfill"] <= f < t and m < f for t, f, m in pairs)
+    for bad in (-1, 64):
+        with pytest.raises(ValueError, match="backfill"):
+            hsart.Tracker(8, backfill=bad)
