@@ -430,6 +430,9 @@ def test_an_image_too_small_for_the_options_is_named_with_its_size(tmp_path):
     (["run", "x", "--hold", "-0.001"], "--hold -0.001: expected a number in [0, 1]"),
     (["run", "x", "--hold", "1.5"], "--hold 1.5: expected a number in [0, 1]"),
     (["run", "x", "--hold", "abc"], "--hold abc: expected a number in [0, 1]"),
+    (["run", "x", "--backfill", "64"], "--backfill 64: expected a whole number in [0, 63]"),
+    (["run", "x", "--backfill", "-1"], "--backfill -1: expected a whole number in [0, 63]"),
+    (["describe", "x.png", "--backfill", "3"], "--backfill is an option of run"),
     (["run", "x", "--grid", "2x2x2"], "--grid 2x2x2: expected COLSxROWS, whole numbers in [1, 16]"),
     (["run", "x", "--grid", "0x2"], "--grid 0x2: expected COLSxROWS, whole numbers in [1, 16]"),
     (["run", "x", "--roi", "1,2,3,4,5"], "--roi 1,2,3,4,5: expected X,Y,W,H, whole numbers of pixels"),
@@ -447,7 +450,7 @@ def test_help_documents_every_option_and_exit_code():
     for option in ["--hue-bins", "--sat-bins", "--grid", "--step", "--norm", "--roi", "--horizon", "--vigilance",
                    "--choice", "--learning-rate", "--capacity", "--exclusion", "--consistency", "--tolerance",
                    "--min-match", "--max-gap", "--format", "--load", "--save", "--on-error", "--stats", "--filter",
-                   "--length", "--history", "--min-score", "--cell-mean-window", "--weight-bits"]:
+                   "--length", "--history", "--min-score", "--cell-mean-window", "--weight-bits", "--backfill"]:
         assert option in text
     for code in range(7):
         assert f"{code} " in text.split("exit status:")[1]
@@ -468,7 +471,7 @@ def test_help_states_c_s_defaults():
                "min-candidates": s["min_candidates"], "peak-drop": s["peak_drop"],
                "cell-mean-window": s["cell_mean_window"], "min-trajectory-match": t["min_trajectory_match"],
                "min-recognised": t["min_recognised"], "min-follow-score": t["min_follow_score"],
-               "min-follow-match": t["min_follow_match"], "hold": t["hold"]}
+               "min-follow-match": t["min_follow_match"], "hold": t["hold"], "backfill": t["backfill"]}
     for name, value in numbers.items():
         step = 1 / 256 if name in ("peak-drop", "min-score", "min-follow-score", "hold") else 1 / 65535  # Q8, unorm16
         step = 5e-4 if name == "min-trajectory-match" else step  # stated to three decimals
