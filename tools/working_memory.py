@@ -94,12 +94,15 @@ def main(argv=None):
     ap.add_argument("--min-recognised", type=int, default=None,
                     help="recognised frames that pass a loop without the trajectory test (default: the library's; "
                          "0: never)")
+    ap.add_argument("--backfill", type=int, default=None,
+                    help="frames a loop that starts a path may take back (default: the library's; 0: none)")
     args = ap.parse_args(argv)
     route = synth.Route(args.frames, SEED, WIDTH, HEIGHT, blocks=args.blocks if args.blocks != 1 else None)
     stream = descriptors(route, ROOT / "out" / "working-memory" / f"{route.name()}-{args.frames}.npy")
     pos = route.positions()
     positives = int(revisiting(pos).sum())
-    options = dict(history=args.frames, exclusion_frames=EXCLUSION, min_recognised=args.min_recognised)
+    options = dict(history=args.frames, exclusion_frames=EXCLUSION, min_recognised=args.min_recognised,
+                   backfill=args.backfill)
     rows = []
     unbounded = hsart.Tracker(stream.shape[1], capacity=args.frames, **options)
     loops, true, false, _, seconds = run(unbounded, stream, pos)
