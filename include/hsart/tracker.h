@@ -233,8 +233,8 @@ typedef struct hsart_tracker_decision {
      *  0 otherwise. */
     uint32_t followed;
     /** Frames, 0..config.backfill: the frames just before this one that its loop takes back as loops,
-     *  read with hsart_tracker_backfill. A loop that starts a path (it passed the tests, and the last kept
-     *  frame was no loop) rests on a trajectory of `length` frames, so the frames before it along that
+     *  read with hsart_tracker_backfill. The first loop of a path (a loop that is not followed, after a kept
+     *  frame that was no loop) rests on a trajectory of `length` frames, so the frames before it along that
      *  trajectory revisit the place too: frame - i matched to best_frame - off_v(i) at the best slope v,
      *  for i = 1, 2, ... up to config.backfill and length - 1, while each is a kept frame seen in this
      *  sequence with no held frame after it, whose reference lies in the history, and whose pair of cells matches at least config.min_follow_match (pair_match as follow_match's,
@@ -242,8 +242,8 @@ typedef struct hsart_tracker_decision {
      *  a consumer that keeps its rows marks those that are not (docs/contract.md 7.2). */
     uint32_t backfilled;
     /** 1 when the frame was held (config.hold): the camera stood still since the last kept frame, whose
-     *  decision this one repeats but for frame, sequence.frame and candidate.frame (this frame's), is_new
-     *  and learned (0); nothing was presented. 0 for a kept frame. */
+     *  decision this one repeats but for frame, sequence.frame and candidate.frame (this frame's), is_new,
+     *  learned and backfilled (0); nothing was presented. 0 for a kept frame. */
     uint32_t held;
 } hsart_tracker_decision_t;
 

@@ -283,8 +283,9 @@ class Tracker:
     to 1/256): a frame whose descriptor lies closer to the last kept frame's than hold times the
     mean distance between consecutive kept frames is held, not presented (a camera standing still),
     and repeats the last kept frame's decision (Decision.held); 0 holds none. backfill (frames, 0 to
-    SEQ_MAX_LENGTH - 1): at most this many frames before a loop that starts a path are taken back as
-    loops (Decision.backfill, take_back); 0 takes none back.
+    SEQ_MAX_LENGTH - 1, and never more than length - 1 taken): at most this many frames before a loop that
+    starts a path (not followed, after a kept frame that was no loop) are taken back as loops
+    (Decision.backfill, take_back); 0 takes none back.
     """
 
     def __init__(self, dim: int, capacity: Optional[int] = None, vigilance: Optional[float] = None,
