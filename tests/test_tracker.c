@@ -50,6 +50,19 @@ static void make_stream(uint32_t seed)
     noisy_route(PLACES, DIM, seed, &places[0][0], &stream[0][0]);
 }
 
+/* make_stream's, with the second pass's first `late` frames places never seen (each element inverted): the
+ * revisit's first loop comes after them, with frames before it to take back. */
+static void make_late_revisit(uint32_t seed, uint32_t late)
+{
+    uint32_t t, j;
+    make_stream(seed);
+    for (t = PLACES; t < PLACES + late; t++) {
+        for (j = 0; j < DIM; j++) {
+            stream[t][j] = (uint16_t)(65535u - stream[t][j]);
+        }
+    }
+}
+
 static void arena_sizes(void **state)
 {
     hsart_tracker_config_t c = small_config();
@@ -154,13 +167,7 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
     c.min_recognised = min_recognised;
     c.min_follow_score = min_follow_score;
     c.min_follow_match = min_follow_match;
-    make_stream(1);
-    for (t = PLACES; t < PLACES + late; t++) { /* the second pass's first `late` frames: places never seen */
-        uint32_t j;
-        for (j = 0; j < DIM; j++) {
-            stream[t][j] = (uint16_t)(65535u - stream[t][j]);
-        }
-    }
+    make_late_revisit(1, late);
     mc.dim = DIM;
     memset(arena, 0xA5, sizeof arena);
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, sizeof arena / sizeof arena[0]), HSART_OK);
@@ -294,13 +301,7 @@ static void backfill_reads_the_last_decision(void **state)
     uint32_t frames[HSART_SEQ_MAX_LENGTH], matched[HSART_SEQ_MAX_LENGTH], t, taker = 0, backfill;
     size_t n = 99;
     (void)state;
-    make_stream(1);
-    for (t = PLACES; t < PLACES + 3u; t++) { /* a revisit whose first frames are new: its first loop takes frames back */
-        uint32_t j;
-        for (j = 0; j < DIM; j++) {
-            stream[t][j] = (uint16_t)(65535u - stream[t][j]);
-        }
-    }
+    make_late_revisit(1, 3);
     assert_int_equal(hsart_tracker_backfill(NULL, frames, matched, 1, &n), HSART_ERR_NULL_POINTER);
     memset(&tracker, 0, sizeof tracker);
     assert_int_equal(hsart_tracker_backfill(&tracker, frames, matched, 1, &n), HSART_ERR_NOT_INITIALIZED);

@@ -59,27 +59,19 @@ def run(tracker, stream, pos):
     descriptors, and seconds."""
     loops = true = 0
     misses = []
-    looped = set()  # the frames that are loops, a later loop's backfill among them
-
-    def count(t, m):
-        nonlocal loops, true
-        loops += 1
-        looped.add(t)
-        distance = float(np.sqrt(((pos[t] - pos[m]) ** 2).sum()))
-        if m < t - EXCLUSION and distance <= RADIUS_M:
-            true += 1
-        else:
-            misses.append(distance)
-
     start = time.perf_counter()
-    for t, d in enumerate(stream):
-        decision = tracker.process_descriptor(d)
-        for frame, matched in decision.backfill:  # frames before t that this loop takes back (hsart.take_back)
-            if frame not in looped:
-                count(frame, matched)
+    decisions = [tracker.process_descriptor(d) for d in stream]
+    seconds = time.perf_counter() - start
+    for decision in hsart.take_back(decisions):  # with the frames a later loop takes back
         if decision.loop:
-            count(t, decision.matched_frame)
-    return loops, true, loops - true, misses, time.perf_counter() - start
+            t, m = decision.frame, decision.matched_frame
+            loops += 1
+            distance = float(np.sqrt(((pos[t] - pos[m]) ** 2).sum()))
+            if m < t - EXCLUSION and distance <= RADIUS_M:
+                true += 1
+            else:
+                misses.append(distance)
+    return loops, true, loops - true, misses, seconds
 
 
 def main(argv=None):

@@ -468,6 +468,11 @@ def choose_following(results, names, positives, choice, cache):
 BACKFILL_GRID = (0, 1, 2, 3, 4, 6, 8, 11)
 
 
+def config_key(config):
+    """A configuration as a key: its parameters in one string."""
+    return json.dumps(config, sort_keys=True, default=list)
+
+
 def chosen_config(cfg, choice, following):
     """cfg with a choice (choose()) and its following (choose_following()) in place."""
     (v, k, w), _, _, threshold, match, enough = choice
@@ -555,7 +560,7 @@ def sweep(recordings, cfg, grid, runner):
     for choice, following in folds.values():
         chosen = chosen_config(cfg, choice, following)
         for name in names:
-            configs.setdefault((name, json.dumps(chosen, sort_keys=True, default=list)), (name, chosen))
+            configs.setdefault((name, config_key(chosen)), (name, chosen))
     keys = list(configs)
     done = runner.map(backfill_job, [(shared_of[name], dict(chosen, exclusion_frames=cfg["exclusion"][name]))
                                      for name, chosen in configs.values()], "backfill")
@@ -563,7 +568,7 @@ def sweep(recordings, cfg, grid, runner):
 
     def counts_of(held):
         chosen = chosen_config(cfg, *folds[held])
-        return {n: counts_at[(n, json.dumps(chosen, sort_keys=True, default=list))] for n in names}
+        return {n: counts_at[(n, config_key(chosen))] for n in names}
 
     for held in names:
         if held not in folds:

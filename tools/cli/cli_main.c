@@ -595,12 +595,19 @@ typedef struct waiting_lines {
     unsigned long loops; /* loops printed */
 } waiting_lines_t;
 
+/* A frame's line, final: printed, and its loop counted. */
+static void print_line(const cli_options_t *o, waiting_lines_t *w, const char *name, const hsart_tracker_decision_t *d,
+                       const verdict_t *v)
+{
+    print_decision(o, name, d, v);
+    w->loops += v->loop;
+}
+
 /* Print the oldest waiting line and let it go. */
 static void print_oldest(const cli_options_t *o, waiting_lines_t *w)
 {
     waiting_line_t *line = &w->lines[w->head];
-    print_decision(o, line->name, &line->d, &line->v);
-    w->loops += line->v.loop;
+    print_line(o, w, line->name, &line->d, &line->v);
     free(line->name);
     line->name = NULL;
     w->head = (w->head + 1u) % w->capacity;
@@ -633,10 +640,10 @@ static bool add_line(const cli_options_t *o, waiting_lines_t *w, const hsart_tra
                      const hsart_tracker_decision_t *d)
 {
     waiting_line_t *line;
-    verdict_t v = verdict_of(o, d);
+    const verdict_t v = verdict_of(o, d);
+    const size_t size = strlen(name) + 1u;
     if (w->capacity == 0) {
-        print_decision(o, name, d, &v);
-        w->loops += v.loop;
+        print_line(o, w, name, d, &v);
         return true;
     }
     take_back(w, tracker);
@@ -644,11 +651,11 @@ static bool add_line(const cli_options_t *o, waiting_lines_t *w, const hsart_tra
         print_oldest(o, w);
     }
     line = &w->lines[(w->head + w->count) % w->capacity];
-    line->name = malloc(strlen(name) + 1u);
+    line->name = malloc(size);
     if (line->name == NULL) {
         return false;
     }
-    memcpy(line->name, name, strlen(name) + 1u);
+    memcpy(line->name, name, size);
     line->d = *d;
     line->v = v;
     w->count++;
