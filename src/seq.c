@@ -440,7 +440,7 @@ static uint32_t peak_centre(const int32_t *q, uint32_t lo, uint32_t hi, uint32_t
  * best); over the others, the best and its scale against them; then the centre of its peak, over every
  * candidate's Q, as scored.
  */
-HSART_NOINLINE static void decide(const hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t first, uint32_t lowest,
+HSART_NOINLINE static void decide(hsart_seq_t *seq, const int32_t *q, uint32_t n, uint32_t first, uint32_t lowest,
                    hsart_seq_decision_t *decision)
 {
     const uint32_t k = seq->config.length;
@@ -485,12 +485,38 @@ HSART_NOINLINE static void decide(const hsart_seq_t *seq, const int32_t *q, uint
     while (hi + 1 < n && hi - best_m < k && q[hi + 1] >= limit) {
         hi++;
     }
+    seq->candidate_mean = mean;
+    seq->candidate_mad = mad;
     score = (uint32_t)(q[best_m] - mean) * (uint32_t)HSART_SEQ_ONE / (uint32_t)mad; /* < 2^30 */
     decision->best_frame = lowest + peak_centre(q, lo, hi, best_m, limit);
     decision->best_score = (int32_t)score;
     decision->sequence_score = hsart_seq_floor_div(q[best_m], (int32_t)k);
     decision->loop = decision->best_score >= seq->config.min_score;
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
+}
+
+int32_t hsart_seq_path_frame(const hsart_seq_t *seq, uint32_t t, uint32_t from, uint32_t to, uint32_t *frame)
+{
+    const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
+    const uint32_t n = t - lowest > seq->config.exclusion_frames ? t - lowest - seq->config.exclusion_frames : 0;
+    const int32_t *q = seq->candidate_scores;
+    uint32_t m, best = n, h;
+    if (to < lowest || from >= lowest + n) {
+        return INT32_MIN;
+    }
+    m = from > lowest ? from - lowest : 0;
+    for (h = (lowest + m) % seq->history_frames; m < n && lowest + m <= to;
+         m++, h = h + 1u == seq->history_frames ? 0 : h + 1u) {
+        if (!away(seq, h) && (best == n || q[m] > q[best])) { /* ties: the earliest */
+            best = m;
+        }
+    }
+    if (best == n) {
+        return INT32_MIN;
+    }
+    *frame = lowest + best;
+    /* |Q - mean| < 2^22 (decide): times 256 fits int32. */
+    return hsart_seq_floor_div((q[best] - seq->candidate_mean) * HSART_SEQ_ONE, seq->candidate_mad);
 }
 
 /*

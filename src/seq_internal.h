@@ -75,6 +75,12 @@ void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at
  * lowest <= m < t of the last update. length x slope_count terms. */
 uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m);
 
+/* Of the candidates of the last update (frame t, which made a decision) in frames [from, to] whose own
+ * frame's cell is not away, the one with the largest Q (ties: the earliest) into *frame, and its score against
+ * every candidate as decide scores the best: floor((Q - mean) * 256 / mad), Q8 deviations. INT32_MIN, *frame
+ * unchanged, when there is none. At most to - from + 1 reads. */
+int32_t hsart_seq_path_frame(const hsart_seq_t *seq, uint32_t t, uint32_t from, uint32_t to, uint32_t *frame);
+
 /* The diagonal scorer's plan from seq->config (seq_diag.c): seq->diag.usable is 1 when the configuration
  * fits its bounds (seq.h, HSART_SEQ_DIAG_*). */
 void hsart_seq_diag_plan(hsart_seq_t *seq);

@@ -27,6 +27,7 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     c.min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH;
     c.hold = HSART_TRACKER_HOLD;
     c.backfill = HSART_TRACKER_BACKFILL;
+    c.keep_path = HSART_TRACKER_KEEP_PATH;
     return c;
 }
 
@@ -313,6 +314,32 @@ HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker,
 }
 
 /*
+ * keep_path (tracker.h): the frame of the path, within HSART_TRACKER_FOLLOW_TOLERANCE of the predicted one,
+ * that scores best among the candidates (hsart_seq_path_frame), when it stands min_follow_score out and the
+ * pair of its cell and frame t's is measured and matches min_follow_match (pair_match), which becomes the
+ * decision's follow_match; else the decision's best frame, and nothing changes. The best frame lies beyond
+ * the tolerance, so the path's frame is never it.
+ */
+HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint32_t t, uint32_t predicted,
+                                            hsart_tracker_decision_t *decision)
+{
+    const hsart_tracker_config_t *c = &tracker->config;
+    const uint32_t tolerance = HSART_TRACKER_FOLLOW_TOLERANCE;
+    const uint32_t from = predicted > tolerance ? predicted - tolerance : 0u;
+    const uint32_t to = predicted < UINT32_MAX - tolerance ? predicted + tolerance : UINT32_MAX;
+    uint32_t frame, measured, match;
+    if (hsart_seq_path_frame(&tracker->sequence, t, from, to, &frame) < c->min_follow_score) {
+        return decision->sequence.best_frame;
+    }
+    match = pair_match(tracker, t, frame, &measured);
+    if (!measured || match == 0 || match < c->min_follow_match) {
+        return decision->sequence.best_frame;
+    }
+    decision->follow_match = match;
+    return frame;
+}
+
+/*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
  * following the path of an earlier loop (tracker.h, docs/contract.md 7.2); then, for a loop that starts a
  * path, the frames it takes back, whose best frame and slope the tracker keeps for hsart_tracker_backfill
@@ -327,6 +354,7 @@ static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decis
     const hsart_tracker_config_t *c = &tracker->config;
     const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t best = d->best_frame, predicted = tracker->follow;
+    uint32_t at = best; /* the frame the decision matches: the best, or the path's own (keep_path) */
     const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, d->frame, best)];
     const int on_path = predicted != 0 &&
                         (best > predicted ? best - predicted : predicted - best) <= HSART_TRACKER_FOLLOW_TOLERANCE;
@@ -343,15 +371,19 @@ static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decis
         decision->follow_match != 0 && decision->follow_match >= c->min_follow_match) {
         d->loop = true;
         decision->followed = 1;
+    } else if (!d->loop && !on_path && predicted != 0 && c->keep_path && c->min_follow_score > 0) {
+        at = kept_on_path(tracker, d->frame, predicted, decision);
+        d->loop = at != best;
+        decision->followed = d->loop;
     }
-    d->matched_frame = d->loop ? best : HSART_SEQ_NO_FRAME;
+    d->matched_frame = d->loop ? at : HSART_SEQ_NO_FRAME;
     if (d->loop && !decision->followed && !tracker->last.sequence.loop && c->backfill > 0) {
         decision->backfilled = backfilled_frames(tracker, d->frame, best, slope);
         tracker->back_best = best;
         tracker->back_slope = slope;
     }
-    /* best < frame < UINT32_MAX: + 1 neither wraps nor reads as none. No following, no path kept. */
-    return c->min_follow_score > 0 && (d->loop || on_path) ? best + 1u : 0u;
+    /* at < frame < UINT32_MAX: + 1 neither wraps nor reads as none. No following, no path kept. */
+    return c->min_follow_score > 0 && (d->loop || on_path) ? at + 1u : 0u;
 }
 
 /* Present the frame's input (unorm16, or unorm8 when narrow) with the match of every cell. Out of line: with one

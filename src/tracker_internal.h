@@ -22,12 +22,13 @@ typedef struct hsart_tracker_layout {
      &(l)->candidates, &(l)->camera, &(l)->reference, &(l)->descriptor, &(l)->scratch, &(l)->total}
 
 /* The tracker's own options in range (learn 0 or 1, min_trajectory_match and min_follow_match unorm16,
- * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30, hold 0..256): checked by both inits. */
+ * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30, hold 0..256, backfill below
+ * HSART_SEQ_MAX_LENGTH, keep_path 0 or 1): checked by both inits. */
 static inline int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
 {
     return c->learn <= 1u && c->min_trajectory_match <= 65535u && c->min_recognised <= HSART_SEQ_MAX_LENGTH &&
            c->min_follow_score >= 0 && c->min_follow_score <= (1 << 30) && c->min_follow_match <= 65535u && c->hold <= 256u &&
-           c->backfill < HSART_SEQ_MAX_LENGTH;
+           c->backfill < HSART_SEQ_MAX_LENGTH && c->keep_path <= 1u;
 }
 
 /* The arena's layout for a configuration, every size checked (tracker.c). */

@@ -139,6 +139,37 @@ static uint32_t direct_follow_match(const hsart_art_t *art, const int32_t *cells
     return hsart_art_cells_match(art, (uint32_t)cells[t], (uint32_t)cells[best]);
 }
 
+/*
+ * keep_path's frame, as tracker.h states it, from the matcher's candidate scores q of frame t (n candidates
+ * from lowest): the largest Q (ties: the earliest) within HSART_TRACKER_FOLLOW_TOLERANCE of predicted, and
+ * into *score its deviations above the candidates' mean, floor((Q - mean) * 256 / mad), mad at least 1.
+ * HSART_SEQ_NO_FRAME when no candidate lies there.
+ */
+static uint32_t direct_path_frame(const int32_t *q, uint32_t n, uint32_t lowest, uint32_t predicted, int32_t *score)
+{
+    int64_t sum = 0, dev = 0, mean, mad, above;
+    uint32_t m, best = HSART_SEQ_NO_FRAME;
+    for (m = 0; m < n; m++) {
+        sum += q[m];
+    }
+    mean = sum >= 0 ? sum / n : -((-sum + n - 1) / n);
+    for (m = 0; m < n; m++) {
+        dev += q[m] >= mean ? q[m] - mean : mean - q[m];
+    }
+    mad = dev / n > 0 ? dev / n : 1;
+    for (m = 0; m < n; m++) {
+        const uint32_t frame = lowest + m;
+        const uint32_t off = frame > predicted ? frame - predicted : predicted - frame;
+        if (off <= HSART_TRACKER_FOLLOW_TOLERANCE && (best == HSART_SEQ_NO_FRAME || q[m] > q[best - lowest])) {
+            best = frame;
+        }
+    }
+    if (best != HSART_SEQ_NO_FRAME) {
+        above = (q[best - lowest] - mean) * 256;
+        *score = (int32_t)(above >= 0 ? above / mad : -((-above + mad - 1) / mad));
+    }
+    return best;
+}
 
 /*
  * The tracker against the memory, the candidate layer and the sequence
@@ -146,7 +177,7 @@ static uint32_t direct_follow_match(const hsart_art_t *art, const int32_t *cells
  * full of garbage before init.
  */
 static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_score, uint32_t min_follow_match,
-                                    uint32_t late)
+                                    uint32_t late, uint32_t keep_path, uint32_t *kept)
 {
     static uint16_t weights[HSART_ART_WEIGHTS_LENGTH(DIM, CAPACITY)], scores[CAPACITY];
     static hsart_cell_t cells[CAPACITY];
@@ -167,6 +198,8 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
     c.min_recognised = min_recognised;
     c.min_follow_score = min_follow_score;
     c.min_follow_match = min_follow_match;
+    c.keep_path = keep_path;
+    *kept = 0;
     make_late_revisit(1, late);
     mc.dim = DIM;
     memset(arena, 0xA5, sizeof arena);
@@ -209,6 +242,7 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
                 const uint32_t best = want.sequence.best_frame;
                 const uint32_t off = best > predicted ? best - predicted : predicted - best;
                 const int on_path = predicted != 0 && off <= HSART_TRACKER_FOLLOW_TOLERANCE;
+                uint32_t at = best;
                 if (!want.sequence.loop && on_path && min_follow_score > 0 &&
                     want.sequence.best_score >= min_follow_score && want.follow_match > 0 &&
                     want.follow_match >= min_follow_match) {
@@ -216,9 +250,26 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
                     want.sequence.matched_frame = best;
                     want.followed = 1;
                     followed++;
+                } else if (!want.sequence.loop && !on_path && predicted != 0 && keep_path && min_follow_score > 0) {
+                    /* The best frame left the path: the path's own frame, if it stands out and matches. */
+                    const uint32_t lowest = t + 1u > HISTORY ? t + 1u - HISTORY : 0u;
+                    int32_t score = 0;
+                    const uint32_t frame = direct_path_frame(candidates, want.sequence.candidates, lowest, predicted,
+                                                             &score);
+                    const uint32_t match = frame != HSART_SEQ_NO_FRAME
+                                               ? direct_follow_match(&art, cell_of, NULL, t, frame) : 0u;
+                    if (frame != HSART_SEQ_NO_FRAME && score >= min_follow_score && match > 0 &&
+                        match >= min_follow_match) {
+                        want.sequence.loop = true;
+                        want.sequence.matched_frame = at = frame;
+                        want.follow_match = match;
+                        want.followed = 1;
+                        followed++;
+                        (*kept)++;
+                    }
                 }
                 /* the path goes on, or is lost; none is kept without following */
-                predicted = min_follow_score > 0 && (want.sequence.loop || on_path) ? best + 1u : 0u;
+                predicted = min_follow_score > 0 && (want.sequence.loop || on_path) ? at + 1u : 0u;
             }
             if (want.sequence.loop && !want.followed && !previous_loop) {
                 /* A loop that starts a path takes back the frames before it along its best trajectory, while
@@ -270,23 +321,34 @@ static uint32_t equals_its_parts_at(uint32_t min_recognised, int32_t min_follow_
 static void equals_its_parts(void **state)
 {
     (void)state;
-    uint32_t any_match, some_match;
-    assert_int_equal(equals_its_parts_at(0, 0, 0, 0), 0);
-    (void)equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED, HSART_TRACKER_MIN_FOLLOW_SCORE,
-                              HSART_TRACKER_MIN_FOLLOW_MATCH, 0);
-    (void)equals_its_parts_at(1, 0, 0, 0);
-    /* The second pass ends where new places begin: the sequences still stand out for a few frames, which
-     * following at 0.5 deviations and any match passes as loops, fewer when the newest pair must match
-     * 0.69 (the new places' cells match the old ones' less), none at a score of 2^30 / 256. */
-    any_match = equals_its_parts_at(0, 128, 0, 0);
-    some_match = equals_its_parts_at(0, 128, 45220, 0);
-    assert_true(any_match > some_match && some_match > 0);
-    assert_int_equal(equals_its_parts_at(0, 1 << 30, 0, 0), 0);
-    /* A revisit whose first frames are new: its first loop comes later, and takes frames back, at the
-     * defaults and with any match. */
-    (void)equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED, HSART_TRACKER_MIN_FOLLOW_SCORE,
-                              HSART_TRACKER_MIN_FOLLOW_MATCH, 3);
-    (void)equals_its_parts_at(0, 0, 0, 3);
+    uint32_t any_match, some_match, kept, kept_any = 0, keep;
+    assert_int_equal(equals_its_parts_at(0, 0, 0, 0, 1, &kept), 0);
+    assert_int_equal(kept, 0); /* no following, no path to keep */
+    for (keep = 0; keep <= 1; keep++) {
+        (void)equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED, HSART_TRACKER_MIN_FOLLOW_SCORE,
+                                  HSART_TRACKER_MIN_FOLLOW_MATCH, 0, keep, &kept);
+        kept_any += kept;
+        (void)equals_its_parts_at(1, 0, 0, 0, keep, &kept);
+        /* The second pass ends where new places begin: the sequences still stand out for a few frames,
+         * which following at 0.5 deviations and any match passes as loops, fewer when the newest pair must
+         * match 0.69 (the new places' cells match the old ones' less), none at a score of 2^30 / 256. */
+        any_match = equals_its_parts_at(0, 128, 0, 0, keep, &kept);
+        kept_any += kept;
+        some_match = equals_its_parts_at(0, 128, 45220, 0, keep, &kept);
+        kept_any += kept;
+        assert_true(any_match > some_match && some_match > 0);
+        assert_int_equal(equals_its_parts_at(0, 1 << 30, 0, 0, keep, &kept), 0);
+        /* A revisit whose first frames are new: its first loop comes later, and takes frames back, at the
+         * defaults and with any match. */
+        (void)equals_its_parts_at(HSART_TRACKER_MIN_RECOGNISED, HSART_TRACKER_MIN_FOLLOW_SCORE,
+                                  HSART_TRACKER_MIN_FOLLOW_MATCH, 3, keep, &kept);
+        kept_any += kept;
+        (void)equals_its_parts_at(0, 0, 0, 3, keep, &kept);
+        if (keep == 0) {
+            assert_int_equal(kept_any, 0); /* keep_path 0 keeps no path */
+        }
+    }
+    assert_true(kept_any > 0); /* the second pass's paths are kept where their best frames leave them */
 }
 
 /*

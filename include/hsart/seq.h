@@ -213,6 +213,8 @@ typedef struct hsart_seq {
     uint32_t history_width; /**< HSART_SEQ_HISTORY_WIDTH(capacity): 2 (uint16_t entries) or 4 (uint32_t) */
     int32_t *candidate_scores; /**< caller buffer, history_frames elements: Q of each candidate of the last update */
     uint32_t history_frames; /**< frames kept: loops reach at most this many frames back */
+    int32_t candidate_mean; /**< the last decision's mean of Q over its candidates (scratch, as candidate_scores) */
+    int32_t candidate_mad;  /**< and their mean absolute deviation, >= 1: any candidate's score (seq_internal.h) */
     uint32_t scored[HSART_SEQ_MAX_LENGTH]; /**< cells present in each row (later cells read as 0) */
     uint32_t start;     /**< frame index of the first frame seen */
     uint32_t next;      /**< frame index expected next; start + frames seen */

@@ -184,6 +184,13 @@ typedef struct hsart_tracker_config {
                                            (backfilled, hsart_tracker_decision_t), and never more than
                                            sequence.length - 1; 0 takes none back; default
                                            HSART_TRACKER_BACKFILL (docs/results.md) */
+    uint32_t keep_path;               /**< 0 or 1: 1 keeps a path whose best frame leaves it (with following
+                                           on): a frame that is no loop, whose best frame lies beyond
+                                           HSART_TRACKER_FOLLOW_TOLERANCE of the frame the path predicts, is
+                                           a loop all the same, followed and matched to the path's own frame,
+                                           when that frame stands min_follow_score out and its cell matches
+                                           min_follow_match (followed, hsart_tracker_decision_t); 0 ends the
+                                           path there; default HSART_TRACKER_KEEP_PATH (docs/results.md) */
 } hsart_tracker_config_t;
 
 /** The decision for one camera frame. */
@@ -220,16 +227,20 @@ typedef struct hsart_tracker_decision {
     uint32_t recognised;
     /** unorm16: how well the newest frame's cell matches its best frame's cell, hsart_art_cells_match
      *  (cell(t), cell(best_frame)), with both cells in RAM and, in a learning tracker, both frames filed by
-     *  learning (as for trajectory_match; 0 otherwise, and without a best frame). Where the trajectory's
-     *  mean lags by `length` frames, this pair tells at once that a followed stretch has left the
-     *  revisited path. */
+     *  learning (as for trajectory_match; 0 otherwise, and without a best frame); for a loop the path kept
+     *  (followed, with sequence.matched_frame not best_frame: config.keep_path), its cell against the
+     *  matched frame's. Where the trajectory's mean lags by `length` frames, this pair tells at once that
+     *  a followed stretch has left the revisited path. */
     uint32_t follow_match;
     /** 1 when sequence.loop comes from following the path of an earlier loop (config.min_follow_score):
      *  a revisit goes on along the path it was found on, so once a frame has passed the tests the frames
      *  after it need min_follow_score and the newest pair's match only, not min_score and the tests. Every
      *  loop starts a path or restarts it at its own best frame + 1; the path goes on through frames that
      *  stand out too little or whose cell matches too little, while their best frames stay on it; it ends
-     *  at a frame that is no loop and whose best frame leaves it, or that has no best frame or no cell;
+     *  at a frame that is no loop and whose best frame leaves it, or that has no best frame or no cell.
+     *  With config.keep_path, a frame whose best frame leaves the path is followed at the path's own
+     *  frame (sequence.matched_frame, not best_frame) when that frame passes the same two thresholds:
+     *  the revisit goes on where a stretch of the same run that looks alike stands out a little more.
      *  0 otherwise. */
     uint32_t followed;
     /** Frames, 0..config.backfill: the frames just before this one that its loop takes back as loops,
@@ -291,6 +302,9 @@ typedef struct hsart_tracker {
 
 /** Default backfill, frames: chosen by leaving one recording out (docs/results.md). */
 #define HSART_TRACKER_BACKFILL 4u
+
+/** Default keep_path: chosen by leaving one recording out (docs/results.md). */
+#define HSART_TRACKER_KEEP_PATH 1u
 
 /** Frames a best frame may lie from the frame a loop's path predicts and be on the path: a view cell
  *  covers two to three frames, and the slopes move the match at most 0.25 frame a frame off 1. */

@@ -182,7 +182,8 @@ class Seq(ctypes.Structure):
     _fields_ = [("config", SeqConfig), ("rows", ctypes.POINTER(ctypes.c_int16)),
                 ("cell_means", ctypes.POINTER(SeqCell)), ("capacity", ctypes.c_uint32), ("cells_seen", ctypes.c_uint32),
                 ("history", ctypes.POINTER(ctypes.c_uint32)), ("history_width", ctypes.c_uint32),
-                ("candidate_scores", ctypes.POINTER(ctypes.c_int32)), ("history_frames", ctypes.c_uint32), ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
+                ("candidate_scores", ctypes.POINTER(ctypes.c_int32)), ("history_frames", ctypes.c_uint32),
+                ("candidate_mean", ctypes.c_int32), ("candidate_mad", ctypes.c_int32), ("scored", ctypes.c_uint32 * SEQ_MAX_LENGTH), ("start", ctypes.c_uint32), ("next", ctypes.c_uint32),
                 ("seen", ctypes.c_uint32), ("initialized", ctypes.c_uint32), ("score_candidates", ctypes.c_void_p),
                 ("diag", SeqDiag)]
 
@@ -200,7 +201,7 @@ class TrackerConfig(ctypes.Structure):
                 ("sequence", SeqConfig), ("history", ctypes.c_uint32), ("learn", ctypes.c_uint32),
                 ("min_trajectory_match", ctypes.c_uint32), ("min_recognised", ctypes.c_uint32),
                 ("min_follow_score", ctypes.c_int32), ("min_follow_match", ctypes.c_uint32), ("hold", ctypes.c_uint32),
-                ("backfill", ctypes.c_uint32)]
+                ("backfill", ctypes.c_uint32), ("keep_path", ctypes.c_uint32)]
 
 
 class TrackerDecision(ctypes.Structure):

@@ -137,7 +137,7 @@ def make_tracker(dim, frames, cfg, filter="sequence"):
                    min_trajectory_match=cfg.get("min_trajectory_match"),
                    min_recognised=cfg.get("min_recognised"), min_follow_score=cfg.get("min_follow_score"),
                    min_follow_match=cfg.get("min_follow_match"), hold=cfg.get("hold"), backfill=cfg.get("backfill"),
-                   **sequence)
+                   keep_path=cfg.get("keep_path"), **sequence)
 
 
 def run_memory(descriptors, cfg, filter="sequence"):
@@ -205,8 +205,9 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
-        # A frame taken back is scored as a followed one, against the frame its loop names.
-        return [(d.frame, d.matched_frame if d.taken_back else d.best_frame,
+        # A loop is scored against its matched frame (a loop its path kept matches another than its best frame),
+        # and a frame taken back as a followed one, against the frame its loop names.
+        return [(d.frame, d.matched_frame if d.loop else d.best_frame,
                  followed_score(two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match,
                                                d.recognised, min_recognised), d.followed or d.taken_back, min_score))
                 for d in decisions if d.best_frame >= 0 or d.taken_back]
@@ -463,9 +464,11 @@ def choose_following(results, names, positives, choice, cache):
     return found[0]
 
 
-# The backfill is chosen last, on this grid (frames, least first; 0: none taken back), by running the tracker: what
-# it takes back depends on each frame's pairs along its trajectory, which the sweep's decided frames do not keep.
+# The backfill and keep_path are chosen last, by running the tracker: what a loop takes back depends on each
+# frame's pairs along its trajectory, and what a path keeps on the scores of its own frames, which the sweep's
+# decided frames do not keep. The grid: (keep_path, backfill), least first (False, 0: neither).
 BACKFILL_GRID = (0, 1, 2, 3, 4, 6, 8, 11)
+TRACKER_GRID = tuple((keep, backfill) for keep in (False, True) for backfill in BACKFILL_GRID)
 
 
 def config_key(config):
@@ -481,17 +484,17 @@ def chosen_config(cfg, choice, following):
                 min_recognised=enough, min_follow_score=follow_score, min_follow_match=follow_match)
 
 
-def backfill_job(recording, cfg):
-    """One recording at a chosen configuration, for each backfill of BACKFILL_GRID: (true loops, false loops,
-    R@100P, AP) with the weight format asked for, then the false loops with the other one (other_weight_bits).
-    recording: (joint descriptors, gt)."""
+def tracker_job(recording, cfg):
+    """One recording at a chosen configuration, for each (keep_path, backfill) of TRACKER_GRID: (true loops,
+    false loops, R@100P, AP) with the weight format asked for, then the false loops with the other one
+    (other_weight_bits). recording: (joint descriptors, gt)."""
     joint, gt = recording
     asked = cfg.get("weight_bits", 16)
     out = []
-    for backfill in BACKFILL_GRID:
+    for keep, backfill in TRACKER_GRID:
         row = []
         for bits in (asked, other_weight_bits(asked)):
-            run = dict(cfg, backfill=backfill, weight_bits=bits)
+            run = dict(cfg, keep_path=keep, backfill=backfill, weight_bits=bits)
             decisions, _, _ = run_memory(joint, run)
             loops = [bool(gt[t, m]) for t, m, _ in loops_of(decisions)]
             if not row:
@@ -504,20 +507,20 @@ def backfill_job(recording, cfg):
     return out
 
 
-def choose_backfill(counts, names, positives):
-    """The backfill of BACKFILL_GRID chosen on the recordings `names` (counts: {name: backfill_job's list}):
-    among those that make no false loop on any of them with either weight format, the best mean recall (three
-    decimals; ties: the least); 0 when none does (the false loops are the rest's). Returns (backfill, mean
-    recall)."""
+def choose_tracker_rules(counts, names, positives):
+    """The (keep_path, backfill) of TRACKER_GRID chosen on the recordings `names` (counts: {name: tracker_job's
+    list}): among those that make no false loop on any of them with either weight format, the best mean recall
+    (three decimals; ties: the least); (False, 0) when none does (the false loops are the rest's). Returns
+    (keep_path, backfill, mean recall)."""
     with_positives = [n for n in names if positives[n]]
 
     def recall(i):
         return float(np.mean([counts[n][i][0] / positives[n] for n in with_positives])) if with_positives else 0.0
 
-    found = [(backfill, recall(i)) for i, backfill in enumerate(BACKFILL_GRID)
+    found = [(keep, backfill, recall(i)) for i, (keep, backfill) in enumerate(TRACKER_GRID)
              if not any(counts[n][i][1] or counts[n][i][4] for n in names)]
-    found.sort(key=lambda c: round(c[1], 3), reverse=True)  # stable: ties keep the least
-    return found[0] if found else (0, recall(BACKFILL_GRID.index(0)))
+    found.sort(key=lambda c: round(c[2], 3), reverse=True)  # stable: ties keep the least
+    return found[0] if found else (False, 0, recall(TRACKER_GRID.index((False, 0))))
 
 
 def sweep(recordings, cfg, grid, runner):
@@ -544,7 +547,7 @@ def sweep(recordings, cfg, grid, runner):
     print("\nleave one out: chosen on the others, measured on the one left out")
     other = other_weight_bits(cfg.get("weight_bits", 16))
     print(f"{'left out':<28} {'vigilance':>9} {'length':>6} {'window':>6} {'match':>6} {'recog':>5} {'min_score':>9} "
-          f"{'follow':>6} {'f.match':>7} {'back':>4} {'loops':>6} "
+          f"{'follow':>6} {'f.match':>7} {'back':>4} {'keep':>4} {'loops':>6} "
           f"{'false':>6} {'recall':>7} {'R@100P':>7} {'AP':>6} {f'false {other}-bit':>12}")
     cache, configs = {}, {}
     if len(names) < 2:
@@ -556,14 +559,14 @@ def sweep(recordings, cfg, grid, runner):
             continue
         choice = choose(results, others, positives)
         folds[held] = (choice, choose_following(results, others, positives, choice, cache))
-    # Each recording at each configuration a fold chose, for the backfill.
+    # Each recording at each configuration a fold chose, for the backfill and keep_path.
     for choice, following in folds.values():
         chosen = chosen_config(cfg, choice, following)
         for name in names:
             configs.setdefault((name, config_key(chosen)), (name, chosen))
     keys = list(configs)
-    done = runner.map(backfill_job, [(shared_of[name], dict(chosen, exclusion_frames=cfg["exclusion"][name]))
-                                     for name, chosen in configs.values()], "backfill")
+    done = runner.map(tracker_job, [(shared_of[name], dict(chosen, exclusion_frames=cfg["exclusion"][name]))
+                                    for name, chosen in configs.values()], "backfill, keep_path")
     counts_at = dict(zip(keys, done))
 
     def counts_of(held):
@@ -577,35 +580,37 @@ def sweep(recordings, cfg, grid, runner):
         (v, k, w), _, _, threshold, match, enough = choice
         follow_score, follow_match, _ = following
         counts = counts_of(held)
-        backfill, _ = choose_backfill(counts, [n for n in names if n != held], positives)
-        true_loops, false_loops, r100, ap_held, other_false = counts[held][BACKFILL_GRID.index(backfill)]
+        keep, backfill, _ = choose_tracker_rules(counts, [n for n in names if n != held], positives)
+        true_loops, false_loops, r100, ap_held, other_false = counts[held][TRACKER_GRID.index((keep, backfill))]
         loops = true_loops + false_loops
         row = {"left_out": held, "vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                "min_trajectory_match": match, "min_recognised": enough, "min_follow_score": follow_score,
-               "min_follow_match": follow_match, "backfill": backfill, "loops": loops, "false_loops": false_loops,
+               "min_follow_match": follow_match, "backfill": backfill, "keep_path": keep, "loops": loops,
+               "false_loops": false_loops,
                "false_loops_other_weight_bits": other_false,
                "recall": round(true_loops / positives[held] if positives[held] else 0.0, 6),
                "recall_at_100_precision": round(r100, 6), "average_precision": round(ap_held, 6)}
         report["transfer"].append(row)
         print(f"{held:<28} {v:>9.3f} {k:>6d} {w:>6d} {match:>6.3f} {enough:>5d} {threshold:>9.2f} "
-              f"{follow_score:>6.2f} {follow_match:>7.4f} {backfill:>4d} {row['loops']:>6d} "
+              f"{follow_score:>6.2f} {follow_match:>7.4f} {backfill:>4d} {int(keep):>4d} {row['loops']:>6d} "
               f"{row['false_loops']:>6d} {row['recall']:>7.3f} {row['recall_at_100_precision']:>7.3f} "
               f"{row['average_precision']:>6.3f} {row['false_loops_other_weight_bits']:>12d}")
     choice, following = folds[None]
     (v, k, w), recall, ap, threshold, match, enough = choice
     follow_score, follow_match, follow_recall = following
-    backfill, backfill_recall = choose_backfill(counts_of(None), names, positives)
+    keep, backfill, backfill_recall = choose_tracker_rules(counts_of(None), names, positives)
     report["chosen_on_all"] = {"vigilance": v, "length": k, "cell_mean_window": w, "min_score": threshold,
                                "min_trajectory_match": match, "min_recognised": enough,
                                "min_follow_score": follow_score, "min_follow_match": follow_match,
-                               "backfill": backfill, "mean_recall": round(recall, 6),
+                               "backfill": backfill, "keep_path": keep, "mean_recall": round(recall, 6),
                                "mean_recall_following": round(follow_recall, 6),
                                "mean_recall_backfill": round(backfill_recall, 6),
                                "mean_average_precision": round(ap, 6)}
     print(f"chosen on all {len(names)}: vigilance {v:.4g}, length {k}, cell_mean_window {w}, "
           f"min_trajectory_match {match}, min_recognised {enough}, min_score {threshold}, "
-          f"min_follow_score {follow_score}, min_follow_match {follow_match}, backfill {backfill} "
-          f"(mean recall {recall:.3f}, {follow_recall:.3f} following, {backfill_recall:.3f} backfilled; "
+          f"min_follow_score {follow_score}, min_follow_match {follow_match}, backfill {backfill}, "
+          f"keep_path {int(keep)} (mean recall {recall:.3f}, {follow_recall:.3f} following, "
+          f"{backfill_recall:.3f} with the backfill and keep_path; "
           f"mean AP {ap:.3f})")
     return report
 
@@ -748,6 +753,11 @@ def build_parser():
                    help="temporal: a loop that starts a path takes back as loops up to N of the frames before it along "
                    "its trajectory, each one's cell matching its reference's at least --min-follow-match (0: none; "
                    f"default {tracker_defaults()['backfill']})")
+    g.add_argument("--keep-path", type=int, choices=(0, 1), default=int(tracker_defaults()["keep_path"]), metavar="0|1",
+                   help="temporal: 1 keeps the path of an earlier loop when a frame's best candidate leaves it: the "
+                   "frame is followed at the path's own frame when that one stands --min-follow-score out and its "
+                   "cell matches --min-follow-match; 0 ends the path there "
+                   f"(default {int(tracker_defaults()['keep_path'])})")
     g.add_argument("--cell-mean-window", type=int, default=seq["cell_mean_window"],
                    help="temporal: frames in each cell's mean match, subtracted from its match against perceptual "
                         f"aliasing; 0 turns it off (default {seq['cell_mean_window']})")
@@ -879,7 +889,8 @@ def base_config(args):
             "min_trajectory_match": args.min_trajectory_match, "min_recognised": args.min_recognised,
             "min_follow_score": args.min_follow_score, "min_follow_match": args.min_follow_match,
             "min_candidates": args.min_candidates, "peak_drop": args.peak_drop, "slopes": tuple(args.slopes),
-            "weight_bits": args.weight_bits, "hold": args.hold, "backfill": args.backfill}
+            "weight_bits": args.weight_bits, "hold": args.hold, "backfill": args.backfill,
+            "keep_path": bool(args.keep_path)}
 
 
 def check_config(args, parser):

@@ -42,8 +42,9 @@ class Decision:
     min_trajectory_match, unless at least min_recognised of those frames are recognised);
     recognised: of the last `length` frames, those filed under a cell already seen at least
     exclusion_frames before them (tracker.h); follow_match: in [0, 1], how well the newest frame's cell
-    matches best_frame's; followed: the loop follows the path of an earlier loop
-    (min_follow_score, min_follow_match; tracker.h); backfill: the (frame, matched_frame) pairs, newest
+    matches best_frame's (matched_frame's for a loop the path kept); followed: the loop follows the path of
+    an earlier loop (min_follow_score, min_follow_match; tracker.h), at its best_frame or, kept on the path
+    (keep_path), at a matched_frame that is not; backfill: the (frame, matched_frame) pairs, newest
     first, of the frames just before this one that its loop takes back as loops, when it starts a path
     (tracker.h, backfilled; a consumer marks those that are no loop yet); taken_back: a loop only because
     a later frame's loop took it back (take_back); held: the camera stood still since the last
@@ -252,8 +253,8 @@ def tracker_defaults() -> dict:
     """The tracker's defaults, read from C (hsart_tracker_config_default): capacity, vigilance, choice,
     learning_rate, exclusion_frames, consistency, tolerance, min_match, max_gap, history,
     min_trajectory_match (in [0, 1]), min_recognised (frames), min_follow_score (deviations; 0: off),
-    min_follow_match (in [0, 1]), hold (in [0, 1]; 0: no frame held) and backfill (frames; 0: none taken
-    back)."""
+    min_follow_match (in [0, 1]), hold (in [0, 1]; 0: no frame held), backfill (frames; 0: none taken
+    back) and keep_path (bool)."""
     c = lib.hsart_tracker_config_default()
     return {"capacity": c.memory.capacity, "vigilance": c.memory.vigilance / 65535, "choice": c.memory.choice / 65535,
             "learning_rate": c.memory.learning_rate / 65535, "exclusion_frames": c.sequence.exclusion_frames,
@@ -261,7 +262,7 @@ def tracker_defaults() -> dict:
             "min_match": c.candidate.min_match / 65535, "max_gap": c.candidate.max_gap, "history": c.history,
             "min_trajectory_match": c.min_trajectory_match / 65535, "min_recognised": c.min_recognised,
             "min_follow_score": c.min_follow_score / SEQ_ONE, "min_follow_match": c.min_follow_match / 65535,
-            "hold": c.hold / SEQ_ONE, "backfill": c.backfill}
+            "hold": c.hold / SEQ_ONE, "backfill": c.backfill, "keep_path": bool(c.keep_path)}
 
 
 class Tracker:
@@ -285,7 +286,10 @@ class Tracker:
     and repeats the last kept frame's decision (Decision.held); 0 holds none. backfill (frames, 0 to
     SEQ_MAX_LENGTH - 1, and never more than length - 1 taken): at most this many frames before a loop that
     starts a path (not followed, after a kept frame that was no loop) are taken back as loops
-    (Decision.backfill, take_back); 0 takes none back.
+    (Decision.backfill, take_back); 0 takes none back. keep_path (bool): a frame whose best frame leaves
+    the path of an earlier loop is followed all the same at the path's own frame (Decision.matched_frame,
+    not best_frame) when that frame stands min_follow_score out and its cell matches min_follow_match;
+    False ends the path there.
     """
 
     def __init__(self, dim: int, capacity: Optional[int] = None, vigilance: Optional[float] = None,
@@ -297,14 +301,15 @@ class Tracker:
                  weight_bits: Optional[int] = None, min_trajectory_match: Optional[float] = None,
                  min_recognised: Optional[int] = None, min_follow_score: Optional[float] = None,
                  min_follow_match: Optional[float] = None, hold: Optional[float] = None,
-                 backfill: Optional[int] = None, **sequence: Any) -> None:
+                 backfill: Optional[int] = None, keep_path: Optional[bool] = None, **sequence: Any) -> None:
         if filter not in FILTERS:
             raise ValueError(f"filter must be one of {list(FILTERS)}, got {filter!r}")
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
         if unknown:
             raise TypeError(f"unknown keyword {unknown[0]!r}; the sequence matcher takes {list(SEQUENCE_OPTIONS)}")
-        if not isinstance(learn, bool):
-            raise TypeError(f"learn must be a bool, not {type(learn).__name__}")
+        for flag, name in ((learn, "learn"), (keep_path, "keep_path")):
+            if flag is not None and not isinstance(flag, bool):
+                raise TypeError(f"{name} must be a bool, not {type(flag).__name__}")
         self.filter = filter
         cfg = lib.hsart_tracker_config_default()
         if describe_config is not None:
@@ -344,6 +349,8 @@ class Tracker:
             cfg.hold = _args.q8_fraction("hold", hold)
         if backfill is not None:
             cfg.backfill = _args.integer("backfill", backfill, 0, SEQ_MAX_LENGTH - 1)
+        if keep_path is not None:
+            cfg.keep_path = int(keep_path)
         self.config = cfg
         self._start(cfg, taught_map)
         self._decision = TrackerDecision()

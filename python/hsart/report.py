@@ -56,7 +56,8 @@ def write_sweep_table(out, report):
     grid = [[name, g["vigilance"], g["length"], g["cell_mean_window"], g["recall_at_100_precision"],
              g["average_precision"]] for name, points in report["grid"].items() for g in points]
     transfer = [[t["left_out"], t["vigilance"], t["length"], t["cell_mean_window"], t["min_trajectory_match"],
-                 t["min_recognised"], t["min_score"], t["min_follow_score"], t["min_follow_match"], t["backfill"], t["loops"],
+                 t["min_recognised"], t["min_score"], t["min_follow_score"], t["min_follow_match"], t["backfill"],
+                 int(t["keep_path"]), t["loops"],
                  t["false_loops"], t["recall"], t["recall_at_100_precision"], t["average_precision"],
                  t["false_loops_other_weight_bits"]] for t in report["transfer"]]
     c = report["chosen_on_all"]
@@ -65,13 +66,13 @@ def write_sweep_table(out, report):
             + "\n## Leave one out: chosen on the others, measured on the one left out\n\n"
             + markdown(("left out", "vigilance", "length", "cell_mean_window", "min_trajectory_match", "min_recognised",
                         "min_score", "min_follow_score", "min_follow_match", "backfill",
-                        "loops", "false", "recall", "R@100P", "AP", "false, other weight format"), transfer)
+                        "keep_path", "loops", "false", "recall", "R@100P", "AP", "false, other weight format"), transfer)
             + f"\nChosen on all: vigilance {c['vigilance']:.4g}, length {c['length']}, cell_mean_window "
               f"{c['cell_mean_window']}, min_trajectory_match {c['min_trajectory_match']}, min_recognised "
               f"{c['min_recognised']}, min_score {c['min_score']}, min_follow_score {c['min_follow_score']}, "
-              f"min_follow_match {c['min_follow_match']}, backfill {c['backfill']} (mean recall "
-              f"{c['mean_recall']:.3f}, {c['mean_recall_following']:.3f} following, "
-              f"{c['mean_recall_backfill']:.3f} with the backfill; mean AP of the grid point "
+              f"min_follow_match {c['min_follow_match']}, backfill {c['backfill']}, keep_path "
+              f"{int(c['keep_path'])} (mean recall {c['mean_recall']:.3f}, {c['mean_recall_following']:.3f} "
+              f"following, {c['mean_recall_backfill']:.3f} with the backfill and keep_path; mean AP of the grid point "
               f"{c['mean_average_precision']:.3f}).\n")
     path = out / "sweep.md"
     path.write_text(text)

@@ -124,7 +124,14 @@ def test_run_at_the_defaults_prints_the_evaluations_frames_csv(tmp_path, name):
     # a frame the trajectory test and the recognised frames took back: a best candidate, but no loop
     assert any(r["loop"] == "0" and float(r["score"]) >= hsart.loop.sequence_defaults()["min_score"]
                for r in decided)
-    assert all(r["matched_frame"] in ("-1", r["best_frame"]) for r in decided if r["taken_back"] == "0")
+    assert all(r["matched_frame"] in ("-1", r["best_frame"]) or r["followed"] == "1"
+               for r in decided if r["taken_back"] == "0")
+    # a loop matched to another frame than its best is one its path kept (keep_path): followed, matched
+    # beyond 2 frames of its best (the path's frame, which its best frame left)
+    kept = [r for r in decided if r["loop"] == "1" and r["taken_back"] == "0" and r["matched_frame"] != r["best_frame"]]
+    assert all(r["followed"] == "1" and abs(int(r["matched_frame"]) - int(r["best_frame"])) > 2 for r in kept)
+    if name == "corridor":  # the revisit's frames 199 to 209, whose best frames are its own run's 50 before
+        assert [int(r["frame"]) for r in kept] == list(range(199, 210))
     # frames before the revisit's first loop, taken back by it: loops matched along its trajectory
     taken = [r for r in rows(printed) if r["taken_back"] == "1"]
     assert taken and all(r["loop"] == "1" and r["matched_frame"] != "-1" and r["followed"] == "0" for r in taken)

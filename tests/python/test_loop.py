@@ -192,3 +192,32 @@ def test_backfill_is_the_trackers_and_checked(dataset_descriptors_of):
     for bad in (-1, 64):
         with pytest.raises(ValueError, match="backfill"):
             hsart.Tracker(8, backfill=bad)
+
+
+def test_keep_path_follows_the_path_where_its_best_frame_leaves_it(dataset_descriptors_of):
+    """On corridor (exclusion 20, its dataset.json's) at the defaults, the revisit's best frames leave its path for
+    a stretch of its own run that looks alike, about 50 frames back: keep_path follows the path there instead,
+    each such frame matched within 2 frames of where the path predicts,
+    beyond 2 of its best; with keep_path False the decisions are the same until the first of them, which is no
+    loop. keep_path is a bool."""
+    descriptors = dataset_descriptors_of("corridor")
+    runs = {}
+    for keep in (True, False):
+        tracker = hsart.Tracker(descriptors.shape[1], capacity=len(descriptors), history=len(descriptors),
+                                exclusion_frames=20, keep_path=keep)
+        runs[keep] = [tracker.process_descriptor(d) for d in descriptors]
+    assert hsart.loop.tracker_defaults()["keep_path"] is True
+    kept = [d for d in runs[True] if d.loop and not d.taken_back and d.matched_frame != d.best_frame]
+    assert kept and all(d.followed and abs(d.matched_frame - d.best_frame) > 2 for d in kept)
+    for d in kept:  # the path's prediction: the frame before's match (its best frame when it only stayed on it) + 1
+        before = runs[True][d.frame - 1]
+        predicted = (before.matched_frame if before.loop else before.best_frame) + 1
+        assert abs(d.matched_frame - predicted) <= hsart.loop.FOLLOW_TOLERANCE
+    first = kept[0].frame
+    assert [(d.loop, d.matched_frame) for d in runs[False][:first]] == \
+        [(d.loop, d.matched_frame) for d in runs[True][:first]]
+    assert not runs[False][first].loop
+    assert sum(d.loop for d in runs[True]) > sum(d.loop for d in runs[False])
+    for bad in (1, "yes"):
+        with pytest.raises(TypeError, match="keep_path"):
+            hsart.Tracker(8, keep_path=bad)

@@ -166,8 +166,9 @@ def test_a_full_memory_over_loaded_cells_makes_no_false_loop(tmp_path):
 @pytest.mark.parametrize("follow_score, follow_match", [(None, None), (0.5, 0.0), (1.5, 0.96), (3.0, 0.9)])
 def test_following_against_its_reference(dataset_descriptors_of, name, exclusion, follow_score, follow_match):
     """tracker.h's following, applied here to the decisions of a tracker that does not follow (its memory and
-    matcher are the same: following changes decisions only), equals the tracker's own, and hsart.eval's
-    simulation of it (decide_following, which the sweep chooses its thresholds with) agrees."""
+    matcher are the same: following changes decisions only), equals the tracker's own with keep_path off, and
+    hsart.eval's simulation of it (decide_following, which the sweep chooses its thresholds with before it
+    runs the tracker for keep_path) agrees."""
     from hsart.dataset import Dataset
     from hsart.eval import decide_following
     from data_paths import datasets_root
@@ -177,7 +178,7 @@ def test_following_against_its_reference(dataset_descriptors_of, name, exclusion
     match_q = round((defaults["min_follow_match"] if follow_match is None else follow_match) * 65535)
     plain = run(descriptors, exclusion_frames=exclusion, min_follow_score=0.0)
     followed = run(descriptors, exclusion_frames=exclusion, min_follow_score=follow_score,
-                   min_follow_match=follow_match)
+                   min_follow_match=follow_match, keep_path=False)
     predicted, want = 0, []
     for u in plain:
         on_path = u.best_frame >= 0 and predicted > 0 and abs(u.best_frame - predicted) <= hsart.loop.FOLLOW_TOLERANCE

@@ -427,6 +427,7 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
     config.min_follow_match = o->min_follow_match;
     config.hold = o->hold;
     config.backfill = o->backfill;
+    config.keep_path = o->keep_path;
     if (o->map != NULL) {
         return tracker_over_map(o, &config, t, arena, map_blob);
     }

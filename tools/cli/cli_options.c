@@ -93,6 +93,12 @@ static const char usage_follow[] =
     "                        the frames before it along its trajectory (--length - 1 at most),\n"
     "                        each one's cell matching its reference's at least\n"
     "                        --min-follow-match, 0..63 (default 4; 0: none)\n"
+    "  --keep-path 0|1       sequence: 1 keeps the path of an earlier loop when a frame's best\n"
+    "                        candidate leaves it: the frame is followed at the path's own frame\n"
+    "                        when that one stands --min-follow-score out and its cell matches\n"
+    "                        --min-follow-match; 0 ends the path there (default 1)\n"
+    ;
+static const char usage_rest[] =
     "  --cell-mean-window N  sequence: frames in each cell's mean match, which is subtracted\n"
     "                        from it (against perceptual aliasing), 0 (off)..65535 (default 256)\n"
     "  --consistency N       chain: consecutive consistent candidates, 1..32 (default 3)\n"
@@ -131,7 +137,8 @@ enum {
     OPT_LOAD, OPT_SAVE, OPT_ON_ERROR, OPT_STATS, OPT_HELP, OPT_FILTER, OPT_LENGTH, OPT_HISTORY, OPT_MIN_SCORE,
     OPT_CELL_MEAN_WINDOW, OPT_MIN_CANDIDATES, OPT_PEAK_DROP, OPT_SLOPES, OPT_MAP, OPT_WEIGHT_BITS, OPT_MIN_TRAJECTORY_MATCH,
     OPT_MIN_RECOGNISED, OPT_MIN_FOLLOW_SCORE, OPT_MIN_FOLLOW_MATCH, OPT_HOLD,
-    OPT_BACKFILL
+    OPT_BACKFILL,
+    OPT_KEEP_PATH
 };
 
 /* 1 for the options describe takes (the descriptor's, the output format and help), and for getopt's faults,
@@ -167,6 +174,7 @@ static const struct option long_options[] = {
     {"peak-drop", required_argument, NULL, OPT_PEAK_DROP}, {"slopes", required_argument, NULL, OPT_SLOPES},
     {"hold", required_argument, NULL, OPT_HOLD},
     {"backfill", required_argument, NULL, OPT_BACKFILL},
+    {"keep-path", required_argument, NULL, OPT_KEEP_PATH},
     {NULL, 0, NULL, 0},
 };
 
@@ -175,6 +183,7 @@ static void print_usage(FILE *to)
     fputs(usage, to);
     fputs(usage_more, to);
     fputs(usage_follow, to);
+    fputs(usage_rest, to);
 }
 
 static int bad(const char *option, const char *value, const char *want)
@@ -344,6 +353,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         o->min_follow_match = t.min_follow_match;
         o->hold = t.hold;
         o->backfill = t.backfill;
+        o->keep_path = t.keep_path;
     }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         print_usage(argc < 2 ? stderr : stdout);
@@ -453,6 +463,7 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         case OPT_PEAK_DROP: r = parse_q8_fraction("peak-drop", optarg, &o->seq.peak_drop); break;
         case OPT_HOLD: r = parse_q8_fraction("hold", optarg, &o->hold); break;
         case OPT_BACKFILL: r = parse_uint("backfill", optarg, 0, HSART_SEQ_MAX_LENGTH - 1, &o->backfill); break;
+        case OPT_KEEP_PATH: r = parse_uint("keep-path", optarg, 0, 1, &o->keep_path); break;
         case OPT_SLOPES: r = parse_slopes(optarg, &o->seq); break;
         case OPT_CONSISTENCY:
             r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->loop.consistency);

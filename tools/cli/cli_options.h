@@ -54,6 +54,7 @@ typedef struct cli_options {
     uint32_t min_follow_match;     /**< --min-follow-match, unorm16 (hsart_tracker_config_t's) */
     uint32_t hold;                 /**< --hold, Q8 0..256 (hsart_tracker_config_t's) */
     uint32_t backfill;             /**< --backfill, frames (hsart_tracker_config_t's) */
+    uint32_t keep_path;            /**< --keep-path, 0 or 1 (hsart_tracker_config_t's) */
     cli_format_t format;
     bool stop_on_error; /**< --on-error stop (default skip) */
     bool stats;         /**< timing summary on stderr */
