@@ -615,6 +615,10 @@ static void bad_input(void **state)
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
     c.backfill = HSART_SEQ_MAX_LENGTH - 1u; /* more than length - 1: length - 1 at most */
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
+    c.keep_path = 2;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_LOOP_CONFIG);
+    c.keep_path = 0;
+    assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
     c = small_config();
     c.memory.choice = 0;
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_CHOICE);

@@ -439,6 +439,7 @@ def test_an_image_too_small_for_the_options_is_named_with_its_size(tmp_path):
     (["run", "x", "--hold", "abc"], "--hold abc: expected a number in [0, 1]"),
     (["run", "x", "--backfill", "64"], "--backfill 64: expected a whole number in [0, 63]"),
     (["run", "x", "--backfill", "-1"], "--backfill -1: expected a whole number in [0, 63]"),
+    (["run", "x", "--keep-path", "2"], "--keep-path 2: expected a whole number in [0, 1]"),
     (["describe", "x.png", "--backfill", "3"], "--backfill is an option of run"),
     (["run", "x", "--grid", "2x2x2"], "--grid 2x2x2: expected COLSxROWS, whole numbers in [1, 16]"),
     (["run", "x", "--grid", "0x2"], "--grid 0x2: expected COLSxROWS, whole numbers in [1, 16]"),
