@@ -344,9 +344,10 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
  * following the path of an earlier loop (tracker.h, docs/contract.md 7.2); then, for a loop that starts a
  * path, the frames it takes back, whose best frame and slope the tracker keeps for hsart_tracker_backfill
  * (its one write to the tracker). Returns the frame the path
- * predicts for the next frame's best: this best frame + 1 after a loop, or when this frame's best frame
- * stays on the path it was predicted at; 0 when it leaves it, when there was no path, and always when
- * following is off (min_follow_score 0).
+ * predicts for the next frame's best: this frame's matched frame + 1 after a loop (its best frame, or the
+ * path's own frame when keep_path kept it), its best frame + 1 when that stays on the path it was predicted
+ * at; 0 when it leaves it (and the path is not kept), when there was no path, and always when following is
+ * off (min_follow_score 0).
  */
 static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
 {

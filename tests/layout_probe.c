@@ -31,12 +31,17 @@ int main(void)
     SIZE(hsart_seq_config_t);
     SIZE(hsart_seq_cell_t);
     SIZE(hsart_seq_t);
+    AT(hsart_seq_t, candidate_mean);
+    AT(hsart_seq_t, candidate_mad);
+    AT(hsart_seq_t, scored);
     SIZE(hsart_seq_decision_t);
     SIZE(hsart_tracker_config_t);
     AT(hsart_tracker_config_t, memory);
     AT(hsart_tracker_config_t, candidate);
     AT(hsart_tracker_config_t, sequence);
     AT(hsart_tracker_config_t, history);
+    AT(hsart_tracker_config_t, backfill);
+    AT(hsart_tracker_config_t, keep_path);
     SIZE(hsart_tracker_t);
     AT(hsart_tracker_t, memory);
     AT(hsart_tracker_t, scratch_len);

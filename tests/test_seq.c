@@ -606,6 +606,59 @@ static void one_cell_every_frame(void **state)
     assert_int_equal(means[0].frames, 256);
 }
 
+/*
+ * hsart_seq_path_frame on candidate scores written by hand after a run whose history ring has wrapped: the
+ * largest Q in [from, to] among the candidates (ties: the earliest), frames away skipped, the window clamped to
+ * the candidates, and the score floor((Q - mean) * 256 / mad) of the last decision's mean and deviation,
+ * negative ones rounded down. None outside the candidates.
+ */
+static void path_frame_reads_the_last_candidates(void **state)
+{
+    enum { KEEP = 16, T = 40 };
+    hsart_seq_config_t c = hsart_seq_config_default();
+    hsart_seq_t seq;
+    hsart_seq_decision_t d;
+    hsart_art_result_t r;
+    uint16_t scores[2] = {50000, 10000};
+    uint32_t t, frame = 12345, m;
+    const uint32_t lowest = T + 1u - KEEP, n = KEEP - 1u - 2u; /* exclusion 2: candidates [25, 38) */
+    (void)state;
+    c.length = 3;
+    c.exclusion_frames = 2;
+    c.min_candidates = 2;
+    assert_int_equal(hsart_seq_init(&seq, &c, 2, KEEP, rows, CELLS, means, CELLS, history, KEEP, candidates, KEEP),
+                     HSART_OK);
+    for (t = 0; t <= T; t++) {
+        r = result_at(t, t % 2u);
+        assert_int_equal(hsart_seq_update(&seq, &r, scores, 2, &d), HSART_OK);
+    }
+    assert_int_equal(d.candidates, n);
+    for (m = 0; m < n; m++) {
+        candidates[m] = (int32_t)(m * 10u);
+    }
+    candidates[5] = candidates[7] = 500; /* frames 30 and 32 tie */
+    candidates[6] = -300;                /* frame 31 */
+    seq.candidate_mean = 100;
+    seq.candidate_mad = 7;
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 28, 34, &frame), (500 - 100) * 256 / 7);
+    assert_int_equal(frame, 30); /* the earlier of the tie */
+    hsart_seq_history_set(&seq, 30 % KEEP, hsart_seq_away_mark(&seq)); /* frame 30's cell is away */
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 28, 34, &frame), (500 - 100) * 256 / 7);
+    assert_int_equal(frame, 32);
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 31, 31, &frame), -((400 * 256 + 6) / 7)); /* floor */
+    assert_int_equal(frame, 31);
+    /* Clamped at the first candidate and at the last: [0, 26] is 25 and 26; [36, 90] is 36 and 37. */
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 0, 26, &frame), hsart_seq_floor_div((10 - 100) * 256, 7));
+    assert_int_equal(frame, 26);
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 36, 90, &frame), (120 - 100) * 256 / 7);
+    assert_int_equal(frame, lowest + n - 1u);
+    frame = 12345;
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 0, lowest - 1u, &frame), INT32_MIN); /* before the history */
+    assert_int_equal(hsart_seq_path_frame(&seq, T, lowest + n, 90, &frame), INT32_MIN); /* too recent */
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 30, 30, &frame), INT32_MIN); /* only frame 30, away */
+    assert_int_equal(frame, 12345);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -618,6 +671,7 @@ int main(void)
         cmocka_unit_test(cells_a_row_did_not_score_count_zero),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(one_cell_every_frame),
+        cmocka_unit_test(path_frame_reads_the_last_candidates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

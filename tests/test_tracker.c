@@ -348,7 +348,9 @@ static void equals_its_parts(void **state)
             assert_int_equal(kept_any, 0); /* keep_path 0 keeps no path */
         }
     }
-    assert_true(kept_any > 0); /* the second pass's paths are kept where their best frames leave them */
+    /* Paths are kept where their best frames leave them: at 0.5 deviations, past the end of the second pass,
+     * where following carries its path on into the new places. */
+    assert_true(kept_any > 0);
 }
 
 /*

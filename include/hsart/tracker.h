@@ -235,7 +235,7 @@ typedef struct hsart_tracker_decision {
     /** 1 when sequence.loop comes from following the path of an earlier loop (config.min_follow_score):
      *  a revisit goes on along the path it was found on, so once a frame has passed the tests the frames
      *  after it need min_follow_score and the newest pair's match only, not min_score and the tests. Every
-     *  loop starts a path or restarts it at its own best frame + 1; the path goes on through frames that
+     *  loop starts a path or restarts it at its matched frame + 1; the path goes on through frames that
      *  stand out too little or whose cell matches too little, while their best frames stay on it; it ends
      *  at a frame that is no loop and whose best frame leaves it, or that has no best frame or no cell.
      *  With config.keep_path, a frame whose best frame leaves the path is followed at the path's own
@@ -272,7 +272,9 @@ typedef struct hsart_tracker {
     uint32_t *camera;     /**< in the arena: the camera frame of kept frame k at k % history */
     uint32_t frame;       /**< the next frame's index: frames seen since init or reset */
     uint32_t follow;      /**< the frame a loop's path predicts for this frame's best: the previous frame's
-                               best frame + 1 when that frame was a loop or on the path, else 0 (no path,
+                               matched frame + 1 when that frame was a loop (its best frame, or the path's
+                               own frame that keep_path kept), its best frame + 1 when it was on the path,
+                               else 0 (no path,
                                and always 0 while config.min_follow_score is 0; kept by a snapshot) */
     uint32_t kept;        /**< the next kept frame's index: frames presented since init or reset (the
                                layers' frames; equal to frame while no frame is held) */

@@ -213,7 +213,7 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min
                 for d in decisions if d.best_frame >= 0 or d.taken_back]
     if kind == "sequence_score":
         gate = _args.fraction("min_trajectory_match", min_trajectory_match)
-        return [(d.frame, d.best_frame, d.sequence_score) for d in decisions
+        return [(d.frame, d.matched_frame if d.loop else d.best_frame, d.sequence_score) for d in decisions
                 if d.best_frame >= 0 and (passes_gate(d.trajectory_match, gate) or d.followed
                                           or recognised_enough(d.recognised, min_recognised))]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]

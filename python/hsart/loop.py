@@ -308,7 +308,7 @@ class Tracker:
         if unknown:
             raise TypeError(f"unknown keyword {unknown[0]!r}; the sequence matcher takes {list(SEQUENCE_OPTIONS)}")
         for flag, name in ((learn, "learn"), (keep_path, "keep_path")):
-            if flag is not None and not isinstance(flag, bool):
+            if (flag is not None or name == "learn") and not isinstance(flag, bool):  # keep_path None: C's default
                 raise TypeError(f"{name} must be a bool, not {type(flag).__name__}")
         self.filter = filter
         cfg = lib.hsart_tracker_config_default()
