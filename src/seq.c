@@ -500,14 +500,13 @@ int32_t hsart_seq_path_frame(const hsart_seq_t *seq, uint32_t t, uint32_t from, 
     const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
     const uint32_t n = t - lowest > seq->config.exclusion_frames ? t - lowest - seq->config.exclusion_frames : 0;
     const int32_t *q = seq->candidate_scores;
-    uint32_t m, best = n, h;
+    uint32_t m, best = n;
     if (to < lowest || from >= lowest + n) {
         return INT32_MIN;
     }
-    m = from > lowest ? from - lowest : 0;
-    for (h = (lowest + m) % seq->history_frames; m < n && lowest + m <= to;
-         m++, h = h + 1u == seq->history_frames ? 0 : h + 1u) {
-        if (!away(seq, h) && (best == n || q[m] > q[best])) { /* ties: the earliest */
+    for (m = from > lowest ? from - lowest : 0; m < n && lowest + m <= to; m++) {
+        /* a few frames: the history slot of each by its own modulo */
+        if (!away(seq, (lowest + m) % seq->history_frames) && (best == n || q[m] > q[best])) { /* ties: earliest */
             best = m;
         }
     }
