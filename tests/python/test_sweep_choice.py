@@ -165,3 +165,29 @@ def test_the_path_goes_on_through_a_frame_that_stands_out_too_little():
                    (13, 20, 3.0, 0.95, 0.97, False), (14, 4, 3.0, 0.95, 0.97, True))
     decided = hsart_eval.decide_following(every, 3.25, 0.968, 0, 2.5, 0.9575)
     assert [loop for _, _, loop in decided] == [True, False, True, False, False]
+
+
+def test_keep_path_and_backfill_are_chosen_clean_and_least_among_ties():
+    """choose_tracker_rules over TRACKER_GRID's (keep_path, backfill) pairs: the best mean recall among the pairs
+    with no false loop on any recording with either weight format (a row: true, false, R@100P, AP, false with the
+    other format); ties go to the least pair, keep_path first; (False, 0) when none is clean."""
+    grid = hsart_eval.TRACKER_GRID
+    assert grid[0] == (False, 0) and grid.index((True, 0)) == len(hsart_eval.BACKFILL_GRID)
+
+    def rows(true_of, false_of=lambda pair: 0, other_false_of=lambda pair: 0):
+        return [(true_of(pair), false_of(pair), 0.0, 0.0, other_false_of(pair)) for pair in grid]
+
+    positives = {"a": 10, "b": 10, "none": 0}
+    # keep_path adds 2 true loops on "a", the backfill 1 a frame up to 4 on both; beyond 4 it adds a false one
+    a = rows(lambda p: 5 + 2 * p[0] + min(p[1], 4), lambda p: int(p[1] > 4))
+    b = rows(lambda p: 5 + min(p[1], 4))
+    none = rows(lambda p: 0)
+    assert hsart_eval.choose_tracker_rules({"a": a, "b": b, "none": none}, ["a", "b", "none"], positives) == \
+        (True, 4, pytest.approx(np.mean([11 / 10, 9 / 10])))
+    # where keep_path adds nothing, the tie goes to keep_path off
+    assert hsart_eval.choose_tracker_rules({"b": b}, ["b"], positives)[:2] == (False, 4)
+    # a false loop with the other weight format rules a pair out as one with the format asked for does
+    other = rows(lambda p: 5 + 2 * p[0] + min(p[1], 4), other_false_of=lambda p: int(p[0]))
+    assert hsart_eval.choose_tracker_rules({"a": other}, ["a"], positives)[:2] == (False, 4)
+    dirty = rows(lambda p: 5, lambda p: 1)
+    assert hsart_eval.choose_tracker_rules({"a": dirty}, ["a"], positives) == (False, 0, pytest.approx(0.5))
