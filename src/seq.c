@@ -498,7 +498,7 @@ HSART_NOINLINE static void decide(hsart_seq_t *seq, const int32_t *q, uint32_t n
 int32_t hsart_seq_path_frame(const hsart_seq_t *seq, uint32_t t, uint32_t from, uint32_t to, uint32_t *frame)
 {
     const uint32_t lowest = t + 1u - hsart_seq_reach(seq);
-    const uint32_t n = t - lowest > seq->config.exclusion_frames ? t - lowest - seq->config.exclusion_frames : 0;
+    const uint32_t n = hsart_seq_candidate_count(seq, t, lowest);
     const int32_t *q = seq->candidate_scores;
     uint32_t m, best = n;
     if (to < lowest || from >= lowest + n) {
@@ -578,7 +578,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
     /* Frames still in the history: [lowest, t]. Candidates: [lowest, t - exclusion). */
     reach = hsart_seq_reach(seq);
     lowest = t + 1 - reach;
-    n = t - lowest > seq->config.exclusion_frames ? t - lowest - seq->config.exclusion_frames : 0;
+    n = hsart_seq_candidate_count(seq, t, lowest);
     decision->candidates = n;
     if (n < seq->config.min_candidates) {
         return HSART_OK;

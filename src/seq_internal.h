@@ -45,6 +45,13 @@ static inline uint32_t hsart_seq_reach(const hsart_seq_t *seq)
     return seq->seen < seq->history_frames ? seq->seen : seq->history_frames;
 }
 
+/* The candidates of frame t, whose history's oldest frame is lowest: the frames [lowest, t - exclusion_frames),
+ * max(0, t - lowest - exclusion_frames) of them (docs/contract.md 6.3, `n_c`). */
+static inline uint32_t hsart_seq_candidate_count(const hsart_seq_t *seq, uint32_t t, uint32_t lowest)
+{
+    return t - lowest > seq->config.exclusion_frames ? t - lowest - seq->config.exclusion_frames : 0u;
+}
+
 /* The history entry of a frame whose cell is away (wm.h): the capacity, which no row ever scores. */
 static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
 {

@@ -313,12 +313,18 @@ HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker,
     return i - 1u;
 }
 
+/* Whether a pair's cells match as a followed frame's must: measured (pair_match gives 0 otherwise), nonzero,
+ * and at least min_follow_match. */
+static int follows_match(const hsart_tracker_config_t *c, uint32_t match)
+{
+    return match != 0 && match >= c->min_follow_match;
+}
+
 /*
  * keep_path (tracker.h): the frame of the path, within HSART_TRACKER_FOLLOW_TOLERANCE of the predicted one,
  * that scores best among the candidates (hsart_seq_path_frame), when it stands min_follow_score out and the
- * pair of its cell and frame t's is measured and matches min_follow_match (pair_match), which becomes the
- * decision's follow_match; else the decision's best frame, and nothing changes. The best frame lies beyond
- * the tolerance, so the path's frame is never it.
+ * pair of its cell and frame t's matches as a followed frame's must (follows_match), which becomes the
+ * decision's follow_match; else HSART_SEQ_NO_FRAME, and nothing changes.
  */
 HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint32_t t, uint32_t predicted,
                                             hsart_tracker_decision_t *decision)
@@ -329,11 +335,11 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
     const uint32_t to = predicted < UINT32_MAX - tolerance ? predicted + tolerance : UINT32_MAX;
     uint32_t frame, measured, match;
     if (hsart_seq_path_frame(&tracker->sequence, t, from, to, &frame) < c->min_follow_score) {
-        return decision->sequence.best_frame;
+        return HSART_SEQ_NO_FRAME;
     }
     match = pair_match(tracker, t, frame, &measured);
-    if (!measured || match == 0 || match < c->min_follow_match) {
-        return decision->sequence.best_frame;
+    if (!follows_match(c, match)) {
+        return HSART_SEQ_NO_FRAME;
     }
     decision->follow_match = match;
     return frame;
@@ -369,13 +375,16 @@ static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decis
         d->loop = false;
     }
     if (!d->loop && on_path && c->min_follow_score > 0 && d->best_score >= c->min_follow_score &&
-        decision->follow_match != 0 && decision->follow_match >= c->min_follow_match) {
+        follows_match(c, decision->follow_match)) {
         d->loop = true;
         decision->followed = 1;
     } else if (!d->loop && !on_path && predicted != 0 && c->keep_path && c->min_follow_score > 0) {
-        at = kept_on_path(tracker, d->frame, predicted, decision);
-        d->loop = at != best;
-        decision->followed = d->loop;
+        const uint32_t kept = kept_on_path(tracker, d->frame, predicted, decision);
+        if (kept != HSART_SEQ_NO_FRAME) {
+            at = kept;
+            d->loop = true;
+            decision->followed = 1;
+        }
     }
     d->matched_frame = d->loop ? at : HSART_SEQ_NO_FRAME;
     if (d->loop && !decision->followed && !tracker->last.sequence.loop && c->backfill > 0) {
