@@ -61,6 +61,13 @@ def uint16_buffer(name, array, size):
     return array
 
 
+def flag(name, value):
+    """A bool (not 0 or 1, nor numpy's bool_)."""
+    if not isinstance(value, bool):
+        raise TypeError(f"{name} must be a bool, not {type(value).__name__}")
+    return value
+
+
 def choice(name, value, options):
     if value not in options:
         raise ValueError(f"{name} must be one of {sorted(options)}, got {value!r}")

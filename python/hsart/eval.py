@@ -195,6 +195,12 @@ def followed_score(score, followed, min_score):
     return max(score, min_score) if followed and min_score is not None else score
 
 
+def detected_frame(d):
+    """The frame a decision's detection names: a loop's matched frame (a loop its path kept matches another than
+    its best frame; a frame taken back, the one its loop names), else its best frame."""
+    return d.matched_frame if d.loop else d.best_frame
+
+
 def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min_recognised=0):
     """paper: single-frame candidates; temporal: the sequence filter's best frame, scored (the
     threshold is the curve's) by two_test_score when min_trajectory_match > 0, else by its deviation, and a
@@ -205,15 +211,14 @@ def detections_of(decisions, kind, min_trajectory_match=0.0, min_score=None, min
     if kind == "paper":
         return [(d.frame, d.candidate_frame, d.candidate_score) for d in decisions if d.candidate]
     if kind == "temporal":
-        # A loop is scored against its matched frame (a loop its path kept matches another than its best frame),
-        # and a frame taken back as a followed one, against the frame its loop names.
-        return [(d.frame, d.matched_frame if d.loop else d.best_frame,
+        # A frame taken back is scored as a followed one.
+        return [(d.frame, detected_frame(d),
                  followed_score(two_test_score(d.score, d.trajectory_match, min_score, min_trajectory_match,
                                                d.recognised, min_recognised), d.followed or d.taken_back, min_score))
                 for d in decisions if d.best_frame >= 0 or d.taken_back]
     if kind == "sequence_score":
         gate = _args.fraction("min_trajectory_match", min_trajectory_match)
-        return [(d.frame, d.matched_frame if d.loop else d.best_frame, d.sequence_score) for d in decisions
+        return [(d.frame, detected_frame(d), d.sequence_score) for d in decisions
                 if d.best_frame >= 0 and (passes_gate(d.trajectory_match, gate) or d.followed
                                           or recognised_enough(d.recognised, min_recognised))]
     return [(d.frame, d.matched_frame, d.score) for d in decisions if d.loop]

@@ -307,9 +307,9 @@ class Tracker:
         unknown = sorted(set(sequence) - set(SEQUENCE_OPTIONS))
         if unknown:
             raise TypeError(f"unknown keyword {unknown[0]!r}; the sequence matcher takes {list(SEQUENCE_OPTIONS)}")
-        for flag, name in ((learn, "learn"), (keep_path, "keep_path")):
-            if (flag is not None or name == "learn") and not isinstance(flag, bool):  # keep_path None: C's default
-                raise TypeError(f"{name} must be a bool, not {type(flag).__name__}")
+        _args.flag("learn", learn)
+        if keep_path is not None:  # None: C's default
+            _args.flag("keep_path", keep_path)
         self.filter = filter
         cfg = lib.hsart_tracker_config_default()
         if describe_config is not None:

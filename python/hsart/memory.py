@@ -306,8 +306,7 @@ class VisualMemory:
         With scores (a uint16 array of at least capacity elements), the match
         of every cell is written into it (hsart_art_present_scores).
         """
-        if not isinstance(learn, bool):
-            raise TypeError(f"learn must be a bool, not {type(learn).__name__}")
+        _args.flag("learn", learn)
         a = self.descriptor_array(descriptor)
         eight = self.weight_bits == 8
         data = pointer(a, ctypes.c_uint8 if eight else ctypes.c_uint16)
