@@ -9,6 +9,7 @@
 
 #include "../src/seq_internal.h" /* private: the history ring, a working memory's scoring */
 #include "hsart/seq.h"
+#include "trajectory_ref.h"
 
 enum { CELLS = 6, FRAMES = 80, LEN = 5 };
 
@@ -84,11 +85,6 @@ static int32_t centred_of(uint32_t f, uint32_t c, uint32_t window)
     return (int32_t)(centred > 32767 ? 32767 : centred < -32768 ? -32768 : centred);
 }
 
-static int64_t floor_div(int64_t a, int64_t b)
-{
-    return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-
 /* Q(t, m) of every candidate m = lowest + index into q, straight from seq.h; returns their count. */
 static uint32_t direct_scores(const hsart_seq_config_t *c, uint32_t t, uint32_t keep, int64_t *q)
 {
@@ -110,7 +106,7 @@ static uint32_t direct_scores(const hsart_seq_config_t *c, uint32_t t, uint32_t 
                 }
             }
             if (away > 0) {
-                sum_v = floor_div(sum_v * (terms + away), terms);
+                sum_v = ref_floor_div(sum_v * (terms + away), terms);
             }
             top = sum_v > top ? sum_v : top;
         }
@@ -154,7 +150,7 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
     if (known < c->min_candidates) {
         return d;
     }
-    mean = floor_div(sum, known);
+    mean = ref_floor_div(sum, known);
     for (m = 0; m < n; m++) {
         if (!all_away[lowest + m]) {
             dev += q[m] > mean ? q[m] - mean : mean - q[m];
@@ -177,7 +173,7 @@ static hsart_seq_decision_t direct(const hsart_seq_config_t *c, uint32_t t, uint
         d.best_frame = lowest + lo + (uint32_t)((moment + (weights - 1) / 2) / weights);
     }
     d.best_score = (int32_t)((q[best] - mean) * 256 / mad);
-    d.sequence_score = (int32_t)floor_div(q[best], c->length);
+    d.sequence_score = (int32_t)ref_floor_div(q[best], c->length);
     d.loop = d.best_score >= c->min_score;
     d.matched_frame = d.loop ? d.best_frame : HSART_SEQ_NO_FRAME;
     return d;
@@ -648,7 +644,7 @@ static void path_frame_reads_the_last_candidates(void **state)
     assert_int_equal(hsart_seq_path_frame(&seq, T, 31, 31, &frame), -((400 * 256 + 6) / 7)); /* floor */
     assert_int_equal(frame, 31);
     /* Clamped at the first candidate and at the last: [0, 26] is 25 and 26; [36, 90] is 36 and 37. */
-    assert_int_equal(hsart_seq_path_frame(&seq, T, 0, 26, &frame), hsart_seq_floor_div((10 - 100) * 256, 7));
+    assert_int_equal(hsart_seq_path_frame(&seq, T, 0, 26, &frame), ref_floor_div((10 - 100) * 256, 7));
     assert_int_equal(frame, 26);
     assert_int_equal(hsart_seq_path_frame(&seq, T, 36, 90, &frame), (120 - 100) * 256 / 7);
     assert_int_equal(frame, lowest + n - 1u);

@@ -147,12 +147,12 @@ static uint32_t direct_follow_match(const hsart_art_t *art, const int32_t *cells
  */
 static uint32_t direct_path_frame(const int32_t *q, uint32_t n, uint32_t lowest, uint32_t predicted, int32_t *score)
 {
-    int64_t sum = 0, dev = 0, mean, mad, above;
+    int64_t sum = 0, dev = 0, mean, mad;
     uint32_t m, best = HSART_SEQ_NO_FRAME;
     for (m = 0; m < n; m++) {
         sum += q[m];
     }
-    mean = sum >= 0 ? sum / n : -((-sum + n - 1) / n);
+    mean = ref_floor_div(sum, n);
     for (m = 0; m < n; m++) {
         dev += q[m] >= mean ? q[m] - mean : mean - q[m];
     }
@@ -165,8 +165,7 @@ static uint32_t direct_path_frame(const int32_t *q, uint32_t n, uint32_t lowest,
         }
     }
     if (best != HSART_SEQ_NO_FRAME) {
-        above = (q[best - lowest] - mean) * 256;
-        *score = (int32_t)(above >= 0 ? above / mad : -((-above + mad - 1) / mad));
+        *score = (int32_t)ref_floor_div((q[best - lowest] - mean) * 256, mad);
     }
     return best;
 }

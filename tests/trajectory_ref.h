@@ -1,4 +1,4 @@
-/* A direct computation of the tracker's trajectory_match, shared by the tracker's tests. */
+/* Direct computations of the matcher's and the tracker's rules, shared by their tests. */
 #ifndef HSART_TESTS_TRAJECTORY_REF_H
 #define HSART_TESTS_TRAJECTORY_REF_H
 
@@ -6,6 +6,12 @@
 
 #include "hsart/art.h"
 #include "hsart/seq.h"
+
+/* floor(a / b) for b > 0, toward minus infinity. */
+static inline int64_t ref_floor_div(int64_t a, int64_t b)
+{
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
 
 /* off_v(i) of docs/contract.md 6.3. */
 static inline uint32_t ref_offset(uint32_t slope, uint32_t i)
