@@ -471,16 +471,18 @@ HSART_NOINLINE static void keep(hsart_tracker_t *tracker, const void *input, int
 /*
  * The camera frame of kept frame k, which a layer names (none stays none). The history's kept frames are
  * in the ring; an older one (the single-frame candidate's runs reach further back) is numbered with the
- * offset of the history's oldest kept frame: exact when no frame was held between the two.
+ * offset of the history's oldest kept frame: exact when no frame was held between the two. One ring read
+ * for both: k + (camera(slot) - slot), modulo 2^32, is camera(k) itself when the slot is k's.
  */
 static uint32_t camera_frame(const hsart_tracker_t *tracker, uint32_t k, uint32_t none)
 {
     const uint32_t h = tracker->config.history, now = tracker->kept; /* now: this frame, in the ring */
     const uint32_t oldest = now >= h - 1u ? now - (h - 1u) : 0u;
+    const uint32_t slot = k >= oldest ? k : oldest;
     if (k == none) {
         return none;
     }
-    return k >= oldest ? tracker->camera[k % h] : k + (tracker->camera[oldest % h] - oldest);
+    return k + (tracker->camera[slot % h] - slot);
 }
 
 /* The decision's frames, the layers' kept frames, as the camera's. */
