@@ -186,6 +186,9 @@ hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker)
 }
 
 /* The cell that matches best (ties: the lowest index), or HSART_ART_NO_CELL for an empty memory. */
+#if HSART_ART_NO_CELL != -1
+#error "hsart_tracker_descriptor masks a cell to HSART_ART_NO_CELL as -1"
+#endif
 static int32_t best_cell(const uint16_t *scores, uint32_t count)
 {
     uint32_t j, best = 0;
@@ -559,16 +562,17 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     decision->is_new = r.is_new;
     /* The memory's frames count learning presentations; the other layers see the kept frames. */
     r.frame = tracker->kept;
-    if (!learn) {
-        /* Nothing learned: no run for the single-frame candidate, but the
-         * sequence matcher files the frame under its best cell. */
-        const int32_t filed = r.cell >= 0 ? r.cell : best_cell(tracker->scores, memory->count);
-        r.cell = HSART_ART_NO_CELL;
+    {
+        /* Nothing learned: no run for the single-frame candidate (the cell HSART_ART_NO_CELL, -1, all bits
+         * set, as learn - 1 is without learning: a select GCC would thread into two calls), but the
+         * sequence matcher files the frame under the cell it resonated with, else its best cell. */
+        const int32_t resonated = r.cell;
+        r.cell |= (int32_t)learn - 1;
         status = hsart_loop_update(&tracker->candidate, &r, &decision->candidate);
-        r.cell = filed;
-        r.match_q = filed >= 0 ? tracker->scores[filed] : 0;
-    } else {
-        status = hsart_loop_update(&tracker->candidate, &r, &decision->candidate);
+        if (!learn) {
+            r.cell = resonated >= 0 ? resonated : best_cell(tracker->scores, memory->count);
+            r.match_q = r.cell >= 0 ? tracker->scores[r.cell] : 0;
+        }
     }
     decision->cell = r.cell;
     decision->match_q = r.match_q;
