@@ -436,6 +436,10 @@ static uint32_t distance(const void *a, const void *b, int narrow, size_t n)
     return sum;
 }
 
+#if HSART_TRACKER_HOLD_STAY > 2
+#error "is_held's 32-bit threshold needs stay * hold <= 512"
+#endif
+
 /*
  * Whether the frame is held (tracker.h, docs/contract.md 7.4): a reference, at least
  * HSART_TRACKER_HOLD_WARMUP distances in the mean, and the frame's distance to the reference below hold / 256
@@ -445,14 +449,17 @@ static uint32_t distance(const void *a, const void *b, int narrow, size_t n)
  */
 HSART_NOINLINE static int is_held(const hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t *dist)
 {
-    const uint64_t stay = tracker->held_frames > 0 ? HSART_TRACKER_HOLD_STAY : 1u;
+    const uint32_t mean = tracker->hold_mean;
+    /* p = stay * hold <= 2 * 256 (HSART_TRACKER_HOLD_STAY, init's range of hold). */
+    const uint32_t p = (tracker->held_frames > 0 ? HSART_TRACKER_HOLD_STAY : 1u) * tracker->config.hold;
     if (tracker->hold_frames == 0) {
         return 0; /* no reference: the first frame, or the first since a restart */
     }
     *dist = distance(input, tracker->reference, narrow, length);
-    /* dist <= 2^30, hold <= 256, mean <= 2^30, stay <= 4: 64-bit products, no division. */
+    /* dist * 256 < p * mean, in 32 bits: with mean = 256 mh + ml (ml < 256) it is dist < p mh + ceil(p ml
+     * / 256) (dist is whole), and mean <= 2^30 keeps p mh <= 2^31 and the sum below 2^32. No division. */
     return tracker->hold_frames - 1u >= HSART_TRACKER_HOLD_WARMUP &&
-           (uint64_t)*dist * 256u < stay * tracker->config.hold * tracker->hold_mean;
+           *dist < p * (mean >> 8) + ((p * (mean & 255u) + 255u) >> 8);
 }
 
 /* A kept frame: its distance into the hold's mean (the exact mean up to the window, then exponential, as
