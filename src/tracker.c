@@ -218,17 +218,27 @@ static int filed_by_learning(const hsart_tracker_t *tracker, uint32_t cell, uint
     return tracker->config.learn == 0 || (last != HSART_LOOP_NO_FRAME && u <= last);
 }
 
+/* No cell: learned_cell's answer for a frame that takes no part in a pair. */
+#define NOT_LEARNED UINT32_MAX
+
+/* The cell frame u (in the history) is filed under, when it is in RAM (below the count: not a working
+ * memory's mark of a cell away) and u was filed by learning; else NOT_LEARNED (a count is below 2^31). */
+HSART_NOINLINE static uint32_t learned_cell(const hsart_tracker_t *tracker, uint32_t u)
+{
+    const hsart_seq_t *seq = &tracker->sequence;
+    const uint32_t cell = hsart_seq_history_get(seq, u % seq->history_frames);
+    return cell < tracker->memory.count && filed_by_learning(tracker, cell, u) ? cell : NOT_LEARNED;
+}
+
 /*
  * hsart_art_cells_match of the cells of frames u and v (in the history), with *measured 1, when both cells
- * are in RAM (not a working memory's mark of a cell away) and both frames were filed by learning: a pair of
- * the trajectory test, and the decision's follow_match. Otherwise 0, with *measured 0.
+ * are in RAM and both frames were filed by learning (learned_cell): a pair of the trajectory test, and the
+ * decision's follow_match. Otherwise 0, with *measured 0.
  */
 static uint32_t pair_match(const hsart_tracker_t *tracker, uint32_t u, uint32_t v, uint32_t *measured)
 {
-    const hsart_seq_t *seq = &tracker->sequence;
-    const uint32_t count = tracker->memory.count, h = seq->history_frames;
-    const uint32_t a = hsart_seq_history_get(seq, u % h), b = hsart_seq_history_get(seq, v % h);
-    *measured = a < count && b < count && filed_by_learning(tracker, a, u) && filed_by_learning(tracker, b, v);
+    const uint32_t a = learned_cell(tracker, u), b = learned_cell(tracker, v);
+    *measured = a != NOT_LEARNED && b != NOT_LEARNED;
     return *measured ? hsart_art_cells_match(&tracker->memory, a, b) : 0u;
 }
 
@@ -270,7 +280,6 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
 HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker, uint32_t t)
 {
     const hsart_seq_t *seq = &tracker->sequence;
-    const uint32_t count = tracker->memory.count, h = seq->history_frames;
     const uint32_t exclusion = seq->config.exclusion_frames, reach = hsart_seq_reach(seq);
     const uint32_t lowest = t + 1u - reach; /* the history's oldest frame */
     uint32_t i, recognised = 0;
@@ -278,15 +287,13 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
         return 0;
     }
     for (i = 0; i < seq->config.length && i < reach; i++) {
-        const uint32_t cell = hsart_seq_history_get(seq, (t - i) % h);
-        if (cell < count) {
+        const uint32_t u = t - i, cell = learned_cell(tracker, u);
+        if (cell != NOT_LEARNED) {
             const hsart_loop_cell_t *runs = &tracker->candidate.cells[cell];
             const uint32_t first = runs->old_first != HSART_LOOP_NO_FRAME ? runs->old_first : runs->run_first;
-            const uint32_t u = t - i;
             /* first <= u: the frame was filed under the cell, so the cell was seen by then (a working
              * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it. */
-            recognised += first >= lowest && first <= u && u - first >= exclusion &&
-                          filed_by_learning(tracker, cell, u);
+            recognised += first >= lowest && first <= u && u - first >= exclusion;
         }
     }
     return recognised;
