@@ -85,16 +85,15 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
             HSART_TRACKER_HALF_WORDS(l->weights_len), 4u * capacity, 4u * capacity, HSART_TRACKER_HALF_WORDS(capacity),
             HSART_TRACKER_HALF_WORDS(l->rows_len), 2u * capacity, l->history_words, c->history, c->history,
             HSART_TRACKER_HALF_WORDS(l->dim), HSART_TRACKER_HALF_WORDS(l->dim), l->scratch_len};
-        size_t *const offset[HSART_TRACKER_BUFFERS + 1u] = HSART_TRACKER_LAYOUT_OFFSETS(l);
         size_t i;
         for (i = 0; i < HSART_TRACKER_BUFFERS; i++) {
             if (at > SIZE_MAX - words[i]) {
                 return HSART_ERR_SIZE_OVERFLOW;
             }
-            *offset[i] = at;
+            *hsart_tracker_layout_offset(l, i) = at;
             at += words[i];
         }
-        *offset[HSART_TRACKER_BUFFERS] = at;
+        l->total = at;
     }
     return HSART_OK;
 }

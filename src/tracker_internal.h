@@ -2,6 +2,8 @@
 #ifndef HSART_TRACKER_INTERNAL_H
 #define HSART_TRACKER_INTERNAL_H
 
+#include <stddef.h>
+
 #include "hsart/tracker.h"
 #include "persist_internal.h"
 
@@ -16,10 +18,28 @@ typedef struct hsart_tracker_layout {
 
 /* The initializer of an array of the offsets of layout l's buffers in the arena's order, then its total:
  * HSART_TRACKER_BUFFERS + 1 of them, each buffer's words the distance to the next (hsart_tracker_plan places
- * them, tracker_map.c moves them back past a map's weights, tracker_ram.c measures them). */
+ * them and tracker_ram.c measures them through hsart_tracker_layout_offset, tracker_map.c moves them back past
+ * a map's weights). */
 #define HSART_TRACKER_LAYOUT_OFFSETS(l)                                                                         \
     {&(l)->weights, &(l)->cells,  &(l)->runs,      &(l)->scores,    &(l)->rows,       &(l)->means, &(l)->history, \
      &(l)->candidates, &(l)->camera, &(l)->reference, &(l)->descriptor, &(l)->scratch, &(l)->total}
+
+/* Offset i (0..HSART_TRACKER_BUFFERS, in the order of HSART_TRACKER_LAYOUT_OFFSETS) of layout l, read or written
+ * without an array of pointers: the offsets are l's first members, all size_t, so offset i lies i size_t
+ * from l's start (checked below). */
+static inline size_t *hsart_tracker_layout_offset(hsart_tracker_layout_t *l, size_t i)
+{
+    return (size_t *)(void *)((unsigned char *)l + i * sizeof(size_t));
+}
+
+/* The offsets in their order, one size_t apart: a negative array size stops the build otherwise. */
+typedef char hsart_tracker_layout_offsets_packed[offsetof(hsart_tracker_layout_t, weights) == 0 &&
+                                                         offsetof(hsart_tracker_layout_t, scratch) ==
+                                                             (HSART_TRACKER_BUFFERS - 1u) * sizeof(size_t) &&
+                                                         offsetof(hsart_tracker_layout_t, total) ==
+                                                             HSART_TRACKER_BUFFERS * sizeof(size_t)
+                                                     ? 1
+                                                     : -1];
 
 /* The tracker's own options in range (learn 0 or 1, min_trajectory_match and min_follow_match unorm16,
  * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30, hold 0..256, backfill below

@@ -36,13 +36,12 @@ hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tra
     {
         /* Each buffer's bytes: 4 times its distance to the next one (the plan's order, which ram's fields
          * follow). */
-        size_t *const offset[HSART_TRACKER_BUFFERS + 1u] = HSART_TRACKER_LAYOUT_OFFSETS(&l);
         size_t *const bytes[HSART_TRACKER_BUFFERS] = {
             &ram->weights, &ram->cells,      &ram->runs,   &ram->scores,    &ram->rows,       &ram->means,
             &ram->history, &ram->candidates, &ram->camera, &ram->reference, &ram->descriptor, &ram->scratch};
         unsigned i;
         for (i = 0; i < HSART_TRACKER_BUFFERS; i++) {
-            *bytes[i] = 4u * (*offset[i + 1u] - *offset[i]);
+            *bytes[i] = 4u * (*hsart_tracker_layout_offset(&l, i + 1u) - *hsart_tracker_layout_offset(&l, i));
         }
     }
     ram->arena = 4u * l.total;
