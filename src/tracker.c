@@ -1,4 +1,5 @@
 /* One tracker per robot (include/hsart/tracker.h). */
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -29,6 +30,32 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     c.backfill = HSART_TRACKER_BACKFILL;
     c.keep_path = HSART_TRACKER_KEEP_PATH;
     return c;
+}
+
+/* The largest value of each of the tracker's own options, learn to keep_path: the configuration's 32-bit
+ * fields in this order (checked below). min_follow_score, int32_t, is read as its uint32_t, which is at most
+ * 2^30 exactly when it lies in 0..2^30. A table rather than eight compares of fields far into the struct. */
+static const uint32_t option_max[] = {1u, 65535u, HSART_SEQ_MAX_LENGTH, 1u << 30, 65535u, 256u,
+                                      HSART_SEQ_MAX_LENGTH - 1u, 1u};
+
+typedef char hsart_tracker_options_in_order[offsetof(hsart_tracker_config_t, min_follow_score) ==
+                                                    offsetof(hsart_tracker_config_t, learn) + 3u * 4u &&
+                                                offsetof(hsart_tracker_config_t, keep_path) ==
+                                                    offsetof(hsart_tracker_config_t, learn) +
+                                                        (sizeof option_max / sizeof option_max[0] - 1u) * 4u
+                                            ? 1
+                                            : -1];
+
+int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
+{
+    const unsigned char *option = (const unsigned char *)c + offsetof(hsart_tracker_config_t, learn);
+    size_t i;
+    for (i = 0; i < sizeof option_max / sizeof option_max[0]; i++) {
+        if (*(const uint32_t *)(const void *)(option + 4u * i) > option_max[i]) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l)

@@ -43,13 +43,8 @@ typedef char hsart_tracker_layout_offsets_packed[offsetof(hsart_tracker_layout_t
 
 /* The tracker's own options in range (learn 0 or 1, min_trajectory_match and min_follow_match unorm16,
  * min_recognised at most HSART_SEQ_MAX_LENGTH, min_follow_score 0..2^30, hold 0..256, backfill below
- * HSART_SEQ_MAX_LENGTH, keep_path 0 or 1): checked by both inits. */
-static inline int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
-{
-    return c->learn <= 1u && c->min_trajectory_match <= 65535u && c->min_recognised <= HSART_SEQ_MAX_LENGTH &&
-           c->min_follow_score >= 0 && c->min_follow_score <= (1 << 30) && c->min_follow_match <= 65535u && c->hold <= 256u &&
-           c->backfill < HSART_SEQ_MAX_LENGTH && c->keep_path <= 1u;
-}
+ * HSART_SEQ_MAX_LENGTH, keep_path 0 or 1): checked by both inits (tracker.c). */
+int hsart_tracker_options_valid(const hsart_tracker_config_t *c);
 
 /* The arena's layout for a configuration, every size checked (tracker.c). */
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l);
