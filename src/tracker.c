@@ -568,7 +568,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     if (tracker->initialized != HSART_TRACKER_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
-    if (tracker->frame == UINT32_MAX || tracker->kept == UINT32_MAX) {
+    if (tracker->frame == UINT32_MAX) { /* and so kept, never above frame (a snapshot's is checked so) */
         return HSART_ERR_SIZE_OVERFLOW;
     }
     memory = &tracker->memory;
