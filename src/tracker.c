@@ -398,9 +398,9 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
  * predicts for the next frame's best: this frame's matched frame + 1 after a loop (its best frame, or the
  * path's own frame when keep_path kept it), its best frame + 1 when that stays on the path it was predicted
  * at; 0 when it leaves it (and the path is not kept), when there was no path, and always when following is
- * off (min_follow_score 0).
+ * off (min_follow_score 0). Out of line: inlined in hsart_tracker_descriptor it took more code than its call.
  */
-static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
 {
     hsart_seq_decision_t *d = &decision->sequence;
     const hsart_tracker_config_t *c = &tracker->config;
