@@ -419,12 +419,16 @@ HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_de
         (c->min_recognised == 0 || decision->recognised < c->min_recognised)) {
         d->loop = false;
     }
-    if (!d->loop && on_path && c->min_follow_score > 0 && d->best_score >= c->min_follow_score &&
-        follows_match(c, decision->follow_match)) {
-        d->loop = true;
-        decision->followed = 1;
-    } else if (!d->loop && !on_path && predicted != 0 && c->keep_path && c->min_follow_score > 0) {
-        const uint32_t kept = kept_on_path(tracker, d->frame, predicted, decision);
+    if (!d->loop && predicted != 0 && c->min_follow_score > 0) {
+        /* On the path: its best frame, when it stands out enough and matches; off it: the path's own. */
+        uint32_t kept = HSART_SEQ_NO_FRAME;
+        if (on_path) {
+            if (d->best_score >= c->min_follow_score && follows_match(c, decision->follow_match)) {
+                kept = best;
+            }
+        } else if (c->keep_path) {
+            kept = kept_on_path(tracker, d->frame, predicted, decision);
+        }
         if (kept != HSART_SEQ_NO_FRAME) {
             at = kept;
             d->loop = true;
