@@ -38,13 +38,14 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
 static const uint32_t option_max[] = {1u, 65535u, HSART_SEQ_MAX_LENGTH, 1u << 30, 65535u, 256u,
                                       HSART_SEQ_MAX_LENGTH - 1u, 1u};
 
-typedef char hsart_tracker_options_in_order[offsetof(hsart_tracker_config_t, min_follow_score) ==
-                                                    offsetof(hsart_tracker_config_t, learn) + 3u * 4u &&
-                                                offsetof(hsart_tracker_config_t, keep_path) ==
-                                                    offsetof(hsart_tracker_config_t, learn) +
-                                                        (sizeof option_max / sizeof option_max[0] - 1u) * 4u
-                                            ? 1
-                                            : -1];
+/* The options' place in the configuration: min_follow_score the fourth, keep_path the last (build stops). */
+#define OPTION_INDEX(field) \
+    ((offsetof(hsart_tracker_config_t, field) - offsetof(hsart_tracker_config_t, learn)) / sizeof(uint32_t))
+typedef char hsart_tracker_options_in_order[OPTION_INDEX(min_follow_score) == 3u &&
+                                                    OPTION_INDEX(keep_path) + 1u ==
+                                                        sizeof option_max / sizeof option_max[0]
+                                                ? 1
+                                                : -1];
 
 int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
 {
@@ -63,7 +64,6 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
     hsart_art_config_t memory;
     hsart_status_t status;
     size_t at = 0, capacity;
-    memset(l, 0, sizeof *l);
     l->dim = hsart_describe_length(&c->describe);
     l->scratch_len = hsart_describe_scratch_length(&c->describe);
     if (l->dim == 0 || l->scratch_len == 0) {

@@ -46,7 +46,8 @@ typedef char hsart_tracker_layout_offsets_packed[offsetof(hsart_tracker_layout_t
  * HSART_SEQ_MAX_LENGTH, keep_path 0 or 1): checked by both inits (tracker.c). */
 int hsart_tracker_options_valid(const hsart_tracker_config_t *c);
 
-/* The arena's layout for a configuration, every size checked (tracker.c). */
+/* The arena's layout for a configuration, every size checked (tracker.c); *l is all written on HSART_OK only
+ * (every caller reads it then only). */
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l);
 
 /* The rest of an init once tracker->memory is set up (the rest of *tracker zeroed): the candidate layer
