@@ -390,6 +390,10 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
     return frame;
 }
 
+#if HSART_TRACKER_FOLLOW_TOLERANCE > 2
+#error "decide's on_path compare needs predicted + tolerance <= UINT32_MAX"
+#endif
+
 /*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
  * following the path of an earlier loop (tracker.h, docs/contract.md 7.2); then, for a loop that starts a
@@ -408,8 +412,11 @@ HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_de
     const uint32_t best = d->best_frame, predicted = tracker->follow;
     uint32_t at = best; /* the frame the decision matches: the best, or the path's own (keep_path) */
     const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, d->frame, best)];
-    const int on_path = predicted != 0 &&
-                        (best > predicted ? best - predicted : predicted - best) <= HSART_TRACKER_FOLLOW_TOLERANCE;
+    /* |best - predicted| <= tolerance as one compare: predicted - best + tolerance, modulo 2^32, is at most 2
+     * tolerance exactly then (it wraps when best lies above the prediction). 1 <= predicted <= t - 1 <=
+     * UINT32_MAX - 2 (a matched frame + 1, below this frame) and best <= t leave no other wrap. */
+    const int on_path = predicted != 0 && predicted - best + HSART_TRACKER_FOLLOW_TOLERANCE <=
+                                              2u * HSART_TRACKER_FOLLOW_TOLERANCE;
     uint32_t measured;
     decision->trajectory_match = trajectory_match(tracker, d->frame, best, slope);
     decision->recognised = recognised_frames(tracker, d->frame);
