@@ -162,25 +162,32 @@ hsart_status_t hsart_tracker_bind(hsart_tracker_t *tracker, const hsart_tracker_
                                   const hsart_tracker_layout_t *l, uint32_t *arena)
 {
     const uint32_t capacity = tracker->memory.config.capacity;
-    hsart_status_t status = hsart_loop_init(&tracker->candidate, &config->candidate,
-                                            (hsart_loop_cell_t *)(void *)(arena + l->runs), capacity);
+    uint32_t *buffer[HSART_TRACKER_BUFFERS]; /* each buffer's start, in the arena's order */
+    hsart_status_t status;
+    size_t i;
+    for (i = 0; i < HSART_TRACKER_BUFFERS; i++) {
+        buffer[i] = arena + hsart_tracker_layout_at(l, i);
+    }
+    status = hsart_loop_init(&tracker->candidate, &config->candidate,
+                             (hsart_loop_cell_t *)(void *)buffer[HSART_TRACKER_BUF_RUNS], capacity);
     if (status == HSART_OK) {
         status = hsart_seq_init(&tracker->sequence, &config->sequence, capacity, config->history,
-                                (int16_t *)(void *)(arena + l->rows), l->rows_len,
-                                (hsart_seq_cell_t *)(void *)(arena + l->means), l->cells_len, arena + l->history,
-                                l->history_words, (int32_t *)(void *)(arena + l->candidates), config->history);
+                                (int16_t *)(void *)buffer[HSART_TRACKER_BUF_ROWS], l->rows_len,
+                                (hsart_seq_cell_t *)(void *)buffer[HSART_TRACKER_BUF_MEANS], l->cells_len,
+                                buffer[HSART_TRACKER_BUF_HISTORY], l->history_words,
+                                (int32_t *)(void *)buffer[HSART_TRACKER_BUF_CANDIDATES], config->history);
     }
     if (status != HSART_OK) {
         memset(tracker, 0, sizeof *tracker);
         return status;
     }
     tracker->config = *config;
-    tracker->scores = (uint16_t *)(void *)(arena + l->scores);
-    tracker->descriptor = (uint16_t *)(void *)(arena + l->descriptor);
-    tracker->scratch = arena + l->scratch;
+    tracker->scores = (uint16_t *)(void *)buffer[HSART_TRACKER_BUF_SCORES];
+    tracker->camera = buffer[HSART_TRACKER_BUF_CAMERA];
+    tracker->reference = (uint16_t *)(void *)buffer[HSART_TRACKER_BUF_REFERENCE];
+    tracker->descriptor = (uint16_t *)(void *)buffer[HSART_TRACKER_BUF_DESCRIPTOR];
+    tracker->scratch = buffer[HSART_TRACKER_BUF_SCRATCH];
     tracker->scratch_len = l->scratch_len;
-    tracker->camera = arena + l->camera;
-    tracker->reference = (uint16_t *)(void *)(arena + l->reference);
     tracker->initialized = HSART_TRACKER_INITIALIZED;
     return HSART_OK;
 }

@@ -16,10 +16,17 @@ typedef struct hsart_tracker_layout {
 /* The arena's buffers, in the order of HSART_TRACKER_ARENA_WORDS. */
 #define HSART_TRACKER_BUFFERS 12u
 
+/* Each buffer's index in that order (hsart_tracker_layout_offset, hsart_tracker_layout_at). */
+enum {
+    HSART_TRACKER_BUF_WEIGHTS, HSART_TRACKER_BUF_CELLS, HSART_TRACKER_BUF_RUNS, HSART_TRACKER_BUF_SCORES,
+    HSART_TRACKER_BUF_ROWS, HSART_TRACKER_BUF_MEANS, HSART_TRACKER_BUF_HISTORY, HSART_TRACKER_BUF_CANDIDATES,
+    HSART_TRACKER_BUF_CAMERA, HSART_TRACKER_BUF_REFERENCE, HSART_TRACKER_BUF_DESCRIPTOR, HSART_TRACKER_BUF_SCRATCH
+};
+
 /* The initializer of an array of the offsets of layout l's buffers in the arena's order, then its total:
- * HSART_TRACKER_BUFFERS + 1 of them, each buffer's words the distance to the next (hsart_tracker_plan places
- * them and tracker_ram.c measures them through hsart_tracker_layout_offset, tracker_map.c moves them back past
- * a map's weights). */
+ * HSART_TRACKER_BUFFERS + 1 of them, each buffer's words the distance to the next (tracker_map.c moves them
+ * back past a map's weights; hsart_tracker_plan places them, hsart_tracker_bind binds them and tracker_ram.c
+ * measures them through hsart_tracker_layout_offset and hsart_tracker_layout_at). */
 #define HSART_TRACKER_LAYOUT_OFFSETS(l)                                                                         \
     {&(l)->weights, &(l)->cells,  &(l)->runs,      &(l)->scores,    &(l)->rows,       &(l)->means, &(l)->history, \
      &(l)->candidates, &(l)->camera, &(l)->reference, &(l)->descriptor, &(l)->scratch, &(l)->total}
@@ -30,6 +37,12 @@ typedef struct hsart_tracker_layout {
 static inline size_t *hsart_tracker_layout_offset(hsart_tracker_layout_t *l, size_t i)
 {
     return (size_t *)(void *)((unsigned char *)l + i * sizeof(size_t));
+}
+
+/* Offset i of layout l, read: as hsart_tracker_layout_offset. */
+static inline size_t hsart_tracker_layout_at(const hsart_tracker_layout_t *l, size_t i)
+{
+    return *(const size_t *)(const void *)((const unsigned char *)l + i * sizeof(size_t));
 }
 
 /* The offsets in their order, one size_t apart: a negative array size stops the build otherwise. */

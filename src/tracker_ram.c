@@ -41,7 +41,7 @@ hsart_status_t hsart_tracker_ram(const hsart_tracker_config_t *config, hsart_tra
             &ram->history, &ram->candidates, &ram->camera, &ram->reference, &ram->descriptor, &ram->scratch};
         unsigned i;
         for (i = 0; i < HSART_TRACKER_BUFFERS; i++) {
-            *bytes[i] = 4u * (*hsart_tracker_layout_offset(&l, i + 1u) - *hsart_tracker_layout_offset(&l, i));
+            *bytes[i] = 4u * (hsart_tracker_layout_at(&l, i + 1u) - hsart_tracker_layout_at(&l, i));
         }
     }
     ram->arena = 4u * l.total;
