@@ -275,34 +275,38 @@ static uint32_t pair_match(const hsart_tracker_t *tracker, uint32_t u, uint32_t 
     return *measured ? hsart_art_cells_match(&tracker->memory, a, b) : 0u;
 }
 
+/* No step: trajectory_pair's answer past the trajectory's last step (a match is at most 65535). */
+#define NO_STEP UINT32_MAX
+
 /*
- * Step i of the best frame's trajectory at its best slope: the reference frame best - off(i) of query frame
- * t - i, while i < length, the query frame is seen (i <= t - start) and the reference frame still lies in
- * the history (off(i) <= best - lowest); else HSART_SEQ_NO_FRAME (best - off <= best < UINT32_MAX is none
- * of them). The trajectory test's steps, and the backfill's.
+ * Step i of the best frame's trajectory at its best slope: pair_match (*measured) of query frame t - i and its
+ * reference frame best - off(i), while i < length, the query frame is seen (i <= t - start) and the reference
+ * frame still lies in the history (off(i) <= best - lowest); else NO_STEP. The trajectory test's steps, and the
+ * backfill's.
  */
-HSART_NOINLINE static uint32_t trajectory_reference(const hsart_seq_t *seq, uint32_t t, uint32_t best, uint32_t slope,
-                                                    uint32_t i)
+HSART_NOINLINE static uint32_t trajectory_pair(const hsart_tracker_t *tracker, uint32_t t, uint32_t best,
+                                               uint32_t slope, uint32_t i, uint32_t *measured)
 {
+    const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t off = hsart_seq_off(slope, i), lowest = t + 1u - hsart_seq_reach(seq);
-    return i < seq->config.length && i <= t - seq->start && off <= best - lowest ? best - off : HSART_SEQ_NO_FRAME;
+    return i < seq->config.length && i <= t - seq->start && off <= best - lowest
+               ? pair_match(tracker, t - i, best - off, measured)
+               : NO_STEP;
 }
 
 /*
  * The decision's trajectory_match (tracker.h): frame t's last `length` frames t - i against the frames
  * best - off_v(i) of the best frame's own best slope v, while the query frame is seen (i <= t - start) and
- * the reference frame is still in the history (trajectory_reference); a pair whose cell is away (a working
+ * the reference frame is still in the history (trajectory_pair); a pair whose cell is away (a working
  * memory's mark, not below the count) is skipped, and so is one with a frame a full memory filed without
  * learning.
  */
 HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, uint32_t t, uint32_t best,
                                                 uint32_t slope)
 {
-    uint32_t i, reference, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
-    for (i = 0; (reference = trajectory_reference(&tracker->sequence, t, best, slope, i)) != HSART_SEQ_NO_FRAME;
-         i++) {
-        uint32_t measured;
-        sum += pair_match(tracker, t - i, reference, &measured);
+    uint32_t i, match, measured, pairs = 0, sum = 0; /* sum <= 64 * 65535 */
+    for (i = 0; (match = trajectory_pair(tracker, t, best, slope, i, &measured)) != NO_STEP; i++) {
+        sum += match;
         pairs += measured;
     }
     return pairs ? sum / pairs : 0;
@@ -344,7 +348,7 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
 /*
  * The decision's backfilled (tracker.h): frames t - i, i = 1 .. min(backfill, length - 1), against best - off(i)
  * at the best slope, while the query frame is seen, kept with no frame held after it (its camera frame is this
- * frame's - i), its reference in the history (as the trajectory test's: trajectory_reference), and the pair's
+ * frame's - i), its reference in the history (as the trajectory test's: trajectory_pair), and the pair's
  * cells match (pair_match, measured) at least min_follow_match. The camera ring still holds the reference's
  * camera frame after this frame's: this frame took the slot of kept frame t - history, before the history's
  * oldest.
@@ -355,10 +359,10 @@ HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker,
     const uint32_t h = tracker->config.history;
     uint32_t i;
     for (i = 1; i <= tracker->config.backfill && i < h; i++) {
-        const uint32_t reference = trajectory_reference(&tracker->sequence, t, best, slope, i);
-        uint32_t measured;
-        if (reference == HSART_SEQ_NO_FRAME || tracker->camera[(t - i) % h] != tracker->frame - i ||
-            pair_match(tracker, t - i, reference, &measured) < tracker->config.min_follow_match || !measured) {
+        uint32_t match, measured;
+        if (tracker->camera[(t - i) % h] != tracker->frame - i ||
+            (match = trajectory_pair(tracker, t, best, slope, i, &measured)) == NO_STEP ||
+            match < tracker->config.min_follow_match || !measured) {
             break;
         }
     }
