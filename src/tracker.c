@@ -376,6 +376,10 @@ static int follows_match(const hsart_tracker_config_t *c, uint32_t match)
     return match != 0 && match >= c->min_follow_match;
 }
 
+#if HSART_TRACKER_FOLLOW_TOLERANCE > 2
+#error "kept_on_path and decide's on_path compare need predicted + tolerance <= UINT32_MAX"
+#endif
+
 /*
  * keep_path (tracker.h): the frame of the path, within HSART_TRACKER_FOLLOW_TOLERANCE of the predicted one,
  * that scores best among the candidates (hsart_seq_path_frame), when it stands min_follow_score out and the
@@ -387,8 +391,8 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
 {
     const hsart_tracker_config_t *c = &tracker->config;
     const uint32_t tolerance = HSART_TRACKER_FOLLOW_TOLERANCE;
-    const uint32_t from = predicted > tolerance ? predicted - tolerance : 0u;
-    const uint32_t to = predicted < UINT32_MAX - tolerance ? predicted + tolerance : UINT32_MAX;
+    /* predicted <= UINT32_MAX - 2 (decide): + tolerance does not wrap. */
+    const uint32_t from = predicted > tolerance ? predicted - tolerance : 0u, to = predicted + tolerance;
     uint32_t frame, measured, match;
     if (hsart_seq_path_frame(&tracker->sequence, t, from, to, &frame) < c->min_follow_score) {
         return HSART_SEQ_NO_FRAME;
@@ -401,9 +405,6 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
     return frame;
 }
 
-#if HSART_TRACKER_FOLLOW_TOLERANCE > 2
-#error "decide's on_path compare needs predicted + tolerance <= UINT32_MAX"
-#endif
 
 /*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
