@@ -61,7 +61,6 @@ int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
 
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l)
 {
-    hsart_art_config_t memory;
     hsart_status_t status;
     size_t at = 0, capacity;
     l->dim = hsart_describe_length(&c->describe);
@@ -88,9 +87,9 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
     if (c->sequence.length == 0 || c->sequence.length > HSART_SEQ_MAX_LENGTH) {
         return HSART_ERR_LOOP_CONFIG;
     }
-    memory = c->memory;
-    memory.dim = (uint32_t)l->dim; /* <= 131072, checked against HSART_ART_MAX_DIM by the memory */
-    status = hsart_art_buffer_lengths(&memory, &l->weights_len, &l->cells_len);
+    l->memory = c->memory;
+    l->memory.dim = (uint32_t)l->dim; /* <= 131072, checked against HSART_ART_MAX_DIM by the memory */
+    status = hsart_art_buffer_lengths(&l->memory, &l->weights_len, &l->cells_len);
     if (status != HSART_OK) {
         return status;
     }
@@ -128,7 +127,6 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
 hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_config_t *config, uint32_t *arena,
                                   size_t arena_words)
 {
-    hsart_art_config_t memory;
     hsart_status_t status;
     hsart_tracker_layout_t l;
     if (tracker == NULL) {
@@ -148,11 +146,9 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
     if (arena_words < l.total) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
-    memory = config->memory;
-    memory.dim = (uint32_t)l.dim;
     /* The arena is uint32_t words: every buffer starts on a 4-byte boundary,
      * enough for each element type (at most 4 bytes wide). */
-    status = hsart_art_init(&tracker->memory, &memory, (uint16_t *)(void *)(arena + l.weights), l.weights_len,
+    status = hsart_art_init(&tracker->memory, &l.memory, (uint16_t *)(void *)(arena + l.weights), l.weights_len,
                             (hsart_cell_t *)(void *)(arena + l.cells), l.cells_len);
     /* On error the memory is zeroed by its init, and so is the rest of the tracker still. */
     return status == HSART_OK ? hsart_tracker_bind(tracker, config, &l, arena) : status;

@@ -11,6 +11,7 @@
 typedef struct hsart_tracker_layout {
     size_t weights, cells, runs, scores, rows, means, history, candidates, camera, reference, descriptor, scratch, total;
     size_t weights_len, cells_len, rows_len, history_words, scratch_len, dim;
+    hsart_art_config_t memory; /* the configuration's memory at dim, which the memory's init takes */
 } hsart_tracker_layout_t;
 
 /* The arena's buffers, in the order of HSART_TRACKER_ARENA_WORDS. */
