@@ -64,11 +64,12 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
     hsart_status_t status;
     size_t at = 0, capacity;
     l->dim = hsart_describe_length(&c->describe);
-    l->scratch_len = hsart_describe_scratch_length(&c->describe);
-    if (l->dim == 0 || l->scratch_len == 0) {
+    if (l->dim == 0) {
         status = hs_bins_status(c->describe.hue_bins, c->describe.sat_bins);
         return status != HSART_OK ? status : HSART_ERR_GRID;
     }
+    /* hsart_describe_scratch_length, whose bins a nonzero length has proved in range. */
+    l->scratch_len = HSART_DESCRIBE_SCRATCH_LENGTH(c->describe.hue_bins, c->describe.sat_bins);
     if (c->describe.table565 != NULL &&
         !hs_table565_is_for(c->describe.table565, c->describe.hue_bins, c->describe.sat_bins)) {
         return HSART_ERR_BIN_TABLE; /* at init, not at the first frame */
