@@ -75,7 +75,8 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
         return HSART_ERR_BIN_TABLE; /* at init, not at the first frame */
     }
     if (c->memory.dim != 0 && c->memory.dim != l->dim) {
-        /* Descriptors of another length: frames are refused, so no describe scratch. */
+        /* Descriptors of another length: frames are refused, so no describe scratch (hsart_tracker_frame
+         * reads its zero length as this mark). */
         if (c->memory.dim > HSART_ART_MAX_DIM) {
             return HSART_ERR_DIMENSION;
         }
@@ -680,8 +681,10 @@ hsart_status_t hsart_tracker_frame(hsart_tracker_t *tracker, const hsart_image_t
     if (tracker->initialized != HSART_TRACKER_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
-    if (hsart_describe_length(&tracker->config.describe) != tracker->memory.config.dim) {
-        return HSART_ERR_DIMENSION; /* a tracker for descriptors of another length */
+    if (tracker->scratch_len == 0) {
+        /* A tracker for descriptors of another length (the plan's mark: its dim, which no load changes, is not
+         * the descriptor's). */
+        return HSART_ERR_DIMENSION;
     }
     status = hsart_describe(image, &tracker->config.describe, tracker->scratch, tracker->scratch_len,
                             tracker->descriptor, tracker->memory.config.dim);
