@@ -436,7 +436,14 @@ HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_de
         (c->min_recognised == 0 || decision->recognised < c->min_recognised)) {
         d->loop = false;
     }
-    if (!d->loop && predicted != 0 && c->min_follow_score > 0) {
+    if (d->loop) {
+        /* A loop of the tests (not followed) starts a path after a frame that was no loop. */
+        if (!tracker->last.sequence.loop && c->backfill > 0) {
+            decision->backfilled = backfilled_frames(tracker, d->frame, best, slope);
+            tracker->back_best = best;
+            tracker->back_slope = slope;
+        }
+    } else if (predicted != 0 && c->min_follow_score > 0) {
         /* On the path: its best frame, when it stands out enough and matches; off it: the path's own. */
         uint32_t kept = HSART_SEQ_NO_FRAME;
         if (on_path) {
@@ -453,11 +460,6 @@ HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_de
         }
     }
     d->matched_frame = d->loop ? at : HSART_SEQ_NO_FRAME;
-    if (d->loop && !decision->followed && !tracker->last.sequence.loop && c->backfill > 0) {
-        decision->backfilled = backfilled_frames(tracker, d->frame, best, slope);
-        tracker->back_best = best;
-        tracker->back_slope = slope;
-    }
     /* at < frame < UINT32_MAX: + 1 neither wraps nor reads as none. No following, no path kept. */
     return c->min_follow_score > 0 && (d->loop || on_path) ? at + 1u : 0u;
 }
