@@ -243,10 +243,14 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
  * the runs cannot tell it apart. A recognise-only tracker files every frame without learning and records
  * no run: the trajectory test keeps all its frames (it has nothing else to go on).
  */
+#if HSART_LOOP_NO_FRAME != UINT32_MAX
+#error "filed_by_learning's compare needs HSART_LOOP_NO_FRAME + 1 to wrap to 0"
+#endif
 static int filed_by_learning(const hsart_tracker_t *tracker, uint32_t cell, uint32_t u)
 {
+    /* u <= last for a run's last frame; HSART_LOOP_NO_FRAME (UINT32_MAX), no run, + 1 wraps to 0: none is. */
     const uint32_t last = tracker->candidate.cells[cell].run_last;
-    return tracker->config.learn == 0 || (last != HSART_LOOP_NO_FRAME && u <= last);
+    return tracker->config.learn == 0 || u < last + 1u;
 }
 
 /* No cell: learned_cell's answer for a frame that takes no part in a pair. */
