@@ -311,7 +311,7 @@ HSART_NOINLINE static uint32_t trajectory_match(const hsart_tracker_t *tracker, 
         sum += match;
         pairs += measured;
     }
-    return pairs ? sum / pairs : 0;
+    return sum / (pairs + (pairs == 0)); /* no pair measured: sum 0, over 1 */
 }
 
 /*
