@@ -340,8 +340,9 @@ HSART_NOINLINE static uint32_t recognised_frames(const hsart_tracker_t *tracker,
             const hsart_loop_cell_t *runs = &tracker->candidate.cells[cell];
             const uint32_t first = runs->old_first != HSART_LOOP_NO_FRAME ? runs->old_first : runs->run_first;
             /* first <= u: the frame was filed under the cell, so the cell was seen by then (a working
-             * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it. */
-            recognised += first >= lowest && first <= u && u - first >= exclusion;
+             * memory's slot may have taken another cell since); NO_FRAME, never seen, fails it. first in
+             * [lowest, u] as one unsigned compare (u >= lowest). */
+            recognised += first - lowest <= u - lowest && u - first >= exclusion;
         }
     }
     return recognised;
