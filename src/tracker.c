@@ -32,11 +32,28 @@ hsart_tracker_config_t hsart_tracker_config_default(void)
     return c;
 }
 
+/* The largest value of an option, 2^bits or 2^bits - 1, as a byte of option_max: bits, then 1 for - 1. */
+#define POWER_OF_2(bits) ((uint8_t)((bits) << 1))
+#define BELOW_POWER_OF_2(bits) ((uint8_t)(((bits) << 1) | 1))
+#define OPTION_MAX(byte) ((1u << ((byte) >> 1)) - ((byte) & 1u))
+
 /* The largest value of each of the tracker's own options, learn to keep_path: the configuration's 32-bit
  * fields in this order (checked below). min_follow_score, int32_t, is read as its uint32_t, which is at most
- * 2^30 exactly when it lies in 0..2^30. A table rather than eight compares of fields far into the struct. */
-static const uint32_t option_max[] = {1u, 65535u, HSART_SEQ_MAX_LENGTH, 1u << 30, 65535u, 256u,
-                                      HSART_SEQ_MAX_LENGTH - 1u, 1u};
+ * 2^30 exactly when it lies in 0..2^30. A table of bytes rather than eight compares of fields far into the
+ * struct. */
+static const uint8_t option_max[] = {
+    BELOW_POWER_OF_2(1),  /* learn, 0 or 1 */
+    BELOW_POWER_OF_2(16), /* min_trajectory_match, unorm16 */
+    POWER_OF_2(6),        /* min_recognised, HSART_SEQ_MAX_LENGTH */
+    POWER_OF_2(30),       /* min_follow_score */
+    BELOW_POWER_OF_2(16), /* min_follow_match, unorm16 */
+    POWER_OF_2(8),        /* hold, 256 */
+    BELOW_POWER_OF_2(6),  /* backfill, below HSART_SEQ_MAX_LENGTH */
+    BELOW_POWER_OF_2(1)}; /* keep_path, 0 or 1 */
+
+#if HSART_SEQ_MAX_LENGTH != 64
+#error "option_max has HSART_SEQ_MAX_LENGTH as 2^6"
+#endif
 
 /* The options' place in the configuration: min_follow_score the fourth, keep_path the last (build stops). */
 #define OPTION_INDEX(field) \
@@ -52,7 +69,7 @@ int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
     const unsigned char *option = (const unsigned char *)c + offsetof(hsart_tracker_config_t, learn);
     size_t i;
     for (i = 0; i < sizeof option_max / sizeof option_max[0]; i++) {
-        if (*(const uint32_t *)(const void *)(option + 4u * i) > option_max[i]) {
+        if (*(const uint32_t *)(const void *)(option + 4u * i) > OPTION_MAX(option_max[i])) {
             return 0;
         }
     }
