@@ -79,7 +79,7 @@ int hsart_tracker_options_valid(const hsart_tracker_config_t *c)
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l)
 {
     hsart_status_t status;
-    size_t at = 0, capacity;
+    size_t at = 0, capacity = 0;
     l->dim = hsart_describe_length(&c->describe);
     if (l->dim == 0) {
         status = hs_bins_status(c->describe.hue_bins, c->describe.sat_bins);
@@ -108,11 +108,14 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
     }
     l->memory = c->memory;
     l->memory.dim = (uint32_t)l->dim; /* <= 131072, checked against HSART_ART_MAX_DIM by the memory */
-    status = hsart_art_buffer_lengths(&l->memory, &l->weights_len, &l->cells_len);
+    /* Both lengths start at 0 for clang-analyzer, which otherwise takes them as unwritten after the call
+     * (it passes l->memory, of the same *l, through a const pointer). */
+    l->weights_len = 0;
+    status = hsart_art_buffer_lengths(&l->memory, &l->weights_len, &capacity);
     if (status != HSART_OK) {
         return status;
     }
-    capacity = l->cells_len;
+    l->cells_len = capacity;
     /* capacity < 2^31 and length <= 64: the rows' element count fits 64 bits; compare in size_t. */
     if ((uint64_t)c->sequence.length * capacity > SIZE_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;
