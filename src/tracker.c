@@ -539,13 +539,14 @@ static uint32_t distance(const void *a, const void *b, int narrow, size_t n)
  */
 HSART_NOINLINE static int is_held(const hsart_tracker_t *tracker, const void *input, int narrow, size_t length, uint32_t *dist)
 {
-    const uint32_t mean = tracker->hold_mean;
-    /* p = stay * hold <= 2 * 256 (HSART_TRACKER_HOLD_STAY, init's range of hold). */
-    const uint32_t p = (tracker->held_frames > 0 ? HSART_TRACKER_HOLD_STAY : 1u) * tracker->config.hold;
+    uint32_t mean, p;
     if (tracker->hold_frames == 0) {
         return 0; /* no reference: the first frame, or the first since a restart */
     }
     *dist = distance(input, tracker->reference, narrow, length);
+    mean = tracker->hold_mean;
+    /* p = stay * hold <= 2 * 256 (HSART_TRACKER_HOLD_STAY, init's range of hold). */
+    p = (tracker->held_frames > 0 ? HSART_TRACKER_HOLD_STAY : 1u) * tracker->config.hold;
     /* dist * 256 < p * mean, in 32 bits: with mean = 256 mh + ml (ml < 256) it is dist < p mh + ceil(p ml
      * / 256) (dist is whole), and mean <= 2^30 keeps p mh <= 2^31 and the sum below 2^32. No division. */
     return tracker->hold_frames - 1u >= HSART_TRACKER_HOLD_WARMUP &&
