@@ -444,19 +444,21 @@ HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_de
     hsart_seq_decision_t *d = &decision->sequence;
     const hsart_tracker_config_t *c = &tracker->config;
     const hsart_seq_t *seq = &tracker->sequence;
-    const uint32_t best = d->best_frame, predicted = tracker->follow;
+    const uint32_t best = d->best_frame;
     uint32_t at = best; /* the frame the decision matches: the best, or the path's own (keep_path) */
     const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, d->frame, best)];
-    /* |best - predicted| <= tolerance as one compare: predicted - best + tolerance, modulo 2^32, is at most 2
-     * tolerance exactly then (it wraps when best lies above the prediction). 1 <= predicted <= t - 1 <=
-     * UINT32_MAX - 2 (a matched frame + 1, below this frame) and best <= t leave no other wrap. */
-    const int on_path = predicted != 0 && predicted - best + HSART_TRACKER_FOLLOW_TOLERANCE <=
-                                              2u * HSART_TRACKER_FOLLOW_TOLERANCE;
-    uint32_t measured;
+    uint32_t measured, predicted;
+    int on_path;
     decision->trajectory_match = trajectory_match(tracker, d->frame, best, slope);
     decision->recognised = recognised_frames(tracker, d->frame);
     /* The best frame lies in the history: the matcher scores only the frames it holds. */
     decision->follow_match = pair_match(tracker, d->frame, best, &measured);
+    predicted = tracker->follow;
+    /* |best - predicted| <= tolerance as one compare: predicted - best + tolerance, modulo 2^32, is at most 2
+     * tolerance exactly then (it wraps when best lies above the prediction). 1 <= predicted <= t - 1 <=
+     * UINT32_MAX - 2 (a matched frame + 1, below this frame) and best <= t leave no other wrap. */
+    on_path = predicted != 0 &&
+              predicted - best + HSART_TRACKER_FOLLOW_TOLERANCE <= 2u * HSART_TRACKER_FOLLOW_TOLERANCE;
     if (decision->trajectory_match < c->min_trajectory_match &&
         (c->min_recognised == 0 || decision->recognised < c->min_recognised)) {
         d->loop = false;
