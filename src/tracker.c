@@ -236,10 +236,11 @@ hsart_status_t hsart_tracker_restart(hsart_tracker_t *tracker)
     return status;
 }
 
-/* The cell that matches best (ties: the lowest index), or HSART_ART_NO_CELL for an empty memory. */
 #if HSART_ART_NO_CELL != -1
 #error "hsart_tracker_descriptor masks a cell to HSART_ART_NO_CELL as -1"
 #endif
+
+/* The cell that matches best (ties: the lowest index), or HSART_ART_NO_CELL for an empty memory. */
 static int32_t best_cell(const uint16_t *scores, uint32_t count)
 {
     uint32_t j, best = 0;
