@@ -3,16 +3,23 @@
 
 uint32_t hsart_div_small(uint64_t s, uint32_t n, unsigned bits)
 {
-    uint64_t d = (uint64_t)n << (bits - 1u);
-    uint32_t q = 0;
+    /*
+     * s shifted up by 32 - bits is below n * 2^32 (the quotient is below 2^bits), so its high word r, the first
+     * partial remainder, is below n. Each step brings the next bit of the low word into r (a bit carried out
+     * of r's top, when n > 2^31, makes it n or more) and sets that bit of the quotient when n fits: after
+     * `bits` steps the low word holds the quotient, shifted up into it from the zeros below s's bits.
+     */
+    const uint64_t shifted = s << (32u - bits);
+    uint32_t r = (uint32_t)(shifted >> 32), low = (uint32_t)shifted;
     unsigned i;
     for (i = 0; i < bits; i++) {
-        q <<= 1;
-        if (s >= d) {
-            s -= d;
-            q |= 1u;
+        const uint32_t carry = r >> 31;
+        r = r << 1 | low >> 31;
+        low <<= 1;
+        if (carry || r >= n) {
+            r -= n;
+            low |= 1u;
         }
-        d >>= 1;
     }
-    return q;
+    return low;
 }
