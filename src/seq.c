@@ -460,7 +460,7 @@ HSART_NOINLINE static void decide(hsart_seq_t *seq, const int32_t *q, uint32_t n
         }
     }
     decision->candidates = known;
-    if (known < seq->config.min_candidates || known == 0 || k == 0) {
+    if (known < seq->config.min_candidates) {
         return; /* no decision; known >= min_candidates >= 2 and 1 <= length otherwise (config_is_valid) */
     }
     /* mean = floor(sum / known), within the range of q */
@@ -490,7 +490,8 @@ HSART_NOINLINE static void decide(hsart_seq_t *seq, const int32_t *q, uint32_t n
     score = (uint32_t)(q[best_m] - mean) * (uint32_t)HSART_SEQ_ONE / (uint32_t)mad; /* < 2^30 */
     decision->best_frame = lowest + peak_centre(q, lo, hi, best_m, limit);
     decision->best_score = (int32_t)score;
-    decision->sequence_score = hsart_seq_floor_div(q[best_m], (int32_t)k);
+    /* floor(Q_best / length): |Q| <= 2^21 (seq.h, Formats), so Q_best + length * 2^21 is in [0, 2^28) */
+    decision->sequence_score = (int32_t)(((uint32_t)q[best_m] + (k << 21)) / k) - (1 << 21);
     decision->loop = decision->best_score >= seq->config.min_score;
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
 }
