@@ -390,20 +390,24 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
  * (examples/firmware/bench.py counts what it takes now). With HSART_SEQ_ZERO_TAILS no test of the cell: a
  * plain matcher's history holds cells below the capacity, and a row's cells it did not score are 0.
  */
-HSART_NOINLINE void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z,
-                                          uint32_t scored)
+HSART_NOINLINE void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at,
+                                          const hsart_seq_terms_row_t *row)
 {
-    do { /* sum < stop: the loop's test at its end, one branch an entry fewer */
-        const uint32_t cell = *at++;
 #if HSART_SEQ_ZERO_TAILS
-        (void)scored;
-        *sum += z[cell];
+    const int16_t *z = row;
+    do { /* sum < stop: the loop's test at its end, one branch an entry fewer */
+        *sum += z[*at++];
+    } while (++sum < stop);
 #else
+    const int16_t *z = row->z;
+    const uint32_t scored = row->scored;
+    do {
+        const uint32_t cell = *at++;
         if (cell < scored) {
             *sum += z[cell];
         }
-#endif
     } while (++sum < stop);
+#endif
 }
 
 /* 1 when the frame in history slot h is filed under a cell that is away (its entry is the capacity, wm.h). */
@@ -521,19 +525,42 @@ int32_t hsart_seq_path_frame(const hsart_seq_t *seq, uint32_t t, uint32_t from, 
 
 /*
  * The plain matcher's scores term by term (seq_block.h), where the diagonals (seq_diag.c) do not take the
- * configuration or the history: out of line, so that its block's sums are not in hsart_seq_update's frame
- * while the diagonals run (the stack budget is for the deepest path).
+ * configuration or the history, and hsart_seq_best_slope's one candidate a slope at a time: out of line, so
+ * that its block's sums are not in hsart_seq_update's frame while the diagonals run (the stack budget is for
+ * the deepest path), and one copy for both callers.
  */
-HSART_NOINLINE static void block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t n, uint32_t lowest,
-                                        uint32_t slot, uint32_t slot_m)
+HSART_NOINLINE void hsart_seq_plain_scores(const hsart_seq_t *seq, uint32_t m0, uint32_t n, uint32_t from_slope,
+                                           uint32_t to_slope, int32_t *out)
 {
-    seq_all_scores(seq, t, n, lowest, slot, slot_m, seq->candidate_scores, 0);
+    const uint32_t t = seq->next - 1u; /* the last update's frame */
+    seq_scores_from(seq, t, m0, n, t + 1u - hsart_seq_reach(seq), t % seq->config.length, m0 % seq->history_frames,
+                    from_slope, to_slope, out, 0);
+}
+
+/*
+ * Frame t, filed under cell: its row of z from its scores (normalize, centre_on_cells) and its history
+ * entry. Out of line: what it holds is not in hsart_seq_update's frame while the scorers run (the stack
+ * budget is for the deepest path).
+ */
+HSART_NOINLINE static void file_frame(hsart_seq_t *seq, uint32_t t, uint32_t cell, const uint16_t *scores,
+                                      uint32_t scored)
+{
+    const uint32_t slot = t % seq->config.length;
+    int16_t *row = seq->rows + (size_t)slot * seq->capacity;
+    normalize(row, scores, scored, seq->capacity);
+    if (seq->config.cell_mean_window > 0) {
+        centre_on_cells(seq, row, scored);
+    }
+    seq->scored[slot] = scored;
+    hsart_seq_history_set(seq, t % seq->history_frames, cell);
+    seq->next = t + 1;
+    seq->seen += seq->seen < UINT32_MAX;
 }
 
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
                                 uint32_t scored, hsart_seq_decision_t *decision)
 {
-    uint32_t t, n, lowest, reach, slot, slot_m;
+    uint32_t t, n, lowest, reach, slot_m;
 
     if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
         return HSART_ERR_NULL_POINTER;
@@ -559,15 +586,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         seq->start = t;
     }
 
-    slot = t % seq->config.length;
-    normalize(seq->rows + (size_t)slot * seq->capacity, scores, scored, seq->capacity);
-    if (seq->config.cell_mean_window > 0) {
-        centre_on_cells(seq, seq->rows + (size_t)slot * seq->capacity, scored);
-    }
-    seq->scored[slot] = scored;
-    hsart_seq_history_set(seq, t % seq->history_frames, (uint32_t)result->cell);
-    seq->next = t + 1;
-    seq->seen += seq->seen < UINT32_MAX;
+    file_frame(seq, t, (uint32_t)result->cell, scores, scored);
 
     memset(decision, 0, sizeof *decision);
     decision->frame = t;
@@ -590,7 +609,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         const uint32_t queries = t - seq->start, count = seq->config.length <= queries ? seq->config.length : queries + 1u;
         seq_plan_t plan;
         if (seq_plan(&seq->config, count, &plan)) {
-            seq_scores_avx2(seq, &plan, count, slot, slot_m, reach, n, seq->candidate_scores);
+            seq_scores_avx2(seq, &plan, count, t % seq->config.length, slot_m, reach, n, seq->candidate_scores);
             decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
             return HSART_OK;
         }
@@ -600,10 +619,10 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         seq->score_candidates(seq, t, n, seq->candidate_scores);
 #ifndef HSART_NO_SEQ_DIAG
     } else if (seq->diag.usable && seq->history_width == 2u && t - seq->start + 1u >= seq->config.length) {
-        hsart_seq_diag_scores(seq, n, reach, slot, slot_m);
+        hsart_seq_diag_scores(seq, n, reach, t % seq->config.length, slot_m);
 #endif
     } else {
-        block_scores(seq, t, n, lowest, slot, slot_m);
+        hsart_seq_plain_scores(seq, lowest, n, 0, seq->config.slope_count, seq->candidate_scores);
     }
     decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
     return HSART_OK;

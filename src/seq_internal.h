@@ -72,10 +72,27 @@ static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
 #define HSART_SEQ_ZERO_TAILS 1
 #endif
 
+/* What hsart_seq_add_terms16 reads of a row: with HSART_SEQ_ZERO_TAILS its z alone (it tests no cell), without
+ * its z and its scored cells; by pointer, so that the call has four arguments, all in registers (none on the
+ * stack of the plain matcher's deepest frame, seq_block.h). */
+#if HSART_SEQ_ZERO_TAILS
+typedef int16_t hsart_seq_terms_row_t;
+#else
+typedef hsart_seq_diag_row_t hsart_seq_terms_row_t;
+#endif
+
 /* sum[j] += z[cell] for the 16-bit history entries cell = at[j] of sum[0 .. stop - sum), sum < stop, where
- * cell < scored (with HSART_SEQ_ZERO_TAILS, for every cell below the capacity): the inner loop of a plain
- * matcher's scores (seq_block.h), over entries that do not wrap. Out of line (seq.c). */
-void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z, uint32_t scored);
+ * cell < scored (with HSART_SEQ_ZERO_TAILS, for every cell below the capacity), z and scored those of the row:
+ * the inner loop of a plain matcher's scores (seq_block.h), over entries that do not wrap. Out of line
+ * (seq.c). */
+void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const hsart_seq_terms_row_t *row);
+
+/* Q(t, m) over the slopes from_slope .. to_slope - 1 (from_slope < to_slope <= slope_count) of the n candidates
+ * m0 .. m0 + n - 1 of the last update (frame t = next - 1, whose history's oldest frame is lowest: lowest <= m0,
+ * m0 + n <= t) into out, the terms of frames away counted 0: the plain matcher's, term by term (seq_block.h,
+ * seq.c), for hsart_seq_update and hsart_seq_best_slope. */
+void hsart_seq_plain_scores(const hsart_seq_t *seq, uint32_t m0, uint32_t n, uint32_t from_slope, uint32_t to_slope,
+                            int32_t *out);
 
 /* The index in config.slopes of the slope whose trajectory from candidate m scores best for query frame t
  * (Q_v(t, m) of docs/contract.md 6.3, the terms of frames away counted 0; ties: the first), for frames
