@@ -52,8 +52,9 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
         return HSART_ERR_NULL_POINTER;
     }
     memset(seq, 0, sizeof *seq);
+    /* the cells' buffers may be NULL without cells; tested without branches (one path after it, not two) */
     if (config == NULL || history == NULL || candidate_scores == NULL ||
-        ((rows == NULL || cell_means == NULL) && capacity > 0)) {
+        ((capacity > 0) & ((rows == NULL) | (cell_means == NULL)))) {
         return HSART_ERR_NULL_POINTER;
     }
     if (!config_is_valid(config)) {
@@ -62,8 +63,8 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
     if (capacity > HSART_ART_MAX_CAPACITY || history_frames == 0) {
         return HSART_ERR_CAPACITY;
     }
-    /* length <= 64 and capacity < 2^31: the product fits 64 bits; compare with size_t. */
-    if ((uint64_t)config->length * capacity > SIZE_MAX / sizeof(int16_t)) {
+    /* length x capacity elements of int16_t within size_t: capacity <= floor(max / length), length >= 1 */
+    if (capacity > SIZE_MAX / sizeof(int16_t) / config->length) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
     if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, capacity) || cell_means_len < capacity ||
