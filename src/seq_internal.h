@@ -32,10 +32,11 @@ static inline uint32_t hsart_seq_off(uint32_t slope, uint32_t i)
     return (slope * i + 128u) >> 8;
 }
 
-/* floor(a / b) for b > 0, toward minus infinity. */
+/* floor(a / b) for b > 0, toward minus infinity: C99's quotient toward zero, less 1 when the remainder is
+ * negative (a < 0, not a multiple of b). One division (__aeabi_idivmod gives both on Cortex-M0). */
 static inline int32_t hsart_seq_floor_div(int32_t a, int32_t b)
 {
-    return a >= 0 ? a / b : -(int32_t)(((0u - (uint32_t)a) + (uint32_t)b - 1u) / (uint32_t)b); /* 0u - a: |a| */
+    return a / b - (a % b < 0);
 }
 
 /* Frames still in the history after an update: min(seen, history_frames); they are [t + 1 - reach, t]
