@@ -465,8 +465,9 @@ HSART_NOINLINE static void decide(hsart_seq_t *seq, const int32_t *q, uint32_t n
         }
     }
     decision->candidates = known;
-    if (known < seq->config.min_candidates) {
-        return; /* no decision; known >= min_candidates >= 2 and 1 <= length otherwise (config_is_valid) */
+    if (known < seq->config.min_candidates || k == 0) {
+        return; /* no decision; known >= min_candidates >= 2 and 1 <= length otherwise (config_is_valid; k tested
+                 * for the static analyser, which does not see that) */
     }
     /* mean = floor(sum / known), within the range of q */
     mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, known, 24u)
