@@ -52,8 +52,9 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
         return HSART_ERR_NULL_POINTER;
     }
     memset(seq, 0, sizeof *seq);
+    /* the cells' buffers may be NULL without cells; tested without branches (one path after it, not two) */
     if (config == NULL || history == NULL || candidate_scores == NULL ||
-        ((rows == NULL || cell_means == NULL) && capacity > 0)) {
+        ((capacity > 0) & ((rows == NULL) | (cell_means == NULL)))) {
         return HSART_ERR_NULL_POINTER;
     }
     if (!config_is_valid(config)) {
@@ -62,8 +63,8 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
     if (capacity > HSART_ART_MAX_CAPACITY || history_frames == 0) {
         return HSART_ERR_CAPACITY;
     }
-    /* length <= 64 and capacity < 2^31: the product fits 64 bits; compare with size_t. */
-    if ((uint64_t)config->length * capacity > SIZE_MAX / sizeof(int16_t)) {
+    /* length x capacity elements of int16_t within size_t: capacity <= floor(max / length), length >= 1 */
+    if (capacity > SIZE_MAX / sizeof(int16_t) / config->length) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
     if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, capacity) || cell_means_len < capacity ||
@@ -390,20 +391,24 @@ __attribute__((target("avx2"))) static void seq_scores_avx2(const hsart_seq_t *s
  * (examples/firmware/bench.py counts what it takes now). With HSART_SEQ_ZERO_TAILS no test of the cell: a
  * plain matcher's history holds cells below the capacity, and a row's cells it did not score are 0.
  */
-HSART_NOINLINE void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at, const int16_t *z,
-                                          uint32_t scored)
+HSART_NOINLINE void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at,
+                                          const hsart_seq_terms_row_t *row)
 {
-    do { /* sum < stop: the loop's test at its end, one branch an entry fewer */
-        const uint32_t cell = *at++;
 #if HSART_SEQ_ZERO_TAILS
-        (void)scored;
-        *sum += z[cell];
+    const int16_t *z = row;
+    do { /* sum < stop: the loop's test at its end, one branch an entry fewer */
+        *sum += z[*at++];
+    } while (++sum < stop);
 #else
+    const int16_t *z = row->z;
+    const uint32_t scored = row->scored;
+    do {
+        const uint32_t cell = *at++;
         if (cell < scored) {
             *sum += z[cell];
         }
-#endif
     } while (++sum < stop);
+#endif
 }
 
 /* 1 when the frame in history slot h is filed under a cell that is away (its entry is the capacity, wm.h). */
@@ -460,8 +465,9 @@ HSART_NOINLINE static void decide(hsart_seq_t *seq, const int32_t *q, uint32_t n
         }
     }
     decision->candidates = known;
-    if (known < seq->config.min_candidates || known == 0 || k == 0) {
-        return; /* no decision; known >= min_candidates >= 2 and 1 <= length otherwise (config_is_valid) */
+    if (known < seq->config.min_candidates || k == 0) {
+        return; /* no decision; known >= min_candidates >= 2 and 1 <= length otherwise (config_is_valid; k tested
+                 * for the static analyser, which does not see that) */
     }
     /* mean = floor(sum / known), within the range of q */
     mean = sum >= 0 ? (int32_t)hsart_div_small((uint64_t)sum, known, 24u)
@@ -490,7 +496,8 @@ HSART_NOINLINE static void decide(hsart_seq_t *seq, const int32_t *q, uint32_t n
     score = (uint32_t)(q[best_m] - mean) * (uint32_t)HSART_SEQ_ONE / (uint32_t)mad; /* < 2^30 */
     decision->best_frame = lowest + peak_centre(q, lo, hi, best_m, limit);
     decision->best_score = (int32_t)score;
-    decision->sequence_score = hsart_seq_floor_div(q[best_m], (int32_t)k);
+    /* floor(Q_best / length): |Q| <= 2^21 (seq.h, Formats), so Q_best + length * 2^21 is in [0, 2^28) */
+    decision->sequence_score = (int32_t)(((uint32_t)q[best_m] + (k << 21)) / k) - (1 << 21);
     decision->loop = decision->best_score >= seq->config.min_score;
     decision->matched_frame = decision->loop ? decision->best_frame : HSART_SEQ_NO_FRAME;
 }
@@ -520,19 +527,42 @@ int32_t hsart_seq_path_frame(const hsart_seq_t *seq, uint32_t t, uint32_t from, 
 
 /*
  * The plain matcher's scores term by term (seq_block.h), where the diagonals (seq_diag.c) do not take the
- * configuration or the history: out of line, so that its block's sums are not in hsart_seq_update's frame
- * while the diagonals run (the stack budget is for the deepest path).
+ * configuration or the history, and hsart_seq_best_slope's one candidate a slope at a time: out of line, so
+ * that its block's sums are not in hsart_seq_update's frame while the diagonals run (the stack budget is for
+ * the deepest path), and one copy for both callers.
  */
-HSART_NOINLINE static void block_scores(const hsart_seq_t *seq, uint32_t t, uint32_t n, uint32_t lowest,
-                                        uint32_t slot, uint32_t slot_m)
+HSART_NOINLINE void hsart_seq_plain_scores(const hsart_seq_t *seq, uint32_t m0, uint32_t n, uint32_t from_slope,
+                                           uint32_t to_slope, int32_t *out)
 {
-    seq_all_scores(seq, t, n, lowest, slot, slot_m, seq->candidate_scores, 0);
+    const uint32_t t = seq->next - 1u; /* the last update's frame */
+    seq_scores_from(seq, t, m0, n, t + 1u - hsart_seq_reach(seq), t % seq->config.length, m0 % seq->history_frames,
+                    from_slope, to_slope, out, 0);
+}
+
+/*
+ * Frame t, filed under cell: its row of z from its scores (normalize, centre_on_cells) and its history
+ * entry. Out of line: what it holds is not in hsart_seq_update's frame while the scorers run (the stack
+ * budget is for the deepest path).
+ */
+HSART_NOINLINE static void file_frame(hsart_seq_t *seq, uint32_t t, uint32_t cell, const uint16_t *scores,
+                                      uint32_t scored)
+{
+    const uint32_t slot = t % seq->config.length;
+    int16_t *row = seq->rows + (size_t)slot * seq->capacity;
+    normalize(row, scores, scored, seq->capacity);
+    if (seq->config.cell_mean_window > 0) {
+        centre_on_cells(seq, row, scored);
+    }
+    seq->scored[slot] = scored;
+    hsart_seq_history_set(seq, t % seq->history_frames, cell);
+    seq->next = t + 1;
+    seq->seen += seq->seen < UINT32_MAX;
 }
 
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
                                 uint32_t scored, hsart_seq_decision_t *decision)
 {
-    uint32_t t, n, lowest, reach, slot, slot_m;
+    uint32_t t, n, lowest, reach, slot_m;
 
     if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
         return HSART_ERR_NULL_POINTER;
@@ -558,15 +588,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         seq->start = t;
     }
 
-    slot = t % seq->config.length;
-    normalize(seq->rows + (size_t)slot * seq->capacity, scores, scored, seq->capacity);
-    if (seq->config.cell_mean_window > 0) {
-        centre_on_cells(seq, seq->rows + (size_t)slot * seq->capacity, scored);
-    }
-    seq->scored[slot] = scored;
-    hsart_seq_history_set(seq, t % seq->history_frames, (uint32_t)result->cell);
-    seq->next = t + 1;
-    seq->seen += seq->seen < UINT32_MAX;
+    file_frame(seq, t, (uint32_t)result->cell, scores, scored);
 
     memset(decision, 0, sizeof *decision);
     decision->frame = t;
@@ -589,7 +611,7 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         const uint32_t queries = t - seq->start, count = seq->config.length <= queries ? seq->config.length : queries + 1u;
         seq_plan_t plan;
         if (seq_plan(&seq->config, count, &plan)) {
-            seq_scores_avx2(seq, &plan, count, slot, slot_m, reach, n, seq->candidate_scores);
+            seq_scores_avx2(seq, &plan, count, t % seq->config.length, slot_m, reach, n, seq->candidate_scores);
             decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
             return HSART_OK;
         }
@@ -599,10 +621,10 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         seq->score_candidates(seq, t, n, seq->candidate_scores);
 #ifndef HSART_NO_SEQ_DIAG
     } else if (seq->diag.usable && seq->history_width == 2u && t - seq->start + 1u >= seq->config.length) {
-        hsart_seq_diag_scores(seq, n, reach, slot, slot_m);
+        hsart_seq_diag_scores(seq, n, reach, t % seq->config.length, slot_m);
 #endif
     } else {
-        block_scores(seq, t, n, lowest, slot, slot_m);
+        hsart_seq_plain_scores(seq, lowest, n, 0, seq->config.slope_count, seq->candidate_scores);
     }
     decide(seq, seq->candidate_scores, n, slot_m, lowest, decision);
     return HSART_OK;
