@@ -180,8 +180,9 @@ typedef struct patch {
 #endif
 
 /*
- * Count the bins of one patch of an 8-bit format. Called with constant
- * offsets (see count_patch) so that the compiler specialises each format.
+ * Count the bins of one patch of an 8-bit format, its channels at byte
+ * offsets ro, go, bo of pixels of `size` bytes. One loop serves the four
+ * formats: an index register costs a load no more than a constant offset.
  */
 static inline void count_888(const hsart_image_t *image, const patch_t *p, uint32_t step, uint32_t ro,
                              uint32_t go, uint32_t bo, uint32_t size, uint32_t nh, uint32_t ns,
@@ -432,25 +433,15 @@ static bool count_patch(const hsart_image_t *image, const patch_t *p, const hsar
     }
 #endif
     (void)avx2;
-    switch (image->format) {
-    case HSART_PIXEL_RGB888:
-        count_888(image, p, step, 0, 1, 2, 3, nh, ns, hist);
-        break;
-    case HSART_PIXEL_BGR888:
-        count_888(image, p, step, 2, 1, 0, 3, nh, ns, hist);
-        break;
-    case HSART_PIXEL_RGBA8888:
-        count_888(image, p, step, 0, 1, 2, 4, nh, ns, hist);
-        break;
-    case HSART_PIXEL_BGRA8888:
-        count_888(image, p, step, 2, 1, 0, 4, nh, ns, hist);
-        break;
-    case HSART_PIXEL_RGB565:
+    if (image->format == HSART_PIXEL_RGB565) {
         if (c->table565 != NULL) {
             return count_565_table(image, p, step, c->table565, nh * ns, hist);
         }
         count_565(image, p, step, nh, ns, hist);
-        break;
+    } else {
+        /* The 8-bit formats through their channel offsets: one loop for the four (validate knew the format). */
+        const hs_channel_offsets_t o = hs_channel_offsets((hsart_pixel_format_t)image->format);
+        count_888(image, p, step, o.r, o.g, o.b, o.size, nh, ns, hist);
     }
     return true;
 }
@@ -469,12 +460,13 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
 {
     roi_t roi;
     hsart_status_t status = validate(image, config, &roi);
-    const size_t bins = hsart_describe_scratch_length(config);
 #if HSART_SIMD_AVX2
     const bool avx2 = hsart_cpu_has_avx2();
 #else
     const bool avx2 = false;
 #endif
+    size_t bins, length;
+    uint16_t *patch_out = out;
     uint32_t i, j;
 
     if (status != HSART_OK) {
@@ -483,13 +475,16 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
     if (scratch == NULL || out == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (scratch_len < bins || out_len < hsart_describe_length(config)) {
+    /* The configuration is valid here: the two lengths without hsart_describe_*length's checks again. */
+    bins = HSART_DESCRIBE_SCRATCH_LENGTH(config->hue_bins, config->sat_bins);
+    length = HSART_DESCRIBE_LENGTH(config->grid_cols, config->grid_rows, config->hue_bins, config->sat_bins);
+    if (scratch_len < bins || out_len < length) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     for (j = 0; j < config->grid_rows; j++) {
         const uint32_t top = split(j, roi.height, config->grid_rows);
         const uint32_t bottom = split(j + 1, roi.height, config->grid_rows);
-        for (i = 0; i < config->grid_cols; i++) {
+        for (i = 0; i < config->grid_cols; i++, patch_out += bins) {
             const uint32_t left = split(i, roi.width, config->grid_cols);
             const uint32_t right = split(i + 1, roi.width, config->grid_cols);
             const uint32_t step = config->step;
@@ -505,7 +500,7 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
             memset(scratch, 0, bins * sizeof *scratch);
             if (!count_patch(image, &p, config, avx2, scratch)) {
                 /* A corrupted table, found only now: no descriptor, the patches done so far undone. */
-                memset(out, 0, hsart_describe_length(config) * sizeof *out);
+                memset(out, 0, length * sizeof *out);
                 return HSART_ERR_BIN_TABLE;
             }
 
@@ -516,7 +511,7 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
                     n = scratch[k] > n ? scratch[k] : n;
                 }
             }
-            normalize(scratch, bins, n, out + ((size_t)j * config->grid_cols + i) * bins);
+            normalize(scratch, bins, n, patch_out);
         }
     }
     return HSART_OK;
