@@ -98,11 +98,14 @@ static uint32_t track_runs(hsart_loop_cell_t *cell, bool is_new, uint32_t t, uin
     return offset > cell->old_last - cell->old_first ? cell->old_last : cell->old_first + offset;
 }
 
-/* Do consecutive candidates advance together: |(m_b - m_a) - (t_b - t_a)| <= tolerance? */
-static bool consistent(const hsart_loop_candidate_t *a, const hsart_loop_candidate_t *b, uint32_t tolerance)
+/*
+ * Do consecutive candidates advance together: |(m_b - m_a) - elapsed| <= tolerance, elapsed = t_b - t_a?
+ * As one unsigned compare, drift + tolerance <= 2 * tolerance, in 64 bits (m_b - m_a takes 33).
+ */
+static bool consistent(uint32_t matched_a, uint32_t matched_b, uint32_t elapsed, uint32_t tolerance)
 {
-    int64_t drift = ((int64_t)b->matched - a->matched) - ((int64_t)b->frame - a->frame);
-    return drift <= (int64_t)tolerance && drift >= -(int64_t)tolerance;
+    const int64_t drift = (int64_t)matched_b - matched_a - elapsed;
+    return (uint64_t)(drift + tolerance) <= 2u * tolerance;
 }
 
 hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *result,
@@ -111,7 +114,7 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
     const uint32_t t = result ? result->frame : 0;
     const uint32_t k = loop ? loop->config.consistency : 0;
     hsart_loop_candidate_t c;
-    uint32_t i, sum = 0;
+    uint32_t i, sum = 0, elapsed;
 
     if (loop == NULL || result == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
@@ -145,8 +148,9 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
     decision->candidate_score = c.score;
 
     /* Extend the chain when a candidate at most max_gap frames back leads to this one. */
-    if (loop->chain_length > 0 && t - loop->chain[loop->chain_head].frame <= loop->config.max_gap &&
-        consistent(&loop->chain[loop->chain_head], &c, loop->config.tolerance)) {
+    elapsed = t - loop->chain[loop->chain_head].frame; /* >= 1 in a chain: t is above last_frame */
+    if (loop->chain_length > 0 && elapsed <= loop->config.max_gap &&
+        consistent(loop->chain[loop->chain_head].matched, c.matched, elapsed, loop->config.tolerance)) {
         loop->chain_length += loop->chain_length < k;
     } else {
         loop->chain_length = 1;
