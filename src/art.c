@@ -4,7 +4,6 @@
 
 #include "art_internal.h"
 #include "art_match.h"
-#include "div_internal.h"
 #include "hsart/art.h"
 
 #define UNORM16_ONE 65535u
@@ -303,8 +302,8 @@ static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narr
         }
     }
     result->match = match;
-    /* match <= input_norm < 2^32: the product fits 64 bits, the quotient 16 bits. */
-    result->match_q = (uint16_t)hsart_div_small((uint64_t)match * UNORM16_ONE, input_norm, 17u);
+    /* floor(match * 65535 / input_norm) with input_norm = dim * 65535: floor(match / dim) <= 65535. */
+    result->match_q = (uint16_t)(match / dim);
     return HSART_OK;
 }
 

@@ -2,6 +2,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "compiler.h"
 #include "div_internal.h"
 #include "hs_bin_run.h"
 #include "hs_internal.h"
@@ -54,23 +55,6 @@ size_t hsart_describe_length(const hsart_describe_config_t *config)
     return HSART_DESCRIBE_LENGTH(config->grid_cols, config->grid_rows, config->hue_bins, config->sat_bins);
 }
 
-/* Number of multiples of step in [begin, end): offsets counted in a patch. */
-static uint32_t counted(uint32_t begin, uint32_t end, uint32_t step)
-{
-    uint32_t first = begin / step + (begin % step != 0);
-    uint32_t past = end / step + (end % step != 0);
-    return past > first ? past - first : 0;
-}
-
-/*
- * The first multiple of step at or after begin. Only called for a non-empty
- * patch, where that multiple is below the patch end (< 65536): no overflow.
- */
-static uint32_t first_multiple(uint32_t begin, uint32_t step)
-{
-    return (begin / step + (begin % step != 0)) * step;
-}
-
 /* Start offset (from the ROI origin) of cell `i` of `n` over `length`. */
 static uint32_t split(uint32_t i, uint32_t length, uint32_t n)
 {
@@ -78,12 +62,31 @@ static uint32_t split(uint32_t i, uint32_t length, uint32_t n)
     return i * length / n;
 }
 
-/* 1 when each of the n parts of a side of `length` pixels counts at least one pixel at `step`. */
-static int every_part_counted(uint32_t length, uint32_t n, uint32_t step)
+/* ceil(x / step): the multiples of step below x. */
+static uint32_t multiples_below(uint32_t x, uint32_t step)
 {
-    uint32_t i;
+    return x / step + (x % step != 0);
+}
+
+/*
+ * Part i of the n parts of a side of `length` pixels: the number of its offsets counted at `step` (the
+ * multiples of step in [split(i), split(i + 1))), and in *first the first of them. *first is meaningful
+ * only for a part that counts any: then it is below the part's end (< 65536), and cannot overflow.
+ */
+static uint32_t part_counted(uint32_t i, uint32_t n, uint32_t length, uint32_t step, uint32_t *first)
+{
+    const uint32_t first_index = multiples_below(split(i, length, n), step);
+    const uint32_t past = multiples_below(split(i + 1u, length, n), step);
+    *first = first_index * step;
+    return past > first_index ? past - first_index : 0;
+}
+
+/* 1 when each of the n parts of a side of `length` pixels counts at least one pixel at `step`. */
+static HSART_NOINLINE int every_part_counted(uint32_t length, uint32_t n, uint32_t step)
+{
+    uint32_t i, first;
     for (i = 0; i < n; i++) {
-        if (counted(split(i, length, n), split(i + 1, length, n), step) == 0) {
+        if (part_counted(i, n, length, step, &first) == 0) {
             return 0;
         }
     }
@@ -482,20 +485,15 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     for (j = 0; j < config->grid_rows; j++) {
-        const uint32_t top = split(j, roi.height, config->grid_rows);
-        const uint32_t bottom = split(j + 1, roi.height, config->grid_rows);
         for (i = 0; i < config->grid_cols; i++, patch_out += bins) {
-            const uint32_t left = split(i, roi.width, config->grid_cols);
-            const uint32_t right = split(i + 1, roi.width, config->grid_cols);
-            const uint32_t step = config->step;
             patch_t p;
             uint32_t n;
             size_t k;
 
-            p.x0 = roi.x + first_multiple(left, step);
-            p.columns = counted(left, right, step);
-            p.y0 = roi.y + first_multiple(top, step);
-            p.rows = counted(top, bottom, step);
+            p.columns = part_counted(i, config->grid_cols, roi.width, config->step, &p.x0);
+            p.rows = part_counted(j, config->grid_rows, roi.height, config->step, &p.y0);
+            p.x0 += roi.x;
+            p.y0 += roi.y;
 
             memset(scratch, 0, bins * sizeof *scratch);
             if (!count_patch(image, &p, config, avx2, scratch)) {
