@@ -45,16 +45,8 @@ hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *co
     return hsart_loop_reset(loop);
 }
 
-/* A cell this detector has not seen active: no run yet. */
-static void forget_runs(hsart_loop_cell_t *cell)
-{
-    cell->run_first = cell->run_last = HSART_LOOP_NO_FRAME;
-    cell->old_first = cell->old_last = HSART_LOOP_NO_FRAME;
-}
-
 hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
 {
-    uint32_t i;
     if (loop == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
@@ -65,9 +57,10 @@ hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
     loop->chain_head = 0;
     loop->last_frame = HSART_LOOP_NO_FRAME;
     /* Every cell, not only the ones committed later: a memory loaded from a
-     * blob activates cells this detector never saw committed. */
-    for (i = 0; i < loop->capacity; i++) {
-        forget_runs(&loop->cells[i]);
+     * blob activates cells this detector never saw committed. No run yet:
+     * all four frames HSART_LOOP_NO_FRAME, all bits set. */
+    if (loop->capacity > 0) {
+        memset(loop->cells, 0xFF, (size_t)loop->capacity * sizeof *loop->cells);
     }
     return HSART_OK;
 }
