@@ -368,20 +368,20 @@ __attribute__((target("avx2"), always_inline)) static inline void count_avx2_bod
 __attribute__((target("avx2"))) static void count_avx2(const hsart_image_t *image, const patch_t *p,
                                                        uint32_t nh, uint32_t ns, uint32_t *hist)
 {
-    const hs_channel_offsets_t o = hs_channel_offsets((hsart_pixel_format_t)image->format);
+    const hs_channel_offsets_t *o = hs_channel_offsets((hsart_pixel_format_t)image->format);
     const int fixed = nh == 8u && ns == 4u;
-    switch (image->format == HSART_PIXEL_RGB565 ? 2u : o.size) {
+    switch (o->size) {
     case 2u:
         fixed ? count_avx2_body(image, p, 2u, 0, 0, 0, 8u, 4u, hist)
               : count_avx2_body(image, p, 2u, 0, 0, 0, nh, ns, hist);
         break;
     case 3u:
-        fixed ? count_avx2_body(image, p, 3u, o.r, o.g, o.b, 8u, 4u, hist)
-              : count_avx2_body(image, p, 3u, o.r, o.g, o.b, nh, ns, hist);
+        fixed ? count_avx2_body(image, p, 3u, o->r, o->g, o->b, 8u, 4u, hist)
+              : count_avx2_body(image, p, 3u, o->r, o->g, o->b, nh, ns, hist);
         break;
     default:
-        fixed ? count_avx2_body(image, p, 4u, o.r, o.g, o.b, 8u, 4u, hist)
-              : count_avx2_body(image, p, 4u, o.r, o.g, o.b, nh, ns, hist);
+        fixed ? count_avx2_body(image, p, 4u, o->r, o->g, o->b, 8u, 4u, hist)
+              : count_avx2_body(image, p, 4u, o->r, o->g, o->b, nh, ns, hist);
         break;
     }
 }
@@ -443,8 +443,8 @@ static bool count_patch(const hsart_image_t *image, const patch_t *p, const hsar
         count_565(image, p, step, nh, ns, hist);
     } else {
         /* The 8-bit formats through their channel offsets: one loop for the four (validate knew the format). */
-        const hs_channel_offsets_t o = hs_channel_offsets((hsart_pixel_format_t)image->format);
-        count_888(image, p, step, o.r, o.g, o.b, o.size, nh, ns, hist);
+        const hs_channel_offsets_t *o = hs_channel_offsets((hsart_pixel_format_t)image->format);
+        count_888(image, p, step, o->r, o->g, o->b, o->size, nh, ns, hist);
     }
     return true;
 }

@@ -3,30 +3,26 @@
 
 #include "hs_internal.h"
 
-/* Indexed by hsart_pixel_format_t: the four 8-bit formats. */
-static const hs_channel_offsets_t offsets_8bit[] = {
+/* Indexed by hsart_pixel_format_t, then the entry of an unknown format. */
+static const hs_channel_offsets_t formats[] = {
     {0, 1, 2, 3}, /* HSART_PIXEL_RGB888 */
     {2, 1, 0, 3}, /* HSART_PIXEL_BGR888 */
     {0, 1, 2, 4}, /* HSART_PIXEL_RGBA8888 */
     {2, 1, 0, 4}, /* HSART_PIXEL_BGRA8888 */
+    {0, 0, 0, 2}, /* HSART_PIXEL_RGB565: a size, no byte offsets */
+    {0, 0, 0, 0}, /* unknown */
 };
 
-hs_channel_offsets_t hs_channel_offsets(hsart_pixel_format_t format)
+const hs_channel_offsets_t *hs_channel_offsets(hsart_pixel_format_t format)
 {
-    const hs_channel_offsets_t none = {0, 0, 0, 0};
+    const unsigned unknown = sizeof formats / sizeof formats[0] - 1u;
     /* An enum may hold any int: compare as unsigned so negatives are refused too. */
-    if ((unsigned)format < sizeof offsets_8bit / sizeof offsets_8bit[0]) {
-        return offsets_8bit[format];
-    }
-    return none;
+    return &formats[(unsigned)format < unknown ? (unsigned)format : unknown];
 }
 
 size_t hsart_pixel_size(hsart_pixel_format_t format)
 {
-    if (format == HSART_PIXEL_RGB565) {
-        return 2;
-    }
-    return hs_channel_offsets(format).size;
+    return hs_channel_offsets(format)->size;
 }
 
 hsart_status_t hsart_image_validate(const hsart_image_t *image)

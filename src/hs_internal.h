@@ -106,14 +106,14 @@ static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t
 }
 
 /*
- * Byte offsets of R, G and B inside a pixel of an 8-bit format; the RGB565
- * entry is unused. Indexed by hsart_pixel_format_t.
+ * Byte offsets of R, G and B inside a pixel of an 8-bit format (0 for
+ * RGB565, whose channels are bit fields), and the pixel's size in bytes.
  */
 typedef struct hs_channel_offsets {
     uint8_t r, g, b, size;
 } hs_channel_offsets_t;
 
-/* Offsets of an 8-bit format; 0 in .size for RGB565 or an unknown format. */
-hs_channel_offsets_t hs_channel_offsets(hsart_pixel_format_t format);
+/* Offsets and size of a format (hsart_pixel_size); all 0 for an unknown format. Never NULL. */
+const hs_channel_offsets_t *hs_channel_offsets(hsart_pixel_format_t format);
 
 #endif /* HSART_HS_INTERNAL_H */

@@ -30,10 +30,10 @@ hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t hue_bins, 
     if (bins_len < (size_t)image->width * image->height) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
-    o = hs_channel_offsets(image->format);
+    o = *hs_channel_offsets(image->format); /* a copy: the stores to bins cannot change it */
 #if HSART_SIMD_AVX2
     if (hsart_cpu_has_avx2()) {
-        const uint32_t size = image->format == HSART_PIXEL_RGB565 ? 2u : o.size;
+        const uint32_t size = o.size;
         for (y = 0; y < image->height; y++) {
             hs_bin_run_avx2((const uint8_t *)image->data + (size_t)y * image->stride, image->width, size, o.r, o.g,
                             o.b, hue_bins, sat_bins, bins + (size_t)y * image->width);
