@@ -49,10 +49,11 @@ size_t hsart_describe_scratch_length(const hsart_describe_config_t *config)
 
 size_t hsart_describe_length(const hsart_describe_config_t *config)
 {
-    if (config == NULL || !bins_valid(config) || !grid_valid(config)) {
+    const size_t bins = hsart_describe_scratch_length(config); /* 0: no config, or bins out of range */
+    if (bins == 0 || !grid_valid(config)) {
         return 0;
     }
-    return HSART_DESCRIBE_LENGTH(config->grid_cols, config->grid_rows, config->hue_bins, config->sat_bins);
+    return bins * config->grid_cols * config->grid_rows;
 }
 
 /* Start offset (from the ROI origin) of cell `i` of `n` over `length`. */
