@@ -280,7 +280,8 @@ static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narr
         result->first_frame = cell->first_frame;
         if (learn_now) {
             if ((uint32_t)best >= art->map_cells) { /* a map's cells keep their weights as taught */
-                cell->weight_sum = learn(art, descriptor, learned_weights(art, (uint32_t)best), art->config.learning_rate);
+                cell->weight_sum =
+                    learn(art, descriptor, learned_weights(art, (uint32_t)best), art->config.learning_rate);
             }
             cell->activations += cell->activations < UINT32_MAX;
             cell->last_frame = art->frames;
