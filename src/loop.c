@@ -122,6 +122,7 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
         return HSART_ERR_CAPACITY;
     }
 
+    loop->last_frame = t; /* every path from here on takes the frame */
     memset(decision, 0, sizeof *decision);
     decision->frame = t;
     decision->candidate_frame = HSART_LOOP_NO_FRAME;
@@ -133,8 +134,7 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
         c.matched = track_runs(&loop->cells[result->cell], result->is_new, t, loop->config.exclusion_frames);
     }
     if (c.matched == HSART_LOOP_NO_FRAME || c.score < loop->config.min_match) {
-        loop->last_frame = t; /* the chain may resume within max_gap frames */
-        return HSART_OK;
+        return HSART_OK; /* the chain may resume within max_gap frames */
     }
     decision->candidate = true;
     decision->candidate_frame = c.matched;
@@ -150,7 +150,6 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
     }
     loop->chain_head = (loop->chain_head + 1u) % HSART_LOOP_MAX_CONSISTENCY;
     loop->chain[loop->chain_head] = c;
-    loop->last_frame = t;
 
     if (loop->chain_length >= k) {
         for (i = 0; i < k; i++) {
