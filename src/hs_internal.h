@@ -57,14 +57,15 @@ static inline uint32_t hs_bin(uint32_t r, uint32_t g, uint32_t b, uint32_t nh, u
         return 0; /* grey or black: h = 0 and s = 0 */
     }
 #endif
+    /* The three hue sectors, selected without branches (they are unpredictable). Taken first: then r, g
+       and b are dead before the divisions, and fewer values are kept across them. */
+    num = v == r ? g + (g < b ? 6u * c : 0u) - b : v == g ? b + 2u * c - r : r + 4u * c - g;
     /* With the table no branch is needed for grey: entry 0 is 0, so c == 0
        (or v == 0) gives s = 0 and h = 0. */
     s = hs_div_value(ns * c, v);
     if (s > ns - 1) {
         s = ns - 1; /* only when m == 0: floor(NS * C / V) == NS */
     }
-    /* The three hue sectors, selected without branches (they are unpredictable). */
-    num = v == r ? g + (g < b ? 6u * c : 0u) - b : v == g ? b + 2u * c - r : r + 4u * c - g;
     /* num < 6C in every branch, so h < nh already: the contract's min() is a no-op. */
     h = hs_div_six_chroma(nh * num, c);
     return h * ns + s;
