@@ -193,12 +193,12 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
                              uint32_t *hist)
 {
     const size_t advance = (size_t)step * size;
-    uint32_t y, x;
+    uint32_t y;
 #if HSART_SIMD_SSE2
     if (step == 1u && nh * ns <= COUNT_MAX_BINS) {
         uint32_t counts[COUNT_HISTOGRAMS][COUNT_MAX_BINS];
         uint16_t bins[COUNT_RUN];
-        uint32_t k, i;
+        uint32_t k, i, x;
         memset(counts, 0, sizeof counts);
         for (y = 0; y < p->rows; y++) {
             const uint8_t *px =
@@ -226,7 +226,8 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * size;
-        for (x = 0; x < p->columns; x++, px += advance) {
+        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
+        for (; px != end; px += advance) {
             hist[hs_bin(px[ro], px[go], px[bo], nh, ns)]++;
         }
     }
@@ -391,11 +392,13 @@ __attribute__((target("avx2"))) static void count_avx2(const hsart_image_t *imag
 static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t step, uint32_t nh, uint32_t ns,
                       uint32_t *hist)
 {
-    uint32_t y, x;
+    const size_t advance = (size_t)2u * step;
+    uint32_t y;
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * 2u;
-        for (x = 0; x < p->columns; x++, px += (size_t)2u * step) {
+        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
+        for (; px != end; px += advance) {
             uint32_t r, g, b;
             hs_load_rgb565(px, &r, &g, &b);
             hist[hs_bin(r, g, b, nh, ns)]++;
@@ -409,11 +412,13 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
 static bool count_565_table(const hsart_image_t *image, const patch_t *p, uint32_t step, const uint8_t *table,
                             uint32_t bins, uint32_t *hist)
 {
-    uint32_t y, x, over = 0;
+    const size_t advance = (size_t)2u * step;
+    uint32_t y, over = 0;
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * 2u;
-        for (x = 0; x < p->columns; x++, px += (size_t)2u * step) {
+        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
+        for (; px != end; px += advance) {
             const uint32_t bin = table[(uint32_t)px[0] | ((uint32_t)px[1] << 8)];
             if (bin < bins) {
                 hist[bin]++;
