@@ -117,13 +117,13 @@ static void set_element(void *values, size_t i, uint32_t v, int narrow)
 }
 
 /*
- * Learn at rate beta: w <- floor((beta * min(I, w) + (65535 - beta) * w + 32767) / 65535), in unorm16 or
- * unorm8 (I = (a, one - a), one = 65535 or 255); returns the new |w| in unorm16 units (257 |w| for unorm8).
+ * Learn: w <- floor((beta * min(I, w) + (65535 - beta) * w + 32767) / 65535), in unorm16 or unorm8
+ * (I = (a, one - a), one = 65535 or 255); returns the new |w| in unorm16 units (257 |w| for unorm8).
  */
-static uint32_t learn(const hsart_art_t *art, const void *a, void *w, uint32_t beta)
+static uint32_t learn(const hsart_art_t *art, const void *a, void *w)
 {
     const int narrow = hsart_art_is_narrow(&art->config);
-    const uint32_t dim = art->config.dim, one = narrow ? 255u : UNORM16_ONE;
+    const uint32_t dim = art->config.dim, beta = art->config.learning_rate, one = narrow ? 255u : UNORM16_ONE;
     uint32_t sum = 0, i;
     for (i = 0; i < 2u * dim; i++) {
         uint32_t x = i < dim ? element(a, i, narrow) : one - element(a, i - dim, narrow);
@@ -155,17 +155,20 @@ static const void *weights_of(const hsart_art_t *art, uint32_t j)
     return segment + (size_t)j * hsart_art_cell_bytes(&art->config);
 }
 
-/*
- * A new cell w = I at index count, |w| = dim * 65535 in unorm16 units for either format: learnt at rate 1
- * from weights all one, as min(I, one) = I and floor((65535 * x + 32767) / 65535) = x. One loop for both,
- * at one division an element more than a copy would take (the winner's learning takes as many).
- */
+/* A new cell w = I at index count; |w| = dim * 65535 in unorm16 units for either format. */
 static void commit(hsart_art_t *art, const void *a, uint32_t frame)
 {
+    const int narrow = hsart_art_is_narrow(&art->config);
+    const uint32_t dim = art->config.dim, one = narrow ? 255u : UNORM16_ONE;
     void *w = learned_weights(art, art->count);
     hsart_cell_t *cell = &art->cells[art->count];
-    memset(w, 0xFF, hsart_art_cell_bytes(&art->config)); /* 255 or 65535: one in either format */
-    cell->weight_sum = learn(art, a, w, UNORM16_ONE);
+    uint32_t i;
+    for (i = 0; i < dim; i++) {
+        const uint32_t x = element(a, i, narrow);
+        set_element(w, i, x, narrow);
+        set_element(w, dim + i, one - x, narrow);
+    }
+    cell->weight_sum = dim * UNORM16_ONE;
     cell->activations = 1;
     cell->first_frame = frame;
     cell->last_frame = frame;
@@ -280,8 +283,7 @@ static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narr
         result->first_frame = cell->first_frame;
         if (learn_now) {
             if ((uint32_t)best >= art->map_cells) { /* a map's cells keep their weights as taught */
-                cell->weight_sum =
-                    learn(art, descriptor, learned_weights(art, (uint32_t)best), art->config.learning_rate);
+                cell->weight_sum = learn(art, descriptor, learned_weights(art, (uint32_t)best));
             }
             cell->activations += cell->activations < UINT32_MAX;
             cell->last_frame = art->frames;
