@@ -98,7 +98,7 @@ static uint32_t track_runs(hsart_loop_cell_t *cell, bool is_new, uint32_t t, uin
 static bool consistent(uint32_t matched_a, uint32_t matched_b, uint32_t elapsed, uint32_t tolerance)
 {
     const int64_t drift = (int64_t)matched_b - matched_a - elapsed;
-    return (uint64_t)(drift + tolerance) <= 2u * tolerance;
+    return (uint64_t)(drift + tolerance) <= 2u * (uint64_t)tolerance;
 }
 
 hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *result,
