@@ -4,7 +4,6 @@
 
 #include "art_internal.h"
 #include "art_match.h"
-#include "div_internal.h"
 #include "hsart/art.h"
 
 #define UNORM16_ONE 65535u
@@ -257,9 +256,11 @@ static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narr
             if (s < threshold) {
                 continue;
             }
-            /* T_j > T_best, exactly: both products < 2^32 * 2^32. */
-            t_j = (uint64_t)s * ((uint64_t)alpha + best_w);
-            t_best = (uint64_t)best_s * ((uint64_t)alpha + wj);
+            /* T_j > T_best, exactly: both products < 2^32 * 2^32. The sums alpha + |w| fit 32 bits: |w| <=
+             * 2 * dim * 65535 <= 2^32 - 2^16 (every weight_sum is computed from its weights, dim <=
+             * HSART_ART_MAX_DIM) and alpha < 2^16. */
+            t_j = (uint64_t)s * (alpha + best_w);
+            t_best = (uint64_t)best_s * (alpha + wj);
             if (best < 0 || t_j > t_best || (backward && t_j == t_best)) {
                 best = (int32_t)j;
                 best_s = s;
@@ -304,8 +305,8 @@ static hsart_status_t present(hsart_art_t *art, const void *descriptor, int narr
         }
     }
     result->match = match;
-    /* match <= input_norm < 2^32: the product fits 64 bits, the quotient 16 bits. */
-    result->match_q = (uint16_t)hsart_div_small((uint64_t)match * UNORM16_ONE, input_norm, 17u);
+    /* floor(match * 65535 / input_norm) with input_norm = dim * 65535: floor(match / dim) <= 65535. */
+    result->match_q = (uint16_t)(match / dim);
     return HSART_OK;
 }
 

@@ -2,6 +2,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "compiler.h"
 #include "div_internal.h"
 #include "hs_bin_run.h"
 #include "hs_internal.h"
@@ -48,27 +49,11 @@ size_t hsart_describe_scratch_length(const hsart_describe_config_t *config)
 
 size_t hsart_describe_length(const hsart_describe_config_t *config)
 {
-    if (config == NULL || !bins_valid(config) || !grid_valid(config)) {
+    const size_t bins = hsart_describe_scratch_length(config); /* 0: no config, or bins out of range */
+    if (bins == 0 || !grid_valid(config)) {
         return 0;
     }
-    return HSART_DESCRIBE_LENGTH(config->grid_cols, config->grid_rows, config->hue_bins, config->sat_bins);
-}
-
-/* Number of multiples of step in [begin, end): offsets counted in a patch. */
-static uint32_t counted(uint32_t begin, uint32_t end, uint32_t step)
-{
-    uint32_t first = begin / step + (begin % step != 0);
-    uint32_t past = end / step + (end % step != 0);
-    return past > first ? past - first : 0;
-}
-
-/*
- * The first multiple of step at or after begin. Only called for a non-empty
- * patch, where that multiple is below the patch end (< 65536): no overflow.
- */
-static uint32_t first_multiple(uint32_t begin, uint32_t step)
-{
-    return (begin / step + (begin % step != 0)) * step;
+    return bins * config->grid_cols * config->grid_rows;
 }
 
 /* Start offset (from the ROI origin) of cell `i` of `n` over `length`. */
@@ -78,12 +63,31 @@ static uint32_t split(uint32_t i, uint32_t length, uint32_t n)
     return i * length / n;
 }
 
-/* 1 when each of the n parts of a side of `length` pixels counts at least one pixel at `step`. */
-static int every_part_counted(uint32_t length, uint32_t n, uint32_t step)
+/* ceil(x / step): the multiples of step below x. */
+static uint32_t multiples_below(uint32_t x, uint32_t step)
 {
-    uint32_t i;
+    return x / step + (x % step != 0);
+}
+
+/*
+ * Part i of the n parts of a side of `length` pixels: the number of its offsets counted at `step` (the
+ * multiples of step in [split(i), split(i + 1))), and in *first the first of them. *first is meaningful
+ * only for a part that counts any: then it is below the part's end (< 65536), and cannot overflow.
+ */
+static uint32_t part_counted(uint32_t i, uint32_t n, uint32_t length, uint32_t step, uint32_t *first)
+{
+    const uint32_t first_index = multiples_below(split(i, length, n), step);
+    const uint32_t past = multiples_below(split(i + 1u, length, n), step);
+    *first = first_index * step;
+    return past > first_index ? past - first_index : 0;
+}
+
+/* 1 when each of the n parts of a side of `length` pixels counts at least one pixel at `step`. */
+static HSART_NOINLINE int every_part_counted(uint32_t length, uint32_t n, uint32_t step)
+{
+    uint32_t i, first;
     for (i = 0; i < n; i++) {
-        if (counted(split(i, length, n), split(i + 1, length, n), step) == 0) {
+        if (part_counted(i, n, length, step, &first) == 0) {
             return 0;
         }
     }
@@ -180,20 +184,21 @@ typedef struct patch {
 #endif
 
 /*
- * Count the bins of one patch of an 8-bit format. Called with constant
- * offsets (see count_patch) so that the compiler specialises each format.
+ * Count the bins of one patch of an 8-bit format, its channels at byte
+ * offsets ro, go, bo of pixels of `size` bytes. One loop serves the four
+ * formats: an index register costs a load no more than a constant offset.
  */
 static inline void count_888(const hsart_image_t *image, const patch_t *p, uint32_t step, uint32_t ro,
                              uint32_t go, uint32_t bo, uint32_t size, uint32_t nh, uint32_t ns,
                              uint32_t *hist)
 {
     const size_t advance = (size_t)step * size;
-    uint32_t y, x;
+    uint32_t y;
 #if HSART_SIMD_SSE2
     if (step == 1u && nh * ns <= COUNT_MAX_BINS) {
         uint32_t counts[COUNT_HISTOGRAMS][COUNT_MAX_BINS];
         uint16_t bins[COUNT_RUN];
-        uint32_t k, i;
+        uint32_t k, i, x;
         memset(counts, 0, sizeof counts);
         for (y = 0; y < p->rows; y++) {
             const uint8_t *px =
@@ -221,7 +226,8 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * size;
-        for (x = 0; x < p->columns; x++, px += advance) {
+        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
+        for (; px != end; px += advance) {
             hist[hs_bin(px[ro], px[go], px[bo], nh, ns)]++;
         }
     }
@@ -364,20 +370,20 @@ __attribute__((target("avx2"), always_inline)) static inline void count_avx2_bod
 __attribute__((target("avx2"))) static void count_avx2(const hsart_image_t *image, const patch_t *p,
                                                        uint32_t nh, uint32_t ns, uint32_t *hist)
 {
-    const hs_channel_offsets_t o = hs_channel_offsets((hsart_pixel_format_t)image->format);
+    const hs_channel_offsets_t *o = hs_channel_offsets((hsart_pixel_format_t)image->format);
     const int fixed = nh == 8u && ns == 4u;
-    switch (image->format == HSART_PIXEL_RGB565 ? 2u : o.size) {
+    switch (o->size) {
     case 2u:
         fixed ? count_avx2_body(image, p, 2u, 0, 0, 0, 8u, 4u, hist)
               : count_avx2_body(image, p, 2u, 0, 0, 0, nh, ns, hist);
         break;
     case 3u:
-        fixed ? count_avx2_body(image, p, 3u, o.r, o.g, o.b, 8u, 4u, hist)
-              : count_avx2_body(image, p, 3u, o.r, o.g, o.b, nh, ns, hist);
+        fixed ? count_avx2_body(image, p, 3u, o->r, o->g, o->b, 8u, 4u, hist)
+              : count_avx2_body(image, p, 3u, o->r, o->g, o->b, nh, ns, hist);
         break;
     default:
-        fixed ? count_avx2_body(image, p, 4u, o.r, o.g, o.b, 8u, 4u, hist)
-              : count_avx2_body(image, p, 4u, o.r, o.g, o.b, nh, ns, hist);
+        fixed ? count_avx2_body(image, p, 4u, o->r, o->g, o->b, 8u, 4u, hist)
+              : count_avx2_body(image, p, 4u, o->r, o->g, o->b, nh, ns, hist);
         break;
     }
 }
@@ -386,11 +392,13 @@ __attribute__((target("avx2"))) static void count_avx2(const hsart_image_t *imag
 static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t step, uint32_t nh, uint32_t ns,
                       uint32_t *hist)
 {
-    uint32_t y, x;
+    const size_t advance = (size_t)2u * step;
+    uint32_t y;
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * 2u;
-        for (x = 0; x < p->columns; x++, px += (size_t)2u * step) {
+        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
+        for (; px != end; px += advance) {
             uint32_t r, g, b;
             hs_load_rgb565(px, &r, &g, &b);
             hist[hs_bin(r, g, b, nh, ns)]++;
@@ -404,11 +412,13 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
 static bool count_565_table(const hsart_image_t *image, const patch_t *p, uint32_t step, const uint8_t *table,
                             uint32_t bins, uint32_t *hist)
 {
-    uint32_t y, x, over = 0;
+    const size_t advance = (size_t)2u * step;
+    uint32_t y, over = 0;
     for (y = 0; y < p->rows; y++) {
         const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
                             (size_t)p->x0 * 2u;
-        for (x = 0; x < p->columns; x++, px += (size_t)2u * step) {
+        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
+        for (; px != end; px += advance) {
             const uint32_t bin = table[(uint32_t)px[0] | ((uint32_t)px[1] << 8)];
             if (bin < bins) {
                 hist[bin]++;
@@ -432,25 +442,15 @@ static bool count_patch(const hsart_image_t *image, const patch_t *p, const hsar
     }
 #endif
     (void)avx2;
-    switch (image->format) {
-    case HSART_PIXEL_RGB888:
-        count_888(image, p, step, 0, 1, 2, 3, nh, ns, hist);
-        break;
-    case HSART_PIXEL_BGR888:
-        count_888(image, p, step, 2, 1, 0, 3, nh, ns, hist);
-        break;
-    case HSART_PIXEL_RGBA8888:
-        count_888(image, p, step, 0, 1, 2, 4, nh, ns, hist);
-        break;
-    case HSART_PIXEL_BGRA8888:
-        count_888(image, p, step, 2, 1, 0, 4, nh, ns, hist);
-        break;
-    case HSART_PIXEL_RGB565:
+    if (image->format == HSART_PIXEL_RGB565) {
         if (c->table565 != NULL) {
             return count_565_table(image, p, step, c->table565, nh * ns, hist);
         }
         count_565(image, p, step, nh, ns, hist);
-        break;
+    } else {
+        /* The 8-bit formats through their channel offsets: one loop for the four (validate knew the format). */
+        const hs_channel_offsets_t *o = hs_channel_offsets((hsart_pixel_format_t)image->format);
+        count_888(image, p, step, o->r, o->g, o->b, o->size, nh, ns, hist);
     }
     return true;
 }
@@ -469,12 +469,13 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
 {
     roi_t roi;
     hsart_status_t status = validate(image, config, &roi);
-    const size_t bins = hsart_describe_scratch_length(config);
 #if HSART_SIMD_AVX2
     const bool avx2 = hsart_cpu_has_avx2();
 #else
     const bool avx2 = false;
 #endif
+    size_t bins, length;
+    uint16_t *patch_out = out;
     uint32_t i, j;
 
     if (status != HSART_OK) {
@@ -483,29 +484,27 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
     if (scratch == NULL || out == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (scratch_len < bins || out_len < hsart_describe_length(config)) {
+    /* The configuration is valid here: the two lengths without hsart_describe_*length's checks again. */
+    bins = HSART_DESCRIBE_SCRATCH_LENGTH(config->hue_bins, config->sat_bins);
+    length = HSART_DESCRIBE_LENGTH(config->grid_cols, config->grid_rows, config->hue_bins, config->sat_bins);
+    if (scratch_len < bins || out_len < length) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
     for (j = 0; j < config->grid_rows; j++) {
-        const uint32_t top = split(j, roi.height, config->grid_rows);
-        const uint32_t bottom = split(j + 1, roi.height, config->grid_rows);
-        for (i = 0; i < config->grid_cols; i++) {
-            const uint32_t left = split(i, roi.width, config->grid_cols);
-            const uint32_t right = split(i + 1, roi.width, config->grid_cols);
-            const uint32_t step = config->step;
+        for (i = 0; i < config->grid_cols; i++, patch_out += bins) {
             patch_t p;
             uint32_t n;
             size_t k;
 
-            p.x0 = roi.x + first_multiple(left, step);
-            p.columns = counted(left, right, step);
-            p.y0 = roi.y + first_multiple(top, step);
-            p.rows = counted(top, bottom, step);
+            p.columns = part_counted(i, config->grid_cols, roi.width, config->step, &p.x0);
+            p.rows = part_counted(j, config->grid_rows, roi.height, config->step, &p.y0);
+            p.x0 += roi.x;
+            p.y0 += roi.y;
 
             memset(scratch, 0, bins * sizeof *scratch);
             if (!count_patch(image, &p, config, avx2, scratch)) {
                 /* A corrupted table, found only now: no descriptor, the patches done so far undone. */
-                memset(out, 0, hsart_describe_length(config) * sizeof *out);
+                memset(out, 0, length * sizeof *out);
                 return HSART_ERR_BIN_TABLE;
             }
 
@@ -516,7 +515,7 @@ hsart_status_t hsart_describe(const hsart_image_t *image, const hsart_describe_c
                     n = scratch[k] > n ? scratch[k] : n;
                 }
             }
-            normalize(scratch, bins, n, out + ((size_t)j * config->grid_cols + i) * bins);
+            normalize(scratch, bins, n, patch_out);
         }
     }
     return HSART_OK;

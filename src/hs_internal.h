@@ -57,14 +57,15 @@ static inline uint32_t hs_bin(uint32_t r, uint32_t g, uint32_t b, uint32_t nh, u
         return 0; /* grey or black: h = 0 and s = 0 */
     }
 #endif
+    /* The three hue sectors, selected without branches (they are unpredictable). Taken first: then r, g
+       and b are dead before the divisions, and fewer values are kept across them. */
+    num = v == r ? g + (g < b ? 6u * c : 0u) - b : v == g ? b + 2u * c - r : r + 4u * c - g;
     /* With the table no branch is needed for grey: entry 0 is 0, so c == 0
        (or v == 0) gives s = 0 and h = 0. */
     s = hs_div_value(ns * c, v);
     if (s > ns - 1) {
         s = ns - 1; /* only when m == 0: floor(NS * C / V) == NS */
     }
-    /* The three hue sectors, selected without branches (they are unpredictable). */
-    num = v == r ? g + (g < b ? 6u * c : 0u) - b : v == g ? b + 2u * c - r : r + 4u * c - g;
     /* num < 6C in every branch, so h < nh already: the contract's min() is a no-op. */
     h = hs_div_six_chroma(nh * num, c);
     return h * ns + s;
@@ -106,14 +107,14 @@ static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t
 }
 
 /*
- * Byte offsets of R, G and B inside a pixel of an 8-bit format; the RGB565
- * entry is unused. Indexed by hsart_pixel_format_t.
+ * Byte offsets of R, G and B inside a pixel of an 8-bit format (0 for
+ * RGB565, whose channels are bit fields), and the pixel's size in bytes.
  */
 typedef struct hs_channel_offsets {
     uint8_t r, g, b, size;
 } hs_channel_offsets_t;
 
-/* Offsets of an 8-bit format; 0 in .size for RGB565 or an unknown format. */
-hs_channel_offsets_t hs_channel_offsets(hsart_pixel_format_t format);
+/* Offsets and size of a format (hsart_pixel_size); all 0 for an unknown format. Never NULL. */
+const hs_channel_offsets_t *hs_channel_offsets(hsart_pixel_format_t format);
 
 #endif /* HSART_HS_INTERNAL_H */

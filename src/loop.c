@@ -45,16 +45,8 @@ hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *co
     return hsart_loop_reset(loop);
 }
 
-/* A cell this detector has not seen active: no run yet. */
-static void forget_runs(hsart_loop_cell_t *cell)
-{
-    cell->run_first = cell->run_last = HSART_LOOP_NO_FRAME;
-    cell->old_first = cell->old_last = HSART_LOOP_NO_FRAME;
-}
-
 hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
 {
-    uint32_t i;
     if (loop == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
@@ -65,9 +57,10 @@ hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
     loop->chain_head = 0;
     loop->last_frame = HSART_LOOP_NO_FRAME;
     /* Every cell, not only the ones committed later: a memory loaded from a
-     * blob activates cells this detector never saw committed. */
-    for (i = 0; i < loop->capacity; i++) {
-        forget_runs(&loop->cells[i]);
+     * blob activates cells this detector never saw committed. No run yet:
+     * all four frames HSART_LOOP_NO_FRAME, all bits set. */
+    if (loop->capacity > 0) {
+        memset(loop->cells, 0xFF, (size_t)loop->capacity * sizeof *loop->cells);
     }
     return HSART_OK;
 }
@@ -98,11 +91,14 @@ static uint32_t track_runs(hsart_loop_cell_t *cell, bool is_new, uint32_t t, uin
     return offset > cell->old_last - cell->old_first ? cell->old_last : cell->old_first + offset;
 }
 
-/* Do consecutive candidates advance together: |(m_b - m_a) - (t_b - t_a)| <= tolerance? */
-static bool consistent(const hsart_loop_candidate_t *a, const hsart_loop_candidate_t *b, uint32_t tolerance)
+/*
+ * Do consecutive candidates advance together: |(m_b - m_a) - elapsed| <= tolerance, elapsed = t_b - t_a?
+ * As one unsigned compare, drift + tolerance <= 2 * tolerance, in 64 bits (m_b - m_a takes 33).
+ */
+static bool consistent(uint32_t matched_a, uint32_t matched_b, uint32_t elapsed, uint32_t tolerance)
 {
-    int64_t drift = ((int64_t)b->matched - a->matched) - ((int64_t)b->frame - a->frame);
-    return drift <= (int64_t)tolerance && drift >= -(int64_t)tolerance;
+    const int64_t drift = (int64_t)matched_b - matched_a - elapsed;
+    return (uint64_t)(drift + tolerance) <= 2u * (uint64_t)tolerance;
 }
 
 hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *result,
@@ -111,7 +107,7 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
     const uint32_t t = result ? result->frame : 0;
     const uint32_t k = loop ? loop->config.consistency : 0;
     hsart_loop_candidate_t c;
-    uint32_t i, sum = 0;
+    uint32_t i, sum = 0, elapsed;
 
     if (loop == NULL || result == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
@@ -126,6 +122,7 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
         return HSART_ERR_CAPACITY;
     }
 
+    loop->last_frame = t; /* every path from here on takes the frame */
     memset(decision, 0, sizeof *decision);
     decision->frame = t;
     decision->candidate_frame = HSART_LOOP_NO_FRAME;
@@ -137,23 +134,22 @@ hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *r
         c.matched = track_runs(&loop->cells[result->cell], result->is_new, t, loop->config.exclusion_frames);
     }
     if (c.matched == HSART_LOOP_NO_FRAME || c.score < loop->config.min_match) {
-        loop->last_frame = t; /* the chain may resume within max_gap frames */
-        return HSART_OK;
+        return HSART_OK; /* the chain may resume within max_gap frames */
     }
     decision->candidate = true;
     decision->candidate_frame = c.matched;
     decision->candidate_score = c.score;
 
     /* Extend the chain when a candidate at most max_gap frames back leads to this one. */
-    if (loop->chain_length > 0 && t - loop->chain[loop->chain_head].frame <= loop->config.max_gap &&
-        consistent(&loop->chain[loop->chain_head], &c, loop->config.tolerance)) {
+    elapsed = t - loop->chain[loop->chain_head].frame; /* >= 1 in a chain: t is above last_frame */
+    if (loop->chain_length > 0 && elapsed <= loop->config.max_gap &&
+        consistent(loop->chain[loop->chain_head].matched, c.matched, elapsed, loop->config.tolerance)) {
         loop->chain_length += loop->chain_length < k;
     } else {
         loop->chain_length = 1;
     }
     loop->chain_head = (loop->chain_head + 1u) % HSART_LOOP_MAX_CONSISTENCY;
     loop->chain[loop->chain_head] = c;
-    loop->last_frame = t;
 
     if (loop->chain_length >= k) {
         for (i = 0; i < k; i++) {
