@@ -22,46 +22,50 @@ static const uint8_t seq_codelet_adds[SEQ_CODELET_SLOPES] = {3, 2, 1, 2, 4};
 static const uint8_t seq_codelet_subs[SEQ_CODELET_SLOPES] = {2, 1, 0, 1, 3};
 static const uint8_t seq_codelet_at[SEQ_CODELET_TERMS] = {
     33, 45, 55, 41, 53, 35, 47, 43, 39, 34, 31, 26, 32, 28, 22, 15, 24, 20, 14};
-enum { SEQ_CODELET_WIDTH = 6, SEQ_CODELET_DMAX = 3, SEQ_CODELET_KEPT = 8 };
+enum { SEQ_CODELET_WIDTH = 6, SEQ_CODELET_DMAX = 3, SEQ_CODELET_KEPT = 8, SEQ_CODELET_Q_BASE = 14 };
 
-/* Diagonal x's kept prefix sums into its row and the row 6 on; top: the slot after frame x's. */
-static inline void seq_codelet_diagonal(const hsart_seq_diag_t *p, int32_t *sums, const uint16_t *top)
+/* Diagonal x's kept prefix sums into its row, sums, and the row 6 on, copy = sums + 48; row: the rows
+ * of z (hsart_seq_diag_t.row_of); first: the ring's slot of frame x - 11, the diagonal's frames after it.
+ * Every offset from a pointer of its own and not negative, so that each fits a Thumb-1 load or store. */
+static inline void seq_codelet_diagonal(const hsart_seq_diag_row_t *row, int32_t *sums, int32_t *copy,
+                                        const uint16_t *first)
 {
-    int32_t sum;
-    sum = SEQ_CODELET_TERM(p, 0, top[-1]);
-    sum += SEQ_CODELET_TERM(p, 1, top[-2]);
-    sums[0] = sums[48] = sum;
-    sum += SEQ_CODELET_TERM(p, 2, top[-3]);
-    sums[1] = sums[49] = sum;
-    sum += SEQ_CODELET_TERM(p, 3, top[-4]);
-    sums[2] = sums[50] = sum;
-    sum += SEQ_CODELET_TERM(p, 4, top[-5]);
-    sums[3] = sums[51] = sum;
-    sum += SEQ_CODELET_TERM(p, 5, top[-6]);
-    sums[4] = sums[52] = sum;
-    sum += SEQ_CODELET_TERM(p, 6, top[-7]);
-    sum += SEQ_CODELET_TERM(p, 7, top[-8]);
-    sums[5] = sums[53] = sum;
-    sum += SEQ_CODELET_TERM(p, 8, top[-9]);
-    sum += SEQ_CODELET_TERM(p, 9, top[-10]);
-    sums[6] = sums[54] = sum;
-    sum += SEQ_CODELET_TERM(p, 10, top[-11]);
-    sum += SEQ_CODELET_TERM(p, 11, top[-12]);
-    sums[7] = sums[55] = sum;
+    int32_t sum = 0;
+    SEQ_CODELET_ADD(sum, row, 0, first[11]);
+    SEQ_CODELET_ADD(sum, row, 1, first[10]);
+    sums[0] = copy[0] = sum;
+    SEQ_CODELET_ADD(sum, row, 2, first[9]);
+    sums[1] = copy[1] = sum;
+    SEQ_CODELET_ADD(sum, row, 3, first[8]);
+    sums[2] = copy[2] = sum;
+    SEQ_CODELET_ADD(sum, row, 4, first[7]);
+    sums[3] = copy[3] = sum;
+    SEQ_CODELET_ADD(sum, row, 5, first[6]);
+    sums[4] = copy[4] = sum;
+    SEQ_CODELET_ADD(sum, row, 6, first[5]);
+    SEQ_CODELET_ADD(sum, row, 7, first[4]);
+    sums[5] = copy[5] = sum;
+    SEQ_CODELET_ADD(sum, row, 8, first[3]);
+    SEQ_CODELET_ADD(sum, row, 9, first[2]);
+    sums[6] = copy[6] = sum;
+    SEQ_CODELET_ADD(sum, row, 10, first[1]);
+    SEQ_CODELET_ADD(sum, row, 11, first[0]);
+    sums[7] = copy[7] = sum;
 }
 
-/* Q of the candidate whose newest diagonal's sums are at s: the best slope's sum of its runs. */
+/* Q of the candidate whose newest diagonal's sums are at s - SEQ_CODELET_Q_BASE: the best slope's sum of its
+ * runs (the sums it reads are at SEQ_CODELET_Q_BASE and on, from the newest diagonal's). */
 static inline int32_t seq_codelet_q(const int32_t *s)
 {
     int32_t best, q;
-    best = s[33] + s[45] + s[55] - s[41] - s[53];
-    q = s[35] + s[47] - s[43];
+    best = s[19] + s[31] + s[41] - s[27] - s[39];
+    q = s[21] + s[33] - s[29];
     best = q > best ? q : best;
-    q = s[39];
+    q = s[25];
     best = q > best ? q : best;
-    q = s[34] + s[31] - s[26];
+    q = s[20] + s[17] - s[12];
     best = q > best ? q : best;
-    q = s[32] + s[28] + s[22] + s[15] - s[24] - s[20] - s[14];
+    q = s[18] + s[14] + s[8] + s[1] - s[10] - s[6] - s[0];
     best = q > best ? q : best;
     return best;
 }

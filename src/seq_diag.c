@@ -31,15 +31,19 @@
 
 #ifndef HSART_NO_SEQ_DIAG /* options.h: the term-by-term scorer only */
 
-/* Term i of a diagonal whose frame at the ring's slot before `top` - i holds `cell` (seq_codelet.h). */
+/* Adds to sum term i of a diagonal whose frame t - i's entry in the history is `cell`; row: the rows of z
+ * (hsart_seq_diag_t.row_of; seq_codelet.h). A macro, not a function: GCC at -Os called a function for
+ * each term. */
 #if HSART_SEQ_ZERO_TAILS /* every history entry is a cell below the capacity; unscored cells read 0 */
-#define SEQ_CODELET_TERM(p, i, cell) ((p)->row_of[i].z[cell])
+#define SEQ_CODELET_ADD(sum, row, i, cell) ((sum) += (row)[i].z[cell])
 #else
-#define SEQ_CODELET_TERM(p, i, cell) codelet_term((p), (i), (cell))
-static inline int32_t codelet_term(const hsart_seq_diag_t *p, uint32_t i, uint32_t cell)
-{
-    return cell < p->row_of[i].scored ? p->row_of[i].z[cell] : 0;
-}
+#define SEQ_CODELET_ADD(sum, row, i, cell)                                                                    \
+    do {                                                                                                      \
+        const uint32_t term_cell = (cell);                                                                    \
+        if (term_cell < (row)[i].scored) {                                                                    \
+            (sum) += (row)[i].z[term_cell];                                                                   \
+        }                                                                                                     \
+    } while (0)
 #endif
 #include "seq_codelet.h"
 
@@ -224,11 +228,36 @@ static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint3
     return best;
 }
 
-/* seq_codelet.h's diagonal, out of line as diagonal_fast is. */
-HSART_NOINLINE static void diagonal_codelet(const hsart_seq_diag_t *p, int32_t *sums, const uint16_t *top)
+/*
+ * seq_codelet.h's diagonal (out of line as diagonal_fast is) and its Q. On ARMv6-M (Thumb-1, whose loads
+ * and stores reach 124 bytes past their base and none before it) both are out of line with their pointers
+ * as arguments of their own: the rows, the second copy, the diagonal's first frame, the Q's first sum. Given
+ * p, sums and top, GCC folded them into constant offsets from those, beyond a load's reach, an address
+ * computed for each (407 instructions a candidate on Cortex-M0+ instead of 330; examples/firmware/bench.py).
+ * Elsewhere the offsets cost nothing and the arguments would.
+ */
+#if defined(__ARM_ARCH_6M__)
+HSART_NOINLINE static void codelet_sums(const hsart_seq_diag_row_t *row, int32_t *sums, int32_t *copy,
+                                        const uint16_t *first)
 {
-    seq_codelet_diagonal(p, sums, top);
+    seq_codelet_diagonal(row, sums, copy, first);
 }
+#define diagonal_codelet(p, sums, twice, top) \
+    codelet_sums((p)->row_of, (sums), (sums) + (twice), (top) - SEQ_CODELET_LENGTH)
+
+HSART_NOINLINE static int32_t codelet_q(const int32_t *from_base)
+{
+    return seq_codelet_q(from_base);
+}
+#else
+HSART_NOINLINE static void diagonal_codelet(const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
+                                            const uint16_t *top)
+{
+    (void)twice; /* the codelet's: SEQ_CODELET_WIDTH x SEQ_CODELET_KEPT */
+    seq_codelet_diagonal(p->row_of, sums, sums + SEQ_CODELET_WIDTH * SEQ_CODELET_KEPT, top - SEQ_CODELET_LENGTH);
+}
+#define codelet_q seq_codelet_q
+#endif
 
 /*
  * The candidates' scores, diagonal by diagonal; codelet (a constant at each call) takes seq_codelet.h's
@@ -253,7 +282,7 @@ static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach,
         }
         if (x >= 0 && (uint32_t)x + 1u >= k && (uint32_t)x < reach && h + 1u >= k) {
             if (codelet) {
-                diagonal_codelet(p, sums, history + h + 1u);
+                diagonal_codelet(p, sums, twice, history + h + 1u);
             } else {
                 diagonal_fast(p, sums, twice, history + h + 1u);
             }
@@ -261,7 +290,7 @@ static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach,
             diagonal_checked(seq, p, sums, twice, x, reach, slot_m);
         }
         if (m >= 0) { /* m < n */
-            out[m] = codelet ? seq_codelet_q(sums) : candidate_q(p, sums, slopes);
+            out[m] = codelet ? codelet_q(sums + SEQ_CODELET_Q_BASE) : candidate_q(p, sums, slopes);
             if ((uint32_t)m + 1u == n) {
                 return;
             }

@@ -64,15 +64,17 @@ def render():
     twice = p["width"] * p["kept"]
     diag, stored = [], 0
     for i in range(LENGTH):
-        term = f"SEQ_CODELET_TERM(p, {i}, top[-{i + 1}])"
-        diag.append(f"    sum {'=' if i == 0 else '+='} {term};")
+        diag.append(f"    SEQ_CODELET_ADD(sum, row, {i}, first[{LENGTH - 1 - i}]);")
         if p["kept_at"][i]:
-            diag.append(f"    sums[{stored}] = sums[{stored + twice}] = sum;")
+            diag.append(f"    sums[{stored}] = copy[{stored}] = sum;")
             stored += 1
+    # q reads its sums from `base` on: the base with the most of them within 31 words of it, the reach of a
+    # Thumb-1 load's offset (each one beyond costs an address of its own)
+    base = max(sorted(set(p["at"])), key=lambda b: sum(b <= a <= b + 31 for a in p["at"]))
     cand, t = [], 0
     for v, (na, ns) in enumerate(zip(p["adds"], p["subs"])):
-        expr = " + ".join(f"s[{p['at'][t + k]}]" for k in range(na))
-        expr += "".join(f" - s[{p['at'][t + na + k]}]" for k in range(ns))
+        expr = " + ".join(f"s[{p['at'][t + k] - base}]" for k in range(na))
+        expr += "".join(f" - s[{p['at'][t + na + k] - base}]" for k in range(ns))
         t += na + ns
         cand.append(f"    best = {expr};" if v == 0 else f"    q = {expr};\n    best = q > best ? q : best;")
     def arr(xs):
@@ -102,16 +104,20 @@ static const uint8_t seq_codelet_adds[SEQ_CODELET_SLOPES] = {{{arr(p['adds'])}}}
 static const uint8_t seq_codelet_subs[SEQ_CODELET_SLOPES] = {{{arr(p['subs'])}}};
 static const uint8_t seq_codelet_at[SEQ_CODELET_TERMS] = {{
     {arr(p['at'])}}};
-enum {{ SEQ_CODELET_WIDTH = {p['width']}, SEQ_CODELET_DMAX = {p['dmax']}, SEQ_CODELET_KEPT = {p['kept']} }};
+enum {{ SEQ_CODELET_WIDTH = {p['width']}, SEQ_CODELET_DMAX = {p['dmax']}, SEQ_CODELET_KEPT = {p['kept']}, SEQ_CODELET_Q_BASE = {base} }};
 
-/* Diagonal x's kept prefix sums into its row and the row {p['width']} on; top: the slot after frame x's. */
-static inline void seq_codelet_diagonal(const hsart_seq_diag_t *p, int32_t *sums, const uint16_t *top)
+/* Diagonal x's kept prefix sums into its row, sums, and the row {p['width']} on, copy = sums + {twice}; row: the rows
+ * of z (hsart_seq_diag_t.row_of); first: the ring's slot of frame x - {LENGTH - 1}, the diagonal's frames after it.
+ * Every offset from a pointer of its own and not negative, so that each fits a Thumb-1 load or store. */
+static inline void seq_codelet_diagonal(const hsart_seq_diag_row_t *row, int32_t *sums, int32_t *copy,
+                                        const uint16_t *first)
 {{
-    int32_t sum;
+    int32_t sum = 0;
 {nl.join(diag)}
 }}
 
-/* Q of the candidate whose newest diagonal's sums are at s: the best slope's sum of its runs. */
+/* Q of the candidate whose newest diagonal's sums are at s - SEQ_CODELET_Q_BASE: the best slope's sum of its
+ * runs (the sums it reads are at SEQ_CODELET_Q_BASE and on, from the newest diagonal's). */
 static inline int32_t seq_codelet_q(const int32_t *s)
 {{
     int32_t best, q;
