@@ -15,13 +15,9 @@
 #define SEQ_CODELET_SLOPES 5u
 #define SEQ_CODELET_TERMS 19u
 
-/* The plan this codelet is written for (hsart_seq_diag_plan compares its own with it). */
+/* The configuration this codelet is written for and its plan's ring (hsart_seq_diag_plan compares its own
+ * with them; the rest of the plan is written out below). */
 static const uint16_t seq_codelet_slopes[SEQ_CODELET_SLOPES] = {205, 228, 256, 288, 320};
-static const uint8_t seq_codelet_kept_at[SEQ_CODELET_LENGTH] = {0, 1, 1, 1, 1, 1, 0, 1, 0, 1, 0, 1};
-static const uint8_t seq_codelet_adds[SEQ_CODELET_SLOPES] = {3, 2, 1, 2, 4};
-static const uint8_t seq_codelet_subs[SEQ_CODELET_SLOPES] = {2, 1, 0, 1, 3};
-static const uint8_t seq_codelet_at[SEQ_CODELET_TERMS] = {
-    33, 45, 55, 41, 53, 35, 47, 43, 39, 34, 31, 26, 32, 28, 22, 15, 24, 20, 14};
 enum { SEQ_CODELET_WIDTH = 6, SEQ_CODELET_DMAX = 3, SEQ_CODELET_KEPT = 8, SEQ_CODELET_Q_BASE = 14 };
 
 /* Diagonal x's kept prefix sums into its row, sums, and the row 6 on, copy = sums + 48; row: the rows

@@ -53,59 +53,61 @@ static int32_t shift_of(uint32_t slope, uint32_t i)
     return (int32_t)hsart_seq_off(slope, i) - (int32_t)i;
 }
 
-/* Where slope `slope`'s prefix sums are, for its runs [a, b] of equal shift: P_{b + 1} (subtract 0) or P_a
- * with a > 0 (subtract 1), appended to p->at; false when the plan's terms are full. */
-static int plan_slope(hsart_seq_diag_t *p, const uint8_t *index_of, uint32_t slope, uint32_t k, int32_t dmin,
-                      int subtract, uint32_t *count, uint8_t *terms)
+/* The end b + 1 of the run [a, b] of terms of equal shift, a < k, of slope `slope`. */
+static uint32_t run_end(uint32_t slope, uint32_t a, uint32_t k)
 {
-    uint32_t a = 0, i;
-    for (i = 1; i <= k; i++) {
-        const int32_t d = shift_of(slope, a);
-        if (i < k && shift_of(slope, i) == d) {
-            continue;
-        }
-        /* the run [a, i - 1] */
-        if (!subtract || a > 0) {
-            if (*count == HSART_SEQ_DIAG_TERMS) {
-                return 0;
-            }
-            p->at[(*count)++] = (uint8_t)((p->width - (uint32_t)(d - dmin)) * p->kept + index_of[subtract ? a : i]);
-            (*terms)++;
-        }
-        a = i;
+    const int32_t d = shift_of(slope, a);
+    uint32_t end = a + 1u;
+    while (end < k && shift_of(slope, end) == d) {
+        end++;
     }
-    return 1;
+    return end;
 }
 
-/* 1 when the n bytes at a and b are equal (the core links no memcmp). */
-static int same_bytes(const uint8_t *a, const uint8_t *b, uint32_t n)
-{
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        if (a[i] != b[i]) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
-/* 1 when plan p of configuration c is the one src/seq_codelet.h is written for, entry by entry. */
+/* 1 when plan p of configuration c is the one src/seq_codelet.h is written for: the plan is a function of
+ * the length and the slopes alone (tools/gen/gen_seq_codelet.py makes it by the same rules), and the ring
+ * the codelet writes is laid out as the plan's, which diagonal_scores steps through. */
 static uint8_t is_codelet(const hsart_seq_diag_t *p, const hsart_seq_config_t *c)
 {
-    uint32_t v, t = 0;
+    uint32_t v;
     if (c->length != SEQ_CODELET_LENGTH || c->slope_count != SEQ_CODELET_SLOPES || p->width != SEQ_CODELET_WIDTH ||
-        p->dmax != SEQ_CODELET_DMAX || p->kept != SEQ_CODELET_KEPT ||
-        !same_bytes(p->kept_at, seq_codelet_kept_at, SEQ_CODELET_LENGTH)) {
+        p->dmax != SEQ_CODELET_DMAX || p->kept != SEQ_CODELET_KEPT) {
         return 0;
     }
     for (v = 0; v < SEQ_CODELET_SLOPES; v++) {
-        if (c->slopes[v] != seq_codelet_slopes[v] || p->adds[v] != seq_codelet_adds[v] ||
-            p->subs[v] != seq_codelet_subs[v]) {
+        if (c->slopes[v] != seq_codelet_slopes[v]) {
             return 0;
         }
-        t += p->adds[v] + p->subs[v];
     }
-    return t == SEQ_CODELET_TERMS && same_bytes(p->at, seq_codelet_at, SEQ_CODELET_TERMS);
+    return 1;
+}
+
+/* Where each slope's prefix sums are, from the newest diagonal's row, into p->at: for its runs [a, b] the
+ * P_{b + 1} it adds, then the P_a with a > 0 it subtracts; index_of: a kept length's index among them.
+ * False when the plan's terms are full. */
+static int plan_sums(hsart_seq_diag_t *p, const hsart_seq_config_t *c, const uint8_t *index_of, int32_t dmin)
+{
+    const uint32_t k = c->length;
+    uint32_t v, a, end, subtract, count = 0;
+    for (v = 0; v < c->slope_count; v++) {
+        for (subtract = 0; subtract < 2u; subtract++) {
+            uint8_t *const terms = subtract ? &p->subs[v] : &p->adds[v];
+            for (a = 0; a < k; a = end) {
+                const int32_t d = shift_of(c->slopes[v], a);
+                uint32_t read;
+                end = run_end(c->slopes[v], a, k);
+                read = subtract ? a : end; /* the prefix length read; P_0 = 0 is not */
+                if (read > 0) {
+                    if (count == HSART_SEQ_DIAG_TERMS) {
+                        return 0;
+                    }
+                    p->at[count++] = (uint8_t)((p->width - (uint32_t)(d - dmin)) * p->kept + index_of[read]);
+                    (*terms)++;
+                }
+            }
+        }
+    }
+    return 1;
 }
 
 void hsart_seq_diag_plan(hsart_seq_t *seq)
@@ -114,21 +116,21 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
     const hsart_seq_config_t *c = &seq->config;
     const uint32_t k = c->length, slopes = c->slope_count;
     uint8_t index_of[HSART_SEQ_DIAG_LENGTH + 1u]; /* kept length j: its index among them */
-    uint32_t kept = 0, v, i, j, count = 0;
+    uint32_t kept = 0, v, a, end, j;
     int32_t dmin = 0, dmax = 0;
     memset(p, 0, sizeof *p);
     if (k > HSART_SEQ_DIAG_LENGTH) {
         return;
     }
-    /* the shifts' range, and the kept lengths: the ends b + 1 and the starts a > 0 of every slope's runs */
+    /* the shifts' range, and the kept lengths: the ends b + 1 of every slope's runs [a, b] (their starts
+       a > 0 are the ends of the runs before) */
     for (v = 0; v < slopes; v++) {
-        for (i = 0; i < k; i++) {
-            const int32_t d = shift_of(c->slopes[v], i);
+        for (a = 0; a < k; a = end) {
+            const int32_t d = shift_of(c->slopes[v], a);
             dmin = d < dmin ? d : dmin;
             dmax = d > dmax ? d : dmax;
-            if (i + 1u == k || shift_of(c->slopes[v], i + 1u) != d) {
-                kept |= 1u << (i + 1u); /* k <= 16: bits 1..16 */
-            }
+            end = run_end(c->slopes[v], a, k);
+            kept |= 1u << end; /* k <= 16: bits 1..16 */
         }
     }
     p->length = (uint8_t)k;
@@ -140,16 +142,9 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
     }
     p->width = (uint8_t)(dmax - dmin + 1);
     p->dmax = (uint8_t)dmax;
-    if (2u * p->width * p->kept > HSART_SEQ_DIAG_SUMS) {
-        memset(p, 0, sizeof *p);
+    if (2u * p->width * p->kept > HSART_SEQ_DIAG_SUMS || !plan_sums(p, c, index_of, dmin)) {
+        memset(p, 0, sizeof *p); /* the configuration does not fit the plan's bounds: no plan */
         return;
-    }
-    for (v = 0; v < slopes; v++) {
-        if (!plan_slope(p, index_of, c->slopes[v], k, dmin, 0, &count, &p->adds[v]) ||
-            !plan_slope(p, index_of, c->slopes[v], k, dmin, 1, &count, &p->subs[v])) {
-            memset(p, 0, sizeof *p);
-            return;
-        }
     }
     p->usable = 1;
     p->codelet = is_codelet(p, c);

@@ -7,8 +7,9 @@ prefix lengths j some slope reads (kept), and where each slope's sums are in a r
 (`at`). Its loops read the plan from memory. For the default configuration this script computes the same
 plan (the same rules, in Python) and writes the loops out, term by term: on Cortex-M that is one load
 a term with a constant offset instead of a loop reading the plan. hsart_seq_diag_plan takes the codelet
-only when the plan it computes equals the one written here, entry by entry, so a codelet can never score
-another configuration.
+only for the configuration written here (the length and the slopes: the plan is a function of them alone)
+and when its plan's ring (width, kept lengths, largest shift) is the codelet's, so a codelet can never score
+another configuration, and its sums are where the loops around it step.
 
     python3 tools/gen/gen_seq_codelet.py [--check]
 
@@ -97,13 +98,9 @@ def render():
 #define SEQ_CODELET_SLOPES {len(SLOPES)}u
 #define SEQ_CODELET_TERMS {len(p['at'])}u
 
-/* The plan this codelet is written for (hsart_seq_diag_plan compares its own with it). */
+/* The configuration this codelet is written for and its plan's ring (hsart_seq_diag_plan compares its own
+ * with them; the rest of the plan is written out below). */
 static const uint16_t seq_codelet_slopes[SEQ_CODELET_SLOPES] = {{{arr(SLOPES)}}};
-static const uint8_t seq_codelet_kept_at[SEQ_CODELET_LENGTH] = {{{arr(p['kept_at'])}}};
-static const uint8_t seq_codelet_adds[SEQ_CODELET_SLOPES] = {{{arr(p['adds'])}}};
-static const uint8_t seq_codelet_subs[SEQ_CODELET_SLOPES] = {{{arr(p['subs'])}}};
-static const uint8_t seq_codelet_at[SEQ_CODELET_TERMS] = {{
-    {arr(p['at'])}}};
 enum {{ SEQ_CODELET_WIDTH = {p['width']}, SEQ_CODELET_DMAX = {p['dmax']}, SEQ_CODELET_KEPT = {p['kept']}, SEQ_CODELET_Q_BASE = {base} }};
 
 /* Diagonal x's kept prefix sums into its row, sums, and the row {p['width']} on, copy = sums + {twice}; row: the rows
