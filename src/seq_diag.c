@@ -263,19 +263,15 @@ static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach,
 {
     hsart_seq_diag_t *p = &seq->diag;
     int32_t *const out = seq->candidate_scores;
-    const uint32_t k = seq->config.length, slopes = seq->config.slope_count, w = p->width;
-    const uint32_t frames = seq->history_frames, twice = w * p->kept;
+    const uint32_t k = seq->config.length, slopes = seq->config.slope_count, kept = p->kept;
+    const uint32_t frames = seq->history_frames, twice = p->width * kept;
     const uint16_t *history = (const uint16_t *)(const void *)seq->history;
-    const int32_t dmin = (int32_t)p->dmax - (int32_t)w + 1;
-    uint32_t h = slot_m, r = 0; /* h: the ring's slot of frame x, once x >= 0; r: x's row */
-    int32_t x;
-    for (x = -(int32_t)p->dmax;; x++) {
-        int32_t *sums = p->sums + (size_t)r * p->kept;
-        const int32_t m = x + dmin;
-        if (x > 0) {
-            h = h + 1u == frames ? 0 : h + 1u;
-        }
-        if (x >= 0 && (uint32_t)x + 1u >= k && (uint32_t)x < reach && h + 1u >= k) {
+    int32_t *sums = p->sums;                                 /* x's row of the ring */
+    int32_t x = -(int32_t)p->dmax;                           /* the newest diagonal */
+    int32_t m = x + (int32_t)p->dmax - (int32_t)p->width + 1; /* x + dmin: its candidate */
+    uint32_t h = slot_m;                                     /* the ring's slot of frame x, once x >= 0 */
+    for (;;) {
+        if (x >= (int32_t)k - 1 && (uint32_t)x < reach && h + 1u >= k) {
             if (codelet) {
                 diagonal_codelet(p, sums, twice, history + h + 1u);
             } else {
@@ -290,7 +286,11 @@ static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach,
                 return;
             }
         }
-        r = r + 1u == w ? 0 : r + 1u;
+        sums = sums + kept == p->sums + twice ? p->sums : sums + kept;
+        m++;
+        if (++x > 0) {
+            h = h + 1u == frames ? 0 : h + 1u;
+        }
     }
 }
 
