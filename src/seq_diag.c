@@ -53,11 +53,13 @@ static int32_t shift_of(uint32_t slope, uint32_t i)
     return (int32_t)hsart_seq_off(slope, i) - (int32_t)i;
 }
 
-/* The end b + 1 of the run [a, b] of terms of equal shift, a < k, of slope `slope`. */
-static uint32_t run_end(uint32_t slope, uint32_t a, uint32_t k)
+/* The end b + 1 of the run [a, b] of terms of equal shift, a < k, of slope `slope`, and that shift into
+ * *shift. Out of line: the planner walks the runs twice. */
+HSART_NOINLINE static uint32_t run_end(uint32_t slope, uint32_t a, uint32_t k, int32_t *shift)
 {
     const int32_t d = shift_of(slope, a);
     uint32_t end = a + 1u;
+    *shift = d;
     while (end < k && shift_of(slope, end) == d) {
         end++;
     }
@@ -93,9 +95,9 @@ static int plan_sums(hsart_seq_diag_t *p, const hsart_seq_config_t *c, const uin
         for (subtract = 0; subtract < 2u; subtract++) {
             uint8_t *const terms = subtract ? &p->subs[v] : &p->adds[v];
             for (a = 0; a < k; a = end) {
-                const int32_t d = shift_of(c->slopes[v], a);
+                int32_t d;
                 uint32_t read;
-                end = run_end(c->slopes[v], a, k);
+                end = run_end(c->slopes[v], a, k, &d);
                 read = subtract ? a : end; /* the prefix length read; P_0 = 0 is not */
                 if (read > 0) {
                     if (count == HSART_SEQ_DIAG_TERMS) {
@@ -126,10 +128,10 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
        a > 0 are the ends of the runs before) */
     for (v = 0; v < slopes; v++) {
         for (a = 0; a < k; a = end) {
-            const int32_t d = shift_of(c->slopes[v], a);
+            int32_t d;
+            end = run_end(c->slopes[v], a, k, &d);
             dmin = d < dmin ? d : dmin;
             dmax = d > dmax ? d : dmax;
-            end = run_end(c->slopes[v], a, k);
             kept |= 1u << end; /* k <= 16: bits 1..16 */
         }
     }
