@@ -182,9 +182,11 @@ HSART_NOINLINE static void diagonal_fast(const hsart_seq_diag_t *p, int32_t *sum
 }
 
 /* The same for a diagonal some of whose frames are outside the history or across the ring's wrap: each
- * term checked (frame x - i is at slot slot_m + x - i of the ring, modulo its length). */
-static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
-                             int32_t x, uint32_t reach, uint32_t slot_m)
+ * term checked (frame x - i is at slot slot_m + x - i of the ring, modulo its length). Out of line, as is
+ * candidate_q, so that diagonal_scores keeps its own values in registers (on Cortex-M0+, 12 instructions
+ * a candidate fewer, and 14 bytes). */
+HSART_NOINLINE static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, int32_t *sums,
+                                            uint32_t twice, int32_t x, uint32_t reach, uint32_t slot_m)
 {
     const uint16_t *history = (const uint16_t *)(const void *)seq->history;
     const uint32_t frames = seq->history_frames;
@@ -207,7 +209,7 @@ static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, 
 }
 
 /* Q of the candidate whose newest diagonal's sums are at `sums`: the best slope's sum of its runs. */
-static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint32_t slopes)
+HSART_NOINLINE static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint32_t slopes)
 {
     const uint8_t *at = p->at;
     int32_t best = INT32_MIN;
