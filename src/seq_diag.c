@@ -259,8 +259,9 @@ HSART_NOINLINE static void diagonal_codelet(const hsart_seq_diag_t *p, int32_t *
 #endif
 
 /*
- * The candidates' scores, diagonal by diagonal; codelet (a constant at each call) takes seq_codelet.h's
- * written-out loops for the default configuration, the plan's loops otherwise.
+ * The candidates' scores, diagonal by diagonal; codelet (hsart_seq_diag_t.codelet) takes seq_codelet.h's
+ * written-out loops for the default configuration, the plan's loops otherwise. One loop for both (at -Os
+ * GCC made one of it even when called with each as a constant).
  */
 static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_t slot_m,
                                    const int codelet)
@@ -308,11 +309,7 @@ void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_
         p->row_of[i].scored = seq->scored[row];
         row = row == 0 ? k - 1u : row - 1u;
     }
-    if (p->codelet) {
-        diagonal_scores(seq, n, reach, slot_m, 1);
-    } else {
-        diagonal_scores(seq, n, reach, slot_m, 0);
-    }
+    diagonal_scores(seq, n, reach, slot_m, p->codelet);
 }
 
 #else
