@@ -1,7 +1,7 @@
 /*
  * The plain matcher's candidate scores Q(t, m) on targets without AVX2, read along diagonals: the same
- * values as the term-by-term blocks of seq_block.h, with 63 to 70 % fewer instructions a candidate on
- * Cortex-M at the default configuration, whose loops src/seq_codelet.h writes out, and 33 to 38 % fewer
+ * values as the term-by-term blocks of seq_block.h, with 69 to 72 % fewer instructions a candidate on
+ * Cortex-M at the default configuration, whose loops src/seq_codelet.h writes out, and 35 to 39 % fewer
  * for the others (examples/firmware/bench.py).
  *
  * Slope v's trajectory from candidate m reads frame t - i against frame m - off_v(i). Beside the diagonal
@@ -112,6 +112,7 @@ static int plan_sums(hsart_seq_diag_t *p, const hsart_seq_config_t *c, const uin
     return 1;
 }
 
+/* seq->diag is all zero on entry: hsart_seq_init, its one caller, clears seq first. */
 void hsart_seq_diag_plan(hsart_seq_t *seq)
 {
     hsart_seq_diag_t *p = &seq->diag;
@@ -120,7 +121,6 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
     uint8_t index_of[HSART_SEQ_DIAG_LENGTH + 1u]; /* kept length j: its index among them */
     uint32_t kept = 0, v, a, end, j;
     int32_t dmin = 0, dmax = 0;
-    memset(p, 0, sizeof *p);
     if (k > HSART_SEQ_DIAG_LENGTH) {
         return;
     }
