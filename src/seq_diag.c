@@ -253,7 +253,8 @@ HSART_NOINLINE static void diagonal_codelet(const hsart_seq_diag_t *p, int32_t *
                                             const uint16_t *top)
 {
     (void)twice; /* the codelet's: SEQ_CODELET_WIDTH x SEQ_CODELET_KEPT */
-    seq_codelet_diagonal(p->row_of, sums, sums + SEQ_CODELET_WIDTH * SEQ_CODELET_KEPT, top - SEQ_CODELET_LENGTH);
+    seq_codelet_diagonal(p->row_of, sums, sums + (size_t)SEQ_CODELET_WIDTH * SEQ_CODELET_KEPT,
+                         top - SEQ_CODELET_LENGTH);
 }
 #define codelet_q seq_codelet_q
 #endif
