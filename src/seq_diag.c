@@ -1,7 +1,7 @@
 /*
  * The plain matcher's candidate scores Q(t, m) on targets without AVX2, read along diagonals: the same
- * values as the term-by-term blocks of seq_block.h, with 63 to 70 % fewer instructions a candidate on
- * Cortex-M at the default configuration, whose loops src/seq_codelet.h writes out, and 33 to 38 % fewer
+ * values as the term-by-term blocks of seq_block.h, with 69 to 72 % fewer instructions a candidate on
+ * Cortex-M at the default configuration, whose loops src/seq_codelet.h writes out, and 35 to 39 % fewer
  * for the others (examples/firmware/bench.py).
  *
  * Slope v's trajectory from candidate m reads frame t - i against frame m - off_v(i). Beside the diagonal
@@ -31,15 +31,19 @@
 
 #ifndef HSART_NO_SEQ_DIAG /* options.h: the term-by-term scorer only */
 
-/* Term i of a diagonal whose frame at the ring's slot before `top` - i holds `cell` (seq_codelet.h). */
+/* Adds to sum term i of a diagonal whose frame t - i's entry in the history is `cell`; row: the rows of z
+ * (hsart_seq_diag_t.row_of; seq_codelet.h). A macro, not a function: GCC at -Os called a function for
+ * each term. */
 #if HSART_SEQ_ZERO_TAILS /* every history entry is a cell below the capacity; unscored cells read 0 */
-#define SEQ_CODELET_TERM(p, i, cell) ((p)->row_of[i].z[cell])
+#define SEQ_CODELET_ADD(sum, row, i, cell) ((sum) += (row)[i].z[cell])
 #else
-#define SEQ_CODELET_TERM(p, i, cell) codelet_term((p), (i), (cell))
-static inline int32_t codelet_term(const hsart_seq_diag_t *p, uint32_t i, uint32_t cell)
-{
-    return cell < p->row_of[i].scored ? p->row_of[i].z[cell] : 0;
-}
+#define SEQ_CODELET_ADD(sum, row, i, cell)                                                                    \
+    do {                                                                                                      \
+        const uint32_t term_cell = (cell);                                                                    \
+        if (term_cell < (row)[i].scored) {                                                                    \
+            (sum) += (row)[i].z[term_cell];                                                                   \
+        }                                                                                                     \
+    } while (0)
 #endif
 #include "seq_codelet.h"
 
@@ -49,82 +53,86 @@ static int32_t shift_of(uint32_t slope, uint32_t i)
     return (int32_t)hsart_seq_off(slope, i) - (int32_t)i;
 }
 
-/* Where slope `slope`'s prefix sums are, for its runs [a, b] of equal shift: P_{b + 1} (subtract 0) or P_a
- * with a > 0 (subtract 1), appended to p->at; false when the plan's terms are full. */
-static int plan_slope(hsart_seq_diag_t *p, const uint8_t *index_of, uint32_t slope, uint32_t k, int32_t dmin,
-                      int subtract, uint32_t *count, uint8_t *terms)
+/* The end b + 1 of the run [a, b] of terms of equal shift, a < k, of slope `slope`, and that shift into
+ * *shift. Out of line: the planner walks the runs twice. */
+HSART_NOINLINE static uint32_t run_end(uint32_t slope, uint32_t a, uint32_t k, int32_t *shift)
 {
-    uint32_t a = 0, i;
-    for (i = 1; i <= k; i++) {
-        const int32_t d = shift_of(slope, a);
-        if (i < k && shift_of(slope, i) == d) {
-            continue;
-        }
-        /* the run [a, i - 1] */
-        if (!subtract || a > 0) {
-            if (*count == HSART_SEQ_DIAG_TERMS) {
-                return 0;
-            }
-            p->at[(*count)++] = (uint8_t)((p->width - (uint32_t)(d - dmin)) * p->kept + index_of[subtract ? a : i]);
-            (*terms)++;
-        }
-        a = i;
+    const int32_t d = shift_of(slope, a);
+    uint32_t end = a + 1u;
+    *shift = d;
+    while (end < k && shift_of(slope, end) == d) {
+        end++;
     }
-    return 1;
+    return end;
 }
 
-/* 1 when the n bytes at a and b are equal (the core links no memcmp). */
-static int same_bytes(const uint8_t *a, const uint8_t *b, uint32_t n)
-{
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        if (a[i] != b[i]) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
-/* 1 when plan p of configuration c is the one src/seq_codelet.h is written for, entry by entry. */
+/* 1 when plan p of configuration c is the one src/seq_codelet.h is written for: the plan is a function of
+ * the length and the slopes alone (tools/gen/gen_seq_codelet.py makes it by the same rules), and the ring
+ * the codelet writes is laid out as the plan's, which diagonal_scores steps through. */
 static uint8_t is_codelet(const hsart_seq_diag_t *p, const hsart_seq_config_t *c)
 {
-    uint32_t v, t = 0;
+    uint32_t v;
     if (c->length != SEQ_CODELET_LENGTH || c->slope_count != SEQ_CODELET_SLOPES || p->width != SEQ_CODELET_WIDTH ||
-        p->dmax != SEQ_CODELET_DMAX || p->kept != SEQ_CODELET_KEPT ||
-        !same_bytes(p->kept_at, seq_codelet_kept_at, SEQ_CODELET_LENGTH)) {
+        p->dmax != SEQ_CODELET_DMAX || p->kept != SEQ_CODELET_KEPT) {
         return 0;
     }
     for (v = 0; v < SEQ_CODELET_SLOPES; v++) {
-        if (c->slopes[v] != seq_codelet_slopes[v] || p->adds[v] != seq_codelet_adds[v] ||
-            p->subs[v] != seq_codelet_subs[v]) {
+        if (c->slopes[v] != seq_codelet_slopes[v]) {
             return 0;
         }
-        t += p->adds[v] + p->subs[v];
     }
-    return t == SEQ_CODELET_TERMS && same_bytes(p->at, seq_codelet_at, SEQ_CODELET_TERMS);
+    return 1;
 }
 
+/* Where each slope's prefix sums are, from the newest diagonal's row, into p->at: for its runs [a, b] the
+ * P_{b + 1} it adds, then the P_a with a > 0 it subtracts; index_of: a kept length's index among them.
+ * False when the plan's terms are full. */
+static int plan_sums(hsart_seq_diag_t *p, const hsart_seq_config_t *c, const uint8_t *index_of, int32_t dmin)
+{
+    const uint32_t k = c->length;
+    uint32_t v, a, end, subtract, count = 0;
+    for (v = 0; v < c->slope_count; v++) {
+        for (subtract = 0; subtract < 2u; subtract++) {
+            uint8_t *const terms = subtract ? &p->subs[v] : &p->adds[v];
+            for (a = 0; a < k; a = end) {
+                int32_t d;
+                uint32_t read;
+                end = run_end(c->slopes[v], a, k, &d);
+                read = subtract ? a : end; /* the prefix length read; P_0 = 0 is not */
+                if (read > 0) {
+                    if (count == HSART_SEQ_DIAG_TERMS) {
+                        return 0;
+                    }
+                    p->at[count++] = (uint8_t)((p->width - (uint32_t)(d - dmin)) * p->kept + index_of[read]);
+                    (*terms)++;
+                }
+            }
+        }
+    }
+    return 1;
+}
+
+/* seq->diag is all zero on entry: hsart_seq_init, its one caller, clears seq first. */
 void hsart_seq_diag_plan(hsart_seq_t *seq)
 {
     hsart_seq_diag_t *p = &seq->diag;
     const hsart_seq_config_t *c = &seq->config;
     const uint32_t k = c->length, slopes = c->slope_count;
     uint8_t index_of[HSART_SEQ_DIAG_LENGTH + 1u]; /* kept length j: its index among them */
-    uint32_t kept = 0, v, i, j, count = 0;
+    uint32_t kept = 0, v, a, end, j;
     int32_t dmin = 0, dmax = 0;
-    memset(p, 0, sizeof *p);
     if (k > HSART_SEQ_DIAG_LENGTH) {
         return;
     }
-    /* the shifts' range, and the kept lengths: the ends b + 1 and the starts a > 0 of every slope's runs */
+    /* the shifts' range, and the kept lengths: the ends b + 1 of every slope's runs [a, b] (their starts
+       a > 0 are the ends of the runs before) */
     for (v = 0; v < slopes; v++) {
-        for (i = 0; i < k; i++) {
-            const int32_t d = shift_of(c->slopes[v], i);
+        for (a = 0; a < k; a = end) {
+            int32_t d;
+            end = run_end(c->slopes[v], a, k, &d);
             dmin = d < dmin ? d : dmin;
             dmax = d > dmax ? d : dmax;
-            if (i + 1u == k || shift_of(c->slopes[v], i + 1u) != d) {
-                kept |= 1u << (i + 1u); /* k <= 16: bits 1..16 */
-            }
+            kept |= 1u << end; /* k <= 16: bits 1..16 */
         }
     }
     p->length = (uint8_t)k;
@@ -136,16 +144,9 @@ void hsart_seq_diag_plan(hsart_seq_t *seq)
     }
     p->width = (uint8_t)(dmax - dmin + 1);
     p->dmax = (uint8_t)dmax;
-    if (2u * p->width * p->kept > HSART_SEQ_DIAG_SUMS) {
-        memset(p, 0, sizeof *p);
+    if (2u * p->width * p->kept > HSART_SEQ_DIAG_SUMS || !plan_sums(p, c, index_of, dmin)) {
+        memset(p, 0, sizeof *p); /* the configuration does not fit the plan's bounds: no plan */
         return;
-    }
-    for (v = 0; v < slopes; v++) {
-        if (!plan_slope(p, index_of, c->slopes[v], k, dmin, 0, &count, &p->adds[v]) ||
-            !plan_slope(p, index_of, c->slopes[v], k, dmin, 1, &count, &p->subs[v])) {
-            memset(p, 0, sizeof *p);
-            return;
-        }
     }
     p->usable = 1;
     p->codelet = is_codelet(p, c);
@@ -181,9 +182,11 @@ HSART_NOINLINE static void diagonal_fast(const hsart_seq_diag_t *p, int32_t *sum
 }
 
 /* The same for a diagonal some of whose frames are outside the history or across the ring's wrap: each
- * term checked (frame x - i is at slot slot_m + x - i of the ring, modulo its length). */
-static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
-                             int32_t x, uint32_t reach, uint32_t slot_m)
+ * term checked (frame x - i is at slot slot_m + x - i of the ring, modulo its length). Out of line, as is
+ * candidate_q, so that diagonal_scores keeps its own values in registers (on Cortex-M0+, 12 instructions
+ * a candidate fewer, and 14 bytes). */
+HSART_NOINLINE static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, int32_t *sums,
+                                            uint32_t twice, int32_t x, uint32_t reach, uint32_t slot_m)
 {
     const uint16_t *history = (const uint16_t *)(const void *)seq->history;
     const uint32_t frames = seq->history_frames;
@@ -206,7 +209,7 @@ static void diagonal_checked(const hsart_seq_t *seq, const hsart_seq_diag_t *p, 
 }
 
 /* Q of the candidate whose newest diagonal's sums are at `sums`: the best slope's sum of its runs. */
-static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint32_t slopes)
+HSART_NOINLINE static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint32_t slopes)
 {
     const uint8_t *at = p->at;
     int32_t best = INT32_MIN;
@@ -224,36 +227,59 @@ static int32_t candidate_q(const hsart_seq_diag_t *p, const int32_t *sums, uint3
     return best;
 }
 
-/* seq_codelet.h's diagonal, out of line as diagonal_fast is. */
-HSART_NOINLINE static void diagonal_codelet(const hsart_seq_diag_t *p, int32_t *sums, const uint16_t *top)
+/*
+ * seq_codelet.h's diagonal (out of line as diagonal_fast is) and its Q. On ARMv6-M (Thumb-1, whose loads
+ * and stores reach 124 bytes past their base and none before it) both are out of line with their pointers
+ * as arguments of their own: the rows, the second copy, the diagonal's first frame, the Q's first sum. Given
+ * p, sums and top, GCC folded them into constant offsets from those, beyond a load's reach, an address
+ * computed for each (407 instructions a candidate on Cortex-M0+ instead of 330; examples/firmware/bench.py).
+ * Elsewhere the offsets cost nothing and the arguments would.
+ */
+#if defined(__ARM_ARCH_6M__)
+HSART_NOINLINE static void codelet_sums(const hsart_seq_diag_row_t *row, int32_t *sums, int32_t *copy,
+                                        const uint16_t *first)
 {
-    seq_codelet_diagonal(p, sums, top);
+    seq_codelet_diagonal(row, sums, copy, first);
 }
+#define diagonal_codelet(p, sums, twice, top) \
+    codelet_sums((p)->row_of, (sums), (sums) + (twice), (top) - SEQ_CODELET_LENGTH)
+
+HSART_NOINLINE static int32_t codelet_q(const int32_t *from_base)
+{
+    return seq_codelet_q(from_base);
+}
+#else
+HSART_NOINLINE static void diagonal_codelet(const hsart_seq_diag_t *p, int32_t *sums, uint32_t twice,
+                                            const uint16_t *top)
+{
+    (void)twice; /* the codelet's: SEQ_CODELET_WIDTH x SEQ_CODELET_KEPT */
+    seq_codelet_diagonal(p->row_of, sums, sums + (size_t)SEQ_CODELET_WIDTH * SEQ_CODELET_KEPT,
+                         top - SEQ_CODELET_LENGTH);
+}
+#define codelet_q seq_codelet_q
+#endif
 
 /*
- * The candidates' scores, diagonal by diagonal; codelet (a constant at each call) takes seq_codelet.h's
- * written-out loops for the default configuration, the plan's loops otherwise.
+ * The candidates' scores, diagonal by diagonal; codelet (hsart_seq_diag_t.codelet) takes seq_codelet.h's
+ * written-out loops for the default configuration, the plan's loops otherwise. One loop for both (at -Os
+ * GCC made one of it even when called with each as a constant).
  */
 static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_t slot_m,
                                    const int codelet)
 {
     hsart_seq_diag_t *p = &seq->diag;
     int32_t *const out = seq->candidate_scores;
-    const uint32_t k = seq->config.length, slopes = seq->config.slope_count, w = p->width;
-    const uint32_t frames = seq->history_frames, twice = w * p->kept;
+    const uint32_t k = seq->config.length, slopes = seq->config.slope_count, kept = p->kept;
+    const uint32_t frames = seq->history_frames, twice = p->width * kept;
     const uint16_t *history = (const uint16_t *)(const void *)seq->history;
-    const int32_t dmin = (int32_t)p->dmax - (int32_t)w + 1;
-    uint32_t h = slot_m, r = 0; /* h: the ring's slot of frame x, once x >= 0; r: x's row */
-    int32_t x;
-    for (x = -(int32_t)p->dmax;; x++) {
-        int32_t *sums = p->sums + (size_t)r * p->kept;
-        const int32_t m = x + dmin;
-        if (x > 0) {
-            h = h + 1u == frames ? 0 : h + 1u;
-        }
-        if (x >= 0 && (uint32_t)x + 1u >= k && (uint32_t)x < reach && h + 1u >= k) {
+    int32_t *sums = p->sums;                                 /* x's row of the ring */
+    int32_t x = -(int32_t)p->dmax;                           /* the newest diagonal */
+    int32_t m = x + (int32_t)p->dmax - (int32_t)p->width + 1; /* x + dmin: its candidate */
+    uint32_t h = slot_m;                                     /* the ring's slot of frame x, once x >= 0 */
+    for (;;) {
+        if (x >= (int32_t)k - 1 && (uint32_t)x < reach && h + 1u >= k) {
             if (codelet) {
-                diagonal_codelet(p, sums, history + h + 1u);
+                diagonal_codelet(p, sums, twice, history + h + 1u);
             } else {
                 diagonal_fast(p, sums, twice, history + h + 1u);
             }
@@ -261,12 +287,16 @@ static inline void diagonal_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach,
             diagonal_checked(seq, p, sums, twice, x, reach, slot_m);
         }
         if (m >= 0) { /* m < n */
-            out[m] = codelet ? seq_codelet_q(sums) : candidate_q(p, sums, slopes);
+            out[m] = codelet ? codelet_q(sums + SEQ_CODELET_Q_BASE) : candidate_q(p, sums, slopes);
             if ((uint32_t)m + 1u == n) {
                 return;
             }
         }
-        r = r + 1u == w ? 0 : r + 1u;
+        sums = sums + kept == p->sums + twice ? p->sums : sums + kept;
+        m++;
+        if (++x > 0) {
+            h = h + 1u == frames ? 0 : h + 1u;
+        }
     }
 }
 
@@ -280,11 +310,7 @@ void hsart_seq_diag_scores(hsart_seq_t *seq, uint32_t n, uint32_t reach, uint32_
         p->row_of[i].scored = seq->scored[row];
         row = row == 0 ? k - 1u : row - 1u;
     }
-    if (p->codelet) {
-        diagonal_scores(seq, n, reach, slot_m, 1);
-    } else {
-        diagonal_scores(seq, n, reach, slot_m, 0);
-    }
+    diagonal_scores(seq, n, reach, slot_m, p->codelet);
 }
 
 #else
