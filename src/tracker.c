@@ -438,16 +438,15 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
  * predicts for the next frame's best: this frame's matched frame + 1 after a loop (its best frame, or the
  * path's own frame when keep_path kept it), its best frame + 1 when that stays on the path it was predicted
  * at; 0 when it leaves it (and the path is not kept), when there was no path, and always when following is
- * off (min_follow_score 0). Out of line: inlined in hsart_tracker_descriptor it took more code than its call.
+ * off (min_follow_score 0). slope: the best frame's best slope (hsart_seq_best_slope). Out of line: inlined in
+ * hsart_tracker_descriptor it took more code than its call.
  */
-HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision)
+HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_decision_t *decision, uint32_t slope)
 {
     hsart_seq_decision_t *d = &decision->sequence;
     const hsart_tracker_config_t *c = &tracker->config;
-    const hsart_seq_t *seq = &tracker->sequence;
     const uint32_t best = d->best_frame;
     uint32_t at = best; /* the frame the decision matches: the best, or the path's own (keep_path) */
-    const uint32_t slope = seq->config.slopes[hsart_seq_best_slope(seq, d->frame, best)];
     uint32_t measured, predicted;
     int on_path;
     decision->trajectory_match = trajectory_match(tracker, d->frame, best, slope);
@@ -681,7 +680,10 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         hsart_seq_decision_t *d = &decision->sequence;
         status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, d);
         if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
-            follow = decide(tracker, decision);
+            /* The best slope found here, not in decide: the matcher's scorer takes the deepest frame of a
+             * tracker's frame, and decide's own would add to it (tools/footprint.py's stack limit). */
+            const uint32_t v = hsart_seq_best_slope(&tracker->sequence, d->frame, d->best_frame);
+            follow = decide(tracker, decision, tracker->sequence.config.slopes[v]);
         }
     } else if (status == HSART_OK) {
         /* No cell to file under: the sequences break here and start again at the next frame. */
