@@ -134,7 +134,7 @@ static hsart_image_t rgb_image(const uint8_t *rgb, uint32_t width, uint32_t heig
 
 static int command_describe(const cli_options_t *o)
 {
-    const size_t length = o->memory.dim;
+    const size_t length = o->tracker.memory.dim;
     uint32_t scratch[HSART_DESCRIBE_SCRATCH_LENGTH(HSART_HS_MAX_HUE_BINS, HSART_HS_MAX_SAT_BINS)];
     uint16_t *descriptor = malloc(length * sizeof *descriptor);
     int i, result = EXIT_OK;
@@ -168,7 +168,8 @@ static int command_describe(const cli_options_t *o)
             continue;
         }
         image = rgb_image(rgb, w, h, (size_t)w * 3u);
-        status = hsart_describe(&image, &o->describe, scratch, sizeof scratch / sizeof scratch[0], descriptor, length);
+        status = hsart_describe(&image, &o->tracker.describe, scratch, sizeof scratch / sizeof scratch[0], descriptor,
+                                length);
         hsart_cv_free(rgb);
         if (status != HSART_OK) {
             result = image_error("describe", path, status, w, h);
@@ -312,11 +313,12 @@ static int write_file_atomically(const char *path, const uint8_t *data, size_t s
 static int weight_bits_conflict(const cli_options_t *o, const char *option, const char *path,
                                 const hsart_art_config_t *saved)
 {
-    if (!o->weight_bits_set || saved->weight_bits == o->memory.weight_bits) {
+    if (!o->weight_bits_set || saved->weight_bits == o->tracker.memory.weight_bits) {
         return 0;
     }
     fprintf(stderr, "hsart: %s %s: the memory has %u-bit weights, --weight-bits %u asks for %u\n", option, path,
-            (unsigned)saved->weight_bits, (unsigned)o->memory.weight_bits, (unsigned)o->memory.weight_bits);
+            (unsigned)saved->weight_bits, (unsigned)o->tracker.memory.weight_bits,
+            (unsigned)o->tracker.memory.weight_bits);
     return 1;
 }
 
@@ -376,9 +378,9 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
         fprintf(stderr, "hsart: --map %s: not a valid memory: %s\n", o->map, hsart_status_str(status));
         return EXIT_MEMORY_FILE;
     }
-    if (taught.dim != o->memory.dim) {
+    if (taught.dim != o->tracker.memory.dim) {
         fprintf(stderr, "hsart: --map %s: the map holds descriptors of length %u, these options make %u\n", o->map,
-                (unsigned)taught.dim, (unsigned)o->memory.dim);
+                (unsigned)taught.dim, (unsigned)o->tracker.memory.dim);
         return EXIT_MEMORY_FILE;
     }
     if (weight_bits_conflict(o, "--map", o->map, &taught)) {
@@ -386,7 +388,7 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
     }
     config->memory = taught;
     if (o->capacity_set) {
-        config->memory.capacity = o->memory.capacity;
+        config->memory.capacity = o->tracker.memory.capacity;
     }
     if (!cells_fit("--map", o->map, count, config->memory.capacity)) {
         return EXIT_MEMORY_FILE;
@@ -408,7 +410,7 @@ static int tracker_over_map(const cli_options_t *o, hsart_tracker_config_t *conf
  */
 static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **arena, uint8_t **map_blob)
 {
-    hsart_tracker_config_t config = hsart_tracker_config_default();
+    hsart_tracker_config_t config;
     uint8_t *blob = NULL;
     size_t blob_size = 0, words = 0;
     uint32_t count = 0;
@@ -416,18 +418,7 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
 
     *arena = NULL;
     *map_blob = NULL;
-    config.describe = o->describe;
-    config.memory = o->memory;
-    config.candidate = o->loop;
-    config.sequence = o->seq;
-    config.history = o->history;
-    config.min_trajectory_match = o->min_trajectory_match;
-    config.min_recognised = o->min_recognised;
-    config.min_follow_score = o->min_follow_score;
-    config.min_follow_match = o->min_follow_match;
-    config.hold = o->hold;
-    config.backfill = o->backfill;
-    config.keep_path = o->keep_path;
+    config = o->tracker;
     if (o->map != NULL) {
         return tracker_over_map(o, &config, t, arena, map_blob);
     }
@@ -442,9 +433,9 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
             config.sequence.length = length;
             config.history = history;
         }
-        if (status == HSART_OK && saved.dim != o->memory.dim) {
+        if (status == HSART_OK && saved.dim != o->tracker.memory.dim) {
             fprintf(stderr, "hsart: --load %s: the memory holds descriptors of length %u, these options make %u\n",
-                    o->load, (unsigned)saved.dim, (unsigned)o->memory.dim);
+                    o->load, (unsigned)saved.dim, (unsigned)o->tracker.memory.dim);
             free(blob);
             return EXIT_MEMORY_FILE;
         }
@@ -458,7 +449,7 @@ static int tracker_setup(const cli_options_t *o, hsart_tracker_t *t, uint32_t **
             return EXIT_MEMORY_FILE;
         }
         if (o->capacity_set) {
-            saved.capacity = o->memory.capacity;
+            saved.capacity = o->tracker.memory.capacity;
         }
         if (!cells_fit("--load", o->load, count, saved.capacity)) {
             free(blob);
@@ -672,11 +663,11 @@ static const cli_options_t *with_folder_history(const cli_options_t *o, const hs
                                                 cli_options_t *copy)
 {
     const size_t frames = hsart_cv_kind(source) == HSART_CV_FOLDER ? hsart_cv_count(source) : 0;
-    if (o->history_set || frames <= o->history) {
+    if (o->history_set || frames <= o->tracker.history) {
         return o;
     }
     *copy = *o;
-    copy->history = frames < CLI_MAX_HISTORY ? (uint32_t)frames : (uint32_t)CLI_MAX_HISTORY;
+    copy->tracker.history = frames < CLI_MAX_HISTORY ? (uint32_t)frames : (uint32_t)CLI_MAX_HISTORY;
     return copy;
 }
 
@@ -803,7 +794,7 @@ static int dataset_exclusion(cli_options_t *o)
         return EXIT_OPEN;
     }
     if (found == CLI_META_FOUND && !o->exclusion_set) {
-        o->loop.exclusion_frames = o->seq.exclusion_frames = frames;
+        o->tracker.candidate.exclusion_frames = o->tracker.sequence.exclusion_frames = frames;
     }
     return EXIT_OK;
 }
@@ -815,7 +806,7 @@ int main(int argc, char **argv)
     if (status != 0) {
         return status < 0 ? EXIT_OK : status;
     }
-    if (options.memory.dim == 0) {
+    if (options.tracker.memory.dim == 0) {
         fprintf(stderr, "hsart: the descriptor options give no valid length\n");
         return EXIT_USAGE;
     }

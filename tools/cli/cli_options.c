@@ -341,20 +341,8 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
     {
         /* Every default is the tracker's (include/hsart/tracker.h), as the Python Tracker's, but the
          * capacity: a host streams recordings of any length, whose cells a firmware's 1024 would not hold. */
-        const hsart_tracker_config_t t = hsart_tracker_config_default();
-        o->describe = t.describe;
-        o->memory = t.memory;
-        o->memory.capacity = CLI_DEFAULT_CAPACITY;
-        o->loop = t.candidate;
-        o->seq = t.sequence;
-        o->history = t.history;
-        o->min_trajectory_match = t.min_trajectory_match;
-        o->min_recognised = t.min_recognised;
-        o->min_follow_score = t.min_follow_score;
-        o->min_follow_match = t.min_follow_match;
-        o->hold = t.hold;
-        o->backfill = t.backfill;
-        o->keep_path = t.keep_path;
+        o->tracker = hsart_tracker_config_default();
+        o->tracker.memory.capacity = CLI_DEFAULT_CAPACITY;
     }
     if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         print_usage(argc < 2 ? stderr : stdout);
@@ -381,46 +369,52 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             return EXIT_USAGE;
         }
         switch (c) {
-        case OPT_HUE: r = parse_uint("hue-bins", optarg, 1, HSART_HS_MAX_HUE_BINS, &o->describe.hue_bins); break;
-        case OPT_SAT: r = parse_uint("sat-bins", optarg, 1, HSART_HS_MAX_SAT_BINS, &o->describe.sat_bins); break;
+        case OPT_HUE:
+            r = parse_uint("hue-bins", optarg, 1, HSART_HS_MAX_HUE_BINS, &o->tracker.describe.hue_bins);
+            break;
+        case OPT_SAT:
+            r = parse_uint("sat-bins", optarg, 1, HSART_HS_MAX_SAT_BINS, &o->tracker.describe.sat_bins);
+            break;
         case OPT_GRID:
             r = parse_list("grid", optarg, 'x', 2, list, 1, HSART_HS_MAX_GRID);
-            o->describe.grid_cols = list[0];
-            o->describe.grid_rows = list[1];
+            o->tracker.describe.grid_cols = list[0];
+            o->tracker.describe.grid_rows = list[1];
             break;
-        case OPT_STEP: r = parse_uint("step", optarg, 1, 65535, &o->describe.step); break;
+        case OPT_STEP: r = parse_uint("step", optarg, 1, 65535, &o->tracker.describe.step); break;
         case OPT_NORM:
-            if (strcmp(optarg, "sum") == 0) o->describe.norm = HSART_NORM_SUM;
-            else if (strcmp(optarg, "max") == 0) o->describe.norm = HSART_NORM_MAX;
+            if (strcmp(optarg, "sum") == 0) o->tracker.describe.norm = HSART_NORM_SUM;
+            else if (strcmp(optarg, "max") == 0) o->tracker.describe.norm = HSART_NORM_MAX;
             else r = bad("norm", optarg, "expected sum or max");
             break;
         case OPT_ROI:
             r = parse_list("roi", optarg, ',', 4, list, 0, HSART_HS_MAX_IMAGE_SIDE);
-            o->describe.use_roi = true;
-            o->describe.roi_x = list[0];
-            o->describe.roi_y = list[1];
-            o->describe.roi_width = list[2];
-            o->describe.roi_height = list[3];
+            o->tracker.describe.use_roi = true;
+            o->tracker.describe.roi_x = list[0];
+            o->tracker.describe.roi_y = list[1];
+            o->tracker.describe.roi_width = list[2];
+            o->tracker.describe.roi_height = list[3];
             break;
-        case OPT_HORIZON: r = parse_uint("horizon", optarg, 1, HSART_HS_MAX_IMAGE_SIDE, &o->describe.horizon); break;
-        case OPT_VIGILANCE: r = parse_fraction("vigilance", optarg, false, &o->memory.vigilance); break;
-        case OPT_CHOICE: r = parse_fraction("choice", optarg, true, &o->memory.choice); break;
-        case OPT_RATE: r = parse_fraction("learning-rate", optarg, true, &o->memory.learning_rate); break;
+        case OPT_HORIZON:
+            r = parse_uint("horizon", optarg, 1, HSART_HS_MAX_IMAGE_SIDE, &o->tracker.describe.horizon);
+            break;
+        case OPT_VIGILANCE: r = parse_fraction("vigilance", optarg, false, &o->tracker.memory.vigilance); break;
+        case OPT_CHOICE: r = parse_fraction("choice", optarg, true, &o->tracker.memory.choice); break;
+        case OPT_RATE: r = parse_fraction("learning-rate", optarg, true, &o->tracker.memory.learning_rate); break;
         case OPT_CAPACITY:
-            r = parse_uint("capacity", optarg, 1, 1u << 24, &o->memory.capacity);
+            r = parse_uint("capacity", optarg, 1, 1u << 24, &o->tracker.memory.capacity);
             o->capacity_set = true;
             break;
         case OPT_WEIGHT_BITS: {
             uint32_t bits = 0;
             r = parse_uint("weight-bits", optarg, 8, 16, &bits);
             if (r == 0 && bits != 8 && bits != 16) r = bad("weight-bits", optarg, "expected 16 or 8");
-            o->memory.weight_bits = (uint16_t)bits;
+            o->tracker.memory.weight_bits = (uint16_t)bits;
             o->weight_bits_set = true;
             break;
         }
         case OPT_EXCLUSION:
-            r = parse_uint("exclusion", optarg, 0, 1ul << 31, &o->loop.exclusion_frames);
-            o->seq.exclusion_frames = o->loop.exclusion_frames;
+            r = parse_uint("exclusion", optarg, 0, 1ul << 31, &o->tracker.candidate.exclusion_frames);
+            o->tracker.sequence.exclusion_frames = o->tracker.candidate.exclusion_frames;
             o->exclusion_set = true;
             break;
         case OPT_FILTER:
@@ -428,50 +422,51 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
             else if (strcmp(optarg, "chain") == 0) o->chain = true;
             else r = bad("filter", optarg, "expected sequence or chain");
             break;
-        case OPT_LENGTH: r = parse_uint("length", optarg, 1, HSART_SEQ_MAX_LENGTH, &o->seq.length); break;
+        case OPT_LENGTH: r = parse_uint("length", optarg, 1, HSART_SEQ_MAX_LENGTH, &o->tracker.sequence.length); break;
         case OPT_HISTORY:
-            r = parse_uint("history", optarg, 1, CLI_MAX_HISTORY, &o->history);
+            r = parse_uint("history", optarg, 1, CLI_MAX_HISTORY, &o->tracker.history);
             o->history_set = true;
             break;
-        case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->seq.min_score, NULL); break;
+        case OPT_MIN_SCORE: r = parse_q8("min-score", optarg, &o->tracker.sequence.min_score, NULL); break;
         case OPT_MIN_TRAJECTORY_MATCH: {
             uint16_t q = 0;
             r = parse_fraction("min-trajectory-match", optarg, false, &q);
-            o->min_trajectory_match = q;
+            o->tracker.min_trajectory_match = q;
             break;
         }
         case OPT_MIN_RECOGNISED:
-            r = parse_uint("min-recognised", optarg, 0, HSART_SEQ_MAX_LENGTH, &o->min_recognised);
+            r = parse_uint("min-recognised", optarg, 0, HSART_SEQ_MAX_LENGTH, &o->tracker.min_recognised);
             break;
         case OPT_MIN_FOLLOW_SCORE: {
             double v = 0.0; /* the number as given: -0.001 rounds to 0 but is refused */
-            r = parse_q8("min-follow-score", optarg, &o->min_follow_score, &v);
+            r = parse_q8("min-follow-score", optarg, &o->tracker.min_follow_score, &v);
             if (r == 0 && v < 0) r = bad("min-follow-score", optarg, "expected 0 or more");
             break;
         }
         case OPT_MIN_FOLLOW_MATCH: {
             uint16_t q = 0;
             r = parse_fraction("min-follow-match", optarg, false, &q);
-            o->min_follow_match = q;
+            o->tracker.min_follow_match = q;
             break;
         }
         case OPT_CELL_MEAN_WINDOW:
-            r = parse_uint("cell-mean-window", optarg, 0, HSART_SEQ_MAX_CELL_MEAN_WINDOW, &o->seq.cell_mean_window);
+            r = parse_uint("cell-mean-window", optarg, 0, HSART_SEQ_MAX_CELL_MEAN_WINDOW,
+                           &o->tracker.sequence.cell_mean_window);
             break;
         case OPT_MIN_CANDIDATES:
-            r = parse_uint("min-candidates", optarg, 2, 1ul << 31, &o->seq.min_candidates);
+            r = parse_uint("min-candidates", optarg, 2, 1ul << 31, &o->tracker.sequence.min_candidates);
             break;
-        case OPT_PEAK_DROP: r = parse_q8_fraction("peak-drop", optarg, &o->seq.peak_drop); break;
-        case OPT_HOLD: r = parse_q8_fraction("hold", optarg, &o->hold); break;
-        case OPT_BACKFILL: r = parse_uint("backfill", optarg, 0, HSART_SEQ_MAX_LENGTH - 1, &o->backfill); break;
-        case OPT_KEEP_PATH: r = parse_uint("keep-path", optarg, 0, 1, &o->keep_path); break;
-        case OPT_SLOPES: r = parse_slopes(optarg, &o->seq); break;
+        case OPT_PEAK_DROP: r = parse_q8_fraction("peak-drop", optarg, &o->tracker.sequence.peak_drop); break;
+        case OPT_HOLD: r = parse_q8_fraction("hold", optarg, &o->tracker.hold); break;
+        case OPT_BACKFILL: r = parse_uint("backfill", optarg, 0, HSART_SEQ_MAX_LENGTH - 1, &o->tracker.backfill); break;
+        case OPT_KEEP_PATH: r = parse_uint("keep-path", optarg, 0, 1, &o->tracker.keep_path); break;
+        case OPT_SLOPES: r = parse_slopes(optarg, &o->tracker.sequence); break;
         case OPT_CONSISTENCY:
-            r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->loop.consistency);
+            r = parse_uint("consistency", optarg, 1, HSART_LOOP_MAX_CONSISTENCY, &o->tracker.candidate.consistency);
             break;
-        case OPT_TOLERANCE: r = parse_uint("tolerance", optarg, 0, 1000, &o->loop.tolerance); break;
-        case OPT_MIN_MATCH: r = parse_fraction("min-match", optarg, false, &o->loop.min_match); break;
-        case OPT_MAX_GAP: r = parse_uint("max-gap", optarg, 1, 1000, &o->loop.max_gap); break;
+        case OPT_TOLERANCE: r = parse_uint("tolerance", optarg, 0, 1000, &o->tracker.candidate.tolerance); break;
+        case OPT_MIN_MATCH: r = parse_fraction("min-match", optarg, false, &o->tracker.candidate.min_match); break;
+        case OPT_MAX_GAP: r = parse_uint("max-gap", optarg, 1, 1000, &o->tracker.candidate.max_gap); break;
         case OPT_FORMAT:
             if (strcmp(optarg, "csv") == 0) o->format = CLI_CSV;
             else if (strcmp(optarg, "json") == 0) o->format = CLI_JSON;
@@ -514,6 +509,6 @@ int cli_parse(int argc, char **argv, cli_options_t *o)
         fprintf(stderr, "hsart run: give exactly one SOURCE (a folder, a video file or a camera index)\n");
         return EXIT_USAGE;
     }
-    o->memory.dim = (uint32_t)hsart_describe_length(&o->describe);
+    o->tracker.memory.dim = (uint32_t)hsart_describe_length(&o->tracker.describe);
     return 0;
 }

@@ -42,19 +42,12 @@ typedef enum cli_format { CLI_CSV, CLI_JSON } cli_format_t;
 
 typedef struct cli_options {
     cli_command_t command;
-    hsart_describe_config_t describe;
-    hsart_art_config_t memory;
-    hsart_loop_config_t loop;
-    hsart_seq_config_t seq;
+    /** The tracker's configuration, every field from the options: describe, memory, candidate (the
+     *  single-frame layer, --filter chain), sequence, history (--history: frames a sequence loop can reach
+     *  back), min_trajectory_match, min_recognised, min_follow_score, min_follow_match, hold, backfill and
+     *  keep_path (their --options, in hsart_tracker_config_t's units). */
+    hsart_tracker_config_t tracker;
     bool chain;         /**< --filter chain (default sequence) */
-    uint32_t history;   /**< --history: frames a sequence loop can reach back */
-    uint32_t min_trajectory_match; /**< --min-trajectory-match, unorm16 (hsart_tracker_config_t's) */
-    uint32_t min_recognised;       /**< --min-recognised, frames (hsart_tracker_config_t's) */
-    int32_t min_follow_score;      /**< --min-follow-score, Q8 deviations (hsart_tracker_config_t's) */
-    uint32_t min_follow_match;     /**< --min-follow-match, unorm16 (hsart_tracker_config_t's) */
-    uint32_t hold;                 /**< --hold, Q8 0..256 (hsart_tracker_config_t's) */
-    uint32_t backfill;             /**< --backfill, frames (hsart_tracker_config_t's) */
-    uint32_t keep_path;            /**< --keep-path, 0 or 1 (hsart_tracker_config_t's) */
     cli_format_t format;
     bool stop_on_error; /**< --on-error stop (default skip) */
     bool stats;         /**< timing summary on stderr */
