@@ -62,20 +62,28 @@ hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config_t *config
     }
     memset(art, 0, sizeof *art);
     status = hsart_art_buffer_lengths(config, &need_weights, &need_cells);
-    if (status != HSART_OK) {
-        return status;
+    if (status == HSART_OK) {
+        status = hsart_art_bind(art, config, weights, cells); /* the choice and the learning rate first */
     }
+    if (status == HSART_OK && config->capacity > 0 && (weights == NULL || cells == NULL)) {
+        status = HSART_ERR_NULL_POINTER;
+    } else if (status == HSART_OK && (weights_len < need_weights || cells_len < need_cells)) {
+        status = HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    if (status != HSART_OK) {
+        memset(art, 0, sizeof *art); /* bound before the buffers' checks: uninitialized again */
+    }
+    return status;
+}
+
+hsart_status_t hsart_art_bind(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
+                              hsart_cell_t *cells)
+{
     if (config->choice == 0) {
         return HSART_ERR_CHOICE;
     }
     if (config->learning_rate == 0) {
         return HSART_ERR_LEARNING_RATE;
-    }
-    if (config->capacity > 0 && (weights == NULL || cells == NULL)) {
-        return HSART_ERR_NULL_POINTER;
-    }
-    if (weights_len < need_weights || cells_len < need_cells) {
-        return HSART_ERR_BUFFER_TOO_SMALL;
     }
     art->config = *config;
     art->config.weight_bits = hsart_art_is_narrow(config) ? 8u : 16u; /* 0 is 16 */

@@ -70,4 +70,10 @@ static inline uint32_t hsart_art_weight_sum(const hsart_art_config_t *config, co
     return sum;
 }
 
+/* The end of hsart_art_init once hsart_art_buffer_lengths has accepted config and the buffers are known to
+ * fit (non-NULL, at least its lengths): HSART_ERR_CHOICE or HSART_ERR_LEARNING_RATE (*art untouched), or
+ * HSART_OK with *art bound to them. hsart_tracker_init calls it after its plan, which made those checks. */
+hsart_status_t hsart_art_bind(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
+                              hsart_cell_t *cells);
+
 #endif /* HSART_ART_INTERNAL_H */

@@ -170,9 +170,11 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
     }
     /* The arena is uint32_t words: every buffer starts on a 4-byte boundary,
      * enough for each element type (at most 4 bytes wide). */
-    status = hsart_art_init(&tracker->memory, &l.memory, (uint16_t *)(void *)(arena + l.weights), l.weights_len,
-                            (hsart_cell_t *)(void *)(arena + l.cells), l.cells_len);
-    /* On error the memory is zeroed by its init, and so is the rest of the tracker still. */
+    /* The plan accepted l.memory's lengths (hsart_art_buffer_lengths) and gave the buffers their lengths in
+     * the arena: of hsart_art_init's checks, the choice and the learning rate are left. */
+    status = hsart_art_bind(&tracker->memory, &l.memory, (uint16_t *)(void *)(arena + l.weights),
+                            (hsart_cell_t *)(void *)(arena + l.cells));
+    /* On error the memory is untouched, zero as the rest of the tracker still. */
     return status == HSART_OK ? hsart_tracker_bind(tracker, config, &l, arena) : status;
 }
 
