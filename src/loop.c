@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/loop.h"
+#include "loop_internal.h"
 
 #define MAX_TOLERANCE 1000u
 #define MAX_EXCLUSION 0x80000000u
@@ -20,6 +21,27 @@ hsart_loop_config_t hsart_loop_config_default(void)
     return defaults;
 }
 
+/* The configuration in range (hsart_loop_init's HSART_ERR_LOOP_CONFIG). */
+static bool config_is_valid(const hsart_loop_config_t *c)
+{
+    return c->consistency != 0 && c->consistency <= HSART_LOOP_MAX_CONSISTENCY && c->tolerance <= MAX_TOLERANCE &&
+           c->exclusion_frames <= MAX_EXCLUSION && c->max_gap != 0 && c->max_gap <= MAX_TOLERANCE;
+}
+
+/* hsart_loop_reset's work on an initialized loop. */
+static void forget(hsart_loop_t *loop)
+{
+    loop->chain_length = 0;
+    loop->chain_head = 0;
+    loop->last_frame = HSART_LOOP_NO_FRAME;
+    /* Every cell, not only the ones committed later: a memory loaded from a
+     * blob activates cells this detector never saw committed. No run yet:
+     * all four frames HSART_LOOP_NO_FRAME, all bits set. */
+    if (loop->capacity > 0) {
+        memset(loop->cells, 0xFF, (size_t)loop->capacity * sizeof *loop->cells);
+    }
+}
+
 hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,
                                uint32_t capacity)
 {
@@ -30,19 +52,27 @@ hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *co
     if (config == NULL || (cells == NULL && capacity > 0)) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (config->consistency == 0 || config->consistency > HSART_LOOP_MAX_CONSISTENCY ||
-        config->tolerance > MAX_TOLERANCE || config->exclusion_frames > MAX_EXCLUSION || config->max_gap == 0 ||
-        config->max_gap > MAX_TOLERANCE) {
+    if (!config_is_valid(config)) {
         return HSART_ERR_LOOP_CONFIG;
     }
     if (capacity > HSART_ART_MAX_CAPACITY) {
         return HSART_ERR_CAPACITY;
     }
+    return hsart_loop_bind(loop, config, cells, capacity);
+}
+
+hsart_status_t hsart_loop_bind(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,
+                               uint32_t capacity)
+{
+    if (!config_is_valid(config)) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
     loop->config = *config;
     loop->cells = cells;
     loop->capacity = capacity;
     loop->initialized = HSART_LOOP_INITIALIZED;
-    return hsart_loop_reset(loop);
+    forget(loop);
+    return HSART_OK;
 }
 
 hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
@@ -53,15 +83,7 @@ hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
     if (loop->initialized != HSART_LOOP_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
-    loop->chain_length = 0;
-    loop->chain_head = 0;
-    loop->last_frame = HSART_LOOP_NO_FRAME;
-    /* Every cell, not only the ones committed later: a memory loaded from a
-     * blob activates cells this detector never saw committed. No run yet:
-     * all four frames HSART_LOOP_NO_FRAME, all bits set. */
-    if (loop->capacity > 0) {
-        memset(loop->cells, 0xFF, (size_t)loop->capacity * sizeof *loop->cells);
-    }
+    forget(loop);
     return HSART_OK;
 }
 

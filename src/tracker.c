@@ -7,6 +7,7 @@
 #include "art_internal.h"
 #include "compiler.h"
 #include "hs_internal.h"
+#include "loop_internal.h"
 #include "seq_internal.h"
 #include "tracker_internal.h"
 
@@ -188,7 +189,8 @@ hsart_status_t hsart_tracker_bind(hsart_tracker_t *tracker, const hsart_tracker_
     for (i = 0; i < HSART_TRACKER_BUFFERS; i++) {
         buffer[i] = arena + hsart_tracker_layout_at(l, i);
     }
-    status = hsart_loop_init(&tracker->candidate, &config->candidate,
+    /* hsart_loop_init's checks but the configuration's: the arena is not NULL, the plan bounded capacity. */
+    status = hsart_loop_bind(&tracker->candidate, &config->candidate,
                              (hsart_loop_cell_t *)(void *)buffer[HSART_TRACKER_BUF_RUNS], capacity);
     if (status == HSART_OK) {
         status = hsart_seq_init(&tracker->sequence, &config->sequence, capacity, config->history,
