@@ -71,6 +71,20 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
         history_words < HSART_SEQ_HISTORY_WORDS(capacity, history_frames) || candidate_scores_len < history_frames) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
+    return hsart_seq_bind(seq, config, capacity, history_frames, rows, cell_means, history, candidate_scores);
+}
+
+hsart_status_t hsart_seq_bind(hsart_seq_t *seq, const hsart_seq_config_t *config, uint32_t capacity,
+                              uint32_t history_frames, int16_t *rows, hsart_seq_cell_t *cell_means, uint32_t *history,
+                              int32_t *candidate_scores)
+{
+    if (!config_is_valid(config)) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
+    /* as hsart_seq_init: length x capacity elements of int16_t within size_t */
+    if (capacity > SIZE_MAX / sizeof(int16_t) / config->length) {
+        return HSART_ERR_SIZE_OVERFLOW;
+    }
     seq->config = *config;
     seq->rows = rows;
     seq->cell_means = cell_means;

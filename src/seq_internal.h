@@ -6,6 +6,14 @@
 
 #include "hsart/seq.h"
 
+/* The end of hsart_seq_init for a zeroed seq whose buffers the caller has checked (non-NULL, at least their
+ * lengths for this configuration, capacity and history_frames), with capacity at most HSART_ART_MAX_CAPACITY
+ * and history_frames nonzero: HSART_ERR_LOOP_CONFIG or HSART_ERR_SIZE_OVERFLOW (*seq untouched), as
+ * hsart_seq_init, or HSART_OK with *seq bound. hsart_tracker_bind calls it, its plan having made those checks. */
+hsart_status_t hsart_seq_bind(hsart_seq_t *seq, const hsart_seq_config_t *config, uint32_t capacity,
+                              uint32_t history_frames, int16_t *rows, hsart_seq_cell_t *cell_means, uint32_t *history,
+                              int32_t *candidate_scores);
+
 /* The cell of the frame in slot h of the ring: uint16_t or uint32_t entries (seq.h). */
 static inline uint32_t hsart_seq_history_get(const hsart_seq_t *seq, uint32_t h)
 {

@@ -193,11 +193,13 @@ hsart_status_t hsart_tracker_bind(hsart_tracker_t *tracker, const hsart_tracker_
     status = hsart_loop_bind(&tracker->candidate, &config->candidate,
                              (hsart_loop_cell_t *)(void *)buffer[HSART_TRACKER_BUF_RUNS], capacity);
     if (status == HSART_OK) {
-        status = hsart_seq_init(&tracker->sequence, &config->sequence, capacity, config->history,
-                                (int16_t *)(void *)buffer[HSART_TRACKER_BUF_ROWS], l->rows_len,
-                                (hsart_seq_cell_t *)(void *)buffer[HSART_TRACKER_BUF_MEANS], l->cells_len,
-                                buffer[HSART_TRACKER_BUF_HISTORY], l->history_words,
-                                (int32_t *)(void *)buffer[HSART_TRACKER_BUF_CANDIDATES], config->history);
+        /* hsart_seq_init's checks but the configuration's and the rows' overflow: the plan bounded capacity,
+         * refused no history and sized the buffers in the arena. */
+        status = hsart_seq_bind(&tracker->sequence, &config->sequence, capacity, config->history,
+                                (int16_t *)(void *)buffer[HSART_TRACKER_BUF_ROWS],
+                                (hsart_seq_cell_t *)(void *)buffer[HSART_TRACKER_BUF_MEANS],
+                                buffer[HSART_TRACKER_BUF_HISTORY],
+                                (int32_t *)(void *)buffer[HSART_TRACKER_BUF_CANDIDATES]);
     }
     if (status != HSART_OK) {
         memset(tracker, 0, sizeof *tracker);
