@@ -123,6 +123,12 @@ static hsart_status_t resolve_roi(const hsart_image_t *image, const hsart_descri
     return HSART_OK;
 }
 
+hsart_status_t hs_table565_status(const hsart_describe_config_t *c)
+{
+    return c->table565 == NULL || hs_table565_is_for(c->table565, c->hue_bins, c->sat_bins) ? HSART_OK
+                                                                                            : HSART_ERR_BIN_TABLE;
+}
+
 static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_config_t *c, roi_t *roi)
 {
     hsart_status_t status = hsart_image_validate(image);
@@ -146,8 +152,9 @@ static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_
     if (c->norm != HSART_NORM_SUM && c->norm != HSART_NORM_MAX) {
         return HSART_ERR_NORM;
     }
-    if (c->table565 != NULL && !hs_table565_is_for(c->table565, c->hue_bins, c->sat_bins)) {
-        return HSART_ERR_BIN_TABLE;
+    status = hs_table565_status(c);
+    if (status != HSART_OK) {
+        return status;
     }
     status = resolve_roi(image, c, roi);
     if (status != HSART_OK) {

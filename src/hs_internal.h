@@ -106,6 +106,10 @@ static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t
     return table[65536] == nh && table[65537] == ns && table[65538] == 'H' && table[65539] == 'T';
 }
 
+/* HSART_ERR_BIN_TABLE when the configuration has an RGB565 bin table that does not name its bin counts, else
+ * HSART_OK (hs_describe.c: the descriptor's check at each frame, and the tracker's plan at init). */
+hsart_status_t hs_table565_status(const hsart_describe_config_t *c);
+
 /*
  * Byte offsets of R, G and B inside a pixel of an 8-bit format (0 for
  * RGB565, whose channels are bit fields), and the pixel's size in bytes.

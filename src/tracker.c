@@ -88,9 +88,9 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
     }
     /* hsart_describe_scratch_length, whose bins a nonzero length has proved in range. */
     l->scratch_len = HSART_DESCRIBE_SCRATCH_LENGTH(c->describe.hue_bins, c->describe.sat_bins);
-    if (c->describe.table565 != NULL &&
-        !hs_table565_is_for(c->describe.table565, c->describe.hue_bins, c->describe.sat_bins)) {
-        return HSART_ERR_BIN_TABLE; /* at init, not at the first frame */
+    status = hs_table565_status(&c->describe);
+    if (status != HSART_OK) {
+        return status; /* at init, not at the first frame */
     }
     if (c->memory.dim != 0 && c->memory.dim != l->dim) {
         /* Descriptors of another length: frames are refused, so no describe scratch (hsart_tracker_frame
