@@ -41,8 +41,9 @@ hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t
     }
     /* uint16_t elements a cell: 2 * dim weights, or 2 * dim bytes with 8-bit weights (<= 65536). */
     per_cell = (hsart_art_is_narrow(config) ? 1u : 2u) * (size_t)config->dim;
-    /* Byte counts in 64 bits (capacity < 2^31, so they fit) against size_t. */
-    if ((uint64_t)config->capacity * per_cell * sizeof(uint16_t) > SIZE_MAX ||
+    /* The weights' bytes within size_t: capacity <= floor(max / (2 * per_cell)), per_cell >= 1 (one 32-bit
+     * division on a 32-bit size_t rather than a 64-bit product); the cells' in 64 bits (capacity < 2^31). */
+    if (config->capacity > SIZE_MAX / sizeof(uint16_t) / per_cell ||
         (uint64_t)config->capacity * sizeof(hsart_cell_t) > SIZE_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
