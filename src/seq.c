@@ -576,8 +576,6 @@ HSART_NOINLINE static void file_frame(hsart_seq_t *seq, uint32_t t, uint32_t cel
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
                                 uint32_t scored, hsart_seq_decision_t *decision)
 {
-    uint32_t t, n, lowest, reach, slot_m;
-
     if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
         return HSART_ERR_NULL_POINTER;
     }
@@ -585,6 +583,14 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         seq->candidate_scores == NULL) {
         return HSART_ERR_NOT_INITIALIZED;
     }
+    return hsart_seq_advance(seq, result, scores, scored, decision);
+}
+
+hsart_status_t hsart_seq_advance(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
+                                 uint32_t scored, hsart_seq_decision_t *decision)
+{
+    uint32_t t, n, lowest, reach, slot_m;
+
     if (result->cell < 0) {
         return HSART_ERR_NO_CELL;
     }

@@ -14,6 +14,13 @@ hsart_status_t hsart_seq_bind(hsart_seq_t *seq, const hsart_seq_config_t *config
                               uint32_t history_frames, int16_t *rows, hsart_seq_cell_t *cell_means, uint32_t *history,
                               int32_t *candidate_scores);
 
+/* hsart_seq_update after its checks of the instance (non-NULL arguments, scores too when scored > 0; seq bound
+ * by hsart_seq_init or hsart_seq_bind, its configuration as they accepted it): its checks of the frame, then
+ * the update, with hsart_seq_update's statuses. hsart_tracker_descriptor calls it for its own matcher, which its
+ * init bound and nothing but a load of a snapshot (checked) changes. */
+hsart_status_t hsart_seq_advance(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
+                                 uint32_t scored, hsart_seq_decision_t *decision);
+
 /* The cell of the frame in slot h of the ring: uint16_t or uint32_t entries (seq.h). */
 static inline uint32_t hsart_seq_history_get(const hsart_seq_t *seq, uint32_t h)
 {

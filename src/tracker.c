@@ -684,7 +684,8 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     decision->match_q = r.match_q;
     if (status == HSART_OK && r.cell >= 0) {
         hsart_seq_decision_t *d = &decision->sequence;
-        status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, d);
+        /* The tracker's own matcher, sound since its init: hsart_seq_update's checks of the frame only. */
+        status = hsart_seq_advance(&tracker->sequence, &r, tracker->scores, memory->count, d);
         if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
             /* The best slope found here, not in decide: the matcher's scorer takes the deepest frame of a
              * tracker's frame, and decide's own would add to it (tools/footprint.py's stack limit). */
