@@ -126,17 +126,23 @@ static bool consistent(uint32_t matched_a, uint32_t matched_b, uint32_t elapsed,
 hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *result,
                                  hsart_loop_decision_t *decision)
 {
-    const uint32_t t = result ? result->frame : 0;
-    const uint32_t k = loop ? loop->config.consistency : 0;
-    hsart_loop_candidate_t c;
-    uint32_t i, sum = 0, elapsed;
-
     if (loop == NULL || result == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (loop->initialized != HSART_LOOP_INITIALIZED || k == 0 || k > HSART_LOOP_MAX_CONSISTENCY) {
+    if (loop->initialized != HSART_LOOP_INITIALIZED || loop->config.consistency == 0 ||
+        loop->config.consistency > HSART_LOOP_MAX_CONSISTENCY) {
         return HSART_ERR_NOT_INITIALIZED; /* k out of range: a damaged instance */
     }
+    return hsart_loop_advance(loop, result, decision);
+}
+
+hsart_status_t hsart_loop_advance(hsart_loop_t *loop, const hsart_art_result_t *result, hsart_loop_decision_t *decision)
+{
+    const uint32_t t = result->frame;
+    const uint32_t k = loop->config.consistency;
+    hsart_loop_candidate_t c;
+    uint32_t i, sum = 0, elapsed;
+
     if (loop->last_frame != HSART_LOOP_NO_FRAME && t <= loop->last_frame) {
         return HSART_ERR_FRAME_ORDER;
     }

@@ -12,4 +12,10 @@
 hsart_status_t hsart_loop_bind(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,
                                uint32_t capacity);
 
+/* hsart_loop_update after its checks of the instance (non-NULL arguments; loop bound by hsart_loop_init or
+ * hsart_loop_bind, its consistency as they accepted it): its checks of the frame, then the update, with
+ * hsart_loop_update's statuses. hsart_tracker_descriptor calls it for its own candidate layer, which its init
+ * bound. */
+hsart_status_t hsart_loop_advance(hsart_loop_t *loop, const hsart_art_result_t *result, hsart_loop_decision_t *decision);
+
 #endif /* HSART_LOOP_INTERNAL_H */

@@ -674,7 +674,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
          * sequence matcher files the frame under the cell it resonated with, else its best cell. */
         const int32_t resonated = r.cell;
         r.cell |= (int32_t)learn - 1;
-        status = hsart_loop_update(&tracker->candidate, &r, &decision->candidate);
+        status = hsart_loop_advance(&tracker->candidate, &r, &decision->candidate); /* bound by the init */
         if (!learn) {
             r.cell = resonated >= 0 ? resonated : best_cell(tracker->scores, memory->count);
             r.match_q = r.cell >= 0 ? tracker->scores[r.cell] : 0;
