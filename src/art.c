@@ -345,6 +345,12 @@ static hsart_status_t present_scores(hsart_art_t *art, const void *descriptor, i
     return present(art, descriptor, narrow, length, learn_now, result, scores);
 }
 
+hsart_status_t hsart_art_present_bound(hsart_art_t *art, const void *descriptor, int narrow, size_t length, bool learn_now,
+                                      hsart_art_result_t *result, uint16_t *scores)
+{
+    return present(art, descriptor, narrow, length, learn_now, result, scores);
+}
+
 hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16_t *descriptor, size_t length, bool learn_now,
                                         hsart_art_result_t *result, uint16_t *scores, size_t scores_len)
 {

@@ -76,4 +76,10 @@ static inline uint32_t hsart_art_weight_sum(const hsart_art_config_t *config, co
 hsart_status_t hsart_art_bind(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
                               hsart_cell_t *cells);
 
+/* hsart_art_present_scores (narrow 0) or hsart_art_present_scores8 (narrow 1) with a scores buffer known to
+ * be non-NULL and of the memory's capacity: the same checks but the buffer's, the same result. The tracker
+ * presents so, into its own scores buffer (tracker.c). */
+hsart_status_t hsart_art_present_bound(hsart_art_t *art, const void *descriptor, int narrow, size_t length, bool learn_now,
+                                      hsart_art_result_t *result, uint16_t *scores);
+
 #endif /* HSART_ART_INTERNAL_H */

@@ -503,13 +503,8 @@ HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_de
 HSART_NOINLINE static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length,
                                              bool learn, hsart_art_result_t *r)
 {
-    hsart_art_t *memory = &tracker->memory;
-    if (narrow) {
-        return hsart_art_present_scores8(memory, (const uint8_t *)input, length, learn, r, tracker->scores,
-                                         memory->config.capacity);
-    }
-    return hsart_art_present_scores(memory, (const uint16_t *)input, length, learn, r, tracker->scores,
-                                    memory->config.capacity);
+    /* The scores buffer is the arena's, of the memory's capacity: no check of it a frame. */
+    return hsart_art_present_bound(&tracker->memory, input, narrow, length, learn, r, tracker->scores);
 }
 
 /* The largest distance the hold's mean takes: its differences and updates stay within int32. */
