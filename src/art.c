@@ -11,13 +11,7 @@
 hsart_art_config_t hsart_art_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
-    static const hsart_art_config_t defaults = {
-        .dim = 128,
-        .capacity = 1024,
-        .vigilance = 64224, /* floor(0.98 * 65535 + 0.5) */
-        .choice = 66,       /* floor(0.001 * 65535 + 0.5) */
-        .learning_rate = UNORM16_ONE,
-    };
+    static const hsart_art_config_t defaults = HSART_ART_CONFIG_DEFAULTS(128);
     return defaults;
 }
 

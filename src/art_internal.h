@@ -16,6 +16,15 @@
 #error "HSART_WEIGHT_BITS is 8 or 16 (options.h), or left undefined for both"
 #endif
 
+/* The initializer of the memory's default configuration for descriptors of dim elements
+ * (hsart_art_config_default: 128; the tracker's default: 0, the descriptor's length). */
+#define HSART_ART_CONFIG_DEFAULTS(dim_)                                                                          \
+    {                                                                                                            \
+        .dim = (dim_), .capacity = 1024, .vigilance = 64224, /* floor(0.98 * 65535 + 0.5) */                     \
+            .choice = 66,                                    /* floor(0.001 * 65535 + 0.5) */                    \
+            .learning_rate = 65535                           /* 1 */                                             \
+    }
+
 /* Whether this build keeps the weight format weight_bits names (0 or 16: unorm16, 8: unorm8): both unless
  * HSART_WEIGHT_BITS (options.h) keeps one. */
 static inline int hsart_art_weight_bits_kept(uint32_t weight_bits)

@@ -15,16 +15,7 @@ typedef struct roi {
 hsart_describe_config_t hsart_describe_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
-    static const hsart_describe_config_t defaults = {
-        .hue_bins = 8,
-        .sat_bins = 4,
-        .grid_cols = 2,
-        .grid_rows = 2,
-        .step = 1,
-        .norm = HSART_NORM_SUM,
-        .use_roi = false,
-        .horizon = HSART_HORIZON_AUTO,
-    };
+    static const hsart_describe_config_t defaults = HS_DESCRIBE_CONFIG_DEFAULTS;
     return defaults;
 }
 

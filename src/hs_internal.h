@@ -82,6 +82,14 @@ static inline void hs_load_rgb565(const uint8_t *p, uint32_t *r, uint32_t *g, ui
     *b = (b5 << 3) | (b5 >> 2);
 }
 
+/* The initializer of the descriptor's default configuration (hsart_describe_config_default, and the tracker's
+ * default, which holds it). */
+#define HS_DESCRIBE_CONFIG_DEFAULTS                                                                              \
+    {                                                                                                            \
+        .hue_bins = 8, .sat_bins = 4, .grid_cols = 2, .grid_rows = 2, .step = 1, .norm = HSART_NORM_SUM,          \
+        .use_roi = false, .horizon = HSART_HORIZON_AUTO                                                          \
+    }
+
 /* HSART_OK when the bin counts are in range, else the status of the first that is not (hs.h). */
 static inline hsart_status_t hs_bins_status(uint32_t nh, uint32_t ns)
 {

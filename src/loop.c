@@ -11,13 +11,7 @@
 hsart_loop_config_t hsart_loop_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
-    static const hsart_loop_config_t defaults = {
-        .exclusion_frames = 10,
-        .consistency = 3,
-        .tolerance = 2,
-        .min_match = 0,
-        .max_gap = 1,
-    };
+    static const hsart_loop_config_t defaults = HSART_LOOP_CONFIG_DEFAULTS(HSART_LOOP_DEFAULT_EXCLUSION);
     return defaults;
 }
 

@@ -6,6 +6,16 @@
 
 #include "hsart/loop.h"
 
+/* The default exclusion_frames of the candidate layer (and of the sequence matcher, seq_internal.h). */
+#define HSART_LOOP_DEFAULT_EXCLUSION 10u
+
+/* The initializer of the candidate layer's default configuration with that exclusion (hsart_loop_config_default:
+ * HSART_LOOP_DEFAULT_EXCLUSION; the tracker's default: its sequence's). */
+#define HSART_LOOP_CONFIG_DEFAULTS(exclusion_)                                                                   \
+    {                                                                                                            \
+        .exclusion_frames = (exclusion_), .consistency = 3, .tolerance = 2, .min_match = 0, .max_gap = 1          \
+    }
+
 /* The end of hsart_loop_init for a zeroed loop whose cells (non-NULL unless capacity is 0) and capacity (at most
  * HSART_ART_MAX_CAPACITY) the caller has checked: HSART_ERR_LOOP_CONFIG (*loop untouched), or HSART_OK with
  * *loop bound and reset. hsart_tracker_bind calls it, its plan having bounded the capacity. */

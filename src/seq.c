@@ -13,16 +13,7 @@
 hsart_seq_config_t hsart_seq_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
-    static const hsart_seq_config_t defaults = {
-        .length = HSART_SEQ_DEFAULT_LENGTH,
-        .exclusion_frames = 10,
-        .min_score = 832, /* 3.25 mean absolute deviations above the candidates' mean (docs/results.md) */
-        .cell_mean_window = 256,
-        .min_candidates = 22,
-        .peak_drop = 26, /* 0.1 */
-        .slope_count = 5,
-        .slopes = {205, 228, 256, 288, 320}, /* 0.8 .. 1.25 */
-    };
+    static const hsart_seq_config_t defaults = HSART_SEQ_CONFIG_DEFAULTS;
     return defaults;
 }
 

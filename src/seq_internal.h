@@ -6,6 +6,19 @@
 
 #include "hsart/seq.h"
 
+/* The matcher's default exclusion_frames, which the tracker's default gives its candidate layer too. */
+#define HSART_SEQ_DEFAULT_EXCLUSION 10u
+
+/* The initializer of the matcher's default configuration (hsart_seq_config_default, and the tracker's default,
+ * which holds it): min_score 3.25 mean absolute deviations above the candidates' mean (docs/results.md),
+ * peak_drop 0.1, slopes 0.8 .. 1.25. */
+#define HSART_SEQ_CONFIG_DEFAULTS                                                                                \
+    {                                                                                                            \
+        .length = HSART_SEQ_DEFAULT_LENGTH, .exclusion_frames = HSART_SEQ_DEFAULT_EXCLUSION,                     \
+        .min_score = 832, .cell_mean_window = 256,   \
+        .min_candidates = 22, .peak_drop = 26, .slope_count = 5, .slopes = {205, 228, 256, 288, 320}             \
+    }
+
 /* The end of hsart_seq_init for a zeroed seq whose buffers the caller has checked (non-NULL, at least their
  * lengths for this configuration, capacity and history_frames), with capacity at most HSART_ART_MAX_CAPACITY
  * and history_frames nonzero: HSART_ERR_LOOP_CONFIG or HSART_ERR_SIZE_OVERFLOW (*seq untouched), as

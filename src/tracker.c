@@ -13,24 +13,25 @@
 
 hsart_tracker_config_t hsart_tracker_config_default(void)
 {
-    hsart_tracker_config_t c;
-    memset(&c, 0, sizeof c);
-    c.describe = hsart_describe_config_default();
-    c.memory = hsart_art_config_default();
-    c.candidate = hsart_loop_config_default();
-    c.sequence = hsart_seq_config_default();
-    c.candidate.exclusion_frames = c.sequence.exclusion_frames;
-    c.memory.dim = 0; /* the descriptor's length */
-    c.history = 4096;
-    c.learn = 1;
-    c.min_trajectory_match = HSART_TRACKER_MIN_TRAJECTORY_MATCH;
-    c.min_recognised = HSART_TRACKER_MIN_RECOGNISED;
-    c.min_follow_score = HSART_TRACKER_MIN_FOLLOW_SCORE;
-    c.min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH;
-    c.hold = HSART_TRACKER_HOLD;
-    c.backfill = HSART_TRACKER_BACKFILL;
-    c.keep_path = HSART_TRACKER_KEEP_PATH;
-    return c;
+    /* One constant from the modules' own initializers (each default defined once, in their headers), which
+     * GCC builds in place with a memset and stores: 100 B smaller on Cortex-M0+ than the four modules'
+     * defaults called, their copies and the stores of the rest. */
+    static const hsart_tracker_config_t defaults = {
+        .describe = HS_DESCRIBE_CONFIG_DEFAULTS,
+        .memory = HSART_ART_CONFIG_DEFAULTS(0), /* dim 0: the descriptor's length */
+        .candidate = HSART_LOOP_CONFIG_DEFAULTS(HSART_SEQ_DEFAULT_EXCLUSION), /* the sequence's exclusion */
+        .sequence = HSART_SEQ_CONFIG_DEFAULTS,
+        .history = 4096,
+        .learn = 1,
+        .min_trajectory_match = HSART_TRACKER_MIN_TRAJECTORY_MATCH,
+        .min_recognised = HSART_TRACKER_MIN_RECOGNISED,
+        .min_follow_score = HSART_TRACKER_MIN_FOLLOW_SCORE,
+        .min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH,
+        .hold = HSART_TRACKER_HOLD,
+        .backfill = HSART_TRACKER_BACKFILL,
+        .keep_path = HSART_TRACKER_KEEP_PATH,
+    };
+    return defaults;
 }
 
 /* The largest value of an option, 2^bits or 2^bits - 1, as a byte of option_max: bits, then 1 for - 1. */
