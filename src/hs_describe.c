@@ -38,13 +38,18 @@ size_t hsart_describe_scratch_length(const hsart_describe_config_t *config)
     return HSART_DESCRIBE_SCRATCH_LENGTH(config->hue_bins, config->sat_bins);
 }
 
+hsart_status_t hs_describe_shape_status(const hsart_describe_config_t *c)
+{
+    const hsart_status_t status = hs_bins_status(c->hue_bins, c->sat_bins);
+    return status != HSART_OK || grid_valid(c) ? status : HSART_ERR_GRID;
+}
+
 size_t hsart_describe_length(const hsart_describe_config_t *config)
 {
-    const size_t bins = hsart_describe_scratch_length(config); /* 0: no config, or bins out of range */
-    if (bins == 0 || !grid_valid(config)) {
+    if (config == NULL || hs_describe_shape_status(config) != HSART_OK) {
         return 0;
     }
-    return bins * config->grid_cols * config->grid_rows;
+    return HSART_DESCRIBE_LENGTH(config->grid_cols, config->grid_rows, config->hue_bins, config->sat_bins);
 }
 
 /* Start offset (from the ROI origin) of cell `i` of `n` over `length`. */
@@ -130,12 +135,9 @@ static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_
     if (c == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    status = hs_bins_status(c->hue_bins, c->sat_bins);
+    status = hs_describe_shape_status(c);
     if (status != HSART_OK) {
         return status;
-    }
-    if (!grid_valid(c)) {
-        return HSART_ERR_GRID;
     }
     if (c->step == 0) {
         return HSART_ERR_STEP;

@@ -114,6 +114,11 @@ static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t
     return table[65536] == nh && table[65537] == ns && table[65538] == 'H' && table[65539] == 'T';
 }
 
+/* The status of a descriptor configuration's bins and grid, in that order (hs_bins_status, then
+ * HSART_ERR_GRID): HSART_OK exactly when hsart_describe_length is nonzero (hs_describe.c: the descriptor's
+ * check at each frame, and the tracker's plan at init). */
+hsart_status_t hs_describe_shape_status(const hsart_describe_config_t *c);
+
 /* HSART_ERR_BIN_TABLE when the configuration has an RGB565 bin table that does not name its bin counts, else
  * HSART_OK (hs_describe.c: the descriptor's check at each frame, and the tracker's plan at init). */
 hsart_status_t hs_table565_status(const hsart_describe_config_t *c);

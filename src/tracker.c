@@ -82,12 +82,13 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
 {
     hsart_status_t status;
     size_t at = 0, capacity = 0;
-    l->dim = hsart_describe_length(&c->describe);
-    if (l->dim == 0) {
-        status = hs_bins_status(c->describe.hue_bins, c->describe.sat_bins);
-        return status != HSART_OK ? status : HSART_ERR_GRID;
+    /* hsart_describe_length and hsart_describe_scratch_length, once the bins and the grid are in range. */
+    status = hs_describe_shape_status(&c->describe);
+    if (status != HSART_OK) {
+        return status;
     }
-    /* hsart_describe_scratch_length, whose bins a nonzero length has proved in range. */
+    l->dim = HSART_DESCRIBE_LENGTH(c->describe.grid_cols, c->describe.grid_rows, c->describe.hue_bins,
+                                   c->describe.sat_bins);
     l->scratch_len = HSART_DESCRIBE_SCRATCH_LENGTH(c->describe.hue_bins, c->describe.sat_bins);
     status = hs_table565_status(&c->describe);
     if (status != HSART_OK) {
