@@ -112,7 +112,8 @@ static int plan_sums(hsart_seq_diag_t *p, const hsart_seq_config_t *c, const uin
     return 1;
 }
 
-/* seq->diag is all zero on entry: hsart_seq_init, its one caller, clears seq first. */
+/* seq->diag is all zero on entry: hsart_seq_bind, its one caller, takes a zeroed seq (hsart_seq_init clears it;
+ * hsart_tracker_bind's tracker is zeroed). */
 void hsart_seq_diag_plan(hsart_seq_t *seq)
 {
     hsart_seq_diag_t *p = &seq->diag;
