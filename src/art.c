@@ -11,13 +11,7 @@
 hsart_art_config_t hsart_art_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
-    static const hsart_art_config_t defaults = {
-        .dim = 128,
-        .capacity = 1024,
-        .vigilance = 64224, /* floor(0.98 * 65535 + 0.5) */
-        .choice = 66,       /* floor(0.001 * 65535 + 0.5) */
-        .learning_rate = UNORM16_ONE,
-    };
+    static const hsart_art_config_t defaults = HSART_ART_CONFIG_DEFAULTS(128);
     return defaults;
 }
 
@@ -41,8 +35,9 @@ hsart_status_t hsart_art_buffer_lengths(const hsart_art_config_t *config, size_t
     }
     /* uint16_t elements a cell: 2 * dim weights, or 2 * dim bytes with 8-bit weights (<= 65536). */
     per_cell = (hsart_art_is_narrow(config) ? 1u : 2u) * (size_t)config->dim;
-    /* Byte counts in 64 bits (capacity < 2^31, so they fit) against size_t. */
-    if ((uint64_t)config->capacity * per_cell * sizeof(uint16_t) > SIZE_MAX ||
+    /* The weights' bytes within size_t: capacity <= floor(max / (2 * per_cell)), per_cell >= 1 (one 32-bit
+     * division on a 32-bit size_t rather than a 64-bit product); the cells' in 64 bits (capacity < 2^31). */
+    if (config->capacity > SIZE_MAX / sizeof(uint16_t) / per_cell ||
         (uint64_t)config->capacity * sizeof(hsart_cell_t) > SIZE_MAX) {
         return HSART_ERR_SIZE_OVERFLOW;
     }
@@ -62,20 +57,28 @@ hsart_status_t hsart_art_init(hsart_art_t *art, const hsart_art_config_t *config
     }
     memset(art, 0, sizeof *art);
     status = hsart_art_buffer_lengths(config, &need_weights, &need_cells);
-    if (status != HSART_OK) {
-        return status;
+    if (status == HSART_OK) {
+        status = hsart_art_bind(art, config, weights, cells); /* the choice and the learning rate first */
     }
+    if (status == HSART_OK && config->capacity > 0 && (weights == NULL || cells == NULL)) {
+        status = HSART_ERR_NULL_POINTER;
+    } else if (status == HSART_OK && (weights_len < need_weights || cells_len < need_cells)) {
+        status = HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    if (status != HSART_OK) {
+        memset(art, 0, sizeof *art); /* bound before the buffers' checks: uninitialized again */
+    }
+    return status;
+}
+
+hsart_status_t hsart_art_bind(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
+                              hsart_cell_t *cells)
+{
     if (config->choice == 0) {
         return HSART_ERR_CHOICE;
     }
     if (config->learning_rate == 0) {
         return HSART_ERR_LEARNING_RATE;
-    }
-    if (config->capacity > 0 && (weights == NULL || cells == NULL)) {
-        return HSART_ERR_NULL_POINTER;
-    }
-    if (weights_len < need_weights || cells_len < need_cells) {
-        return HSART_ERR_BUFFER_TOO_SMALL;
     }
     art->config = *config;
     art->config.weight_bits = hsart_art_is_narrow(config) ? 8u : 16u; /* 0 is 16 */
@@ -333,6 +336,12 @@ static hsart_status_t present_scores(hsart_art_t *art, const void *descriptor, i
     if (art->initialized == HSART_ART_INITIALIZED && scores_len < art->config.capacity) {
         return HSART_ERR_BUFFER_TOO_SMALL;
     }
+    return present(art, descriptor, narrow, length, learn_now, result, scores);
+}
+
+hsart_status_t hsart_art_present_bound(hsart_art_t *art, const void *descriptor, int narrow, size_t length, bool learn_now,
+                                      hsart_art_result_t *result, uint16_t *scores)
+{
     return present(art, descriptor, narrow, length, learn_now, result, scores);
 }
 

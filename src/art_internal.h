@@ -16,6 +16,15 @@
 #error "HSART_WEIGHT_BITS is 8 or 16 (options.h), or left undefined for both"
 #endif
 
+/* The initializer of the memory's default configuration for descriptors of dim elements
+ * (hsart_art_config_default: 128; the tracker's default: 0, the descriptor's length). */
+#define HSART_ART_CONFIG_DEFAULTS(dim_)                                                                          \
+    {                                                                                                            \
+        .dim = (dim_), .capacity = 1024, .vigilance = 64224, /* floor(0.98 * 65535 + 0.5) */                     \
+            .choice = 66,                                    /* floor(0.001 * 65535 + 0.5) */                    \
+            .learning_rate = 65535                           /* 1 */                                             \
+    }
+
 /* Whether this build keeps the weight format weight_bits names (0 or 16: unorm16, 8: unorm8): both unless
  * HSART_WEIGHT_BITS (options.h) keeps one. */
 static inline int hsart_art_weight_bits_kept(uint32_t weight_bits)
@@ -69,5 +78,17 @@ static inline uint32_t hsart_art_weight_sum(const hsart_art_config_t *config, co
     }
     return sum;
 }
+
+/* The end of hsart_art_init once hsart_art_buffer_lengths has accepted config and the buffers are known to
+ * fit (non-NULL, at least its lengths): HSART_ERR_CHOICE or HSART_ERR_LEARNING_RATE (*art untouched), or
+ * HSART_OK with *art bound to them. hsart_tracker_init calls it after its plan, which made those checks. */
+hsart_status_t hsart_art_bind(hsart_art_t *art, const hsart_art_config_t *config, uint16_t *weights,
+                              hsart_cell_t *cells);
+
+/* hsart_art_present_scores (narrow 0) or hsart_art_present_scores8 (narrow 1) with a scores buffer known to
+ * be non-NULL and of the memory's capacity: the same checks but the buffer's, the same result. The tracker
+ * presents so, into its own scores buffer (tracker.c). */
+hsart_status_t hsart_art_present_bound(hsart_art_t *art, const void *descriptor, int narrow, size_t length, bool learn_now,
+                                      hsart_art_result_t *result, uint16_t *scores);
 
 #endif /* HSART_ART_INTERNAL_H */

@@ -82,6 +82,14 @@ static inline void hs_load_rgb565(const uint8_t *p, uint32_t *r, uint32_t *g, ui
     *b = (b5 << 3) | (b5 >> 2);
 }
 
+/* The initializer of the descriptor's default configuration (hsart_describe_config_default, and the tracker's
+ * default, which holds it). */
+#define HS_DESCRIBE_CONFIG_DEFAULTS                                                                              \
+    {                                                                                                            \
+        .hue_bins = 8, .sat_bins = 4, .grid_cols = 2, .grid_rows = 2, .step = 1, .norm = HSART_NORM_SUM,          \
+        .use_roi = false, .horizon = HSART_HORIZON_AUTO                                                          \
+    }
+
 /* HSART_OK when the bin counts are in range, else the status of the first that is not (hs.h). */
 static inline hsart_status_t hs_bins_status(uint32_t nh, uint32_t ns)
 {
@@ -105,6 +113,15 @@ static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t
 {
     return table[65536] == nh && table[65537] == ns && table[65538] == 'H' && table[65539] == 'T';
 }
+
+/* The status of a descriptor configuration's bins and grid, in that order (hs_bins_status, then
+ * HSART_ERR_GRID): HSART_OK exactly when hsart_describe_length is nonzero (hs_describe.c: the descriptor's
+ * check at each frame, and the tracker's plan at init). */
+hsart_status_t hs_describe_shape_status(const hsart_describe_config_t *c);
+
+/* HSART_ERR_BIN_TABLE when the configuration has an RGB565 bin table that does not name its bin counts, else
+ * HSART_OK (hs_describe.c: the descriptor's check at each frame, and the tracker's plan at init). */
+hsart_status_t hs_table565_status(const hsart_describe_config_t *c);
 
 /*
  * Byte offsets of R, G and B inside a pixel of an 8-bit format (0 for

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "hsart/loop.h"
+#include "loop_internal.h"
 
 #define MAX_TOLERANCE 1000u
 #define MAX_EXCLUSION 0x80000000u
@@ -10,14 +11,29 @@
 hsart_loop_config_t hsart_loop_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
-    static const hsart_loop_config_t defaults = {
-        .exclusion_frames = 10,
-        .consistency = 3,
-        .tolerance = 2,
-        .min_match = 0,
-        .max_gap = 1,
-    };
+    static const hsart_loop_config_t defaults = HSART_LOOP_CONFIG_DEFAULTS(HSART_LOOP_DEFAULT_EXCLUSION);
     return defaults;
+}
+
+/* The configuration in range (hsart_loop_init's HSART_ERR_LOOP_CONFIG). */
+static bool config_is_valid(const hsart_loop_config_t *c)
+{
+    return c->consistency != 0 && c->consistency <= HSART_LOOP_MAX_CONSISTENCY && c->tolerance <= MAX_TOLERANCE &&
+           c->exclusion_frames <= MAX_EXCLUSION && c->max_gap != 0 && c->max_gap <= MAX_TOLERANCE;
+}
+
+/* hsart_loop_reset's work on an initialized loop. */
+static void forget(hsart_loop_t *loop)
+{
+    loop->chain_length = 0;
+    loop->chain_head = 0;
+    loop->last_frame = HSART_LOOP_NO_FRAME;
+    /* Every cell, not only the ones committed later: a memory loaded from a
+     * blob activates cells this detector never saw committed. No run yet:
+     * all four frames HSART_LOOP_NO_FRAME, all bits set. */
+    if (loop->capacity > 0) {
+        memset(loop->cells, 0xFF, (size_t)loop->capacity * sizeof *loop->cells);
+    }
 }
 
 hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,
@@ -30,19 +46,27 @@ hsart_status_t hsart_loop_init(hsart_loop_t *loop, const hsart_loop_config_t *co
     if (config == NULL || (cells == NULL && capacity > 0)) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (config->consistency == 0 || config->consistency > HSART_LOOP_MAX_CONSISTENCY ||
-        config->tolerance > MAX_TOLERANCE || config->exclusion_frames > MAX_EXCLUSION || config->max_gap == 0 ||
-        config->max_gap > MAX_TOLERANCE) {
+    if (!config_is_valid(config)) {
         return HSART_ERR_LOOP_CONFIG;
     }
     if (capacity > HSART_ART_MAX_CAPACITY) {
         return HSART_ERR_CAPACITY;
     }
+    return hsart_loop_bind(loop, config, cells, capacity);
+}
+
+hsart_status_t hsart_loop_bind(hsart_loop_t *loop, const hsart_loop_config_t *config, hsart_loop_cell_t *cells,
+                               uint32_t capacity)
+{
+    if (!config_is_valid(config)) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
     loop->config = *config;
     loop->cells = cells;
     loop->capacity = capacity;
     loop->initialized = HSART_LOOP_INITIALIZED;
-    return hsart_loop_reset(loop);
+    forget(loop);
+    return HSART_OK;
 }
 
 hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
@@ -53,15 +77,7 @@ hsart_status_t hsart_loop_reset(hsart_loop_t *loop)
     if (loop->initialized != HSART_LOOP_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
-    loop->chain_length = 0;
-    loop->chain_head = 0;
-    loop->last_frame = HSART_LOOP_NO_FRAME;
-    /* Every cell, not only the ones committed later: a memory loaded from a
-     * blob activates cells this detector never saw committed. No run yet:
-     * all four frames HSART_LOOP_NO_FRAME, all bits set. */
-    if (loop->capacity > 0) {
-        memset(loop->cells, 0xFF, (size_t)loop->capacity * sizeof *loop->cells);
-    }
+    forget(loop);
     return HSART_OK;
 }
 
@@ -104,17 +120,23 @@ static bool consistent(uint32_t matched_a, uint32_t matched_b, uint32_t elapsed,
 hsart_status_t hsart_loop_update(hsart_loop_t *loop, const hsart_art_result_t *result,
                                  hsart_loop_decision_t *decision)
 {
-    const uint32_t t = result ? result->frame : 0;
-    const uint32_t k = loop ? loop->config.consistency : 0;
-    hsart_loop_candidate_t c;
-    uint32_t i, sum = 0, elapsed;
-
     if (loop == NULL || result == NULL || decision == NULL) {
         return HSART_ERR_NULL_POINTER;
     }
-    if (loop->initialized != HSART_LOOP_INITIALIZED || k == 0 || k > HSART_LOOP_MAX_CONSISTENCY) {
+    if (loop->initialized != HSART_LOOP_INITIALIZED || loop->config.consistency == 0 ||
+        loop->config.consistency > HSART_LOOP_MAX_CONSISTENCY) {
         return HSART_ERR_NOT_INITIALIZED; /* k out of range: a damaged instance */
     }
+    return hsart_loop_advance(loop, result, decision);
+}
+
+hsart_status_t hsart_loop_advance(hsart_loop_t *loop, const hsart_art_result_t *result, hsart_loop_decision_t *decision)
+{
+    const uint32_t t = result->frame;
+    const uint32_t k = loop->config.consistency;
+    hsart_loop_candidate_t c;
+    uint32_t i, sum = 0, elapsed;
+
     if (loop->last_frame != HSART_LOOP_NO_FRAME && t <= loop->last_frame) {
         return HSART_ERR_FRAME_ORDER;
     }

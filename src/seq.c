@@ -13,16 +13,7 @@
 hsart_seq_config_t hsart_seq_config_default(void)
 {
     /* A constant copied out: smaller in flash than the stores that would build it. */
-    static const hsart_seq_config_t defaults = {
-        .length = HSART_SEQ_DEFAULT_LENGTH,
-        .exclusion_frames = 10,
-        .min_score = 832, /* 3.25 mean absolute deviations above the candidates' mean (docs/results.md) */
-        .cell_mean_window = 256,
-        .min_candidates = 22,
-        .peak_drop = 26, /* 0.1 */
-        .slope_count = 5,
-        .slopes = {205, 228, 256, 288, 320}, /* 0.8 .. 1.25 */
-    };
+    static const hsart_seq_config_t defaults = HSART_SEQ_CONFIG_DEFAULTS;
     return defaults;
 }
 
@@ -70,6 +61,20 @@ hsart_status_t hsart_seq_init(hsart_seq_t *seq, const hsart_seq_config_t *config
     if (rows_len < HSART_SEQ_ROWS_LENGTH(config->length, capacity) || cell_means_len < capacity ||
         history_words < HSART_SEQ_HISTORY_WORDS(capacity, history_frames) || candidate_scores_len < history_frames) {
         return HSART_ERR_BUFFER_TOO_SMALL;
+    }
+    return hsart_seq_bind(seq, config, capacity, history_frames, rows, cell_means, history, candidate_scores);
+}
+
+hsart_status_t hsart_seq_bind(hsart_seq_t *seq, const hsart_seq_config_t *config, uint32_t capacity,
+                              uint32_t history_frames, int16_t *rows, hsart_seq_cell_t *cell_means, uint32_t *history,
+                              int32_t *candidate_scores)
+{
+    if (!config_is_valid(config)) {
+        return HSART_ERR_LOOP_CONFIG;
+    }
+    /* as hsart_seq_init: length x capacity elements of int16_t within size_t */
+    if (capacity > SIZE_MAX / sizeof(int16_t) / config->length) {
+        return HSART_ERR_SIZE_OVERFLOW;
     }
     seq->config = *config;
     seq->rows = rows;
@@ -562,8 +567,6 @@ HSART_NOINLINE static void file_frame(hsart_seq_t *seq, uint32_t t, uint32_t cel
 hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
                                 uint32_t scored, hsart_seq_decision_t *decision)
 {
-    uint32_t t, n, lowest, reach, slot_m;
-
     if (seq == NULL || result == NULL || decision == NULL || (scores == NULL && scored > 0)) {
         return HSART_ERR_NULL_POINTER;
     }
@@ -571,6 +574,14 @@ hsart_status_t hsart_seq_update(hsart_seq_t *seq, const hsart_art_result_t *resu
         seq->candidate_scores == NULL) {
         return HSART_ERR_NOT_INITIALIZED;
     }
+    return hsart_seq_advance(seq, result, scores, scored, decision);
+}
+
+hsart_status_t hsart_seq_advance(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
+                                 uint32_t scored, hsart_seq_decision_t *decision)
+{
+    uint32_t t, n, lowest, reach, slot_m;
+
     if (result->cell < 0) {
         return HSART_ERR_NO_CELL;
     }

@@ -6,6 +6,34 @@
 
 #include "hsart/seq.h"
 
+/* The matcher's default exclusion_frames, which the tracker's default gives its candidate layer too. */
+#define HSART_SEQ_DEFAULT_EXCLUSION 10u
+
+/* The initializer of the matcher's default configuration (hsart_seq_config_default, and the tracker's default,
+ * which holds it): min_score 3.25 mean absolute deviations above the candidates' mean (docs/results.md),
+ * peak_drop 0.1, slopes 0.8 .. 1.25. */
+#define HSART_SEQ_CONFIG_DEFAULTS                                                                                \
+    {                                                                                                            \
+        .length = HSART_SEQ_DEFAULT_LENGTH, .exclusion_frames = HSART_SEQ_DEFAULT_EXCLUSION,                     \
+        .min_score = 832, .cell_mean_window = 256,   \
+        .min_candidates = 22, .peak_drop = 26, .slope_count = 5, .slopes = {205, 228, 256, 288, 320}             \
+    }
+
+/* The end of hsart_seq_init for a zeroed seq whose buffers the caller has checked (non-NULL, at least their
+ * lengths for this configuration, capacity and history_frames), with capacity at most HSART_ART_MAX_CAPACITY
+ * and history_frames nonzero: HSART_ERR_LOOP_CONFIG or HSART_ERR_SIZE_OVERFLOW (*seq untouched), as
+ * hsart_seq_init, or HSART_OK with *seq bound. hsart_tracker_bind calls it, its plan having made those checks. */
+hsart_status_t hsart_seq_bind(hsart_seq_t *seq, const hsart_seq_config_t *config, uint32_t capacity,
+                              uint32_t history_frames, int16_t *rows, hsart_seq_cell_t *cell_means, uint32_t *history,
+                              int32_t *candidate_scores);
+
+/* hsart_seq_update after its checks of the instance (non-NULL arguments, scores too when scored > 0; seq bound
+ * by hsart_seq_init or hsart_seq_bind, its configuration as they accepted it): its checks of the frame, then
+ * the update, with hsart_seq_update's statuses. hsart_tracker_descriptor calls it for its own matcher, which its
+ * init bound and nothing but a load of a snapshot (checked) changes. */
+hsart_status_t hsart_seq_advance(hsart_seq_t *seq, const hsart_art_result_t *result, const uint16_t *scores,
+                                 uint32_t scored, hsart_seq_decision_t *decision);
+
 /* The cell of the frame in slot h of the ring: uint16_t or uint32_t entries (seq.h). */
 static inline uint32_t hsart_seq_history_get(const hsart_seq_t *seq, uint32_t h)
 {

@@ -7,29 +7,31 @@
 #include "art_internal.h"
 #include "compiler.h"
 #include "hs_internal.h"
+#include "loop_internal.h"
 #include "seq_internal.h"
 #include "tracker_internal.h"
 
 hsart_tracker_config_t hsart_tracker_config_default(void)
 {
-    hsart_tracker_config_t c;
-    memset(&c, 0, sizeof c);
-    c.describe = hsart_describe_config_default();
-    c.memory = hsart_art_config_default();
-    c.candidate = hsart_loop_config_default();
-    c.sequence = hsart_seq_config_default();
-    c.candidate.exclusion_frames = c.sequence.exclusion_frames;
-    c.memory.dim = 0; /* the descriptor's length */
-    c.history = 4096;
-    c.learn = 1;
-    c.min_trajectory_match = HSART_TRACKER_MIN_TRAJECTORY_MATCH;
-    c.min_recognised = HSART_TRACKER_MIN_RECOGNISED;
-    c.min_follow_score = HSART_TRACKER_MIN_FOLLOW_SCORE;
-    c.min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH;
-    c.hold = HSART_TRACKER_HOLD;
-    c.backfill = HSART_TRACKER_BACKFILL;
-    c.keep_path = HSART_TRACKER_KEEP_PATH;
-    return c;
+    /* One constant from the modules' own initializers (each default defined once, in their headers), which
+     * GCC builds in place with a memset and stores: 100 B smaller on Cortex-M0+ than the four modules'
+     * defaults called, their copies and the stores of the rest. */
+    static const hsart_tracker_config_t defaults = {
+        .describe = HS_DESCRIBE_CONFIG_DEFAULTS,
+        .memory = HSART_ART_CONFIG_DEFAULTS(0), /* dim 0: the descriptor's length */
+        .candidate = HSART_LOOP_CONFIG_DEFAULTS(HSART_SEQ_DEFAULT_EXCLUSION), /* the sequence's exclusion */
+        .sequence = HSART_SEQ_CONFIG_DEFAULTS,
+        .history = 4096,
+        .learn = 1,
+        .min_trajectory_match = HSART_TRACKER_MIN_TRAJECTORY_MATCH,
+        .min_recognised = HSART_TRACKER_MIN_RECOGNISED,
+        .min_follow_score = HSART_TRACKER_MIN_FOLLOW_SCORE,
+        .min_follow_match = HSART_TRACKER_MIN_FOLLOW_MATCH,
+        .hold = HSART_TRACKER_HOLD,
+        .backfill = HSART_TRACKER_BACKFILL,
+        .keep_path = HSART_TRACKER_KEEP_PATH,
+    };
+    return defaults;
 }
 
 /* The largest value of an option, 2^bits or 2^bits - 1, as a byte of option_max: bits, then 1 for - 1. */
@@ -80,16 +82,17 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
 {
     hsart_status_t status;
     size_t at = 0, capacity = 0;
-    l->dim = hsart_describe_length(&c->describe);
-    if (l->dim == 0) {
-        status = hs_bins_status(c->describe.hue_bins, c->describe.sat_bins);
-        return status != HSART_OK ? status : HSART_ERR_GRID;
+    /* hsart_describe_length and hsart_describe_scratch_length, once the bins and the grid are in range. */
+    status = hs_describe_shape_status(&c->describe);
+    if (status != HSART_OK) {
+        return status;
     }
-    /* hsart_describe_scratch_length, whose bins a nonzero length has proved in range. */
+    l->dim = HSART_DESCRIBE_LENGTH(c->describe.grid_cols, c->describe.grid_rows, c->describe.hue_bins,
+                                   c->describe.sat_bins);
     l->scratch_len = HSART_DESCRIBE_SCRATCH_LENGTH(c->describe.hue_bins, c->describe.sat_bins);
-    if (c->describe.table565 != NULL &&
-        !hs_table565_is_for(c->describe.table565, c->describe.hue_bins, c->describe.sat_bins)) {
-        return HSART_ERR_BIN_TABLE; /* at init, not at the first frame */
+    status = hs_table565_status(&c->describe);
+    if (status != HSART_OK) {
+        return status; /* at init, not at the first frame */
     }
     if (c->memory.dim != 0 && c->memory.dim != l->dim) {
         /* Descriptors of another length: frames are refused, so no describe scratch (hsart_tracker_frame
@@ -170,9 +173,11 @@ hsart_status_t hsart_tracker_init(hsart_tracker_t *tracker, const hsart_tracker_
     }
     /* The arena is uint32_t words: every buffer starts on a 4-byte boundary,
      * enough for each element type (at most 4 bytes wide). */
-    status = hsart_art_init(&tracker->memory, &l.memory, (uint16_t *)(void *)(arena + l.weights), l.weights_len,
-                            (hsart_cell_t *)(void *)(arena + l.cells), l.cells_len);
-    /* On error the memory is zeroed by its init, and so is the rest of the tracker still. */
+    /* The plan accepted l.memory's lengths (hsart_art_buffer_lengths) and gave the buffers their lengths in
+     * the arena: of hsart_art_init's checks, the choice and the learning rate are left. */
+    status = hsart_art_bind(&tracker->memory, &l.memory, (uint16_t *)(void *)(arena + l.weights),
+                            (hsart_cell_t *)(void *)(arena + l.cells));
+    /* On error the memory is untouched, zero as the rest of the tracker still. */
     return status == HSART_OK ? hsart_tracker_bind(tracker, config, &l, arena) : status;
 }
 
@@ -186,14 +191,17 @@ hsart_status_t hsart_tracker_bind(hsart_tracker_t *tracker, const hsart_tracker_
     for (i = 0; i < HSART_TRACKER_BUFFERS; i++) {
         buffer[i] = arena + hsart_tracker_layout_at(l, i);
     }
-    status = hsart_loop_init(&tracker->candidate, &config->candidate,
+    /* hsart_loop_init's checks but the configuration's: the arena is not NULL, the plan bounded capacity. */
+    status = hsart_loop_bind(&tracker->candidate, &config->candidate,
                              (hsart_loop_cell_t *)(void *)buffer[HSART_TRACKER_BUF_RUNS], capacity);
     if (status == HSART_OK) {
-        status = hsart_seq_init(&tracker->sequence, &config->sequence, capacity, config->history,
-                                (int16_t *)(void *)buffer[HSART_TRACKER_BUF_ROWS], l->rows_len,
-                                (hsart_seq_cell_t *)(void *)buffer[HSART_TRACKER_BUF_MEANS], l->cells_len,
-                                buffer[HSART_TRACKER_BUF_HISTORY], l->history_words,
-                                (int32_t *)(void *)buffer[HSART_TRACKER_BUF_CANDIDATES], config->history);
+        /* hsart_seq_init's checks but the configuration's and the rows' overflow: the plan bounded capacity,
+         * refused no history and sized the buffers in the arena. */
+        status = hsart_seq_bind(&tracker->sequence, &config->sequence, capacity, config->history,
+                                (int16_t *)(void *)buffer[HSART_TRACKER_BUF_ROWS],
+                                (hsart_seq_cell_t *)(void *)buffer[HSART_TRACKER_BUF_MEANS],
+                                buffer[HSART_TRACKER_BUF_HISTORY],
+                                (int32_t *)(void *)buffer[HSART_TRACKER_BUF_CANDIDATES]);
     }
     if (status != HSART_OK) {
         memset(tracker, 0, sizeof *tracker);
@@ -497,13 +505,8 @@ HSART_NOINLINE static uint32_t decide(hsart_tracker_t *tracker, hsart_tracker_de
 HSART_NOINLINE static hsart_status_t present(hsart_tracker_t *tracker, const void *input, int narrow, size_t length,
                                              bool learn, hsart_art_result_t *r)
 {
-    hsart_art_t *memory = &tracker->memory;
-    if (narrow) {
-        return hsart_art_present_scores8(memory, (const uint8_t *)input, length, learn, r, tracker->scores,
-                                         memory->config.capacity);
-    }
-    return hsart_art_present_scores(memory, (const uint16_t *)input, length, learn, r, tracker->scores,
-                                    memory->config.capacity);
+    /* The scores buffer is the arena's, of the memory's capacity: no check of it a frame. */
+    return hsart_art_present_bound(&tracker->memory, input, narrow, length, learn, r, tracker->scores);
 }
 
 /* The largest distance the hold's mean takes: its differences and updates stay within int32. */
@@ -668,7 +671,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
          * sequence matcher files the frame under the cell it resonated with, else its best cell. */
         const int32_t resonated = r.cell;
         r.cell |= (int32_t)learn - 1;
-        status = hsart_loop_update(&tracker->candidate, &r, &decision->candidate);
+        status = hsart_loop_advance(&tracker->candidate, &r, &decision->candidate); /* bound by the init */
         if (!learn) {
             r.cell = resonated >= 0 ? resonated : best_cell(tracker->scores, memory->count);
             r.match_q = r.cell >= 0 ? tracker->scores[r.cell] : 0;
@@ -678,7 +681,8 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
     decision->match_q = r.match_q;
     if (status == HSART_OK && r.cell >= 0) {
         hsart_seq_decision_t *d = &decision->sequence;
-        status = hsart_seq_update(&tracker->sequence, &r, tracker->scores, memory->count, d);
+        /* The tracker's own matcher, sound since its init: hsart_seq_update's checks of the frame only. */
+        status = hsart_seq_advance(&tracker->sequence, &r, tracker->scores, memory->count, d);
         if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
             /* The best slope found here, not in decide: the matcher's scorer takes the deepest frame of a
              * tracker's frame, and decide's own would add to it (tools/footprint.py's stack limit). */
