@@ -652,10 +652,10 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         tracker->held_frames++; /* < frame: no wrap */
         return HSART_OK;
     }
-    status = present(tracker, input, narrow, length, learn, &r);
-    if (status == HSART_ERR_MEMORY_FULL) { /* nothing changed: present again, recognising only */
+    /* A full memory changed nothing: present again, recognising only (which never finds the memory full). One
+     * call in a loop rather than a second call's setup of its arguments. */
+    while ((status = present(tracker, input, narrow, length, learn, &r)) == HSART_ERR_MEMORY_FULL) {
         learn = false;
-        status = present(tracker, input, narrow, length, false, &r);
     }
     if (status != HSART_OK) {
         return status;
