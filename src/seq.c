@@ -585,7 +585,8 @@ hsart_status_t hsart_seq_advance(hsart_seq_t *seq, const hsart_art_result_t *res
     if (result->cell < 0) {
         return HSART_ERR_NO_CELL;
     }
-    if ((uint32_t)result->cell >= seq->capacity || scored > seq->capacity || (uint32_t)result->cell >= scored) {
+    /* cell < scored <= capacity: the cell is in range too */
+    if (scored > seq->capacity || (uint32_t)result->cell >= scored) {
         return HSART_ERR_CAPACITY;
     }
     t = result->frame;
