@@ -92,8 +92,8 @@ static inline uint32_t hsart_seq_away_mark(const hsart_seq_t *seq)
  * count to the capacity: seq.c's normalize writes them, snapshot.c restores them), so that the plain
  * matcher's inner loop adds a row's value for any cell below the capacity without testing it against the
  * row's count: 7 instructions an entry instead of 10 on a Cortex-M3. 0 on ARMv6-M (Cortex-M0, M0+),
- * whose core keeps the test and stays within its 8 KiB goal with the size options (tools/footprint.py):
- * the zeroing costs more code there than the test. The same values either way.
+ * whose core keeps the test, for its 8 KiB goal with the size options (tools/footprint.py): the zeroing
+ * costs more code there than the test. The same values either way.
  */
 #if defined(__ARM_ARCH_6M__)
 #define HSART_SEQ_ZERO_TAILS 0

@@ -230,7 +230,7 @@ HSART_API hsart_status_t hsart_art_present(hsart_art_t *art, const uint16_t *des
  * instructions, c_cell proportional to dim (a minimum and an addition per
  * weight, 2 * dim a cell; two weights a step on cores with the 32-bit SIMD
  * instructions). At dim 128, built with -Os: c_cell = 2,506 (Cortex-M0+),
- * 2,356 (Cortex-M3), 1,213 (Cortex-M4F), c_0 below 1,000: 0.64 M, 0.60 M and
+ * 2,354 (Cortex-M3), 1,211 (Cortex-M4F), c_0 below 1,000: 0.64 M, 0.60 M and
  * 0.31 M instructions over 256 cells. Learning adds the update
  * of one cell's 2 * dim weights. Counted under QEMU (examples/firmware/bench.py,
  * docs/performance.md); hsart_art_present costs about the same.
@@ -253,8 +253,8 @@ HSART_API hsart_status_t hsart_art_present_scores(hsart_art_t *art, const uint16
  * The same rules over S_j = 257 * S8_j (docs/contract.md section 4.6);
  * learning updates the 8-bit weights with the same formula. Cost: as
  * hsart_art_present_scores with half the bytes read a cell: at dim 128,
- * -Os, c_cell about 2,380 (Cortex-M0+), 2,225 (Cortex-M3) and 580
- * (Cortex-M4F, four bytes a step with USADA8): 0.61 M, 0.57 M and 0.15 M
+ * -Os, c_cell about 2,380 (Cortex-M0+), 2,225 (Cortex-M3) and 550
+ * (Cortex-M4F, four bytes a step with USADA8): 0.61 M, 0.57 M and 0.14 M
  * instructions over 256 cells (docs/performance.md).
  * @param art        an initialized memory with weight_bits 8
  * @param descriptor length elements, unorm8 (hsart_art_narrow)

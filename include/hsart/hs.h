@@ -133,8 +133,8 @@ HSART_API hsart_status_t hsart_hs_quantize(const hsart_image_t *image, uint32_t 
  * does not read the 65,536 entries each frame, but refuses, while
  * counting, an entry at or beyond NH * NS). A table is a
  * lookup of the binning, never another binning: with it, hsart_describe
- * gives the same descriptor, at 15 to 21 instructions a counted RGB565
- * pixel instead of 78 to 91 on Cortex-M (docs/performance.md), for 64 KiB
+ * gives the same descriptor, at 13 to 20 instructions a counted RGB565
+ * pixel instead of 73 to 79 on Cortex-M (docs/performance.md), for 64 KiB
  * of flash or RAM. Fill it once: at boot into RAM, or on a host into an array
  * linked into flash (tools/table565.py writes one as C).
  *
@@ -240,12 +240,12 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  *
  * Cost: about c_px * P + c_0 instructions, P the counted pixels
  * (ceil(w / step) * ceil(h / step) of the ROI). At RGB565, 8 x 4 bins and
- * 2 x 2 patches, built with -Os: c_px = 91 (Cortex-M0+), 78 (Cortex-M3 and
- * M4F); c_0 = 60,000 (M0+, which divides in software: the normalization's
- * divisions) and 31,000 (M3, M4F). 160 x 120 (P = 9,600): 0.94 M
- * instructions on the M0+, 0.78 M on the M3 and M4F. With an RGB565 bin
- * table (table565): c_px = 21 (M0+), 15 (M3) and 17 (M4F), the same c_0;
- * 0.26 M, 0.18 M and 0.19 M at 160 x 120. Instructions, not cycles, counted under
+ * 2 x 2 patches, built with -Os: c_px = 79 (Cortex-M0+), 73 (Cortex-M3 and
+ * M4F); c_0 = 41,000 (M0+, which divides in software: the normalization's
+ * divisions) and 30,000 (M3, M4F). 160 x 120 (P = 9,600): 0.80 M
+ * instructions on the M0+, 0.73 M on the M3 and M4F. With an RGB565 bin
+ * table (table565): c_px = 20 (M0+), 13 (M3) and 15 (M4F), the same c_0;
+ * 0.23 M, 0.16 M and 0.17 M at 160 x 120. Instructions, not cycles, counted under
  * QEMU (examples/firmware/bench.py, docs/performance.md).
  *
  * @param image       the image (any format and stride, see hsart_image_t)

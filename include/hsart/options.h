@@ -18,11 +18,12 @@
  *   reading each candidate's diagonal once and combining its prefix sums
  *   (src/seq_diag.c and, for the default configuration, src/seq_codelet.h;
  *   taken on every target without AVX2 for lengths up to 16): about
- *   2.3 KiB less code on Cortex-M and 2.6 to 3.3 times the instructions a
- *   candidate at the defaults (seq.h). hsart_seq_t keeps its size.
+ *   1.4 to 1.5 KiB less code on Cortex-M, as a firmware that runs the
+ *   tracker links it, and 3.2 (M3, M4F) to 3.4 (M0+) times the
+ *   instructions a candidate at the defaults (seq.h). hsart_seq_t keeps its size.
  * - HSART_WEIGHT_BITS (16 or 8; undefined: both formats): the memory keeps
  *   one weight format (hsart_art_config_t.weight_bits, docs/contract.md
- *   section 4.6), and the other's code is left out: 598 B less with 16 on a
+ *   section 4.6), and the other's code is left out: 492 B less with 16 on a
  *   Cortex-M0+, as a firmware that runs the tracker links it
  *   (docs/performance.md, "Footprint on firmware targets"). A configuration, memory blob or map of the other
  *   format is refused with HSART_ERR_WEIGHT_BITS, at init and at load. With

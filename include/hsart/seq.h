@@ -65,16 +65,16 @@
  * candidate with the default slopes, instead of 60 reads). About
  * c_cand * n + c_cell * scored instructions: at the default length 12 and
  * slopes, built with -Os, whose loops are written out (src/seq_codelet.h),
- * c_cand = 394 (Cortex-M0+), 202 (Cortex-M3 and M4F), and c_cell
- * about 230 (M0+, which divides in software) or 60 (M3, M4F): 1.7 M,
- * 0.85 M and 0.85 M instructions with a full history of 4,096 frames and
+ * c_cand = 301 (Cortex-M0+), 205 (Cortex-M3 and M4F), and c_cell
+ * about 230 (M0+, which divides in software) or 60 (M3, M4F): 1.3 M,
+ * 0.86 M and 0.86 M instructions with a full history of 4,096 frames and
  * 256 cells, counted under QEMU (examples/firmware/bench.py,
  * docs/performance.md). Other configurations the diagonals take (length
  * up to HSART_SEQ_DIAG_LENGTH, slopes whose shifts fit its sums) run the
- * plan's loops: c_cand = 720, 419 and 423 at length 12 and 5 slopes.
+ * plan's loops: c_cand = 671, 430 and 430 at length 12 and 5 slopes.
  * Those they do not take, more than 65,536 cells, the first length - 1
  * frames, a working memory's matcher and HSART_NO_SEQ_DIAG read the terms
- * one by one, a block of candidates at a time: 1,083, 659 and 663
+ * one by one, a block of candidates at a time: 1,031, 661 and 661
  * (measured with HSART_NO_SEQ_DIAG). The values are the same on every path. On x86 with AVX2 the same
  * decomposition runs eight candidates at a time (src/seq.c): about 5 ns a
  * candidate with the default slopes instead of 90 (0.02 ms an update at
