@@ -108,12 +108,13 @@ static uint32_t track_runs(hsart_loop_cell_t *cell, bool is_new, uint32_t t, uin
 }
 
 /*
- * Do consecutive candidates advance together: |(m_b - m_a) - elapsed| <= tolerance, elapsed = t_b - t_a?
- * As one unsigned compare, drift + tolerance <= 2 * tolerance, in 64 bits (m_b - m_a takes 33).
+ * Do consecutive candidates advance together: |(m_b - m_a) - (t_b - t_a)| <= tolerance? Both differences
+ * signed, in 64 bits (each takes 33: a restored chain's frame is not checked against t), and the test as one
+ * unsigned compare, drift + tolerance <= 2 * tolerance.
  */
-static bool consistent(uint32_t matched_a, uint32_t matched_b, uint32_t elapsed, uint32_t tolerance)
+static bool consistent(const hsart_loop_candidate_t *a, uint32_t matched_b, uint32_t t_b, uint32_t tolerance)
 {
-    const int64_t drift = (int64_t)matched_b - matched_a - elapsed;
+    const int64_t drift = ((int64_t)matched_b - a->matched) - ((int64_t)t_b - a->frame);
     return (uint64_t)(drift + tolerance) <= 2u * (uint64_t)tolerance;
 }
 
@@ -135,7 +136,7 @@ hsart_status_t hsart_loop_advance(hsart_loop_t *loop, const hsart_art_result_t *
     const uint32_t t = result->frame;
     const uint32_t k = loop->config.consistency;
     hsart_loop_candidate_t c;
-    uint32_t i, sum = 0, elapsed;
+    uint32_t i, sum = 0;
 
     if (loop->last_frame != HSART_LOOP_NO_FRAME && t <= loop->last_frame) {
         return HSART_ERR_FRAME_ORDER;
@@ -163,9 +164,8 @@ hsart_status_t hsart_loop_advance(hsart_loop_t *loop, const hsart_art_result_t *
     decision->candidate_score = c.score;
 
     /* Extend the chain when a candidate at most max_gap frames back leads to this one. */
-    elapsed = t - loop->chain[loop->chain_head].frame; /* >= 1 in a chain: t is above last_frame */
-    if (loop->chain_length > 0 && elapsed <= loop->config.max_gap &&
-        consistent(loop->chain[loop->chain_head].matched, c.matched, elapsed, loop->config.tolerance)) {
+    if (loop->chain_length > 0 && t - loop->chain[loop->chain_head].frame <= loop->config.max_gap &&
+        consistent(&loop->chain[loop->chain_head], c.matched, t, loop->config.tolerance)) {
         loop->chain_length += loop->chain_length < k;
     } else {
         loop->chain_length = 1;

@@ -263,6 +263,10 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
     return (int32_t)best;
 }
 
+#if HSART_LOOP_NO_FRAME != UINT32_MAX
+#error "filed_by_learning's compare needs HSART_LOOP_NO_FRAME + 1 to wrap to 0"
+#endif
+
 /*
  * Whether frame u, filed under cell (below the count), is evidence of the place. In a learning tracker a
  * frame that resonates (or commits a cell) extends the cell's latest run to it; a frame filed under a cell
@@ -272,9 +276,6 @@ static int32_t best_cell(const uint16_t *scores, uint32_t count)
  * the runs cannot tell it apart. A recognise-only tracker files every frame without learning and records
  * no run: the trajectory test keeps all its frames (it has nothing else to go on).
  */
-#if HSART_LOOP_NO_FRAME != UINT32_MAX
-#error "filed_by_learning's compare needs HSART_LOOP_NO_FRAME + 1 to wrap to 0"
-#endif
 static int filed_by_learning(const hsart_tracker_t *tracker, uint32_t cell, uint32_t u)
 {
     /* u <= last for a run's last frame; HSART_LOOP_NO_FRAME (UINT32_MAX), no run, + 1 wraps to 0: none is. */
@@ -390,7 +391,8 @@ HSART_NOINLINE static uint32_t backfilled_frames(const hsart_tracker_t *tracker,
 {
     const uint32_t h = tracker->config.history;
     uint32_t i;
-    for (i = 1; i <= tracker->config.backfill && i < h; i++) {
+    /* i <= t - start first: the query frame t - i is seen, so its camera slot was written. */
+    for (i = 1; i <= tracker->config.backfill && i < h && i <= t - tracker->sequence.start; i++) {
         uint32_t match, measured;
         if (tracker->camera[(t - i) % h] != tracker->frame - i ||
             (match = trajectory_pair(tracker, t, best, slope, i, &measured)) == NO_STEP ||
@@ -436,7 +438,6 @@ HSART_NOINLINE static uint32_t kept_on_path(const hsart_tracker_t *tracker, uint
     decision->follow_match = match;
     return frame;
 }
-
 
 /*
  * The tests of a decided frame (d has a best frame): the trajectory test or recognised frames, else
