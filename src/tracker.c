@@ -131,7 +131,7 @@ hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker
         return HSART_ERR_SIZE_OVERFLOW;
     }
     {
-        /* Each buffer's words, in the order of HSART_TRACKER_LAYOUT_OFFSETS. */
+        /* Each buffer's words, in the arena's order (hsart_tracker_layout_offset). */
         const size_t words[HSART_TRACKER_BUFFERS] = {
             HSART_TRACKER_HALF_WORDS(l->weights_len), 4u * capacity, 4u * capacity, HSART_TRACKER_HALF_WORDS(capacity),
             HSART_TRACKER_HALF_WORDS(l->rows_len), 2u * capacity, l->history_words, c->history, c->history,
@@ -719,13 +719,7 @@ hsart_status_t hsart_tracker_frame(hsart_tracker_t *tracker, const hsart_image_t
     if (tracker->initialized != HSART_TRACKER_INITIALIZED) {
         return HSART_ERR_NOT_INITIALIZED;
     }
-    if (tracker->scratch_len == 0) {
-        /* A tracker for descriptors of another length (the plan's mark: its dim, which no load changes, is not
-         * the descriptor's). */
-        return HSART_ERR_DIMENSION;
-    }
-    status = hsart_describe(image, &tracker->config.describe, tracker->scratch, tracker->scratch_len,
-                            tracker->descriptor, tracker->memory.config.dim);
+    status = hsart_tracker_describe_image(tracker, image);
     if (status != HSART_OK) {
         return status;
     }

@@ -24,17 +24,11 @@ enum {
     HSART_TRACKER_BUF_CAMERA, HSART_TRACKER_BUF_REFERENCE, HSART_TRACKER_BUF_DESCRIPTOR, HSART_TRACKER_BUF_SCRATCH
 };
 
-/* The initializer of an array of the offsets of layout l's buffers in the arena's order, then its total:
- * HSART_TRACKER_BUFFERS + 1 of them, each buffer's words the distance to the next (tracker_map.c moves them
- * back past a map's weights; hsart_tracker_plan places them, hsart_tracker_bind binds them and tracker_ram.c
- * measures them through hsart_tracker_layout_offset and hsart_tracker_layout_at). */
-#define HSART_TRACKER_LAYOUT_OFFSETS(l)                                                                         \
-    {&(l)->weights, &(l)->cells,  &(l)->runs,      &(l)->scores,    &(l)->rows,       &(l)->means, &(l)->history, \
-     &(l)->candidates, &(l)->camera, &(l)->reference, &(l)->descriptor, &(l)->scratch, &(l)->total}
-
-/* Offset i (0..HSART_TRACKER_BUFFERS, in the order of HSART_TRACKER_LAYOUT_OFFSETS) of layout l, read or written
- * without an array of pointers: the offsets are l's first members, all size_t, so offset i lies i size_t
- * from l's start (checked below). */
+/* Offset i of layout l: i below HSART_TRACKER_BUFFERS, buffer i's in the arena's order (weights .. scratch),
+ * i = HSART_TRACKER_BUFFERS, the total; each buffer's words the distance to the next. hsart_tracker_plan
+ * places them, hsart_tracker_bind binds them, tracker_map.c moves them back past a map's weights and
+ * tracker_ram.c measures them. Read or written without an array of pointers: the offsets are l's first
+ * members, all size_t, so offset i lies i size_t from l's start (checked below). */
 static inline size_t *hsart_tracker_layout_offset(hsart_tracker_layout_t *l, size_t i)
 {
     return (size_t *)(void *)((unsigned char *)l + i * sizeof(size_t));
@@ -63,6 +57,20 @@ int hsart_tracker_options_valid(const hsart_tracker_config_t *c);
 /* The arena's layout for a configuration, every size checked (tracker.c); *l is all written on HSART_OK only
  * (every caller reads it then only). */
 hsart_status_t hsart_tracker_plan(const hsart_tracker_config_t *c, hsart_tracker_layout_t *l);
+
+/* hsart_describe of image into the descriptor buffer of an initialized tracker, with its configuration and
+ * scratch (hsart_tracker_frame, hsart_wm_frame); HSART_ERR_DIMENSION for a tracker of descriptors of another
+ * length, which the plan gave no scratch. */
+static inline hsart_status_t hsart_tracker_describe_image(hsart_tracker_t *tracker, const hsart_image_t *image)
+{
+    if (tracker->scratch_len == 0) {
+        /* A tracker for descriptors of another length (the plan's mark: its dim, which no load changes, is not
+         * the descriptor's). */
+        return HSART_ERR_DIMENSION;
+    }
+    return hsart_describe(image, &tracker->config.describe, tracker->scratch, tracker->scratch_len,
+                          tracker->descriptor, tracker->memory.config.dim);
+}
 
 /* The rest of an init once tracker->memory is set up (the rest of *tracker zeroed): the candidate layer
  * and the sequence matcher in their buffers of l, the configuration, the scratch pointers. On error the

@@ -14,7 +14,6 @@
 static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, const hsart_art_config_t *memory,
                                        uint32_t map_cells)
 {
-    size_t *const offset[HSART_TRACKER_BUFFERS + 1u] = HSART_TRACKER_LAYOUT_OFFSETS(l);
     size_t learned, saved, i;
     if (map_cells > l->cells_len) {
         return HSART_ERR_CAPACITY;
@@ -24,7 +23,7 @@ static hsart_status_t drop_map_weights(hsart_tracker_layout_t *l, const hsart_ar
     learned = (l->cells_len - map_cells) * l->dim * (hsart_art_is_narrow(memory) ? 1u : 2u);
     saved = HSART_TRACKER_HALF_WORDS(l->weights_len) - HSART_TRACKER_HALF_WORDS(learned);
     for (i = 1; i <= HSART_TRACKER_BUFFERS; i++) { /* every offset after the weights' */
-        *offset[i] -= saved;
+        *hsart_tracker_layout_offset(l, i) -= saved;
     }
     l->weights_len = learned;
     return HSART_OK;

@@ -30,16 +30,13 @@ typedef struct layout {
 static hsart_status_t plan(const hsart_tracker_config_t *t, layout_t *l)
 {
     hsart_tracker_layout_t tl;
-    hsart_art_config_t memory;
     hsart_status_t status = hsart_tracker_plan(t, &tl);
     size_t slots, words[5], i;
     if (status != HSART_OK) {
         return status;
     }
-    memory = t->memory;
-    memory.dim = (uint32_t)tl.dim;
     slots = tl.cells_len;
-    l->record_bytes = RECORD_HEADER + hsart_art_cell_bytes(&memory) + CRC_BYTES;
+    l->record_bytes = RECORD_HEADER + hsart_art_cell_bytes(&tl.memory) + CRC_BYTES;
     l->tracker = tl.total;
     /* ids, touched: a word a slot; dirty: a byte a slot; frame ids: a word a frame; one record. */
     words[0] = slots;
@@ -451,10 +448,6 @@ hsart_status_t hsart_wm_frame(hsart_wm_t *wm, const hsart_image_t *image, hsart_
         return HSART_ERR_NOT_INITIALIZED;
     }
     t = &wm->tracker;
-    if (hsart_describe_length(&t->config.describe) != t->memory.config.dim) {
-        return HSART_ERR_DIMENSION;
-    }
-    status = hsart_describe(image, &t->config.describe, t->scratch, t->scratch_len, t->descriptor,
-                            t->memory.config.dim);
+    status = hsart_tracker_describe_image(t, image);
     return status == HSART_OK ? hsart_wm_descriptor(wm, t->descriptor, t->memory.config.dim, decision) : status;
 }

@@ -1,6 +1,6 @@
 /*
- * wm.c: a working memory with room for every cell is the plain tracker; a small one keeps its
- * bookkeeping consistent frame by frame, moves whole cells through the store, and still finds a
+ * wm.c: a working memory with room for every cell is the plain tracker, from descriptors and from images;
+ * a small one keeps its bookkeeping consistent frame by frame, moves whole cells through the store, and still finds a
  * revisit of cells that had left; bad inputs and failing stores.
  */
 #include <setjmp.h>
@@ -240,6 +240,60 @@ static void room_for_every_cell_is_the_tracker(void **state)
     assert_int_equal(held, 0);
     assert_int_equal(wm.reads + wm.writes, 0);
     assert_int_equal(wm.next_id, plain.memory.count);
+}
+
+/*
+ * hsart_wm_frame describes an image as hsart_tracker_frame does (one description, tracker.c's), and with
+ * room for every cell decides as the plain tracker; a working memory of descriptors of another length
+ * refuses images with HSART_ERR_DIMENSION, as the tracker does.
+ */
+static void images_are_described_as_the_tracker_does(void **state)
+{
+    enum { W = 16, H = 16, PLACE_IMAGES = 10, IMAGES = 30 };
+    static uint8_t pixels[PLACE_IMAGES][W * H * 3];
+    hsart_wm_t wm;
+    hsart_tracker_t plain;
+    hsart_tracker_config_t c = config(SLOTS, 16);
+    hsart_tracker_decision_t a, b;
+    hsart_image_t image = {NULL, W, H, W * 3u, HSART_PIXEL_RGB888};
+    uint32_t seed = 11, f, i, loops = 0;
+    (void)state;
+    for (f = 0; f < PLACE_IMAGES; f++) { /* each place its own colours: four of them, in quarters, and noise */
+        uint8_t colour[4][3];
+        for (i = 0; i < 12u; i++) {
+            colour[i / 3u][i % 3u] = (uint8_t)rnd(&seed);
+        }
+        for (i = 0; i < W * H * 3u; i++) {
+            const uint32_t x = i / 3u % W, y = i / 3u / W, quarter = (y >= H / 2u) * 2u + (x >= W / 2u);
+            const uint32_t v = colour[quarter][i % 3u] + rnd(&seed) % 9u;
+            pixels[f][i] = (uint8_t)(v > 255u ? 255u : v);
+        }
+    }
+    c.memory.dim = 0; /* the descriptor's length (wm_start's macros are for DIM) */
+    {
+        const hsart_wm_config_t w = hsart_wm_config_default();
+        const hsart_cell_store_t st = store_of(&store);
+        size_t words = 0;
+        assert_int_equal(hsart_wm_arena_words(&c, &words), HSART_OK);
+        assert_true(words <= sizeof arena / 4);
+        assert_int_equal(hsart_wm_init(&wm, &c, &w, &st, arena, words), HSART_OK);
+    }
+    assert_int_equal(hsart_tracker_init(&plain, &c, plain_arena, sizeof plain_arena / 4), HSART_OK);
+    for (f = 0; f < IMAGES; f++) { /* the ten places three times over: loops on the later passes */
+        image.data = pixels[f % PLACE_IMAGES];
+        assert_int_equal(hsart_wm_frame(&wm, &image, &a), HSART_OK);
+        assert_int_equal(hsart_tracker_frame(&plain, &image, &b), HSART_OK);
+        assert_memory_equal(&a, &b, sizeof a);
+        loops += a.sequence.loop;
+    }
+    assert_true(loops > 0);
+    assert_int_equal(wm.reads + wm.writes, 0);
+
+    c = config(SLOTS, 16); /* descriptors of DIM elements, not the image's 128 */
+    wm_start(&wm, &c);
+    assert_int_equal(hsart_wm_frame(&wm, &image, &a), HSART_ERR_DIMENSION);
+    assert_int_equal(hsart_tracker_init(&plain, &c, plain_arena, sizeof plain_arena / 4), HSART_OK);
+    assert_int_equal(hsart_tracker_frame(&plain, &image, &b), HSART_ERR_DIMENSION);
 }
 
 /*
@@ -556,6 +610,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(room_for_every_cell_is_the_tracker),
+        cmocka_unit_test(images_are_described_as_the_tracker_does),
         cmocka_unit_test(holding_frames),
         cmocka_unit_test(small_memory_16_bits),
 #if TEST_KEEPS_8
