@@ -36,6 +36,9 @@ endif
 if get_option('no_recip_table')
   hsart_option_args += '-DHSART_NO_RECIP_TABLE'
 endif
+if get_option('no_table565')
+  hsart_option_args += '-DHSART_NO_TABLE565'
+endif
 if get_option('no_simd')
   hsart_option_args += '-DHSART_NO_SIMD'
 endif
@@ -83,6 +86,7 @@ summary({
   'opencv' : opencv_dep.found(),
   'no_errmsg' : get_option('no_errmsg'),
   'no_recip_table' : get_option('no_recip_table'),
+  'no_table565' : get_option('no_table565'),
   'no_simd' : get_option('no_simd'),
   'no_seq_diag' : get_option('no_seq_diag'),
   'no_avx2' : get_option('no_avx2'),

@@ -121,8 +121,12 @@ static hsart_status_t resolve_roi(const hsart_image_t *image, const hsart_descri
 
 hsart_status_t hs_table565_status(const hsart_describe_config_t *c)
 {
+#ifdef HSART_NO_TABLE565 /* options.h: this build bins every pixel, so any table is refused */
+    return c->table565 == NULL ? HSART_OK : HSART_ERR_BIN_TABLE;
+#else
     return c->table565 == NULL || hs_table565_is_for(c->table565, c->hue_bins, c->sat_bins) ? HSART_OK
                                                                                             : HSART_ERR_BIN_TABLE;
+#endif
 }
 
 static hsart_status_t validate(const hsart_image_t *image, const hsart_describe_config_t *c, roi_t *roi)
@@ -406,6 +410,7 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
     }
 }
 
+#ifndef HSART_NO_TABLE565
 /* RGB565 through the caller's bin table: one lookup a pixel. An entry at or above the bins (a table whose
  * footer is intact but whose entries are not, say flash gone bad) is counted nowhere: false, and the caller
  * reports it. */
@@ -429,6 +434,7 @@ static bool count_565_table(const hsart_image_t *image, const patch_t *p, uint32
     }
     return over == 0;
 }
+#endif
 
 /* The bins of one patch into hist; false when an RGB565 bin table holds an entry beyond the bins. */
 static bool count_patch(const hsart_image_t *image, const patch_t *p, const hsart_describe_config_t *c,
@@ -443,9 +449,11 @@ static bool count_patch(const hsart_image_t *image, const patch_t *p, const hsar
 #endif
     (void)avx2;
     if (image->format == HSART_PIXEL_RGB565) {
+#ifndef HSART_NO_TABLE565 /* else validate refused any table */
         if (c->table565 != NULL) {
             return count_565_table(image, p, step, c->table565, nh * ns, hist);
         }
+#endif
         count_565(image, p, step, nh, ns, hist);
     } else {
         /* The 8-bit formats through their channel offsets: one loop for the four (validate knew the format). */

@@ -7,7 +7,7 @@
 # run against a library with SSE2 but not AVX2, so that each of their loops
 # (portable, SSE2, AVX2) is tested on an AVX2 machine.
 python3 = find_program('python3')
-variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_SIMD', '-DHSART_NO_SEQ_DIAG']
+variant_args = ['-DHSART_NO_ERRMSG', '-DHSART_NO_RECIP_TABLE', '-DHSART_NO_TABLE565', '-DHSART_NO_SIMD', '-DHSART_NO_SEQ_DIAG']
 hsart_variant = static_library('hsart_variant', hsart_sources,
   include_directories : hsart_inc,
   c_args : hsart_c_args + variant_args)

@@ -336,8 +336,14 @@ static void table565_describes_alike(void **state)
         assert_int_equal(hsart_hs_table565(c.hue_bins, c.sat_bins, table, sizeof table), HSART_OK);
         c.table565 = table;
         memset(got, 0xAB, sizeof got);
+#ifdef HSART_NO_TABLE565 /* options.h: every pixel binned, any table refused before a pixel is read */
+        assert_int_equal(hsart_describe(&img, &c, scratch, 256, got, 16 * 256), HSART_ERR_BIN_TABLE);
+        assert_int_equal(hsart_describe_validate(&img, &c), HSART_ERR_BIN_TABLE);
+        assert_int_equal(got[0], 0xABAB); /* nothing written */
+#else
         assert_int_equal(hsart_describe(&img, &c, scratch, 256, got, 16 * 256), HSART_OK);
         assert_memory_equal(got, want, hsart_describe_length(&c) * sizeof got[0]);
+#endif
     }
 }
 
@@ -362,6 +368,13 @@ static void table565_bad_input(void **state)
         static uint8_t px[4 * 4 * 2];
         const hsart_image_t img = {px, 4, 4, 8, HSART_PIXEL_RGB565};
         c.table565 = table;
+#ifdef HSART_NO_TABLE565 /* options.h: even a table for these bins is refused */
+        assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_ERR_BIN_TABLE);
+        assert_int_equal(hsart_describe_validate(&img, &c), HSART_ERR_BIN_TABLE);
+        c.table565 = NULL;
+        assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_OK);
+        (void)i;
+#else
         assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_OK);
         c.sat_bins = 3; /* a table for 8 x 4 under 8 x 3 */
         assert_int_equal(hsart_describe(&img, &c, scratch, 32, out, 128), HSART_ERR_BIN_TABLE);
@@ -381,6 +394,7 @@ static void table565_bad_input(void **state)
         for (i = 0; i < 128; i++) {
             assert_int_equal(out[i], 0);
         }
+#endif
     }
 }
 

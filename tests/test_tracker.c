@@ -636,7 +636,11 @@ static void bad_input(void **state)
         assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_BIN_TABLE);
         assert_int_equal(tracker.initialized, 0);
         assert_int_equal(hsart_hs_table565(4, 4, table, sizeof table), HSART_OK);
+#ifdef HSART_NO_TABLE565 /* options.h: any table refused */
+        assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_ERR_BIN_TABLE);
+#else
         assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);
+#endif
     }
     c = small_config();
     assert_int_equal(hsart_tracker_init(&tracker, &c, arena, words), HSART_OK);

@@ -6,8 +6,9 @@
 For each cross file of tools/cross (Cortex-M0+, M3, M4F, rv32imc) it builds
 the static library at -Os with the host's warnings (-Werror), twice: with the
 default options and with every size option on (-Dno_errmsg=true
--Dno_recip_table=true -Dno_seq_diag=true -Dweight_bits=16: the same results at
-16-bit weights, 8-bit ones refused). It prints, per target:
+-Dno_recip_table=true -Dno_seq_diag=true -Dno_table565=true -Dweight_bits=16:
+the same results at 16-bit weights without an RGB565 bin table, 8-bit weights
+and bin tables refused). It prints, per target:
 - .text, .data and .bss of the library (Berkeley `size`, read-only data
   counted in .text, as it lives in flash), and the .text of the core without
   the storage modules (persist.c, journal.c), which a firmware that does not
@@ -53,7 +54,7 @@ TARGETS = {  # name: (cross file, binutils prefix)
     "rv32imc": ("riscv32-rv32imc.txt", "riscv64-unknown-elf-"),
 }
 VARIANTS = {"default": [],
-            "minimal": ["-Dno_errmsg=true", "-Dno_recip_table=true", "-Dno_seq_diag=true", "-Dweight_bits=16"]}
+            "minimal": ["-Dno_errmsg=true", "-Dno_recip_table=true", "-Dno_seq_diag=true", "-Dno_table565=true", "-Dweight_bits=16"]}
 PER_FRAME = ["hsart_describe", "hsart_hs_quantize", "hsart_art_present", "hsart_art_present_scores",
              "hsart_loop_update", "hsart_seq_update", "hsart_tracker_frame", "hsart_wm_frame"]
 STORAGE = ["hsart_persist_save", "hsart_persist_load", "hsart_persist_write", "hsart_persist_read",

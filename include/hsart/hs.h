@@ -181,7 +181,8 @@ typedef struct hsart_describe_config {
     const uint8_t *table565; /**< NULL (default), or a table of HSART_HS_TABLE565_BYTES from hsart_hs_table565
                                   for these bin counts: RGB565 pixels are then binned by one lookup each
                                   (the same bins; on x86 with AVX2 at step 1 the vector binning is faster
-                                  and the table is not read). Read only; may be in flash */
+                                  and the table is not read). Read only; may be in flash. A build with
+                                  HSART_NO_TABLE565 (options.h) refuses any table: HSART_ERR_BIN_TABLE */
 } hsart_describe_config_t;
 
 /** @brief The default configuration: 8 x 4 bins, 2 x 2 grid, step 1, sum, horizon at H/2. @return it */
@@ -215,7 +216,8 @@ HSART_API size_t hsart_describe_scratch_length(const hsart_describe_config_t *co
  * the image (see hsart_image_validate), HSART_ERR_NULL_POINTER (config),
  * HSART_ERR_HUE_BINS, HSART_ERR_SAT_BINS, HSART_ERR_GRID, HSART_ERR_STEP,
  * HSART_ERR_NORM, HSART_ERR_BIN_TABLE (table565 not a table of
- * hsart_hs_table565 for these bin counts), HSART_ERR_ROI or
+ * hsart_hs_table565 for these bin counts, or any table in a build with
+ * HSART_NO_TABLE565), HSART_ERR_ROI or
  * HSART_ERR_HORIZON, HSART_ERR_EMPTY_PATCH.
  * @param image  the image
  * @param config the configuration

@@ -46,7 +46,8 @@ typedef enum hsart_status {
     HSART_ERR_EMPTY_PATCH = -19,  /**< some patch of the grid counts no pixel */
     HSART_ERR_NORM = -20,         /**< unknown normalization */
     HSART_ERR_BIN_TABLE = -21,    /**< an RGB565 bin table made for other bin counts, or not made by
-                                       hsart_hs_table565; or bin counts above 256 bins for one */
+                                       hsart_hs_table565, or any in a build with HSART_NO_TABLE565 (options.h); or
+                                       bin counts above 256 bins for one */
     /* The visual memory (art.h). */
     HSART_ERR_DIMENSION = -30,         /**< descriptor length 0 or above HSART_ART_MAX_DIM */
     HSART_ERR_CHOICE = -31,            /**< choice parameter alpha_q is 0 */

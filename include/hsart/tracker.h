@@ -345,7 +345,8 @@ HSART_API hsart_tracker_config_t hsart_tracker_config_default(void);
  * @param words  out: the arena's length in uint32_t words
  * @return HSART_OK; HSART_ERR_NULL_POINTER; the describe configuration's
  *         bin and grid statuses; HSART_ERR_BIN_TABLE (describe.table565 not
- *         a table of hsart_hs_table565 for its bin counts); HSART_ERR_DIMENSION (memory.dim above HSART_ART_MAX_DIM); HSART_ERR_CAPACITY (capacity above
+ *         a table of hsart_hs_table565 for its bin counts, or any table with
+ *         HSART_NO_TABLE565); HSART_ERR_DIMENSION (memory.dim above HSART_ART_MAX_DIM); HSART_ERR_CAPACITY (capacity above
  *         HSART_ART_MAX_CAPACITY or history 0); HSART_ERR_LOOP_CONFIG
  *         (sequence length); HSART_ERR_SIZE_OVERFLOW.
  */
