@@ -12,7 +12,22 @@
 /* Shift of the reciprocal table; tools/gen/gen_recip_table.py proves it. */
 #define HSART_RECIP_SHIFT 27
 
-#ifndef HSART_NO_RECIP_TABLE
+/*
+ * How the binning divides. By default, by multiplying with a reciprocal from the 1 KiB table
+ * (hs_recip_table.c): a Cortex-M0+ has no divider, and a division in software costs it 131 instructions
+ * a counted pixel instead of 79. A Cortex-M with a divide instruction (ARMv7-M, ARMv8-M Mainline: 2 to 12
+ * cycles) divides: fewer instructions than the table's load, multiplies and shift (68 a counted pixel
+ * instead of 73 on the M3 and M4F) and 1 KiB less flash (examples/firmware/bench.py, tools/footprint.py).
+ * HSART_NO_RECIP_TABLE (options.h) divides everywhere. The quotients are the same either way.
+ */
+#if defined(HSART_NO_RECIP_TABLE) ||                                                                         \
+    (defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FEATURE_IDIV))
+#define HS_RECIP_TABLE 0
+#else
+#define HS_RECIP_TABLE 1
+#endif
+
+#if HS_RECIP_TABLE
 /* ceil(2^27 / (6 d)), d = 1..255; entry 0 is 0. One table serves both divisions. */
 extern const uint32_t hsart_recip_six[256];
 #endif
@@ -21,7 +36,7 @@ extern const uint32_t hsart_recip_six[256];
  * table's proven numerators (up to 32 * (6 v - 1)). */
 static inline uint32_t hs_div_value(uint32_t a, uint32_t v)
 {
-#ifndef HSART_NO_RECIP_TABLE
+#if HS_RECIP_TABLE
     return (6u * a * hsart_recip_six[v]) >> HSART_RECIP_SHIFT;
 #else
     return a / v;
@@ -31,7 +46,7 @@ static inline uint32_t hs_div_value(uint32_t a, uint32_t v)
 /* floor(a / (6 c)) for 1 <= c <= 255 and a <= 32 * (6 c - 1). */
 static inline uint32_t hs_div_six_chroma(uint32_t a, uint32_t c)
 {
-#ifndef HSART_NO_RECIP_TABLE
+#if HS_RECIP_TABLE
     return (a * hsart_recip_six[c]) >> HSART_RECIP_SHIFT;
 #else
     return a / (6u * c);
@@ -52,7 +67,7 @@ static inline uint32_t hs_bin(uint32_t r, uint32_t g, uint32_t b, uint32_t nh, u
     v = v > b ? v : b;
     m = m < b ? m : b;
     c = v - m;
-#ifdef HSART_NO_RECIP_TABLE
+#if !HS_RECIP_TABLE
     if (c == 0) {
         return 0; /* grey or black: h = 0 and s = 0 */
     }

@@ -242,10 +242,11 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  *
  * Cost: about c_px * P + c_0 instructions, P the counted pixels
  * (ceil(w / step) * ceil(h / step) of the ROI). At RGB565, 8 x 4 bins and
- * 2 x 2 patches, built with -Os: c_px = 79 (Cortex-M0+), 73 (Cortex-M3 and
- * M4F); c_0 = 41,000 (M0+, which divides in software: the normalization's
- * divisions) and 30,000 (M3, M4F). 160 x 120 (P = 9,600): 0.80 M
- * instructions on the M0+, 0.73 M on the M3 and M4F. With an RGB565 bin
+ * 2 x 2 patches, built with -Os: c_px = 79 (Cortex-M0+, the reciprocal
+ * table), 68 (Cortex-M3 and M4F, the divide instruction); c_0 = 41,000
+ * (M0+, which divides in software: the normalization's divisions) and
+ * 30,000 (M3, M4F). 160 x 120 (P = 9,600): 0.80 M instructions on the M0+,
+ * 0.68 M on the M3 and M4F. With an RGB565 bin
  * table (table565): c_px = 20 (M0+), 13 (M3) and 15 (M4F), the same c_0;
  * 0.23 M, 0.16 M and 0.17 M at 160 x 120. Instructions, not cycles, counted under
  * QEMU (examples/firmware/bench.py, docs/performance.md).

@@ -55,8 +55,8 @@
  * at a loop that starts a path, up to config.backfill more cell matches for
  * the frames it takes back; each header gives its formula and constants. At 160 x 120 RGB565,
  * 256 cells, length 12, 5 slopes and a full history of 4,096 frames, built
- * with -Os: 0.80 M + 0.64 M + 1.3 M instructions on a Cortex-M0+, 0.73 M
- * + 0.60 M + 0.86 M on a Cortex-M3, 0.73 M + 0.31 M + 0.86 M on a
+ * with -Os: 0.80 M + 0.64 M + 1.3 M instructions on a Cortex-M0+, 0.68 M
+ * + 0.60 M + 0.86 M on a Cortex-M3, 0.68 M + 0.31 M + 0.86 M on a
  * Cortex-M4F (docs/performance.md). With an RGB565 bin table
  * (hs.h, table565) describe is 0.23 M (M0+), 0.16 M (M3) and 0.17 M (M4F); with
  * 8-bit weights the memory's pass is 0.61 M (M0+), 0.57 M (M3) and 0.14 M

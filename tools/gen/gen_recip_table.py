@@ -67,7 +67,7 @@ def render():
  */
 #include "hs_internal.h"
 
-#ifndef HSART_NO_RECIP_TABLE
+#if HS_RECIP_TABLE /* hs_internal.h: not on a core that divides in hardware, nor with HSART_NO_RECIP_TABLE */
 
 #if HSART_RECIP_SHIFT != {HUE_SHIFT}
 #error "hs_internal.h's shift differs from tools/gen/gen_recip_table.py"
@@ -78,7 +78,7 @@ const uint32_t hsart_recip_six[256] = {{
 }};
 
 #else
-typedef int hsart_recip_table_disabled; /* ISO C forbids an empty file */
+typedef int hsart_recip_table_left_out; /* ISO C forbids an empty file */
 #endif
 """
 
