@@ -228,11 +228,15 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
     }
 #endif
     for (y = 0; y < p->rows; y++) {
-        const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
-                            (size_t)p->x0 * size;
-        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
-        for (; px != end; px += advance) {
+        const uint8_t *const row = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
+                                   (size_t)p->x0 * size;
+        const uint8_t *px = row, *const last = row + (p->columns - 1u) * advance; /* columns >= 1 */
+        for (;;) {
             hist[hs_bin(px[ro], px[go], px[bo], nh, ns)]++;
+            if (px == last) {
+                break;
+            }
+            px += advance;
         }
     }
 }
@@ -399,13 +403,17 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
     const size_t advance = (size_t)2u * step;
     uint32_t y;
     for (y = 0; y < p->rows; y++) {
-        const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
-                            (size_t)p->x0 * 2u;
-        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
-        for (; px != end; px += advance) {
+        const uint8_t *const row = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
+                                   (size_t)p->x0 * 2u;
+        const uint8_t *px = row, *const last = row + (p->columns - 1u) * advance; /* columns >= 1 */
+        for (;;) {
             uint32_t r, g, b;
             hs_load_rgb565(px, &r, &g, &b);
             hist[hs_bin(r, g, b, nh, ns)]++;
+            if (px == last) {
+                break;
+            }
+            px += advance;
         }
     }
 }
@@ -420,16 +428,20 @@ static bool count_565_table(const hsart_image_t *image, const patch_t *p, uint32
     const size_t advance = (size_t)2u * step;
     uint32_t y, over = 0;
     for (y = 0; y < p->rows; y++) {
-        const uint8_t *px = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
-                            (size_t)p->x0 * 2u;
-        const uint8_t *const end = px + p->columns * advance; /* the row's last counted pixel + advance */
-        for (; px != end; px += advance) {
+        const uint8_t *const row = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
+                                   (size_t)p->x0 * 2u;
+        const uint8_t *px = row, *const last = row + (p->columns - 1u) * advance; /* columns >= 1 */
+        for (;;) {
             const uint32_t bin = table[(uint32_t)px[0] | ((uint32_t)px[1] << 8)];
             if (bin < bins) {
                 hist[bin]++;
             } else {
                 over++;
             }
+            if (px == last) {
+                break;
+            }
+            px += advance;
         }
     }
     return over == 0;

@@ -243,7 +243,7 @@ HSART_API hsart_status_t hsart_describe_validate(const hsart_image_t *image, con
  * Cost: about c_px * P + c_0 instructions, P the counted pixels
  * (ceil(w / step) * ceil(h / step) of the ROI). At RGB565, 8 x 4 bins and
  * 2 x 2 patches, built with -Os: c_px = 79 (Cortex-M0+, the reciprocal
- * table), 68 (Cortex-M3 and M4F, the divide instruction); c_0 = 41,000
+ * table), 68 (Cortex-M3 and M4F, the divide instruction); c_0 = 40,500
  * (M0+, which divides in software: the normalization's divisions) and
  * 30,000 (M3, M4F). 160 x 120 (P = 9,600): 0.80 M instructions on the M0+,
  * 0.68 M on the M3 and M4F. With an RGB565 bin
