@@ -123,11 +123,10 @@ void hsart_seq_add_terms16(int32_t *sum, const int32_t *stop, const uint16_t *at
 void hsart_seq_plain_scores(const hsart_seq_t *seq, uint32_t m0, uint32_t n, uint32_t from_slope, uint32_t to_slope,
                             int32_t *out);
 
-/* The index in config.slopes of the slope whose trajectory from candidate m scores best for query frame t
- * (Q_v(t, m) of docs/contract.md 6.3, the terms of frames away counted 0; ties: the first), for frames
- * lowest <= m < t of the last update. t must be the last update's frame (next - 1), which the scoring reads
- * from seq. length x slope_count terms. */
-uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m);
+/* The index in config.slopes of the slope whose trajectory from candidate m scores best for the last
+ * update's frame t = next - 1 (Q_v(t, m) of docs/contract.md 6.3, the terms of frames away counted 0; ties:
+ * the first), for frames lowest <= m < t of that update. length x slope_count terms. */
+uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t m);
 
 /* Of the candidates of the last update (frame t, which made a decision) in frames [from, to] whose own
  * frame's cell is not away, the one with the largest Q (ties: the earliest) into *frame, and its score against

@@ -6,11 +6,10 @@
 
 #include "seq_internal.h"
 
-uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t t, uint32_t m)
+uint32_t hsart_seq_best_slope(const hsart_seq_t *seq, uint32_t m)
 {
     uint32_t v, best = 0;
     int32_t q, best_q = INT32_MIN;
-    (void)t; /* the last update's frame, which hsart_seq_plain_scores reads from seq */
     for (v = 1; v <= seq->config.slope_count; v++) { /* slope v - 1: one value fewer kept than v, v + 1 */
         hsart_seq_plain_scores(seq, m, 1, v - 1u, v, &q);
         if (q > best_q) { /* Q_{v-1}(t, m); ties: the first slope */

@@ -687,7 +687,7 @@ hsart_status_t hsart_tracker_descriptor(hsart_tracker_t *tracker, const uint16_t
         if (status == HSART_OK && d->best_frame != HSART_SEQ_NO_FRAME) {
             /* The best slope found here, not in decide: the matcher's scorer takes the deepest frame of a
              * tracker's frame, and decide's own would add to it (tools/footprint.py's stack limit). */
-            const uint32_t v = hsart_seq_best_slope(&tracker->sequence, d->frame, d->best_frame);
+            const uint32_t v = hsart_seq_best_slope(&tracker->sequence, d->best_frame);
             follow = decide(tracker, decision, tracker->sequence.config.slopes[v]);
         }
     } else if (status == HSART_OK) {
