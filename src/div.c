@@ -9,8 +9,9 @@ uint32_t hsart_div_small(uint64_t s, uint32_t n, unsigned bits)
      * of r's top, when n > 2^31, makes it n or more) and sets that bit of the quotient when n fits: after
      * `bits` steps the low word holds the quotient, shifted up into it from the zeros below s's bits.
      */
-    const uint64_t shifted = s << (32u - bits);
-    uint32_t r = (uint32_t)(shifted >> 32), low = (uint32_t)shifted;
+    const uint32_t high = (uint32_t)(s >> 32), word = (uint32_t)s, up = 32u - bits; /* up: 0..31 */
+    /* The shift in 32-bit words: a 64-bit shift by a variable count is a libgcc call on ARMv6-M. */
+    uint32_t r = up == 0 ? high : high << up | word >> (32u - up), low = word << up;
     unsigned i;
     for (i = 0; i < bits; i++) {
         const uint32_t carry = r >> 31;

@@ -23,7 +23,7 @@ sse2_tests = ['hs_quantize', 'hs_describe', 'art', 'art8', 'map', 'loop', 'seq',
 v1_blob = meson.current_source_dir() / 'data' / 'memory_v1.bin'
 unit_tests = {'status' : [], 'hs_image' : [], 'hs_quantize' : [], 'hs_describe' : [], 'art' : [], 'art8' : [],
               'loop' : [], 'seq' : [], 'tracker' : [], 'snapshot' : [v1_blob], 'persist' : [v1_blob], 'journal' : [],
-              'journal_tracker' : [], 'map' : [], 'tracker_map' : [], 'wm' : []}
+              'journal_tracker' : [], 'map' : [], 'tracker_map' : [], 'wm' : [], 'div' : []}
 # One weight format (HSART_WEIGHT_BITS, options.h): the 8-bit suite runs against the 8-bit library too, every
 # other suite against the 16-bit one, each compiled with the library's HSART_WEIGHT_BITS (weight_formats.h).
 hsart_w16 = static_library('hsart_w16', hsart_sources,
