@@ -3,7 +3,7 @@
 each recording: the evaluation (python -m hsart.eval) run twice, --weight-bits 16 and 8, side by side.
 
     tools/results.sh                      # generates the synthetic routes under out/
-    python3 tools/weight_bits.py [RECORDING...] [--out out/weights] [--markdown]
+    .venv/bin/python tools/weight_bits.py [RECORDING...] [--out out/weights] [--markdown]
 
 With no RECORDING: every recording of the shared datasets folder ($HSART_DATASETS, else ../shared/datasets)
 and the synthetic routes tools/results.sh generated (out/synthetic*). Prints, per recording, the cells,
