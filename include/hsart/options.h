@@ -20,7 +20,7 @@
  *   configuration with an RGB565 bin table (hsart_describe_config_t.table565,
  *   not NULL) is refused with HSART_ERR_BIN_TABLE, by hsart_describe,
  *   hsart_describe_validate and hsart_tracker_init: the table's counting loop
- *   and its checks are left out, 186 B on a Cortex-M0+ as a firmware that runs
+ *   and its checks are left out, 190 B on a Cortex-M0+ as a firmware that runs
  *   the tracker links it (152 to 160 B on the other targets). For a firmware
  *   whose flash has no room for the 64 KiB table anyway. hsart_hs_table565
  *   still fills a table.
@@ -34,7 +34,7 @@
  *   instructions a candidate at the defaults (seq.h). hsart_seq_t keeps its size.
  * - HSART_WEIGHT_BITS (16 or 8; undefined: both formats): the memory keeps
  *   one weight format (hsart_art_config_t.weight_bits, docs/contract.md
- *   section 4.6), and the other's code is left out: 492 B less with 16 on a
+ *   section 4.6), and the other's code is left out: 488 B less with 16 on a
  *   Cortex-M0+, as a firmware that runs the tracker links it
  *   (docs/performance.md, "Footprint on firmware targets"). A configuration, memory blob or map of the other
  *   format is refused with HSART_ERR_WEIGHT_BITS, at init and at load. With
