@@ -28,7 +28,8 @@ if host_machine.system() == 'none'
   hsart_c_args += cc.get_supported_arguments('-ffunction-sections', '-fdata-sections')
 endif
 
-# Compile-time options trade size for speed, or for a weight format left out (include/hsart/options.h).
+# Compile-time options trade size for speed, or for a feature left out: a weight format, the RGB565 bin table
+# (include/hsart/options.h).
 hsart_option_args = []
 if get_option('no_errmsg')
   hsart_option_args += '-DHSART_NO_ERRMSG'

@@ -15,13 +15,16 @@
 /*
  * How the binning divides. By default, by multiplying with a reciprocal from the 1 KiB table
  * (hs_recip_table.c): a Cortex-M0+ has no divider, and a division in software costs it 131 instructions
- * a counted pixel instead of 79. A Cortex-M with a divide instruction (ARMv7-M, ARMv8-M Mainline: 2 to 12
- * cycles) divides: fewer instructions than the table's load, multiplies and shift (68 a counted pixel
- * instead of 73 on the M3 and M4F) and 1 KiB less flash (examples/firmware/bench.py, tools/footprint.py).
- * HSART_NO_RECIP_TABLE (options.h) divides everywhere. The quotients are the same either way.
+ * a counted pixel instead of 79. A Cortex-M with a fast divide instruction (ARMv7-M and ARMv8-M Mainline:
+ * the M3, M4, M7, M33, 2 to 12 cycles) divides: fewer instructions than the table's load, multiplies and
+ * shift (68 a counted pixel instead of 73 on the M3 and M4F) and 1 KiB less flash
+ * (examples/firmware/bench.py, tools/footprint.py). ARMv8-M Baseline (the M23), whose divider takes up to
+ * 34 cycles, keeps the table. HSART_NO_RECIP_TABLE (options.h) divides everywhere. The quotients are the
+ * same either way.
  */
 #if defined(HSART_NO_RECIP_TABLE) ||                                                                         \
-    (defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FEATURE_IDIV))
+    (defined(__ARM_ARCH_PROFILE) && __ARM_ARCH_PROFILE == 'M' && defined(__ARM_FEATURE_IDIV) &&              \
+     !defined(__ARM_ARCH_8M_BASE__))
 #define HS_RECIP_TABLE 0
 #else
 #define HS_RECIP_TABLE 1
@@ -134,8 +137,8 @@ static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t
  * check at each frame, and the tracker's plan at init). */
 hsart_status_t hs_describe_shape_status(const hsart_describe_config_t *c);
 
-/* HSART_ERR_BIN_TABLE when the configuration has an RGB565 bin table that does not name its bin counts, else
- * HSART_OK (hs_describe.c: the descriptor's check at each frame, and the tracker's plan at init). */
+/* HSART_ERR_BIN_TABLE when the configuration has an RGB565 bin table that does not name its bin counts (any
+ * table with HSART_NO_TABLE565, options.h), else HSART_OK (hs_describe.c: the descriptor's check at each frame, and the tracker's plan at init). */
 hsart_status_t hs_table565_status(const hsart_describe_config_t *c);
 
 /*

@@ -89,8 +89,9 @@ HSART_API hsart_status_t hsart_image_validate(const hsart_image_t *image);
  * - returns h * NS + s.
  *
  * Scaling and overflow: all intermediates are below 2^32 (NS * C <= 4080,
- * NH * num <= 48928). The two divisions are exact, either by division or
- * (default) by a proven 32-bit reciprocal from the generated table.
+ * NH * num <= 48928). The two divisions are exact, either by division (on a
+ * Cortex-M with a fast divide instruction, or with HSART_NO_RECIP_TABLE) or
+ * (elsewhere) by a proven 32-bit reciprocal from the generated table.
  *
  * Not checked here (this is the per-pixel primitive): out-of-range bin
  * counts give an unspecified bin, never undefined behaviour.
