@@ -187,6 +187,14 @@ typedef struct patch {
 #define COUNT_MAX_BINS 64u /* the interleaved histograms' size: 1 KiB of stack */
 #endif
 
+/* Row `row` of patch p's first counted pixel, for pixels of `size` bytes: the row is the patch's y0 + row. A
+ * row's last counted pixel is (columns - 1) * step pixels on: the loops stop there, so that no pointer past
+ * the image is formed (on its last row, x0 + columns * step may lie beyond it when step > 1). */
+static inline const uint8_t *patch_row(const hsart_image_t *image, const patch_t *p, uint32_t row, size_t size)
+{
+    return (const uint8_t *)image->data + (size_t)(p->y0 + row) * image->stride + (size_t)p->x0 * size;
+}
+
 /*
  * Count the bins of one patch of an 8-bit format, its channels at byte
  * offsets ro, go, bo of pixels of `size` bytes. One loop serves the four
@@ -205,8 +213,7 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
         uint32_t k, i, x;
         memset(counts, 0, sizeof counts);
         for (y = 0; y < p->rows; y++) {
-            const uint8_t *px =
-                (const uint8_t *)image->data + (size_t)(p->y0 + y) * image->stride + (size_t)p->x0 * size;
+            const uint8_t *px = patch_row(image, p, y, size);
             for (x = 0; x < p->columns; x += COUNT_RUN) {
                 const uint32_t run = p->columns - x < COUNT_RUN ? p->columns - x : COUNT_RUN;
                 hs_bin_run(px + (size_t)x * size, run, size, ro, go, bo, nh, ns, bins);
@@ -228,9 +235,8 @@ static inline void count_888(const hsart_image_t *image, const patch_t *p, uint3
     }
 #endif
     for (y = 0; y < p->rows; y++) {
-        const uint8_t *const row = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
-                                   (size_t)p->x0 * size;
-        const uint8_t *px = row, *const last = row + (p->columns - 1u) * advance; /* columns >= 1 */
+        const uint8_t *px = patch_row(image, p, y * step, size);
+        const uint8_t *const last = px + (p->columns - 1u) * advance; /* columns >= 1 (validate) */
         for (;;) {
             hist[hs_bin(px[ro], px[go], px[bo], nh, ns)]++;
             if (px == last) {
@@ -328,8 +334,7 @@ __attribute__((target("avx2"), always_inline)) static inline void count_avx2_bod
     }
     memset(counts, 0, (size_t)(paired ? COUNT_PAIR_COPIES : COUNT_HISTOGRAMS) * copy * sizeof counts[0]);
     for (y = 0; y < p->rows; y++) {
-        const uint8_t *px =
-            (const uint8_t *)image->data + (size_t)(p->y0 + y) * image->stride + (size_t)p->x0 * size;
+        const uint8_t *px = patch_row(image, p, y, size);
         __m256i cr, cg, cb;
         if (p->y0 + y + ahead_rows < image->height) {
             const uint8_t *const below = px + (size_t)ahead_rows * image->stride;
@@ -403,9 +408,8 @@ static void count_565(const hsart_image_t *image, const patch_t *p, uint32_t ste
     const size_t advance = (size_t)2u * step;
     uint32_t y;
     for (y = 0; y < p->rows; y++) {
-        const uint8_t *const row = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
-                                   (size_t)p->x0 * 2u;
-        const uint8_t *px = row, *const last = row + (p->columns - 1u) * advance; /* columns >= 1 */
+        const uint8_t *px = patch_row(image, p, y * step, 2u);
+        const uint8_t *const last = px + (p->columns - 1u) * advance; /* columns >= 1 (validate) */
         for (;;) {
             uint32_t r, g, b;
             hs_load_rgb565(px, &r, &g, &b);
@@ -428,9 +432,8 @@ static bool count_565_table(const hsart_image_t *image, const patch_t *p, uint32
     const size_t advance = (size_t)2u * step;
     uint32_t y, over = 0;
     for (y = 0; y < p->rows; y++) {
-        const uint8_t *const row = (const uint8_t *)image->data + (size_t)(p->y0 + y * step) * image->stride +
-                                   (size_t)p->x0 * 2u;
-        const uint8_t *px = row, *const last = row + (p->columns - 1u) * advance; /* columns >= 1 */
+        const uint8_t *px = patch_row(image, p, y * step, 2u);
+        const uint8_t *const last = px + (p->columns - 1u) * advance; /* columns >= 1 (validate) */
         for (;;) {
             const uint32_t bin = table[(uint32_t)px[0] | ((uint32_t)px[1] << 8)];
             if (bin < bins) {

@@ -138,7 +138,8 @@ static inline int hs_table565_is_for(const uint8_t *table, uint32_t nh, uint32_t
 hsart_status_t hs_describe_shape_status(const hsart_describe_config_t *c);
 
 /* HSART_ERR_BIN_TABLE when the configuration has an RGB565 bin table that does not name its bin counts (any
- * table with HSART_NO_TABLE565, options.h), else HSART_OK (hs_describe.c: the descriptor's check at each frame, and the tracker's plan at init). */
+ * table with HSART_NO_TABLE565, options.h), else HSART_OK (hs_describe.c: the descriptor's check at each
+ * frame, and the tracker's plan at init). */
 hsart_status_t hs_table565_status(const hsart_describe_config_t *c);
 
 /*
