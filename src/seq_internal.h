@@ -15,8 +15,8 @@
 #define HSART_SEQ_CONFIG_DEFAULTS                                                                                \
     {                                                                                                            \
         .length = HSART_SEQ_DEFAULT_LENGTH, .exclusion_frames = HSART_SEQ_DEFAULT_EXCLUSION,                     \
-        .min_score = 832, .cell_mean_window = 256,   \
-        .min_candidates = 22, .peak_drop = 26, .slope_count = 5, .slopes = {205, 228, 256, 288, 320}             \
+        .min_score = 832, .cell_mean_window = 256, .min_candidates = 22, .peak_drop = 26, .slope_count = 5,      \
+        .slopes = {205, 228, 256, 288, 320}                                                                      \
     }
 
 /* The end of hsart_seq_init for a zeroed seq whose buffers the caller has checked (non-NULL, at least their
